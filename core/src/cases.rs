@@ -1,0 +1,316 @@
+//! Builders of the paper's two cases, so that every target (desktop harness,
+//! firmware, regression tests) makes the identical initial state.
+//!
+//! Layouts (the paper gives sizes only in its figures; these hit its particle
+//! counts exactly):
+//! - **Block drop** (section 4.1, fig. 6): 50 x 50 fluid particles, a 10 x 10
+//!   block, a tank of inner width 50 `l0` and side height 90 `l0` with walls
+//!   3 layers thick (1 wall + 2 dummy): 3 * 56 + 2 * 3 * 90 = 708, in all
+//!   2500 + 100 + 708 = 3308.
+//! - **Plate entry** (section 4.2, fig. 9): `l0` = 1 mm, 100 x 100 fluid
+//!   (10 cm deep), a 60 x 5 plate (6 cm x 5 mm, 3L = 6 cm of Table 1), a tank
+//!   of inner width and side height 100 `l0` with walls 4 layers thick
+//!   (1 wall + 3 dummy): 4 * 108 + 2 * 4 * 100 = 1232, in all
+//!   10000 + 300 + 1232 = 11532.
+//!
+//! Coordinates: the bottom-left fluid particle is at the origin; fluid
+//! particles are at `(i l0, j l0)`; the tank's innermost wall layer is at
+//! `x = -l0`, `x = W l0` and `y = -l0`. Particles are stored fluid first,
+//! then the tank (bottom rows, then side columns), then the body.
+
+use crate::config::{Config, Domain};
+use crate::error::Error;
+use crate::particles::Kind;
+use crate::rigid::{BodySpec, Motion};
+use crate::solver::Solver;
+
+/// A rectangular open tank of wall and dummy layers around the fluid region.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Tank {
+    /// Inner width in `l0` (fluid columns that fit).
+    pub inner_width: u32,
+    /// Height of the side walls above the bottom, in `l0` (rows).
+    pub side_height: u32,
+    /// Wall layers (PPE unknowns), innermost first.
+    pub wall_layers: u32,
+    /// Dummy layers behind them.
+    pub dummy_layers: u32,
+}
+
+impl Tank {
+    /// Particles the tank needs.
+    pub fn particle_count(&self) -> usize {
+        let l = (self.wall_layers + self.dummy_layers) as usize;
+        let w = self.inner_width as usize;
+        l * (w + 2 * l) + 2 * l * self.side_height as usize
+    }
+}
+
+/// Particle counts of a built case.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Counts {
+    /// Fluid particles.
+    pub fluid: usize,
+    /// Rigid-body particles.
+    pub rigid: usize,
+    /// Wall particles.
+    pub wall: usize,
+    /// Dummy particles.
+    pub dummy: usize,
+}
+
+impl Counts {
+    /// All particles.
+    pub fn total(&self) -> usize {
+        self.fluid + self.rigid + self.wall + self.dummy
+    }
+    /// Counts of a solver's particles.
+    pub fn of<const N: usize, const M: usize>(s: &Solver<N, M>) -> Counts {
+        Counts { fluid: s.count(Kind::Fluid), rigid: s.count(Kind::Rigid), wall: s.count(Kind::Wall), dummy: s.count(Kind::Dummy) }
+    }
+}
+
+/// Adds the tank's particles (bottom rows, then the left and right columns).
+pub fn add_tank<const N: usize, const M: usize>(s: &mut Solver<N, M>, t: &Tank) -> Result<(), Error> {
+    if t.wall_layers == 0 {
+        return Err(Error::InvalidParameter { name: "tank.wall_layers", reason: "must be >= 1" });
+    }
+    if t.inner_width == 0 {
+        return Err(Error::InvalidParameter { name: "tank.inner_width", reason: "must be >= 1" });
+    }
+    let need = s.len() + t.particle_count();
+    if need > N {
+        return Err(Error::CapacityExceeded { what: "particles", capacity: N });
+    }
+    let l0 = s.config().l0;
+    let l = (t.wall_layers + t.dummy_layers) as i64;
+    let w = t.inner_width as i64;
+    let kind_of = |layer: i64| if layer <= t.wall_layers as i64 { Kind::Wall } else { Kind::Dummy };
+    // Bottom: rows y = -1 .. -l, columns -l .. w + l - 1.
+    for jy in 1..=l {
+        for ix in -l..w + l {
+            let ox = if ix < 0 { -ix } else if ix >= w { ix - w + 1 } else { 0 };
+            let layer = ox.max(jy);
+            s.add_particle(kind_of(layer), ix as f32 * l0, -(jy as f32) * l0)?;
+        }
+    }
+    // Sides: rows 0 .. side_height - 1.
+    for jy in 0..t.side_height as i64 {
+        for layer in 1..=l {
+            s.add_particle(kind_of(layer), -(layer as f32) * l0, jy as f32 * l0)?;
+            s.add_particle(kind_of(layer), (w - 1 + layer) as f32 * l0, jy as f32 * l0)?;
+        }
+    }
+    Ok(())
+}
+
+/// The free drop of a rigid block (section 4.1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct BlockCase {
+    /// Numerical and physical parameters (`domain` is set by the builder).
+    pub config: Config,
+    /// The tank.
+    pub tank: Tank,
+    /// Fluid columns.
+    pub fluid_nx: u32,
+    /// Fluid rows.
+    pub fluid_ny: u32,
+    /// Block particles along x.
+    pub block_nx: u16,
+    /// Block particles along y.
+    pub block_ny: u16,
+    /// Block density (kg/m^3).
+    pub density: f32,
+    /// Clear gap between the water surface and the block's bottom (m): the
+    /// block's lowest row is at `top fluid row + l0 + gap`.
+    pub gap: f32,
+    /// Domain above the top of the tank walls (m); particles thrown higher
+    /// leave the computation.
+    pub headroom: f32,
+}
+
+impl BlockCase {
+    /// The paper's layout (see the module docs), `l0` = 1 cm, a 10 cm gap.
+    pub fn paper(density: f32) -> BlockCase {
+        let config = Config { l0: 0.01, dt_max: 1.0e-3, ..Config::default() };
+        BlockCase {
+            config,
+            tank: Tank { inner_width: 50, side_height: 90, wall_layers: 1, dummy_layers: 2 },
+            fluid_nx: 50,
+            fluid_ny: 50,
+            block_nx: 10,
+            block_ny: 10,
+            density,
+            gap: 0.10,
+            headroom: 0.20,
+        }
+    }
+}
+
+/// Result of a builder: the counts, the body and its gauges.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Built {
+    /// Particle counts.
+    pub counts: Counts,
+    /// Index of the body.
+    pub body: usize,
+    /// Gauges added (indices `0..gauges`).
+    pub gauges: usize,
+}
+
+fn tank_domain(l0: f32, t: &Tank, top: f32) -> Domain {
+    let l = (t.wall_layers + t.dummy_layers) as f32;
+    // Half a spacing (and two spacings at the sides) beyond the outermost
+    // layer, so no lattice particle sits on the domain edge.
+    Domain {
+        xmin: -(l + 2.5) * l0,
+        ymin: -(l + 0.5) * l0,
+        xmax: (t.inner_width as f32 - 1.0 + l + 2.5) * l0,
+        ymax: top,
+    }
+}
+
+/// Builds the block drop into `s` (which is reset). The block's bottom-centre
+/// gauge is gauge 0.
+pub fn build_block<const N: usize, const M: usize>(s: &mut Solver<N, M>, c: &BlockCase) -> Result<Built, Error> {
+    if !(c.density.is_finite() && c.density > 0.0) {
+        return Err(Error::InvalidParameter { name: "density", reason: "must be > 0" });
+    }
+    if !(c.gap.is_finite() && c.gap >= 0.0) {
+        return Err(Error::InvalidParameter { name: "gap", reason: "must be >= 0" });
+    }
+    if !(c.headroom.is_finite() && c.headroom >= 0.0) {
+        return Err(Error::InvalidParameter { name: "headroom", reason: "must be >= 0" });
+    }
+    if c.fluid_nx > c.tank.inner_width {
+        return Err(Error::InvalidParameter { name: "fluid_nx", reason: "wider than the tank" });
+    }
+    let l0 = c.config.l0;
+    let top_fluid = (c.fluid_ny as f32 - 1.0) * l0;
+    let hb = (c.block_ny as f32 - 1.0) * 0.5 * l0;
+    let cy = top_fluid + l0 + c.gap + hb;
+    let cx = (c.tank.inner_width as f32 - 1.0) * 0.5 * l0;
+    let top = maxf_(c.tank.side_height as f32 * l0, cy + hb + l0) + c.headroom;
+    let mut cfg = c.config;
+    cfg.domain = tank_domain(l0, &c.tank, top);
+    s.reset(cfg)?;
+    s.add_rect(Kind::Fluid, 0.0, 0.0, c.fluid_nx, c.fluid_ny)?;
+    add_tank(s, &c.tank)?;
+    let body = s.add_body(BodySpec {
+        cx,
+        cy,
+        nx: c.block_nx,
+        ny: c.block_ny,
+        angle: 0.0,
+        motion: Motion::Free { density: c.density },
+    })?;
+    s.add_gauge(body, 0.0, -hb)?;
+    Ok(Built { counts: Counts::of(s), body, gauges: 1 })
+}
+
+/// The forced entry of a flat plate (section 4.2, Table 1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct PlateCase {
+    /// Numerical and physical parameters (`domain` is set by the builder).
+    pub config: Config,
+    /// The tank.
+    pub tank: Tank,
+    /// Fluid columns.
+    pub fluid_nx: u32,
+    /// Fluid rows.
+    pub fluid_ny: u32,
+    /// Plate particles along its length.
+    pub plate_nx: u16,
+    /// Plate particles across its thickness.
+    pub plate_ny: u16,
+    /// Incident angle (degrees), held constant.
+    pub angle_deg: f32,
+    /// Entry speed `U` (m/s), downwards, held constant.
+    pub velocity: f32,
+    /// Clear gap between the water surface and the plate's lowest particle
+    /// (m): that particle is at `top fluid row + l0 + gap`.
+    pub gap: f32,
+    /// Gauge positions along the plate's bottom, from its centre (m).
+    pub gauges: [f32; 3],
+    /// Domain above the plate's top (m).
+    pub headroom: f32,
+}
+
+impl PlateCase {
+    /// The paper's layout (see the module docs) at `angle_deg`: `l0` = 1 mm,
+    /// U = 0.786 m/s, a 3 cm gap, gauges at the centre and +-L (L = 2 cm).
+    pub fn paper(angle_deg: f32) -> PlateCase {
+        let config = Config { l0: 0.001, dt_max: 5.0e-4, ..Config::default() };
+        PlateCase {
+            config,
+            tank: Tank { inner_width: 100, side_height: 100, wall_layers: 1, dummy_layers: 3 },
+            fluid_nx: 100,
+            fluid_ny: 100,
+            plate_nx: 60,
+            plate_ny: 5,
+            angle_deg,
+            velocity: 0.786,
+            gap: 0.03,
+            gauges: [-0.02, 0.0, 0.02],
+            headroom: 0.01,
+        }
+    }
+}
+
+fn maxf_(a: f32, b: f32) -> f32 {
+    crate::math::maxf(a, b)
+}
+
+/// Builds the plate entry into `s` (which is reset). Gauges 0, 1, 2 are at
+/// `gauges[0..3]` along the plate's bottom.
+pub fn build_plate<const N: usize, const M: usize>(s: &mut Solver<N, M>, c: &PlateCase) -> Result<Built, Error> {
+    if !(c.angle_deg.is_finite() && c.angle_deg >= 0.0 && c.angle_deg <= 45.0) {
+        return Err(Error::InvalidParameter { name: "angle_deg", reason: "must be in [0, 45] degrees" });
+    }
+    if !(c.velocity.is_finite() && c.velocity > 0.0) {
+        return Err(Error::InvalidParameter { name: "velocity", reason: "must be > 0" });
+    }
+    if !(c.gap.is_finite() && c.gap >= 0.0) {
+        return Err(Error::InvalidParameter { name: "gap", reason: "must be >= 0" });
+    }
+    if !(c.headroom.is_finite() && c.headroom >= 0.0) {
+        return Err(Error::InvalidParameter { name: "headroom", reason: "must be >= 0" });
+    }
+    if c.fluid_nx > c.tank.inner_width {
+        return Err(Error::InvalidParameter { name: "fluid_nx", reason: "wider than the tank" });
+    }
+    let l0 = c.config.l0;
+    let a = c.angle_deg * (core::f32::consts::PI / 180.0);
+    let (sa, ca) = (crate::math::sinf(a), crate::math::cosf(a));
+    let hx = (c.plate_nx as f32 - 1.0) * 0.5 * l0;
+    let hy = (c.plate_ny as f32 - 1.0) * 0.5 * l0;
+    let top_fluid = (c.fluid_ny as f32 - 1.0) * l0;
+    // Lowest particle of the rotated plate: the corner (-hx, -hy).
+    let low = top_fluid + l0 + c.gap;
+    let cy = low + hx * sa + hy * ca;
+    let cx = (c.tank.inner_width as f32 - 1.0) * 0.5 * l0;
+    let high = cy + hx * sa + hy * ca;
+    let top = maxf_(c.tank.side_height as f32 * l0, high + l0) + c.headroom;
+    let mut cfg = c.config;
+    cfg.domain = tank_domain(l0, &c.tank, top);
+    s.reset(cfg)?;
+    s.add_rect(Kind::Fluid, 0.0, 0.0, c.fluid_nx, c.fluid_ny)?;
+    add_tank(s, &c.tank)?;
+    let body = s.add_body(BodySpec {
+        cx,
+        cy,
+        nx: c.plate_nx,
+        ny: c.plate_ny,
+        angle: a,
+        motion: Motion::Forced { vx: 0.0, vy: -c.velocity },
+    })?;
+    for g in c.gauges {
+        s.add_gauge(body, g, -hy)?;
+    }
+    Ok(Built { counts: Counts::of(s), body, gauges: c.gauges.len() })
+}

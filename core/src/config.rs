@@ -1,0 +1,227 @@
+//! Physical and numerical parameters of a run, with their validation.
+
+use crate::error::Error;
+
+/// The rectangle covered by the neighbour grid, in metres. A fluid particle
+/// that leaves it is dropped from the computation and counted.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Domain {
+    /// Left edge (m).
+    pub xmin: f32,
+    /// Bottom edge (m).
+    pub ymin: f32,
+    /// Right edge (m).
+    pub xmax: f32,
+    /// Top edge (m).
+    pub ymax: f32,
+}
+
+/// Which linear solver the pressure Poisson equation (9) uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum LinearSolverKind {
+    /// Jacobi iteration.
+    Jacobi,
+    /// Conjugate gradients with a Jacobi (diagonal) preconditioner (default).
+    Pcg,
+}
+
+/// Which form of the pressure gradient (4) the correction (10) uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum GradientForm {
+    /// Eq. (4) as printed: `(P_j - P_i)`.
+    Printed,
+    /// Koshizuka & Oka's stabilised form (default): `P_i` is replaced by the
+    /// minimum pressure of `i` and its neighbours, which keeps every pair
+    /// force repulsive and prevents particle clustering.
+    Stabilised,
+}
+
+/// Source term of the pressure Poisson equation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum Source {
+    /// Eq. (9) as printed: `-(gamma rho/dt^2)(n* - n0)/n0`.
+    Density,
+    /// Tanaka & Masunaga (2010): `(rho/dt) div u* - (gamma rho/dt^2)(n* - n0)/n0`.
+    /// The divergence term makes the velocity field itself (not only the
+    /// positions) incompressible, which removes most of the velocity noise of
+    /// the density-only source; `gamma` then only stops the density drift.
+    Mixed,
+}
+
+/// Particle collision model (as most MPS codes have; off in the paper's
+/// printed method): a pair closer than `distance` that still approaches has
+/// its normal relative velocity reversed with restitution `restitution`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Collision {
+    /// Collision distance in units of `l0` (default 0.5).
+    pub distance: f32,
+    /// Restitution coefficient in `[0, 1]` (default 0.2).
+    pub restitution: f32,
+}
+
+/// All parameters of a run. `Default` gives the paper's settings where the
+/// paper states them (radii 2.1/4.0 `l0`, no viscosity) and documented choices
+/// elsewhere.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Config {
+    /// Initial particle spacing `l0` (m).
+    pub l0: f32,
+    /// Kernel radius for number density, gradient, viscosity and surface
+    /// detection, in `l0` (paper: 2.1).
+    pub re_small: f32,
+    /// Kernel radius for the PPE Laplacian, in `l0` (paper: 4.0).
+    pub re_lap: f32,
+    /// Free-surface threshold `beta` of eq. (19), in (0, 1) (default 0.97).
+    pub beta: f32,
+    /// Courant number `C` of eq. (20) (default 0.2).
+    pub courant: f32,
+    /// Upper bound of the time step (s).
+    pub dt_max: f32,
+    /// Water density (kg/m^3), also the density of wall particles in the PPE.
+    pub rho: f32,
+    /// Gravity, x component (m/s^2).
+    pub gx: f32,
+    /// Gravity, y component (m/s^2).
+    pub gy: f32,
+    /// Kinematic viscosity (m^2/s); 0 in the paper.
+    pub nu: f32,
+    /// Gradient form of the correction (10).
+    pub gradient: GradientForm,
+    /// Clamp negative pressures to 0 after each solve (default true).
+    pub clamp_negative: bool,
+    /// Linear solver of the PPE.
+    pub solver: LinearSolverKind,
+    /// Relative-residual tolerance of the PPE solve (`||b - Ax|| / ||b||`).
+    pub tolerance: f32,
+    /// Iteration cap of the PPE solve.
+    pub max_iterations: u32,
+    /// Return [`Error::SolverNotConverged`] instead of only flagging it.
+    pub require_convergence: bool,
+    /// PPE source term (default [`Source::Density`], the paper's; see the crate README).
+    pub source: Source,
+    /// Relaxation coefficient `gamma` of the PPE source: the right-hand side
+    /// of (9) is multiplied by it (default 0.2; the paper prints 1, which
+    /// makes still water ring). See the crate README.
+    pub relaxation: f32,
+    /// Artificial compressibility `alpha` (1/Pa): adds `-(alpha rho/dt^2) P`
+    /// to the left of (9), which makes the matrix strictly diagonally dominant
+    /// (default 4.5e-10; 0 gives the printed equation).
+    pub compressibility: f32,
+    /// Collision model, `None` to disable.
+    pub collision: Option<Collision>,
+    /// The neighbour-grid domain.
+    pub domain: Domain,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Config {
+            l0: 0.01,
+            re_small: 2.1,
+            re_lap: 4.0,
+            beta: 0.97,
+            courant: 0.2,
+            dt_max: 1.0e-3,
+            rho: 1000.0,
+            gx: 0.0,
+            gy: -9.81,
+            nu: 0.0,
+            gradient: GradientForm::Stabilised,
+            clamp_negative: true,
+            solver: LinearSolverKind::Pcg,
+            tolerance: 1.0e-5,
+            max_iterations: 2000,
+            require_convergence: false,
+            source: Source::Density,
+            relaxation: 0.2,
+            compressibility: 4.5e-10,
+            collision: Some(Collision { distance: 0.5, restitution: 0.2 }),
+            domain: Domain { xmin: -1.0, ymin: -1.0, xmax: 1.0, ymax: 1.0 },
+        }
+    }
+}
+
+fn bad(name: &'static str, reason: &'static str) -> Error {
+    Error::InvalidParameter { name, reason }
+}
+
+fn positive(v: f32, name: &'static str) -> Result<(), Error> {
+    if !v.is_finite() {
+        return Err(bad(name, "must be finite"));
+    }
+    if !(v > 0.0) {
+        return Err(bad(name, "must be > 0"));
+    }
+    Ok(())
+}
+
+impl Config {
+    /// Checks every field; the error names the first bad one.
+    pub fn validate(&self) -> Result<(), Error> {
+        positive(self.l0, "l0")?;
+        if !(self.re_small.is_finite() && self.re_small > 1.0 && self.re_small <= 64.0) {
+            return Err(bad("re_small", "must be in (1, 64] l0"));
+        }
+        if !(self.re_lap.is_finite() && self.re_lap > 1.0 && self.re_lap <= 64.0) {
+            return Err(bad("re_lap", "must be in (1, 64] l0"));
+        }
+        if !(self.beta > 0.0 && self.beta < 1.0) {
+            return Err(bad("beta", "must be in (0, 1)"));
+        }
+        positive(self.courant, "courant")?;
+        if self.courant > 1.0 {
+            return Err(bad("courant", "must be <= 1"));
+        }
+        positive(self.dt_max, "dt_max")?;
+        positive(self.rho, "rho")?;
+        if !self.gx.is_finite() {
+            return Err(bad("gx", "must be finite"));
+        }
+        if !self.gy.is_finite() {
+            return Err(bad("gy", "must be finite"));
+        }
+        if !(self.nu.is_finite() && self.nu >= 0.0) {
+            return Err(bad("nu", "must be finite and >= 0"));
+        }
+        if !(self.tolerance.is_finite() && self.tolerance > 0.0 && self.tolerance < 1.0) {
+            return Err(bad("tolerance", "must be in (0, 1)"));
+        }
+        if self.max_iterations == 0 {
+            return Err(bad("max_iterations", "must be >= 1"));
+        }
+        if !(self.relaxation.is_finite() && self.relaxation > 0.0 && self.relaxation <= 1.0) {
+            return Err(bad("relaxation", "must be in (0, 1]"));
+        }
+        if !(self.compressibility.is_finite() && self.compressibility >= 0.0) {
+            return Err(bad("compressibility", "must be finite and >= 0"));
+        }
+        if let Some(c) = self.collision {
+            if !(c.distance.is_finite() && c.distance > 0.0 && c.distance < 1.0) {
+                return Err(bad("collision.distance", "must be in (0, 1) l0"));
+            }
+            if !(c.restitution >= 0.0 && c.restitution <= 1.0) {
+                return Err(bad("collision.restitution", "must be in [0, 1]"));
+            }
+        }
+        let d = &self.domain;
+        for (v, name) in [(d.xmin, "domain.xmin"), (d.ymin, "domain.ymin"), (d.xmax, "domain.xmax"), (d.ymax, "domain.ymax")]
+        {
+            if !v.is_finite() {
+                return Err(bad(name, "must be finite"));
+            }
+        }
+        if !(d.xmax > d.xmin) {
+            return Err(bad("domain.xmax", "must be > domain.xmin"));
+        }
+        if !(d.ymax > d.ymin) {
+            return Err(bad("domain.ymax", "must be > domain.ymin"));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,219 @@
+//! Grid-bucket neighbour search.
+//!
+//! Particles are binned into square cells of side `h` (at least the largest
+//! kernel radius) by a stable counting sort into fixed arrays, so that the
+//! neighbours of a particle within `h` are in the 3 x 3 cells around its own.
+//! Cells are visited row by row (bottom-left first) and, inside a cell,
+//! particles in index order: the visiting order is fixed, which keeps every
+//! sum deterministic.
+
+use crate::error::Error;
+
+/// Cell index of a particle that is not binned (inactive or out of domain).
+pub const NO_CELL: u32 = u32::MAX;
+
+/// The neighbour grid for up to `N` particles and `N - 1` cells.
+pub struct Grid<const N: usize> {
+    xmin: f32,
+    ymin: f32,
+    h: f32,
+    inv_h: f32,
+    nx: u32,
+    ny: u32,
+    ncells: usize,
+    binned: u32,
+    /// Cell of each particle ([`NO_CELL`] if not binned).
+    cell: [u32; N],
+    /// Start of each cell's run in `sorted` (cell `c` ends at `start[c + 1]`,
+    /// the last at `binned`).
+    start: [u32; N],
+    /// Particle indices sorted by cell, then by index.
+    sorted: [u32; N],
+}
+
+impl<const N: usize> Grid<N> {
+    /// An unconfigured grid (all zero bits).
+    pub const fn new() -> Self {
+        Grid {
+            xmin: 0.0,
+            ymin: 0.0,
+            h: 0.0,
+            inv_h: 0.0,
+            nx: 0,
+            ny: 0,
+            ncells: 0,
+            binned: 0,
+            cell: [0; N],
+            start: [0; N],
+            sorted: [0; N],
+        }
+    }
+
+    /// Sets the domain `[xmin, xmax) x [ymin, ymax)` and the cell side `h`.
+    pub fn configure(&mut self, xmin: f32, ymin: f32, xmax: f32, ymax: f32, h: f32) -> Result<(), Error> {
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(Error::InvalidParameter { name: "cell size", reason: "must be > 0" });
+        }
+        let fx = (xmax - xmin) / h;
+        let fy = (ymax - ymin) / h;
+        let cap = N.saturating_sub(1);
+        if !(fx < cap as f32 && fy < cap as f32) {
+            return Err(Error::CapacityExceeded { what: "grid cells", capacity: cap });
+        }
+        let nx = (fx as u32).max(1) + if (fx as u32) as f32 == fx { 0 } else { 1 };
+        let ny = (fy as u32).max(1) + if (fy as u32) as f32 == fy { 0 } else { 1 };
+        let ncells = nx as usize * ny as usize;
+        if ncells > cap {
+            return Err(Error::CapacityExceeded { what: "grid cells", capacity: cap });
+        }
+        self.xmin = xmin;
+        self.ymin = ymin;
+        self.h = h;
+        self.inv_h = 1.0 / h;
+        self.nx = nx;
+        self.ny = ny;
+        self.ncells = ncells;
+        self.binned = 0;
+        Ok(())
+    }
+
+    /// Cells along x and y.
+    pub fn dims(&self) -> (u32, u32) {
+        (self.nx, self.ny)
+    }
+
+    /// Cell side (m).
+    pub fn cell_size(&self) -> f32 {
+        self.h
+    }
+
+    /// Integer cell coordinates of a point, `None` outside the domain (or NaN).
+    #[inline]
+    pub fn coords(&self, x: f32, y: f32) -> Option<(u32, u32)> {
+        let fx = (x - self.xmin) * self.inv_h;
+        let fy = (y - self.ymin) * self.inv_h;
+        // The negated comparisons also reject NaN.
+        if !(fx >= 0.0 && fy >= 0.0 && fx < self.nx as f32 && fy < self.ny as f32) {
+            return None;
+        }
+        let cx = fx as u32;
+        let cy = fy as u32;
+        // Guard against rounding at the upper edge.
+        if cx >= self.nx || cy >= self.ny {
+            return None;
+        }
+        Some((cx, cy))
+    }
+
+    /// Bins particles `0..len` whose `include(i)` is true. Calls `out(i)` for
+    /// each included particle outside the domain (it is left unbinned).
+    pub fn bin(&mut self, x: &[f32], y: &[f32], len: usize, include: impl Fn(usize) -> bool, mut out: impl FnMut(usize)) {
+        let len = len.min(N);
+        let nc = self.ncells;
+        for c in self.start[..nc].iter_mut() {
+            *c = 0;
+        }
+        for i in 0..len {
+            let mut c = NO_CELL;
+            if include(i) {
+                match self.coords(x[i], y[i]) {
+                    Some((cx, cy)) => {
+                        c = cy * self.nx + cx;
+                        self.start[c as usize] += 1;
+                    }
+                    None => out(i),
+                }
+            }
+            self.cell[i] = c;
+        }
+        // Inclusive prefix sum: start[c] = end of cell c.
+        let mut acc = 0u32;
+        for c in self.start[..nc].iter_mut() {
+            acc += *c;
+            *c = acc;
+        }
+        self.binned = acc;
+        // Fill backwards so that each cell holds ascending indices and
+        // start[c] ends as the cell's first slot.
+        let mut i = len;
+        while i > 0 {
+            i -= 1;
+            let c = self.cell[i];
+            if c != NO_CELL {
+                let s = &mut self.start[c as usize];
+                *s -= 1;
+                self.sorted[*s as usize] = i as u32;
+            }
+        }
+    }
+
+    /// Cell of particle `i` after the last [`Grid::bin`].
+    #[inline(always)]
+    pub fn cell_of(&self, i: usize) -> u32 {
+        self.cell[i]
+    }
+
+    /// The up to 9 runs of `sorted` (as index ranges) holding the particles of
+    /// the 3 x 3 cells around `cell`, in fixed order. Returns the runs and
+    /// how many are used.
+    #[inline]
+    pub fn runs(&self, cell: u32) -> ([(u32, u32); 9], usize) {
+        let mut out = [(0u32, 0u32); 9];
+        let mut k = 0;
+        if cell == NO_CELL {
+            return (out, 0);
+        }
+        let cx = cell % self.nx;
+        let cy = cell / self.nx;
+        let y0 = cy.saturating_sub(1);
+        let y1 = (cy + 1).min(self.ny - 1);
+        let x0 = cx.saturating_sub(1);
+        let x1 = (cx + 1).min(self.nx - 1);
+        for yy in y0..=y1 {
+            // Cells of one row are contiguous in `sorted`: one run per row.
+            let c0 = (yy * self.nx + x0) as usize;
+            let c1 = (yy * self.nx + x1) as usize;
+            let s = self.start[c0];
+            let e = if c1 + 1 < self.ncells { self.start[c1 + 1] } else { self.binned };
+            out[k] = (s, e);
+            k += 1;
+        }
+        (out, k)
+    }
+
+    /// Particle index at position `k` of the sorted order.
+    #[inline(always)]
+    pub fn sorted(&self, k: u32) -> usize {
+        self.sorted[k as usize] as usize
+    }
+
+    /// Calls `f(j, dx, dy, r2)` for every binned particle `j != i` with
+    /// `r2 = |r_j - r_i|^2 < radius^2`, in the grid's fixed order.
+    /// `radius` must not exceed the cell size.
+    #[inline]
+    pub fn for_each_neighbour(&self, x: &[f32], y: &[f32], i: usize, radius: f32, mut f: impl FnMut(usize, f32, f32, f32)) {
+        let r2max = radius * radius;
+        let (runs, nr) = self.runs(self.cell[i]);
+        let (xi, yi) = (x[i], y[i]);
+        for &(s, e) in &runs[..nr] {
+            for k in s..e {
+                let j = self.sorted[k as usize] as usize;
+                if j == i {
+                    continue;
+                }
+                let dx = x[j] - xi;
+                let dy = y[j] - yi;
+                let r2 = dx * dx + dy * dy;
+                if r2 < r2max {
+                    f(j, dx, dy, r2);
+                }
+            }
+        }
+    }
+}
+
+impl<const N: usize> Default for Grid<N> {
+    fn default() -> Self {
+        Self::new()
+    }
+}

@@ -1,0 +1,84 @@
+//! # mps-core
+//!
+//! A `no_std`, heap-free implementation of the Moving Particle Semi-implicit
+//! (MPS) method of Koshizuka & Oka (1996) as applied by Lee, Park, Jung, Ryu &
+//! Kim, *Numerical Simulation for Fluid Impact Loads by Flat Plate with
+//! Incident Angles* (J. Soc. Naval Arch. Korea, 2008). Equation numbers in
+//! these docs are the paper's.
+//!
+//! All storage is fixed at compile time by a const-generic capacity: a
+//! [`Solver<N, M>`] holds at most `N` particles and `M` pressure-matrix
+//! entries. Every fallible operation returns [`Error`]; the public API never
+//! panics on bad input.
+//!
+//! ```
+//! use mps_core::{Config, Kind, Solver};
+//! // A tiny solver: 64 particles, 64*64 matrix entries.
+//! let mut s: Solver<64, 4096> = Solver::new();
+//! let mut cfg = Config::default();
+//! cfg.l0 = 0.01;
+//! cfg.domain = mps_core::Domain { xmin: -0.1, ymin: -0.1, xmax: 0.2, ymax: 0.2 };
+//! s.reset(cfg).unwrap();
+//! s.add_rect(Kind::Fluid, 0.0, 0.0, 4, 4).unwrap();
+//! let report = s.step().unwrap();
+//! assert!(report.dt > 0.0);
+//! ```
+//!
+//! Module map (one module per physical concept):
+//! - [`kernel`]: weight function (3), lattice constants `n0` (5) and `lambda` (7);
+//! - [`scalar`]: the small numeric trait that lets the kernel and number
+//!   density run in fixed point;
+//! - [`grid`]: grid-bucket neighbour search;
+//! - [`operators`]: number density (5), gradient (4), Laplacian (6);
+//! - [`ppe`]: pressure Poisson equation (9) assembly and the Jacobi and
+//!   preconditioned-CG solvers;
+//! - [`rigid`]: rigid bodies (13)-(18);
+//! - [`gauge`]: pressure gauges on bodies;
+//! - [`solver`]: the world object that owns the semi-implicit step (8)-(12);
+//! - [`cases`]: builders for the paper's two cases;
+//! - [`digest`]: a 64-bit state digest for regression tests.
+#![no_std]
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod cases;
+pub mod config;
+pub mod digest;
+pub mod error;
+pub mod gauge;
+pub mod grid;
+pub mod kernel;
+pub mod math;
+pub mod operators;
+pub mod particles;
+pub mod ppe;
+pub mod rigid;
+pub mod scalar;
+pub mod solver;
+
+pub use config::{Config, Domain, LinearSolverKind};
+pub use error::{Error, Field};
+pub use particles::Kind;
+pub use rigid::{BodySpec, Motion};
+pub use solver::{Phase, Solver, StepReport};
+
+/// Largest number of rigid bodies a solver holds.
+pub const MAX_BODIES: usize = 4;
+/// Largest number of pressure gauges a solver holds.
+pub const MAX_GAUGES: usize = 8;
+
+/// Particle capacity of the paper's block-drop case (section 4.1): 2500 fluid,
+/// 100 rigid and 708 wall/dummy particles.
+pub const BLOCK_PARTICLES: usize = 3308;
+/// Particle capacity of the paper's plate case (section 4.2): 10000 fluid,
+/// 300 plate and 1232 wall/dummy particles.
+pub const PLATE_PARTICLES: usize = 11532;
+/// Matrix entries per particle budgeted for the paper's cases. At
+/// `re = 4.0 l0` a particle in a full lattice has 48 neighbours; 56 leaves
+/// room for compression.
+pub const ENTRIES_PER_PARTICLE: usize = 56;
+
+/// Solver sized for the block drop (3308 particles).
+pub type BlockSolver = Solver<BLOCK_PARTICLES, { BLOCK_PARTICLES * ENTRIES_PER_PARTICLE }>;
+/// Solver sized for the plate entry (11532 particles).
+pub type PlateSolver = Solver<PLATE_PARTICLES, { PLATE_PARTICLES * ENTRIES_PER_PARTICLE }>;

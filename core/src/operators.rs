@@ -1,0 +1,152 @@
+//! The MPS particle-interaction models: number density (5), gradient (4) and
+//! Laplacian (6), over the neighbours the [`Grid`] yields.
+//!
+//! `include(j)` selects which neighbours take part (for example, dummy wall
+//! particles count in the number density but not in the gradient).
+
+use crate::grid::Grid;
+use crate::kernel::{weight, R_MIN_FRACTION};
+use crate::math::{minf, sqrtf};
+use crate::scalar::Scalar;
+
+/// Dimension of space, `d` in (4) and (6).
+pub const DIM: f32 = 2.0;
+
+/// Number density of particle `i`, eq. (5), in f32 (lengths in metres).
+#[inline]
+pub fn number_density<const N: usize>(
+    grid: &Grid<N>,
+    x: &[f32],
+    y: &[f32],
+    i: usize,
+    re: f32,
+    include: impl Fn(usize) -> bool,
+) -> f32 {
+    let mut n = 0.0f32;
+    grid.for_each_neighbour(x, y, i, re, |j, _, _, r2| {
+        if include(j) {
+            n += weight(sqrtf(r2), re);
+        }
+    });
+    n
+}
+
+/// Number density of particle `i`, eq. (5), evaluated in any [`Scalar`]
+/// (e.g. fixed point): offsets are converted to units of `l0` first, so the
+/// kernel sees values of order 1. Same neighbours, same order as
+/// [`number_density`].
+pub fn number_density_in<S: Scalar, const N: usize>(
+    grid: &Grid<N>,
+    x: &[f32],
+    y: &[f32],
+    i: usize,
+    l0: f32,
+    re_l0: f32,
+    include: impl Fn(usize) -> bool,
+) -> S {
+    let inv = 1.0 / l0;
+    let re = S::from_f32(re_l0);
+    let mut n = S::ZERO;
+    grid.for_each_neighbour(x, y, i, re_l0 * l0, |j, dx, dy, _| {
+        if include(j) {
+            let sx = S::from_f32(dx * inv);
+            let sy = S::from_f32(dy * inv);
+            let r = sx.mul(sx).add(sy.mul(sy)).sqrt();
+            n = n.add(weight(r, re));
+        }
+    });
+    n
+}
+
+/// Pressure gradient of particle `i`, eq. (4).
+///
+/// With `stabilised`, `P_i` is replaced by `P^_i = min(P_i, min_j P_j)`
+/// (Koshizuka & Oka 1996), so every pair term pushes particles apart.
+/// Evaluated in one pass as `d/n0 (sum P_j e_ij w/r - P^ sum e_ij w/r)`,
+/// with `e_ij = r_j - r_i`.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn gradient<const N: usize>(
+    grid: &Grid<N>,
+    x: &[f32],
+    y: &[f32],
+    p: &[f32],
+    i: usize,
+    re: f32,
+    n0: f32,
+    stabilised: bool,
+    include: impl Fn(usize) -> bool,
+) -> (f32, f32) {
+    let r2min = (re * R_MIN_FRACTION) * (re * R_MIN_FRACTION);
+    let (mut ax, mut ay, mut bx, mut by) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
+    let mut pmin = p[i];
+    grid.for_each_neighbour(x, y, i, re, |j, dx, dy, r2| {
+        if include(j) {
+            let r2c = if r2 < r2min { r2min } else { r2 };
+            let f = weight(sqrtf(r2), re) / r2c;
+            ax += p[j] * dx * f;
+            ay += p[j] * dy * f;
+            bx += dx * f;
+            by += dy * f;
+            pmin = minf(pmin, p[j]);
+        }
+    });
+    let ph = if stabilised { pmin } else { p[i] };
+    let c = DIM / n0;
+    (c * (ax - ph * bx), c * (ay - ph * by))
+}
+
+/// Laplacian of the field `phi` at particle `i`, eq. (6), with the initial
+/// density `n0` and `lambda` (m^2) of eq. (7) for radius `re`. (The paper
+/// prints `n_i` in the denominator; Koshizuka & Oka use `n0`, which keeps the
+/// PPE matrix symmetric. On the initial lattice the two coincide.)
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn laplacian<const N: usize>(
+    grid: &Grid<N>,
+    x: &[f32],
+    y: &[f32],
+    phi: &[f32],
+    i: usize,
+    re: f32,
+    n0: f32,
+    lambda: f32,
+    include: impl Fn(usize) -> bool,
+) -> f32 {
+    let mut s = 0.0f32;
+    let pi = phi[i];
+    grid.for_each_neighbour(x, y, i, re, |j, _, _, r2| {
+        if include(j) {
+            s += (phi[j] - pi) * weight(sqrtf(r2), re);
+        }
+    });
+    2.0 * DIM / (lambda * n0) * s
+}
+
+/// Velocity divergence of particle `i` with the gradient model (4):
+/// `d/n0 sum (u_j - u_i).(r_j - r_i) w / r^2`. Used by the mixed PPE source
+/// (Tanaka & Masunaga 2010), not by the paper's printed method.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn divergence<const N: usize>(
+    grid: &Grid<N>,
+    x: &[f32],
+    y: &[f32],
+    u: &[f32],
+    v: &[f32],
+    i: usize,
+    re: f32,
+    n0: f32,
+    include: impl Fn(usize) -> bool,
+) -> f32 {
+    let r2min = (re * R_MIN_FRACTION) * (re * R_MIN_FRACTION);
+    let (ui, vi) = (u[i], v[i]);
+    let mut s = 0.0f32;
+    grid.for_each_neighbour(x, y, i, re, |j, dx, dy, r2| {
+        if include(j) {
+            let r2c = if r2 < r2min { r2min } else { r2 };
+            s += ((u[j] - ui) * dx + (v[j] - vi) * dy) * weight(sqrtf(r2), re) / r2c;
+        }
+    });
+    DIM / n0 * s
+}

@@ -1,0 +1,79 @@
+//! Particle storage: a structure of fixed-size arrays.
+
+/// What a particle is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+#[repr(u8)]
+pub enum Kind {
+    /// Water: moves, takes part in every operator.
+    Fluid = 0,
+    /// Wall: never moves; an unknown of the PPE and a neighbour in the
+    /// gradient, so it repels the fluid.
+    Wall = 1,
+    /// Dummy wall: never moves; counted in the number density only, so the
+    /// wall particles in front of it see a full neighbourhood.
+    Dummy = 2,
+    /// Belongs to a rigid body (see [`crate::rigid`]).
+    Rigid = 3,
+}
+
+/// Bit of [`Particles::flags`]: the particle takes part in the computation.
+pub const ACTIVE: u8 = 1;
+/// Bit of [`Particles::flags`]: free-surface particle, eq. (19).
+pub const SURFACE: u8 = 2;
+/// Bit of [`Particles::flags`]: an unknown of this step's PPE.
+pub const UNKNOWN: u8 = 4;
+
+/// Structure-of-arrays storage for up to `N` particles (SI units).
+pub struct Particles<const N: usize> {
+    /// Number of particles in use.
+    pub len: usize,
+    /// Position x (m).
+    pub x: [f32; N],
+    /// Position y (m).
+    pub y: [f32; N],
+    /// Velocity x (m/s).
+    pub u: [f32; N],
+    /// Velocity y (m/s).
+    pub v: [f32; N],
+    /// Pressure (Pa).
+    pub p: [f32; N],
+    /// Particle number density `n*` of the last step, eq. (5).
+    pub n: [f32; N],
+    /// Kind of each particle.
+    pub kind: [Kind; N],
+    /// Body index of rigid particles (0 otherwise).
+    pub body: [u8; N],
+    /// Bit flags: [`ACTIVE`], [`SURFACE`], [`UNKNOWN`].
+    pub flags: [u8; N],
+}
+
+impl<const N: usize> Particles<N> {
+    /// Empty storage; all zero bits, so a `static` of it lives in `.bss`.
+    pub const fn new() -> Self {
+        Particles {
+            len: 0,
+            x: [0.0; N],
+            y: [0.0; N],
+            u: [0.0; N],
+            v: [0.0; N],
+            p: [0.0; N],
+            n: [0.0; N],
+            kind: [Kind::Fluid; N],
+            body: [0; N],
+            flags: [0; N],
+        }
+    }
+
+    /// Whether particle `i` takes part in the computation.
+    #[inline(always)]
+    pub fn active(&self, i: usize) -> bool {
+        self.flags[i] & ACTIVE != 0
+    }
+}
+
+impl<const N: usize> Default for Particles<N> {
+    fn default() -> Self {
+        Self::new()
+    }
+}

@@ -1,0 +1,314 @@
+//! The pressure Poisson equation (9) as a sparse linear system, and the two
+//! f32 solvers behind one interface ([`LinearSolver`]): [`Jacobi`] and
+//! [`Pcg`] (conjugate gradients with a diagonal preconditioner).
+//!
+//! The system is `A P = b` with, for each unknown particle `i`,
+//! `A_ii = sum_j a_ij + alpha/dt^2`, `A_ij = -a_ij` (for unknown `j`),
+//! `b_i = gamma/dt^2 (n*_i - n0)/n0` and
+//! `a_ij = 2d/(lambda n0) w(r_ij) / rho_ij`, i.e. eq. (9) divided by the
+//! density so that bodies of another density enter through the pair density
+//! `rho_ij = (rho_i + rho_j)/2` (see the solver docs). `A` is symmetric and
+//! diagonally dominant. Rows of particles that are not unknowns hold `1` on
+//! the diagonal and `b = 0`.
+//!
+//! The product is evaluated as `(A x)_i = c_i x_i + sum_j a_ij (x_i - x_j)`,
+//! with `c_i = A_ii - sum_(unknown j) a_ij` (the compressibility and the
+//! Dirichlet neighbours): for a smooth pressure field the differences are
+//! small and exact, which avoids the cancellation of `A_ii x_i - sum a_ij x_j`
+//! and lets the f32 solve reach tighter residuals.
+
+use crate::config::LinearSolverKind;
+use crate::error::Error;
+
+/// Sparse matrix in compressed-row form with a separate diagonal, for up to
+/// `N` rows and `M` off-diagonal entries. Column indices are `u16`, which
+/// limits `N` to 65 536.
+pub struct Csr<const N: usize, const M: usize> {
+    /// Rows in use.
+    pub rows: usize,
+    /// Off-diagonal entries in use.
+    pub nnz: usize,
+    /// End of each row's entries (row `i` starts at `row_end[i - 1]`, row 0 at 0).
+    pub row_end: [u32; N],
+    /// Diagonal `A_ii`.
+    pub diag: [f32; N],
+    /// `c_i = A_ii - sum_(unknown j) a_ij`: the part of the diagonal not
+    /// balanced by off-diagonal entries.
+    pub rem: [f32; N],
+    /// Column of each off-diagonal entry.
+    pub col: [u16; M],
+    /// Weight `a_ij > 0` of each off-diagonal entry (`A_ij = -a_ij`).
+    pub val: [f32; M],
+}
+
+impl<const N: usize, const M: usize> Csr<N, M> {
+    /// Empty matrix (all zero bits).
+    pub const fn new() -> Self {
+        Csr { rows: 0, nnz: 0, row_end: [0; N], diag: [0.0; N], rem: [0.0; N], col: [0; M], val: [0.0; M] }
+    }
+
+    /// Starts an empty matrix of `rows` rows.
+    pub fn clear(&mut self, rows: usize) {
+        self.rows = rows.min(N);
+        self.nnz = 0;
+    }
+
+    /// Appends an off-diagonal entry `A_ij = -a` to the row being built.
+    #[inline(always)]
+    pub fn push(&mut self, col: usize, a: f32) -> Result<(), Error> {
+        if self.nnz >= M {
+            return Err(Error::CapacityExceeded { what: "matrix entries", capacity: M });
+        }
+        self.col[self.nnz] = col as u16;
+        self.val[self.nnz] = a;
+        self.nnz += 1;
+        Ok(())
+    }
+
+    /// Closes row `i` with diagonal `d` and unbalanced part `c` (see [`Csr::rem`]).
+    #[inline(always)]
+    pub fn end_row(&mut self, i: usize, d: f32, c: f32) {
+        self.row_end[i] = self.nnz as u32;
+        self.diag[i] = d;
+        self.rem[i] = c;
+    }
+
+    /// `y = A x`.
+    pub fn mul(&self, x: &[f32], y: &mut [f32]) {
+        let mut s = 0usize;
+        for i in 0..self.rows {
+            let e = self.row_end[i] as usize;
+            let xi = x[i];
+            let mut acc = 0.0f32;
+            for (c, v) in self.col[s..e].iter().zip(&self.val[s..e]) {
+                acc += v * (xi - x[*c as usize]);
+            }
+            y[i] = self.rem[i] * xi + acc;
+            s = e;
+        }
+    }
+
+    /// `sum_j a_ij x_j` over row `i`'s entries (minus the off-diagonal product).
+    #[inline]
+    fn row_off(&self, i: usize, start: usize, x: &[f32]) -> f32 {
+        let e = self.row_end[i] as usize;
+        let mut acc = 0.0f32;
+        for (c, v) in self.col[start..e].iter().zip(&self.val[start..e]) {
+            acc += v * x[*c as usize];
+        }
+        acc
+    }
+}
+
+impl<const N: usize, const M: usize> Default for Csr<N, M> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// Work vectors of the solvers (also used as scratch by the step).
+pub struct Work<const N: usize> {
+    /// Residual.
+    pub r: [f32; N],
+    /// Preconditioned residual / Jacobi's next iterate.
+    pub z: [f32; N],
+    /// Search direction.
+    pub d: [f32; N],
+    /// `A d`.
+    pub q: [f32; N],
+}
+
+impl<const N: usize> Work<N> {
+    /// Zeroed vectors.
+    pub const fn new() -> Self {
+        Work { r: [0.0; N], z: [0.0; N], d: [0.0; N], q: [0.0; N] }
+    }
+}
+
+impl<const N: usize> Default for Work<N> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// Dot product in a fixed order: four interleaved partial sums, combined as
+/// `(s0 + s1) + (s2 + s3)`. Deterministic, and more accurate in f32 than one
+/// running sum.
+#[inline]
+pub fn dot(a: &[f32], b: &[f32]) -> f32 {
+    let n = a.len().min(b.len());
+    let (mut s0, mut s1, mut s2, mut s3) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
+    let mut k = 0;
+    while k + 4 <= n {
+        s0 += a[k] * b[k];
+        s1 += a[k + 1] * b[k + 1];
+        s2 += a[k + 2] * b[k + 2];
+        s3 += a[k + 3] * b[k + 3];
+        k += 4;
+    }
+    while k < n {
+        s0 += a[k] * b[k];
+        k += 1;
+    }
+    (s0 + s1) + (s2 + s3)
+}
+
+/// Outcome of one linear solve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct SolveReport {
+    /// Iterations taken.
+    pub iterations: u32,
+    /// True relative residual `||b - A x|| / ||b||` at the end (0 when b = 0).
+    pub residual: f32,
+    /// Whether `residual <= tolerance`.
+    pub converged: bool,
+}
+
+/// A solver of `A x = b` for the PPE matrix. `x` holds the initial guess
+/// (warm start) on entry and the solution on exit.
+pub trait LinearSolver {
+    /// Solves rows `0..a.rows`.
+    fn solve<const N: usize, const M: usize>(
+        a: &Csr<N, M>,
+        b: &[f32],
+        x: &mut [f32],
+        w: &mut Work<N>,
+        tolerance: f32,
+        max_iterations: u32,
+    ) -> SolveReport;
+}
+
+fn true_residual<const N: usize, const M: usize>(a: &Csr<N, M>, b: &[f32], x: &[f32], r: &mut [f32]) -> f32 {
+    let n = a.rows;
+    a.mul(x, r);
+    for i in 0..n {
+        r[i] = b[i] - r[i];
+    }
+    crate::math::sqrtf(dot(&r[..n], &r[..n]))
+}
+
+/// Jacobi iteration: `x_i <- (b_i - sum_j A_ij x_j) / A_ii`.
+pub struct Jacobi;
+
+impl LinearSolver for Jacobi {
+    fn solve<const N: usize, const M: usize>(
+        a: &Csr<N, M>,
+        b: &[f32],
+        x: &mut [f32],
+        w: &mut Work<N>,
+        tolerance: f32,
+        max_iterations: u32,
+    ) -> SolveReport {
+        let n = a.rows;
+        let bnorm = crate::math::sqrtf(dot(&b[..n], &b[..n]));
+        if bnorm == 0.0 {
+            x[..n].iter_mut().for_each(|v| *v = 0.0);
+            return SolveReport { iterations: 0, residual: 0.0, converged: true };
+        }
+        let mut it = 0;
+        // Check the residual every few sweeps only: it costs a sweep itself.
+        const CHECK: u32 = 8;
+        let mut res = true_residual(a, b, x, &mut w.r) / bnorm;
+        while res > tolerance && it < max_iterations {
+            let mut s = 0usize;
+            for i in 0..n {
+                let off = a.row_off(i, s, x);
+                s = a.row_end[i] as usize;
+                w.z[i] = (b[i] + off) / a.diag[i];
+            }
+            x[..n].copy_from_slice(&w.z[..n]);
+            it += 1;
+            if it % CHECK == 0 || it == max_iterations {
+                res = true_residual(a, b, x, &mut w.r) / bnorm;
+            }
+        }
+        SolveReport { iterations: it, residual: res, converged: res <= tolerance }
+    }
+}
+
+/// Conjugate gradients with the Jacobi (diagonal) preconditioner.
+pub struct Pcg;
+
+impl LinearSolver for Pcg {
+    fn solve<const N: usize, const M: usize>(
+        a: &Csr<N, M>,
+        b: &[f32],
+        x: &mut [f32],
+        w: &mut Work<N>,
+        tolerance: f32,
+        max_iterations: u32,
+    ) -> SolveReport {
+        let n = a.rows;
+        let bnorm = crate::math::sqrtf(dot(&b[..n], &b[..n]));
+        if bnorm == 0.0 {
+            x[..n].iter_mut().for_each(|v| *v = 0.0);
+            return SolveReport { iterations: 0, residual: 0.0, converged: true };
+        }
+        let Work { r, z, d, q } = w;
+        let mut it = 0;
+        let mut res = true_residual(a, b, x, r) / bnorm;
+        // In f32 the recurrence's residual drifts from the true one; when the
+        // recurrence claims convergence but the true residual does not, CG is
+        // restarted from the true residual (at most `RESTARTS` times, and
+        // only while that still gains).
+        const RESTARTS: u32 = 4;
+        let mut restarts = 0;
+        while res > tolerance && it < max_iterations {
+            let mut rnorm = res * bnorm;
+            for i in 0..n {
+                z[i] = r[i] / a.diag[i];
+            }
+            d[..n].copy_from_slice(&z[..n]);
+            let mut rz = dot(&r[..n], &z[..n]);
+            while rnorm / bnorm > tolerance && it < max_iterations {
+                a.mul(d, q);
+                let dq = dot(&d[..n], &q[..n]);
+                if !(dq > 0.0) {
+                    break; // breakdown (exact solution or loss of precision)
+                }
+                let alpha = rz / dq;
+                for i in 0..n {
+                    x[i] += alpha * d[i];
+                    r[i] -= alpha * q[i];
+                }
+                for i in 0..n {
+                    z[i] = r[i] / a.diag[i];
+                }
+                let rz_new = dot(&r[..n], &z[..n]);
+                let beta = rz_new / rz;
+                rz = rz_new;
+                for i in 0..n {
+                    d[i] = z[i] + beta * d[i];
+                }
+                rnorm = crate::math::sqrtf(dot(&r[..n], &r[..n]));
+                it += 1;
+            }
+            // Report the true residual, not the recurrence's.
+            let new_res = true_residual(a, b, x, r) / bnorm;
+            let gained = new_res < 0.5 * res;
+            res = new_res;
+            restarts += 1;
+            if restarts > RESTARTS || !gained {
+                break;
+            }
+        }
+        SolveReport { iterations: it, residual: res, converged: res <= tolerance }
+    }
+}
+
+/// Runs the solver chosen by `kind`.
+pub fn solve<const N: usize, const M: usize>(
+    kind: LinearSolverKind,
+    a: &Csr<N, M>,
+    b: &[f32],
+    x: &mut [f32],
+    w: &mut Work<N>,
+    tolerance: f32,
+    max_iterations: u32,
+) -> SolveReport {
+    match kind {
+        LinearSolverKind::Jacobi => Jacobi::solve(a, b, x, w, tolerance, max_iterations),
+        LinearSolverKind::Pcg => Pcg::solve(a, b, x, w, tolerance, max_iterations),
+    }
+}

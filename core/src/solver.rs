@@ -1,0 +1,958 @@
+//! The world object: particles, grid, PPE storage, bodies and gauges, and the
+//! semi-implicit step of the paper's fig. 4.
+//!
+//! # The step
+//! 1. Time step (20): `dt = min(dt_max, C l0 / u_max)`.
+//! 2. Explicit part: `u* = u^n + dt (nu <lap u> + g)`, `r* = r^n + dt u*` (8).
+//!    Forced bodies take their prescribed velocity.
+//! 3. Optional collision model (pairs closer than `distance l0`).
+//! 4. Number density `n*` (5) at `r*`; free-surface particles `n* < beta n0`
+//!    (19) get the Dirichlet condition `P = 0`.
+//! 5. PPE (9) assembled and solved (see [`crate::ppe`]); negative pressures
+//!    clamped to 0 when configured.
+//! 6. Correction (10) `u' = -(dt/rho_i) <grad P>_i`, then (11) and (12), for
+//!    fluid and free-body particles.
+//! 7. Bodies made rigid again, (13)-(18); forced bodies placed on their path.
+//! 8. Gauges read; non-finite values reported.
+//!
+//! # Other densities than water's
+//! Eq. (9) is used divided by the density, `<div (1/rho) grad P> =
+//! -(gamma/dt^2)(n* - n0)/n0`, with the pair density `(rho_i + rho_j)/2` in
+//! the Laplacian, and the particle's own density in the correction (10).
+//! For water alone this is exactly (9). A free body uses its own density;
+//! walls and forced bodies use the water's.
+
+use crate::config::{Config, GradientForm};
+use crate::digest::{FieldDigests, Fnv64};
+use crate::error::{Error, Field};
+use crate::gauge::{Gauge, GAUGE_PARTICLES, GAUGE_RADIUS};
+use crate::grid::{Grid, NO_CELL};
+use crate::kernel::{weight, Lattice};
+use crate::math::{maxf, sqrtf};
+use crate::operators;
+use crate::particles::{Kind, Particles, ACTIVE, SURFACE, UNKNOWN};
+use crate::ppe::{self, Csr, Work};
+use crate::rigid::{Body, BodySpec, Motion};
+use crate::scalar::Scalar;
+use crate::{MAX_BODIES, MAX_GAUGES};
+
+/// Phases of a step, reported to the observer of [`Solver::step_observed`]
+/// as each one ends.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum Phase {
+    /// Time step, viscosity, gravity, forced motion.
+    Explicit,
+    /// Binning into the grid (and the collision model).
+    Neighbours,
+    /// Number density and surface detection.
+    Density,
+    /// PPE assembly.
+    Assembly,
+    /// PPE solve.
+    Solve,
+    /// Correction, rigid bodies, gauges, checks.
+    Rest,
+}
+
+/// What one step did.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct StepReport {
+    /// Steps completed (this one included).
+    pub step: u32,
+    /// Time after the step (s).
+    pub time: f32,
+    /// The step's `dt` (s).
+    pub dt: f32,
+    /// Largest particle speed before the step (m/s).
+    pub u_max: f32,
+    /// PPE iterations.
+    pub iterations: u32,
+    /// PPE true relative residual.
+    pub residual: f32,
+    /// Whether the PPE solve reached the tolerance.
+    pub converged: bool,
+    /// PPE unknowns.
+    pub unknowns: u32,
+    /// Matrix entries used.
+    pub entries: u32,
+    /// Free-surface particles.
+    pub surface: u32,
+    /// Fluid particles dropped so far for leaving the domain.
+    pub out_of_domain: u32,
+}
+
+/// The MPS solver for up to `N` particles and `M` PPE matrix entries.
+///
+/// It is large (hundreds of bytes per particle): keep it in a `static`, on a
+/// thread with a big stack, or in a `Box` built on such a thread.
+pub struct Solver<const N: usize, const M: usize> {
+    cfg: Config,
+    configured: bool,
+    parts: Particles<N>,
+    grid: Grid<N>,
+    a: Csr<N, M>,
+    b: [f32; N],
+    work: Work<N>,
+    bodies: heapless::Vec<Body, MAX_BODIES>,
+    gauges: heapless::Vec<Gauge, MAX_GAUGES>,
+    small: Lattice,
+    lap: Lattice,
+    time: f32,
+    steps: u32,
+    out_count: u32,
+    last: StepReport,
+}
+
+const EMPTY_LATTICE: Lattice = Lattice { re: 0.0, n0: 0.0, lambda: 0.0 };
+
+impl<const N: usize, const M: usize> Default for Solver<N, M> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<const N: usize, const M: usize> Solver<N, M> {
+    /// An empty, unconfigured solver. `const`, and all zero bits apart from
+    /// the configuration, so that a `static` of it is cheap.
+    pub const fn new() -> Self {
+        Solver {
+            cfg: Config {
+                l0: 0.0,
+                re_small: 0.0,
+                re_lap: 0.0,
+                beta: 0.0,
+                courant: 0.0,
+                dt_max: 0.0,
+                rho: 0.0,
+                gx: 0.0,
+                gy: 0.0,
+                nu: 0.0,
+                gradient: GradientForm::Stabilised,
+                clamp_negative: true,
+                solver: crate::config::LinearSolverKind::Pcg,
+                tolerance: 0.0,
+                max_iterations: 0,
+                require_convergence: false,
+                source: crate::config::Source::Density,
+                relaxation: 0.0,
+                compressibility: 0.0,
+                collision: None,
+                domain: crate::config::Domain { xmin: 0.0, ymin: 0.0, xmax: 0.0, ymax: 0.0 },
+            },
+            configured: false,
+            parts: Particles::new(),
+            grid: Grid::new(),
+            a: Csr::new(),
+            b: [0.0; N],
+            work: Work::new(),
+            bodies: heapless::Vec::new(),
+            gauges: heapless::Vec::new(),
+            small: EMPTY_LATTICE,
+            lap: EMPTY_LATTICE,
+            time: 0.0,
+            steps: 0,
+            out_count: 0,
+            last: StepReport {
+                step: 0,
+                time: 0.0,
+                dt: 0.0,
+                u_max: 0.0,
+                iterations: 0,
+                residual: 0.0,
+                converged: true,
+                unknowns: 0,
+                entries: 0,
+                surface: 0,
+                out_of_domain: 0,
+            },
+        }
+    }
+
+    /// Validates `cfg`, removes all particles, bodies and gauges, and sets
+    /// the lattice constants and the grid.
+    pub fn reset(&mut self, cfg: Config) -> Result<(), Error> {
+        self.configured = false;
+        cfg.validate()?;
+        if N > u16::MAX as usize + 1 {
+            return Err(Error::CapacityExceeded { what: "particles (u16 matrix columns)", capacity: u16::MAX as usize + 1 });
+        }
+        let small = Lattice::new(cfg.re_small).ok_or(Error::InvalidParameter { name: "re_small", reason: "must be in (1, 64] l0" })?;
+        let lap = Lattice::new(cfg.re_lap).ok_or(Error::InvalidParameter { name: "re_lap", reason: "must be in (1, 64] l0" })?;
+        let mut rmax = maxf(cfg.re_small, cfg.re_lap);
+        if let Some(c) = cfg.collision {
+            rmax = maxf(rmax, c.distance);
+        }
+        // A hair above the largest radius, so that rounding in the cell
+        // coordinates can never separate two neighbours by two cells.
+        let h = rmax * cfg.l0 * 1.001;
+        let d = cfg.domain;
+        self.grid.configure(d.xmin, d.ymin, d.xmax, d.ymax, h)?;
+        self.cfg = cfg;
+        self.small = small;
+        self.lap = lap;
+        self.parts.len = 0;
+        self.bodies.clear();
+        self.gauges.clear();
+        self.time = 0.0;
+        self.steps = 0;
+        self.out_count = 0;
+        self.last = StepReport { converged: true, ..StepReport::default() };
+        self.configured = true;
+        Ok(())
+    }
+
+    fn check_configured(&self) -> Result<(), Error> {
+        if self.configured {
+            Ok(())
+        } else {
+            Err(Error::NotConfigured)
+        }
+    }
+
+    // ----------------------------------------------------------------- builders
+
+    /// Adds one particle at rest. Returns its index.
+    pub fn add_particle(&mut self, kind: Kind, x: f32, y: f32) -> Result<usize, Error> {
+        self.check_configured()?;
+        let i = self.parts.len;
+        if i >= N {
+            return Err(Error::CapacityExceeded { what: "particles", capacity: N });
+        }
+        if kind == Kind::Rigid {
+            return Err(Error::InvalidParameter { name: "kind", reason: "rigid particles are added with add_body" });
+        }
+        if self.grid.coords(x, y).is_none() {
+            return Err(Error::OutOfDomain { particle: i });
+        }
+        self.push_raw(kind, 0, x, y);
+        Ok(i)
+    }
+
+    fn push_raw(&mut self, kind: Kind, body: u8, x: f32, y: f32) {
+        let p = &mut self.parts;
+        let i = p.len;
+        p.x[i] = x;
+        p.y[i] = y;
+        p.u[i] = 0.0;
+        p.v[i] = 0.0;
+        p.p[i] = 0.0;
+        p.n[i] = 0.0;
+        p.kind[i] = kind;
+        p.body[i] = body;
+        p.flags[i] = ACTIVE;
+        p.len += 1;
+    }
+
+    /// Adds an `nx x ny` block of particles of `kind` at spacing `l0`, the
+    /// first at `(x0, y0)`, row by row. Returns the index range's start.
+    pub fn add_rect(&mut self, kind: Kind, x0: f32, y0: f32, nx: u32, ny: u32) -> Result<usize, Error> {
+        self.check_configured()?;
+        let start = self.parts.len;
+        let total = nx as usize * ny as usize;
+        if start + total > N {
+            return Err(Error::CapacityExceeded { what: "particles", capacity: N });
+        }
+        let l0 = self.cfg.l0;
+        for j in 0..ny {
+            for i in 0..nx {
+                self.add_particle(kind, x0 + i as f32 * l0, y0 + j as f32 * l0)?;
+            }
+        }
+        Ok(start)
+    }
+
+    /// Adds a rigid rectangular body; returns its index.
+    pub fn add_body(&mut self, spec: BodySpec) -> Result<usize, Error> {
+        self.check_configured()?;
+        if self.bodies.len() >= MAX_BODIES {
+            return Err(Error::CapacityExceeded { what: "bodies", capacity: MAX_BODIES });
+        }
+        if spec.nx == 0 || spec.ny == 0 {
+            return Err(Error::InvalidParameter { name: "body size", reason: "nx and ny must be >= 1" });
+        }
+        if !(spec.cx.is_finite() && spec.cy.is_finite() && spec.angle.is_finite()) {
+            return Err(Error::InvalidParameter { name: "body position", reason: "must be finite" });
+        }
+        match spec.motion {
+            Motion::Free { density } => {
+                if !(density.is_finite() && density > 0.0) {
+                    return Err(Error::InvalidParameter { name: "body density", reason: "must be > 0" });
+                }
+            }
+            Motion::Forced { vx, vy } => {
+                if !(vx.is_finite() && vy.is_finite()) {
+                    return Err(Error::InvalidParameter { name: "body velocity", reason: "must be finite" });
+                }
+            }
+        }
+        let count = spec.nx as usize * spec.ny as usize;
+        let start = self.parts.len;
+        if start + count > N {
+            return Err(Error::CapacityExceeded { what: "particles", capacity: N });
+        }
+        let (vx, vy) = match spec.motion {
+            Motion::Free { .. } => (0.0, 0.0),
+            Motion::Forced { vx, vy } => (vx, vy),
+        };
+        let body = Body { spec, start, count, cx: spec.cx, cy: spec.cy, angle: spec.angle, vx, vy, omega: 0.0 };
+        let index = self.bodies.len();
+        for _ in 0..count {
+            self.push_raw(Kind::Rigid, index as u8, 0.0, 0.0);
+        }
+        let p = &mut self.parts;
+        body.place(self.cfg.l0, &mut p.x, &mut p.y, &mut p.u, &mut p.v);
+        for i in start..start + count {
+            if self.grid.coords(p.x[i], p.y[i]).is_none() {
+                p.len = start;
+                return Err(Error::OutOfDomain { particle: i });
+            }
+        }
+        // Cannot fail: checked above.
+        let _ = self.bodies.push(body);
+        Ok(index)
+    }
+
+    /// Adds a gauge on `body` at the body-frame point `(local_x, local_y)` (m).
+    pub fn add_gauge(&mut self, body: usize, local_x: f32, local_y: f32) -> Result<usize, Error> {
+        self.check_configured()?;
+        let b = *self.bodies.get(body).ok_or(Error::UnknownBody { body })?;
+        if self.gauges.len() >= MAX_GAUGES {
+            return Err(Error::CapacityExceeded { what: "gauges", capacity: MAX_GAUGES });
+        }
+        if !(local_x.is_finite() && local_y.is_finite()) {
+            return Err(Error::InvalidParameter { name: "gauge position", reason: "must be finite" });
+        }
+        let l0 = self.cfg.l0;
+        let r2max = (GAUGE_RADIUS * l0) * (GAUGE_RADIUS * l0);
+        let mut particles = [0u32; GAUGE_PARTICLES];
+        let mut count = 0u8;
+        for k in 0..b.count {
+            let (qx, qy) = b.local(k, l0);
+            let dx = qx - local_x;
+            let dy = qy - local_y;
+            if dx * dx + dy * dy <= r2max && (count as usize) < GAUGE_PARTICLES {
+                particles[count as usize] = (b.start + k) as u32;
+                count += 1;
+            }
+        }
+        if count == 0 {
+            return Err(Error::InvalidParameter { name: "gauge position", reason: "no body particle within 0.75 l0 of it" });
+        }
+        let g = Gauge { body, local_x, local_y, particles, count, value: 0.0, max: 0.0, t_max: 0.0, step_max: 0 };
+        let index = self.gauges.len();
+        let _ = self.gauges.push(g);
+        Ok(index)
+    }
+
+    // ---------------------------------------------------------------- accessors
+
+    /// The configuration.
+    pub fn config(&self) -> &Config {
+        &self.cfg
+    }
+    /// Particles in use.
+    pub fn len(&self) -> usize {
+        self.parts.len
+    }
+    /// Whether there are no particles.
+    pub fn is_empty(&self) -> bool {
+        self.parts.len == 0
+    }
+    /// Particle capacity `N`.
+    pub const fn capacity(&self) -> usize {
+        N
+    }
+    /// Matrix-entry capacity `M`.
+    pub const fn entry_capacity(&self) -> usize {
+        M
+    }
+    /// Read access to the particle arrays.
+    pub fn particles(&self) -> &Particles<N> {
+        &self.parts
+    }
+    /// Kind of particle `i` (`None` past the end).
+    pub fn kind(&self, i: usize) -> Option<Kind> {
+        (i < self.parts.len).then(|| self.parts.kind[i])
+    }
+    /// Whether particle `i` is a free-surface particle after the last step.
+    pub fn is_surface(&self, i: usize) -> bool {
+        i < self.parts.len && self.parts.flags[i] & SURFACE != 0
+    }
+    /// Whether particle `i` is still in the computation.
+    pub fn is_active(&self, i: usize) -> bool {
+        i < self.parts.len && self.parts.active(i)
+    }
+    /// Count of particles of `kind`.
+    pub fn count(&self, kind: Kind) -> usize {
+        self.parts.kind[..self.parts.len].iter().filter(|k| **k == kind).count()
+    }
+    /// The bodies.
+    pub fn bodies(&self) -> &[Body] {
+        &self.bodies
+    }
+    /// The gauges.
+    pub fn gauges(&self) -> &[Gauge] {
+        &self.gauges
+    }
+    /// Simulated time (s).
+    pub fn time(&self) -> f32 {
+        self.time
+    }
+    /// Steps taken.
+    pub fn steps(&self) -> u32 {
+        self.steps
+    }
+    /// Report of the last step.
+    pub fn last_report(&self) -> StepReport {
+        self.last
+    }
+    /// Lattice constants of the small radius (number density, gradient).
+    pub fn lattice_small(&self) -> Lattice {
+        self.small
+    }
+    /// Lattice constants of the Laplacian radius.
+    pub fn lattice_lap(&self) -> Lattice {
+        self.lap
+    }
+    /// The neighbour grid.
+    pub fn grid(&self) -> &Grid<N> {
+        &self.grid
+    }
+    /// The PPE matrix of the last step.
+    pub fn matrix(&self) -> &Csr<N, M> {
+        &self.a
+    }
+
+    /// Sets particle `i`'s velocity (for initial conditions and tests).
+    pub fn set_velocity(&mut self, i: usize, u: f32, v: f32) -> Result<(), Error> {
+        if i >= self.parts.len {
+            return Err(Error::InvalidParameter { name: "particle", reason: "index past the end" });
+        }
+        self.parts.u[i] = u;
+        self.parts.v[i] = v;
+        Ok(())
+    }
+
+    /// Sets particle `i`'s position (for tests; rigid particles are rebuilt
+    /// from their body at the end of each step).
+    pub fn set_position(&mut self, i: usize, x: f32, y: f32) -> Result<(), Error> {
+        if i >= self.parts.len {
+            return Err(Error::InvalidParameter { name: "particle", reason: "index past the end" });
+        }
+        self.parts.x[i] = x;
+        self.parts.y[i] = y;
+        Ok(())
+    }
+
+    /// Density of particle `i` in the PPE and the correction.
+    #[inline(always)]
+    fn density_of(&self, i: usize) -> f32 {
+        match self.parts.kind[i] {
+            Kind::Rigid => self.bodies[self.parts.body[i] as usize].density(self.cfg.rho),
+            _ => self.cfg.rho,
+        }
+    }
+
+    #[inline(always)]
+    fn moves_freely(&self, i: usize) -> bool {
+        match self.parts.kind[i] {
+            Kind::Fluid => true,
+            Kind::Rigid => self.bodies[self.parts.body[i] as usize].is_free(),
+            _ => false,
+        }
+    }
+
+    /// Bins all active particles. Fluid particles outside the domain are
+    /// deactivated and counted; a body particle outside is an error.
+    pub fn rebin(&mut self) -> Result<(), Error> {
+        self.check_configured()?;
+        let len = self.parts.len;
+        let flags = &mut self.parts.flags;
+        let kinds = &self.parts.kind;
+        let mut bad_body: Option<usize> = None;
+        let mut dropped = 0u32;
+        // First pass: find leavers (binning reads flags, so mark afterwards).
+        {
+            let (x, y) = (&self.parts.x, &self.parts.y);
+            let g = &mut self.grid;
+            let fl: &[u8] = &flags[..];
+            // Collect out-of-domain particles into the scratch vector `z`.
+            let outs = &mut self.work.z;
+            let mut nout = 0usize;
+            g.bin(x, y, len, |i| fl[i] & ACTIVE != 0, |i| {
+                outs[nout] = i as f32;
+                nout += 1;
+            });
+            for k in 0..nout {
+                let i = outs[k] as usize;
+                match kinds[i] {
+                    Kind::Rigid | Kind::Wall | Kind::Dummy => {
+                        if bad_body.is_none() {
+                            bad_body = Some(i);
+                        }
+                    }
+                    Kind::Fluid => {
+                        flags[i] &= !(ACTIVE | SURFACE | UNKNOWN);
+                        dropped += 1;
+                    }
+                }
+            }
+        }
+        self.out_count += dropped;
+        if let Some(i) = bad_body {
+            return Err(Error::OutOfDomain { particle: i });
+        }
+        Ok(())
+    }
+
+    // -------------------------------------------------------------------- step
+
+    /// Advances one time step. See the module docs for the sequence.
+    pub fn step(&mut self) -> Result<StepReport, Error> {
+        self.step_observed(|_| {})
+    }
+
+    /// [`Solver::step`], calling `mark(phase)` as each phase ends (for
+    /// timing by the caller; the core has no clock).
+    pub fn step_observed(&mut self, mut mark: impl FnMut(Phase)) -> Result<StepReport, Error> {
+        self.check_configured()?;
+        let cfg = self.cfg;
+        let len = self.parts.len;
+        let l0 = cfg.l0;
+
+        // 1. Time step (20), from the speeds of the moving particles.
+        let mut umax = 0.0f32;
+        for i in 0..len {
+            let k = self.parts.kind[i];
+            if self.parts.active(i) && (k == Kind::Fluid || k == Kind::Rigid) {
+                let (u, v) = (self.parts.u[i], self.parts.v[i]);
+                umax = maxf(umax, u * u + v * v);
+            }
+        }
+        let umax = sqrtf(umax);
+        let mut dt = cfg.dt_max;
+        if umax > 0.0 {
+            let c = cfg.courant * l0 / umax;
+            if c < dt {
+                dt = c;
+            }
+        }
+        if cfg.nu > 0.0 {
+            // Explicit viscosity is stable for nu dt / l0^2 below ~0.2.
+            let dv = 0.2 * l0 * l0 / cfg.nu;
+            if dv < dt {
+                dt = dv;
+            }
+        }
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(Error::NonFinite { step: self.steps, particle: 0, field: Field::Dt });
+        }
+
+        // 2. Explicit part: viscosity and gravity give u*, then r* (8).
+        if cfg.nu > 0.0 {
+            self.rebin()?;
+            self.viscosity(dt);
+        }
+        for i in 0..len {
+            if !self.parts.active(i) || !self.moves_freely(i) {
+                continue;
+            }
+            let p = &mut self.parts;
+            p.u[i] += dt * cfg.gx;
+            p.v[i] += dt * cfg.gy;
+            p.x[i] += dt * p.u[i];
+            p.y[i] += dt * p.v[i];
+        }
+        for b in 0..self.bodies.len() {
+            if let Motion::Forced { vx, vy } = self.bodies[b].spec.motion {
+                let body = self.bodies[b];
+                for i in body.start..body.start + body.count {
+                    let p = &mut self.parts;
+                    p.u[i] = vx;
+                    p.v[i] = vy;
+                    p.x[i] += dt * vx;
+                    p.y[i] += dt * vy;
+                }
+            }
+        }
+        mark(Phase::Explicit);
+
+        // 3. Neighbours at r*, with the optional collision model.
+        self.rebin()?;
+        if let Some(c) = cfg.collision {
+            if self.collide(dt, c.distance * l0, c.restitution) {
+                self.rebin()?;
+            }
+        }
+        mark(Phase::Neighbours);
+
+        // 4. Number density n* (5) and free surface (19).
+        let re_s = cfg.re_small * l0;
+        let threshold = cfg.beta * self.small.n0;
+        let mut surface = 0u32;
+        let mixed = cfg.source == crate::config::Source::Mixed;
+        for i in 0..len {
+            let p = &self.parts;
+            if !p.active(i) {
+                continue;
+            }
+            let n = operators::number_density(&self.grid, &p.x, &p.y, i, re_s, |j| p.flags[j] & ACTIVE != 0);
+            // The divergence of u* for the mixed source, kept in `work.q`.
+            self.work.q[i] = if mixed && p.kind[i] != Kind::Dummy {
+                operators::divergence(&self.grid, &p.x, &p.y, &p.u, &p.v, i, re_s, self.small.n0, |j| p.flags[j] & ACTIVE != 0)
+            } else {
+                0.0
+            };
+            let p = &mut self.parts;
+            p.n[i] = n;
+            let mut f = p.flags[i] & !(SURFACE | UNKNOWN);
+            if p.kind[i] != Kind::Dummy {
+                if n < threshold {
+                    f |= SURFACE;
+                    surface += 1;
+                } else {
+                    f |= UNKNOWN;
+                }
+            }
+            p.flags[i] = f;
+        }
+        mark(Phase::Density);
+
+        // 5. PPE (9).
+        let entries = self.assemble(dt)?;
+        mark(Phase::Assembly);
+        let mut unknowns = 0u32;
+        for i in 0..len {
+            if self.parts.flags[i] & UNKNOWN != 0 {
+                unknowns += 1;
+            } else {
+                self.parts.p[i] = 0.0;
+            }
+        }
+        let rep = ppe::solve(cfg.solver, &self.a, &self.b, &mut self.parts.p, &mut self.work, cfg.tolerance, cfg.max_iterations);
+        if cfg.clamp_negative {
+            for pi in self.parts.p[..len].iter_mut() {
+                if *pi < 0.0 {
+                    *pi = 0.0;
+                }
+            }
+        }
+        mark(Phase::Solve);
+        if !rep.converged && cfg.require_convergence {
+            return Err(Error::SolverNotConverged { step: self.steps + 1, iterations: rep.iterations, residual: rep.residual });
+        }
+
+        // 6. Correction (10)-(12).
+        self.correct(dt);
+
+        // 7. Rigid bodies (13)-(18) and forced bodies.
+        for b in 0..self.bodies.len() {
+            let p = &mut self.parts;
+            let body = &mut self.bodies[b];
+            if body.is_free() {
+                body.project(l0, dt, &mut p.x, &mut p.y, &mut p.u, &mut p.v);
+            } else {
+                body.advance_forced(l0, dt, &mut p.x, &mut p.y, &mut p.u, &mut p.v);
+            }
+        }
+
+        self.time += dt;
+        self.steps += 1;
+
+        // 8. Gauges and checks.
+        for g in self.gauges.iter_mut() {
+            let mut s = 0.0f32;
+            for k in 0..g.count as usize {
+                s += self.parts.p[g.particles[k] as usize];
+            }
+            g.value = s / g.count as f32;
+            if g.value > g.max {
+                g.max = g.value;
+                g.t_max = self.time;
+                g.step_max = self.steps;
+            }
+        }
+        self.check_finite()?;
+        mark(Phase::Rest);
+
+        self.last = StepReport {
+            step: self.steps,
+            time: self.time,
+            dt,
+            u_max: umax,
+            iterations: rep.iterations,
+            residual: rep.residual,
+            converged: rep.converged,
+            unknowns,
+            entries,
+            surface,
+            out_of_domain: self.out_count,
+        };
+        Ok(self.last)
+    }
+
+    fn check_finite(&self) -> Result<(), Error> {
+        let p = &self.parts;
+        for i in 0..p.len {
+            if !p.active(i) {
+                continue;
+            }
+            let fields = [(p.x[i], Field::X), (p.y[i], Field::Y), (p.u[i], Field::U), (p.v[i], Field::V), (p.p[i], Field::P)];
+            for (v, f) in fields {
+                if !v.is_finite() {
+                    return Err(Error::NonFinite { step: self.steps, particle: i, field: f });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Viscous term `nu <lap u>` (6) with the small radius, added to fluid
+    /// velocities (walls at rest give no slip).
+    fn viscosity(&mut self, dt: f32) {
+        let cfg = self.cfg;
+        let re = cfg.re_small * cfg.l0;
+        let lambda = self.small.lambda * cfg.l0 * cfg.l0;
+        let n0 = self.small.n0;
+        let len = self.parts.len;
+        let include = |j: usize| self.parts.flags[j] & ACTIVE != 0 && self.parts.kind[j] != Kind::Dummy;
+        for i in 0..len {
+            let p = &self.parts;
+            if !(p.active(i) && p.kind[i] == Kind::Fluid) {
+                self.work.r[i] = 0.0;
+                self.work.q[i] = 0.0;
+                continue;
+            }
+            self.work.r[i] = operators::laplacian(&self.grid, &p.x, &p.y, &p.u, i, re, n0, lambda, include);
+            self.work.q[i] = operators::laplacian(&self.grid, &p.x, &p.y, &p.v, i, re, n0, lambda, include);
+        }
+        for i in 0..len {
+            self.parts.u[i] += dt * cfg.nu * self.work.r[i];
+            self.parts.v[i] += dt * cfg.nu * self.work.q[i];
+        }
+    }
+
+    /// Collision model: for each moving particle, every approaching pair
+    /// closer than `dist` loses `(1 + e)` times its normal relative velocity,
+    /// shared by mass (walls, dummies and forced bodies are immovable). New
+    /// velocities are computed from the old ones for all particles first, so
+    /// the result does not depend on the pair order. Returns whether any
+    /// particle was changed.
+    fn collide(&mut self, dt: f32, dist: f32, e: f32) -> bool {
+        let len = self.parts.len;
+        let mut any = false;
+        for i in 0..len {
+            let p = &self.parts;
+            self.work.r[i] = p.u[i];
+            self.work.q[i] = p.v[i];
+            if !p.active(i) || !self.moves_freely(i) {
+                continue;
+            }
+            let mi = self.density_of(i);
+            let (ui, vi) = (p.u[i], p.v[i]);
+            let (mut nu, mut nv) = (ui, vi);
+            let this = &*self;
+            self.grid.for_each_neighbour(&p.x, &p.y, i, dist, |j, dx, dy, r2| {
+                if p.flags[j] & ACTIVE == 0 || r2 <= 0.0 {
+                    return;
+                }
+                // Two particles of one body never collide with each other.
+                if p.kind[i] == Kind::Rigid && p.kind[j] == Kind::Rigid && p.body[i] == p.body[j] {
+                    return;
+                }
+                let r = sqrtf(r2);
+                let (ex, ey) = (dx / r, dy / r);
+                let vn = (ui - p.u[j]) * ex + (vi - p.v[j]) * ey;
+                if vn > 0.0 {
+                    let share = if this.moves_freely(j) {
+                        let mj = this.density_of(j);
+                        mj / (mi + mj)
+                    } else {
+                        1.0
+                    };
+                    let k = (1.0 + e) * share * vn;
+                    nu -= k * ex;
+                    nv -= k * ey;
+                }
+            });
+            if nu != ui || nv != vi {
+                any = true;
+            }
+            self.work.r[i] = nu;
+            self.work.q[i] = nv;
+        }
+        if any {
+            let p = &mut self.parts;
+            for i in 0..len {
+                let (nu, nv) = (self.work.r[i], self.work.q[i]);
+                if nu != p.u[i] || nv != p.v[i] {
+                    p.x[i] += dt * (nu - p.u[i]);
+                    p.y[i] += dt * (nv - p.v[i]);
+                    p.u[i] = nu;
+                    p.v[i] = nv;
+                }
+            }
+        }
+        any
+    }
+
+    /// Assembles the PPE (see [`crate::ppe`]). Returns the entries used.
+    fn assemble(&mut self, dt: f32) -> Result<u32, Error> {
+        let cfg = self.cfg;
+        let l0 = cfg.l0;
+        let re = cfg.re_lap * l0;
+        let lambda = self.lap.lambda * l0 * l0;
+        let coef = 2.0 * operators::DIM / (lambda * self.lap.n0);
+        let inv_dt2 = 1.0 / (dt * dt);
+        let comp = cfg.compressibility * cfg.rho * inv_dt2 / cfg.rho;
+        let n0s = self.small.n0;
+        let src = cfg.relaxation * inv_dt2;
+        let len = self.parts.len;
+        let mixed = cfg.source == crate::config::Source::Mixed;
+        self.a.clear(len);
+        // Densities into scratch, to keep the pair loop cheap.
+        for i in 0..len {
+            self.work.d[i] = self.density_of(i);
+        }
+        for i in 0..len {
+            let p = &self.parts;
+            if p.flags[i] & UNKNOWN == 0 {
+                self.b[i] = 0.0;
+                self.a.end_row(i, 1.0, 1.0);
+                continue;
+            }
+            let rho_i = self.work.d[i];
+            let mut sum = 0.0f32;
+            let mut dirichlet = 0.0f32;
+            let (runs, nr) = self.grid.runs(self.grid.cell_of(i));
+            let (xi, yi) = (p.x[i], p.y[i]);
+            let r2max = re * re;
+            for &(s, e) in &runs[..nr] {
+                for k in s..e {
+                    let j = self.grid.sorted(k);
+                    if j == i {
+                        continue;
+                    }
+                    let fj = p.flags[j];
+                    if fj & ACTIVE == 0 || p.kind[j] == Kind::Dummy {
+                        continue;
+                    }
+                    let dx = p.x[j] - xi;
+                    let dy = p.y[j] - yi;
+                    let r2 = dx * dx + dy * dy;
+                    if !(r2 < r2max) {
+                        continue;
+                    }
+                    let w = weight(sqrtf(r2), re);
+                    let a = coef * w * 2.0 / (rho_i + self.work.d[j]);
+                    sum += a;
+                    if fj & UNKNOWN != 0 {
+                        self.a.push(j, a)?;
+                    } else {
+                        dirichlet += a;
+                    }
+                }
+            }
+            let diag = sum + comp;
+            self.b[i] = src * (p.n[i] - n0s) / n0s;
+            if mixed {
+                // -(1/dt) div u*, in the density-divided form of (9).
+                self.b[i] -= self.work.q[i] / dt;
+            }
+            if diag > 0.0 {
+                self.a.end_row(i, diag, dirichlet + comp);
+            } else {
+                // Isolated with no compressibility: behave as Dirichlet.
+                self.b[i] = 0.0;
+                self.a.end_row(i, 1.0, 1.0);
+            }
+        }
+        Ok(self.a.nnz as u32)
+    }
+
+    /// Correction (10)-(12) for fluid and free-body particles.
+    fn correct(&mut self, dt: f32) {
+        let cfg = self.cfg;
+        let re = cfg.re_small * cfg.l0;
+        let n0 = self.small.n0;
+        let stab = cfg.gradient == GradientForm::Stabilised;
+        let len = self.parts.len;
+        for i in 0..len {
+            self.work.r[i] = 0.0;
+            self.work.q[i] = 0.0;
+            if !self.parts.active(i) || !self.moves_freely(i) {
+                continue;
+            }
+            let p = &self.parts;
+            let (gx, gy) = operators::gradient(&self.grid, &p.x, &p.y, &p.p, i, re, n0, stab, |j| {
+                p.flags[j] & ACTIVE != 0 && p.kind[j] != Kind::Dummy
+            });
+            let k = -dt / self.density_of(i);
+            self.work.r[i] = k * gx;
+            self.work.q[i] = k * gy;
+        }
+        let p = &mut self.parts;
+        for i in 0..len {
+            let (du, dv) = (self.work.r[i], self.work.q[i]);
+            p.u[i] += du;
+            p.v[i] += dv;
+            p.x[i] += dt * du;
+            p.y[i] += dt * dv;
+        }
+    }
+
+    // ------------------------------------------------------------- diagnostics
+
+    /// Number density (5) of particle `i` at the current positions, in any
+    /// [`Scalar`] (e.g. [`crate::scalar::Fix`] for FPU-less targets), with
+    /// radius `re_l0` (in `l0`). Call [`Solver::rebin`] first.
+    pub fn number_density_in<S: Scalar>(&self, i: usize, re_l0: f32) -> Result<S, Error> {
+        self.check_configured()?;
+        if i >= self.parts.len || self.grid.cell_of(i) == NO_CELL {
+            return Err(Error::InvalidParameter { name: "particle", reason: "past the end or not binned" });
+        }
+        if !(re_l0 > 0.0 && re_l0 * self.cfg.l0 <= self.grid.cell_size()) {
+            return Err(Error::InvalidParameter { name: "re", reason: "must be in (0, cell size]" });
+        }
+        let p = &self.parts;
+        Ok(operators::number_density_in::<S, N>(&self.grid, &p.x, &p.y, i, self.cfg.l0, re_l0, |j| p.flags[j] & ACTIVE != 0))
+    }
+
+    /// Digests of the state, field by field.
+    pub fn field_digests(&self) -> FieldDigests {
+        let p = &self.parts;
+        let n = p.len;
+        let mut hf = Fnv64::new();
+        for i in 0..n {
+            hf.bytes(&[p.kind[i] as u8, p.body[i], p.flags[i] & (ACTIVE | SURFACE)]);
+        }
+        let f32s = |a: &[f32]| {
+            let mut h = Fnv64::new();
+            for v in &a[..n] {
+                h.f32(*v);
+            }
+            h.finish()
+        };
+        let mut hb = Fnv64::new();
+        hb.u32(self.steps);
+        hb.f32(self.time);
+        hb.u32(self.out_count);
+        for b in self.bodies.iter() {
+            for v in [b.cx, b.cy, b.angle, b.vx, b.vy, b.omega] {
+                hb.f32(v);
+            }
+        }
+        for g in self.gauges.iter() {
+            hb.f32(g.max);
+            hb.f32(g.t_max);
+        }
+        FieldDigests { flags: hf.finish(), x: f32s(&p.x), y: f32s(&p.y), u: f32s(&p.u), v: f32s(&p.v), p: f32s(&p.p), bodies: hb.finish() }
+    }
+
+    /// One 64-bit digest of the whole state.
+    pub fn digest(&self) -> u64 {
+        self.field_digests().combined()
+    }
+}

@@ -1,0 +1,140 @@
+//! Physics checks: hydrostatic pressure (the canonical MPS test), a neutral
+//! body in still water, and the paper's free-body outcomes.
+mod common;
+use common::big_stack;
+use mps_core::cases::{add_tank, build_block, BlockCase, Tank};
+use mps_core::{BodySpec, Config, Domain, Kind, Motion, Solver};
+
+type Small = Solver<1400, { 1400 * 56 }>;
+
+/// 20 x 20 water (l0 = 1 cm) in a 1-wall + 2-dummy tank, optionally with a
+/// 4 x 4 body of `density` centred at mid-depth in place of fluid particles.
+///
+/// Settings of the still-water checks, stated plainly: radii 3.1 l0 for the
+/// number density and the Laplacian (as MPS-Basic's hydrostatic case) and
+/// nu = 2e-3 m^2/s as a damper. Neither changes the hydrostatic equilibrium
+/// being tested; with the paper's 2.1/4.0 radii and no viscosity, still water
+/// keeps a velocity noise of about 0.1 m/s rms (see the README).
+fn still_tank(s: &mut Small, body: Option<f32>) -> Config {
+    let cfg = Config {
+        l0: 0.01,
+        dt_max: 1.0e-3,
+        re_small: 3.1,
+        re_lap: 3.1,
+        nu: 2.0e-3,
+        domain: Domain { xmin: -0.055, ymin: -0.035, xmax: 0.245, ymax: 0.40 },
+        ..Config::default()
+    };
+    s.reset(cfg).unwrap();
+    let (bx0, bx1, by0, by1) = (8, 12, 8, 12);
+    for j in 0..20 {
+        for i in 0..20 {
+            let inside = body.is_some() && i >= bx0 && i < bx1 && j >= by0 && j < by1;
+            if !inside {
+                s.add_particle(Kind::Fluid, i as f32 * 0.01, j as f32 * 0.01).unwrap();
+            }
+        }
+    }
+    add_tank(s, &Tank { inner_width: 20, side_height: 30, wall_layers: 1, dummy_layers: 2 }).unwrap();
+    if let Some(density) = body {
+        s.add_body(BodySpec { cx: 0.095, cy: 0.095, nx: 4, ny: 4, angle: 0.0, motion: Motion::Free { density } }).unwrap();
+    }
+    cfg
+}
+
+#[test]
+fn hydrostatic_pressure_and_quiescence() {
+    let (p_mean, p_ref, v_late, v_all, sqrt_gh) = big_stack(|| {
+        let mut s: Box<Small> = Box::new(Small::new());
+        let cfg = still_tank(&mut s, None);
+        let g = -cfg.gy;
+        // Depth of the bottom row: the top row (y = 19 l0) is a free-surface
+        // particle held at P = 0, so the pressure head at y = 0 is 19 l0.
+        let h = 19.0 * cfg.l0;
+        let (mut sum, mut cnt) = (0.0f64, 0u32);
+        let (mut v_late, mut v_all) = (0.0f32, 0.0f32);
+        while s.time() < 3.0 {
+            let r = s.step().unwrap();
+            let p = s.particles();
+            let mut vmax = 0.0f32;
+            for i in 0..s.len() {
+                if p.kind[i] == Kind::Fluid {
+                    vmax = vmax.max((p.u[i] * p.u[i] + p.v[i] * p.v[i]).sqrt());
+                }
+            }
+            v_all = v_all.max(vmax);
+            if r.time > 1.0 {
+                v_late = v_late.max(vmax);
+            }
+            if r.time > 2.0 {
+                for i in 0..s.len() {
+                    if p.kind[i] == Kind::Fluid && p.y[i] < 0.5 * cfg.l0 {
+                        sum += p.p[i] as f64;
+                        cnt += 1;
+                    }
+                }
+            }
+        }
+        ((sum / cnt as f64) as f32, cfg.rho * g * h, v_late, v_all, (g * h).sqrt())
+    });
+    let err = (p_mean - p_ref) / p_ref;
+    println!("hydrostatic: mean bottom-row pressure over 2-3 s {p_mean:.1} Pa, rho g h {p_ref:.1} Pa, error {:+.2} %", 100.0 * err);
+    println!("hydrostatic: largest fluid speed after 1 s {v_late:.4} m/s = {:.2} % of sqrt(gh); over the whole run {v_all:.4} m/s", 100.0 * v_late / sqrt_gh);
+    assert!(err.abs() < 0.05, "bottom pressure off by {:.2} %", 100.0 * err);
+    assert!(v_late < 0.05 * sqrt_gh, "still water moves at {v_late} m/s");
+}
+
+#[test]
+fn neutral_body_stays_put() {
+    let (dy_max, l0) = big_stack(|| {
+        let mut s: Box<Small> = Box::new(Small::new());
+        let cfg = still_tank(&mut s, Some(1000.0));
+        let y0 = s.bodies()[0].cy;
+        let mut dy_max = 0.0f32;
+        while s.time() < 1.0 {
+            s.step().unwrap();
+            dy_max = dy_max.max((s.bodies()[0].cy - y0).abs());
+        }
+        (dy_max, cfg.l0)
+    });
+    println!("neutral body: largest vertical drift over 1 s {:.4} l0", dy_max / l0);
+    assert!(dy_max < 0.5 * l0, "body of water's density drifted {:.3} l0", dy_max / l0);
+}
+
+fn drop_block(density: f32, t_end: f32) -> (f32, f32, f32) {
+    big_stack(move || {
+        let mut s: Box<mps_core::BlockSolver> = Box::new(mps_core::BlockSolver::new());
+        let case = BlockCase::paper(density);
+        build_block(&mut s, &case).unwrap();
+        let (mut ymin_late, mut lowest) = (f32::MAX, f32::MAX);
+        while s.time() < t_end {
+            s.step().unwrap();
+            let b = s.bodies()[0];
+            if s.time() > t_end - 0.5 {
+                ymin_late = ymin_late.min(b.cy);
+            }
+            let p = s.particles();
+            for i in b.start..b.start + b.count {
+                lowest = lowest.min(p.y[i]);
+            }
+        }
+        (ymin_late, lowest, case.config.l0)
+    })
+}
+
+#[test]
+fn light_block_floats() {
+    let (ymin_late, _, l0) = drop_block(500.0, 1.5);
+    // Still-water level: the top fluid row, 49 l0; half the block is 4.5 l0
+    // (particle centres) + 0.5 l0.
+    let level = 49.0 * l0;
+    println!("block 500: lowest centre over 1.0-1.5 s {ymin_late:.4} m (still-water level {level:.2} m)");
+    assert!(ymin_late > level - 5.0 * l0, "the 500 kg/m^3 block sank: centre {ymin_late}");
+}
+
+#[test]
+fn heavy_block_reaches_bottom() {
+    let (_, lowest, l0) = drop_block(2000.0, 1.0);
+    println!("block 2000: lowest body particle {lowest:.4} m (first fluid row at 0, wall at -l0)");
+    assert!(lowest < 1.0 * l0, "the 2000 kg/m^3 block did not reach the bottom: lowest particle {lowest}");
+}
