@@ -1,0 +1,2 @@
+//! Golden regression digests (to be filled).
+#![no_std]
