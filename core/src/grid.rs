@@ -16,6 +16,8 @@ pub const NO_CELL: u32 = u32::MAX;
 pub struct Grid<const N: usize> {
     xmin: f32,
     ymin: f32,
+    xmax: f32,
+    ymax: f32,
     h: f32,
     inv_h: f32,
     nx: u32,
@@ -37,6 +39,8 @@ impl<const N: usize> Grid<N> {
         Grid {
             xmin: 0.0,
             ymin: 0.0,
+            xmax: 0.0,
+            ymax: 0.0,
             h: 0.0,
             inv_h: 0.0,
             nx: 0,
@@ -68,6 +72,8 @@ impl<const N: usize> Grid<N> {
         }
         self.xmin = xmin;
         self.ymin = ymin;
+        self.xmax = xmax;
+        self.ymax = ymax;
         self.h = h;
         self.inv_h = 1.0 / h;
         self.nx = nx;
@@ -90,9 +96,12 @@ impl<const N: usize> Grid<N> {
     /// Integer cell coordinates of a point, `None` outside the domain (or NaN).
     #[inline]
     pub fn coords(&self, x: f32, y: f32) -> Option<(u32, u32)> {
+        // The negated comparisons also reject NaN.
+        if !(x >= self.xmin && x < self.xmax && y >= self.ymin && y < self.ymax) {
+            return None;
+        }
         let fx = (x - self.xmin) * self.inv_h;
         let fy = (y - self.ymin) * self.inv_h;
-        // The negated comparisons also reject NaN.
         if !(fx >= 0.0 && fy >= 0.0 && fx < self.nx as f32 && fy < self.ny as f32) {
             return None;
         }

@@ -17,7 +17,7 @@
 //! let mut s: Solver<64, 4096> = Solver::new();
 //! let mut cfg = Config::default();
 //! cfg.l0 = 0.01;
-//! cfg.domain = mps_core::Domain { xmin: -0.1, ymin: -0.1, xmax: 0.2, ymax: 0.2 };
+//! cfg.domain = mps_core::Domain { xmin: -0.05, ymin: -0.05, xmax: 0.15, ymax: 0.15 };
 //! s.reset(cfg).unwrap();
 //! s.add_rect(Kind::Fluid, 0.0, 0.0, 4, 4).unwrap();
 //! let report = s.step().unwrap();
@@ -40,6 +40,10 @@
 #![no_std]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
+// `!(a < b)` is used on purpose: it is also true for NaN, which must be rejected.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+// Index loops are deliberate: they fix the summation order.
+#![allow(clippy::needless_range_loop)]
 
 pub mod cases;
 pub mod config;

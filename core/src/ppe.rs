@@ -220,7 +220,13 @@ impl LinearSolver for Jacobi {
             x[..n].copy_from_slice(&w.z[..n]);
             it += 1;
             if it % CHECK == 0 || it == max_iterations {
-                res = true_residual(a, b, x, &mut w.r) / bnorm;
+                let new_res = true_residual(a, b, x, &mut w.r) / bnorm;
+                // Stagnation at the f32 limit: further sweeps gain nothing.
+                let stalled = !(new_res < res);
+                res = new_res;
+                if stalled {
+                    break;
+                }
             }
         }
         SolveReport { iterations: it, residual: res, converged: res <= tolerance }

@@ -485,8 +485,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 outs[nout] = i as f32;
                 nout += 1;
             });
-            for k in 0..nout {
-                let i = outs[k] as usize;
+            for &o in &outs[..nout] {
+                let i = o as usize;
                 match kinds[i] {
                     Kind::Rigid | Kind::Wall | Kind::Dummy => {
                         if bad_body.is_none() {
@@ -521,6 +521,10 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         let cfg = self.cfg;
         let len = self.parts.len;
         let l0 = cfg.l0;
+
+        // A non-finite state (e.g. set by the caller) is reported, not
+        // silently dropped as out of the domain.
+        self.check_finite()?;
 
         // 1. Time step (20), from the speeds of the moving particles.
         let mut umax = 0.0f32;

@@ -1,0 +1,15 @@
+//! Static memory of the solver for the paper's capacities (no heap at all:
+//! the crate is `no_std` without `alloc`).
+use mps_core::{BlockSolver, PlateSolver, BLOCK_PARTICLES, PLATE_PARTICLES};
+
+#[test]
+fn solver_sizes() {
+    let b = core::mem::size_of::<BlockSolver>();
+    let p = core::mem::size_of::<PlateSolver>();
+    println!("BlockSolver ({BLOCK_PARTICLES} particles): {b} bytes, {:.1} B/particle", b as f64 / BLOCK_PARTICLES as f64);
+    println!("PlateSolver ({PLATE_PARTICLES} particles): {p} bytes, {:.1} B/particle", p as f64 / PLATE_PARTICLES as f64);
+    // State 27 B, grid 12 B, solver vectors 28 B, matrix 6 B per entry.
+    let per = 27 + 12 + 28 + 6 * mps_core::ENTRIES_PER_PARTICLE;
+    assert!(b < BLOCK_PARTICLES * (per + 8), "block solver larger than its budget");
+    assert!(p < PLATE_PARTICLES * (per + 8), "plate solver larger than its budget");
+}
