@@ -1,4 +1,5 @@
+//! `harness`: see the library docs and `harness --help`.
+
 fn main() {
-    eprintln!("harness: not built yet");
-    std::process::exit(2);
+    std::process::exit(harness::main_with_args(std::env::args_os()));
 }

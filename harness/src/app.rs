@@ -1,0 +1,365 @@
+//! The subcommands: every input is checked and every case built before any
+//! output directory is created, so that bad input leaves no files.
+
+use crate::casefile::{self, check_block, check_plate_case, BlockSpec, CaseSpec, PlateSpec, RunSettings};
+use crate::cli::{angle_label, density_label, Cli, Command, DensityArg, SweepCase};
+use crate::error::HarnessError;
+use crate::output::{prepare_dir, write_file};
+use crate::plot;
+use crate::progress::Mode;
+use crate::reference::Reference;
+use crate::report;
+use crate::sim::{self, counts_line, shown, Job, Outcome};
+use serde_json::json;
+use std::path::{Path, PathBuf};
+
+/// Runs a parsed command line.
+pub fn run(cli: &Cli) -> Result<(), HarnessError> {
+    let cases = cases_dir(cli);
+    match &cli.command {
+        Command::List => list(&cases),
+        Command::Plate { angle } => {
+            let spec = plate_file(&cases.join("plate.toml"))?;
+            run_plates(cli, &cases, &spec, &[*angle], "plate", None, true)
+        }
+        Command::Block { density } => {
+            let spec = block_file(&cases.join("block.toml"))?;
+            match density {
+                DensityArg::One(d) => run_blocks(cli, &spec, &[*d], true, None),
+                DensityArg::All => {
+                    let ds = spec.file.block.densities_kg_m3.clone();
+                    run_blocks(cli, &spec, &ds, false, Some("block_all".into()))
+                }
+            }
+        }
+        Command::Run { case } => match casefile::load(case)? {
+            CaseSpec::Plate(spec) => {
+                let a = spec.case.angle_deg;
+                run_plates(cli, &cases, &spec, &[a], &stem(case), None, false)
+            }
+            CaseSpec::Block(spec) => {
+                let stem = stem(case);
+                let ds = spec.file.block.densities_kg_m3.clone();
+                let group = (ds.len() > 1).then(|| format!("{stem}_all"));
+                run_blocks_named(cli, &spec, &ds, false, group, &stem)
+            }
+        },
+        Command::Sweep { case: SweepCase::Plate, angles } => {
+            let spec = plate_file(&cases.join("plate.toml"))?;
+            let list = match angles {
+                Some(a) => a.0.clone(),
+                None => spec.file.sweep.angles_deg.clone(),
+            };
+            if list.is_empty() {
+                return Err(HarnessError::input("--angles: the list is empty"));
+            }
+            for (k, a) in list.iter().enumerate() {
+                if list[..k].iter().any(|b| (a - b).abs() < 1e-6) {
+                    return Err(HarnessError::input(format!("--angles: angle {a} deg is given twice")));
+                }
+            }
+            run_plates(cli, &cases, &spec, &list, "plate", Some("sweep_plate".into()), true)
+        }
+    }
+}
+
+/// The cases directory: `--cases`, else `./cases` when it holds case files,
+/// else the repository's `cases/`.
+pub fn cases_dir(cli: &Cli) -> PathBuf {
+    if let Some(d) = &cli.cases {
+        return d.clone();
+    }
+    let local = Path::new("cases");
+    if local.join("plate.toml").is_file() || local.join("block.toml").is_file() {
+        return local.to_path_buf();
+    }
+    let repo = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../cases"));
+    repo.canonicalize().unwrap_or(repo)
+}
+
+fn stem(p: &Path) -> String {
+    p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "case".into())
+}
+
+fn plate_file(path: &Path) -> Result<PlateSpec, HarnessError> {
+    match casefile::load_kind(path, "plate")? {
+        CaseSpec::Plate(s) => Ok(s),
+        CaseSpec::Block(_) => Err(HarnessError::input(format!("{}: case.kind: expected `plate`", path.display()))),
+    }
+}
+
+fn block_file(path: &Path) -> Result<BlockSpec, HarnessError> {
+    match casefile::load_kind(path, "block")? {
+        CaseSpec::Block(s) => Ok(s),
+        CaseSpec::Plate(_) => Err(HarnessError::input(format!("{}: case.kind: expected `block`", path.display()))),
+    }
+}
+
+fn settings(cli: &Cli, s: RunSettings) -> RunSettings {
+    RunSettings {
+        end_time: cli.end_time.unwrap_or(s.end_time),
+        output_interval: cli.output_interval.unwrap_or(s.output_interval),
+    }
+}
+
+fn threads(cli: &Cli) -> usize {
+    cli.jobs
+        .map(|n| n.get())
+        .unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1))
+}
+
+/// Output folders: a single case in `--out` or `out/<name>`; a group in
+/// `--out` or `out/<group>`, one sub-folder per case.
+fn out_dirs(cli: &Cli, names: &[String], group: &Option<String>) -> (Option<PathBuf>, Vec<PathBuf>) {
+    match group {
+        None => {
+            let d = cli.out.clone().unwrap_or_else(|| Path::new("out").join(&names[0]));
+            (None, vec![d])
+        }
+        Some(g) => {
+            let root = cli.out.clone().unwrap_or_else(|| Path::new("out").join(g));
+            let dirs = names.iter().map(|n| root.join(n)).collect();
+            (Some(root), dirs)
+        }
+    }
+}
+
+fn create_dirs(root: &Option<PathBuf>, dirs: &[PathBuf]) -> Result<(), HarnessError> {
+    if let Some(r) = root {
+        prepare_dir(r, "output directory")?;
+    }
+    for d in dirs {
+        prepare_dir(d, "output directory")?;
+    }
+    Ok(())
+}
+
+fn run_plates(
+    cli: &Cli,
+    cases: &Path,
+    spec: &PlateSpec,
+    angles: &[f32],
+    prefix: &str,
+    group: Option<String>,
+    from_cli: bool,
+) -> Result<(), HarnessError> {
+    let settings = settings(cli, spec.settings);
+    let names: Vec<String> = angles.iter().map(|a| format!("{prefix}_{}deg", angle_label(*a))).collect();
+    // 1. Check every case and the reference table.
+    let mut cases_v = Vec::new();
+    for a in angles {
+        let case = spec.file.case_at(*a);
+        check_plate_case(&spec.path, &spec.text, &case, from_cli)?;
+        cases_v.push(case);
+    }
+    // 2. Build every case, then read the reference table.
+    let (root, dirs) = out_dirs(cli, &names, &group);
+    let mut jobs: Vec<Job> = Vec::new();
+    for ((case, name), dir) in cases_v.into_iter().zip(&names).zip(&dirs) {
+        jobs.push(sim::prepare_plate(name.clone(), &spec.path, &spec.text, case, settings, dir.clone())?);
+    }
+    let reference = Reference::load(&cases.join("reference"))?;
+    // 3. Only now create the output folders.
+    create_dirs(&root, &dirs)?;
+    let first = &jobs[0];
+    println!(
+        "harness: {} case(s) from {}: U = {} m/s, end time {} s, VTK snapshots every {} s",
+        jobs.len(),
+        shown(&spec.path),
+        spec.file.plate.velocity_m_s,
+        settings.end_time,
+        settings.output_interval
+    );
+    println!("  {}", counts_line(&first.built.counts, "plate"));
+    for j in &jobs {
+        if let sim::Prepared::Plate { case, .. } = &j.prepared {
+            println!("  {}: alpha = {} deg -> {}", j.name, case.angle_deg, shown(&j.out_dir));
+        }
+    }
+    let mode = Mode::detect(cli.quiet);
+    let results = sim::execute(jobs, threads(cli), mode);
+    let mut ok: Vec<Outcome> = Vec::new();
+    let mut failed = Vec::new();
+    for r in results {
+        match r {
+            Ok(o) => {
+                if let Some(p) = report::as_plate(&o) {
+                    let (text, summary) = report::plate_report(&o, p, &reference);
+                    write_file(&o.out_dir.join("summary.json"), pretty(&summary).as_bytes())?;
+                    println!("\n{}", text.trim_end());
+                }
+                ok.push(o);
+            }
+            Err(e) => {
+                eprintln!("harness: error: {e}");
+                failed.push(e);
+            }
+        }
+    }
+    if let Some(root) = &root {
+        let runs: Vec<(&Outcome, &sim::PlateOutcome)> = ok.iter().filter_map(|o| report::as_plate(o).map(|p| (o, p))).collect();
+        if !runs.is_empty() {
+            let (text, j) = report::sweep_report(&runs, &reference);
+            let csv_path = root.join("cp_vs_angle.csv");
+            write_file(&csv_path, report::sweep_csv(&runs, &reference).as_bytes())?;
+            let overall: Vec<(f64, f64)> = runs.iter().map(|(o, p)| (p.case.angle_deg as f64, report::plate_cps(o, p).1)).collect();
+            let ng = runs[0].0.gauges.len();
+            let per_gauge: Vec<(String, Vec<(f64, f64)>)> = (0..ng)
+                .map(|g| {
+                    let x = runs[0].0.gauges[g].local_x;
+                    (
+                        format!("MPS gauge {g} (x = {x:+.3} m)"),
+                        runs.iter().map(|(o, p)| (p.case.angle_deg as f64, report::plate_cps(o, p).0[g])).collect(),
+                    )
+                })
+                .collect();
+            let svg = plot::cp_vs_angle(&overall, &per_gauge, report::wagner)?;
+            let svg_path = root.join("cp_vs_angle.svg");
+            write_file(&svg_path, svg.as_bytes())?;
+            let summary_path = root.join("summary.json");
+            let summary = json!({"sweep": "plate", "case_file": shown(&spec.path), "result": j,
+                "outputs": {"cp_vs_angle_csv": shown(&csv_path), "cp_vs_angle_svg": shown(&svg_path)}});
+            write_file(&summary_path, pretty(&summary).as_bytes())?;
+            println!("\n{}", text.trim_end());
+            println!("  outputs: {}, {}, {}", shown(&csv_path), shown(&svg_path), shown(&summary_path));
+        }
+    }
+    finish(failed)
+}
+
+fn run_blocks(cli: &Cli, spec: &BlockSpec, densities: &[f32], from_cli: bool, group: Option<String>) -> Result<(), HarnessError> {
+    run_blocks_named(cli, spec, densities, from_cli, group, "block")
+}
+
+fn run_blocks_named(
+    cli: &Cli,
+    spec: &BlockSpec,
+    densities: &[f32],
+    from_cli: bool,
+    group: Option<String>,
+    prefix: &str,
+) -> Result<(), HarnessError> {
+    for (k, d) in densities.iter().enumerate() {
+        if densities[..k].contains(d) {
+            return Err(casefile::key_error(
+                &spec.path,
+                &spec.text,
+                "block",
+                "densities_kg_m3",
+                &format!("density {d} is listed twice"),
+            ));
+        }
+    }
+    let settings = settings(cli, spec.settings);
+    let names: Vec<String> = densities.iter().map(|d| format!("{prefix}_{}", density_label(*d))).collect();
+    let mut cases_v = Vec::new();
+    for d in densities {
+        let case = spec.file.case_at(*d);
+        check_block(spec, &case, from_cli)?;
+        cases_v.push(case);
+    }
+    let (root, dirs) = out_dirs(cli, &names, &group);
+    let mut jobs = Vec::new();
+    for ((case, name), dir) in cases_v.into_iter().zip(&names).zip(&dirs) {
+        jobs.push(sim::prepare_block(name.clone(), &spec.path, &spec.text, case, spec.analysis, settings, dir.clone())?);
+    }
+    create_dirs(&root, &dirs)?;
+    println!(
+        "harness: {} case(s) from {}: end time {} s, VTK snapshots every {} s",
+        jobs.len(),
+        shown(&spec.path),
+        settings.end_time,
+        settings.output_interval
+    );
+    println!("  {}", counts_line(&jobs[0].built.counts, "rigid"));
+    for j in &jobs {
+        if let sim::Prepared::Block { case, .. } = &j.prepared {
+            println!("  {}: density {} kg/m^3 -> {}", j.name, case.density, shown(&j.out_dir));
+        }
+    }
+    let results = sim::execute(jobs, threads(cli), Mode::detect(cli.quiet));
+    let mut ok = Vec::new();
+    let mut failed = Vec::new();
+    for r in results {
+        match r {
+            Ok(o) => {
+                if let Some(b) = report::as_block(&o) {
+                    let (text, summary) = report::block_report(&o, b);
+                    write_file(&o.out_dir.join("summary.json"), pretty(&summary).as_bytes())?;
+                    println!("\n{}", text.trim_end());
+                }
+                ok.push(o);
+            }
+            Err(e) => {
+                eprintln!("harness: error: {e}");
+                failed.push(e);
+            }
+        }
+    }
+    if let Some(root) = &root {
+        let runs: Vec<(&Outcome, &sim::BlockOutcome)> = ok.iter().filter_map(|o| report::as_block(o).map(|b| (o, b))).collect();
+        if !runs.is_empty() {
+            let (text, j) = report::block_all_report(&runs);
+            let pts: Vec<(f64, f64)> = runs.iter().map(|(_, b)| (b.case.density as f64, b.impact_peak as f64)).collect();
+            let fit = j.get("fit").and_then(|f| {
+                Some((f.get("intercept_pa")?.as_f64()?, f.get("slope_pa_per_kg_m3")?.as_f64()?))
+            });
+            let svg_path = root.join("peak_vs_density.svg");
+            write_file(&svg_path, plot::peak_vs_density(&pts, fit)?.as_bytes())?;
+            let summary_path = root.join("summary.json");
+            let summary = json!({"group": "block", "case_file": shown(&spec.path), "result": j,
+                "outputs": {"peak_vs_density_svg": shown(&svg_path)}});
+            write_file(&summary_path, pretty(&summary).as_bytes())?;
+            println!("\n{}", text.trim_end());
+            println!("  outputs: {}, {}", shown(&svg_path), shown(&summary_path));
+        }
+    }
+    finish(failed)
+}
+
+fn finish(failed: Vec<HarnessError>) -> Result<(), HarnessError> {
+    match failed.len() {
+        0 => Ok(()),
+        1 => Err(failed.into_iter().next().unwrap_or_else(|| HarnessError::runtime("a case failed"))),
+        n => Err(HarnessError::runtime(format!("{n} cases failed (see above)"))),
+    }
+}
+
+fn pretty(v: &serde_json::Value) -> String {
+    let mut s = serde_json::to_string_pretty(v).unwrap_or_else(|_| "{}".into());
+    s.push('\n');
+    s
+}
+
+/// `harness list`: the case files, sorted by name.
+fn list(cases: &Path) -> Result<(), HarnessError> {
+    let rd = std::fs::read_dir(cases)
+        .map_err(|e| HarnessError::input(format!("{}: cannot read the cases directory: {e}", cases.display())))?;
+    let mut files: Vec<PathBuf> =
+        rd.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().map(|x| x == "toml").unwrap_or(false)).collect();
+    files.sort();
+    println!("cases in {}:", shown(cases));
+    for f in &files {
+        match casefile::load(f) {
+            Ok(CaseSpec::Plate(s)) => println!(
+                "  {:<8} plate  {} (run: harness plate <angle>, harness sweep plate; end time {} s)",
+                stem(f),
+                s.file.case.description,
+                s.settings.end_time
+            ),
+            Ok(CaseSpec::Block(s)) => println!(
+                "  {:<8} block  {} (run: harness block <density|all>; densities {:?} kg/m^3; end time {} s)",
+                stem(f),
+                s.file.case.description,
+                s.file.block.densities_kg_m3,
+                s.settings.end_time
+            ),
+            Err(e) => println!("  {:<8} (invalid: {e})", stem(f)),
+        }
+    }
+    let r = cases.join("reference");
+    if r.is_dir() {
+        println!("reference table: {}", shown(&r));
+    }
+    Ok(())
+}

@@ -1,0 +1,178 @@
+//! The command line (clap derive) and the parsers of its values.
+
+use clap::{Parser, Subcommand, ValueEnum};
+use std::num::NonZeroUsize;
+use std::path::PathBuf;
+
+/// Runs the paper's two MPS cases (Lee et al. 2008) and compares them with
+/// the reference table in `cases/reference/`.
+#[derive(Parser, Debug, Clone)]
+#[command(name = "harness", version, about, long_about = None)]
+pub struct Cli {
+    /// Output directory (default: out/<case>/ under the current directory).
+    #[arg(long, global = true, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Simulated end time (s); overrides the case file's output.end_time_s.
+    #[arg(long, global = true, value_name = "SECONDS", value_parser = parse_seconds, allow_hyphen_values = true)]
+    pub end_time: Option<f64>,
+    /// Interval of the VTK snapshots (s); overrides output.output_interval_s.
+    #[arg(long, global = true, value_name = "SECONDS", value_parser = parse_seconds, allow_hyphen_values = true)]
+    pub output_interval: Option<f64>,
+    /// No progress display and no informational lines (results are still printed).
+    #[arg(long, short, global = true)]
+    pub quiet: bool,
+    /// Directory of the case files (default: ./cases if it exists, else the
+    /// repository's cases/).
+    #[arg(long, global = true, value_name = "DIR")]
+    pub cases: Option<PathBuf>,
+    /// Cases run at once by `sweep` and `block all` (default: available cores).
+    #[arg(long, global = true, value_name = "N")]
+    pub jobs: Option<NonZeroUsize>,
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Subcommand, Debug, Clone, PartialEq)]
+pub enum Command {
+    /// Forced entry of the flat plate at an incident angle (paper section 4.2): `2deg`, `2`, `2.5deg`.
+    Plate {
+        /// Incident angle in degrees, 0 to 45 (`2deg`, `2`, `2.5deg`).
+        #[arg(value_parser = parse_angle, allow_hyphen_values = true)]
+        angle: f32,
+    },
+    /// Free drop of the rigid block (paper section 4.1): a density in kg/m^3 or `all`.
+    Block {
+        /// Block density in kg/m^3 (any positive value), or `all` for the
+        /// densities of cases/block.toml (500, 1000, 2000).
+        #[arg(value_parser = parse_density, allow_hyphen_values = true)]
+        density: DensityArg,
+    },
+    /// Runs a case file as it is.
+    Run {
+        /// The case file (TOML).
+        case: PathBuf,
+    },
+    /// Runs a case over a range of parameters in parallel.
+    Sweep {
+        /// The case to sweep.
+        case: SweepCase,
+        /// Angles to run (comma-separated, each `2`, `2deg` or a range `0..10`
+        /// in 1-degree steps); default: sweep.angles_deg of cases/plate.toml.
+        #[arg(long, value_parser = parse_angle_list, allow_hyphen_values = true)]
+        angles: Option<AngleList>,
+    },
+    /// Lists the cases in the cases directory.
+    List,
+}
+
+/// `harness block <density|all>`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum DensityArg {
+    /// One density (kg/m^3).
+    One(f32),
+    /// The case file's densities.
+    All,
+}
+
+/// The cases `sweep` knows.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SweepCase {
+    /// The plate over incident angles.
+    Plate,
+}
+
+/// A list of angles (degrees), in the order given.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AngleList(pub Vec<f32>);
+
+/// Largest incident angle accepted (degrees).
+pub const MAX_ANGLE_DEG: f32 = 45.0;
+
+/// Parses an incident angle: `2deg`, `2`, `2.5deg`, `2.5°`, `2 deg`. It must
+/// be in [0, 45] degrees.
+pub fn parse_angle(s: &str) -> Result<f32, String> {
+    let t = s.trim();
+    let num = t
+        .strip_suffix("degrees")
+        .or_else(|| t.strip_suffix("deg"))
+        .or_else(|| t.strip_suffix('°'))
+        .unwrap_or(t)
+        .trim_end();
+    let v: f32 = num.parse().map_err(|_| format!("`{s}` is not an angle (expected e.g. 2deg, 2 or 2.5deg)"))?;
+    if !v.is_finite() {
+        return Err(format!("`{s}` is not a finite angle"));
+    }
+    if !(0.0..=MAX_ANGLE_DEG).contains(&v) {
+        return Err(format!("angle {v} deg is outside 0 to {MAX_ANGLE_DEG} degrees"));
+    }
+    Ok(v)
+}
+
+/// Parses a comma-separated list of angles and ranges `A..B` (inclusive, in
+/// 1-degree steps).
+pub fn parse_angle_list(s: &str) -> Result<AngleList, String> {
+    let mut out = Vec::new();
+    for item in s.split(',') {
+        let item = item.trim();
+        if item.is_empty() {
+            return Err(format!("empty item in the angle list `{s}`"));
+        }
+        if let Some((a, b)) = item.split_once("..") {
+            let a = parse_angle(a)?;
+            let b = parse_angle(b)?;
+            if b < a {
+                return Err(format!("range `{item}` runs backwards"));
+            }
+            let mut k = 0u32;
+            loop {
+                let v = a + k as f32;
+                if v > b + 1e-4 {
+                    break;
+                }
+                out.push(v);
+                k += 1;
+            }
+        } else {
+            out.push(parse_angle(item)?);
+        }
+    }
+    Ok(AngleList(out))
+}
+
+/// Parses `all` or a positive, finite density in kg/m^3.
+pub fn parse_density(s: &str) -> Result<DensityArg, String> {
+    let t = s.trim();
+    if t.eq_ignore_ascii_case("all") {
+        return Ok(DensityArg::All);
+    }
+    let v: f32 = t.parse().map_err(|_| format!("`{s}` is neither a density in kg/m^3 nor `all`"))?;
+    if !v.is_finite() {
+        return Err(format!("density `{s}` is not finite"));
+    }
+    if !(v > 0.0) {
+        return Err(format!("density {v} kg/m^3 must be > 0"));
+    }
+    Ok(DensityArg::One(v))
+}
+
+/// Parses a positive, finite time in seconds.
+pub fn parse_seconds(s: &str) -> Result<f64, String> {
+    let t = s.trim();
+    let num = t.strip_suffix('s').unwrap_or(t).trim_end();
+    let v: f64 = num.parse().map_err(|_| format!("`{s}` is not a time in seconds"))?;
+    if !v.is_finite() || !(v > 0.0) {
+        return Err(format!("{s} s must be a finite time > 0"));
+    }
+    Ok(v)
+}
+
+/// Formats an angle for case names and tables: `2`, `2.5`.
+pub fn angle_label(deg: f32) -> String {
+    format!("{deg}")
+}
+
+/// Formats a density for case names: `500`, `750.5`.
+pub fn density_label(rho: f32) -> String {
+    format!("{rho}")
+}

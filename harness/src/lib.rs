@@ -1,0 +1,77 @@
+//! # harness
+//!
+//! The desktop harness of `mps-core`: it reads the paper's cases from TOML
+//! files in `cases/`, builds them with the core's builders, runs them (in
+//! parallel across cases, each single-threaded and deterministic) and
+//! compares the results with the reference table in `cases/reference/`.
+//! See `harness --help` and the README's "The harness" section.
+
+pub mod app;
+pub mod casefile;
+pub mod cli;
+pub mod error;
+pub mod output;
+pub mod plot;
+pub mod progress;
+pub mod reference;
+pub mod report;
+pub mod sim;
+pub mod vtk;
+
+pub use error::HarnessError;
+
+/// Parses the process's arguments, runs, and returns the exit code: 0 on
+/// success, 2 for bad input (command line, case file, output directory),
+/// 1 when a run fails. Errors are printed as one line on standard error.
+pub fn main_with_args<I, T>(args: I) -> i32
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    use clap::error::ErrorKind;
+    use clap::Parser;
+    let cli = match cli::Cli::try_parse_from(args) {
+        Ok(c) => c,
+        Err(e) => {
+            return match e.kind() {
+                ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
+                    let _ = e.print();
+                    0
+                }
+                ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+                    let _ = e.print();
+                    2
+                }
+                _ => {
+                    eprintln!("harness: error: {} (see `harness --help`)", clap_one_line(&e));
+                    2
+                }
+            };
+        }
+    };
+    match app::run(&cli) {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("harness: error: {e}");
+            e.exit_code()
+        }
+    }
+}
+
+/// The first line of a clap error, without its `error: ` prefix.
+fn clap_one_line(e: &clap::Error) -> String {
+    let s = e.render().to_string();
+    let parts: Vec<&str> = s
+        .lines()
+        .map(str::trim)
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+        .filter(|l| !l.is_empty())
+        .collect();
+    let joined = parts.join("; ");
+    let joined = joined.strip_prefix("error: ").unwrap_or(&joined).to_string();
+    if joined.is_empty() {
+        "invalid command line".to_string()
+    } else {
+        joined
+    }
+}

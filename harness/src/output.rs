@@ -1,0 +1,62 @@
+//! Output files: every file is written to a temporary name in its directory
+//! and renamed into place, so an interrupted run never leaves a
+//! half-written file under a final name.
+
+use crate::error::HarnessError;
+use std::fs;
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+
+/// The temporary name of `path`: `.NAME.tmp` beside it.
+pub fn temp_name(path: &Path) -> PathBuf {
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    path.with_file_name(format!(".{name}.tmp"))
+}
+
+/// Writes `bytes` to `path` through a temporary file and a rename.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
+    let tmp = temp_name(path);
+    let res = (|| {
+        let mut f = fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.flush()?;
+        drop(f);
+        fs::rename(&tmp, path)
+    })();
+    if res.is_err() {
+        let _ = fs::remove_file(&tmp);
+    }
+    res
+}
+
+/// [`write_atomic`] with the error as a run-time [`HarnessError`].
+pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), HarnessError> {
+    write_atomic(path, bytes).map_err(|e| HarnessError::runtime(format!("{}: cannot write: {e}", path.display())))
+}
+
+/// Creates `dir` (and its parents) and checks that a file can be written
+/// in it (a probe file is written and removed). Errors are bad input.
+pub fn prepare_dir(dir: &Path, what: &str) -> Result<(), HarnessError> {
+    fs::create_dir_all(dir)
+        .map_err(|e| HarnessError::input(format!("{what} {}: cannot create the directory: {e}", dir.display())))?;
+    let probe = dir.join(".harness-write-probe.tmp");
+    fs::write(&probe, b"probe")
+        .map_err(|e| HarnessError::input(format!("{what} {}: cannot write into the directory: {e}", dir.display())))?;
+    let _ = fs::remove_file(&probe);
+    Ok(())
+}
+
+/// Formats an f32 in its shortest round-trip form (deterministic).
+pub fn f(v: f32) -> String {
+    format!("{v}")
+}
+
+/// A path relative to the current directory when it is below it.
+pub fn display_path(p: &Path) -> String {
+    if let Ok(cwd) = std::env::current_dir() {
+        if let Ok(r) = p.strip_prefix(&cwd) {
+            return r.display().to_string();
+        }
+    }
+    p.display().to_string()
+}

@@ -1,0 +1,191 @@
+//! SVG plots (plotters' SVG backend; text is written as SVG `<text>`, so no
+//! font files are needed).
+
+use crate::error::HarnessError;
+use plotters::prelude::*;
+
+const SIZE: (u32, u32) = (960, 560);
+
+fn err<E: std::fmt::Debug>(e: E) -> HarnessError {
+    HarnessError::runtime(format!("plotting failed: {e:?}"))
+}
+
+fn colour(k: usize) -> RGBColor {
+    const C: [RGBColor; 6] = [
+        RGBColor(31, 119, 180),
+        RGBColor(214, 39, 40),
+        RGBColor(44, 160, 44),
+        RGBColor(148, 103, 189),
+        RGBColor(255, 127, 14),
+        RGBColor(23, 190, 207),
+    ];
+    C[k % C.len()]
+}
+
+fn span(lo: f64, hi: f64) -> (f64, f64) {
+    if !(lo.is_finite() && hi.is_finite()) {
+        return (0.0, 1.0);
+    }
+    if hi > lo {
+        let pad = 0.05 * (hi - lo);
+        (lo - pad, hi + pad)
+    } else {
+        (lo - 1.0, lo + 1.0)
+    }
+}
+
+/// Pressure history of each gauge: `series` of (label, values at `times`).
+pub fn pressure_history(title: &str, times: &[f64], series: &[(String, Vec<f64>)]) -> Result<String, HarnessError> {
+    let mut buf = String::new();
+    {
+        let root = SVGBackend::with_string(&mut buf, SIZE).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let t1 = times.last().copied().unwrap_or(1.0).max(1e-9);
+        let pmax = series.iter().flat_map(|(_, v)| v.iter().copied()).filter(|v| v.is_finite()).fold(0.0f64, f64::max);
+        let pmin = series.iter().flat_map(|(_, v)| v.iter().copied()).filter(|v| v.is_finite()).fold(0.0f64, f64::min);
+        let (y0, y1) = span(pmin, if pmax > pmin { pmax } else { pmin + 1.0 });
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 22))
+            .margin(16)
+            .x_label_area_size(44)
+            .y_label_area_size(72)
+            .build_cartesian_2d(0.0..t1, y0..y1)
+            .map_err(err)?;
+        chart.configure_mesh().x_desc("time (s)").y_desc("pressure (Pa)").draw().map_err(err)?;
+        for (k, (label, v)) in series.iter().enumerate() {
+            let c = colour(k);
+            chart
+                .draw_series(LineSeries::new(times.iter().copied().zip(v.iter().copied()), c.stroke_width(1)))
+                .map_err(err)?
+                .label(label.clone())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(err)?;
+        root.present().map_err(err)?;
+    }
+    Ok(buf)
+}
+
+/// Cp against the incident angle: the MPS points (overall and per gauge)
+/// and Wagner's curve, on a logarithmic Cp axis.
+pub fn cp_vs_angle(
+    overall: &[(f64, f64)],
+    per_gauge: &[(String, Vec<(f64, f64)>)],
+    wagner: impl Fn(f64) -> f64,
+) -> Result<String, HarnessError> {
+    let mut buf = String::new();
+    {
+        let root = SVGBackend::with_string(&mut buf, SIZE).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let amax = overall.iter().map(|p| p.0).fold(1.0f64, f64::max).max(10.0);
+        let all = overall.iter().chain(per_gauge.iter().flat_map(|(_, v)| v.iter())).map(|p| p.1);
+        let lo = all.clone().filter(|v| v.is_finite() && *v > 0.0).fold(f64::INFINITY, f64::min).min(10.0);
+        let hi = all.filter(|v| v.is_finite()).fold(0.0f64, f64::max).max(wagner(1.0).min(1e5));
+        let y0 = if lo.is_finite() { 10f64.powf(lo.log10().floor()) } else { 1.0 };
+        let y1 = 10f64.powf(hi.log10().ceil());
+        let mut chart = ChartBuilder::on(&root)
+            .caption("Cp against incident angle: MPS and Wagner (1932)", ("sans-serif", 22))
+            .margin(16)
+            .x_label_area_size(44)
+            .y_label_area_size(72)
+            .build_cartesian_2d(-0.25..amax + 0.25, (y0..y1).log_scale())
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("incident angle alpha (deg)")
+            .y_desc("Cp = P_max / (0.5 rho U^2)")
+            .draw()
+            .map_err(err)?;
+        // Wagner: infinite at 0, drawn from the first angle where it fits.
+        let mut curve = Vec::new();
+        let steps = 400;
+        for k in 1..=steps {
+            let a = amax * k as f64 / steps as f64;
+            let c = wagner(a);
+            if c.is_finite() && c <= y1 {
+                curve.push((a, c));
+            }
+        }
+        let black = RGBColor(60, 60, 60);
+        chart
+            .draw_series(LineSeries::new(curve, black.stroke_width(2)))
+            .map_err(err)?
+            .label("Wagner (1932): 1 + pi^2/(4 tan^2 alpha)")
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], black.stroke_width(2)));
+        for (k, (label, pts)) in per_gauge.iter().enumerate() {
+            let c = colour(k + 1);
+            let pts: Vec<(f64, f64)> = pts.iter().copied().filter(|p| p.1 > 0.0 && p.1.is_finite()).collect();
+            chart
+                .draw_series(pts.iter().map(|&p| Circle::new(p, 3, c.filled())))
+                .map_err(err)?
+                .label(label.clone())
+                .legend(move |(x, y)| Circle::new((x + 10, y), 3, c.filled()));
+        }
+        let c = colour(0);
+        let pts: Vec<(f64, f64)> = overall.iter().copied().filter(|p| p.1 > 0.0 && p.1.is_finite()).collect();
+        chart.draw_series(LineSeries::new(pts.clone(), c.stroke_width(2))).map_err(err)?;
+        chart
+            .draw_series(pts.iter().map(|&p| Circle::new(p, 5, c.filled())))
+            .map_err(err)?
+            .label("MPS, max over the gauges")
+            .legend(move |(x, y)| Circle::new((x + 10, y), 5, c.filled()));
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(err)?;
+        root.present().map_err(err)?;
+    }
+    Ok(buf)
+}
+
+/// Impact peak pressure against block density with the least-squares line
+/// `a + b rho`.
+pub fn peak_vs_density(points: &[(f64, f64)], fit: Option<(f64, f64)>) -> Result<String, HarnessError> {
+    let mut buf = String::new();
+    {
+        let root = SVGBackend::with_string(&mut buf, SIZE).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let xmax = points.iter().map(|p| p.0).fold(0.0f64, f64::max) * 1.1 + 1.0;
+        let ymax = points.iter().map(|p| p.1).filter(|v| v.is_finite()).fold(0.0f64, f64::max) * 1.15 + 1.0;
+        let mut chart = ChartBuilder::on(&root)
+            .caption("Impact pressure at the block's bottom centre against density", ("sans-serif", 22))
+            .margin(16)
+            .x_label_area_size(44)
+            .y_label_area_size(72)
+            .build_cartesian_2d(0.0..xmax, 0.0..ymax)
+            .map_err(err)?;
+        chart.configure_mesh().x_desc("block density (kg/m^3)").y_desc("impact peak pressure (Pa)").draw().map_err(err)?;
+        if let Some((a, b)) = fit {
+            let c = colour(1);
+            chart
+                .draw_series(LineSeries::new(vec![(0.0, a), (xmax, a + b * xmax)], c.stroke_width(2)))
+                .map_err(err)?
+                .label(format!("least squares: {a:.0} Pa + {b:.3} Pa/(kg/m^3) x rho"))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+        }
+        let c = colour(0);
+        chart
+            .draw_series(points.iter().map(|&p| Circle::new(p, 5, c.filled())))
+            .map_err(err)?
+            .label("MPS")
+            .legend(move |(x, y)| Circle::new((x + 10, y), 5, c.filled()));
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(err)?;
+        root.present().map_err(err)?;
+    }
+    Ok(buf)
+}

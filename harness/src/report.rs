@@ -1,0 +1,601 @@
+//! End-of-run reports: the printed tables beside the reference rows, the
+//! JSON summaries, the trend check of the sweep and the density fit of the
+//! block drops.
+
+use crate::reference::{wagner_cp, Reference};
+use crate::sim::{shown, BlockOutcome, FinalState, Outcome, PlateOutcome, Specific};
+use mps_core::Config;
+use serde_json::{json, Value};
+use std::fmt::Write as _;
+
+/// A JSON number, or the string `"inf"`/`"-inf"`/`"nan"` for what JSON cannot hold.
+pub fn num(v: f64) -> Value {
+    if v.is_finite() {
+        json!(v)
+    } else if v.is_nan() {
+        json!("nan")
+    } else if v > 0.0 {
+        json!("inf")
+    } else {
+        json!("-inf")
+    }
+}
+
+/// The dynamic pressure `0.5 rho U^2` of a plate case (Pa).
+pub fn dynamic_pressure(p: &PlateOutcome) -> f64 {
+    0.5 * p.case.config.rho as f64 * (p.case.velocity as f64).powi(2)
+}
+
+/// `Cp = P_max / (0.5 rho U^2)`.
+pub fn cp(p_max: f32, q: f64) -> f64 {
+    p_max as f64 / q
+}
+
+/// Relative deviation in percent, or `None` when the reference is not a
+/// finite non-zero number.
+pub fn deviation_percent(value: f64, reference: f64) -> Option<f64> {
+    (reference.is_finite() && reference != 0.0).then(|| 100.0 * (value - reference) / reference)
+}
+
+fn dev_text(d: Option<f64>, reference: f64) -> String {
+    match d {
+        Some(d) => format!("{d:+.1}%"),
+        None if reference.is_infinite() => "n/a (ref. infinite)".into(),
+        None => "n/a".into(),
+    }
+}
+
+fn ref_cp_text(v: f64) -> String {
+    if v.is_infinite() {
+        "inf".into()
+    } else {
+        format!("{v:.2}")
+    }
+}
+
+/// The configuration as JSON, keyed like the case files.
+pub fn config_json(c: &Config) -> Value {
+    json!({
+        "l0_m": c.l0, "re_small_l0": c.re_small, "re_lap_l0": c.re_lap, "beta": c.beta,
+        "courant": c.courant, "dt_max_s": c.dt_max, "water_density_kg_m3": c.rho,
+        "gravity_x_m_s2": c.gx, "gravity_y_m_s2": c.gy, "viscosity_m2_s": c.nu,
+        "gradient": format!("{:?}", c.gradient), "clamp_negative_pressure": c.clamp_negative,
+        "linear_solver": format!("{:?}", c.solver), "tolerance": c.tolerance,
+        "max_iterations": c.max_iterations, "require_convergence": c.require_convergence,
+        "ppe_source": format!("{:?}", c.source), "relaxation": c.relaxation,
+        "compressibility_per_pa": c.compressibility,
+        "collision": c.collision.map(|k| json!({"distance_l0": k.distance, "restitution": k.restitution})),
+    })
+}
+
+fn run_json(o: &Outcome) -> Value {
+    json!({
+        "end_time_s": o.end_time, "time_s": o.time, "steps": o.steps, "wall_seconds": o.wall_seconds,
+        "unconverged_ppe_solves": o.unconverged, "max_ppe_iterations": o.max_iterations,
+        "fluid_particles_out_of_domain": o.out_of_domain,
+    })
+}
+
+fn counts_json(o: &Outcome) -> Value {
+    let c = &o.counts;
+    json!({"total": c.total(), "fluid": c.fluid, "rigid": c.rigid, "wall": c.wall, "dummy": c.dummy})
+}
+
+fn outputs_json(o: &Outcome) -> Value {
+    json!({
+        "timeseries_csv": shown(&o.timeseries), "pressure_plot_svg": shown(&o.plot),
+        "vtk_collection_pvd": shown(&o.pvd), "vtk_snapshots": o.snapshots,
+        "summary_json": shown(&o.out_dir.join("summary.json")),
+    })
+}
+
+fn run_line(o: &Outcome) -> String {
+    format!(
+        "  simulated {:.4} s in {} steps ({:.1} s wall); PPE: {} unconverged solve(s), at most {} iterations; {} fluid particle(s) left the domain",
+        o.time, o.steps, o.wall_seconds, o.unconverged, o.max_iterations, o.out_of_domain
+    )
+}
+
+fn outputs_line(o: &Outcome) -> String {
+    format!(
+        "  outputs: {}, {}, {}, {} ({} VTK snapshots in {})",
+        shown(&o.timeseries),
+        shown(&o.out_dir.join("summary.json")),
+        shown(&o.plot),
+        shown(&o.pvd),
+        o.snapshots,
+        shown(&o.out_dir.join("vtk"))
+    )
+}
+
+/// Cp of each gauge and the overall Cp of a plate run.
+pub fn plate_cps(o: &Outcome, p: &PlateOutcome) -> (Vec<f64>, f64, usize) {
+    let q = dynamic_pressure(p);
+    let cps: Vec<f64> = o.gauges.iter().map(|g| cp(g.max, q)).collect();
+    let mut best = 0usize;
+    for (k, g) in o.gauges.iter().enumerate() {
+        if g.max > o.gauges[best].max {
+            best = k;
+        }
+    }
+    (cps.clone(), cps.get(best).copied().unwrap_or(0.0), best)
+}
+
+/// The printed report and the JSON summary of a plate run.
+pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference) -> (String, Value) {
+    let q = dynamic_pressure(p);
+    let angle = p.case.angle_deg as f64;
+    let rc = r.cp_at(angle);
+    let (cps, cp_all, best) = plate_cps(o, p);
+    let mut t = String::new();
+    let _ = writeln!(
+        t,
+        "{}: alpha = {} deg, U = {} m/s, 0.5 rho U^2 = {:.3} Pa",
+        o.name, p.case.angle_deg, p.case.velocity, q
+    );
+    let _ = writeln!(t, "{}", run_line(o));
+    let _ = writeln!(t, "  reference Cp: {} ({}), {}", ref_cp_text(rc.cp), rc.source, rc.note);
+    let _ = writeln!(
+        t,
+        "  {:<6} {:>12} {:>12} {:>11} {:>9} {:>10} {:>19}",
+        "gauge", "x_plate (m)", "P_max (Pa)", "t_peak (s)", "Cp", "ref. Cp", "deviation"
+    );
+    let mut gj = Vec::new();
+    for (k, g) in o.gauges.iter().enumerate() {
+        let d = deviation_percent(cps[k], rc.cp);
+        let _ = writeln!(
+            t,
+            "  {:<6} {:>12.4} {:>12.1} {:>11.5} {:>9.3} {:>10} {:>19}",
+            k,
+            g.local_x,
+            g.max,
+            g.t_max,
+            cps[k],
+            ref_cp_text(rc.cp),
+            dev_text(d, rc.cp)
+        );
+        gj.push(json!({
+            "index": k, "local_x_m": g.local_x, "local_y_m": g.local_y, "p_max_pa": g.max,
+            "t_max_s": g.t_max, "step_max": g.step_max, "cp": cps[k],
+            "reference_cp": num(rc.cp), "deviation_percent": d.map(|v| json!(v)).unwrap_or(Value::Null),
+        }));
+    }
+    let g = o.gauges.get(best);
+    let d_all = deviation_percent(cp_all, rc.cp);
+    let _ = writeln!(
+        t,
+        "  {:<6} {:>12} {:>12.1} {:>11.5} {:>9.3} {:>10} {:>19}",
+        "all",
+        format!("(gauge {best})"),
+        g.map(|g| g.max).unwrap_or(0.0),
+        g.map(|g| g.t_max).unwrap_or(0.0),
+        cp_all,
+        ref_cp_text(rc.cp),
+        dev_text(d_all, rc.cp)
+    );
+    let t2 = r.table2_at(angle);
+    let mut peak_json = Value::Null;
+    match &p.peak {
+        Some(pk) => {
+            let _ = writeln!(
+                t,
+                "  fluid particle nearest the bottom centre at the overall peak: t = {:.5} s (step {}), particle {} at {:.2} mm from ({:.4}, {:.4}) m",
+                pk.time,
+                pk.step,
+                pk.particle,
+                pk.distance * 1000.0,
+                pk.centre.0,
+                pk.centre.1
+            );
+            let _ = writeln!(t, "  {:<11} {:>10} {:>10}", "", "u (m/s)", "v (m/s)");
+            let _ = writeln!(t, "  {:<11} {:>10.4} {:>10.4}", "MPS", pk.u, pk.v);
+            let mut rj = Value::Null;
+            match t2 {
+                Some(row) => {
+                    let _ = writeln!(t, "  {:<11} {:>10.4} {:>10.4}   {}, {} deg", "reference", row.u, row.v, row.source, row.angle_deg);
+                    let (du, dv) = (pk.u as f64 - row.u, pk.v as f64 - row.v);
+                    let _ = writeln!(t, "  {:<11} {:>+10.4} {:>+10.4}   (MPS - reference, m/s)", "deviation", du, dv);
+                    rj = json!({"u_m_s": row.u, "v_m_s": row.v, "source": row.source, "deviation_u_m_s": du, "deviation_v_m_s": dv});
+                }
+                None => {
+                    let _ = writeln!(t, "  {:<11} {:>10} {:>10}   (Table 2 gives only 0, 2 and 8 deg)", "reference", "-", "-");
+                }
+            }
+            peak_json = json!({
+                "time_s": pk.time, "step": pk.step, "gauge": pk.gauge, "pressure_pa": pk.pressure,
+                "particle": pk.particle, "x_m": pk.x, "y_m": pk.y, "u_m_s": pk.u, "v_m_s": pk.v,
+                "distance_m": pk.distance, "bottom_centre_m": [pk.centre.0, pk.centre.1], "reference": rj,
+            });
+        }
+        None => {
+            let _ = writeln!(t, "  no pressure on the gauges yet: the plate has not reached the water (no peak to report)");
+        }
+    }
+    for po in &r.plot_only {
+        let _ = writeln!(t, "  not compared: {} ({})", po.source, po.note);
+    }
+    let _ = writeln!(t, "{}", outputs_line(o));
+    let summary = json!({
+        "case": o.name, "kind": "plate", "case_file": shown(&o.source),
+        "angle_deg": p.case.angle_deg, "velocity_m_s": p.case.velocity, "gap_m": p.case.gap,
+        "gauges_local_x_m": p.case.gauges, "plate_particles": [p.case.plate_nx, p.case.plate_ny],
+        "fluid_particles": [p.case.fluid_nx, p.case.fluid_ny],
+        "tank": {"inner_width_l0": p.case.tank.inner_width, "side_height_l0": p.case.tank.side_height,
+                 "wall_layers": p.case.tank.wall_layers, "dummy_layers": p.case.tank.dummy_layers},
+        "config": config_json(&p.case.config),
+        "counts": counts_json(o), "run": run_json(o),
+        "dynamic_pressure_pa": q,
+        "reference_cp": {"cp": num(rc.cp), "source": rc.source, "note": rc.note},
+        "gauges": gj,
+        "overall": {"gauge": best, "cp": cp_all, "p_max_pa": g.map(|g| g.max), "t_max_s": g.map(|g| g.t_max),
+                    "deviation_percent": d_all},
+        "peak_particle": peak_json,
+        "final_plate_lowest_y_m": p.final_low_y,
+        "not_compared": r.plot_only.iter().map(|p| json!({"source": p.source, "note": p.note})).collect::<Vec<_>>(),
+        "outputs": outputs_json(o),
+    });
+    (t, summary)
+}
+
+/// The printed report and the JSON summary of a block run.
+pub fn block_report(o: &Outcome, b: &BlockOutcome) -> (String, Value) {
+    let mut t = String::new();
+    let _ = writeln!(t, "{}: block density {} kg/m^3", o.name, b.case.density);
+    let _ = writeln!(t, "{}", run_line(o));
+    let _ = writeln!(
+        t,
+        "  impact peak at the block's bottom centre (gauge 0): {:.1} Pa at t = {:.4} s",
+        b.impact_peak, b.impact_time
+    );
+    let _ = writeln!(
+        t,
+        "    (largest reading from the release until t = {:.4} s, when {})",
+        b.window_end_time,
+        b.window_end.describe()
+    );
+    if let Some(g) = o.gauges.first() {
+        let _ = writeln!(t, "  maximum of gauge 0 over the whole run: {:.1} Pa at t = {:.4} s", g.max, g.t_max);
+    }
+    let _ = writeln!(
+        t,
+        "  final state: {} (bottom row y = {:.4} m, top row y = {:.4} m; still-water level {:.4} m, floor layer y = {:.4} m; lowest bottom during the run {:.4} m)",
+        b.state.as_str(),
+        b.final_bottom,
+        b.final_top,
+        b.still_water,
+        b.floor,
+        b.min_bottom
+    );
+    let _ = writeln!(t, "{}", outputs_line(o));
+    let summary = json!({
+        "case": o.name, "kind": "block", "case_file": shown(&o.source),
+        "density_kg_m3": b.case.density, "gap_m": b.case.gap,
+        "block_particles": [b.case.block_nx, b.case.block_ny],
+        "fluid_particles": [b.case.fluid_nx, b.case.fluid_ny],
+        "tank": {"inner_width_l0": b.case.tank.inner_width, "side_height_l0": b.case.tank.side_height,
+                 "wall_layers": b.case.tank.wall_layers, "dummy_layers": b.case.tank.dummy_layers},
+        "config": config_json(&b.case.config),
+        "counts": counts_json(o), "run": run_json(o),
+        "impact_peak": {
+            "pressure_pa": b.impact_peak, "time_s": b.impact_time,
+            "window_end_time_s": b.window_end_time, "window_end": b.window_end.describe(),
+            "definition": "largest reading of gauge 0 (bottom centre) from the release until the block stops descending or its bottom row comes within analysis.floor_clearance_l0 of the floor",
+            "floor_clearance_l0": b.analysis.floor_clearance_l0,
+        },
+        "run_maximum": o.gauges.first().map(|g| json!({"pressure_pa": g.max, "time_s": g.t_max})),
+        "final": {
+            "state": b.state.as_str(), "bottom_y_m": b.final_bottom, "top_y_m": b.final_top,
+            "centre_m": [b.final_centre.0, b.final_centre.1], "velocity_m_s": [b.final_velocity.0, b.final_velocity.1],
+            "still_water_level_m": b.still_water, "floor_layer_y_m": b.floor, "lowest_bottom_y_m": b.min_bottom,
+            "bottom_contact_l0": b.analysis.bottom_contact_l0,
+        },
+        "outputs": outputs_json(o),
+    });
+    (t, summary)
+}
+
+/// Least-squares line `y = a + b x` and its `R^2`. `None` with fewer than
+/// two distinct x.
+pub fn linear_fit(xs: &[f64], ys: &[f64]) -> Option<(f64, f64, f64)> {
+    let n = xs.len().min(ys.len());
+    if n < 2 {
+        return None;
+    }
+    let mx = xs[..n].iter().sum::<f64>() / n as f64;
+    let my = ys[..n].iter().sum::<f64>() / n as f64;
+    let sxx: f64 = xs[..n].iter().map(|x| (x - mx).powi(2)).sum();
+    if !(sxx > 0.0) {
+        return None;
+    }
+    let sxy: f64 = xs[..n].iter().zip(&ys[..n]).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let b = sxy / sxx;
+    let a = my - b * mx;
+    let ss_tot: f64 = ys[..n].iter().map(|y| (y - my).powi(2)).sum();
+    let ss_res: f64 = xs[..n].iter().zip(&ys[..n]).map(|(x, y)| (y - a - b * x).powi(2)).sum();
+    let r2 = if ss_tot > 0.0 { 1.0 - ss_res / ss_tot } else { 1.0 };
+    Some((a, b, r2))
+}
+
+/// What the paper reports for the block densities it ran.
+pub fn paper_state(density: f32) -> Option<FinalState> {
+    match density {
+        d if d == 500.0 => Some(FinalState::Floats),
+        d if d == 1000.0 => Some(FinalState::Hangs),
+        d if d == 2000.0 => Some(FinalState::HitsBottom),
+        _ => None,
+    }
+}
+
+/// The table of several block runs, the fit and the JSON.
+pub fn block_all_report(runs: &[(&Outcome, &BlockOutcome)]) -> (String, Value) {
+    let mut t = String::new();
+    let _ = writeln!(t, "block drops: impact peak at the bottom centre against density (paper fig. 8: it grows linearly)");
+    let _ = writeln!(
+        t,
+        "  {:>16} {:>17} {:>11} {:>12} {:>13} {:>10} {:>24}",
+        "density (kg/m^3)", "impact peak (Pa)", "t_peak (s)", "final state", "bottom y (m)", "top y (m)", "paper (section 4.1)"
+    );
+    let mut rows = Vec::new();
+    for (o, b) in runs {
+        let paper = paper_state(b.case.density);
+        let agree = match paper {
+            Some(s) if s == b.state => format!("{} (agrees)", s.as_str()),
+            Some(s) => format!("{} (DIFFERS)", s.as_str()),
+            None => "-".into(),
+        };
+        let _ = writeln!(
+            t,
+            "  {:>16} {:>17.1} {:>11.4} {:>12} {:>13.4} {:>10.4} {:>24}",
+            b.case.density,
+            b.impact_peak,
+            b.impact_time,
+            b.state.as_str(),
+            b.final_bottom,
+            b.final_top,
+            agree
+        );
+        rows.push(json!({
+            "case": o.name, "density_kg_m3": b.case.density, "impact_peak_pa": b.impact_peak,
+            "impact_time_s": b.impact_time, "final_state": b.state.as_str(),
+            "paper_final_state": paper.map(|s| s.as_str()), "final_bottom_y_m": b.final_bottom,
+            "final_top_y_m": b.final_top, "wall_seconds": o.wall_seconds,
+        }));
+    }
+    let xs: Vec<f64> = runs.iter().map(|(_, b)| b.case.density as f64).collect();
+    let ys: Vec<f64> = runs.iter().map(|(_, b)| b.impact_peak as f64).collect();
+    let fit = linear_fit(&xs, &ys);
+    let fit_json = match fit {
+        Some((a, b, r2)) => {
+            let _ = writeln!(
+                t,
+                "  least-squares fit: P_peak = {a:.1} Pa + {b:.4} Pa/(kg/m^3) x density, R^2 = {r2:.4} ({} points)",
+                xs.len()
+            );
+            json!({"intercept_pa": a, "slope_pa_per_kg_m3": b, "r_squared": r2, "points": xs.len()})
+        }
+        None => {
+            let _ = writeln!(t, "  least-squares fit: needs at least two different densities");
+            Value::Null
+        }
+    };
+    let st = still_water_line(runs);
+    let _ = write!(t, "{st}");
+    (t, json!({"runs": rows, "fit": fit_json}))
+}
+
+fn still_water_line(runs: &[(&Outcome, &BlockOutcome)]) -> String {
+    match runs.first() {
+        Some((_, b)) => format!(
+            "  final states from the final body position: still-water level {:.4} m, floor layer {:.4} m, \"hits bottom\" within {} l0 of the floor\n",
+            b.still_water, b.floor, b.analysis.bottom_contact_l0
+        ),
+        None => String::new(),
+    }
+}
+
+/// Result of the sweep's trend check.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trend {
+    /// The angle the monotone fall is checked from (the larger of Cp(1), Cp(2)).
+    pub from_angle: Option<f64>,
+    /// Pairs of consecutive angles (from that one up) where Cp does not fall.
+    pub rises: Vec<(f64, f64, f64, f64)>,
+    /// Pairs checked.
+    pub pairs: usize,
+    /// Least-squares slope of Cp over the angles from `from_angle` (per degree).
+    pub slope: Option<f64>,
+    /// Cp(0) < Cp(1), if both were run.
+    pub zero_below_one: Option<bool>,
+    /// Cp(0) < Cp(2), if both were run.
+    pub zero_below_two: Option<bool>,
+}
+
+fn at(points: &[(f64, f64)], a: f64) -> Option<f64> {
+    points.iter().find(|p| (p.0 - a).abs() < 1e-4).map(|p| p.1)
+}
+
+/// Checks the paper's fig. 11 trend on `(angle, Cp)` points: Cp falls with
+/// the angle from 1-2 degrees up, and Cp(0) is below Cp(1) and Cp(2).
+pub fn trend(points: &[(f64, f64)]) -> Trend {
+    let mut pts: Vec<(f64, f64)> = points.to_vec();
+    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let c0 = at(&pts, 0.0);
+    let c1 = at(&pts, 1.0);
+    let c2 = at(&pts, 2.0);
+    let from_angle = match (c1, c2) {
+        (Some(a), Some(b)) => Some(if a >= b { 1.0 } else { 2.0 }),
+        (Some(_), None) => Some(1.0),
+        (None, Some(_)) => Some(2.0),
+        (None, None) => pts.iter().map(|p| p.0).find(|a| *a >= 1.0),
+    };
+    let tail: Vec<(f64, f64)> = match from_angle {
+        Some(f) => pts.iter().copied().filter(|p| p.0 >= f - 1e-4).collect(),
+        None => Vec::new(),
+    };
+    let rises: Vec<(f64, f64, f64, f64)> =
+        tail.windows(2).filter(|w| !(w[1].1 < w[0].1)).map(|w| (w[0].0, w[1].0, w[0].1, w[1].1)).collect();
+    let xs: Vec<f64> = tail.iter().map(|p| p.0).collect();
+    let ys: Vec<f64> = tail.iter().map(|p| p.1).collect();
+    Trend {
+        from_angle,
+        pairs: tail.len().saturating_sub(1),
+        rises,
+        slope: linear_fit(&xs, &ys).map(|f| f.1),
+        zero_below_one: c0.zip(c1).map(|(a, b)| a < b),
+        zero_below_two: c0.zip(c2).map(|(a, b)| a < b),
+    }
+}
+
+/// The sweep's table, trend check and JSON.
+pub fn sweep_report(runs: &[(&Outcome, &PlateOutcome)], r: &Reference) -> (String, Value) {
+    let mut t = String::new();
+    let q = runs.first().map(|(_, p)| dynamic_pressure(p)).unwrap_or(0.0);
+    let _ = writeln!(t, "plate sweep: Cp = P_max / (0.5 rho U^2) against incident angle (0.5 rho U^2 = {q:.3} Pa)");
+    let ng = runs.first().map(|(o, _)| o.gauges.len()).unwrap_or(0);
+    let mut head = format!("  {:>11}", "alpha (deg)");
+    for g in 0..ng {
+        head.push_str(&format!(" {:>9}", format!("Cp g{g}")));
+    }
+    head.push_str(&format!(
+        " {:>9} {:>10} {:>10} {:>11} {:>9} {:>9} {:>18}",
+        "Cp (max)", "t_peak (s)", "Wagner Cp", "deviation", "u (m/s)", "v (m/s)", "Table 2 u, v"
+    ));
+    let _ = writeln!(t, "{head}");
+    let mut points = Vec::new();
+    let mut rows = Vec::new();
+    for (o, p) in runs {
+        let (cps, cp_all, best) = plate_cps(o, p);
+        let a = p.case.angle_deg as f64;
+        let rc = r.cp_at(a);
+        let d = deviation_percent(cp_all, rc.cp);
+        let mut line = format!("  {:>11}", p.case.angle_deg);
+        for c in &cps {
+            line.push_str(&format!(" {c:>9.3}"));
+        }
+        let (u, v) = p.peak.map(|k| (format!("{:.4}", k.u), format!("{:.4}", k.v))).unwrap_or(("-".into(), "-".into()));
+        let t2 = r.table2_at(a).map(|row| format!("{:.4}, {:.4}", row.u, row.v)).unwrap_or_else(|| "-".into());
+        line.push_str(&format!(
+            " {:>9.3} {:>10.5} {:>10} {:>11} {:>9} {:>9} {:>18}",
+            cp_all,
+            o.gauges.get(best).map(|g| g.t_max).unwrap_or(0.0),
+            ref_cp_text(rc.cp),
+            dev_text(d, rc.cp),
+            u,
+            v,
+            t2
+        ));
+        let _ = writeln!(t, "{line}");
+        points.push((a, cp_all));
+        rows.push(json!({
+            "angle_deg": p.case.angle_deg, "case": o.name, "cp_gauges": cps, "cp": cp_all, "gauge": best,
+            "t_peak_s": o.gauges.get(best).map(|g| g.t_max), "wagner_cp": num(rc.cp),
+            "deviation_percent": d, "peak_particle_u_m_s": p.peak.map(|k| k.u), "peak_particle_v_m_s": p.peak.map(|k| k.v),
+            "table2": r.table2_at(a).map(|row| json!({"u_m_s": row.u, "v_m_s": row.v, "source": row.source})),
+            "wall_seconds": o.wall_seconds,
+        }));
+    }
+    let tr = trend(&points);
+    let _ = writeln!(t, "  trend check (paper fig. 11: Cp falls as alpha grows from 1-2 degrees; Cp(0) below Cp(1) and Cp(2)):");
+    match tr.from_angle {
+        Some(f) if tr.pairs > 0 => {
+            if tr.rises.is_empty() {
+                let _ = writeln!(
+                    t,
+                    "    Cp falls at every step from {f} deg (the larger of Cp(1), Cp(2)) up: HOLDS ({} pairs)",
+                    tr.pairs
+                );
+            } else {
+                let list: Vec<String> =
+                    tr.rises.iter().map(|(a, b, ca, cb)| format!("{a}->{b} deg: {ca:.3} -> {cb:.3}")).collect();
+                let _ = writeln!(
+                    t,
+                    "    Cp falls at every step from {f} deg up: DOES NOT HOLD at {} of {} steps ({})",
+                    tr.rises.len(),
+                    tr.pairs,
+                    list.join("; ")
+                );
+            }
+            if let Some(s) = tr.slope {
+                let _ = writeln!(
+                    t,
+                    "    least-squares slope of Cp from {f} deg up: {s:+.4} per degree ({})",
+                    if s < 0.0 { "falls on the whole" } else { "does not fall on the whole" }
+                );
+            }
+        }
+        _ => {
+            let _ = writeln!(t, "    not enough angles of 1 degree or more to check the fall");
+        }
+    }
+    let yn = |b: Option<bool>| match b {
+        Some(true) => "yes",
+        Some(false) => "NO",
+        None => "not run",
+    };
+    let _ = writeln!(
+        t,
+        "    Cp(0) < Cp(1): {}; Cp(0) < Cp(2): {}",
+        yn(tr.zero_below_one),
+        yn(tr.zero_below_two)
+    );
+    for po in &r.plot_only {
+        let _ = writeln!(t, "  not compared: {} ({})", po.source, po.note);
+    }
+    let j = json!({
+        "dynamic_pressure_pa": q,
+        "rows": rows,
+        "trend": {
+            "from_angle_deg": tr.from_angle, "pairs": tr.pairs, "holds": tr.pairs > 0 && tr.rises.is_empty(),
+            "rises": tr.rises.iter().map(|(a, b, ca, cb)| json!({"from_deg": a, "to_deg": b, "cp_from": ca, "cp_to": cb})).collect::<Vec<_>>(),
+            "slope_per_deg": tr.slope, "cp0_below_cp1": tr.zero_below_one, "cp0_below_cp2": tr.zero_below_two,
+        },
+    });
+    (t, j)
+}
+
+/// `(angle, Cp)` points of the sweep's CSV and plot.
+pub fn sweep_csv(runs: &[(&Outcome, &PlateOutcome)], r: &Reference) -> String {
+    let ng = runs.first().map(|(o, _)| o.gauges.len()).unwrap_or(0);
+    let mut o = String::from("angle_deg");
+    for g in 0..ng {
+        let _ = write!(o, ",cp_gauge{g}");
+    }
+    o.push_str(",cp_max,t_peak_s,peak_u_m_s,peak_v_m_s,wagner_cp\n");
+    for (out, p) in runs {
+        let (cps, cp_all, best) = plate_cps(out, p);
+        let _ = write!(o, "{}", p.case.angle_deg);
+        for c in cps {
+            let _ = write!(o, ",{c}");
+        }
+        let (u, v) = p.peak.map(|k| (k.u.to_string(), k.v.to_string())).unwrap_or_default();
+        let w = r.cp_at(p.case.angle_deg as f64).cp;
+        let _ = writeln!(
+            o,
+            ",{cp_all},{},{u},{v},{}",
+            out.gauges.get(best).map(|g| g.t_max).unwrap_or(0.0),
+            if w.is_finite() { w.to_string() } else { "inf".into() }
+        );
+    }
+    o
+}
+
+/// Wagner's Cp, for the sweep plot.
+pub fn wagner(a: f64) -> f64 {
+    wagner_cp(a)
+}
+
+/// The specific part of an outcome as a plate, if it is one.
+pub fn as_plate(o: &Outcome) -> Option<&PlateOutcome> {
+    match &o.specific {
+        Specific::Plate(p) => Some(p),
+        _ => None,
+    }
+}
+
+/// The specific part of an outcome as a block, if it is one.
+pub fn as_block(o: &Outcome) -> Option<&BlockOutcome> {
+    match &o.specific {
+        Specific::Block(b) => Some(b),
+        _ => None,
+    }
+}

@@ -1,0 +1,706 @@
+//! Building and running cases: the solvers live in `Box`es made on threads
+//! with a large stack; each case runs single-threaded (so deterministically)
+//! and several cases run at once on a small pool of such threads.
+
+use crate::casefile::{core_error, BlockAnalysis, RunSettings};
+use crate::error::HarnessError;
+use crate::output::{self, write_file};
+use crate::plot;
+use crate::progress::{self, Slot};
+use crate::vtk;
+use mps_core::cases::{build_block, build_plate, BlockCase, Built, Counts, PlateCase};
+use mps_core::{BlockSolver, Kind, PlateSolver, Solver, StepReport};
+use std::collections::VecDeque;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
+
+/// Stack of the threads that own a solver (the plate solver is ~4.7 MB).
+pub const SOLVER_STACK: usize = 256 << 20;
+
+/// A built solver, ready to run.
+pub enum Prepared {
+    /// The plate entry.
+    Plate {
+        /// The solver, built.
+        solver: Box<PlateSolver>,
+        /// Its case.
+        case: PlateCase,
+    },
+    /// The block drop.
+    Block {
+        /// The solver, built.
+        solver: Box<BlockSolver>,
+        /// Its case.
+        case: BlockCase,
+        /// Analysis thresholds.
+        analysis: BlockAnalysis,
+    },
+}
+
+/// One case to run.
+pub struct Job {
+    /// Name (`plate_2deg`, `block_500`), also the default output folder.
+    pub name: String,
+    /// The case file.
+    pub source: PathBuf,
+    /// End time and snapshot interval.
+    pub settings: RunSettings,
+    /// Output folder.
+    pub out_dir: PathBuf,
+    /// The builder's result.
+    pub built: Built,
+    /// The solver.
+    pub prepared: Prepared,
+}
+
+/// Runs `f` on a thread with [`SOLVER_STACK`] and returns its result.
+pub fn on_big_stack<T: Send + 'static>(name: &str, f: impl FnOnce() -> T + Send + 'static) -> Result<T, HarnessError> {
+    std::thread::Builder::new()
+        .name(name.to_string())
+        .stack_size(SOLVER_STACK)
+        .spawn(f)
+        .map_err(|e| HarnessError::runtime(format!("cannot start a solver thread: {e}")))?
+        .join()
+        .map_err(|_| HarnessError::runtime(format!("{name}: the solver thread panicked")))
+}
+
+/// Builds a plate case (on a large-stack thread). Errors name the file's keys.
+pub fn prepare_plate(
+    name: String,
+    source: &Path,
+    text: &str,
+    case: PlateCase,
+    settings: RunSettings,
+    out_dir: PathBuf,
+) -> Result<Job, HarnessError> {
+    let res = on_big_stack(&name, move || {
+        let mut s: Box<PlateSolver> = Box::new(PlateSolver::new());
+        build_plate(&mut s, &case).map(|b| (s, b))
+    })?;
+    let (solver, built) = res.map_err(|e| core_error(source, text, "plate", &e, None))?;
+    Ok(Job { name, source: source.to_path_buf(), settings, out_dir, built, prepared: Prepared::Plate { solver, case } })
+}
+
+/// Builds a block case (on a large-stack thread).
+pub fn prepare_block(
+    name: String,
+    source: &Path,
+    text: &str,
+    case: BlockCase,
+    analysis: BlockAnalysis,
+    settings: RunSettings,
+    out_dir: PathBuf,
+) -> Result<Job, HarnessError> {
+    let res = on_big_stack(&name, move || {
+        let mut s: Box<BlockSolver> = Box::new(BlockSolver::new());
+        build_block(&mut s, &case).map(|b| (s, b))
+    })?;
+    let (solver, built) = res.map_err(|e| core_error(source, text, "block", &e, None))?;
+    Ok(Job {
+        name,
+        source: source.to_path_buf(),
+        settings,
+        out_dir,
+        built,
+        prepared: Prepared::Block { solver, case, analysis },
+    })
+}
+
+/// Reading of one gauge at the end of a run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GaugeStat {
+    /// Position in the body frame, x (m).
+    pub local_x: f32,
+    /// Position in the body frame, y (m).
+    pub local_y: f32,
+    /// Running maximum (Pa).
+    pub max: f32,
+    /// Time of the maximum (s).
+    pub t_max: f32,
+    /// Step of the maximum.
+    pub step_max: u32,
+}
+
+/// The fluid particle nearest the plate's bottom centre, captured when the
+/// overall gauge maximum last rose.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeakCapture {
+    /// Time (s).
+    pub time: f32,
+    /// Step.
+    pub step: u32,
+    /// The gauge whose reading set the maximum.
+    pub gauge: usize,
+    /// The maximum (Pa).
+    pub pressure: f32,
+    /// Index of the fluid particle.
+    pub particle: usize,
+    /// Its position (m).
+    pub x: f32,
+    /// Its position (m).
+    pub y: f32,
+    /// Its velocity (m/s).
+    pub u: f32,
+    /// Its velocity (m/s).
+    pub v: f32,
+    /// Its distance from the bottom centre (m).
+    pub distance: f32,
+    /// The bottom centre (m).
+    pub centre: (f32, f32),
+}
+
+/// Plate results.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlateOutcome {
+    /// The case run.
+    pub case: PlateCase,
+    /// The particle at the peak (None if no pressure ever rose above 0).
+    pub peak: Option<PeakCapture>,
+    /// Lowest point of the plate at the end, y (m).
+    pub final_low_y: f32,
+}
+
+/// Why the block's impact window closed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WindowEnd {
+    /// The block stopped descending.
+    StoppedDescending,
+    /// The block came near the floor.
+    NearFloor,
+    /// The run ended first.
+    EndOfRun,
+}
+
+impl WindowEnd {
+    /// Words for reports.
+    pub fn describe(&self) -> &'static str {
+        match self {
+            WindowEnd::StoppedDescending => "the block stopped descending",
+            WindowEnd::NearFloor => "the block's bottom came within floor_clearance_l0 of the floor",
+            WindowEnd::EndOfRun => "the run ended",
+        }
+    }
+}
+
+/// Final state of the block.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FinalState {
+    /// Top above the still-water level.
+    Floats,
+    /// Submerged, clear of the floor.
+    Hangs,
+    /// Bottom at the floor.
+    HitsBottom,
+}
+
+impl FinalState {
+    /// Words for reports.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            FinalState::Floats => "floats",
+            FinalState::Hangs => "hangs",
+            FinalState::HitsBottom => "hits bottom",
+        }
+    }
+}
+
+/// Block results.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BlockOutcome {
+    /// The case run.
+    pub case: BlockCase,
+    /// Analysis thresholds.
+    pub analysis: BlockAnalysis,
+    /// Impact peak of gauge 0 in the entry window (Pa).
+    pub impact_peak: f32,
+    /// Its time (s).
+    pub impact_time: f32,
+    /// When the window closed (s).
+    pub window_end_time: f32,
+    /// Why.
+    pub window_end: WindowEnd,
+    /// Still-water level (m): top fluid row + l0/2.
+    pub still_water: f32,
+    /// The innermost floor layer, y (m).
+    pub floor: f32,
+    /// Final lowest body particle, y (m).
+    pub final_bottom: f32,
+    /// Final highest body particle, y (m).
+    pub final_top: f32,
+    /// Final centre (m).
+    pub final_centre: (f32, f32),
+    /// Final velocity (m/s).
+    pub final_velocity: (f32, f32),
+    /// Lowest bottom over the run, y (m).
+    pub min_bottom: f32,
+    /// Final state.
+    pub state: FinalState,
+}
+
+/// Case-specific results.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Specific {
+    /// Plate.
+    Plate(PlateOutcome),
+    /// Block.
+    Block(BlockOutcome),
+}
+
+/// What a run produced.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outcome {
+    /// Case name.
+    pub name: String,
+    /// Case file.
+    pub source: PathBuf,
+    /// Output folder.
+    pub out_dir: PathBuf,
+    /// Particle counts.
+    pub counts: Counts,
+    /// Steps taken.
+    pub steps: u32,
+    /// Simulated time reached (s).
+    pub time: f32,
+    /// Requested end time (s).
+    pub end_time: f64,
+    /// Wall time of the time loop (s).
+    pub wall_seconds: f64,
+    /// PPE solves that missed the tolerance.
+    pub unconverged: u32,
+    /// Most PPE iterations of one step.
+    pub max_iterations: u32,
+    /// Fluid particles that left the domain.
+    pub out_of_domain: u32,
+    /// Gauges.
+    pub gauges: Vec<GaugeStat>,
+    /// Case-specific results.
+    pub specific: Specific,
+    /// The time-series CSV.
+    pub timeseries: PathBuf,
+    /// The pressure plot.
+    pub plot: PathBuf,
+    /// The .pvd collection.
+    pub pvd: PathBuf,
+    /// Snapshots written.
+    pub snapshots: usize,
+}
+
+/// One row of the time series.
+struct Row {
+    r: StepReport,
+    gauges: Vec<f32>,
+    body: [f32; 6],
+}
+
+fn row_of<const N: usize, const M: usize>(s: &Solver<N, M>, r: StepReport, body: usize) -> Row {
+    let b = s.bodies()[body];
+    Row {
+        r,
+        gauges: s.gauges().iter().map(|g| g.value).collect(),
+        body: [b.cx, b.cy, b.angle, b.vx, b.vy, b.omega],
+    }
+}
+
+fn csv(rows: &[Row], ngauges: usize) -> String {
+    let mut o = String::with_capacity(rows.len() * 160);
+    o.push_str("time_s,dt_s,ppe_iterations,ppe_residual,ppe_converged,u_max_m_s,surface_particles,out_of_domain");
+    for g in 0..ngauges {
+        let _ = write!(o, ",gauge{g}_pa");
+    }
+    o.push_str(",body_x_m,body_y_m,body_angle_rad,body_vx_m_s,body_vy_m_s,body_omega_rad_s\n");
+    for row in rows {
+        let r = &row.r;
+        let _ = write!(
+            o,
+            "{},{},{},{},{},{},{},{}",
+            r.time, r.dt, r.iterations, r.residual, r.converged as u8, r.u_max, r.surface, r.out_of_domain
+        );
+        for g in &row.gauges {
+            let _ = write!(o, ",{g}");
+        }
+        for b in &row.body {
+            let _ = write!(o, ",{b}");
+        }
+        o.push('\n');
+    }
+    o
+}
+
+/// The body's lowest and highest particle, y (m).
+fn body_extent<const N: usize, const M: usize>(s: &Solver<N, M>, body: usize) -> (f32, f32) {
+    let b = s.bodies()[body];
+    let p = s.particles();
+    let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+    for i in b.start..b.start + b.count {
+        lo = lo.min(p.y[i]);
+        hi = hi.max(p.y[i]);
+    }
+    (lo, hi)
+}
+
+/// Plate: records the fluid particle nearest the bottom centre whenever the
+/// overall gauge maximum rises.
+struct PlateTracker {
+    best: f32,
+    peak: Option<PeakCapture>,
+}
+
+impl PlateTracker {
+    fn after_step<const N: usize, const M: usize>(&mut self, s: &Solver<N, M>, built: &Built, plate_ny: u16) {
+        let (mut best, mut which) = (self.best, usize::MAX);
+        for (k, g) in s.gauges().iter().enumerate() {
+            if g.max > best {
+                best = g.max;
+                which = k;
+            }
+        }
+        if which == usize::MAX {
+            return;
+        }
+        self.best = best;
+        let b = s.bodies()[built.body];
+        let l0 = s.config().l0;
+        let hy = (plate_ny as f32 - 1.0) * 0.5 * l0;
+        // Body-frame (0, -hy) in the global frame.
+        let (sa, ca) = (b.angle.sin(), b.angle.cos());
+        let centre = (b.cx + sa * hy, b.cy - ca * hy);
+        let p = s.particles();
+        let mut near: Option<(usize, f32)> = None;
+        for i in 0..s.len() {
+            if p.kind[i] != Kind::Fluid || !s.is_active(i) {
+                continue;
+            }
+            let d2 = (p.x[i] - centre.0).powi(2) + (p.y[i] - centre.1).powi(2);
+            if near.map(|(_, b)| d2 < b).unwrap_or(true) {
+                near = Some((i, d2));
+            }
+        }
+        if let Some((i, d2)) = near {
+            self.peak = Some(PeakCapture {
+                time: s.time(),
+                step: s.steps(),
+                gauge: which,
+                pressure: best,
+                particle: i,
+                x: p.x[i],
+                y: p.y[i],
+                u: p.u[i],
+                v: p.v[i],
+                distance: d2.sqrt(),
+                centre,
+            });
+        }
+    }
+}
+
+/// Block: the impact window and the lowest position.
+struct BlockTracker {
+    analysis: BlockAnalysis,
+    floor: f32,
+    open: bool,
+    descended: bool,
+    peak: f32,
+    peak_time: f32,
+    end_time: f32,
+    end: WindowEnd,
+    min_bottom: f32,
+}
+
+impl BlockTracker {
+    fn after_step<const N: usize, const M: usize>(&mut self, s: &Solver<N, M>, built: &Built) {
+        let (lo, _) = body_extent(s, built.body);
+        self.min_bottom = self.min_bottom.min(lo);
+        if !self.open {
+            return;
+        }
+        let g = s.gauges()[0].value;
+        if g > self.peak {
+            self.peak = g;
+            self.peak_time = s.time();
+        }
+        let b = s.bodies()[built.body];
+        if b.vy < 0.0 {
+            self.descended = true;
+        }
+        let l0 = s.config().l0;
+        let close = if lo - self.floor <= self.analysis.floor_clearance_l0 * l0 {
+            Some(WindowEnd::NearFloor)
+        } else if self.descended && b.vy >= 0.0 {
+            Some(WindowEnd::StoppedDescending)
+        } else {
+            None
+        };
+        if let Some(why) = close {
+            self.open = false;
+            self.end = why;
+            self.end_time = s.time();
+        }
+    }
+}
+
+enum Tracker {
+    Plate(PlateTracker, PlateCase),
+    Block(BlockTracker, BlockCase),
+}
+
+impl Tracker {
+    fn after_step<const N: usize, const M: usize>(&mut self, s: &Solver<N, M>, built: &Built) {
+        match self {
+            Tracker::Plate(t, c) => t.after_step(s, built, c.plate_ny),
+            Tracker::Block(t, _) => t.after_step(s, built),
+        }
+    }
+}
+
+fn snapshot<const N: usize, const M: usize>(
+    s: &Solver<N, M>,
+    out: &Path,
+    k: usize,
+    entries: &mut Vec<(f64, String)>,
+) -> Result<(), HarnessError> {
+    let rel = format!("vtk/particles_{k:05}.vtu");
+    let (text, _) = vtk::vtu(s);
+    write_file(&out.join(&rel), text.as_bytes())?;
+    entries.push((s.time() as f64, rel));
+    // Rewritten after each snapshot, so that it always lists complete files.
+    write_file(&out.join("particles.pvd"), vtk::pvd(entries).as_bytes())
+}
+
+fn simulate<const N: usize, const M: usize>(
+    s: &mut Solver<N, M>,
+    job_name: &str,
+    source: &Path,
+    settings: RunSettings,
+    out: &Path,
+    built: Built,
+    mut tracker: Tracker,
+    slot: &Slot,
+) -> Result<Outcome, HarnessError> {
+    let vtk_dir = out.join("vtk");
+    std::fs::create_dir_all(&vtk_dir)
+        .map_err(|e| HarnessError::runtime(format!("{}: cannot create: {e}", vtk_dir.display())))?;
+    // Snapshots of an earlier run in this folder would mix with this one's.
+    if let Ok(rd) = std::fs::read_dir(&vtk_dir) {
+        let mut stale: Vec<PathBuf> = rd
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| {
+                p.file_name()
+                    .and_then(|n| n.to_str())
+                    .map(|n| n.starts_with("particles_") && n.ends_with(".vtu"))
+                    .unwrap_or(false)
+            })
+            .collect();
+        stale.sort();
+        for p in stale {
+            let _ = std::fs::remove_file(p);
+        }
+    }
+    let ngauges = s.gauges().len();
+    let mut rows = Vec::new();
+    rows.push(row_of(s, StepReport { converged: true, ..StepReport::default() }, built.body));
+    let mut entries = Vec::new();
+    snapshot(s, out, 0, &mut entries)?;
+    let mut next_k = 1usize;
+    let interval = settings.output_interval;
+    let (mut unconverged, mut max_it, mut last_snap_step) = (0u32, 0u32, 0u32);
+    slot.start();
+    let t0 = Instant::now();
+    while (s.time() as f64) < settings.end_time {
+        let r = s
+            .step()
+            .map_err(|e| HarnessError::runtime(format!("{job_name}: the solver failed at t = {} s: {e}", s.time())))?;
+        if !r.converged {
+            unconverged += 1;
+        }
+        max_it = max_it.max(r.iterations);
+        tracker.after_step(s, &built);
+        rows.push(row_of(s, r, built.body));
+        let t = s.time() as f64;
+        if t + 1e-9 >= next_k as f64 * interval {
+            snapshot(s, out, entries.len(), &mut entries)?;
+            last_snap_step = s.steps();
+            next_k = (t / interval + 1e-9).floor() as usize + 1;
+        }
+        slot.update(t, s.steps() as u64);
+    }
+    if last_snap_step != s.steps() {
+        snapshot(s, out, entries.len(), &mut entries)?;
+    }
+    let wall = t0.elapsed().as_secs_f64();
+    slot.finish();
+
+    let timeseries = out.join("gauges.csv");
+    write_file(&timeseries, csv(&rows, ngauges).as_bytes())?;
+    let times: Vec<f64> = rows.iter().map(|r| r.r.time as f64).collect();
+    let gauges: Vec<GaugeStat> = s
+        .gauges()
+        .iter()
+        .map(|g| GaugeStat { local_x: g.local_x, local_y: g.local_y, max: g.max, t_max: g.t_max, step_max: g.step_max })
+        .collect();
+    let series: Vec<(String, Vec<f64>)> = (0..ngauges)
+        .map(|k| {
+            let label = match &tracker {
+                Tracker::Plate(..) => format!("gauge {k} (x = {:+.3} m)", gauges[k].local_x),
+                Tracker::Block(..) => format!("gauge {k} (bottom centre)"),
+            };
+            (label, rows.iter().map(|r| r.gauges[k] as f64).collect())
+        })
+        .collect();
+    let title = match &tracker {
+        Tracker::Plate(_, c) => format!("{job_name}: plate bottom pressure, alpha = {} deg, U = {} m/s", c.angle_deg, c.velocity),
+        Tracker::Block(_, c) => format!("{job_name}: block bottom-centre pressure, {} kg/m^3", c.density),
+    };
+    let plot_path = out.join("pressure.svg");
+    write_file(&plot_path, plot::pressure_history(&title, &times, &series)?.as_bytes())?;
+
+    let last = s.last_report();
+    let specific = match tracker {
+        Tracker::Plate(t, case) => {
+            let (lo, _) = body_extent(s, built.body);
+            Specific::Plate(PlateOutcome { case, peak: t.peak, final_low_y: lo })
+        }
+        Tracker::Block(t, case) => {
+            let l0 = case.config.l0;
+            let still = (case.fluid_ny as f32 - 0.5) * l0;
+            let (lo, hi) = body_extent(s, built.body);
+            let b = s.bodies()[built.body];
+            let state = if lo - t.floor <= t.analysis.bottom_contact_l0 * l0 {
+                FinalState::HitsBottom
+            } else if hi > still {
+                FinalState::Floats
+            } else {
+                FinalState::Hangs
+            };
+            let (end_time, end) = if t.open { (s.time(), WindowEnd::EndOfRun) } else { (t.end_time, t.end) };
+            Specific::Block(BlockOutcome {
+                case,
+                analysis: t.analysis,
+                impact_peak: t.peak,
+                impact_time: t.peak_time,
+                window_end_time: end_time,
+                window_end: end,
+                still_water: still,
+                floor: t.floor,
+                final_bottom: lo,
+                final_top: hi,
+                final_centre: (b.cx, b.cy),
+                final_velocity: (b.vx, b.vy),
+                min_bottom: t.min_bottom,
+                state,
+            })
+        }
+    };
+    Ok(Outcome {
+        name: job_name.to_string(),
+        source: source.to_path_buf(),
+        out_dir: out.to_path_buf(),
+        counts: built.counts,
+        steps: s.steps(),
+        time: s.time(),
+        end_time: settings.end_time,
+        wall_seconds: wall,
+        unconverged,
+        max_iterations: max_it,
+        out_of_domain: last.out_of_domain,
+        gauges,
+        specific,
+        timeseries,
+        plot: plot_path,
+        pvd: out.join("particles.pvd"),
+        snapshots: entries.len(),
+    })
+}
+
+/// Runs one job on the current thread (which must have a large stack).
+pub fn run_job(job: Job, slot: &Slot) -> Result<Outcome, HarnessError> {
+    let Job { name, source, settings, out_dir, built, prepared } = job;
+    match prepared {
+        Prepared::Plate { mut solver, case } => {
+            let t = Tracker::Plate(PlateTracker { best: 0.0, peak: None }, case);
+            simulate(&mut solver, &name, &source, settings, &out_dir, built, t, slot)
+        }
+        Prepared::Block { mut solver, case, analysis } => {
+            let t = Tracker::Block(
+                BlockTracker {
+                    analysis,
+                    floor: -case.config.l0,
+                    open: true,
+                    descended: false,
+                    peak: 0.0,
+                    peak_time: 0.0,
+                    end_time: 0.0,
+                    end: WindowEnd::EndOfRun,
+                    min_bottom: f32::INFINITY,
+                },
+                case,
+            );
+            simulate(&mut solver, &name, &source, settings, &out_dir, built, t, slot)
+        }
+    }
+}
+
+/// Runs `jobs` on up to `threads` large-stack worker threads, showing
+/// progress in `mode`. Results come back in the jobs' order.
+pub fn execute(jobs: Vec<Job>, threads: usize, mode: progress::Mode) -> Vec<Result<Outcome, HarnessError>> {
+    let n = jobs.len();
+    let slots: Vec<Arc<Slot>> = jobs.iter().map(|j| Slot::new(&j.name, j.settings.end_time)).collect();
+    let queue: Arc<Mutex<VecDeque<(usize, Job)>>> = Arc::new(Mutex::new(jobs.into_iter().enumerate().collect()));
+    let results: Arc<Mutex<Vec<Option<Result<Outcome, HarnessError>>>>> = Arc::new(Mutex::new((0..n).map(|_| None).collect()));
+    let workers = threads.clamp(1, n.max(1));
+    let mut handles = Vec::new();
+    for w in 0..workers {
+        let (queue, res_w, slots) = (queue.clone(), results.clone(), slots.clone());
+        let h = std::thread::Builder::new().name(format!("worker-{w}")).stack_size(SOLVER_STACK).spawn(move || loop {
+            let next = queue.lock().ok().and_then(|mut q| q.pop_front());
+            let Some((k, job)) = next else { break };
+            let name = job.name.clone();
+            let slot = slots[k].clone();
+            let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run_job(job, &slot)))
+                .unwrap_or_else(|_| Err(HarnessError::runtime(format!("{name}: the solver thread panicked"))));
+            slot.finish();
+            if let Ok(mut res) = res_w.lock() {
+                res[k] = Some(r);
+            }
+        });
+        match h {
+            Ok(h) => handles.push(h),
+            Err(e) => {
+                if let Ok(mut res) = results.lock() {
+                    for r in res.iter_mut().filter(|r| r.is_none()) {
+                        *r = Some(Err(HarnessError::runtime(format!("cannot start a worker thread: {e}"))));
+                    }
+                }
+            }
+        }
+    }
+    progress::watch(&slots, mode, || handles.iter().all(|h| h.is_finished()));
+    for h in handles {
+        let _ = h.join();
+    }
+    let mut res = results.lock().map(|mut r| std::mem::take(&mut *r)).unwrap_or_default();
+    res.resize_with(n, || None);
+    res.into_iter()
+        .enumerate()
+        .map(|(k, r)| r.unwrap_or_else(|| Err(HarnessError::runtime(format!("case {k} did not run")))))
+        .collect()
+}
+
+/// A one-line description of the particle counts.
+pub fn counts_line(c: &Counts, body: &str) -> String {
+    format!(
+        "{} particles = {} fluid + {} {body} + {} wall/dummy ({} wall + {} dummy)",
+        c.total(),
+        c.fluid,
+        c.rigid,
+        c.wall + c.dummy,
+        c.wall,
+        c.dummy
+    )
+}
+
+/// `path` for reports.
+pub fn shown(p: &Path) -> String {
+    output::display_path(p)
+}
