@@ -1,0 +1,204 @@
+//! Bad input: each case gives a one-line error naming the file, the field
+//! and the reason, exit code 2, and no output files.
+
+mod common;
+
+use common::{copy_cases, harness, stderr, stdout, tree, Scratch};
+use std::path::Path;
+
+/// Runs the binary in a fresh folder and checks the failure contract:
+/// exit code 2, one line on standard error starting with `harness: error:`
+/// and containing every `expect`ed piece, nothing on standard output, and
+/// no file or folder created.
+fn fails(setup: impl FnOnce(&Path), args: &[&str], expect: &[&str]) {
+    let dir = Scratch::new("bad");
+    setup(dir.path());
+    let before = tree(dir.path());
+    let out = harness(dir.path(), args);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: exit code; stderr: {err}");
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 1, "{args:?}: the error must be one line, got: {err:?}");
+    assert!(lines[0].starts_with("harness: error: "), "{args:?}: {err}");
+    for e in expect {
+        assert!(lines[0].contains(e), "{args:?}: `{e}` missing from: {err}");
+    }
+    assert_eq!(stdout(&out), "", "{args:?}: nothing may be printed on stdout");
+    assert_eq!(tree(dir.path()), before, "{args:?}: files were created");
+}
+
+/// Copies the case files into `<dir>/cases` with `edit` applied to `file`.
+fn edited(file: &'static str, edit: impl Fn(&str) -> String) -> impl FnOnce(&Path) {
+    move |dir: &Path| {
+        let cases = dir.join("cases");
+        copy_cases(&cases);
+        let p = cases.join(file);
+        let text = std::fs::read_to_string(&p).unwrap();
+        let new = edit(&text);
+        assert_ne!(new, text, "the edit changed nothing");
+        std::fs::write(&p, new).unwrap();
+    }
+}
+
+fn replace_line(prefix: &'static str, with: &'static str) -> impl Fn(&str) -> String {
+    move |t: &str| {
+        t.lines()
+            .map(|l| if l.starts_with(prefix) { with.to_string() } else { l.to_string() })
+            .collect::<Vec<_>>()
+            .join("\n")
+    }
+}
+
+fn nothing(_: &Path) {}
+
+#[test]
+fn unknown_subcommand() {
+    fails(nothing, &["frobnicate"], &["unrecognized subcommand", "frobnicate"]);
+}
+
+#[test]
+fn unknown_case() {
+    fails(nothing, &["run", "nosuch.toml"], &["nosuch.toml", "cannot read"]);
+    fails(nothing, &["sweep", "block"], &["block", "possible values: plate"]);
+    fails(
+        edited("plate.toml", replace_line("kind = ", "kind = \"boat\"")),
+        &["run", "cases/plate.toml"],
+        &["plate.toml:", "case.kind", "unknown case `boat`"],
+    );
+}
+
+#[test]
+fn malformed_toml() {
+    fails(
+        edited("plate.toml", replace_line("[tank]", "[tank")),
+        &["--cases", "cases", "plate", "2deg"],
+        &["plate.toml:", "malformed TOML"],
+    );
+    fails(
+        edited("block.toml", replace_line("beta = ", "beta = 0.97 0.98")),
+        &["--cases", "cases", "block", "500"],
+        &["block.toml:", "malformed TOML"],
+    );
+}
+
+#[test]
+fn missing_parameter() {
+    fails(
+        edited("plate.toml", replace_line("beta = ", "")),
+        &["--cases", "cases", "plate", "2deg"],
+        &["plate.toml:", "numerics.beta", "missing field"],
+    );
+    fails(
+        edited("block.toml", replace_line("gap_m = ", "")),
+        &["--cases", "cases", "block", "all"],
+        &["block.toml:", "block.gap_m", "missing field"],
+    );
+    fails(
+        edited("plate.toml", replace_line("gauges_m = ", "")),
+        &["--cases", "cases", "plate", "2"],
+        &["plate.toml:", "plate.gauges_m", "missing field"],
+    );
+}
+
+#[test]
+fn wrong_type_or_unknown_key() {
+    fails(
+        edited("plate.toml", replace_line("courant = ", "courant = \"fast\"")),
+        &["--cases", "cases", "plate", "2"],
+        &["plate.toml:", "numerics.courant", "invalid type"],
+    );
+    fails(
+        edited("plate.toml", replace_line("courant = ", "courant = 0.2\ncourrant = 0.3")),
+        &["--cases", "cases", "plate", "2"],
+        &["plate.toml:", "numerics.courrant", "unknown field"],
+    );
+}
+
+#[test]
+fn negative_parameter() {
+    // Checked by the core's Config::validate, named by its TOML key.
+    fails(
+        edited("plate.toml", replace_line("l0_m = ", "l0_m = -0.001")),
+        &["--cases", "cases", "plate", "2deg"],
+        &["plate.toml:", "numerics.l0_m", "must be > 0"],
+    );
+    fails(
+        edited("block.toml", replace_line("dt_max_s = ", "dt_max_s = -1e-3")),
+        &["--cases", "cases", "block", "500"],
+        &["block.toml:", "numerics.dt_max_s", "must be > 0"],
+    );
+    // Checked by the core's builder.
+    fails(
+        edited("plate.toml", replace_line("velocity_m_s = ", "velocity_m_s = -0.786")),
+        &["--cases", "cases", "plate", "2deg"],
+        &["plate.toml:", "plate.velocity_m_s", "must be > 0"],
+    );
+    fails(
+        edited("block.toml", replace_line("gap_m = ", "gap_m = -0.1")),
+        &["--cases", "cases", "block", "1000"],
+        &["block.toml:", "block.gap_m", "must be >= 0"],
+    );
+    fails(
+        edited("block.toml", replace_line("densities_kg_m3 = ", "densities_kg_m3 = [500.0, -1000.0]")),
+        &["--cases", "cases", "block", "all"],
+        &["block.toml:", "block.densities_kg_m3", "must be > 0"],
+    );
+    fails(
+        edited("plate.toml", replace_line("wall_layers = ", "wall_layers = -1")),
+        &["--cases", "cases", "plate", "2"],
+        &["plate.toml:", "tank.wall_layers", "invalid value"],
+    );
+    fails(
+        edited("plate.toml", replace_line("end_time_s = ", "end_time_s = -0.15")),
+        &["--cases", "cases", "plate", "2"],
+        &["plate.toml:", "output.end_time_s", "must be finite and > 0"],
+    );
+    fails(nothing, &["block", "-500"], &["density", "must be > 0"]);
+    fails(nothing, &["plate", "2", "--end-time", "-1"], &["--end-time", "> 0"]);
+}
+
+#[test]
+fn angle_outside_0_to_45_degrees() {
+    fails(nothing, &["plate", "50deg"], &["50deg", "outside 0 to 45 degrees"]);
+    fails(nothing, &["plate", "-2"], &["outside 0 to 45 degrees"]);
+    fails(nothing, &["sweep", "plate", "--angles", "0,46"], &["--angles", "outside 0 to 45 degrees"]);
+    fails(
+        edited("plate.toml", replace_line("angle_deg = ", "angle_deg = 60.0")),
+        &["run", "cases/plate.toml"],
+        &["plate.toml:", "plate.angle_deg", "[0, 45]"],
+    );
+    fails(
+        edited("plate.toml", replace_line("angles_deg = ", "angles_deg = [0, 5, 90]")),
+        &["--cases", "cases", "sweep", "plate"],
+        &["plate.toml:", "sweep.angles_deg", "outside 0 to 45"],
+    );
+}
+
+#[test]
+fn particle_counts_above_the_compiled_capacity() {
+    fails(
+        edited("plate.toml", replace_line("ny = 100 ", "ny = 120")),
+        &["--cases", "cases", "plate", "2"],
+        &["plate.toml:", "fluid.nx*fluid.ny", "13532 particles", "compiled capacity 11532"],
+    );
+    fails(
+        edited("block.toml", replace_line("nx = 10 ", "nx = 20")),
+        &["--cases", "cases", "block", "500"],
+        &["block.toml:", "block.nx*block.ny", "3408 particles", "compiled capacity 3308"],
+    );
+}
+
+#[test]
+fn output_directory_that_cannot_be_written() {
+    // A path below a regular file cannot be created, even by root.
+    fails(
+        |d: &Path| std::fs::write(d.join("a-file"), b"x").unwrap(),
+        &["plate", "2deg", "--end-time", "0.001", "--out", "a-file/out"],
+        &["output directory", "a-file/out", "cannot create"],
+    );
+    fails(
+        |d: &Path| std::fs::write(d.join("a-file"), b"x").unwrap(),
+        &["block", "all", "--end-time", "0.001", "--out", "a-file"],
+        &["output directory", "a-file", "cannot create"],
+    );
+}

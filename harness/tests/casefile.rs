@@ -1,0 +1,112 @@
+//! The TOML case files fill the core's builders exactly as the paper's
+//! layouts (`PlateCase::paper`, `BlockCase::paper`) do.
+
+mod common;
+
+use harness::casefile::{load, CaseSpec};
+use mps_core::cases::{BlockCase, PlateCase};
+
+fn plate() -> harness::casefile::PlateSpec {
+    match load(&common::cases_dir().join("plate.toml")).unwrap() {
+        CaseSpec::Plate(p) => p,
+        other => panic!("plate.toml is not a plate case: {other:?}"),
+    }
+}
+
+fn block() -> harness::casefile::BlockSpec {
+    match load(&common::cases_dir().join("block.toml")).unwrap() {
+        CaseSpec::Block(b) => b,
+        other => panic!("block.toml is not a block case: {other:?}"),
+    }
+}
+
+fn same_config(a: &mps_core::Config, b: &mps_core::Config) {
+    assert_eq!(a.l0, b.l0, "l0");
+    assert_eq!(a.re_small, b.re_small, "re_small");
+    assert_eq!(a.re_lap, b.re_lap, "re_lap");
+    assert_eq!(a.beta, b.beta, "beta");
+    assert_eq!(a.courant, b.courant, "courant");
+    assert_eq!(a.dt_max, b.dt_max, "dt_max");
+    assert_eq!(a.rho, b.rho, "rho");
+    assert_eq!(a.gx, b.gx, "gx");
+    assert_eq!(a.gy, b.gy, "gy");
+    assert_eq!(a.nu, b.nu, "nu");
+    assert_eq!(a.gradient, b.gradient, "gradient");
+    assert_eq!(a.clamp_negative, b.clamp_negative, "clamp_negative");
+    assert_eq!(a.solver, b.solver, "solver");
+    assert_eq!(a.tolerance, b.tolerance, "tolerance");
+    assert_eq!(a.max_iterations, b.max_iterations, "max_iterations");
+    assert_eq!(a.require_convergence, b.require_convergence, "require_convergence");
+    assert_eq!(a.source, b.source, "source");
+    assert_eq!(a.relaxation, b.relaxation, "relaxation");
+    assert_eq!(a.compressibility, b.compressibility, "compressibility");
+    assert_eq!(a.collision, b.collision, "collision");
+    assert_eq!(a.domain, b.domain, "domain");
+    assert_eq!(a, b);
+}
+
+#[test]
+fn plate_toml_equals_the_paper_builder() {
+    let spec = plate();
+    for angle in [0.0f32, 1.0, 2.0, 2.5, 8.0, 10.0] {
+        let a = spec.file.case_at(angle);
+        let b = PlateCase::paper(angle);
+        same_config(&a.config, &b.config);
+        assert_eq!(a.tank, b.tank, "tank");
+        assert_eq!(a.fluid_nx, b.fluid_nx, "fluid_nx");
+        assert_eq!(a.fluid_ny, b.fluid_ny, "fluid_ny");
+        assert_eq!(a.plate_nx, b.plate_nx, "plate_nx");
+        assert_eq!(a.plate_ny, b.plate_ny, "plate_ny");
+        assert_eq!(a.angle_deg, b.angle_deg, "angle_deg");
+        assert_eq!(a.velocity, b.velocity, "velocity");
+        assert_eq!(a.gap, b.gap, "gap");
+        assert_eq!(a.gauges, b.gauges, "gauges");
+        assert_eq!(a.headroom, b.headroom, "headroom");
+        assert_eq!(a, b);
+    }
+    // The file's own angle, end time and sweep.
+    assert_eq!(spec.case, PlateCase::paper(spec.file.plate.angle_deg));
+    assert_eq!(spec.settings.end_time, 0.15);
+    assert!(spec.settings.output_interval > 0.0 && spec.settings.output_interval < 0.15);
+    assert_eq!(spec.file.sweep.angles_deg, (0..=10).map(|a| a as f32).collect::<Vec<_>>());
+}
+
+#[test]
+fn block_toml_equals_the_paper_builder() {
+    let spec = block();
+    assert_eq!(spec.file.block.densities_kg_m3, vec![500.0, 1000.0, 2000.0]);
+    for &d in &[500.0f32, 1000.0, 2000.0, 750.0] {
+        let a = spec.file.case_at(d);
+        let b = BlockCase::paper(d);
+        same_config(&a.config, &b.config);
+        assert_eq!(a.tank, b.tank, "tank");
+        assert_eq!(a.fluid_nx, b.fluid_nx, "fluid_nx");
+        assert_eq!(a.fluid_ny, b.fluid_ny, "fluid_ny");
+        assert_eq!(a.block_nx, b.block_nx, "block_nx");
+        assert_eq!(a.block_ny, b.block_ny, "block_ny");
+        assert_eq!(a.density, b.density, "density");
+        assert_eq!(a.gap, b.gap, "gap");
+        assert_eq!(a.headroom, b.headroom, "headroom");
+        assert_eq!(a, b);
+    }
+    assert_eq!(spec.settings.end_time, 1.5);
+    assert!(spec.analysis.floor_clearance_l0 > spec.analysis.bottom_contact_l0);
+}
+
+#[test]
+fn every_parameter_is_documented_with_a_comment() {
+    // Each `key = value` line of the case files carries a comment (on the
+    // line or just above it), so that no parameter goes unexplained.
+    for f in ["plate.toml", "block.toml"] {
+        let text = std::fs::read_to_string(common::cases_dir().join(f)).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        for (k, l) in lines.iter().enumerate() {
+            let t = l.trim();
+            if t.is_empty() || t.starts_with('#') || t.starts_with('[') {
+                continue;
+            }
+            let commented = t.contains('#') || (k > 0 && lines[k - 1].trim().starts_with('#'));
+            assert!(commented, "{f}:{}: `{t}` has no comment", k + 1);
+        }
+    }
+}

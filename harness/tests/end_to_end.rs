@@ -1,0 +1,185 @@
+//! Short end-to-end runs of the built binary: the particle counts it prints,
+//! the files it writes, and the VTK output checked with Python's XML parser.
+
+mod common;
+
+use common::{harness, stderr, stdout, tree, Scratch};
+use std::path::Path;
+use std::process::Command;
+
+/// Parses the .pvd and every .vtu it lists with Python's xml.etree and
+/// returns, per snapshot, `(time, NumberOfPoints, NumberOfCells, per-array
+/// value counts, all cell types are 1, kinds seen)`; checks inside Python
+/// that every array has the length its point count implies.
+fn check_vtk(pvd: &Path) -> serde_json::Value {
+    let script = r#"
+import json, os, sys
+import xml.etree.ElementTree as ET
+pvd = sys.argv[1]
+root = ET.parse(pvd).getroot()
+assert root.tag == 'VTKFile' and root.get('type') == 'Collection', root.attrib
+out = []
+for ds in root.find('Collection').findall('DataSet'):
+    path = os.path.join(os.path.dirname(pvd), ds.get('file'))
+    vtu = ET.parse(path).getroot()
+    assert vtu.get('type') == 'UnstructuredGrid', vtu.attrib
+    piece = vtu.find('UnstructuredGrid').find('Piece')
+    n = int(piece.get('NumberOfPoints'))
+    nc = int(piece.get('NumberOfCells'))
+    arrays = {}
+    for a in piece.iter('DataArray'):
+        vals = a.text.split()
+        comps = int(a.get('NumberOfComponents', '1'))
+        arrays[a.get('Name')] = len(vals) // comps
+        assert len(vals) % comps == 0, a.get('Name')
+        if a.get('Name') == 'types':
+            assert set(vals) == {'1'}, 'not VTK_VERTEX'
+        if a.get('Name') == 'kind':
+            kinds = sorted(set(int(v) for v in vals))
+        if a.get('Name') == 'offsets':
+            assert [int(v) for v in vals] == list(range(1, nc + 1))
+        [float(v) for v in vals]
+    out.append({'time': float(ds.get('timestep')), 'points': n, 'cells': nc, 'arrays': arrays, 'kinds': kinds})
+print(json.dumps(out))
+"#;
+    let o = Command::new("python3").arg("-c").arg(script).arg(pvd).output().expect("python3 is needed to parse the VTK output");
+    assert!(o.status.success(), "python: {}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
+#[test]
+fn short_plate_run_writes_parseable_outputs() {
+    let dir = Scratch::new("plate");
+    let out = harness(dir.path(), &["plate", "2deg", "--end-time", "0.002", "--output-interval", "0.0005", "--out", "run"]);
+    let (so, se) = (stdout(&out), stderr(&out));
+    assert_eq!(out.status.code(), Some(0), "stdout: {so}\nstderr: {se}");
+    // The counts, printed at the start.
+    assert!(so.contains("11532 particles = 10000 fluid + 300 plate + 1232 wall/dummy"), "{so}");
+    // The report: one row per gauge and the overall one beside Wagner's Cp.
+    for row in ["  0 ", "  1 ", "  2 ", "  all "] {
+        assert!(so.lines().any(|l| l.starts_with(row) && l.contains("2024.36")), "row `{row}` missing: {so}");
+    }
+    assert!(so.contains("not compared: Lee et al. (2008) fig. 11"), "{so}");
+    // Progress goes to stderr as plain lines (not a terminal here).
+    assert!(se.contains("plate_2deg: finished"), "{se}");
+
+    let run = dir.path().join("run");
+    for f in ["gauges.csv", "summary.json", "pressure.svg", "particles.pvd"] {
+        assert!(run.join(f).is_file(), "{f} missing: {:?}", tree(&run));
+    }
+    assert!(!tree(dir.path()).iter().any(|f| f.ends_with(".tmp")), "temporary files left: {:?}", tree(dir.path()));
+
+    // The time series: a header and one row per step plus the initial state.
+    let csv = std::fs::read_to_string(run.join("gauges.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    for col in ["time_s", "dt_s", "ppe_iterations", "ppe_residual", "gauge0_pa", "gauge1_pa", "gauge2_pa", "body_x_m", "body_y_m", "body_vx_m_s", "body_vy_m_s"] {
+        assert!(header.contains(&col), "column {col} missing: {header:?}");
+    }
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(run.join("summary.json")).unwrap()).unwrap();
+    let steps = summary["run"]["steps"].as_u64().unwrap() as usize;
+    assert_eq!(rows.len(), steps + 1);
+    let t = header.iter().position(|c| *c == "time_s").unwrap();
+    let vy = header.iter().position(|c| *c == "body_vy_m_s").unwrap();
+    assert!(rows.windows(2).all(|w| w[1][t] > w[0][t]), "time must increase");
+    assert!(rows.last().unwrap()[t] >= 0.002);
+    assert!((rows.last().unwrap()[vy] + 0.786).abs() < 1e-6, "the plate moves down at U");
+    assert_eq!(summary["counts"]["total"], 11532);
+    assert_eq!(summary["angle_deg"], 2.0);
+
+    let svg = std::fs::read_to_string(run.join("pressure.svg")).unwrap();
+    assert!(svg.contains("<svg") && svg.contains("</svg>") && svg.contains("gauge 0"));
+
+    // VTK: t = 0 and every 0.5 ms up to 2 ms, all particles, every array full.
+    let snaps = check_vtk(&run.join("particles.pvd"));
+    let snaps = snaps.as_array().unwrap();
+    assert!(snaps.len() >= 4 && snaps.len() <= 6, "{snaps:?}");
+    assert_eq!(snaps[0]["time"], 0.0);
+    let vtus = tree(&run.join("vtk")).iter().filter(|f| f.ends_with(".vtu")).count();
+    assert_eq!(vtus, snaps.len(), "every .vtu is in the .pvd");
+    for s in snaps {
+        assert_eq!(s["points"], 11532, "{s}");
+        assert_eq!(s["cells"], 11532, "{s}");
+        for a in ["pressure", "velocity", "kind", "position", "connectivity", "offsets", "types"] {
+            assert_eq!(s["arrays"][a], 11532, "{a} in {s}");
+        }
+        assert_eq!(s["kinds"], serde_json::json!([0, 1, 2, 3]));
+    }
+    let times: Vec<f64> = snaps.iter().map(|s| s["time"].as_f64().unwrap()).collect();
+    assert!(times.windows(2).all(|w| w[1] > w[0]), "{times:?}");
+}
+
+#[test]
+fn block_run_prints_the_counts_and_quiet_prints_no_progress() {
+    let dir = Scratch::new("block");
+    let out = harness(dir.path(), &["block", "500", "--end-time", "0.003", "--quiet"]);
+    let (so, se) = (stdout(&out), stderr(&out));
+    assert_eq!(out.status.code(), Some(0), "stdout: {so}\nstderr: {se}");
+    assert!(so.contains("3308 particles = 2500 fluid + 100 rigid + 708 wall/dummy"), "{so}");
+    assert!(so.contains("impact peak at the block's bottom centre (gauge 0)"), "{so}");
+    assert_eq!(se, "", "--quiet shows no progress");
+    // Default output folder out/<case>.
+    let run = dir.path().join("out").join("block_500");
+    for f in ["gauges.csv", "summary.json", "pressure.svg", "particles.pvd"] {
+        assert!(run.join(f).is_file(), "{f} missing: {:?}", tree(dir.path()));
+    }
+    let snaps = check_vtk(&run.join("particles.pvd"));
+    // The initial state and the final one (the interval is longer than the run).
+    assert_eq!(snaps.as_array().unwrap().len(), 2);
+    assert_eq!(snaps[0]["points"], 3308);
+}
+
+#[test]
+fn block_all_fits_the_peak_against_density() {
+    // Long enough for each block to enter the water (at about 0.14 s).
+    let dir = Scratch::new("block-all");
+    let out = harness(dir.path(), &["block", "all", "--end-time", "0.17", "--output-interval", "1", "--out", "all"]);
+    let (so, se) = (stdout(&out), stderr(&out));
+    assert_eq!(out.status.code(), Some(0), "stdout: {so}\nstderr: {se}");
+    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.path().join("all/summary.json")).unwrap()).unwrap();
+    let runs = summary["result"]["runs"].as_array().unwrap();
+    let dens: Vec<f64> = runs.iter().map(|r| r["density_kg_m3"].as_f64().unwrap()).collect();
+    assert_eq!(dens, vec![500.0, 1000.0, 2000.0]);
+    let peaks: Vec<f64> = runs.iter().map(|r| r["impact_peak_pa"].as_f64().unwrap()).collect();
+    // The paper's fig. 8: the impact pressure grows with the density.
+    assert!(peaks[0] > 0.0 && peaks[0] < peaks[1] && peaks[1] < peaks[2], "{peaks:?}");
+    let r2 = summary["result"]["fit"]["r_squared"].as_f64().unwrap();
+    assert!((0.0..=1.0).contains(&r2));
+    assert!(so.contains("least-squares fit: P_peak ="), "{so}");
+    assert!(so.contains(&format!("R^2 = {r2:.4}")), "{so}");
+    for d in ["block_500", "block_1000", "block_2000"] {
+        assert!(dir.path().join("all").join(d).join("summary.json").is_file(), "{d}");
+    }
+    assert!(dir.path().join("all/peak_vs_density.svg").is_file());
+}
+
+#[test]
+fn sweep_runs_cases_in_parallel_and_prints_the_table() {
+    let dir = Scratch::new("sweep");
+    let out = harness(dir.path(), &["sweep", "plate", "--angles", "0,2", "--end-time", "0.001", "--jobs", "2", "--out", "sw"]);
+    let (so, se) = (stdout(&out), stderr(&out));
+    assert_eq!(out.status.code(), Some(0), "stdout: {so}\nstderr: {se}");
+    assert!(so.contains("plate sweep: Cp = P_max / (0.5 rho U^2) against incident angle"), "{so}");
+    assert!(so.contains("trend check"), "{so}");
+    assert!(so.contains("Cp(0) < Cp(1): not run"), "{so}");
+    let csv = std::fs::read_to_string(dir.path().join("sw/cp_vs_angle.csv")).unwrap();
+    let angles: Vec<&str> = csv.lines().skip(1).map(|l| l.split(',').next().unwrap()).collect();
+    assert_eq!(angles, vec!["0", "2"]);
+    assert!(csv.lines().nth(1).unwrap().ends_with(",inf"), "Wagner's Cp(0) is infinite: {csv}");
+    assert!(std::fs::read_to_string(dir.path().join("sw/cp_vs_angle.svg")).unwrap().contains("Wagner"));
+    for a in ["plate_0deg", "plate_2deg"] {
+        assert!(dir.path().join("sw").join(a).join("particles.pvd").is_file(), "{a}");
+    }
+}
+
+#[test]
+fn list_shows_both_cases() {
+    let dir = Scratch::new("list");
+    let out = harness(dir.path(), &["list"]);
+    let so = stdout(&out);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(so.lines().any(|l| l.trim_start().starts_with("block") && l.contains("section 4.1")), "{so}");
+    assert!(so.lines().any(|l| l.trim_start().starts_with("plate") && l.contains("section 4.2")), "{so}");
+    assert!(tree(dir.path()).is_empty(), "list writes nothing");
+}
