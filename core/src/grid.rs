@@ -1,16 +1,25 @@
 //! Grid-bucket neighbour search.
 //!
-//! Particles are binned into square cells of side `h` (at least the largest
-//! kernel radius) by a stable counting sort into fixed arrays, so that the
-//! neighbours of a particle within `h` are in the 3 x 3 cells around its own.
-//! Cells are visited row by row (bottom-left first) and, inside a cell,
-//! particles in index order: the visiting order is fixed, which keeps every
-//! sum deterministic.
+//! Particles are binned into square cells of side `h` by a stable counting
+//! sort into fixed arrays, so that the neighbours of a particle within
+//! `k h` are in the `(2k + 1)^2` cells around its own (`k` = 1 or 2: the
+//! solver takes `h` at least the small radius and at least half the
+//! Laplacian radius, so the 2.1 `l0` operators scan 3 x 3 cells and the
+//! 4.0 `l0` Laplacian 5 x 5). Cells are visited row by row (bottom-left
+//! first) and, inside a cell, particles in index order: the visiting order is
+//! fixed, which keeps every sum deterministic. Indices are `u16`, so a grid
+//! holds at most 65 535 particles.
 
 use crate::error::Error;
 
 /// Cell index of a particle that is not binned (inactive or out of domain).
-pub const NO_CELL: u32 = u32::MAX;
+pub const NO_CELL: u32 = u16::MAX as u32;
+
+/// Largest particle capacity of a grid (indices are `u16`).
+pub const MAX_PARTICLES: usize = u16::MAX as usize;
+
+/// Largest reach, in cells, of a neighbour query.
+pub const MAX_REACH: u32 = 2;
 
 /// The neighbour grid for up to `N` particles and `N - 1` cells.
 pub struct Grid<const N: usize> {
@@ -25,12 +34,12 @@ pub struct Grid<const N: usize> {
     ncells: usize,
     binned: u32,
     /// Cell of each particle ([`NO_CELL`] if not binned).
-    cell: [u32; N],
+    cell: [u16; N],
     /// Start of each cell's run in `sorted` (cell `c` ends at `start[c + 1]`,
     /// the last at `binned`).
-    start: [u32; N],
+    start: [u16; N],
     /// Particle indices sorted by cell, then by index.
-    sorted: [u32; N],
+    sorted: [u16; N],
 }
 
 impl<const N: usize> Grid<N> {
@@ -60,7 +69,8 @@ impl<const N: usize> Grid<N> {
         }
         let fx = (xmax - xmin) / h;
         let fy = (ymax - ymin) / h;
-        let cap = N.saturating_sub(1);
+        // One slot of `start` per cell, and NO_CELL must stay unused.
+        let cap = N.saturating_sub(1).min(MAX_PARTICLES - 1);
         if !(fx < cap as f32 && fy < cap as f32) {
             return Err(Error::CapacityExceeded { what: "grid cells", capacity: cap });
         }
@@ -117,7 +127,7 @@ impl<const N: usize> Grid<N> {
     /// Bins particles `0..len` whose `include(i)` is true. Calls `out(i)` for
     /// each included particle outside the domain (it is left unbinned).
     pub fn bin(&mut self, x: &[f32], y: &[f32], len: usize, include: impl Fn(usize) -> bool, mut out: impl FnMut(usize)) {
-        let len = len.min(N);
+        let len = len.min(N).min(MAX_PARTICLES);
         let nc = self.ncells;
         for c in self.start[..nc].iter_mut() {
             *c = 0;
@@ -133,25 +143,25 @@ impl<const N: usize> Grid<N> {
                     None => out(i),
                 }
             }
-            self.cell[i] = c;
+            self.cell[i] = c as u16;
         }
         // Inclusive prefix sum: start[c] = end of cell c.
-        let mut acc = 0u32;
+        let mut acc = 0u16;
         for c in self.start[..nc].iter_mut() {
             acc += *c;
             *c = acc;
         }
-        self.binned = acc;
+        self.binned = acc as u32;
         // Fill backwards so that each cell holds ascending indices and
         // start[c] ends as the cell's first slot.
         let mut i = len;
         while i > 0 {
             i -= 1;
-            let c = self.cell[i];
+            let c = self.cell[i] as u32;
             if c != NO_CELL {
                 let s = &mut self.start[c as usize];
                 *s -= 1;
-                self.sorted[*s as usize] = i as u32;
+                self.sorted[*s as usize] = i as u16;
             }
         }
     }
@@ -159,31 +169,43 @@ impl<const N: usize> Grid<N> {
     /// Cell of particle `i` after the last [`Grid::bin`].
     #[inline(always)]
     pub fn cell_of(&self, i: usize) -> u32 {
-        self.cell[i]
+        self.cell[i] as u32
     }
 
-    /// The up to 9 runs of `sorted` (as index ranges) holding the particles of
-    /// the 3 x 3 cells around `cell`, in fixed order. Returns the runs and
-    /// how many are used.
+    /// Reach in cells of a query of `radius` (1 or 2; radii above
+    /// `MAX_REACH` cells are cut to it, so the solver never asks for them).
     #[inline]
-    pub fn runs(&self, cell: u32) -> ([(u32, u32); 9], usize) {
-        let mut out = [(0u32, 0u32); 9];
+    pub fn reach(&self, radius: f32) -> u32 {
+        if radius <= self.h {
+            1
+        } else {
+            MAX_REACH
+        }
+    }
+
+    /// The runs of `sorted` (as index ranges) holding the particles of the
+    /// `(2 reach + 1)^2` cells around `cell`, one run per cell row, in fixed
+    /// order. Returns the runs and how many are used.
+    #[inline]
+    pub fn runs(&self, cell: u32, reach: u32) -> ([(u32, u32); 5], usize) {
+        let mut out = [(0u32, 0u32); 5];
         let mut k = 0;
         if cell == NO_CELL {
             return (out, 0);
         }
+        let reach = reach.clamp(1, MAX_REACH);
         let cx = cell % self.nx;
         let cy = cell / self.nx;
-        let y0 = cy.saturating_sub(1);
-        let y1 = (cy + 1).min(self.ny - 1);
-        let x0 = cx.saturating_sub(1);
-        let x1 = (cx + 1).min(self.nx - 1);
+        let y0 = cy.saturating_sub(reach);
+        let y1 = (cy + reach).min(self.ny - 1);
+        let x0 = cx.saturating_sub(reach);
+        let x1 = (cx + reach).min(self.nx - 1);
         for yy in y0..=y1 {
             // Cells of one row are contiguous in `sorted`: one run per row.
             let c0 = (yy * self.nx + x0) as usize;
             let c1 = (yy * self.nx + x1) as usize;
-            let s = self.start[c0];
-            let e = if c1 + 1 < self.ncells { self.start[c1 + 1] } else { self.binned };
+            let s = self.start[c0] as u32;
+            let e = if c1 + 1 < self.ncells { self.start[c1 + 1] as u32 } else { self.binned };
             out[k] = (s, e);
             k += 1;
         }
@@ -198,11 +220,11 @@ impl<const N: usize> Grid<N> {
 
     /// Calls `f(j, dx, dy, r2)` for every binned particle `j != i` with
     /// `r2 = |r_j - r_i|^2 < radius^2`, in the grid's fixed order.
-    /// `radius` must not exceed the cell size.
+    /// `radius` must not exceed `MAX_REACH` cell sizes.
     #[inline]
     pub fn for_each_neighbour(&self, x: &[f32], y: &[f32], i: usize, radius: f32, mut f: impl FnMut(usize, f32, f32, f32)) {
         let r2max = radius * radius;
-        let (runs, nr) = self.runs(self.cell[i]);
+        let (runs, nr) = self.runs(self.cell[i] as u32, self.reach(radius));
         let (xi, yi) = (x[i], y[i]);
         for &(s, e) in &runs[..nr] {
             for k in s..e {

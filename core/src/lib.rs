@@ -13,8 +13,8 @@
 //!
 //! ```
 //! use mps_core::{Config, Kind, Solver};
-//! // A tiny solver: 64 particles, 64*64 matrix entries.
-//! let mut s: Solver<64, 4096> = Solver::new();
+//! // A small solver: 256 particles, 256 * 56 matrix entries.
+//! let mut s: Box<Solver<256, { 256 * 56 }>> = Box::new(Solver::new());
 //! let mut cfg = Config::default();
 //! cfg.l0 = 0.01;
 //! cfg.domain = mps_core::Domain { xmin: -0.05, ymin: -0.05, xmax: 0.15, ymax: 0.15 };
@@ -83,6 +83,13 @@ pub const PLATE_PARTICLES: usize = 11532;
 pub const ENTRIES_PER_PARTICLE: usize = 56;
 
 /// Solver sized for the block drop (3308 particles).
+///
+/// A matrix capacity `M = 0` selects the matrix-free PPE (see
+/// [`ppe::MatrixFree`]): [`BlockSolverLean`] and [`PlateSolverLean`].
 pub type BlockSolver = Solver<BLOCK_PARTICLES, { BLOCK_PARTICLES * ENTRIES_PER_PARTICLE }>;
 /// Solver sized for the plate entry (11532 particles).
 pub type PlateSolver = Solver<PLATE_PARTICLES, { PLATE_PARTICLES * ENTRIES_PER_PARTICLE }>;
+/// Block-drop solver with the matrix-free PPE (smallest RAM).
+pub type BlockSolverLean = Solver<BLOCK_PARTICLES, 0>;
+/// Plate solver with the matrix-free PPE (smallest RAM).
+pub type PlateSolverLean = Solver<PLATE_PARTICLES, 0>;

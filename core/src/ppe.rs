@@ -19,6 +19,23 @@
 
 use crate::config::LinearSolverKind;
 use crate::error::Error;
+use crate::grid::Grid;
+use crate::kernel::weight;
+use crate::math::sqrtf;
+use crate::particles::{Kind, ACTIVE, UNKNOWN};
+use crate::MAX_BODIES;
+
+/// A linear operator `A` of the PPE, as the solvers see it.
+pub trait Operator {
+    /// Rows in use.
+    fn rows(&self) -> usize;
+    /// The diagonal `A_ii` (the preconditioner).
+    fn diag(&self) -> &[f32];
+    /// `y = A x`.
+    fn apply(&self, x: &[f32], y: &mut [f32]);
+    /// `sum_j a_ij x_j` over row `i`'s off-diagonal weights (`A_ij = -a_ij`).
+    fn off_row(&self, i: usize, x: &[f32]) -> f32;
+}
 
 /// Sparse matrix in compressed-row form with a separate diagonal, for up to
 /// `N` rows and `M` off-diagonal entries. Column indices are `u16`, which
@@ -79,23 +96,141 @@ impl<const N: usize, const M: usize> Csr<N, M> {
         for i in 0..self.rows {
             let e = self.row_end[i] as usize;
             let xi = x[i];
-            let mut acc = 0.0f32;
-            for (c, v) in self.col[s..e].iter().zip(&self.val[s..e]) {
-                acc += v * (xi - x[*c as usize]);
+            // Four partial sums in a fixed order: the adds of one row do not
+            // wait on each other (a single running sum is latency-bound).
+            let (cols, vals) = (&self.col[s..e], &self.val[s..e]);
+            let (mut a0, mut a1, mut a2, mut a3) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
+            let mut k = 0;
+            while k + 4 <= cols.len() {
+                a0 += vals[k] * (xi - x[cols[k] as usize]);
+                a1 += vals[k + 1] * (xi - x[cols[k + 1] as usize]);
+                a2 += vals[k + 2] * (xi - x[cols[k + 2] as usize]);
+                a3 += vals[k + 3] * (xi - x[cols[k + 3] as usize]);
+                k += 4;
             }
-            y[i] = self.rem[i] * xi + acc;
+            while k < cols.len() {
+                a0 += vals[k] * (xi - x[cols[k] as usize]);
+                k += 1;
+            }
+            y[i] = self.rem[i] * xi + ((a0 + a1) + (a2 + a3));
             s = e;
         }
     }
 
-    /// `sum_j a_ij x_j` over row `i`'s entries (minus the off-diagonal product).
+}
+
+impl<const N: usize, const M: usize> Operator for Csr<N, M> {
+    fn rows(&self) -> usize {
+        self.rows
+    }
+    fn diag(&self) -> &[f32] {
+        &self.diag[..self.rows]
+    }
+    fn apply(&self, x: &[f32], y: &mut [f32]) {
+        self.mul(x, y)
+    }
     #[inline]
-    fn row_off(&self, i: usize, start: usize, x: &[f32]) -> f32 {
+    fn off_row(&self, i: usize, x: &[f32]) -> f32 {
+        let s = if i == 0 { 0 } else { self.row_end[i - 1] as usize };
         let e = self.row_end[i] as usize;
         let mut acc = 0.0f32;
-        for (c, v) in self.col[start..e].iter().zip(&self.val[start..e]) {
+        for (c, v) in self.col[s..e].iter().zip(&self.val[s..e]) {
             acc += v * x[*c as usize];
         }
+        acc
+    }
+}
+
+/// The PPE operator recomputed from the particle positions at every product
+/// (the matrix-free mode, chosen by a matrix capacity `M = 0`): no matrix
+/// storage, at the price of a neighbour search and a kernel evaluation per
+/// pair and product. Same pair weights as the assembled matrix.
+pub struct MatrixFree<'a, const N: usize> {
+    /// Neighbour grid of this step.
+    pub grid: &'a Grid<N>,
+    /// Positions.
+    pub x: &'a [f32],
+    /// Positions.
+    pub y: &'a [f32],
+    /// Particle flags ([`ACTIVE`], [`UNKNOWN`]).
+    pub flags: &'a [u8],
+    /// Particle kinds.
+    pub kind: &'a [Kind],
+    /// Body index of rigid particles.
+    pub body: &'a [u8],
+    /// PPE density of each body (kg/m^3).
+    pub body_rho: [f32; MAX_BODIES],
+    /// Water density (kg/m^3).
+    pub rho: f32,
+    /// Laplacian radius (m).
+    pub re: f32,
+    /// `2d/(lambda n0)` (1/m^2).
+    pub coef: f32,
+    /// `alpha / dt^2`.
+    pub comp: f32,
+    /// The diagonal, filled by the assembly.
+    pub diag: &'a [f32],
+    /// Rows in use.
+    pub rows: usize,
+}
+
+impl<const N: usize> MatrixFree<'_, N> {
+    #[inline(always)]
+    fn rho_of(&self, j: usize) -> f32 {
+        if self.kind[j] == Kind::Rigid {
+            self.body_rho[self.body[j] as usize]
+        } else {
+            self.rho
+        }
+    }
+
+    /// Calls `f(j, a_ij)` for every PPE neighbour `j` of row `i`.
+    #[inline(always)]
+    fn pairs(&self, i: usize, mut f: impl FnMut(usize, f32)) {
+        let rho_i = self.rho_of(i);
+        let (x, y, flags, kind) = (self.x, self.y, self.flags, self.kind);
+        self.grid.for_each_neighbour(x, y, i, self.re, |j, _, _, r2| {
+            if flags[j] & ACTIVE == 0 || kind[j] == Kind::Dummy {
+                return;
+            }
+            let w = weight(sqrtf(r2), self.re);
+            f(j, self.coef * w * 2.0 / (rho_i + self.rho_of(j)));
+        });
+    }
+}
+
+impl<const N: usize> Operator for MatrixFree<'_, N> {
+    fn rows(&self) -> usize {
+        self.rows
+    }
+    fn diag(&self) -> &[f32] {
+        &self.diag[..self.rows]
+    }
+    fn apply(&self, x: &[f32], y: &mut [f32]) {
+        for i in 0..self.rows {
+            if self.flags[i] & UNKNOWN == 0 {
+                y[i] = self.diag[i] * x[i];
+                continue;
+            }
+            let xi = x[i];
+            let mut acc = 0.0f32;
+            self.pairs(i, |j, a| {
+                let xj = if self.flags[j] & UNKNOWN != 0 { x[j] } else { 0.0 };
+                acc += a * (xi - xj);
+            });
+            y[i] = self.comp * xi + acc;
+        }
+    }
+    fn off_row(&self, i: usize, x: &[f32]) -> f32 {
+        if self.flags[i] & UNKNOWN == 0 {
+            return 0.0;
+        }
+        let mut acc = 0.0f32;
+        self.pairs(i, |j, a| {
+            if self.flags[j] & UNKNOWN != 0 {
+                acc += a * x[j];
+            }
+        });
         acc
     }
 }
@@ -110,18 +245,16 @@ impl<const N: usize, const M: usize> Default for Csr<N, M> {
 pub struct Work<const N: usize> {
     /// Residual.
     pub r: [f32; N],
-    /// Preconditioned residual / Jacobi's next iterate.
-    pub z: [f32; N],
     /// Search direction.
     pub d: [f32; N],
-    /// `A d`.
+    /// `A d` / Jacobi's next iterate.
     pub q: [f32; N],
 }
 
 impl<const N: usize> Work<N> {
     /// Zeroed vectors.
     pub const fn new() -> Self {
-        Work { r: [0.0; N], z: [0.0; N], d: [0.0; N], q: [0.0; N] }
+        Work { r: [0.0; N], d: [0.0; N], q: [0.0; N] }
     }
 }
 
@@ -153,6 +286,35 @@ pub fn dot(a: &[f32], b: &[f32]) -> f32 {
     (s0 + s1) + (s2 + s3)
 }
 
+/// `(sum r_i^2 / d_i, sum r_i^2)` in the fixed order of [`dot`]: the
+/// preconditioned and the plain residual norms of PCG in one pass.
+#[inline]
+pub fn dot_precond(r: &[f32], d: &[f32]) -> (f32, f32) {
+    let n = r.len().min(d.len());
+    let (mut s0, mut s1, mut s2, mut s3) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
+    let (mut t0, mut t1, mut t2, mut t3) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
+    let mut k = 0;
+    while k + 4 <= n {
+        let (a, b, c, e) = (r[k] * r[k], r[k + 1] * r[k + 1], r[k + 2] * r[k + 2], r[k + 3] * r[k + 3]);
+        s0 += a / d[k];
+        s1 += b / d[k + 1];
+        s2 += c / d[k + 2];
+        s3 += e / d[k + 3];
+        t0 += a;
+        t1 += b;
+        t2 += c;
+        t3 += e;
+        k += 4;
+    }
+    while k < n {
+        let a = r[k] * r[k];
+        s0 += a / d[k];
+        t0 += a;
+        k += 1;
+    }
+    ((s0 + s1) + (s2 + s3), (t0 + t1) + (t2 + t3))
+}
+
 /// Outcome of one linear solve.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
@@ -168,9 +330,9 @@ pub struct SolveReport {
 /// A solver of `A x = b` for the PPE matrix. `x` holds the initial guess
 /// (warm start) on entry and the solution on exit.
 pub trait LinearSolver {
-    /// Solves rows `0..a.rows`.
-    fn solve<const N: usize, const M: usize>(
-        a: &Csr<N, M>,
+    /// Solves rows `0..a.rows()`.
+    fn solve<const N: usize, A: Operator>(
+        a: &A,
         b: &[f32],
         x: &mut [f32],
         w: &mut Work<N>,
@@ -179,9 +341,9 @@ pub trait LinearSolver {
     ) -> SolveReport;
 }
 
-fn true_residual<const N: usize, const M: usize>(a: &Csr<N, M>, b: &[f32], x: &[f32], r: &mut [f32]) -> f32 {
-    let n = a.rows;
-    a.mul(x, r);
+fn true_residual<A: Operator>(a: &A, b: &[f32], x: &[f32], r: &mut [f32]) -> f32 {
+    let n = a.rows();
+    a.apply(x, r);
     for i in 0..n {
         r[i] = b[i] - r[i];
     }
@@ -192,32 +354,30 @@ fn true_residual<const N: usize, const M: usize>(a: &Csr<N, M>, b: &[f32], x: &[
 pub struct Jacobi;
 
 impl LinearSolver for Jacobi {
-    fn solve<const N: usize, const M: usize>(
-        a: &Csr<N, M>,
+    fn solve<const N: usize, A: Operator>(
+        a: &A,
         b: &[f32],
         x: &mut [f32],
         w: &mut Work<N>,
         tolerance: f32,
         max_iterations: u32,
     ) -> SolveReport {
-        let n = a.rows;
+        let n = a.rows();
         let bnorm = crate::math::sqrtf(dot(&b[..n], &b[..n]));
         if bnorm == 0.0 {
             x[..n].iter_mut().for_each(|v| *v = 0.0);
             return SolveReport { iterations: 0, residual: 0.0, converged: true };
         }
+        let diag = a.diag();
         let mut it = 0;
         // Check the residual every few sweeps only: it costs a sweep itself.
         const CHECK: u32 = 8;
         let mut res = true_residual(a, b, x, &mut w.r) / bnorm;
         while res > tolerance && it < max_iterations {
-            let mut s = 0usize;
             for i in 0..n {
-                let off = a.row_off(i, s, x);
-                s = a.row_end[i] as usize;
-                w.z[i] = (b[i] + off) / a.diag[i];
+                w.q[i] = (b[i] + a.off_row(i, x)) / diag[i];
             }
-            x[..n].copy_from_slice(&w.z[..n]);
+            x[..n].copy_from_slice(&w.q[..n]);
             it += 1;
             if it % CHECK == 0 || it == max_iterations {
                 let new_res = true_residual(a, b, x, &mut w.r) / bnorm;
@@ -237,38 +397,39 @@ impl LinearSolver for Jacobi {
 pub struct Pcg;
 
 impl LinearSolver for Pcg {
-    fn solve<const N: usize, const M: usize>(
-        a: &Csr<N, M>,
+    fn solve<const N: usize, A: Operator>(
+        a: &A,
         b: &[f32],
         x: &mut [f32],
         w: &mut Work<N>,
         tolerance: f32,
         max_iterations: u32,
     ) -> SolveReport {
-        let n = a.rows;
+        let n = a.rows();
         let bnorm = crate::math::sqrtf(dot(&b[..n], &b[..n]));
         if bnorm == 0.0 {
             x[..n].iter_mut().for_each(|v| *v = 0.0);
             return SolveReport { iterations: 0, residual: 0.0, converged: true };
         }
-        let Work { r, z, d, q } = w;
+        let diag = a.diag();
+        let Work { r, d, q } = w;
         let mut it = 0;
         let mut res = true_residual(a, b, x, r) / bnorm;
         // In f32 the recurrence's residual drifts from the true one; when the
         // recurrence claims convergence but the true residual does not, CG is
         // restarted from the true residual (at most `RESTARTS` times, and
-        // only while that still gains).
+        // only while that still gains). The preconditioned residual
+        // `z = r / diag` is never stored: it is formed where it is used.
         const RESTARTS: u32 = 4;
         let mut restarts = 0;
         while res > tolerance && it < max_iterations {
-            let mut rnorm = res * bnorm;
+            let (mut rz, rr) = dot_precond(&r[..n], diag);
+            let mut rnorm = sqrtf(rr);
             for i in 0..n {
-                z[i] = r[i] / a.diag[i];
+                d[i] = r[i] / diag[i];
             }
-            d[..n].copy_from_slice(&z[..n]);
-            let mut rz = dot(&r[..n], &z[..n]);
             while rnorm / bnorm > tolerance && it < max_iterations {
-                a.mul(d, q);
+                a.apply(d, q);
                 let dq = dot(&d[..n], &q[..n]);
                 if !(dq > 0.0) {
                     break; // breakdown (exact solution or loss of precision)
@@ -278,16 +439,13 @@ impl LinearSolver for Pcg {
                     x[i] += alpha * d[i];
                     r[i] -= alpha * q[i];
                 }
-                for i in 0..n {
-                    z[i] = r[i] / a.diag[i];
-                }
-                let rz_new = dot(&r[..n], &z[..n]);
+                let (rz_new, rr) = dot_precond(&r[..n], diag);
                 let beta = rz_new / rz;
                 rz = rz_new;
                 for i in 0..n {
-                    d[i] = z[i] + beta * d[i];
+                    d[i] = r[i] / diag[i] + beta * d[i];
                 }
-                rnorm = crate::math::sqrtf(dot(&r[..n], &r[..n]));
+                rnorm = sqrtf(rr);
                 it += 1;
             }
             // Report the true residual, not the recurrence's.
@@ -304,9 +462,9 @@ impl LinearSolver for Pcg {
 }
 
 /// Runs the solver chosen by `kind`.
-pub fn solve<const N: usize, const M: usize>(
+pub fn solve<const N: usize, A: Operator>(
     kind: LinearSolverKind,
-    a: &Csr<N, M>,
+    a: &A,
     b: &[f32],
     x: &mut [f32],
     w: &mut Work<N>,

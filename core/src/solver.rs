@@ -175,17 +175,18 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     pub fn reset(&mut self, cfg: Config) -> Result<(), Error> {
         self.configured = false;
         cfg.validate()?;
-        if N > u16::MAX as usize + 1 {
-            return Err(Error::CapacityExceeded { what: "particles (u16 matrix columns)", capacity: u16::MAX as usize + 1 });
+        if N > crate::grid::MAX_PARTICLES {
+            return Err(Error::CapacityExceeded { what: "particles (u16 indices)", capacity: crate::grid::MAX_PARTICLES });
         }
         let small = Lattice::new(cfg.re_small).ok_or(Error::InvalidParameter { name: "re_small", reason: "must be in (1, 64] l0" })?;
         let lap = Lattice::new(cfg.re_lap).ok_or(Error::InvalidParameter { name: "re_lap", reason: "must be in (1, 64] l0" })?;
-        let mut rmax = maxf(cfg.re_small, cfg.re_lap);
+        // Cells cover the small radius in one cell and the Laplacian radius in
+        // two; a hair above, so that rounding in the cell coordinates can
+        // never separate two neighbours by one cell more.
+        let mut rmax = maxf(cfg.re_small, 0.5 * cfg.re_lap);
         if let Some(c) = cfg.collision {
             rmax = maxf(rmax, c.distance);
         }
-        // A hair above the largest radius, so that rounding in the cell
-        // coordinates can never separate two neighbours by two cells.
         let h = rmax * cfg.l0 * 1.001;
         let d = cfg.domain;
         self.grid.configure(d.xmin, d.ymin, d.xmax, d.ymax, h)?;
@@ -479,7 +480,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             let g = &mut self.grid;
             let fl: &[u8] = &flags[..];
             // Collect out-of-domain particles into the scratch vector `z`.
-            let outs = &mut self.work.z;
+            let outs = &mut self.work.d;
             let mut nout = 0usize;
             g.bin(x, y, len, |i| fl[i] & ACTIVE != 0, |i| {
                 outs[nout] = i as f32;
@@ -635,7 +636,33 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 self.parts.p[i] = 0.0;
             }
         }
-        let rep = ppe::solve(cfg.solver, &self.a, &self.b, &mut self.parts.p, &mut self.work, cfg.tolerance, cfg.max_iterations);
+        let rep = if M == 0 {
+            // Matrix-free mode: the operator is recomputed from positions.
+            let coef = self.lap_coef();
+            let p = &mut self.parts;
+            let mut body_rho = [cfg.rho; MAX_BODIES];
+            for (k, b) in self.bodies.iter().enumerate() {
+                body_rho[k] = b.density(cfg.rho);
+            }
+            let op = ppe::MatrixFree {
+                grid: &self.grid,
+                x: &p.x,
+                y: &p.y,
+                flags: &p.flags,
+                kind: &p.kind,
+                body: &p.body,
+                body_rho,
+                rho: cfg.rho,
+                re: cfg.re_lap * l0,
+                coef,
+                comp: cfg.compressibility / (dt * dt),
+                diag: &self.a.diag,
+                rows: len,
+            };
+            ppe::solve(cfg.solver, &op, &self.b, &mut p.p, &mut self.work, cfg.tolerance, cfg.max_iterations)
+        } else {
+            ppe::solve(cfg.solver, &self.a, &self.b, &mut self.parts.p, &mut self.work, cfg.tolerance, cfg.max_iterations)
+        };
         if cfg.clamp_negative {
             for pi in self.parts.p[..len].iter_mut() {
                 if *pi < 0.0 {
@@ -807,10 +834,10 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         let cfg = self.cfg;
         let l0 = cfg.l0;
         let re = cfg.re_lap * l0;
-        let lambda = self.lap.lambda * l0 * l0;
-        let coef = 2.0 * operators::DIM / (lambda * self.lap.n0);
+        let coef = self.lap_coef();
         let inv_dt2 = 1.0 / (dt * dt);
-        let comp = cfg.compressibility * cfg.rho * inv_dt2 / cfg.rho;
+        let comp = cfg.compressibility / (dt * dt);
+        let store = M > 0;
         let n0s = self.small.n0;
         let src = cfg.relaxation * inv_dt2;
         let len = self.parts.len;
@@ -830,7 +857,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             let rho_i = self.work.d[i];
             let mut sum = 0.0f32;
             let mut dirichlet = 0.0f32;
-            let (runs, nr) = self.grid.runs(self.grid.cell_of(i));
+            let (runs, nr) = self.grid.runs(self.grid.cell_of(i), self.grid.reach(re));
             let (xi, yi) = (p.x[i], p.y[i]);
             let r2max = re * re;
             for &(s, e) in &runs[..nr] {
@@ -852,10 +879,10 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                     let w = weight(sqrtf(r2), re);
                     let a = coef * w * 2.0 / (rho_i + self.work.d[j]);
                     sum += a;
-                    if fj & UNKNOWN != 0 {
-                        self.a.push(j, a)?;
-                    } else {
+                    if fj & UNKNOWN == 0 {
                         dirichlet += a;
+                    } else if store {
+                        self.a.push(j, a)?;
                     }
                 }
             }
@@ -874,6 +901,12 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             }
         }
         Ok(self.a.nnz as u32)
+    }
+
+    /// `2d / (lambda n0)` of the Laplacian (6) (1/m^2).
+    fn lap_coef(&self) -> f32 {
+        let l0 = self.cfg.l0;
+        2.0 * operators::DIM / (self.lap.lambda * l0 * l0 * self.lap.n0)
     }
 
     /// Correction (10)-(12) for fluid and free-body particles.
@@ -917,8 +950,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         if i >= self.parts.len || self.grid.cell_of(i) == NO_CELL {
             return Err(Error::InvalidParameter { name: "particle", reason: "past the end or not binned" });
         }
-        if !(re_l0 > 0.0 && re_l0 * self.cfg.l0 <= self.grid.cell_size()) {
-            return Err(Error::InvalidParameter { name: "re", reason: "must be in (0, cell size]" });
+        if !(re_l0 > 0.0 && re_l0 * self.cfg.l0 <= 2.0 * self.grid.cell_size()) {
+            return Err(Error::InvalidParameter { name: "re", reason: "must be in (0, 2 cell sizes]" });
         }
         let p = &self.parts;
         Ok(operators::number_density_in::<S, N>(&self.grid, &p.x, &p.y, i, self.cfg.l0, re_l0, |j| p.flags[j] & ACTIVE != 0))

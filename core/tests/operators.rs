@@ -57,7 +57,7 @@ fn lattice(re_small: f32, re_lap: f32) -> (Box<Lat>, usize) {
         l0: 0.01,
         re_small,
         re_lap,
-        domain: Domain { xmin: -0.3, ymin: -0.3, xmax: 0.3, ymax: 0.3 },
+        domain: Domain { xmin: -0.15, ymin: -0.15, xmax: 0.15, ymax: 0.15 },
         ..Config::default()
     };
     s.reset(cfg).unwrap();
@@ -233,9 +233,9 @@ fn jacobi_and_pcg_match_a_dense_solve() {
         for name in ["jacobi", "pcg"] {
             let mut x = [0.0f32; N];
             let rep = if name == "jacobi" {
-                Jacobi::solve(&csr, &b, &mut x, &mut work, 1e-5, 20000)
+                Jacobi::solve(&*csr, &b, &mut x, &mut work, 1e-5, 20000)
             } else {
-                Pcg::solve(&csr, &b, &mut x, &mut work, 1e-5, 200)
+                Pcg::solve(&*csr, &b, &mut x, &mut work, 1e-5, 200)
             };
             let err = x.iter().zip(&exact).map(|(a, e)| (*a as f64 - e).powi(2)).sum::<f64>().sqrt() / norm;
             println!("seed {seed} {name}: {} iterations, residual {:.1e}, error {err:.1e}", rep.iterations, rep.residual);

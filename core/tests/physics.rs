@@ -6,6 +6,8 @@ use mps_core::cases::{add_tank, build_block, BlockCase, Tank};
 use mps_core::{BodySpec, Config, Domain, Kind, Motion, Solver};
 
 type Small = Solver<1400, { 1400 * 56 }>;
+/// The same capacity with the matrix-free PPE.
+type SmallLean = Solver<1400, 0>;
 
 /// 20 x 20 water (l0 = 1 cm) in a 1-wall + 2-dummy tank, optionally with a
 /// 4 x 4 body of `density` centred at mid-depth in place of fluid particles.
@@ -15,7 +17,7 @@ type Small = Solver<1400, { 1400 * 56 }>;
 /// nu = 2e-3 m^2/s as a damper. Neither changes the hydrostatic equilibrium
 /// being tested; with the paper's 2.1/4.0 radii and no viscosity, still water
 /// keeps a velocity noise of about 0.1 m/s rms (see the README).
-fn still_tank(s: &mut Small, body: Option<f32>) -> Config {
+fn still_tank<const N: usize, const M: usize>(s: &mut Solver<N, M>, body: Option<f32>) -> Config {
     let cfg = Config {
         l0: 0.01,
         dt_max: 1.0e-3,
@@ -42,10 +44,9 @@ fn still_tank(s: &mut Small, body: Option<f32>) -> Config {
     cfg
 }
 
-#[test]
-fn hydrostatic_pressure_and_quiescence() {
+fn hydrostatic<const N: usize, const M: usize>(label: &'static str) {
     let (p_mean, p_ref, v_late, v_all, sqrt_gh) = big_stack(|| {
-        let mut s: Box<Small> = Box::new(Small::new());
+        let mut s: Box<Solver<N, M>> = Box::new(Solver::new());
         let cfg = still_tank(&mut s, None);
         let g = -cfg.gy;
         // Depth of the bottom row: the top row (y = 19 l0) is a free-surface
@@ -78,10 +79,20 @@ fn hydrostatic_pressure_and_quiescence() {
         ((sum / cnt as f64) as f32, cfg.rho * g * h, v_late, v_all, (g * h).sqrt())
     });
     let err = (p_mean - p_ref) / p_ref;
-    println!("hydrostatic: mean bottom-row pressure over 2-3 s {p_mean:.1} Pa, rho g h {p_ref:.1} Pa, error {:+.2} %", 100.0 * err);
-    println!("hydrostatic: largest fluid speed after 1 s {v_late:.4} m/s = {:.2} % of sqrt(gh); over the whole run {v_all:.4} m/s", 100.0 * v_late / sqrt_gh);
+    println!("hydrostatic ({label}): mean bottom-row pressure over 2-3 s {p_mean:.1} Pa, rho g h {p_ref:.1} Pa, error {:+.2} %", 100.0 * err);
+    println!("hydrostatic ({label}): largest fluid speed after 1 s {v_late:.4} m/s = {:.2} % of sqrt(gh); over the whole run {v_all:.4} m/s", 100.0 * v_late / sqrt_gh);
     assert!(err.abs() < 0.05, "bottom pressure off by {:.2} %", 100.0 * err);
     assert!(v_late < 0.05 * sqrt_gh, "still water moves at {v_late} m/s");
+}
+
+#[test]
+fn hydrostatic_pressure_and_quiescence() {
+    hydrostatic::<1400, { 1400 * 56 }>("assembled matrix");
+}
+
+#[test]
+fn hydrostatic_matrix_free() {
+    hydrostatic::<1400, 0>("matrix-free");
 }
 
 #[test]
