@@ -326,7 +326,9 @@ fn finish(failed: Vec<HarnessError>) -> Result<(), HarnessError> {
 }
 
 fn pretty(v: &serde_json::Value) -> String {
-    let mut s = serde_json::to_string_pretty(v).unwrap_or_else(|_| "{}".into());
+    let mut v = v.clone();
+    report::tidy(&mut v);
+    let mut s = serde_json::to_string_pretty(&v).unwrap_or_else(|_| "{}".into());
     s.push('\n');
     s
 }

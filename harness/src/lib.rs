@@ -6,6 +6,10 @@
 //! compares the results with the reference table in `cases/reference/`.
 //! See `harness --help` and the README's "The harness" section.
 
+// `!(x > 0.0)` is meant: it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+#![allow(clippy::too_many_arguments, clippy::type_complexity)]
+
 pub mod app;
 pub mod casefile;
 pub mod cli;

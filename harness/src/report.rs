@@ -21,6 +21,28 @@ pub fn num(v: f64) -> Value {
     }
 }
 
+/// Rewrites every number that is exactly an `f32` in its shortest `f32`
+/// form (`0.97`, not `0.9700000286102295`): the solver's values are `f32`,
+/// and JSON would otherwise show their binary expansion.
+pub fn tidy(v: &mut Value) {
+    match v {
+        Value::Number(n) => {
+            if let Some(x) = n.as_f64() {
+                if n.is_f64() && x.is_finite() && (x as f32) as f64 == x {
+                    if let Ok(y) = format!("{}", x as f32).parse::<f64>() {
+                        if let Some(m) = serde_json::Number::from_f64(y) {
+                            *n = m;
+                        }
+                    }
+                }
+            }
+        }
+        Value::Array(a) => a.iter_mut().for_each(tidy),
+        Value::Object(o) => o.iter_mut().for_each(|(_, v)| tidy(v)),
+        _ => {}
+    }
+}
+
 /// The dynamic pressure `0.5 rho U^2` of a plate case (Pa).
 pub fn dynamic_pressure(p: &PlateOutcome) -> f64 {
     0.5 * p.case.config.rho as f64 * (p.case.velocity as f64).powi(2)
@@ -318,11 +340,14 @@ pub fn linear_fit(xs: &[f64], ys: &[f64]) -> Option<(f64, f64, f64)> {
 
 /// What the paper reports for the block densities it ran.
 pub fn paper_state(density: f32) -> Option<FinalState> {
-    match density {
-        d if d == 500.0 => Some(FinalState::Floats),
-        d if d == 1000.0 => Some(FinalState::Hangs),
-        d if d == 2000.0 => Some(FinalState::HitsBottom),
-        _ => None,
+    if density == 500.0 {
+        Some(FinalState::Floats)
+    } else if density == 1000.0 {
+        Some(FinalState::Hangs)
+    } else if density == 2000.0 {
+        Some(FinalState::HitsBottom)
+    } else {
+        None
     }
 }
 
