@@ -314,3 +314,114 @@ pub fn build_plate<const N: usize, const M: usize>(s: &mut Solver<N, M>, c: &Pla
     }
     Ok(Built { counts: Counts::of(s), body, gauges: c.gauges.len() })
 }
+
+/// The dam break of Koshizuka & Oka (1996) / Martin & Moyce (1952): a water
+/// column of width `a` and height `2a` (n^2 = 2) against the left wall of a
+/// tank `4a` long, released at t = 0. The surge front `z(t)` along the floor
+/// is compared as `Z = z/a` against `T = t sqrt(2g/a)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct DamBreakCase {
+    /// Numerical and physical parameters (`domain` is set by the builder).
+    pub config: Config,
+    /// Column width in `l0` (`a = width l0`); the height is twice it.
+    pub width: u32,
+    /// Tank length in column widths (4 in Koshizuka & Oka).
+    pub tank_widths: u32,
+    /// Wall layers.
+    pub wall_layers: u32,
+    /// Dummy layers.
+    pub dummy_layers: u32,
+}
+
+impl DamBreakCase {
+    /// `a` = 0.1 m at `l0` = 5 mm (20 x 40 particles), tank 0.4 m long.
+    pub fn standard() -> DamBreakCase {
+        DamBreakCase {
+            config: Config { l0: 0.005, dt_max: 1.0e-3, ..Config::default() },
+            width: 20,
+            tank_widths: 4,
+            wall_layers: 1,
+            dummy_layers: 2,
+        }
+    }
+
+    /// Column width `a` (m).
+    pub fn a(&self) -> f32 {
+        self.width as f32 * self.config.l0
+    }
+}
+
+/// Builds the dam break into `s` (which is reset).
+pub fn build_dam_break<const N: usize, const M: usize>(s: &mut Solver<N, M>, c: &DamBreakCase) -> Result<Counts, Error> {
+    if c.width == 0 {
+        return Err(Error::InvalidParameter { name: "width", reason: "must be >= 1" });
+    }
+    if c.tank_widths < 2 {
+        return Err(Error::InvalidParameter { name: "tank_widths", reason: "must be >= 2" });
+    }
+    let l0 = c.config.l0;
+    let tank = Tank {
+        inner_width: c.width * c.tank_widths,
+        side_height: c.width * 2 + c.width / 2,
+        wall_layers: c.wall_layers,
+        dummy_layers: c.dummy_layers,
+    };
+    let mut cfg = c.config;
+    cfg.domain = tank_domain(l0, &tank, (tank.side_height as f32 + c.width as f32) * l0);
+    s.reset(cfg)?;
+    s.add_rect(Kind::Fluid, 0.0, 0.0, c.width, 2 * c.width)?;
+    add_tank(s, &tank)?;
+    Ok(Counts::of(s))
+}
+
+/// Still water in a tank: the canonical MPS check, runnable from the harness.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct HydrostaticCase {
+    /// Numerical and physical parameters (`domain` is set by the builder).
+    pub config: Config,
+    /// Water columns (and tank inner width) in `l0`.
+    pub width: u32,
+    /// Water rows.
+    pub depth: u32,
+    /// Wall layers.
+    pub wall_layers: u32,
+    /// Dummy layers.
+    pub dummy_layers: u32,
+}
+
+impl HydrostaticCase {
+    /// 20 x 20 water at `l0` = 1 cm with the settling settings of the core's
+    /// test (radii 3.1 `l0`, `nu` = 2e-3 m^2/s as a damper).
+    pub fn standard() -> HydrostaticCase {
+        HydrostaticCase {
+            config: Config { l0: 0.01, dt_max: 1.0e-3, re_small: 3.1, re_lap: 3.1, nu: 2.0e-3, ..Config::default() },
+            width: 20,
+            depth: 20,
+            wall_layers: 1,
+            dummy_layers: 2,
+        }
+    }
+
+    /// Pressure head of a fluid row `j` (m): the top row is a free-surface
+    /// particle at `P = 0`, so the head at row `j` is `(depth - 1 - j) l0`.
+    pub fn head(&self, j: u32) -> f32 {
+        (self.depth as f32 - 1.0 - j as f32) * self.config.l0
+    }
+}
+
+/// Builds the still-water tank into `s` (which is reset).
+pub fn build_hydrostatic<const N: usize, const M: usize>(s: &mut Solver<N, M>, c: &HydrostaticCase) -> Result<Counts, Error> {
+    if c.width == 0 || c.depth == 0 {
+        return Err(Error::InvalidParameter { name: "width", reason: "width and depth must be >= 1" });
+    }
+    let l0 = c.config.l0;
+    let tank = Tank { inner_width: c.width, side_height: c.depth + c.depth / 2, wall_layers: c.wall_layers, dummy_layers: c.dummy_layers };
+    let mut cfg = c.config;
+    cfg.domain = tank_domain(l0, &tank, (tank.side_height as f32 + 4.0) * l0);
+    s.reset(cfg)?;
+    s.add_rect(Kind::Fluid, 0.0, 0.0, c.width, c.depth)?;
+    add_tank(s, &tank)?;
+    Ok(Counts::of(s))
+}
