@@ -6,7 +6,9 @@ fn main() {
     let t_end: f32 = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(0.05);
     std::thread::Builder::new().stack_size(256 << 20).spawn(move || {
         let mut s: Box<PlateSolver> = Box::new(PlateSolver::new());
-        build_plate(&mut s, &PlateCase::paper(2.0)).unwrap();
+        let mut case = PlateCase::paper(2.0);
+        if std::env::var("SGS").is_ok() { case.config.solver = mps_core::LinearSolverKind::PcgSgs; }
+        build_plate(&mut s, &case).unwrap();
         let mut acc = [0f64; 6];
         let t0 = Instant::now();
         let (mut it, mut steps) = (0u64, 0u64);

@@ -25,6 +25,8 @@ pub enum LinearSolverKind {
     Jacobi,
     /// Conjugate gradients with a Jacobi (diagonal) preconditioner (default).
     Pcg,
+    /// Conjugate gradients with a symmetric Gauss-Seidel preconditioner.
+    PcgSgs,
 }
 
 /// Which form of the pressure gradient (4) the correction (10) uses.

@@ -35,6 +35,8 @@ pub trait Operator {
     fn apply(&self, x: &[f32], y: &mut [f32]);
     /// `sum_j a_ij x_j` over row `i`'s off-diagonal weights (`A_ij = -a_ij`).
     fn off_row(&self, i: usize, x: &[f32]) -> f32;
+    /// The same sum restricted to `j < i` (`lower`) or `j > i`.
+    fn off_row_part(&self, i: usize, x: &[f32], lower: bool) -> f32;
 }
 
 /// Sparse matrix in compressed-row form with a separate diagonal, for up to
@@ -120,6 +122,19 @@ impl<const N: usize, const M: usize> Csr<N, M> {
 }
 
 impl<const N: usize, const M: usize> Operator for Csr<N, M> {
+    #[inline]
+    fn off_row_part(&self, i: usize, x: &[f32], lower: bool) -> f32 {
+        let s = if i == 0 { 0 } else { self.row_end[i - 1] as usize };
+        let e = self.row_end[i] as usize;
+        let mut acc = 0.0f32;
+        for (c, v) in self.col[s..e].iter().zip(&self.val[s..e]) {
+            let c = *c as usize;
+            if (c < i) == lower {
+                acc += v * x[c];
+            }
+        }
+        acc
+    }
     fn rows(&self) -> usize {
         self.rows
     }
@@ -200,6 +215,18 @@ impl<const N: usize> MatrixFree<'_, N> {
 }
 
 impl<const N: usize> Operator for MatrixFree<'_, N> {
+    fn off_row_part(&self, i: usize, x: &[f32], lower: bool) -> f32 {
+        if self.flags[i] & UNKNOWN == 0 {
+            return 0.0;
+        }
+        let mut acc = 0.0f32;
+        self.pairs(i, |j, a| {
+            if self.flags[j] & UNKNOWN != 0 && (j < i) == lower {
+                acc += a * x[j];
+            }
+        });
+        acc
+    }
     fn rows(&self) -> usize {
         self.rows
     }
@@ -461,6 +488,86 @@ impl LinearSolver for Pcg {
     }
 }
 
+/// Conjugate gradients with the symmetric Gauss-Seidel preconditioner
+/// `M = (D - L) D^-1 (D - U)` (`A = D - L - U`): a forward and a backward
+/// sweep over `A` per iteration, no storage beyond [`Work`].
+pub struct PcgSgs;
+
+/// `z = M^-1 r` for the symmetric Gauss-Seidel preconditioner.
+fn sgs_apply<A: Operator>(a: &A, r: &[f32], z: &mut [f32]) {
+    let n = a.rows();
+    let diag = a.diag();
+    // Forward: (D - L) t = r.
+    for i in 0..n {
+        z[i] = (r[i] + a.off_row_part(i, z, true)) / diag[i];
+    }
+    // Backward: (D - U) z = D t.
+    let mut i = n;
+    while i > 0 {
+        i -= 1;
+        z[i] += a.off_row_part(i, z, false) / diag[i];
+    }
+}
+
+impl LinearSolver for PcgSgs {
+    fn solve<const N: usize, A: Operator>(
+        a: &A,
+        b: &[f32],
+        x: &mut [f32],
+        w: &mut Work<N>,
+        tolerance: f32,
+        max_iterations: u32,
+    ) -> SolveReport {
+        let n = a.rows();
+        let bnorm = sqrtf(dot(&b[..n], &b[..n]));
+        if bnorm == 0.0 {
+            x[..n].iter_mut().for_each(|v| *v = 0.0);
+            return SolveReport { iterations: 0, residual: 0.0, converged: true };
+        }
+        let Work { r, d, q } = w;
+        let mut it = 0;
+        let mut res = true_residual(a, b, x, r) / bnorm;
+        const RESTARTS: u32 = 4;
+        let mut restarts = 0;
+        while res > tolerance && it < max_iterations {
+            // z lives in q between the preconditioner and the next product.
+            sgs_apply(a, &r[..n], &mut q[..n]);
+            d[..n].copy_from_slice(&q[..n]);
+            let mut rz = dot(&r[..n], &q[..n]);
+            let mut rnorm = res * bnorm;
+            while rnorm / bnorm > tolerance && it < max_iterations {
+                a.apply(d, q);
+                let dq = dot(&d[..n], &q[..n]);
+                if !(dq > 0.0) {
+                    break;
+                }
+                let alpha = rz / dq;
+                for i in 0..n {
+                    x[i] += alpha * d[i];
+                    r[i] -= alpha * q[i];
+                }
+                rnorm = sqrtf(dot(&r[..n], &r[..n]));
+                sgs_apply(a, &r[..n], &mut q[..n]);
+                let rz_new = dot(&r[..n], &q[..n]);
+                let beta = rz_new / rz;
+                rz = rz_new;
+                for i in 0..n {
+                    d[i] = q[i] + beta * d[i];
+                }
+                it += 1;
+            }
+            let new_res = true_residual(a, b, x, r) / bnorm;
+            let gained = new_res < 0.5 * res;
+            res = new_res;
+            restarts += 1;
+            if restarts > RESTARTS || !gained {
+                break;
+            }
+        }
+        SolveReport { iterations: it, residual: res, converged: res <= tolerance }
+    }
+}
+
 /// Runs the solver chosen by `kind`.
 pub fn solve<const N: usize, A: Operator>(
     kind: LinearSolverKind,
@@ -474,5 +581,6 @@ pub fn solve<const N: usize, A: Operator>(
     match kind {
         LinearSolverKind::Jacobi => Jacobi::solve(a, b, x, w, tolerance, max_iterations),
         LinearSolverKind::Pcg => Pcg::solve(a, b, x, w, tolerance, max_iterations),
+        LinearSolverKind::PcgSgs => PcgSgs::solve(a, b, x, w, tolerance, max_iterations),
     }
 }
