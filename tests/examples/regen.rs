@@ -14,11 +14,12 @@
 //! the crate is compiled). Run statistics go to standard error.
 use mps_core::digest::FieldDigests;
 use mps_core::{BlockSolver, PlateSolver, Solver};
-use mps_regression::{run, Variant, BAND, VARIANTS};
+use mps_regression::{run, Variant, BAND, PLATE_ENTRIES_PER_PARTICLE, VARIANTS};
 use std::fmt::Write as _;
 
 struct Record {
     variant: &'static Variant,
+    first_band: Vec<FieldDigests>,
     bands: Vec<FieldDigests>,
     combined: u64,
     gauge_max: Vec<f32>,
@@ -27,15 +28,31 @@ struct Record {
 }
 
 fn record<const N: usize, const M: usize>(s: &mut Solver<N, M>, v: &'static Variant) -> Record {
-    let mut bands = Vec::new();
-    let stats = run(s, v, v.steps, |_| Ok(()), |_, d| {
-        bands.push(*d);
+    let (mut first_band, mut bands) = (Vec::new(), Vec::new());
+    let stats = run(s, v, v.steps, |_| Ok(()), |step, d| {
+        if step <= BAND {
+            first_band.push(*d);
+        }
+        if step % BAND == 0 {
+            bands.push(*d);
+        }
         true
     })
     .unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(stats.steps, v.steps, "{}: steps must be a multiple of {BAND}", v.name);
+    assert!(v.steps % BAND == 0 && stats.steps == v.steps, "{}: steps must be a multiple of {BAND}", v.name);
+    if !v.is_block() {
+        // The firmware's smaller matrix budget must hold the golden run.
+        let cap = (mps_core::PLATE_PARTICLES * PLATE_ENTRIES_PER_PARTICLE) as u32;
+        assert!(
+            stats.max_entries <= cap,
+            "{}: {} matrix entries exceed the {cap} of PlateRegressionSolver: raise PLATE_ENTRIES_PER_PARTICLE",
+            v.name,
+            stats.max_entries
+        );
+    }
     Record {
         variant: v,
+        first_band,
         bands,
         combined: s.digest(),
         gauge_max: s.gauges().iter().map(|g| g.max).collect(),
@@ -115,24 +132,26 @@ fn main() {
         )
         .unwrap();
         writeln!(src, "        steps: {},", st.steps).unwrap();
-        writeln!(src, "        bands: &[").unwrap();
-        for (k, b) in r.bands.iter().enumerate() {
-            let a = b.as_array();
-            writeln!(
-                src,
-                "            d({:#018x}, {:#018x}, {:#018x}, {:#018x}, {:#018x}, {:#018x}, {:#018x}), // step {}",
-                a[0],
-                a[1],
-                a[2],
-                a[3],
-                a[4],
-                a[5],
-                a[6],
-                (k as u32 + 1) * BAND
-            )
-            .unwrap();
+        for (field, list, first, stride) in [("first_band", &r.first_band, 1, 1), ("bands", &r.bands, BAND, BAND)] {
+            writeln!(src, "        {field}: &[").unwrap();
+            for (k, b) in list.iter().enumerate() {
+                let a = b.as_array();
+                writeln!(
+                    src,
+                    "            d({:#018x}, {:#018x}, {:#018x}, {:#018x}, {:#018x}, {:#018x}, {:#018x}), // step {}",
+                    a[0],
+                    a[1],
+                    a[2],
+                    a[3],
+                    a[4],
+                    a[5],
+                    a[6],
+                    first + k as u32 * stride
+                )
+                .unwrap();
+            }
+            writeln!(src, "        ],").unwrap();
         }
-        writeln!(src, "        ],").unwrap();
         writeln!(src, "        combined: {:#018x},", r.combined).unwrap();
         let gm: Vec<String> = r.gauge_max.iter().map(|g| format!("{:#010x}", g.to_bits())).collect();
         let gv: Vec<String> = r.gauge_max.iter().map(|g| format!("{g:.3}")).collect();

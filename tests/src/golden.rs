@@ -13,125 +13,197 @@ const fn d(flags: u64, x: u64, y: u64, u: u64, v: u64, p: u64, bodies: u64) -> F
 pub static GOLDEN: &[Golden] = &[
     Golden {
         variant: "block-500",
-        // 3308 particles; simulated 0.200000 s; max PPE matrix entries 117246 (35.4 per particle); max PPE iterations 75; unconverged steps 0
+        // 3308 particles; simulated 0.200000 s; max PPE matrix entries 118260 (35.7 per particle); max PPE iterations 82; unconverged steps 0
         steps: 200,
-        bands: &[
-            d(0x6f29a7a7f3173c41, 0x8e21052880362337, 0xcc132f25f7020c37, 0xc68fd725fbda6170, 0xe9f06e0ad79ef1db, 0x9af31684d4eecbef, 0xaa877e3ef49c8455), // step 10
-            d(0x6f29a7a7f3173c41, 0xc9582a02bf6cb3a4, 0xc2e16c19676177aa, 0x9f08fd22ed35f715, 0xa074a013f1f51dad, 0x056ac7183bca9056, 0x8fc6c6f1c1aa4e13), // step 20
-            d(0x6f29a7a7f3173c41, 0x0d86481877ca592a, 0x47f82f064439cd9e, 0xc2b54bc64d350474, 0x150625a8fe898ef4, 0x7653079f816fe33b, 0xf88165c7e7a3df4f), // step 30
-            d(0x6f29a7a7f3173c41, 0xa21e0ca25643fb1b, 0x015c1576e69c7e3b, 0x240f53969dd9b19c, 0xcc152fdcb4bd91c0, 0xabf1c2be22b6dc5f, 0xacf13dba28d25b5e), // step 40
-            d(0x6f29a7a7f3173c41, 0x772d55b925e63298, 0x4725aea896435310, 0x391f93ca95393139, 0x59ea4ecaaddb679a, 0xc738907572c9fd5d, 0xdecfab26cc9eff02), // step 50
-            d(0x6f29a7a7f3173c41, 0xe4587da91f18cadd, 0x2144a6a4dc6f69e5, 0xf4ebb7892910a30e, 0xf342739ea1745b43, 0xbae3b24824542a98, 0xd7834edba1067915), // step 60
-            d(0xc06c2fb63b128345, 0x76b13b9a441c13cb, 0x42b60db173a75bd7, 0xe466d2a23605ec6b, 0x40bce6f9fa1b01ab, 0x5a4b7db58efa5d08, 0x95d8363b95588006), // step 70
-            d(0x848a0f95c29d2781, 0xdeee0bbfb2f41665, 0x7a8eca1f23f862be, 0x0ababd64598746c8, 0x7d09c4942284a52e, 0x8b72f1b43293b2e9, 0x35fb8e3382499bc0), // step 80
-            d(0x4007083b0714acf9, 0xd2ee1a145ae53535, 0x7c2bd567cc39b9e8, 0xd2842cd3d289ac42, 0x41daea971c72d512, 0x94b3d87ea9ae570b, 0x7868710d5b7e2ac7), // step 90
-            d(0x80fd3e592d9ad9f5, 0xd201089384768710, 0xa790db49c8771c5f, 0xc66604d29fca23a3, 0x1e32a5c7ae262cd6, 0x33d3378a16e3dfb9, 0xec3036fe90c04ecd), // step 100
-            d(0xc35b29cf21aea491, 0x16488e4d62639261, 0xdd491cb943e66231, 0x48c62e33750b0205, 0xb4845635e170b27c, 0x7e59cc36edb478be, 0x92e6a999bb45f9d1), // step 110
-            d(0xf8b1a9152ee8ff09, 0x593329b34b8939a3, 0x08a1f0bf730702f9, 0xcda6f2fa5f3a2486, 0x9fcc16261e534a87, 0xe132948e949a4d85, 0xdc60f6286ab81683), // step 120
-            d(0x61eb11a49d3fc07d, 0xad1895e82c64c994, 0xe98df0e3c17abb61, 0x4dbebc472e6ee123, 0x26eb73a0238c4cb7, 0x14f10a808a24f4de, 0xae9d657a711af8f7), // step 130
-            d(0x968506efb5eaa6b5, 0x40c1231670e646d2, 0x86fa5c46884c84a3, 0xbd319778ab31b650, 0x858dfeda9c890260, 0xc7878b2c4994788a, 0xfb581d574b523675), // step 140
-            d(0x2517c5b1b14dd359, 0xdfb1d11cb0cbe3bb, 0x86dfd22fa6db5fea, 0xc5b39a10c334af41, 0xebff73e32f0dd014, 0x981aba2a2846339e, 0x102a700b425fd3af), // step 150
-            d(0x935de6899939ea31, 0x41cde9cef5820c75, 0xc988bacfa75c55f2, 0x6907f00fd1c02a41, 0xd4a5acc365ef3fca, 0x9ef08b61aa053961, 0x3954fb149c5112f4), // step 160
-            d(0x9e244a3803bd1d25, 0x183ece77f5afe4d6, 0xb8f99cced827ba90, 0xfb39299b349759d1, 0x4efb815f232df1a9, 0x1f69b6e6ac758e59, 0x477831d662efdded), // step 170
-            d(0xb206638184c58c35, 0xf181fac52e4f9e5b, 0x4597410a08af33c8, 0x18937639e32cba88, 0x772c1836d512736e, 0x3155f8e3a7b920ef, 0xfb59a12258b9cdaa), // step 180
-            d(0x6f9fcc715d30dccf, 0xe1a271c764230ab7, 0x19235eb479ff8e7e, 0xc6a5f5cf7b3c31e7, 0x610c33f5ec6ef75e, 0x04ec20d76a87e85e, 0x35e69596692f6c96), // step 190
-            d(0xeb50df0d50093fd5, 0xd6279275ba157c9e, 0x0168836e55196182, 0xc1649a73cd6117f2, 0x239e9ed97d30fe5e, 0x8aa5db5375e8d4b2, 0x0d6a839d8ef03d59), // step 200
+        first_band: &[
+            d(0x6f29a7a7f3173c41, 0x5cc80b91183ce5ed, 0x42f2fd486d06aced, 0x8ccc73fe68e3e2d0, 0xd14cdd147dca8b76, 0xb8aeebfc5af291eb, 0x02592cac256184fb), // step 1
+            d(0x6f29a7a7f3173c41, 0x7d323c91b72d887a, 0x122c50cdd938c304, 0x7eb66e8fe1aea655, 0x872887c66c124e46, 0x1af074cd37d762fa, 0x54f5a8eb23784600), // step 2
+            d(0x6f29a7a7f3173c41, 0x980af257b5032b98, 0xdcbd1f7afb454885, 0xe869993959c9b4a2, 0xceeb1254f55c3710, 0x19f9ea65e515a9d9, 0x1bfa477edf07ea16), // step 3
+            d(0x6f29a7a7f3173c41, 0x5ffab38a7cc59342, 0xf8548ea2cc0f44c9, 0x26e22da7ac719867, 0xbdff62f0ed277c89, 0x835eb3567aa11cd8, 0xe303c735f9176901), // step 4
+            d(0x6f29a7a7f3173c41, 0xb0b8c734fce47241, 0xd295f1190d476275, 0xb03eb64fd8f285a0, 0x5b18020ee1da50e1, 0xb427840d7cdede71, 0x677c4f6b0bbba8db), // step 5
+            d(0x6f29a7a7f3173c41, 0x57aa207c531277d6, 0x4a53f0801ec987f1, 0xca0a5280f2dd7498, 0xe575b628d3aac745, 0x4ea3a65dcf202668, 0x23276e87fd219e21), // step 6
+            d(0x6f29a7a7f3173c41, 0x65d1942a97380c2d, 0xc6988fbd2a26428d, 0x3897b5bd9974049f, 0x38573ecb274a15bf, 0xbc0c9cc9a8ef5171, 0xa2ad38f56883739c), // step 7
+            d(0x6f29a7a7f3173c41, 0x459b9f90e16b2e37, 0x9462ab80b1fba57c, 0xab0cf784f45a43a3, 0x0f59c76860129ad8, 0x46e8e1c89562d269, 0x36e408aad958699a), // step 8
+            d(0x6f29a7a7f3173c41, 0xfacfada7f7ad43f3, 0x51fe3830fb631b66, 0xca050331d6ec6c89, 0x5336f6a0063b0fd4, 0x9d0f13c47ba0484f, 0x19e32e48fa2374f3), // step 9
+            d(0xe6e77fc705ed59c1, 0x5ae0fbec161ade6b, 0x1492ad597b647e9f, 0x8e5caa993ba12040, 0x798a649a391050b8, 0x9fd6d8c4a6c1d19e, 0x3a9d06f82db8a133), // step 10
         ],
-        combined: 0xa1db2f02e426f5b4,
-        gauge_max: &[0x45a57dac], // 5295.709 Pa
+        bands: &[
+            d(0xe6e77fc705ed59c1, 0x5ae0fbec161ade6b, 0x1492ad597b647e9f, 0x8e5caa993ba12040, 0x798a649a391050b8, 0x9fd6d8c4a6c1d19e, 0x3a9d06f82db8a133), // step 10
+            d(0x849f072b7bac869d, 0x9ac5e4a887d6b8ab, 0x37e29f886d22dc32, 0x34e27943444b54a3, 0xddd8e613ba51bc20, 0x400b9024b0b46bd7, 0xc0357132def816d8), // step 20
+            d(0x849f072b7bac869d, 0x998bf1b6ccbe7969, 0x44394c68e82f45c2, 0x3c37ac08a75995a5, 0x332e4fa092b422db, 0xfb9cd568971fc810, 0x71c2fa181d974aed), // step 30
+            d(0x7aca2939131d82e9, 0x594f15469090580b, 0xc3dcab295a9eaab8, 0xfe5e5f5052342fec, 0x3336fcb1ce36ace0, 0xb0509a4528b51c63, 0x14eacdc4cb5579a1), // step 40
+            d(0xf70fd8fb6d699f0d, 0x7ff67dbf4905f527, 0xb6701930270dcf5b, 0x682a65d035717252, 0x8af19824c6b99931, 0x9ebd10b41789d47f, 0x7bf9ae8d9c5d0604), // step 50
+            d(0x914cff194cd220c5, 0xa9e32aeeacc9b1c3, 0x8f5b32d21418e061, 0x7253e331f81a01a4, 0x8c15fb86463e9d6f, 0x4be95d888e03a4d2, 0x5533c96cb7144e63), // step 60
+            d(0xf465c81b6f36e229, 0xdc60986900828dea, 0xcb7a9fd801cb99a9, 0x40745d3850a84f7d, 0x14c412d9ee8d38b8, 0x8e987ef89b5be6cb, 0xa178d8a9d8a66cb4), // step 70
+            d(0xbea39df189dd6855, 0x246225288f0a0fd4, 0x9bd70e1ea7e71269, 0x425a86aa12cc3b0d, 0x822cd3222caefc59, 0x490eed558ea57147, 0xbbc16c568ef4a3a3), // step 80
+            d(0x219c66295ed274c5, 0xa6cea82ad6fd26e5, 0x0d0565b274c2e338, 0x406e51d41b5e5ace, 0x241f3e440ccd61f9, 0xfff8cecc41d57e4a, 0xbc701cda145d35e8), // step 90
+            d(0xb66659b0045cf8c1, 0xab8f5b679954d1f1, 0x15b84373e887b33b, 0xa0a5878f905acbeb, 0x65691626241b8176, 0xf8858fd68da001dd, 0x63ec1ce257e4bdbe), // step 100
+            d(0xec6848d957320679, 0x39ecb31ec05bc256, 0x56a96e9292f8c473, 0x5d27b5c9a88cb0eb, 0x1783a5c2a60fc16f, 0xf94b8e0a17695184, 0x431d56f0364c7e2d), // step 110
+            d(0xf4cd242c725820a1, 0x061460781a87c8e8, 0x68b141c3defacdde, 0xab373ad953164b6b, 0xb65e4268feda9898, 0x491005669cbf656b, 0x347a10baa70f3343), // step 120
+            d(0xae0a8a4b83f4e5c5, 0x75213b6e25a93c28, 0x270bef0172b3a91f, 0x0657a280449d4488, 0x9f13a4aae3d42807, 0x30cd70f79c53a30b, 0xca1754b29e898286), // step 130
+            d(0x5fc4f21ef9c935c1, 0xece8301ba35a6f03, 0x1653e7dded690f21, 0xff7dca23949eeebe, 0xe7497be0946a87ad, 0x866abcb7bed45436, 0x6677749e1495bfe4), // step 140
+            d(0xd3913995739bbd29, 0xab7710be108aecc7, 0x7cbfcfe2b41c5a36, 0x5cfff27b89498eed, 0x3692d5a70b23e38b, 0xa2572ea17bb5bef8, 0xbb5309d9af030700), // step 150
+            d(0x8ddba03382475ab1, 0x234cc4e1d5f2c699, 0x0ef13410d1b36d67, 0xeb03c7bda869145a, 0x904b40437d283a1a, 0x64a783214e3c6a6e, 0xe7be651147a0d6a6), // step 160
+            d(0x6a1362ff80931f25, 0x0aedcf65c77bad8e, 0x94a330650822b457, 0x2ec89d75e0fe0afd, 0x21ee3e922ad3f477, 0xefa5ca07b3d3da50, 0x0533e3881c8136de), // step 170
+            d(0xe3575d9acbf7c107, 0xd41fe6a01a50130b, 0xb54da1fd26afd8d9, 0x30f44cd8989d0223, 0xcff24f5cf18404e1, 0x3bbce87a99e73d8c, 0x28b4b6c1b5dce140), // step 180
+            d(0x7ba955e44a9480cf, 0x30c5a61fd5ba6633, 0x1e85552fc446bf0e, 0xc10ef701d27f2c2d, 0xee8f3172451d3273, 0xa2b348061d7bd818, 0xcef50faf861a479f), // step 190
+            d(0xdb38d6731561f6fb, 0x0fecafaf22b40aad, 0xb7f71e3641dd4935, 0xf453c5240437a7a0, 0x1dad0d1ba2667577, 0x98d4b182bf6b0447, 0x21712c5b6e82f2f3), // step 200
+        ],
+        combined: 0x72f9b0a8cae1fb22,
+        gauge_max: &[0x448f5008], // 1146.501 Pa
     },
     Golden {
         variant: "block-1000",
-        // 3308 particles; simulated 0.200000 s; max PPE matrix entries 117256 (35.4 per particle); max PPE iterations 80; unconverged steps 0
+        // 3308 particles; simulated 0.200000 s; max PPE matrix entries 118744 (35.9 per particle); max PPE iterations 80; unconverged steps 0
         steps: 200,
-        bands: &[
-            d(0x6f29a7a7f3173c41, 0x8049b5c1687eebae, 0x555edab4f71a5df4, 0x3693194fd0611eeb, 0x8333daa683c2635e, 0xa2aa3656c3d68bfd, 0xaa877e3ef49c8455), // step 10
-            d(0x6f29a7a7f3173c41, 0x2b84efe045cf0aba, 0x9d7ab03739c2077a, 0x46a2dddd7dade0ff, 0x09e8ca6d7f4dde1a, 0x12d3367a694d103a, 0x8fc6c6f1c1aa4e13), // step 20
-            d(0x6f29a7a7f3173c41, 0x8abcdb9f5f46bf2f, 0x732660f260520d34, 0xd8d7d2c264345254, 0xb28ba38223945c88, 0x84c156876cc9bea9, 0xf88165c7e7a3df4f), // step 30
-            d(0x6f29a7a7f3173c41, 0x2770437c8f524878, 0xb146783d0d9915b1, 0x65d234b4971fe667, 0x60d83ce06a716a1d, 0x52c22395945c08fb, 0xacf13dba28d25b5e), // step 40
-            d(0x6f29a7a7f3173c41, 0x6a800932017f9783, 0x8f4ec5e79ec24d12, 0xb0f2a4799992438e, 0xa81be930fe89e760, 0x923cfbeb483323f7, 0xdecfab26cc9eff02), // step 50
-            d(0x6f29a7a7f3173c41, 0xc1c5db3348973876, 0xa6cc205481facbac, 0xf66503f0e602a5a0, 0xcd4fc0e4e7ade8b4, 0x9834d069a974fbbf, 0xd7834edba1067915), // step 60
-            d(0x849f072b7bac869d, 0xbcf7eddf140fa863, 0xb9a20ca24e7292ad, 0x258e7461ef67fb18, 0xffbade12bb7f6eae, 0x53cd039711c688f1, 0x083a607bf9a1cdc9), // step 70
-            d(0x16f1ad435db5ce25, 0x626ae6b48e2c764f, 0x0da57162918f7e4a, 0x39487463194aaaf0, 0xb2cdfbab445c87b4, 0xc84ad18240a85a20, 0xf9263587119a3c08), // step 80
-            d(0x37b076f248c092c1, 0x1bd021d48ae1730a, 0x131e50f1f9184cad, 0xaa49d9f2dda5e565, 0xdf261aaf8f12985d, 0xcbc65876ce9d9368, 0xe9b1768d823ce056), // step 90
-            d(0x127d952e7fcdb111, 0xfe69990eba2ebd77, 0xb1b81f3f7a4f9f30, 0x8d8bef938488c619, 0xd88e08ee616b4b5b, 0xf2c9de66e452a517, 0xb11784476a24f6f1), // step 100
-            d(0x3c89917b67f8ae49, 0xccccb08c233d010b, 0x837b914550416361, 0xfbff1259cfebd937, 0xa4767a9b9f01c0db, 0x3f837fda68b08334, 0x7fd8d42a2febf2fe), // step 110
-            d(0xdcbe0490ee2f654d, 0x8a69779b24702c41, 0x26a17f8e2c26db62, 0x512d39352f7db2a9, 0x82a37844288ce540, 0xec893425d9b0d52b, 0x85a0ce82bc0797d0), // step 120
-            d(0x8eb541e5a6dac179, 0xd3ffdd475ea0e9cd, 0x4664a2c4c11e3cce, 0xdb73f2ea53f583cb, 0xade57315b0a922ca, 0x95bf7c0e167439e3, 0x14d282ac7d9a5c93), // step 130
-            d(0x58f9177cd25a7b19, 0x1520871a417ab8ec, 0xa5b2601dfd166b89, 0x2a0cea2b9f30e9bb, 0xe3e80fee2cd84949, 0x1a3036f8843b3e19, 0x8c5c5cacc4b9e46f), // step 140
-            d(0x00326eec27cc03ad, 0x583ed59d9d4f65f0, 0xfa06f41629895edf, 0x92f52dcb88c9d9ba, 0x215e0d2dd7b73bc3, 0xf4f74d34d58d67e0, 0xaa8b53da4eaa130e), // step 150
-            d(0xb2a231862a32fc95, 0xdb281580988a1c76, 0x3df414e827fc4545, 0xa248f41afd899aff, 0x084a29199b521ac8, 0xec95553cc8f06481, 0x755ff0f27eb7eb63), // step 160
-            d(0xe792091981ea3b0b, 0x2c155b86dfc47aae, 0xaea121b6777bc550, 0x58568d8edce62c19, 0x7c501d866df197a0, 0xe0ef84bb018adb4a, 0x7be2c183f2804ae6), // step 170
-            d(0x9d5209840e3b6a85, 0x3e8b37e4791462fd, 0x4f3076e6d8a6cfd2, 0x3fe6f2cce612517a, 0x51c2b9d1e1ae5116, 0x35a37708bbaa2330, 0x5543c17609fcf0a2), // step 180
-            d(0x5b6822a8872b14d9, 0x6f5d5832f92e758f, 0xa1cd2f06a6882255, 0x966a6c8604e71b42, 0x4ee330d6b12d2520, 0x0037e3565a14b00e, 0xcd90d75460872b44), // step 190
-            d(0x27094f98d0b57e59, 0x5988d323d4a4c61a, 0x48cb2b4d7c8cc26c, 0x491ec11235af11cf, 0xb8e70aa989fab9b6, 0xedc1a50838e22b65, 0xf8c66370002b968e), // step 200
+        first_band: &[
+            d(0x6f29a7a7f3173c41, 0x62e0d8253b390e64, 0x483c0a56bd911949, 0x4c52fd592a993c16, 0xa2a348de6bf32549, 0x6fdf3b07795fda52, 0x02592cac256184fb), // step 1
+            d(0x6f29a7a7f3173c41, 0x5665426130540c02, 0x1128dd08da780d2e, 0x89ddfc768d7a6c60, 0x0e39f005bf497781, 0xc617e8366ff7f3e2, 0x54f5a8eb23784600), // step 2
+            d(0x6f29a7a7f3173c41, 0x81a245fcccd6dc9c, 0x413ec83903fb9c8c, 0x56e2d07d9c36625a, 0xc5cebf38a0923036, 0x77860afbfba625f1, 0x1bfa477edf07ea16), // step 3
+            d(0x6f29a7a7f3173c41, 0xb0dbe18cdf6e3aef, 0x368dc53a4262f1dc, 0x8bbb54ac2e334307, 0xdebe42e2f264ab75, 0x4a9397f0c48de2dd, 0x9201a70140665d16), // step 4
+            d(0x6f29a7a7f3173c41, 0xbb91d4c345738c85, 0x6ee35fbeecb6df39, 0x28e5f63973f1ea83, 0x2aa81b469567d65a, 0xfe16fee6ef38ad08, 0x3ad93781478a38c8), // step 5
+            d(0x6f29a7a7f3173c41, 0xf921215f140aaf0a, 0xe84a12e6c6471986, 0xe07126e0be2f75e4, 0x3badb8f527822316, 0x07a4e896c854bbe6, 0x6d6fab4f0363a31d), // step 6
+            d(0x6f29a7a7f3173c41, 0xf1a45535f69ae47d, 0x8a718c08bf666405, 0x7870a007a4b2ce9b, 0xa052e75a74555d9c, 0x8d9d45815d21dcc0, 0x57f92ba1a19e1a07), // step 7
+            d(0x6f29a7a7f3173c41, 0x39af59db9fb084a4, 0xa339b14f6e3ba506, 0x96ab537d6646025f, 0x59ebd559d28de050, 0x0a76adda052d3fa7, 0x495e07b7ea68950c), // step 8
+            d(0x6f29a7a7f3173c41, 0x514e5064e1a1f9cb, 0xad5fe9c7a3c41767, 0xd9428b3a311b49a3, 0x44e28254374fab1e, 0xd35fcd201143c9e3, 0x2a9d05228f66352f), // step 9
+            d(0xe6e77fc705ed59c1, 0x0c47af7fa795320c, 0x4a02370e9c142309, 0x5be7fd3710211e4a, 0xea2adf73c129c81a, 0x58b8c0b6392c449c, 0x6cf36f1a170a902a), // step 10
         ],
-        combined: 0xab59c3ad06e48365,
-        gauge_max: &[0x45ee2812], // 7621.009 Pa
+        bands: &[
+            d(0xe6e77fc705ed59c1, 0x0c47af7fa795320c, 0x4a02370e9c142309, 0x5be7fd3710211e4a, 0xea2adf73c129c81a, 0x58b8c0b6392c449c, 0x6cf36f1a170a902a), // step 10
+            d(0x849f072b7bac869d, 0x9871f7243fb8bdae, 0xab3741dfc81b1c95, 0xda2dc9f0842b785f, 0x268d58cbde995661, 0x72f284d71eed3704, 0xbda37cef2a83a371), // step 20
+            d(0x849f072b7bac869d, 0x8d0a5485c7f79e46, 0xc44e50014ccf1e06, 0x2df7766d18b0914b, 0xb994c43179c8e089, 0xbc7278b9e32dcf46, 0x2e5a6f09102f2b5d), // step 30
+            d(0xb69751c3d2837f91, 0x366379ed024c86e7, 0x362175ce8cc75335, 0xf8d4199b549b2a9e, 0x3c505a8b72fcd08d, 0xd8d76a440ab4fdd5, 0x47ab9e086036d6e3), // step 40
+            d(0x50d477e1b1ec0149, 0x95621e56218af218, 0xcf43c208b7fae233, 0xf28c0229c77caf0e, 0x7bcff4950b487cf4, 0x224845d41a9701ed, 0x9ccfa8dae323e780), // step 50
+            d(0x37b076f248c092c1, 0x5597e561d862005a, 0x1276782c87e3a80b, 0x2a24ddb26d9df70e, 0x88b12bf4e4fe9453, 0xbac67145af1a1646, 0x79399f97a2509dd1), // step 60
+            d(0x605bb71daa4bb77d, 0x82830a0d065a9357, 0x72f81f68291eb092, 0x6a98d32d4b993aa0, 0x94b3dcb880192212, 0xf87e593850ecebb8, 0x9b49280e49c671fe), // step 70
+            d(0x653615e26816c64d, 0xc2b9b07e9358746b, 0xe2df51f52c3179ef, 0x5ef903336c81ae63, 0x601e306b68c6648a, 0x883667bbf0774b0b, 0x9c3be467ba00219c), // step 80
+            d(0x5d5ba2b8612c641d, 0xf258d7747535e557, 0xc69387b58ddea155, 0xb301351010bcf536, 0x69d8ecee6c257987, 0xa7a8654a7f3946cc, 0x6c6922f5666f74c2), // step 90
+            d(0xb0e54c754e6c117d, 0xe6298677c8983368, 0xe49ed8b2a591eb18, 0xdbf4e25a8170213f, 0x9d2ccc6b7b16099e, 0x460ff0a11e74ef87, 0x29763f4c406557ae), // step 100
+            d(0x75fede4a4705add5, 0xb5fc566c8cb63134, 0x981e251f9dbfc939, 0x4dda1674d72759a4, 0xaaa4e4bdaa651d1a, 0x575e998a177f172e, 0x2e6a810512d5098d), // step 110
+            d(0xe340a1a0722eea39, 0x028cee7970c4fde1, 0x429cf59ea5a9e2a9, 0x2c25bd7e7290973c, 0x1f10c44972b9f281, 0xb90d7493c6950d95, 0x752e2f27a0dab1e1), // step 120
+            d(0x6c744dd2eebafca5, 0x146bb57b226aaf7c, 0xa86ec8e5f23781b9, 0xff2de1a4fd4b05a7, 0x439848caa6721381, 0x452798242e3da3a7, 0x9474ccd55e6fc48d), // step 130
+            d(0xff8b9145d4ed0b35, 0x1c5b72607aebbe9d, 0x91cda00c0eec6747, 0x256da196f6a953b3, 0x1da78d2c070074d2, 0xae0b291c4da011b1, 0x020124510157e13c), // step 140
+            d(0x2525b26af36975c1, 0xaab594612fdd1514, 0x7d88b5b2b6a443f6, 0x7ac960dde30a7563, 0xc22ce7573a9dc14b, 0x61eae9faa41da4c7, 0xe858f9761c5bc1b9), // step 150
+            d(0x6142a2418721deb5, 0x00db94189cc535d8, 0xe8f24dec3fc6943f, 0xd562e179222b1340, 0x783a43801855c460, 0x0b884cb079846f17, 0xfea5779f5ef8f64f), // step 160
+            d(0x8c048e8c8a522d71, 0x8fb46fc1c939c774, 0x6ac855741a6b8afd, 0x051e6a580efb658a, 0x834c80fd8cf3f6b1, 0x8438f78814ea3102, 0x11af779d977a086f), // step 170
+            d(0x345ae1d6faa64e9d, 0x6f8cb00885c07087, 0x1c333ad480095930, 0x41e57c705c77b27d, 0x8a857cb5ce3fbc31, 0x3070006647a38e25, 0x3aead2b9239cf2ed), // step 180
+            d(0x23809a490b308945, 0x00fc83bb8e15c128, 0x120747c8ca08e1f7, 0xe29812bb595c4095, 0x3e9e5dbe2adafdef, 0xfcdd60dc742e22fa, 0x33f78d5203819bda), // step 190
+            d(0x91fe672cb513585d, 0x7ecc1f0f88f0c7d9, 0x1d638a6389e127a0, 0xd00d668eaef6e168, 0x00e905dd6308899d, 0xf540d0d7728ea8d5, 0x22d9842944b0fe9a), // step 200
+        ],
+        combined: 0x1ce06abb8c82b7e7,
+        gauge_max: &[0x44fac876], // 2006.264 Pa
     },
     Golden {
         variant: "block-2000",
-        // 3308 particles; simulated 0.200000 s; max PPE matrix entries 116866 (35.3 per particle); max PPE iterations 83; unconverged steps 0
+        // 3308 particles; simulated 0.200000 s; max PPE matrix entries 118730 (35.9 per particle); max PPE iterations 82; unconverged steps 0
         steps: 200,
-        bands: &[
-            d(0x6f29a7a7f3173c41, 0x435d23c89c461b5b, 0xb54ed66aa1da0a7f, 0x4c14cd1c8d16fa6d, 0x2c3a0c289ac8eef0, 0xf814a9083ede551e, 0xaa877e3ef49c8455), // step 10
-            d(0x6f29a7a7f3173c41, 0x11577a676b5a2793, 0x68cbadef403125db, 0xcf89129a943b080e, 0x0acbec1d432d5814, 0xa2ec90eb7712cfc7, 0x8fc6c6f1c1aa4e13), // step 20
-            d(0x6f29a7a7f3173c41, 0x8819471836c07f19, 0xc316e58132339910, 0x1c552bad104d0850, 0x59a527e74a123f92, 0xc61c07f1b70b4980, 0xf88165c7e7a3df4f), // step 30
-            d(0x6f29a7a7f3173c41, 0x0443a840aa5a3159, 0x693f279ed4763d95, 0x5d7308ae2795b7e9, 0x4ba6cace2228db61, 0xcc718a7606bdef7f, 0xacf13dba28d25b5e), // step 40
-            d(0x6f29a7a7f3173c41, 0x8ca07a51edb34765, 0xd553afb051506433, 0x432451b34c2a75d2, 0x113b7eb69d33729b, 0x373ceb0582195933, 0xdecfab26cc9eff02), // step 50
-            d(0x6f29a7a7f3173c41, 0x016fb61b93fdd15d, 0xe692a3eb7f87ca38, 0x2f66160731894973, 0x47b5c803e9fdb561, 0x8f7e0ca6ffffe802, 0xd7834edba1067915), // step 60
-            d(0xf2b0e0f54c12e3a1, 0xbf82a0260238c73f, 0x7b43e3fd81920ae3, 0xfed5254362b000d1, 0x6ad5e29019922b8e, 0x5ed9587ae91c88d0, 0xcc992055899e02ef), // step 70
-            d(0x17d976f6312995bd, 0xe721419789233286, 0x3d791dbc0cc078fb, 0xc9fa253124fb8659, 0xaa0f06c59ca74be2, 0x62db993e56e12be4, 0x1e1579ed2b2173a6), // step 80
-            d(0x8b73d66775abebb9, 0xcfee205ee539f624, 0x2b16a57be5efe34a, 0xf5723857400357eb, 0xeb7304724d6efabe, 0x6e67bf4cd021216c, 0xec965f49edbde512), // step 90
-            d(0xa679967f2a4c27ad, 0x76a955e824e4798f, 0x23dcad830e97aea5, 0xa7b9b3d628d0c187, 0xead05bf8db5fa63a, 0xe61c97480d8393b7, 0x7f909669d24241a0), // step 100
-            d(0xb6e7ac46137054d1, 0x6dcd9f68f3797cb8, 0x55b6931b75829d48, 0x073fe9446b2a34d5, 0x5d9dea9f61890dc5, 0xce4d9f6d6a0d08aa, 0x16276827fee18f93), // step 110
-            d(0x796e848b030ec3a5, 0x0bd84f12f1b6474f, 0x0fdea225e14b3549, 0x132790b5b1cb6cce, 0xb2f6c37648a96371, 0x746aed934ee8518e, 0xa036724239f8d1d3), // step 120
-            d(0x9283270433c2f49d, 0xd95f4787739b3b8c, 0x7ab4fa00bef338f1, 0xd6611320a55bf144, 0xf3def4e245c43820, 0xf9fea99c365a2df5, 0x01ed5672c6684417), // step 130
-            d(0xe57faf8c640f9b09, 0x4510c4c99cc12f96, 0xf80979b8c30abaf5, 0x5b66b0fc18eefaa8, 0xcfcc77190426b614, 0x639ca44f4a803bbb, 0x03b1407ef17cd386), // step 140
-            d(0xee06608ff91b00a5, 0x33a65f708ed7f035, 0x43c550ed20d0a15d, 0xc765d6c9db7ad42f, 0x5cf398a300e0d3f5, 0xca33b8c0f89384f4, 0xebd7aff412e40c41), // step 150
-            d(0x97564d3fa815d063, 0xc832b512675e1ef8, 0x798046f14cf31052, 0x443ffabaeeeef662, 0x91ccb5193a9fa6bb, 0x380da6da9cced2f4, 0xbf9085dba3992563), // step 160
-            d(0x4e662b039c23f2f7, 0x51d1fa64c7117720, 0x5bf3799b28074d0d, 0x3e4f9289a5269513, 0x7f2852012dbb0d94, 0x767a04281a6f62e6, 0x2263957c786ea90e), // step 170
-            d(0xf0abb9e117586ef5, 0x4451b2763cf43366, 0x0f8bcdc4a69eab51, 0x3f96fe321509bd6f, 0xe554ac9be1ad2b81, 0xf7da1dbc39b66cb5, 0x2c57ef8ab85fa4be), // step 180
-            d(0x710dc3bfacb76e0b, 0x248b4f95cedf2da4, 0x7a09936ee690066e, 0x64485f03cb2e8964, 0xf3409f75fce95158, 0x70ecd2392b437f72, 0xdcba771bb33aa2e8), // step 190
-            d(0xfd957463581bb095, 0x4c70d4aca28811a9, 0x7bfbead599bf2365, 0xfe8ed7632297342f, 0xbb145d74833b0cdb, 0x5d0f76b72984cf09, 0x90e8a82a213faddc), // step 200
+        first_band: &[
+            d(0x6f29a7a7f3173c41, 0xeeaefce756b0f18f, 0xd40ac9b82c4bfb74, 0x6655ebe5dbd87045, 0xd89e67d2187ac57d, 0x3c6c31b23f5fe6fd, 0x02592cac256184fb), // step 1
+            d(0x6f29a7a7f3173c41, 0x4352be7194298b25, 0xcaf6340fee43a6b7, 0x71dbf4f6ad84695a, 0xe3a0130651b419a5, 0x27ae4c8fde766a7f, 0x54f5a8eb23784600), // step 2
+            d(0x6f29a7a7f3173c41, 0xbf81d2f32d19b1d3, 0x405a504e2f9883f0, 0x414c22ecc84d3929, 0xbfb4036c67412184, 0xbe0b83b4ceb6dec7, 0x1bfa477edf07ea16), // step 3
+            d(0x6f29a7a7f3173c41, 0x2a9e157dbb68e9c4, 0x5476badd62b50cb6, 0x79063762257c023e, 0x3a5d745505761bb0, 0x81b9228c68c09618, 0x2577c9bcee9273d8), // step 4
+            d(0x6f29a7a7f3173c41, 0xf8d33987e4a60a7b, 0xbde2a74970d922e0, 0xfa29988597f162a1, 0x2ece11a791ed55d2, 0x3790f5b9c28759ce, 0x0d6cd3d4ad5c8eb9), // step 5
+            d(0x6f29a7a7f3173c41, 0xd11be15a4bdea209, 0x242621ad18a6d3e0, 0x363438c71a5f132f, 0x3fb1f7bdeff778b5, 0xa26af9f53d316248, 0xd25b43f2eda24d44), // step 6
+            d(0x6f29a7a7f3173c41, 0x9a9e7bbb13b1547f, 0x5133c394a54ef9c1, 0xcc2c0cba38f47a3a, 0x369bc465df147383, 0x33f5ca1a5e86d4a7, 0x1864bbd2ab8d6fc3), // step 7
+            d(0x6f29a7a7f3173c41, 0x460ab9a0dc883d12, 0x690ababcde917007, 0xef8291b79fc5087f, 0x6ea0d070a6f17c7e, 0xa3d25c80210c1a4b, 0xd55aa8fb1c70df15), // step 8
+            d(0x6f29a7a7f3173c41, 0xc4fe9af70c7af916, 0x7d0ff3db9ac922c7, 0x93120605d781b8e9, 0x88ce288135e3191f, 0xc04dbf8d6c7a6233, 0x8411e8e92d3c2dda), // step 9
+            d(0xe6e77fc705ed59c1, 0x1e9ddcecc8d482b7, 0xd0c8c0bccd21e46f, 0x75c7eb590ce77e14, 0x4c38e196783b15b3, 0x0bd2a12b9e8dce35, 0x1b4d220dd42a97cb), // step 10
         ],
-        combined: 0xfac28ca46fd83b5b,
-        gauge_max: &[0x461ae82c], // 9914.043 Pa
+        bands: &[
+            d(0xe6e77fc705ed59c1, 0x1e9ddcecc8d482b7, 0xd0c8c0bccd21e46f, 0x75c7eb590ce77e14, 0x4c38e196783b15b3, 0x0bd2a12b9e8dce35, 0x1b4d220dd42a97cb), // step 10
+            d(0x849f072b7bac869d, 0xe28e91ce0f5886b8, 0xf8074d29d7ad25c9, 0xcda7bd5cf809b378, 0x1666799edcd7e4c8, 0xf7eefa411f2780db, 0x8568691457ef2a69), // step 20
+            d(0x849f072b7bac869d, 0x864a45ebdbbc6a5c, 0x5c455f70cb2edbf1, 0xd60b44f2a3ed936a, 0x031b0299233f36a4, 0xe90e43814d7ebc2d, 0xa665302fcc8f2617), // step 30
+            d(0xf70fd8fb6d699f0d, 0x516567852477cce6, 0x6d78b1c54ffd258b, 0x1d114ce89f0bbdd3, 0x18c0607536098140, 0xf02416be41689da6, 0xc45c128263b58e70), // step 40
+            d(0x50d477e1b1ec0149, 0xc351aefcb049ccb1, 0xdcfd21e55a29b9e6, 0xed5d76fb0ffcdb9d, 0x77e8202297864cd5, 0xc5f8a809e90c8d16, 0xd69c7497cd67c9ca), // step 50
+            d(0x80fd3e592d9ad9f5, 0xe0a2e04ff171b76e, 0x6c752a1f86ea1df1, 0xa5653b78cc9a8081, 0x1e88290fa6710e71, 0xc16409ca7b2ae830, 0x01b40e5e1d40cd12), // step 60
+            d(0x1d68eef9cf38940d, 0x0f2b46736f00c559, 0x7ceeaa7bf2f2780f, 0xc2b912f883253c64, 0x01367824ac092bd1, 0xc6a8415602e4ab52, 0xb0a00e345d14994e), // step 70
+            d(0x6866f94d6fd69393, 0x8b3ffe9a2f266d95, 0xf1c6dad769a4efff, 0x199001ba99a4cbdc, 0x809fe557da4c2894, 0x70e64c76244f369e, 0xe204c2b3d6562c4b), // step 80
+            d(0x3ff1f2964471b3d9, 0x453b192e4158baf8, 0xecd75a9e255eae6b, 0x2cb36cdb8782e14b, 0x35f473765b88e178, 0xb1991f01b3b7e731, 0xe47acc19fb2310a6), // step 90
+            d(0xf5d5445fdd6ba47b, 0x56283e195e53a795, 0x1537aa996dd8fcfb, 0x607987174352b23b, 0x36130fc94c127550, 0x7fe866248223107b, 0x32d266250c73ee94), // step 100
+            d(0xf13855c192384675, 0xc72ae17c2714ed15, 0x4cf9210fc3690c8e, 0x7958dc782e8fac09, 0xb0c0692c7c5ea7bc, 0x62c9174714796523, 0xcd93ae0945d02e10), // step 110
+            d(0xe03fcce5499e8651, 0x9aab0a35d0c73a6f, 0xa5f1d675ff840f61, 0xba7c0beae2d286ef, 0x918ef83bbacde615, 0x05f918a2a360ddc0, 0x8909907bf79d45f5), // step 120
+            d(0x6054ab74e2e7b549, 0x6894a44d6806465c, 0xb9d68ea86550bbd5, 0x544b946217c0907c, 0x08afe4fea4768dea, 0x9e14eda39d5b4f74, 0x65c74ec7d83262d8), // step 130
+            d(0x5e37775077890b69, 0x1cb89525f1bc0f94, 0x01d5c26f7118e161, 0x15b9917606f57d02, 0x22c6bffda449fb51, 0x6fae6e6b1a12e2c1, 0x49e260d03c6669df), // step 140
+            d(0x640d6fcad2a3b5e1, 0x719caa4c3f6c874e, 0x11a22a0a6662de7b, 0x9bce523e42e9f99b, 0x9b0ffc53cc5d79ac, 0x1b70e09893f46f39, 0x8b4a7f27a832b091), // step 150
+            d(0xf8e0a0aeb303d495, 0x2c73d986768aced6, 0x1c08a8e90a1b8d46, 0xc351196731a6e2e2, 0xc002db8b4f0e360f, 0x7e63add041c2d368, 0xc0e39485586fe5dc), // step 160
+            d(0x597fb06c06e06d7b, 0x8049bcecc3fba5d7, 0xa1913d9d05ee9242, 0xd870892ab59a126d, 0x8eee57f753505e83, 0xa80b6a81e2b89c83, 0x6cb2038b8a14e052), // step 170
+            d(0xa251cc82ccd67f4d, 0x019f2bf335e141ea, 0xbf8f001d1898814d, 0xbaf496c9e149a04f, 0xe31d054d2d935446, 0x66b66fa8f095c3ce, 0x61d86a0f1c60dc14), // step 180
+            d(0xe9571a28eefb5475, 0xd2bf5b1352bd9e39, 0xf902d6a48c39b403, 0xcce6a45bed5fd056, 0x7122a86f599bfd9c, 0x7d9b1525c12cc0bd, 0x19a0d6cade33cd80), // step 190
+            d(0x856dcce88e094857, 0xbc676c198ef98395, 0x1029a6b578d39cfb, 0x10694becec65e7dc, 0x92e72dad8023ed3f, 0x2937725a6b217380, 0xf93c2cac3d48f972), // step 200
+        ],
+        combined: 0xec1804581f6a4568,
+        gauge_max: &[0x4576e008], // 3950.002 Pa
     },
     Golden {
         variant: "plate-0deg",
-        // 11532 particles; simulated 0.002264 s; max PPE matrix entries 473334 (41.0 per particle); max PPE iterations 132; unconverged steps 0
+        // 11532 particles; simulated 0.001075 s; max PPE matrix entries 472968 (41.0 per particle); max PPE iterations 131; unconverged steps 0
         steps: 30,
-        bands: &[
-            d(0xe9ffc53715efa003, 0x0e8fd67b8575f5f0, 0x3ef0d896a7578455, 0x90a4a9cef53955a9, 0x5188cdc4e1227340, 0xf98ba720cf0b770a, 0xfacee6df7c84aca4), // step 10
-            d(0xeef7c11f863375eb, 0xe4537954438c8d86, 0x08343638995971eb, 0xb67c49faa219cb39, 0x08084e7f4516497b, 0x3c8dba9ce785f5b4, 0x02b991e87229d69c), // step 20
-            d(0x921ed86dfe507a13, 0xdbfbc209cb6e3b4c, 0x53d27e02df5a428c, 0x753c9228971c878a, 0x69467df3db602315, 0x71142485e3ff28c4, 0x764781412876d720), // step 30
+        first_band: &[
+            d(0xf639dcea5c5a6a23, 0x4dbaad0508d00a2c, 0x6f4adcfb1f300c5d, 0x2cf1a18ba66e42eb, 0x9fd8bc038526442d, 0x77ec51fecb478e1b, 0x1b98b1ca8aa8b9b3), // step 1
+            d(0xe157c03b9ab7ef9b, 0xe0aa286d0a1288e7, 0xb75af10db0953e1f, 0x35c06ba1ca3a3221, 0x1937536f1c9b166d, 0xfd3cf0cf0caf3a3c, 0x27c8218f1e0e6397), // step 2
+            d(0x554253230de9b6cb, 0xb3249af1b1bf9508, 0x4ba2cbcf794858ff, 0x5aaf629d4a74ed1d, 0xe0bd0899410e560b, 0xc105056114d4fc2d, 0xd87ba66e0c027e7b), // step 3
+            d(0x1fbe61439ba78aab, 0x47e16ea7170fe29f, 0x7923cd20ad69506e, 0x1069771fb05b0f68, 0x591110889d18f6ba, 0x210f0f2cd9c23d50, 0xa3bf43cd7523c924), // step 4
+            d(0xe9ffc53715efa003, 0xb0dd1d2fa4b824fc, 0xcd31551f8e9115ca, 0xbf3e6db39e9ff6d3, 0xe10e8800c2e89d5a, 0x08815ffd619fd8df, 0x1cb855afbcc969f5), // step 5
+            d(0x8bffbc885b5cae13, 0x4a72b16e34185989, 0x189c4809a05d27bb, 0x07a22f20d43b2ac4, 0x2e9cff45fb687a1a, 0xe957ea37c607256d, 0x2ce1781cf7e25c03), // step 6
+            d(0x2a8e6d6b29346f5b, 0x4709469df80689b4, 0x9b32a643acbd51fb, 0xe7ba59be833a5c7f, 0x634b231cd719650d, 0x863841ee06d8e6cd, 0x8f6aed9d9fb48b81), // step 7
+            d(0x15ac50bc6791f4d3, 0x1488d1a3cae18515, 0x17e2fcd423e3a11a, 0x233db30d4ec00787, 0xe50acfec8fe55baa, 0x3791a22b431bb16e, 0xd9158af7015c720f), // step 8
+            d(0xc49725d97733c6f3, 0x08741ce0c9837125, 0x1399cd79ca12ab3e, 0xa48ea41e1f31321d, 0xf14ddbba31226ffb, 0x95baff5ec9cf0268, 0x757d9b407e885d08), // step 9
+            d(0x2a8e6d6b29346f5b, 0x2d56adfd8936aefc, 0xe6bb92cad749cf30, 0x98c6a9ecf2c7a4b4, 0xe81fdc033773ba52, 0x7ea7fd225ef70e65, 0x3e20c739bde5d08e), // step 10
         ],
-        combined: 0xe42143b9a6a0b5fd,
-        gauge_max: &[0x4a1e5c61, 0x4a4d2172, 0x4a1e5c70], // 2594584.250, 3360860.500, 2594588.000 Pa
+        bands: &[
+            d(0x2a8e6d6b29346f5b, 0x2d56adfd8936aefc, 0xe6bb92cad749cf30, 0x98c6a9ecf2c7a4b4, 0xe81fdc033773ba52, 0x7ea7fd225ef70e65, 0x3e20c739bde5d08e), // step 10
+            d(0x70447eb05d839733, 0x77ee7cb88f51ec4e, 0x080295d5f376b671, 0xea1874a1d3ffa13c, 0x42b1c451717d97ec, 0xeb2511194c2406d0, 0x44b52576ab4fbbc1), // step 20
+            d(0x1977539f4006f36b, 0x375d42de9946ad31, 0x6c1ed2c0bab4ea72, 0x32006c82b1b58f05, 0xcf037dce35a59c88, 0xdf532f6275f0b655, 0xe61e56fd317da101), // step 30
+        ],
+        combined: 0x78423b2bc3511b23,
+        gauge_max: &[0x49c05f72, 0x49fb0b58, 0x49c05f22], // 1575918.250, 2056555.000, 1575908.250 Pa
     },
     Golden {
         variant: "plate-2deg",
-        // 11532 particles; simulated 0.003342 s; max PPE matrix entries 466452 (40.4 per particle); max PPE iterations 171; unconverged steps 0
+        // 11532 particles; simulated 0.002164 s; max PPE matrix entries 466454 (40.4 per particle); max PPE iterations 171; unconverged steps 0
         steps: 30,
-        bands: &[
-            d(0xd8a503140d11701f, 0x79a649667b24058c, 0x45157f6b4bafe2a0, 0x21133bb168cfeb38, 0x152a85eb50ba7831, 0xfcb6e9a5f3485dd7, 0x26f9ae6f27e9eb29), // step 10
-            d(0x1d4579181680ac31, 0xce0c00bc145f431d, 0x9bdaa095538b30a4, 0x956fde22304f8993, 0x570809c02c22fe37, 0xf29b807355d59384, 0x83431c0d31aac87a), // step 20
-            d(0x500e29a741ce2fa1, 0x674196cb81a17256, 0x8f59618d1ae0c17f, 0xcea3aa6a1b85a1ba, 0x15634812e4f32937, 0x8bcc792ef020448d, 0x4bebbff3716fd309), // step 30
+        first_band: &[
+            d(0x5d47672731ed2ac9, 0xe7b31ec99e1847d5, 0xd17bedb7c0608b83, 0x389231afc4c06e29, 0x217b8669e33614df, 0x1934ade95382a572, 0x5b4a6749f5692228), // step 1
+            d(0xf823ffa70792c097, 0x7c0d834073faadb2, 0x1eb47d62d29085ed, 0xcc8511eca44fa6d3, 0x504e660599c4402c, 0x7a2ea20cb0a84f88, 0x6326d17c720e5408), // step 2
+            d(0x276beb39719b1fa7, 0xde0ab066a2d132ad, 0xf5f6177a4f10c675, 0x523fdfd5e19848b0, 0xf824af2e85dc0e3f, 0x2020ddf1e363c6d1, 0x9ec539e6f21eb455), // step 3
+            d(0x3d6925eac2daf6c1, 0x1a325d1fac4c56de, 0xf65b09f9894d472b, 0xf63300c6f78be647, 0x8ae6885c761b40c5, 0x42f50f3cacb4ca2b, 0x68c7351e605e74b4), // step 4
+            d(0xee65b401b3d7950d, 0xffe40e4625885fa4, 0xb83c40ac31d8c724, 0xa8a1acdd801ae4ad, 0xadad929991596a62, 0xa9d68be3ed3f68ca, 0x32aee32117d55d85), // step 5
+            d(0xf3331a2dc5c40993, 0x07e82e922e80698d, 0xb48056b0a9f3c3e3, 0xec2fe7fe88961a04, 0xbbdbcfade53f2fa2, 0x28f2cbbc555046ff, 0x5b35f5d9a9446cd1), // step 6
+            d(0x2ac30f7a8bd3106b, 0x8c0dd69881885914, 0x9ac7419a17d877c5, 0x9e0c323467f4743e, 0x7aa107d6b283aa78, 0xd9614bcb39123762, 0x7f9b2a96feb612e3), // step 7
+            d(0xea1f5a698d809369, 0xf1e0a1b4adff6a4b, 0x17a4e0ff7336360b, 0x33f5fa544c4c535c, 0x3d7263ed05a6a2b1, 0xd3e894c473e5d0d5, 0xe2c4d693cf0c4623), // step 8
+            d(0x669e8a6bb7d50973, 0x126d28163fdfb1c3, 0xc1efb7a30cc271c0, 0x7ccbc5d54bb5a534, 0xf565a5cf772ff5a1, 0x74fe01e20cb78fc5, 0xc05a4c9224c1fc1f), // step 9
+            d(0x37f82088c06cdeaf, 0xbccba73968501b8d, 0xfcc2ede1d5e9698b, 0x9fe5e83f57924704, 0x27a4728dfc573d18, 0xa245706955137709, 0x359bcba6103ec3ae), // step 10
         ],
-        combined: 0xc490c8a8521350dd,
-        gauge_max: &[0x477f013c, 0x47cf79b6, 0x48177403], // 65281.234, 106227.422, 155088.047 Pa
+        bands: &[
+            d(0x37f82088c06cdeaf, 0xbccba73968501b8d, 0xfcc2ede1d5e9698b, 0x9fe5e83f57924704, 0x27a4728dfc573d18, 0xa245706955137709, 0x359bcba6103ec3ae), // step 10
+            d(0xfbd2be3c5389cb9d, 0x7b5b56242508fe1e, 0xecb2f9a14719f32c, 0x3a2e0077cd47fe25, 0xdbc2f2350e5befdd, 0xde77cf2ec625b21f, 0x7ddc43aa58cdf1e9), // step 20
+            d(0x1fcf58b7680e5139, 0xf6d5de29ca2781d2, 0xbe2d9fa0a7ee74cd, 0x48686acb4c3b823a, 0x5b993798b8348515, 0x7b0f0372bfa7f21a, 0xd4578a9e8580065d), // step 30
+        ],
+        combined: 0x1e5718a6d8a951f9,
+        gauge_max: &[0x477d1fd4, 0x47d0b24c, 0x48362f0a], // 64799.828, 106852.594, 186556.156 Pa
     },
     Golden {
         variant: "plate-8deg",
-        // 11532 particles; simulated 0.004100 s; max PPE matrix entries 461340 (40.0 per particle); max PPE iterations 164; unconverged steps 0
+        // 11532 particles; simulated 0.003040 s; max PPE matrix entries 461152 (40.0 per particle); max PPE iterations 162; unconverged steps 0
         steps: 30,
-        bands: &[
-            d(0x809aa40ddc54a3cd, 0x840d2b09c988239f, 0xebdbbbd421d63df4, 0x2c9a6e0e3ec88d42, 0xd0b28e48788a97ee, 0xcbe72318ce3b8450, 0xa8b325f657af101b), // step 10
-            d(0xc8f55a1c2307f17f, 0x4e9dd49e82c6210a, 0x7ff3847d0211a6bb, 0x5505a638406f8979, 0x0569a244724bc3f9, 0x7bb238f23c81f859, 0xe1b48715e40bdaeb), // step 20
-            d(0xe2b51c4302d06709, 0xf3613e2458a97be6, 0x565760d9f3f76a46, 0xfa956ebb566cecee, 0xd9ca955707be4a7f, 0x1615a6b0966567df, 0x09fb4af5a5c47dce), // step 30
+        first_band: &[
+            d(0x87707fa9f688c0e9, 0x7b8ebad80be230f1, 0x8d7e7da2aa0684bf, 0x75ec56976d8a75ce, 0x1fe1d7ac82675cb7, 0xa4c8a8016887e0ba, 0xcb1889cfc6a3f986), // step 1
+            d(0x3d9367ba532c443b, 0x8ccb904c5bcfe9bd, 0xbf7072e3d81c8a5d, 0x135cdc4e79589cec, 0x3719f3fcac3a9178, 0x3f2f449dd99e24dc, 0x64d8629327005bd5), // step 2
+            d(0xeffd5be3c36306fd, 0xb353509bdfeafee0, 0xa07c063142d59bc3, 0xe330d3e480cf0a98, 0x12a35f7da96bae99, 0xf2ec866a1752f336, 0x200c7e1c135ecf45), // step 3
+            d(0xc1df84b1bb6a8601, 0x19ca51d6bd52b379, 0x93604021c65ab303, 0x412bc16cf90d92c5, 0x5aef1dbcdbcd3584, 0xaf8b1e1d08240995, 0xe18093f09fc8cce7), // step 4
+            d(0x2e4c710af9e7ad4b, 0x220ffb045681d2a6, 0xef0e7c9c855f459c, 0xbfac88ddda76113b, 0x38b59fffe750427e, 0x82bc652a5350f73c, 0xb513b4fb75472005), // step 5
+            d(0x8eb6560d42bda06d, 0x6b510b0ecac4b733, 0x7381508a41ef1e13, 0x47356cab42347fcd, 0xcc028f45c784331f, 0xefb56915f7240eba, 0x4bd41a6ee0245dc3), // step 6
+            d(0x91316ced4de10a15, 0x2137766c846be24a, 0xcdb124fff501e977, 0x39c66623001271a2, 0x8ca88ab016518faa, 0xf7b6678b16b8914e, 0x6cbed008223ffcdf), // step 7
+            d(0xd171bbaddcf506b7, 0x7df7604ed95ea1ce, 0xc7f25d1dea75837a, 0x844853217d3148e9, 0x7c9dd63dea9dbfdf, 0xfbc75b7f2394da0c, 0x4988574eab9f1c5a), // step 8
+            d(0xd5a0183162c0a85f, 0x3d1c4bfe543cfa84, 0x66eb893937ee6391, 0x3f5634ab6849f2f7, 0x0c2a0392fdf4dbfa, 0x1ebd58502d80a9fa, 0x903f3b147c149cf2), // step 9
+            d(0x7b50944e0b8fb693, 0xecd4ff1d5de9e71b, 0xab263e54bcf088ae, 0x0886c70256de81bc, 0xa225b5dace36523b, 0xbffa3a73bad91f90, 0x24ee02855d1fddd8), // step 10
         ],
-        combined: 0x82e766cffd570eb5,
-        gauge_max: &[0x46beed9c, 0x00000000, 0x00000000], // 24438.805, 0.000, 0.000 Pa
+        bands: &[
+            d(0x7b50944e0b8fb693, 0xecd4ff1d5de9e71b, 0xab263e54bcf088ae, 0x0886c70256de81bc, 0xa225b5dace36523b, 0xbffa3a73bad91f90, 0x24ee02855d1fddd8), // step 10
+            d(0xde8ae61899fe9f89, 0x2d8546a55829803d, 0x03de72c239fa6e59, 0xb1a9250a281c6e46, 0x306f1b8d43981fe8, 0xa3d349716bc1008b, 0x0fabbcfb8989361e), // step 20
+            d(0x0376102a533360b1, 0xb25efaf139e513aa, 0x3a29dc39630b0ac0, 0x86c7e97fe8fc694f, 0xdc08b0ae54a11049, 0xee70e79f92a9caf8, 0x02d1e183a9ef1013), // step 30
+        ],
+        combined: 0x15b67c14a51bc445,
+        gauge_max: &[0x4694ac4e, 0x00000000, 0x00000000], // 19030.152, 0.000, 0.000 Pa
     },
 ];

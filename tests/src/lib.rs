@@ -7,11 +7,12 @@
 //! A [`Variant`] is one of the paper's cases built through the core's own
 //! builders ([`mps_core::cases::build_block`], [`mps_core::cases::build_plate`])
 //! with one change each, to keep emulation affordable: the body starts closer
-//! to the water (see [`BLOCK_GAP`], [`PLATE_GAP`]). Every
-//! [`BAND`] steps the run takes the core's [`FieldDigests`]; the golden
-//! table ([`golden`]) holds them for each band, the final combined digest and
-//! the gauge maxima. [`check`] runs a variant and compares band by band, so a
-//! difference names the variant, the step band and the first differing field.
+//! to the water (see [`BLOCK_GAP`], [`PLATE_GAP`]). At every checkpoint (each
+//! step of the first band of [`BAND`] steps, then the end of every band) the
+//! run takes the core's [`FieldDigests`]; the golden table ([`golden`]) holds
+//! them, the final combined digest and the gauge maxima. [`check`] runs a
+//! variant and compares checkpoint by checkpoint, so a difference names the
+//! variant, the step band and the first differing field.
 //!
 //! The crate is `no_std` and never allocates, so the firmware links the same
 //! code the host tests run. The solver is passed in by the caller (it is
@@ -31,16 +32,28 @@ use mps_core::digest::FieldDigests;
 use mps_core::{Error, Solver, MAX_GAUGES, PLATE_PARTICLES};
 
 /// Steps per band: the digests are taken after steps `BAND`, `2 BAND`, ...
+/// and, within the first band, after every step (see [`is_checkpoint`]).
 pub const BAND: u32 = 10;
 
+/// Whether the digests are taken (and compared) after `step`: every step of
+/// the first band, then the end of every band. The first band is kept step
+/// by step because the soft-float Cortex-M3 affords only a few plate steps
+/// (see [`Variant::soft_float_steps`]).
+pub const fn is_checkpoint(step: u32) -> bool {
+    step >= 1 && (step <= BAND || step % BAND == 0)
+}
+
 /// Gap between the water surface and the block's bottom in the block
-/// variants (m); the paper's layout ([`BlockCase::paper`]) has 0.10 m.
-pub const BLOCK_GAP: f32 = 0.02;
+/// variants (m), a tenth of `l0`: the block falls for 14 steps and hits the
+/// water at about 0.14 m/s. The paper's layout ([`BlockCase::paper`]) has
+/// 0.10 m.
+pub const BLOCK_GAP: f32 = 0.001;
 
 /// Gap between the water surface and the plate's lowest particle in the
-/// plate variants (m), one `l0`; the paper's layout ([`PlateCase::paper`])
-/// has 0.03 m.
-pub const PLATE_GAP: f32 = 0.001;
+/// plate variants (m): none, so the plate's low edge is one `l0` above the
+/// top row of water (the lattice spacing) and enters it at 0.786 m/s from the
+/// first step. The paper's layout ([`PlateCase::paper`]) has 0.03 m.
+pub const PLATE_GAP: f32 = 0.0;
 
 /// PPE matrix entries per particle budgeted by [`PlateRegressionSolver`]:
 /// the smallest whole number that runs the plate variants without
@@ -80,9 +93,10 @@ pub struct Variant {
     /// Steps of the golden run (a multiple of [`BAND`]): the host and the
     /// Cortex-M4F run all of them.
     pub steps: u32,
-    /// Steps the soft-float Cortex-M3 firmware runs (a multiple of
-    /// [`BAND`], at most `steps`): a prefix of the bands, chosen so that
-    /// the emulated cross check stays within its time budget.
+    /// Steps the soft-float Cortex-M3 firmware runs (at most `steps`, and
+    /// at most [`BAND`] or a multiple of it, so that it ends on a
+    /// checkpoint): a prefix of the golden run, past the impact, chosen so
+    /// that the emulated cross check stays within its time budget.
     pub soft_float_steps: u32,
 }
 
@@ -95,16 +109,16 @@ impl Variant {
 
 /// The block variants: densities 500, 1000 and 2000 kg/m^3.
 pub const BLOCK_VARIANTS: [Variant; 3] = [
-    Variant { name: "block-500", case: Case::Block { density: 500.0 }, steps: 200, soft_float_steps: 60 },
-    Variant { name: "block-1000", case: Case::Block { density: 1000.0 }, steps: 200, soft_float_steps: 60 },
-    Variant { name: "block-2000", case: Case::Block { density: 2000.0 }, steps: 200, soft_float_steps: 60 },
+    Variant { name: "block-500", case: Case::Block { density: 500.0 }, steps: 200, soft_float_steps: 20 },
+    Variant { name: "block-1000", case: Case::Block { density: 1000.0 }, steps: 200, soft_float_steps: 20 },
+    Variant { name: "block-2000", case: Case::Block { density: 2000.0 }, steps: 200, soft_float_steps: 20 },
 ];
 
 /// The plate variants: incident angles 0, 2 and 8 degrees.
 pub const PLATE_VARIANTS: [Variant; 3] = [
-    Variant { name: "plate-0deg", case: Case::Plate { angle_deg: 0.0 }, steps: 30, soft_float_steps: 10 },
-    Variant { name: "plate-2deg", case: Case::Plate { angle_deg: 2.0 }, steps: 30, soft_float_steps: 10 },
-    Variant { name: "plate-8deg", case: Case::Plate { angle_deg: 8.0 }, steps: 30, soft_float_steps: 10 },
+    Variant { name: "plate-0deg", case: Case::Plate { angle_deg: 0.0 }, steps: 30, soft_float_steps: 2 },
+    Variant { name: "plate-2deg", case: Case::Plate { angle_deg: 2.0 }, steps: 30, soft_float_steps: 2 },
+    Variant { name: "plate-8deg", case: Case::Plate { angle_deg: 8.0 }, steps: 30, soft_float_steps: 2 },
 ];
 
 /// Every variant, block first.
@@ -157,9 +171,8 @@ pub struct RunStats {
 
 /// Builds `v`, lets `setup` change the initial state (the host tests use it
 /// to perturb one particle; pass `|_| Ok(())` otherwise), then takes `steps`
-/// steps, calling `band(step, &digests)` after every [`BAND`] steps
-/// (`steps` is rounded down to a multiple of [`BAND`]). `band` returns
-/// `false` to stop early.
+/// steps, calling `band(step, &digests)` after every checkpoint step (see
+/// [`is_checkpoint`]). `band` returns `false` to stop early.
 pub fn run<const N: usize, const M: usize>(
     s: &mut Solver<N, M>,
     v: &Variant,
@@ -170,7 +183,6 @@ pub fn run<const N: usize, const M: usize>(
     let fail = |step: u32| move |error: Error| Failure::Solver { variant: v.name, step, error };
     build(s, v).map_err(fail(0))?;
     setup(s).map_err(fail(0))?;
-    let steps = steps - steps % BAND;
     let mut stats = RunStats::default();
     for k in 1..=steps {
         let r = s.step().map_err(fail(k))?;
@@ -179,7 +191,7 @@ pub fn run<const N: usize, const M: usize>(
         stats.max_iterations = stats.max_iterations.max(r.iterations);
         stats.unconverged += u32::from(!r.converged);
         stats.time = r.time;
-        if k % BAND == 0 && !band(k, &s.field_digests()) {
+        if is_checkpoint(k) && !band(k, &s.field_digests()) {
             break;
         }
     }
@@ -191,7 +203,8 @@ pub fn run<const N: usize, const M: usize>(
 pub struct Mismatch {
     /// The variant's name.
     pub variant: &'static str,
-    /// Last step of the first band that differs.
+    /// Step of the first checkpoint that differs: the end of a band of
+    /// [`BAND`] steps, or a single step of the first band.
     pub band_end_step: u32,
     /// First differing field of that band: one of [`FieldDigests::NAMES`],
     /// or `"combined"` / `"gauge_max[k]"` for the final values.
@@ -244,6 +257,8 @@ pub struct Golden {
     pub variant: &'static str,
     /// Steps of the golden run.
     pub steps: u32,
+    /// Digests after each step `1 ..= BAND` of the first band.
+    pub first_band: &'static [FieldDigests],
     /// Digests after steps `BAND`, `2 BAND`, ..., `steps`.
     pub bands: &'static [FieldDigests],
     /// [`Solver::digest`] after `steps` steps.
@@ -264,15 +279,23 @@ pub fn first_difference(want: &FieldDigests, got: &FieldDigests) -> Option<&'sta
     (0..w.len()).find(|&k| w[k] != g[k]).map(|k| FieldDigests::NAMES[k])
 }
 
-/// Compares the digests taken after `step` (a multiple of [`BAND`]) with
-/// the golden band of `g`.
+/// The golden digests after `step`, if it is a checkpoint of `g`.
+pub fn golden_at(g: &Golden, step: u32) -> Option<&'static FieldDigests> {
+    if !is_checkpoint(step) || step > g.steps {
+        None
+    } else if step <= BAND {
+        g.first_band.get(step as usize - 1)
+    } else {
+        g.bands.get((step / BAND) as usize - 1)
+    }
+}
+
+/// Compares the digests taken after `step` (a checkpoint, see
+/// [`is_checkpoint`]) with the golden ones of `g`.
 pub fn compare_band(g: &Golden, step: u32, got: &FieldDigests) -> Result<(), Mismatch> {
     let mismatch = |field| Mismatch { variant: g.variant, band_end_step: step, field };
-    let index = (step / BAND) as usize;
-    if step % BAND != 0 || index == 0 || index > g.bands.len() {
-        return Err(mismatch("band (no golden band ends at this step)"));
-    }
-    match first_difference(&g.bands[index - 1], got) {
+    let want = golden_at(g, step).ok_or(mismatch("checkpoint (no golden digests for this step)"))?;
+    match first_difference(want, got) {
         Some(field) => Err(mismatch(field)),
         None => Ok(()),
     }
@@ -305,10 +328,10 @@ pub fn compare_final<const N: usize, const M: usize>(g: &Golden, s: &Solver<N, M
 }
 
 /// Runs `v` for `steps` steps in `s` (after `setup`, see [`run`]) and
-/// compares every band with the golden table, stopping at the first band
+/// compares every checkpoint with the golden table, stopping at the first
 /// that differs; with all the golden steps, also the final combined digest
-/// and the gauge maxima. `band` sees every band's digests as they are taken
-/// (the firmware prints them).
+/// and the gauge maxima. `band` sees every checkpoint's digests as they are
+/// taken (the firmware prints them). `steps` must end on a checkpoint.
 pub fn check_with<const N: usize, const M: usize>(
     s: &mut Solver<N, M>,
     v: &Variant,
@@ -317,7 +340,7 @@ pub fn check_with<const N: usize, const M: usize>(
     mut band: impl FnMut(u32, &FieldDigests),
 ) -> Result<RunStats, Failure> {
     let g = golden_of(v.name).ok_or(Failure::NoGolden { variant: v.name, steps })?;
-    if steps % BAND != 0 || steps == 0 || steps > g.steps {
+    if !is_checkpoint(steps) || steps > g.steps {
         return Err(Failure::NoGolden { variant: v.name, steps });
     }
     let mut first: Option<Mismatch> = None;
@@ -340,8 +363,8 @@ pub fn check_with<const N: usize, const M: usize>(
     Ok(stats)
 }
 
-/// Runs `v` for `steps` steps in `s` and compares it band by band with the
-/// golden table (see [`check_with`]).
+/// Runs `v` for `steps` steps in `s` and compares it checkpoint by
+/// checkpoint with the golden table (see [`check_with`]).
 pub fn check<const N: usize, const M: usize>(s: &mut Solver<N, M>, v: &Variant, steps: u32) -> Result<RunStats, Failure> {
     check_with(s, v, steps, |_| Ok(()), |_, _| {})
 }

@@ -5,8 +5,8 @@
 use mps_core::digest::FieldDigests;
 use mps_core::{BlockSolver, Kind, Solver};
 use mps_regression::{
-    check, check_with, compare_band, first_difference, golden_of, run, variant, Failure, Mismatch,
-    PlateRegressionSolver, Variant, BAND, VARIANTS,
+    check, check_with, compare_band, first_difference, golden_at, golden_of, is_checkpoint, run, variant, Failure,
+    Mismatch, PlateRegressionSolver, Variant, BAND, VARIANTS,
 };
 
 /// Runs `f` on a thread with a stack big enough to build a solver (the
@@ -66,10 +66,16 @@ fn golden_table_covers_every_variant() {
         let g = golden_of(v.name).unwrap_or_else(|| panic!("{}: no golden record", v.name));
         assert_eq!(g.steps, v.steps, "{}", v.name);
         assert_eq!(g.bands.len() as u32, v.steps / BAND, "{}", v.name);
-        assert!(v.steps % BAND == 0 && v.soft_float_steps % BAND == 0, "{}", v.name);
-        assert!(v.soft_float_steps >= BAND && v.soft_float_steps <= v.steps, "{}", v.name);
+        assert_eq!(g.first_band.len() as u32, BAND, "{}", v.name);
+        assert_eq!(g.first_band.last(), g.bands.first(), "{}: step {BAND} is in both lists", v.name);
+        assert!(v.steps % BAND == 0, "{}", v.name);
+        assert!(is_checkpoint(v.soft_float_steps) && v.soft_float_steps <= v.steps, "{}", v.name);
         // The final combined digest is the last band's.
         assert_eq!(g.bands.last().unwrap().combined(), g.combined, "{}", v.name);
+        // Consecutive checkpoints differ: the state moves every step.
+        let all: Vec<_> = (1..=v.steps).filter_map(|k| golden_at(g, k)).collect();
+        assert_eq!(all.len() as u32, BAND + v.steps / BAND - 1, "{}", v.name);
+        assert!(all.windows(2).all(|w| w[0].combined() != w[1].combined()), "{}", v.name);
         if v.is_block() {
             assert!(v.steps >= 200, "{}: the block runs at least 200 steps", v.name);
             assert_eq!(g.gauge_max.len(), 1, "{}", v.name);
@@ -96,6 +102,37 @@ fn surface_particle<const N: usize, const M: usize>(s: &Solver<N, M>) -> usize {
 fn one_ulp_up(x: f32) -> f32 {
     assert!(x > 0.0);
     f32::from_bits(x.to_bits() + 1)
+}
+
+/// Whether the golden run of `name` has a gauge pressure above zero by `step`.
+fn loaded_by(name: &str, step: u32) -> bool {
+    let v = *variant(name).unwrap();
+    big_stack(move || {
+        let mut loaded = false;
+        let mut go = |s: &mut dyn FnMut() -> Vec<f32>| loaded |= s().iter().any(|g| *g > 0.0);
+        if v.is_block() {
+            let mut s = Box::new(BlockSolver::new());
+            run(&mut *s, &v, step, |_| Ok(()), |_, _| true).unwrap();
+            go(&mut || s.gauges().iter().map(|g| g.max).collect());
+        } else {
+            let mut s = Box::new(PlateRegressionSolver::new());
+            run(&mut *s, &v, step, |_| Ok(()), |_, _| true).unwrap();
+            go(&mut || s.gauges().iter().map(|g| g.max).collect());
+        }
+        loaded
+    })
+}
+
+#[test]
+fn the_soft_float_prefix_of_block_and_flat_plate_is_past_the_impact() {
+    // The Cortex-M3 runs `soft_float_steps` of each variant: the block has
+    // hit the water by then, and the flat plate's gauges read its impact.
+    // (The inclined plates touch with their low edge from the first step;
+    // their gauges, further up the plate, wet later.)
+    for name in ["block-500", "block-2000", "plate-0deg"] {
+        let v = variant(name).unwrap();
+        assert!(loaded_by(name, v.soft_float_steps), "{name}: no gauge pressure in the first {} steps", v.soft_float_steps);
+    }
 }
 
 #[test]
@@ -126,16 +163,17 @@ fn one_ulp_perturbation_changes_the_digest_and_is_reported() {
         (result, digests, initial)
     });
     assert_ne!(initial.0, initial.1, "a one-ulp move must change the initial digest");
-    // The check stops at the first band, which differs from the golden one.
+    // The check stops at the first checkpoint (step 1), which differs from
+    // the golden one.
     assert_eq!(digests.len(), 1);
-    assert_ne!(digests[0], g.bands[0]);
-    assert_ne!(digests[0].combined(), g.bands[0].combined());
-    let field = first_difference(&g.bands[0], &digests[0]).unwrap();
+    assert_ne!(digests[0], g.first_band[0]);
+    assert_ne!(digests[0].combined(), g.first_band[0].combined());
+    let field = first_difference(&g.first_band[0], &digests[0]).unwrap();
     // Moving a fluid particle along x shows first in the positions.
     assert_eq!(field, "x");
-    assert_eq!(result, Err(Failure::Mismatch(Mismatch { variant: "block-1000", band_end_step: BAND, field })));
+    assert_eq!(result, Err(Failure::Mismatch(Mismatch { variant: "block-1000", band_end_step: 1, field })));
     let text = format!("{}", result.unwrap_err());
-    assert!(text.contains("block-1000") && text.contains("step 10") && text.contains("`x`"), "{text}");
+    assert!(text.contains("block-1000") && text.contains("step 1 ") && text.contains("`x`"), "{text}");
 }
 
 #[test]
@@ -152,7 +190,8 @@ fn unperturbed_run_reproduces_its_first_bands() {
         .unwrap();
         bands
     });
-    assert_eq!(bands.as_slice(), &g.bands[..2]);
+    assert_eq!(&bands[..BAND as usize], g.first_band);
+    assert_eq!(bands[BAND as usize..], [g.bands[1]]); // step 2 BAND (step BAND is the first band's last)
 }
 
 #[test]
@@ -175,9 +214,13 @@ fn compare_band_names_the_band_and_first_differing_field() {
             "field {name}"
         );
     }
-    // A step that ends no golden band is reported too.
+    // Inside the first band every step is a checkpoint.
+    assert_eq!(compare_band(g, 3, &g.first_band[2]), Ok(()));
+    assert_eq!(compare_band(g, 3, &g.first_band[3]).unwrap_err().band_end_step, 3);
+    // A step that is no checkpoint, or past the golden run, is reported too.
     assert!(compare_band(g, step + 1, &want).is_err());
     assert!(compare_band(g, g.steps + BAND, &want).is_err());
+    assert!(compare_band(g, 0, &want).is_err());
 }
 
 #[test]
