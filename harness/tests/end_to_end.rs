@@ -171,6 +171,15 @@ fn sweep_runs_cases_in_parallel_and_prints_the_table() {
     for a in ["plate_0deg", "plate_2deg"] {
         assert!(dir.path().join("sw").join(a).join("particles.pvd").is_file(), "{a}");
     }
+    // Each case is deterministic: run alone, 2 deg gives the same bytes as
+    // in the parallel sweep (time series and every particle of the last
+    // snapshot).
+    let out = harness(dir.path(), &["plate", "2", "--end-time", "0.001", "--quiet", "--out", "single"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let read = |p: &str| std::fs::read(dir.path().join(p)).unwrap();
+    assert_eq!(read("single/gauges.csv"), read("sw/plate_2deg/gauges.csv"));
+    let last = tree(&dir.path().join("single/vtk")).into_iter().filter(|f| f.ends_with(".vtu")).last().unwrap();
+    assert_eq!(read(&format!("single/vtk/{last}")), read(&format!("sw/plate_2deg/vtk/{last}")));
 }
 
 #[test]
