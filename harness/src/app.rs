@@ -13,6 +13,15 @@ use crate::sim::{self, counts_line, shown, Job, Outcome};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
+/// `println!` that ignores a closed standard output (e.g. `| head`)
+/// instead of panicking: the run still finishes and writes its files.
+macro_rules! say {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($t)*);
+    }};
+}
+
 /// Runs a parsed command line.
 pub fn run(cli: &Cli) -> Result<(), HarnessError> {
     let cases = cases_dir(cli);
@@ -162,7 +171,7 @@ fn run_plates(
     // 3. Only now create the output folders.
     create_dirs(&root, &dirs)?;
     let first = &jobs[0];
-    println!(
+    say!(
         "harness: {} case(s) from {}: U = {} m/s, end time {} s, VTK snapshots every {} s",
         jobs.len(),
         shown(&spec.path),
@@ -170,10 +179,10 @@ fn run_plates(
         settings.end_time,
         settings.output_interval
     );
-    println!("  {}", counts_line(&first.built.counts, "plate"));
+    say!("  {}", counts_line(&first.built.counts, "plate"));
     for j in &jobs {
         if let sim::Prepared::Plate { case, .. } = &j.prepared {
-            println!("  {}: alpha = {} deg -> {}", j.name, case.angle_deg, shown(&j.out_dir));
+            say!("  {}: alpha = {} deg -> {}", j.name, case.angle_deg, shown(&j.out_dir));
         }
     }
     let mode = Mode::detect(cli.quiet);
@@ -186,7 +195,7 @@ fn run_plates(
                 if let Some(p) = report::as_plate(&o) {
                     let (text, summary) = report::plate_report(&o, p, &reference);
                     write_file(&o.out_dir.join("summary.json"), pretty(&summary).as_bytes())?;
-                    println!("\n{}", text.trim_end());
+                    say!("\n{}", text.trim_end());
                 }
                 ok.push(o);
             }
@@ -220,8 +229,8 @@ fn run_plates(
             let summary = json!({"sweep": "plate", "case_file": shown(&spec.path), "result": j,
                 "outputs": {"cp_vs_angle_csv": shown(&csv_path), "cp_vs_angle_svg": shown(&svg_path)}});
             write_file(&summary_path, pretty(&summary).as_bytes())?;
-            println!("\n{}", text.trim_end());
-            println!("  outputs: {}, {}, {}", shown(&csv_path), shown(&svg_path), shown(&summary_path));
+            say!("\n{}", text.trim_end());
+            say!("  outputs: {}, {}, {}", shown(&csv_path), shown(&svg_path), shown(&summary_path));
         }
     }
     finish(failed)
@@ -264,17 +273,17 @@ fn run_blocks_named(
         jobs.push(sim::prepare_block(name.clone(), &spec.path, &spec.text, case, spec.analysis, settings, dir.clone())?);
     }
     create_dirs(&root, &dirs)?;
-    println!(
+    say!(
         "harness: {} case(s) from {}: end time {} s, VTK snapshots every {} s",
         jobs.len(),
         shown(&spec.path),
         settings.end_time,
         settings.output_interval
     );
-    println!("  {}", counts_line(&jobs[0].built.counts, "rigid"));
+    say!("  {}", counts_line(&jobs[0].built.counts, "rigid"));
     for j in &jobs {
         if let sim::Prepared::Block { case, .. } = &j.prepared {
-            println!("  {}: density {} kg/m^3 -> {}", j.name, case.density, shown(&j.out_dir));
+            say!("  {}: density {} kg/m^3 -> {}", j.name, case.density, shown(&j.out_dir));
         }
     }
     let results = sim::execute(jobs, threads(cli), Mode::detect(cli.quiet));
@@ -286,7 +295,7 @@ fn run_blocks_named(
                 if let Some(b) = report::as_block(&o) {
                     let (text, summary) = report::block_report(&o, b);
                     write_file(&o.out_dir.join("summary.json"), pretty(&summary).as_bytes())?;
-                    println!("\n{}", text.trim_end());
+                    say!("\n{}", text.trim_end());
                 }
                 ok.push(o);
             }
@@ -310,8 +319,8 @@ fn run_blocks_named(
             let summary = json!({"group": "block", "case_file": shown(&spec.path), "result": j,
                 "outputs": {"peak_vs_density_svg": shown(&svg_path)}});
             write_file(&summary_path, pretty(&summary).as_bytes())?;
-            println!("\n{}", text.trim_end());
-            println!("  outputs: {}, {}", shown(&svg_path), shown(&summary_path));
+            say!("\n{}", text.trim_end());
+            say!("  outputs: {}, {}", shown(&svg_path), shown(&summary_path));
         }
     }
     finish(failed)
@@ -340,28 +349,28 @@ fn list(cases: &Path) -> Result<(), HarnessError> {
     let mut files: Vec<PathBuf> =
         rd.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().map(|x| x == "toml").unwrap_or(false)).collect();
     files.sort();
-    println!("cases in {}:", shown(cases));
+    say!("cases in {}:", shown(cases));
     for f in &files {
         match casefile::load(f) {
-            Ok(CaseSpec::Plate(s)) => println!(
+            Ok(CaseSpec::Plate(s)) => say!(
                 "  {:<8} plate  {} (run: harness plate <angle>, harness sweep plate; end time {} s)",
                 stem(f),
                 s.file.case.description,
                 s.settings.end_time
             ),
-            Ok(CaseSpec::Block(s)) => println!(
+            Ok(CaseSpec::Block(s)) => say!(
                 "  {:<8} block  {} (run: harness block <density|all>; densities {:?} kg/m^3; end time {} s)",
                 stem(f),
                 s.file.case.description,
                 s.file.block.densities_kg_m3,
                 s.settings.end_time
             ),
-            Err(e) => println!("  {:<8} (invalid: {e})", stem(f)),
+            Err(e) => say!("  {:<8} (invalid: {e})", stem(f)),
         }
     }
     let r = cases.join("reference");
     if r.is_dir() {
-        println!("reference table: {}", shown(&r));
+        say!("reference table: {}", shown(&r));
     }
     Ok(())
 }

@@ -40,7 +40,7 @@ pub struct Numerics {
     pub courant: f32,
     /// Largest time step (s).
     pub dt_max_s: f32,
-    /// `"pcg"` or `"jacobi"`.
+    /// `"pcg"`, `"pcg_sgs"` or `"jacobi"`.
     pub linear_solver: SolverName,
     /// Relative-residual tolerance of the PPE solve (dimensionless).
     pub tolerance: f32,
@@ -74,6 +74,9 @@ pub enum SolverName {
     Pcg,
     /// Jacobi iteration.
     Jacobi,
+    /// Conjugate gradients with a symmetric Gauss-Seidel preconditioner.
+    #[serde(rename = "pcg_sgs")]
+    PcgSgs,
 }
 
 /// Gradient form names.
@@ -326,6 +329,7 @@ impl Numerics {
             solver: match self.linear_solver {
                 SolverName::Pcg => LinearSolverKind::Pcg,
                 SolverName::Jacobi => LinearSolverKind::Jacobi,
+                SolverName::PcgSgs => LinearSolverKind::PcgSgs,
             },
             tolerance: self.tolerance,
             max_iterations: self.max_iterations,

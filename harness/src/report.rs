@@ -4,7 +4,8 @@
 
 use crate::reference::{wagner_cp, Reference};
 use crate::sim::{shown, BlockOutcome, FinalState, Outcome, PlateOutcome, Specific};
-use mps_core::Config;
+use mps_core::config::{GradientForm, Source};
+use mps_core::{Config, LinearSolverKind};
 use serde_json::{json, Value};
 use std::fmt::Write as _;
 
@@ -81,10 +82,15 @@ pub fn config_json(c: &Config) -> Value {
         "l0_m": c.l0, "re_small_l0": c.re_small, "re_lap_l0": c.re_lap, "beta": c.beta,
         "courant": c.courant, "dt_max_s": c.dt_max, "water_density_kg_m3": c.rho,
         "gravity_x_m_s2": c.gx, "gravity_y_m_s2": c.gy, "viscosity_m2_s": c.nu,
-        "gradient": format!("{:?}", c.gradient), "clamp_negative_pressure": c.clamp_negative,
-        "linear_solver": format!("{:?}", c.solver), "tolerance": c.tolerance,
+        "gradient": match c.gradient { GradientForm::Stabilised => "stabilised", GradientForm::Printed => "printed" },
+        "clamp_negative_pressure": c.clamp_negative,
+        "linear_solver": match c.solver {
+            LinearSolverKind::Pcg => "pcg", LinearSolverKind::PcgSgs => "pcg_sgs", LinearSolverKind::Jacobi => "jacobi",
+        },
+        "tolerance": c.tolerance,
         "max_iterations": c.max_iterations, "require_convergence": c.require_convergence,
-        "ppe_source": format!("{:?}", c.source), "relaxation": c.relaxation,
+        "ppe_source": match c.source { Source::Density => "density", Source::Mixed => "mixed" },
+        "relaxation": c.relaxation,
         "compressibility_per_pa": c.compressibility,
         "collision": c.collision.map(|k| json!({"distance_l0": k.distance, "restitution": k.restitution})),
     })

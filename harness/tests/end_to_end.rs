@@ -178,7 +178,7 @@ fn sweep_runs_cases_in_parallel_and_prints_the_table() {
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let read = |p: &str| std::fs::read(dir.path().join(p)).unwrap();
     assert_eq!(read("single/gauges.csv"), read("sw/plate_2deg/gauges.csv"));
-    let last = tree(&dir.path().join("single/vtk")).into_iter().filter(|f| f.ends_with(".vtu")).last().unwrap();
+    let last = tree(&dir.path().join("single/vtk")).into_iter().rfind(|f| f.ends_with(".vtu")).unwrap();
     assert_eq!(read(&format!("single/vtk/{last}")), read(&format!("sw/plate_2deg/vtk/{last}")));
 }
 
