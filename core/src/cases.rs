@@ -228,7 +228,9 @@ pub struct PlateCase {
     pub plate_nx: u16,
     /// Plate particles across its thickness.
     pub plate_ny: u16,
-    /// Incident angle (degrees), held constant.
+    /// Incident angle (degrees), held constant. The plate is turned
+    /// clockwise by it (its right end lower), which matches the sign of the
+    /// paper's Table 2.
     pub angle_deg: f32,
     /// Entry speed `U` (m/s), downwards, held constant.
     pub velocity: f32,
@@ -290,7 +292,10 @@ pub fn build_plate<const N: usize, const M: usize>(s: &mut Solver<N, M>, c: &Pla
     let hx = (c.plate_nx as f32 - 1.0) * 0.5 * l0;
     let hy = (c.plate_ny as f32 - 1.0) * 0.5 * l0;
     let top_fluid = (c.fluid_ny as f32 - 1.0) * l0;
-    // Lowest particle of the rotated plate: the corner (-hx, -hy).
+    // The plate is turned clockwise by alpha, so its right end is the lower
+    // one: the wetting front then runs leftwards and the water under the
+    // bottom centre moves to -x, the sign of the paper's Table 2 (u < 0).
+    // Lowest particle: the corner (+hx, -hy).
     let low = top_fluid + l0 + c.gap;
     let cy = low + hx * sa + hy * ca;
     let cx = (c.tank.inner_width as f32 - 1.0) * 0.5 * l0;
@@ -306,7 +311,7 @@ pub fn build_plate<const N: usize, const M: usize>(s: &mut Solver<N, M>, c: &Pla
         cy,
         nx: c.plate_nx,
         ny: c.plate_ny,
-        angle: a,
+        angle: -a,
         motion: Motion::Forced { vx: 0.0, vy: -c.velocity },
     })?;
     for g in c.gauges {
