@@ -27,6 +27,7 @@ pub fn run(cli: &Cli) -> Result<(), HarnessError> {
     let cases = cases_dir(cli);
     match &cli.command {
         Command::List => list(&cases),
+        Command::Bench { which, runs, solver, matrix_free } => bench(which, *runs, *solver, *matrix_free),
         Command::Plate { angle } => {
             let spec = plate_file(&cases.join("plate.toml"))?;
             run_plates(cli, &cases, &spec, &[*angle], "plate", None, true)
@@ -371,6 +372,52 @@ fn list(cases: &Path) -> Result<(), HarnessError> {
     let r = cases.join("reference");
     if r.is_dir() {
         say!("reference table: {}", shown(&r));
+    }
+    Ok(())
+}
+
+/// `harness bench`.
+fn bench(which: &[crate::cli::BenchArg], runs: usize, solver: crate::cli::SolverArg, matrix_free: bool) -> Result<(), HarnessError> {
+    use crate::bench::{report, run_once, BenchCase};
+    use crate::cli::{BenchArg, SolverArg};
+    use mps_core::{LinearSolverKind, BLOCK_PARTICLES, ENTRIES_PER_PARTICLE, PLATE_PARTICLES};
+    if runs == 0 {
+        return Err(HarnessError::input("bench: --runs must be >= 1"));
+    }
+    let kind = match solver {
+        SolverArg::Pcg => LinearSolverKind::Pcg,
+        SolverArg::PcgSgs => LinearSolverKind::PcgSgs,
+        SolverArg::Jacobi => LinearSolverKind::Jacobi,
+    };
+    let cases: Vec<BenchCase> = if which.is_empty() {
+        vec![BenchCase::Block, BenchCase::Plate]
+    } else {
+        which.iter().map(|w| if *w == BenchArg::Block { BenchCase::Block } else { BenchCase::Plate }).collect()
+    };
+    if cfg!(debug_assertions) {
+        println!("note: this is a debug build; benchmark figures are meant for `cargo run --release -p harness -- bench`");
+    }
+    let label = format!("{:?}{}", kind, if matrix_free { ", matrix-free" } else { ", assembled matrix" });
+    for case in cases {
+        let mut stats = Vec::new();
+        for _ in 0..runs {
+            let handle = std::thread::Builder::new()
+                .stack_size(256 << 20)
+                .spawn(move || {
+                    const BM: usize = BLOCK_PARTICLES * ENTRIES_PER_PARTICLE;
+                    const PM: usize = PLATE_PARTICLES * ENTRIES_PER_PARTICLE;
+                    match (case, matrix_free) {
+                        (BenchCase::Block, false) => run_once::<BLOCK_PARTICLES, BM>(case, kind),
+                        (BenchCase::Block, true) => run_once::<BLOCK_PARTICLES, 0>(case, kind),
+                        (BenchCase::Plate, false) => run_once::<PLATE_PARTICLES, PM>(case, kind),
+                        (BenchCase::Plate, true) => run_once::<PLATE_PARTICLES, 0>(case, kind),
+                    }
+                })
+                .map_err(|e| HarnessError::runtime(format!("bench: cannot start a thread: {e}")))?;
+            let r = handle.join().map_err(|_| HarnessError::runtime("bench: the run panicked"))?;
+            stats.push(r.map_err(|e| HarnessError::runtime(format!("bench: {e}")))?);
+        }
+        print!("{}", report(case, &label, &stats));
     }
     Ok(())
 }

@@ -64,6 +64,43 @@ pub enum Command {
     },
     /// Lists the cases in the cases directory.
     List,
+    /// Times the block drop (1000 kg/m^3, 0-0.25 s) and the plate at 2 deg
+    /// (0-0.06 s) on one thread: median/min/max wall time, steps, PPE
+    /// iterations and the split of a step (use a release build).
+    Bench {
+        /// Cases to time (default: both).
+        #[arg(value_enum, value_name = "CASE")]
+        which: Vec<BenchArg>,
+        /// Timed runs of each case (the median is reported).
+        #[arg(long, default_value_t = 3)]
+        runs: usize,
+        /// PPE solver.
+        #[arg(long, value_enum, default_value_t = SolverArg::Pcg)]
+        solver: SolverArg,
+        /// Use the matrix-free PPE (the small-RAM mode) instead of the assembled matrix.
+        #[arg(long)]
+        matrix_free: bool,
+    },
+}
+
+/// `harness bench` cases.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum BenchArg {
+    /// Block drop at 1000 kg/m^3.
+    Block,
+    /// Plate at 2 degrees.
+    Plate,
+}
+
+/// `harness bench --solver`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SolverArg {
+    /// Jacobi-preconditioned conjugate gradients (the default).
+    Pcg,
+    /// Symmetric Gauss-Seidel preconditioned conjugate gradients.
+    PcgSgs,
+    /// Jacobi iteration.
+    Jacobi,
 }
 
 /// `harness block <density|all>`.

@@ -11,6 +11,7 @@
 #![allow(clippy::too_many_arguments, clippy::type_complexity)]
 
 pub mod app;
+pub mod bench;
 pub mod casefile;
 pub mod cli;
 pub mod error;

@@ -1,0 +1,159 @@
+//! `harness bench`: wall time and phase split of the block drop (1000 kg/m^3)
+//! and the plate at 2 degrees over fixed simulated intervals that include the
+//! impact, on one thread. Uses only the core's public API, so the same code
+//! measures any version of the core.
+
+use mps_core::cases::{build_block, build_plate, BlockCase, PlateCase};
+use mps_core::{LinearSolverKind, Phase, Solver};
+use std::time::Instant;
+
+/// Which case a bench row measures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BenchCase {
+    /// Block drop at 1000 kg/m^3, 0 to [`BLOCK_INTERVAL`] s.
+    Block,
+    /// Plate at 2 degrees, 0 to [`PLATE_INTERVAL`] s.
+    Plate,
+}
+
+/// Simulated interval of the block bench (s): the block meets the water at
+/// about 0.14 s.
+pub const BLOCK_INTERVAL: f32 = 0.25;
+/// Simulated interval of the plate bench (s): first contact at about
+/// 0.038 s, the Cp peaks by 0.052 s.
+pub const PLATE_INTERVAL: f32 = 0.06;
+
+/// Phase names, in the order of [`Phase`].
+pub const PHASES: [&str; 6] = ["explicit", "neighbours", "density+surface", "PPE assembly", "PPE solve", "rest"];
+
+fn phase_index(p: Phase) -> usize {
+    match p {
+        Phase::Explicit => 0,
+        Phase::Neighbours => 1,
+        Phase::Density => 2,
+        Phase::Assembly => 3,
+        Phase::Solve => 4,
+        Phase::Rest => 5,
+    }
+}
+
+/// One timed run.
+#[derive(Clone, Debug)]
+pub struct RunStats {
+    /// Wall time of the time loop (s).
+    pub wall: f64,
+    /// Seconds per phase.
+    pub phases: [f64; 6],
+    /// Steps taken.
+    pub steps: u64,
+    /// Particles.
+    pub particles: usize,
+    /// Sum and largest PPE iterations.
+    pub iterations: (u64, u32),
+    /// Largest final residual and unconverged solves.
+    pub worst_residual: f32,
+    /// Solves that missed the tolerance.
+    pub unconverged: u32,
+    /// Largest gauge maximum (Pa), a check that runs agree.
+    pub peak: f32,
+    /// The PPE tolerance used.
+    pub tolerance: f32,
+}
+
+fn time_loop<const N: usize, const M: usize>(s: &mut Solver<N, M>, t_end: f32) -> Result<RunStats, mps_core::Error> {
+    let mut phases = [0f64; 6];
+    let (mut steps, mut it_sum, mut it_max, mut worst, mut unconv) = (0u64, 0u64, 0u32, 0f32, 0u32);
+    let t0 = Instant::now();
+    while s.time() < t_end {
+        let mut last = Instant::now();
+        let r = s.step_observed(|ph| {
+            let now = Instant::now();
+            phases[phase_index(ph)] += (now - last).as_secs_f64();
+            last = now;
+        })?;
+        steps += 1;
+        it_sum += r.iterations as u64;
+        it_max = it_max.max(r.iterations);
+        worst = worst.max(r.residual);
+        if !r.converged {
+            unconv += 1;
+        }
+    }
+    let wall = t0.elapsed().as_secs_f64();
+    let peak = s.gauges().iter().map(|g| g.max).fold(0.0f32, f32::max);
+    Ok(RunStats {
+        wall,
+        phases,
+        steps,
+        particles: s.len(),
+        iterations: (it_sum, it_max),
+        worst_residual: worst,
+        unconverged: unconv,
+        peak,
+        tolerance: s.config().tolerance,
+    })
+}
+
+/// Runs one case once with the given solver choice.
+pub fn run_once<const N: usize, const M: usize>(
+    case: BenchCase,
+    solver: LinearSolverKind,
+) -> Result<RunStats, mps_core::Error> {
+    let mut s: Box<Solver<N, M>> = Box::new(Solver::new());
+    match case {
+        BenchCase::Block => {
+            let mut c = BlockCase::paper(1000.0);
+            c.config.solver = solver;
+            build_block(&mut s, &c)?;
+            time_loop(&mut s, BLOCK_INTERVAL)
+        }
+        BenchCase::Plate => {
+            let mut c = PlateCase::paper(2.0);
+            c.config.solver = solver;
+            build_plate(&mut s, &c)?;
+            time_loop(&mut s, PLATE_INTERVAL)
+        }
+    }
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
+    v[v.len() / 2]
+}
+
+/// Formats the bench table of `runs` (at least one) of `case`.
+pub fn report(case: BenchCase, label: &str, runs: &[RunStats]) -> String {
+    use std::fmt::Write;
+    let mut o = String::new();
+    let walls: Vec<f64> = runs.iter().map(|r| r.wall).collect();
+    let (mn, mx) = walls.iter().fold((f64::MAX, 0f64), |(a, b), w| (a.min(*w), b.max(*w)));
+    let med = median(walls.clone());
+    // The run whose wall time is the median gives the split.
+    let mi = walls.iter().position(|w| *w == med).unwrap_or(0);
+    let r = &runs[mi];
+    let (name, interval) = match case {
+        BenchCase::Block => ("block 1000 kg/m^3", BLOCK_INTERVAL),
+        BenchCase::Plate => ("plate 2 deg", PLATE_INTERVAL),
+    };
+    let _ = writeln!(o, "bench {name} [{label}]: 0 to {interval} s simulated, {} particles, {} run(s), one thread", r.particles, runs.len());
+    let _ = writeln!(o, "  wall time      median {med:.3} s   (min {mn:.3}, max {mx:.3})");
+    let ms = 1e3 * med / r.steps as f64;
+    let _ = writeln!(o, "  steps          {}   {ms:.2} ms/step   {:.3e} particle-steps/s", r.steps, (r.steps as f64 * r.particles as f64) / med);
+    let _ = writeln!(
+        o,
+        "  PPE            {:.1} iterations/step (max {}), worst residual {:.2e} (tolerance {:.0e}), {} unconverged",
+        r.iterations.0 as f64 / r.steps as f64,
+        r.iterations.1,
+        r.worst_residual,
+        r.tolerance,
+        r.unconverged
+    );
+    let total: f64 = r.phases.iter().sum();
+    let _ = write!(o, "  split (ms/step)");
+    for (n, t) in PHASES.iter().zip(r.phases) {
+        let _ = write!(o, "  {n} {:.2} ({:.0}%)", 1e3 * t / r.steps as f64, 100.0 * t / total.max(1e-12));
+    }
+    let _ = writeln!(o);
+    let _ = writeln!(o, "  largest gauge maximum {:.1} Pa", r.peak);
+    o
+}
