@@ -53,7 +53,19 @@ pub fn run(cli: &Cli) -> Result<(), HarnessError> {
                 let group = (ds.len() > 1).then(|| format!("{stem}_all"));
                 run_blocks_named(cli, &spec, &ds, false, group, &stem)
             }
+            CaseSpec::DamBreak(spec) => crate::validate::dam_break_command(cli, &cases, &spec, &stem(case)),
+            CaseSpec::Hydrostatic(spec) => crate::validate::hydrostatic_command(cli, &spec, &stem(case)),
         },
+        Command::Dambreak => {
+            let spec = crate::validate::dam_break_file(&cases.join("dambreak.toml"))?;
+            crate::validate::dam_break_command(cli, &cases, &spec, "dambreak")
+        }
+        Command::Hydrostatic => {
+            let spec = crate::validate::hydrostatic_file(&cases.join("hydrostatic.toml"))?;
+            crate::validate::hydrostatic_command(cli, &spec, "hydrostatic")
+        }
+        Command::Converge { case, angle, density } => crate::validate::converge_command(cli, &cases, *case, *angle, *density),
+        Command::Validate => crate::validate::validate_command(cli, &cases),
         Command::Sweep { case: SweepCase::Plate, angles } => {
             let spec = plate_file(&cases.join("plate.toml"))?;
             let list = match angles {
@@ -91,28 +103,28 @@ fn stem(p: &Path) -> String {
     p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "case".into())
 }
 
-fn plate_file(path: &Path) -> Result<PlateSpec, HarnessError> {
+pub(crate) fn plate_file(path: &Path) -> Result<PlateSpec, HarnessError> {
     match casefile::load_kind(path, "plate")? {
         CaseSpec::Plate(s) => Ok(s),
-        CaseSpec::Block(_) => Err(HarnessError::input(format!("{}: case.kind: expected `plate`", path.display()))),
+        _ => Err(HarnessError::input(format!("{}: case.kind: expected `plate`", path.display()))),
     }
 }
 
-fn block_file(path: &Path) -> Result<BlockSpec, HarnessError> {
+pub(crate) fn block_file(path: &Path) -> Result<BlockSpec, HarnessError> {
     match casefile::load_kind(path, "block")? {
         CaseSpec::Block(s) => Ok(s),
-        CaseSpec::Plate(_) => Err(HarnessError::input(format!("{}: case.kind: expected `block`", path.display()))),
+        _ => Err(HarnessError::input(format!("{}: case.kind: expected `block`", path.display()))),
     }
 }
 
-fn settings(cli: &Cli, s: RunSettings) -> RunSettings {
+pub(crate) fn settings(cli: &Cli, s: RunSettings) -> RunSettings {
     RunSettings {
         end_time: cli.end_time.unwrap_or(s.end_time),
         output_interval: cli.output_interval.unwrap_or(s.output_interval),
     }
 }
 
-fn threads(cli: &Cli) -> usize {
+pub(crate) fn threads(cli: &Cli) -> usize {
     cli.jobs
         .map(|n| n.get())
         .unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1))
@@ -335,7 +347,7 @@ fn finish(failed: Vec<HarnessError>) -> Result<(), HarnessError> {
     }
 }
 
-fn pretty(v: &serde_json::Value) -> String {
+pub(crate) fn pretty(v: &serde_json::Value) -> String {
     let mut v = v.clone();
     report::tidy(&mut v);
     let mut s = serde_json::to_string_pretty(&v).unwrap_or_else(|_| "{}".into());
@@ -364,6 +376,18 @@ fn list(cases: &Path) -> Result<(), HarnessError> {
                 stem(f),
                 s.file.case.description,
                 s.file.block.densities_kg_m3,
+                s.settings.end_time
+            ),
+            Ok(CaseSpec::DamBreak(s)) => say!(
+                "  {:<8} dambreak  {} (run: harness dambreak; end time {} s)",
+                stem(f),
+                s.file.case.description,
+                s.settings.end_time
+            ),
+            Ok(CaseSpec::Hydrostatic(s)) => say!(
+                "  {:<8} hydrostatic  {} (run: harness hydrostatic; end time {} s)",
+                stem(f),
+                s.file.case.description,
                 s.settings.end_time
             ),
             Err(e) => say!("  {:<8} (invalid: {e})", stem(f)),

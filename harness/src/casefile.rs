@@ -8,7 +8,7 @@
 //! multiples of the particle spacing, ...); dimensionless keys have none.
 
 use crate::error::HarnessError;
-use mps_core::cases::{BlockCase, PlateCase, Tank};
+use mps_core::cases::{BlockCase, DamBreakCase, HydrostaticCase, PlateCase, Tank};
 use mps_core::config::{Collision, GradientForm, Source};
 use mps_core::{Config, LinearSolverKind};
 use serde::Deserialize;
@@ -304,6 +304,255 @@ pub enum CaseSpec {
     Plate(PlateSpec),
     /// A block file.
     Block(BlockSpec),
+    /// A dam-break file (validation).
+    DamBreak(DamBreakSpec),
+    /// A still-water file (validation).
+    Hydrostatic(HydrostaticSpec),
+}
+
+impl CaseSpec {
+    /// The `case.kind` of the file.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            CaseSpec::Plate(_) => "plate",
+            CaseSpec::Block(_) => "block",
+            CaseSpec::DamBreak(_) => "dambreak",
+            CaseSpec::Hydrostatic(_) => "hydrostatic",
+        }
+    }
+}
+
+/// `[column]` of the dam-break file.
+#[derive(Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ColumnFile {
+    /// Column width in particles (count); `a = width l0`, height `2a`.
+    pub width: u32,
+    /// Tank inner length in column widths (count).
+    pub tank_widths: u32,
+}
+
+/// `[tank]` of the validation files: only the layers (the builders size it).
+#[derive(Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct LayersFile {
+    /// Wall layers (count).
+    pub wall_layers: u32,
+    /// Dummy layers (count).
+    pub dummy_layers: u32,
+}
+
+/// `[analysis]` of the dam-break file.
+#[derive(Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DamBreakAnalysisFile {
+    /// Fluid particles closer than this to the floor's wall layer count for the front (in `l0`).
+    pub front_band_l0: f32,
+    /// Added to the largest x of those particles to give the front `z` (in `l0`).
+    pub front_offset_l0: f32,
+    /// The RMS deviation uses the data points with `T <=` this (dimensionless).
+    pub compare_t_max: f64,
+}
+
+/// A whole dam-break file.
+#[derive(Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DamBreakFile {
+    /// `[case]`.
+    pub case: CaseMeta,
+    /// `[numerics]`.
+    pub numerics: Numerics,
+    /// `[physics]`.
+    pub physics: Physics,
+    /// `[column]`.
+    pub column: ColumnFile,
+    /// `[tank]`.
+    pub tank: LayersFile,
+    /// `[analysis]`.
+    pub analysis: DamBreakAnalysisFile,
+    /// `[output]`.
+    pub output: OutputFile,
+}
+
+/// `[water]` of the still-water file.
+#[derive(Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct WaterFile {
+    /// Water columns (count), also the tank's inner width.
+    pub width: u32,
+    /// Water rows (count).
+    pub depth: u32,
+}
+
+/// `[analysis]` of the still-water file.
+#[derive(Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct HydrostaticAnalysisFile {
+    /// Pressures are averaged from this time to the end time (s).
+    pub average_from_s: f64,
+}
+
+/// A whole still-water file.
+#[derive(Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct HydrostaticFile {
+    /// `[case]`.
+    pub case: CaseMeta,
+    /// `[numerics]`.
+    pub numerics: Numerics,
+    /// `[physics]`.
+    pub physics: Physics,
+    /// `[water]`.
+    pub water: WaterFile,
+    /// `[tank]`.
+    pub tank: LayersFile,
+    /// `[analysis]`.
+    pub analysis: HydrostaticAnalysisFile,
+    /// `[output]`.
+    pub output: OutputFile,
+}
+
+/// A loaded dam-break file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DamBreakSpec {
+    /// The file it came from.
+    pub path: PathBuf,
+    /// Its text.
+    pub text: String,
+    /// The parsed file.
+    pub file: DamBreakFile,
+    /// The core's case.
+    pub case: DamBreakCase,
+    /// End time and output interval.
+    pub settings: RunSettings,
+}
+
+/// A loaded still-water file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HydrostaticSpec {
+    /// The file it came from.
+    pub path: PathBuf,
+    /// Its text.
+    pub text: String,
+    /// The parsed file.
+    pub file: HydrostaticFile,
+    /// The core's case.
+    pub case: HydrostaticCase,
+    /// End time and output interval.
+    pub settings: RunSettings,
+}
+
+impl DamBreakFile {
+    /// The core's case.
+    pub fn case(&self) -> DamBreakCase {
+        DamBreakCase {
+            config: self.numerics.config(&self.physics),
+            width: self.column.width,
+            tank_widths: self.column.tank_widths,
+            wall_layers: self.tank.wall_layers,
+            dummy_layers: self.tank.dummy_layers,
+        }
+    }
+}
+
+impl HydrostaticFile {
+    /// The core's case.
+    pub fn case(&self) -> HydrostaticCase {
+        HydrostaticCase {
+            config: self.numerics.config(&self.physics),
+            width: self.water.width,
+            depth: self.water.depth,
+            wall_layers: self.tank.wall_layers,
+            dummy_layers: self.tank.dummy_layers,
+        }
+    }
+}
+
+/// Particles of a dam-break case: (fluid, tank).
+pub fn dam_break_particles(c: &DamBreakCase) -> (u64, u64) {
+    let tank = Tank {
+        inner_width: c.width * c.tank_widths,
+        side_height: c.width * 2 + c.width / 2,
+        wall_layers: c.wall_layers,
+        dummy_layers: c.dummy_layers,
+    };
+    let (f, t, _) = needed_particles(&tank, c.width, 2 * c.width, 0, 0);
+    (f, t)
+}
+
+/// Particles of a still-water case: (fluid, tank).
+pub fn hydrostatic_particles(c: &HydrostaticCase) -> (u64, u64) {
+    let tank = Tank { inner_width: c.width, side_height: c.depth + c.depth / 2, wall_layers: c.wall_layers, dummy_layers: c.dummy_layers };
+    let (f, t, _) = needed_particles(&tank, c.width, c.depth, 0, 0);
+    (f, t)
+}
+
+fn check_validation_case(path: &Path, text: &str, cfg: &Config, need: u64, table: &str) -> Result<(), HarnessError> {
+    cfg.validate().map_err(|e| core_error(path, text, table, &e, None))?;
+    let cap = crate::sizes::LARGEST;
+    if need > cap as u64 {
+        return Err(HarnessError::input(format!(
+            "{}: [{table}]/[tank]: {need} particles exceed the largest compiled capacity {cap} (harness::sizes)",
+            path.display()
+        )));
+    }
+    Ok(())
+}
+
+fn load_dam_break(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
+    let file: DamBreakFile = toml::from_str(&text).map_err(|e| toml_error(path, &text, &e, false))?;
+    let settings = settings(path, &text, &file.output)?;
+    let c = &file.column;
+    if c.width < 2 {
+        return Err(key_error(path, &text, "column", "width", "must be >= 2"));
+    }
+    if c.tank_widths < 2 {
+        return Err(key_error(path, &text, "column", "tank_widths", "must be >= 2"));
+    }
+    if file.tank.wall_layers == 0 {
+        return Err(key_error(path, &text, "tank", "wall_layers", "must be >= 1"));
+    }
+    let a = &file.analysis;
+    for (v, k) in [(a.front_band_l0, "front_band_l0"), (a.front_offset_l0, "front_offset_l0")] {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(key_error(path, &text, "analysis", k, "must be finite and >= 0"));
+        }
+    }
+    if !(a.front_band_l0 > 0.0) {
+        return Err(key_error(path, &text, "analysis", "front_band_l0", "must be > 0"));
+    }
+    if !(a.compare_t_max.is_finite() && a.compare_t_max > 0.0) {
+        return Err(key_error(path, &text, "analysis", "compare_t_max", "must be finite and > 0"));
+    }
+    let case = file.case();
+    let (f, t) = dam_break_particles(&case);
+    check_validation_case(path, &text, &case.config, f + t, "column")?;
+    Ok(CaseSpec::DamBreak(DamBreakSpec { path: path.to_path_buf(), text, file, case, settings }))
+}
+
+fn load_hydrostatic(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
+    let file: HydrostaticFile = toml::from_str(&text).map_err(|e| toml_error(path, &text, &e, false))?;
+    let settings = settings(path, &text, &file.output)?;
+    if file.water.width == 0 {
+        return Err(key_error(path, &text, "water", "width", "must be >= 1"));
+    }
+    if file.water.depth < 2 {
+        return Err(key_error(path, &text, "water", "depth", "must be >= 2"));
+    }
+    if file.tank.wall_layers == 0 {
+        return Err(key_error(path, &text, "tank", "wall_layers", "must be >= 1"));
+    }
+    let a = file.analysis.average_from_s;
+    if !(a.is_finite() && a >= 0.0) {
+        return Err(key_error(path, &text, "analysis", "average_from_s", "must be finite and >= 0"));
+    }
+    if a >= settings.end_time {
+        return Err(key_error(path, &text, "analysis", "average_from_s", "must be before output.end_time_s"));
+    }
+    let case = file.case();
+    let (f, t) = hydrostatic_particles(&case);
+    check_validation_case(path, &text, &case.config, f + t, "water")?;
+    Ok(CaseSpec::Hydrostatic(HydrostaticSpec { path: path.to_path_buf(), text, file, case, settings }))
 }
 
 impl Numerics {
@@ -501,7 +750,7 @@ pub fn load(path: &Path) -> Result<CaseSpec, HarnessError> {
     let kind = match table.get("case").and_then(|c| c.get("kind")) {
         Some(toml::Value::String(k)) => k.clone(),
         Some(_) => return Err(key_error(path, &text, "case", "kind", "must be a string (\"block\" or \"plate\")")),
-        None => return Err(key_error(path, &text, "case", "kind", "missing: the case kind (\"block\" or \"plate\")")),
+        None => return Err(key_error(path, &text, "case", "kind", "missing: the case kind (\"block\", \"plate\", \"dambreak\" or \"hydrostatic\")")),
     };
     match kind.as_str() {
         "plate" => {
@@ -534,12 +783,14 @@ pub fn load(path: &Path) -> Result<CaseSpec, HarnessError> {
             }
             Ok(CaseSpec::Block(spec))
         }
+        "dambreak" => load_dam_break(path, text),
+        "hydrostatic" => load_hydrostatic(path, text),
         other => Err(key_error(
             path,
             &text,
             "case",
             "kind",
-            &format!("unknown case `{other}` (expected \"block\" or \"plate\")"),
+            &format!("unknown case `{other}` (expected \"block\", \"plate\", \"dambreak\" or \"hydrostatic\")"),
         )),
     }
 }
@@ -689,10 +940,7 @@ pub fn check_block(spec: &BlockSpec, case: &BlockCase, density_from_cli: bool) -
 /// Loads a file that must be of `kind`.
 pub fn load_kind(path: &Path, kind: &str) -> Result<CaseSpec, HarnessError> {
     let spec = load(path)?;
-    let got = match &spec {
-        CaseSpec::Plate(_) => "plate",
-        CaseSpec::Block(_) => "block",
-    };
+    let got = spec.kind();
     if got != kind {
         let text = std::fs::read_to_string(path).unwrap_or_default();
         return Err(key_error(path, &text, "case", "kind", &format!("is `{got}`, expected `{kind}`")));

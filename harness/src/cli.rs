@@ -25,7 +25,7 @@ pub struct Cli {
     /// repository's cases/).
     #[arg(long, global = true, value_name = "DIR")]
     pub cases: Option<PathBuf>,
-    /// Cases run at once by `sweep` and `block all` (default: available cores).
+    /// Cases run at once by `sweep`, `block all`, `converge` and `validate` (default: available cores).
     #[arg(long, global = true, value_name = "N")]
     pub jobs: Option<NonZeroUsize>,
     #[command(subcommand)]
@@ -64,6 +64,24 @@ pub enum Command {
     },
     /// Lists the cases in the cases directory.
     List,
+    /// Dam break (cases/dambreak.toml) against Martin & Moyce (1952).
+    Dambreak,
+    /// Still water (cases/hydrostatic.toml): pressure per row against rho g h.
+    Hydrostatic,
+    /// Runs a case at l0, l0/sqrt(2), l0/2 and at C, C/2, C/4; prints the
+    /// quantity of interest per run and the change between successive runs.
+    Converge {
+        /// The case: plate (overall Cp), block (impact peak), dambreak (Z at T = 2).
+        case: ConvergeCase,
+        /// Plate: incident angle (default 2 deg).
+        #[arg(long, value_parser = parse_angle, allow_hyphen_values = true)]
+        angle: Option<f32>,
+        /// Block: density in kg/m^3 (default 2000).
+        #[arg(long, value_parser = parse_positive_density, allow_hyphen_values = true)]
+        density: Option<f32>,
+    },
+    /// Runs every validation case and writes out/validate/report.md.
+    Validate,
     /// Times the block drop (1000 kg/m^3, 0-0.25 s) and the plate at 2 deg
     /// (0-0.06 s) on one thread: median/min/max wall time, steps, PPE
     /// iterations and the split of a step (use a release build).
@@ -101,6 +119,25 @@ pub enum SolverArg {
     PcgSgs,
     /// Jacobi iteration.
     Jacobi,
+}
+
+/// The cases `converge` knows.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ConvergeCase {
+    /// The plate entry (overall Cp).
+    Plate,
+    /// The block drop (impact peak pressure).
+    Block,
+    /// The dam break (front position Z at T = 2, RMS deviation).
+    Dambreak,
+}
+
+/// Parses a positive, finite density (kg/m^3), without `all`.
+pub fn parse_positive_density(s: &str) -> Result<f32, String> {
+    match parse_density(s)? {
+        DensityArg::One(v) => Ok(v),
+        DensityArg::All => Err("`all` is not accepted here: give one density in kg/m^3".into()),
+    }
 }
 
 /// `harness block <density|all>`.

@@ -14,6 +14,7 @@ pub mod app;
 pub mod bench;
 pub mod casefile;
 pub mod cli;
+pub mod converge;
 pub mod error;
 pub mod output;
 pub mod plot;
@@ -21,6 +22,9 @@ pub mod progress;
 pub mod reference;
 pub mod report;
 pub mod sim;
+pub mod sizes;
+pub mod validate;
+pub mod validation;
 pub mod vtk;
 
 pub use error::HarnessError;

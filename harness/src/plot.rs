@@ -189,3 +189,78 @@ pub fn peak_vs_density(points: &[(f64, f64)], fit: Option<(f64, f64)>) -> Result
     }
     Ok(buf)
 }
+
+/// How an [`xy_plot`] series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Style {
+    /// A line through the points.
+    Line,
+    /// Filled circles.
+    Points,
+    /// A dashed-looking thin line (drawn as small dots).
+    Dots,
+}
+
+/// A general x-y plot: `series` of (label, style, points), linear axes
+/// spanning every finite point (and the origin when `from_zero`).
+pub fn xy_plot(
+    title: &str,
+    x_desc: &str,
+    y_desc: &str,
+    series: &[(String, Style, Vec<(f64, f64)>)],
+    from_zero: bool,
+) -> Result<String, HarnessError> {
+    let mut buf = String::new();
+    {
+        let root = SVGBackend::with_string(&mut buf, SIZE).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let pts = || series.iter().flat_map(|(_, _, v)| v.iter().copied()).filter(|p| p.0.is_finite() && p.1.is_finite());
+        let z = if from_zero { 0.0 } else { f64::INFINITY };
+        let (x0, x1) = span(pts().map(|p| p.0).fold(z, f64::min), pts().map(|p| p.0).fold(-z, f64::max));
+        let (y0, y1) = span(pts().map(|p| p.1).fold(z, f64::min), pts().map(|p| p.1).fold(-z, f64::max));
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 20))
+            .margin(16)
+            .x_label_area_size(44)
+            .y_label_area_size(72)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(err)?;
+        chart.configure_mesh().x_desc(x_desc).y_desc(y_desc).draw().map_err(err)?;
+        for (k, (label, style, v)) in series.iter().enumerate() {
+            let c = colour(k);
+            let v: Vec<(f64, f64)> = v.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
+            match style {
+                Style::Line => {
+                    chart
+                        .draw_series(LineSeries::new(v, c.stroke_width(2)))
+                        .map_err(err)?
+                        .label(label.clone())
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+                }
+                Style::Points => {
+                    chart
+                        .draw_series(v.iter().map(|&p| Circle::new(p, 5, c.filled())))
+                        .map_err(err)?
+                        .label(label.clone())
+                        .legend(move |(x, y)| Circle::new((x + 10, y), 5, c.filled()));
+                }
+                Style::Dots => {
+                    chart
+                        .draw_series(v.iter().map(|&p| Circle::new(p, 2, c.filled())))
+                        .map_err(err)?
+                        .label(label.clone())
+                        .legend(move |(x, y)| Circle::new((x + 10, y), 2, c.filled()));
+                }
+            }
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(err)?;
+        root.present().map_err(err)?;
+    }
+    Ok(buf)
+}

@@ -395,21 +395,37 @@ impl PlateTracker {
     }
 }
 
-/// Block: the impact window and the lowest position.
-struct BlockTracker {
-    analysis: BlockAnalysis,
-    floor: f32,
-    open: bool,
-    descended: bool,
-    peak: f32,
-    peak_time: f32,
-    end_time: f32,
-    end: WindowEnd,
-    min_bottom: f32,
+/// Block: the impact window and the lowest position (also used by the
+/// refined runs of `harness converge`).
+pub(crate) struct BlockTracker {
+    pub(crate) analysis: BlockAnalysis,
+    pub(crate) floor: f32,
+    pub(crate) open: bool,
+    pub(crate) descended: bool,
+    pub(crate) peak: f32,
+    pub(crate) peak_time: f32,
+    pub(crate) end_time: f32,
+    pub(crate) end: WindowEnd,
+    pub(crate) min_bottom: f32,
 }
 
 impl BlockTracker {
-    fn after_step<const N: usize, const M: usize>(&mut self, s: &Solver<N, M>, built: &Built) {
+    /// A tracker with its window open; `floor` is the innermost floor layer (m).
+    pub(crate) fn new(analysis: BlockAnalysis, floor: f32) -> BlockTracker {
+        BlockTracker {
+            analysis,
+            floor,
+            open: true,
+            descended: false,
+            peak: 0.0,
+            peak_time: 0.0,
+            end_time: 0.0,
+            end: WindowEnd::EndOfRun,
+            min_bottom: f32::INFINITY,
+        }
+    }
+
+    pub(crate) fn after_step<const N: usize, const M: usize>(&mut self, s: &Solver<N, M>, built: &Built) {
         let (lo, _) = body_extent(s, built.body);
         self.min_bottom = self.min_bottom.min(lo);
         if !self.open {

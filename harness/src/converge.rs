@@ -1,0 +1,389 @@
+//! `harness converge <plate|block|dambreak>`: the same case at `l0`,
+//! `l0/sqrt(2)` and `l0/2` (Courant number of the case file), and at the
+//! base `l0` with the Courant number halved and quartered (0.2, 0.1, 0.05
+//! for the shipped files), with the quantity of interest per run and the
+//! observed change between successive runs of each series.
+//!
+//! Scaling. Particle counts per side (fluid, tank, body) are multiplied by
+//! the refinement factor `f` and rounded; the gap, the headroom, the gauge
+//! positions and the speeds stay in metres and m/s. Wall and dummy layer
+//! counts stay (they are counted in `l0`, as the kernel radii are). The dam
+//! break keeps `a` = 0.1 m exactly: `l0 = a / round(f width)`. The time-step
+//! cap `dt_max` is scaled with `C l0` (divided by `f` and by the Courant
+//! divisor), so that the step follows the Courant number in every run.
+
+use crate::casefile::BlockAnalysis;
+use crate::error::HarnessError;
+use crate::progress::{hms, Slot};
+use crate::sizes;
+use crate::validation::{self, run_block, run_dam_break, run_plate, FrontRule, Task};
+use mps_core::cases::{BlockCase, DamBreakCase, PlateCase};
+use mps_core::Config;
+use serde_json::{json, Value};
+use std::fmt::Write as _;
+
+/// One run of the study.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Variant {
+    /// Label in the table.
+    pub label: &'static str,
+    /// Resolution refinement: `l0 / f`.
+    pub factor: f64,
+    /// Courant divisor: `C / d`.
+    pub courant_div: f64,
+}
+
+/// The five runs: three resolutions, two more Courant numbers.
+pub const VARIANTS: [Variant; 5] = [
+    Variant { label: "l0", factor: 1.0, courant_div: 1.0 },
+    Variant { label: "l0/sqrt(2)", factor: std::f64::consts::SQRT_2, courant_div: 1.0 },
+    Variant { label: "l0/2", factor: 2.0, courant_div: 1.0 },
+    Variant { label: "C/2", factor: 1.0, courant_div: 2.0 },
+    Variant { label: "C/4", factor: 1.0, courant_div: 4.0 },
+];
+
+/// The two series, as indices into [`VARIANTS`], successive pairs compared.
+pub const SERIES: [(&str, [usize; 3]); 2] = [("resolution", [0, 1, 2]), ("Courant number", [0, 3, 4])];
+
+fn count(n: u32, f: f64) -> u32 {
+    ((n as f64 * f).round() as u32).max(1)
+}
+
+fn count16(n: u16, f: f64) -> u16 {
+    ((n as f64 * f).round().min(u16::MAX as f64) as u16).max(1)
+}
+
+fn scaled_config(c: &Config, l0: f32, v: &Variant) -> Config {
+    let mut c = *c;
+    let f = c.l0 as f64 / l0 as f64;
+    c.l0 = l0;
+    c.courant = (c.courant as f64 / v.courant_div) as f32;
+    c.dt_max = (c.dt_max as f64 / (f * v.courant_div)) as f32;
+    c
+}
+
+/// The plate case at a variant.
+pub fn scale_plate(c: &PlateCase, v: &Variant) -> PlateCase {
+    let f = v.factor;
+    let l0 = (c.config.l0 as f64 / f) as f32;
+    let mut o = *c;
+    o.config = scaled_config(&c.config, l0, v);
+    o.tank.inner_width = count(c.tank.inner_width, f);
+    o.tank.side_height = count(c.tank.side_height, f);
+    o.fluid_nx = count(c.fluid_nx, f);
+    o.fluid_ny = count(c.fluid_ny, f);
+    o.plate_nx = count16(c.plate_nx, f);
+    o.plate_ny = count16(c.plate_ny, f);
+    o
+}
+
+/// The block case at a variant.
+pub fn scale_block(c: &BlockCase, v: &Variant) -> BlockCase {
+    let f = v.factor;
+    let l0 = (c.config.l0 as f64 / f) as f32;
+    let mut o = *c;
+    o.config = scaled_config(&c.config, l0, v);
+    o.tank.inner_width = count(c.tank.inner_width, f);
+    o.tank.side_height = count(c.tank.side_height, f);
+    o.fluid_nx = count(c.fluid_nx, f);
+    o.fluid_ny = count(c.fluid_ny, f);
+    o.block_nx = count16(c.block_nx, f);
+    o.block_ny = count16(c.block_ny, f);
+    o
+}
+
+/// The dam break at a variant (`a` kept).
+pub fn scale_dam_break(c: &DamBreakCase, v: &Variant) -> DamBreakCase {
+    let mut o = *c;
+    o.width = count(c.width, v.factor);
+    let l0 = (c.a() as f64 / o.width as f64) as f32;
+    o.config = scaled_config(&c.config, l0, v);
+    o
+}
+
+/// What the study is run on.
+#[derive(Debug, Clone)]
+pub enum Study {
+    /// The plate at an angle; the quantity is the overall Cp.
+    Plate(PlateCase),
+    /// The block at a density; the quantity is the impact peak (Pa).
+    Block(BlockCase, BlockAnalysis),
+    /// The dam break; the quantity is Z at T = 2 (and the RMS deviation).
+    DamBreak(DamBreakCase, FrontRule, f64, Vec<(f64, f64)>),
+}
+
+/// One row of the table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    /// The variant.
+    pub variant: Variant,
+    /// `l0` (m).
+    pub l0: f64,
+    /// Courant number.
+    pub courant: f64,
+    /// Time-step cap (s).
+    pub dt_max: f64,
+    /// Particles.
+    pub particles: usize,
+    /// Capacity alias used.
+    pub capacity: &'static str,
+    /// Steps.
+    pub steps: u32,
+    /// Wall time of the time loop (s).
+    pub wall: f64,
+    /// The quantity of interest.
+    pub value: f64,
+    /// A second figure (plate: t_peak s; block: t_peak s; dam break: RMS %).
+    pub extra: f64,
+    /// Resolution description.
+    pub layout: String,
+}
+
+impl Study {
+    /// Name of the quantity.
+    pub fn quantity(&self) -> &'static str {
+        match self {
+            Study::Plate(_) => "Cp (max over gauges)",
+            Study::Block(..) => "impact peak (Pa)",
+            Study::DamBreak(..) => "Z at T = 2",
+        }
+    }
+    /// Name of the extra figure.
+    pub fn extra_name(&self) -> &'static str {
+        match self {
+            Study::Plate(_) => "t_peak (s)",
+            Study::Block(..) => "t_peak (s)",
+            Study::DamBreak(..) => "RMS dev. T<=3 (%)",
+        }
+    }
+    /// Particles of a variant.
+    pub fn need(&self, v: &Variant) -> u64 {
+        match self {
+            Study::Plate(c) => validation::plate_need(&scale_plate(c, v)),
+            Study::Block(c, _) => validation::block_need(&scale_block(c, v)),
+            Study::DamBreak(c, ..) => validation::dam_break_need(&scale_dam_break(c, v)),
+        }
+    }
+    /// The layout of a variant in words.
+    pub fn layout(&self, v: &Variant) -> String {
+        match self {
+            Study::Plate(c) => {
+                let s = scale_plate(c, v);
+                format!("fluid {}x{}, plate {}x{}, tank {} wide", s.fluid_nx, s.fluid_ny, s.plate_nx, s.plate_ny, s.tank.inner_width)
+            }
+            Study::Block(c, _) => {
+                let s = scale_block(c, v);
+                format!("fluid {}x{}, block {}x{}, tank {}x{}", s.fluid_nx, s.fluid_ny, s.block_nx, s.block_ny, s.tank.inner_width, s.tank.side_height)
+            }
+            Study::DamBreak(c, ..) => {
+                let s = scale_dam_break(c, v);
+                format!("column {}x{}, tank {} long", s.width, 2 * s.width, s.width * s.tank_widths)
+            }
+        }
+    }
+    fn config(&self, v: &Variant) -> Config {
+        match self {
+            Study::Plate(c) => scale_plate(c, v).config,
+            Study::Block(c, _) => scale_block(c, v).config,
+            Study::DamBreak(c, ..) => scale_dam_break(c, v).config,
+        }
+    }
+    /// Checks every variant (configuration and capacity) before anything runs.
+    pub fn check(&self) -> Result<(), HarnessError> {
+        for v in &VARIANTS {
+            self.config(v)
+                .validate()
+                .map_err(|e| HarnessError::input(format!("converge {}: invalid scaled case: {e}", v.label)))?;
+            let need = self.need(v);
+            if sizes::fitting(need).is_none() {
+                return Err(HarnessError::input(format!(
+                    "converge {}: {need} particles exceed the largest compiled capacity {} (harness::sizes)",
+                    v.label,
+                    sizes::LARGEST
+                )));
+            }
+        }
+        Ok(())
+    }
+    /// The tasks, one per variant.
+    pub fn tasks(&self, prefix: &str, end: f64) -> Vec<Task<Row>> {
+        VARIANTS
+            .iter()
+            .map(|v| {
+                let v = *v;
+                let name = format!("{prefix} {}", v.label);
+                let cfg = self.config(&v);
+                let layout = self.layout(&v);
+                let need = self.need(&v);
+                let cost = need as f64 * v.factor * v.factor * v.courant_div;
+                let base = move |stats: &validation::RunStats, value: f64, extra: f64| Row {
+                    variant: v,
+                    l0: cfg.l0 as f64,
+                    courant: cfg.courant as f64,
+                    dt_max: cfg.dt_max as f64,
+                    particles: stats.counts.total(),
+                    capacity: stats.capacity.1,
+                    steps: stats.steps,
+                    wall: stats.wall_seconds,
+                    value,
+                    extra,
+                    layout: layout.clone(),
+                };
+                let n2 = name.clone();
+                let run: validation::TaskFn<Row> = match self.clone() {
+                    Study::Plate(c) => Box::new(move |slot: &Slot| {
+                        let r = run_plate(scale_plate(&c, &v), end, &n2, slot)?;
+                        Ok(base(&r.stats, r.cp(), r.t_peak()))
+                    }),
+                    Study::Block(c, a) => Box::new(move |slot: &Slot| {
+                        let r = run_block(scale_block(&c, &v), a, end, &n2, slot)?;
+                        Ok(base(&r.stats, r.impact_peak as f64, r.impact_time as f64))
+                    }),
+                    Study::DamBreak(c, rule, t_max, data) => Box::new(move |slot: &Slot| {
+                        let r = run_dam_break(scale_dam_break(&c, &v), rule, end, &n2, slot, None)?;
+                        let nd = r.nondimensional();
+                        let z2 = validation::interpolate(&nd, 2.0).unwrap_or(f64::NAN);
+                        let rms = validation::front_deviation(&nd, &data, t_max).map(|d| d.rms_relative_percent).unwrap_or(f64::NAN);
+                        Ok(base(&r.stats, z2, rms))
+                    }),
+                };
+                Task { name, end_time: end, cost, run }
+            })
+            .collect()
+    }
+}
+
+/// Relative change from `a` to `b` (%).
+pub fn change_percent(a: f64, b: f64) -> f64 {
+    100.0 * (b - a) / a
+}
+
+/// The table as text, Markdown and JSON.
+pub fn table(title: &str, study: &Study, rows: &[Row], end: f64) -> (String, String, Value) {
+    let mut t = String::new();
+    let mut md = String::new();
+    let _ = writeln!(t, "{title}: end time {end} s");
+    let _ = writeln!(
+        md,
+        "| run | l0 (mm) | C | dt_max (s) | layout | particles | solver | steps | wall | {} | {} |\n| --- | ---: | ---: | ---: | --- | ---: | --- | ---: | ---: | ---: | ---: |",
+        study.quantity(),
+        study.extra_name()
+    );
+    let _ = writeln!(
+        t,
+        "  {:<11} {:>8} {:>6} {:>9} {:<36} {:>9} {:<11} {:>6} {:>8} {:>14} {:>12}",
+        "run",
+        "l0 (mm)",
+        "C",
+        "dt_max",
+        "layout",
+        "particles",
+        "solver",
+        "steps",
+        "wall",
+        study.quantity().split(' ').next().unwrap_or(""),
+        "extra"
+    );
+    for r in rows {
+        let _ = writeln!(
+            t,
+            "  {:<11} {:>8.4} {:>6} {:>9.2e} {:<36} {:>9} {:<11} {:>6} {:>8} {:>14.4} {:>12.4}",
+            r.variant.label,
+            r.l0 * 1e3,
+            r.courant,
+            r.dt_max,
+            r.layout,
+            r.particles,
+            r.capacity,
+            r.steps,
+            hms(r.wall),
+            r.value,
+            r.extra
+        );
+        let _ = writeln!(
+            md,
+            "| {} | {:.4} | {} | {:.2e} | {} | {} | {} | {} | {} | {:.4} | {:.4} |",
+            r.variant.label,
+            r.l0 * 1e3,
+            r.courant,
+            r.dt_max,
+            r.layout,
+            r.particles,
+            r.capacity,
+            r.steps,
+            hms(r.wall),
+            r.value,
+            r.extra
+        );
+    }
+    let _ = writeln!(t, "  ({}; extra = {})", study.quantity(), study.extra_name());
+    let mut changes = Vec::new();
+    let _ = writeln!(md);
+    for (name, idx) in SERIES {
+        let mut line = format!("  {name}:");
+        let mut mdl = format!("- {name}:");
+        for w in idx.windows(2) {
+            let (a, b) = (&rows[w[0]], &rows[w[1]]);
+            let c = change_percent(a.value, b.value);
+            let _ = write!(line, "  {} -> {}: {:.4} -> {:.4} ({:+.1} %)", a.variant.label, b.variant.label, a.value, b.value, c);
+            let _ = write!(mdl, " {} -> {}: {:.4} -> {:.4} ({:+.1} %);", a.variant.label, b.variant.label, a.value, b.value, c);
+            changes.push(json!({"series": name, "from": a.variant.label, "to": b.variant.label, "from_value": a.value, "to_value": b.value, "change_percent": c}));
+        }
+        let _ = writeln!(t, "{line}");
+        let _ = writeln!(md, "{}", mdl.trim_end_matches(';'));
+    }
+    let j = json!({
+        "title": title,
+        "end_time_s": end,
+        "quantity": study.quantity(),
+        "extra": study.extra_name(),
+        "runs": rows.iter().map(|r| json!({
+            "run": r.variant.label, "l0_m": r.l0, "courant": r.courant, "dt_max_s": r.dt_max, "layout": r.layout,
+            "particles": r.particles, "solver": r.capacity, "steps": r.steps, "wall_s": r.wall,
+            "value": r.value, "extra": r.extra,
+        })).collect::<Vec<_>>(),
+        "changes": changes,
+    });
+    (t, md, j)
+}
+
+/// CSV of the table.
+pub fn csv(rows: &[Row]) -> String {
+    let mut o = String::from("run,l0_m,courant,dt_max_s,particles,solver,steps,wall_s,value,extra\n");
+    for r in rows {
+        let _ = writeln!(
+            o,
+            "{},{},{},{},{},{},{},{},{},{}",
+            r.variant.label, r.l0, r.courant, r.dt_max, r.particles, r.capacity, r.steps, r.wall, r.value, r.extra
+        );
+    }
+    o
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scaling_keeps_metres_and_rounds_counts() {
+        let c = PlateCase::paper(2.0);
+        let s = scale_plate(&c, &VARIANTS[2]);
+        assert_eq!((s.fluid_nx, s.fluid_ny, s.plate_nx, s.plate_ny), (200, 200, 120, 10));
+        assert_eq!(s.gauges, c.gauges);
+        assert_eq!(s.gap, c.gap);
+        assert!((s.config.l0 - 0.0005).abs() < 1e-9);
+        assert!((s.config.dt_max - 2.5e-4).abs() < 1e-9);
+        assert_eq!(validation::plate_need(&s), 43_632);
+        let s = scale_plate(&c, &VARIANTS[1]);
+        assert_eq!((s.fluid_nx, s.plate_nx, s.plate_ny), (141, 85, 7));
+        assert_eq!(validation::plate_need(&s), 22_200);
+        let s = scale_plate(&c, &VARIANTS[4]);
+        assert_eq!(s.fluid_nx, 100);
+        assert!((s.config.courant - 0.05).abs() < 1e-7);
+        let d = scale_dam_break(&DamBreakCase::standard(), &VARIANTS[1]);
+        assert_eq!(d.width, 28);
+        assert!((d.a() - 0.1).abs() < 1e-6);
+        let b = scale_block(&BlockCase::paper(2000.0), &VARIANTS[2]);
+        assert_eq!(validation::block_need(&b), 11_798);
+    }
+}

@@ -1,0 +1,50 @@
+//! Solver capacities compiled into the harness. The capacity of a
+//! `mps_core::Solver<N, M>` is fixed at compile time (`N` particles, `M`
+//! PPE matrix entries, 56 per particle; the grid's `u16` indices limit `N`
+//! to 65535), so the refined runs of `harness converge` need larger aliases
+//! than the paper's two. A run uses the smallest one its layout fits in.
+
+use mps_core::{Solver, BLOCK_PARTICLES, ENTRIES_PER_PARTICLE, PLATE_PARTICLES};
+
+/// 24 000 particles (assembled PPE matrix): the plate at `l0/sqrt(2)`
+/// (22 200 particles), the block at `l0/2` (11 798).
+pub type Solver24k = Solver<24_000, { 24_000 * ENTRIES_PER_PARTICLE }>;
+/// 48 000 particles (assembled PPE matrix, about 19 MB): the plate at `l0/2`
+/// (43 632 particles).
+pub type Solver48k = Solver<48_000, { 48_000 * ENTRIES_PER_PARTICLE }>;
+
+/// The largest compiled capacity (particles).
+pub const LARGEST: usize = 48_000;
+
+/// The compiled capacities, smallest first: (particles, alias name).
+pub const SIZES: [(usize, &str); 4] = [
+    (BLOCK_PARTICLES, "BlockSolver"),
+    (PLATE_PARTICLES, "PlateSolver"),
+    (24_000, "Solver24k"),
+    (LARGEST, "Solver48k"),
+];
+
+/// The smallest compiled capacity that holds `need` particles, if any.
+pub fn fitting(need: u64) -> Option<(usize, &'static str)> {
+    SIZES.iter().copied().find(|(n, _)| need <= *n as u64)
+}
+
+/// Calls the generic function `$f::<N, M>($args)` with the smallest
+/// compiled capacity that holds `$need` particles (the caller checks that
+/// one exists; larger needs fall to the largest, whose builder then reports
+/// the capacity error).
+#[macro_export]
+macro_rules! with_capacity {
+    ($need:expr, $f:ident ( $($arg:expr),* $(,)? )) => {{
+        let need: u64 = $need;
+        if need <= mps_core::BLOCK_PARTICLES as u64 {
+            $f::<{ mps_core::BLOCK_PARTICLES }, { mps_core::BLOCK_PARTICLES * mps_core::ENTRIES_PER_PARTICLE }>($($arg),*)
+        } else if need <= mps_core::PLATE_PARTICLES as u64 {
+            $f::<{ mps_core::PLATE_PARTICLES }, { mps_core::PLATE_PARTICLES * mps_core::ENTRIES_PER_PARTICLE }>($($arg),*)
+        } else if need <= 24_000 {
+            $f::<24_000, { 24_000 * mps_core::ENTRIES_PER_PARTICLE }>($($arg),*)
+        } else {
+            $f::<48_000, { 48_000 * mps_core::ENTRIES_PER_PARTICLE }>($($arg),*)
+        }
+    }};
+}

@@ -1,0 +1,576 @@
+//! The validation subcommands: `dambreak`, `hydrostatic` (and `run` of their
+//! case files), `converge` and `validate` (one Markdown report with its SVG
+//! figures and a PASS/FAIL per comparison against a stated tolerance).
+
+use crate::app::{block_file, plate_file, pretty, settings, threads};
+use crate::casefile::{self, CaseSpec, DamBreakSpec, HydrostaticSpec};
+use crate::cli::{Cli, ConvergeCase};
+use crate::converge::{self, Study};
+use crate::error::HarnessError;
+use crate::output::{prepare_dir, write_file};
+use crate::plot::{self, Style};
+use crate::progress::{hms, Mode, Slot};
+use crate::reference::wagner_cp;
+use crate::sim::shown;
+use crate::validation::{
+    self, dam_break_csv, front_deviation, hydrostatic_csv, load_martin_moyce, run_dam_break, run_hydrostatic, run_plate, symmetry,
+    DamBreakRun, FrontDeviation, FrontRule, HydrostaticRun, PlateRun, Snapshots, Task,
+};
+use serde_json::json;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+macro_rules! say {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($t)*);
+    }};
+}
+
+/// Tolerance of the hydrostatic bottom pressure (fraction of `rho g h`).
+pub const HYDROSTATIC_TOLERANCE: f64 = 0.05;
+/// Tolerance of the dam-break front: relative RMS deviation (%) for T <= 3.
+pub const DAM_BREAK_TOLERANCE_PERCENT: f64 = 10.0;
+/// The band of `Cp(MPS) / Cp(Wagner)` counted as agreement (4-10 degrees).
+pub const WAGNER_BAND: (f64, f64) = (0.5, 2.0);
+/// Symmetry at 0 degrees: `|gauge(-L) - gauge(+L)|` at the peak, fraction of the peak.
+pub const SYMMETRY_GAUGE_TOLERANCE: f64 = 0.01;
+/// Symmetry at 0 degrees: largest mirror-pair difference, fraction of the peak.
+pub const SYMMETRY_PAIR_TOLERANCE: f64 = 0.10;
+/// Plate end time of `converge plate` and `validate` (s): the peaks come at 0.039-0.052 s.
+pub const PLATE_SHORT_END: f64 = 0.06;
+/// Block end time of `converge block` (s): the impact peak comes at about 0.145 s.
+pub const BLOCK_SHORT_END: f64 = 0.3;
+/// Angles compared with Wagner.
+pub const WAGNER_ANGLES: [f32; 7] = [4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0];
+
+/// Loads a dam-break case file.
+pub fn dam_break_file(path: &Path) -> Result<DamBreakSpec, HarnessError> {
+    match casefile::load_kind(path, "dambreak")? {
+        CaseSpec::DamBreak(s) => Ok(s),
+        _ => Err(HarnessError::input(format!("{}: case.kind: expected `dambreak`", path.display()))),
+    }
+}
+
+/// Loads a still-water case file.
+pub fn hydrostatic_file(path: &Path) -> Result<HydrostaticSpec, HarnessError> {
+    match casefile::load_kind(path, "hydrostatic")? {
+        CaseSpec::Hydrostatic(s) => Ok(s),
+        _ => Err(HarnessError::input(format!("{}: case.kind: expected `hydrostatic`", path.display()))),
+    }
+}
+
+fn rule_of(spec: &DamBreakSpec) -> FrontRule {
+    FrontRule { band_l0: spec.file.analysis.front_band_l0, offset_l0: spec.file.analysis.front_offset_l0 }
+}
+
+fn one<T: Send + 'static>(cli: &Cli, task: Task<T>) -> Result<T, HarnessError> {
+    validation::run_tasks(vec![task], 1, Mode::detect(cli.quiet)).pop().unwrap_or_else(|| Err(HarnessError::runtime("no result")))
+}
+
+fn t_of(run: &DamBreakRun, t: f64) -> f64 {
+    t * (2.0 * run.g / run.a).sqrt()
+}
+
+/// The dam-break report (text) and its figure.
+fn dam_break_text(run: &DamBreakRun, dev: &Option<FrontDeviation>, t_max: f64) -> String {
+    let c = &run.case;
+    let l0 = c.config.l0 as f64;
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "dam break: a = {:.4} m ({} x {} fluid particles at l0 = {:.4} mm), tank {:.4} m long; simulated {:.4} s (T = {:.3}) in {} steps ({:.1} s wall)",
+        run.a,
+        c.width,
+        2 * c.width,
+        l0 * 1e3,
+        run.a * c.tank_widths as f64,
+        run.stats.time,
+        t_of(run, run.stats.time as f64),
+        run.stats.steps,
+        run.stats.wall_seconds
+    );
+    let _ = writeln!(
+        o,
+        "  front z: largest x of active fluid particles with y < {} l0 above the floor's wall layer, plus {} l0 (x = 0: first fluid column); Z = z/a, T = t sqrt(2g/a)",
+        run.rule.band_l0, run.rule.offset_l0
+    );
+    let _ = writeln!(o, "  PPE: {} unconverged solve(s), at most {} iterations; {} fluid particle(s) left the domain", run.stats.unconverged, run.stats.max_iterations, run.stats.out_of_domain);
+    let nd = run.nondimensional();
+    let mut zs = String::new();
+    for t in [1.0, 2.0, 2.5, 3.0] {
+        if let Some(z) = validation::interpolate(&nd, t) {
+            let _ = write!(zs, " Z({t}) = {z:.3};");
+        }
+    }
+    let _ = writeln!(o, "  MPS:{}", zs.trim_end_matches(';'));
+    match dev {
+        Some(d) => {
+            let _ = writeln!(o, "      T   Z Martin & Moyce   Z MPS   deviation");
+            for p in &d.points {
+                let _ = writeln!(o, "  {:>5.3}   {:>14.3}   {:>5.3}   {:>+8.1}%", p.0, p.1, p.2, 100.0 * (p.2 - p.1) / p.1);
+            }
+            let _ = writeln!(
+                o,
+                "  RMS deviation over the {} data point(s) with T <= {t_max}: {:.1} % relative, {:.3} absolute (in Z); mean {:+.1} % (MPS ahead when > 0)",
+                d.points.len(),
+                d.rms_relative_percent,
+                d.rms_absolute,
+                d.mean_relative_percent
+            );
+        }
+        None => {
+            let _ = writeln!(o, "  no data point with T <= {t_max} is inside the simulated range: no deviation computed");
+        }
+    }
+    o
+}
+
+fn dam_break_svg(run: &DamBreakRun, data: &[(f64, f64)]) -> Result<String, HarnessError> {
+    let nd = run.nondimensional();
+    let tmax = nd.last().map(|p| p.0).unwrap_or(1.0);
+    let shown: Vec<(f64, f64)> = data.iter().copied().filter(|p| p.0 <= tmax + 0.5).collect();
+    plot::xy_plot(
+        &format!("Dam break: surge front, MPS (a = {:.3} m, l0 = {:.3} mm) and Martin & Moyce (1952)", run.a, run.case.config.l0 * 1e3),
+        "T = t sqrt(2g/a)",
+        "Z = z/a",
+        &[
+            ("MPS".to_string(), Style::Line, nd),
+            ("Martin & Moyce (1952), n^2 = 2 (via pysph)".to_string(), Style::Points, shown),
+        ],
+        true,
+    )
+}
+
+/// `harness dambreak` / `harness run cases/dambreak.toml`.
+pub fn dam_break_command(cli: &Cli, cases: &Path, spec: &DamBreakSpec, name: &str) -> Result<(), HarnessError> {
+    let st = settings(cli, spec.settings);
+    let data = load_martin_moyce(&cases.join("reference"))?;
+    let out = cli.out.clone().unwrap_or_else(|| Path::new("out").join(name));
+    prepare_dir(&out, "output directory")?;
+    let (case, rule, end) = (spec.case, rule_of(spec), st.end_time);
+    say!("harness: dam break from {} -> {}", shown(&spec.path), shown(&out));
+    let snaps = Snapshots { dir: out.clone(), interval: st.output_interval };
+    let n = name.to_string();
+    let run = one(
+        cli,
+        Task { name: n.clone(), end_time: end, cost: 1.0, run: Box::new(move |slot: &Slot| run_dam_break(case, rule, end, &n, slot, Some(&snaps))) },
+    )?;
+    let t_max = spec.file.analysis.compare_t_max;
+    let dev = front_deviation(&run.nondimensional(), &data, t_max);
+    let text = dam_break_text(&run, &dev, t_max);
+    let csv_p = out.join("front.csv");
+    let svg_p = out.join("front.svg");
+    write_file(&csv_p, dam_break_csv(&run).as_bytes())?;
+    write_file(&svg_p, dam_break_svg(&run, &data)?.as_bytes())?;
+    let summary = json!({
+        "case": name, "case_file": shown(&spec.path), "a_m": run.a, "l0_m": case.config.l0,
+        "particles": run.stats.counts.total(), "steps": run.stats.steps, "time_s": run.stats.time, "wall_s": run.stats.wall_seconds,
+        "compare_t_max": t_max,
+        "rms_relative_percent": dev.as_ref().map(|d| d.rms_relative_percent),
+        "rms_absolute": dev.as_ref().map(|d| d.rms_absolute),
+        "mean_relative_percent": dev.as_ref().map(|d| d.mean_relative_percent),
+        "points": dev.as_ref().map(|d| d.points.iter().map(|p| json!({"T": p.0, "Z_data": p.1, "Z_mps": p.2})).collect::<Vec<_>>()),
+    });
+    let sum_p = out.join("summary.json");
+    write_file(&sum_p, pretty(&summary).as_bytes())?;
+    say!("\n{}", text.trim_end());
+    say!("  outputs: {}, {}, {}, {}", shown(&csv_p), shown(&svg_p), shown(&sum_p), shown(&out.join("particles.pvd")));
+    Ok(())
+}
+
+fn hydrostatic_text(run: &HydrostaticRun) -> String {
+    let c = &run.case;
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "still water: {} x {} fluid particles at l0 = {:.3} mm (re = {} / {} l0, nu = {} m^2/s); simulated {:.3} s in {} steps ({:.1} s wall); mean over {} - {:.3} s",
+        c.width,
+        c.depth,
+        c.config.l0 * 1e3,
+        c.config.re_small,
+        c.config.re_lap,
+        c.config.nu,
+        run.stats.time,
+        run.stats.steps,
+        run.stats.wall_seconds,
+        run.average_from,
+        run.stats.time
+    );
+    let _ = writeln!(o, "  row   y (m)   head (m)   P mean (Pa)   rho g head (Pa)   error");
+    for r in &run.rows {
+        let e = if r.reference > 0.0 { format!("{:+.2}%", 100.0 * (r.mean - r.reference) / r.reference) } else { "(surface)".into() };
+        let _ = writeln!(o, "  {:>3}   {:>5.3}   {:>8.3}   {:>11.1}   {:>15.1}   {e}", r.row, r.y, r.head, r.mean, r.reference);
+    }
+    match run.bottom_error() {
+        Some(e) => {
+            let _ = writeln!(o, "  bottom row: {:+.2} % of rho g h; largest fluid speed in the window {:.4} m/s", 100.0 * e, run.speed_max);
+        }
+        None => {
+            let _ = writeln!(o, "  bottom row: no samples");
+        }
+    }
+    o
+}
+
+fn hydrostatic_svg(run: &HydrostaticRun) -> Result<String, HarnessError> {
+    let mps: Vec<(f64, f64)> = run.rows.iter().map(|r| (r.mean, r.y)).collect();
+    let refl: Vec<(f64, f64)> = run.rows.iter().map(|r| (r.reference, r.y)).collect();
+    plot::xy_plot(
+        &format!("Still water: time-averaged pressure per row ({:.1}-{:.1} s) and rho g (h - y)", run.average_from, run.stats.time),
+        "pressure (Pa)",
+        "row height y (m)",
+        &[("rho g head(j)".to_string(), Style::Line, refl), ("MPS, row mean".to_string(), Style::Points, mps)],
+        true,
+    )
+}
+
+/// `harness hydrostatic` / `harness run cases/hydrostatic.toml`.
+pub fn hydrostatic_command(cli: &Cli, spec: &HydrostaticSpec, name: &str) -> Result<(), HarnessError> {
+    let st = settings(cli, spec.settings);
+    let from = spec.file.analysis.average_from_s;
+    if from >= st.end_time {
+        return Err(HarnessError::input(format!(
+            "--end-time {} s: must be after analysis.average_from_s = {from} s of {}",
+            st.end_time,
+            shown(&spec.path)
+        )));
+    }
+    let out = cli.out.clone().unwrap_or_else(|| Path::new("out").join(name));
+    prepare_dir(&out, "output directory")?;
+    say!("harness: still water from {} -> {}", shown(&spec.path), shown(&out));
+    let (case, end) = (spec.case, st.end_time);
+    let snaps = Snapshots { dir: out.clone(), interval: st.output_interval };
+    let n = name.to_string();
+    let run = one(
+        cli,
+        Task { name: n.clone(), end_time: end, cost: 1.0, run: Box::new(move |slot: &Slot| run_hydrostatic(case, from, end, &n, slot, Some(&snaps))) },
+    )?;
+    let csv_p = out.join("profile.csv");
+    let svg_p = out.join("profile.svg");
+    write_file(&csv_p, hydrostatic_csv(&run).as_bytes())?;
+    write_file(&svg_p, hydrostatic_svg(&run)?.as_bytes())?;
+    let sum_p = out.join("summary.json");
+    let summary = json!({"case": name, "case_file": shown(&spec.path), "bottom_error_percent": run.bottom_error().map(|e| 100.0 * e),
+        "speed_max_m_s": run.speed_max, "steps": run.stats.steps, "wall_s": run.stats.wall_seconds,
+        "rows": run.rows.iter().map(|r| json!({"row": r.row, "y_m": r.y, "head_m": r.head, "p_mean_pa": r.mean, "rho_g_head_pa": r.reference})).collect::<Vec<_>>()});
+    write_file(&sum_p, pretty(&summary).as_bytes())?;
+    say!("\n{}", hydrostatic_text(&run).trim_end());
+    say!("  outputs: {}, {}, {}, {}", shown(&csv_p), shown(&svg_p), shown(&sum_p), shown(&out.join("particles.pvd")));
+    Ok(())
+}
+
+/// `harness converge <case>`.
+pub fn converge_command(cli: &Cli, cases: &Path, which: ConvergeCase, angle: Option<f32>, density: Option<f32>) -> Result<(), HarnessError> {
+    if angle.is_some() && which != ConvergeCase::Plate {
+        return Err(HarnessError::input("converge: --angle applies to `converge plate` only"));
+    }
+    if density.is_some() && which != ConvergeCase::Block {
+        return Err(HarnessError::input("converge: --density applies to `converge block` only"));
+    }
+    let (study, title, end, name, note) = match which {
+        ConvergeCase::Plate => {
+            let spec = plate_file(&cases.join("plate.toml"))?;
+            let a = angle.unwrap_or(2.0);
+            let case = spec.file.case_at(a);
+            casefile::check_plate_case(&spec.path, &spec.text, &case, angle.is_some())?;
+            let end = cli.end_time.unwrap_or(PLATE_SHORT_END);
+            (Study::Plate(case), format!("converge plate, alpha = {a} deg"), end, format!("converge_plate_{a}deg"),
+                format!("end time {end} s: the Cp peaks come at 0.039-0.052 s, so it covers them"))
+        }
+        ConvergeCase::Block => {
+            let spec = block_file(&cases.join("block.toml"))?;
+            let d = density.unwrap_or(2000.0);
+            let case = spec.file.case_at(d);
+            casefile::check_block(&spec, &case, density.is_some())?;
+            let end = cli.end_time.unwrap_or(BLOCK_SHORT_END);
+            (Study::Block(case, spec.analysis), format!("converge block, {d} kg/m^3"), end, format!("converge_block_{d}"),
+                format!("end time {end} s: the impact peak comes at about 0.145 s"))
+        }
+        ConvergeCase::Dambreak => {
+            let spec = dam_break_file(&cases.join("dambreak.toml"))?;
+            let data = load_martin_moyce(&cases.join("reference"))?;
+            let end = settings(cli, spec.settings).end_time;
+            let t_max = spec.file.analysis.compare_t_max;
+            (Study::DamBreak(spec.case, rule_of(&spec), t_max, data), "converge dambreak".to_string(), end, "converge_dambreak".to_string(),
+                format!("end time {end} s; extra = RMS deviation from Martin & Moyce over T <= {t_max}"))
+        }
+    };
+    study.check()?;
+    let out = cli.out.clone().unwrap_or_else(|| Path::new("out").join(&name));
+    prepare_dir(&out, "output directory")?;
+    say!("harness: {title}: 5 runs, {} at a time; {note}", threads(cli).min(5));
+    for v in &converge::VARIANTS {
+        let need = study.need(v);
+        let cap = crate::sizes::fitting(need).map(|c| c.1).unwrap_or("?");
+        say!("  {:<11} {} ({need} particles, mps_core::Solver capacity {cap})", v.label, study.layout(v));
+    }
+    let t0 = Instant::now();
+    let results = validation::run_tasks(study.tasks(&name, end), threads(cli), Mode::detect(cli.quiet));
+    let mut rows = Vec::new();
+    for r in results {
+        rows.push(r?);
+    }
+    let total = t0.elapsed().as_secs_f64();
+    let (text, md, j) = converge::table(&title, &study, &rows, end);
+    write_file(&out.join("converge.csv"), converge::csv(&rows).as_bytes())?;
+    write_file(&out.join("converge.md"), format!("{title} ({note}); total {}\n\n{md}", hms(total)).as_bytes())?;
+    write_file(&out.join("summary.json"), pretty(&json!({"converge": j, "note": note, "total_wall_s": total})).as_bytes())?;
+    say!("\n{}", text.trim_end());
+    say!("  total wall time {} with --jobs {}", hms(total), threads(cli));
+    say!("  outputs: {}, {}, {}", shown(&out.join("converge.csv")), shown(&out.join("converge.md")), shown(&out.join("summary.json")));
+    Ok(())
+}
+
+enum Piece {
+    Hydro(HydrostaticRun),
+    Dam(DamBreakRun),
+    Plate(PlateRun),
+}
+
+fn pf(ok: bool) -> &'static str {
+    if ok {
+        "PASS"
+    } else {
+        "FAIL"
+    }
+}
+
+/// `harness validate`: every validation case, one report.
+pub fn validate_command(cli: &Cli, cases: &Path) -> Result<(), HarnessError> {
+    let hspec = hydrostatic_file(&cases.join("hydrostatic.toml"))?;
+    let dspec = dam_break_file(&cases.join("dambreak.toml"))?;
+    let pspec = plate_file(&cases.join("plate.toml"))?;
+    let data = load_martin_moyce(&cases.join("reference"))?;
+    let plate_end = cli.end_time.unwrap_or(PLATE_SHORT_END);
+    let mut angles = vec![0.0f32];
+    angles.extend_from_slice(&WAGNER_ANGLES);
+    for a in &angles {
+        casefile::check_plate_case(&pspec.path, &pspec.text, &pspec.file.case_at(*a), false)?;
+    }
+    let out = cli.out.clone().unwrap_or_else(|| Path::new("out").join("validate"));
+    prepare_dir(&out, "output directory")?;
+    let mut tasks: Vec<Task<Piece>> = Vec::new();
+    let (hc, hfrom, hend) = (hspec.case, hspec.file.analysis.average_from_s, hspec.settings.end_time);
+    tasks.push(Task {
+        name: "hydrostatic".into(),
+        end_time: hend,
+        cost: 1.0,
+        run: Box::new(move |s: &Slot| run_hydrostatic(hc, hfrom, hend, "hydrostatic", s, None).map(Piece::Hydro)),
+    });
+    let (dc, drule, dend) = (dspec.case, rule_of(&dspec), dspec.settings.end_time);
+    tasks.push(Task {
+        name: "dambreak".into(),
+        end_time: dend,
+        cost: 1.0,
+        run: Box::new(move |s: &Slot| run_dam_break(dc, drule, dend, "dambreak", s, None).map(Piece::Dam)),
+    });
+    for a in &angles {
+        let case = pspec.file.case_at(*a);
+        let name = format!("plate_{a}deg");
+        let n2 = name.clone();
+        tasks.push(Task { name, end_time: plate_end, cost: 10.0, run: Box::new(move |s: &Slot| run_plate(case, plate_end, &n2, s).map(Piece::Plate)) });
+    }
+    say!(
+        "harness: validate: hydrostatic ({hend} s), dam break ({dend} s), plate at 0 deg and {}..{} deg ({plate_end} s each); {} case(s) at a time -> {}",
+        WAGNER_ANGLES[0],
+        WAGNER_ANGLES[WAGNER_ANGLES.len() - 1],
+        threads(cli),
+        shown(&out)
+    );
+    let t0 = Instant::now();
+    let results = validation::run_tasks(tasks, threads(cli), Mode::detect(cli.quiet));
+    let total = t0.elapsed().as_secs_f64();
+    let (mut hydro, mut dam, mut plates) = (None, None, Vec::new());
+    for r in results {
+        match r? {
+            Piece::Hydro(h) => hydro = Some(h),
+            Piece::Dam(d) => dam = Some(d),
+            Piece::Plate(p) => plates.push(p),
+        }
+    }
+    let (Some(hydro), Some(dam)) = (hydro, dam) else { return Err(HarnessError::runtime("validate: a case is missing")) };
+    let mut summary = String::from("| check | measured | tolerance | result |\n| --- | --- | --- | --- |\n");
+    let mut body = String::new();
+    let mut files: Vec<PathBuf> = Vec::new();
+    let mut put = |name: &str, bytes: String| -> Result<(), HarnessError> {
+        let p = out.join(name);
+        write_file(&p, bytes.as_bytes())?;
+        files.push(p);
+        Ok(())
+    };
+
+    // Hydrostatic.
+    put("hydrostatic_profile.csv", hydrostatic_csv(&hydro))?;
+    put("hydrostatic_profile.svg", hydrostatic_svg(&hydro)?)?;
+    let he = hydro.bottom_error().unwrap_or(f64::NAN);
+    let hok = he.abs() <= HYDROSTATIC_TOLERANCE;
+    let _ = writeln!(
+        summary,
+        "| hydrostatic bottom-row pressure vs rho g h | {:+.2} % | within {:.0} % | {} |",
+        100.0 * he,
+        100.0 * HYDROSTATIC_TOLERANCE,
+        pf(hok)
+    );
+    let _ = writeln!(
+        body,
+        "## Hydrostatic pressure ({})\n\nStill water ({}), time-averaged over {}-{:.2} s, row by row against `rho g head(j)` (the top row is a free-surface particle at P = 0).\nBottom row: **{:+.2} %** (tolerance {:.0} %): **{}**.\n\n![hydrostatic profile](hydrostatic_profile.svg)\n\n```text\n{}```\n",
+        pf(hok),
+        shown(&hspec.path),
+        hydro.average_from,
+        hydro.stats.time,
+        100.0 * he,
+        100.0 * HYDROSTATIC_TOLERANCE,
+        pf(hok),
+        hydrostatic_text(&hydro)
+    );
+
+    // Dam break.
+    let t_max = dspec.file.analysis.compare_t_max;
+    let dev = front_deviation(&dam.nondimensional(), &data, t_max);
+    put("dambreak_front.csv", dam_break_csv(&dam))?;
+    put("dambreak_front.svg", dam_break_svg(&dam, &data)?)?;
+    let rms = dev.as_ref().map(|d| d.rms_relative_percent).unwrap_or(f64::NAN);
+    let dok = rms <= DAM_BREAK_TOLERANCE_PERCENT;
+    let _ = writeln!(
+        summary,
+        "| dam-break front vs Martin & Moyce, T <= {t_max} | RMS {:.1} % ({:.3} in Z, mean {:+.1} %) | RMS <= {:.0} % | {} |",
+        rms,
+        dev.as_ref().map(|d| d.rms_absolute).unwrap_or(f64::NAN),
+        dev.as_ref().map(|d| d.mean_relative_percent).unwrap_or(f64::NAN),
+        DAM_BREAK_TOLERANCE_PERCENT,
+        pf(dok)
+    );
+    let _ = writeln!(
+        body,
+        "## Dam break against Martin & Moyce (1952) ({})\n\nSurge front Z = z/a against T = t sqrt(2g/a) ({}); the MPS curve is interpolated linearly at the data's T. RMS deviation over T <= {t_max}: **{:.1} %** (tolerance {:.0} %): **{}**. A positive mean deviation means the simulated front runs ahead of the experiment.\n\n![dam-break front](dambreak_front.svg)\n\n```text\n{}```\n",
+        pf(dok),
+        shown(&dspec.path),
+        rms,
+        DAM_BREAK_TOLERANCE_PERCENT,
+        pf(dok),
+        dam_break_text(&dam, &dev, t_max)
+    );
+
+    // Plate at 0 degrees: symmetry.
+    let p0 = &plates[0];
+    let sym = symmetry(p0);
+    if let Some(s) = &sym {
+        let mirrored: Vec<(f64, f64)> = s.bottom_row.iter().rev().map(|&(x, p)| (-x, p)).collect();
+        put(
+            "plate_0deg_symmetry.svg",
+            plot::xy_plot(
+                &format!("Plate at 0 deg: bottom-row pressure at the peak (t = {:.5} s) and its mirror image", s.time),
+                "x along the plate from its centre (m)",
+                "pressure (Pa)",
+                &[
+                    ("P(x)".to_string(), Style::Line, s.bottom_row.clone()),
+                    ("P(-x) (mirror image)".to_string(), Style::Dots, mirrored),
+                ],
+                true,
+            )?,
+        )?;
+    }
+    let (sg, sp) = sym
+        .as_ref()
+        .map(|s| (s.gauge_difference.unwrap_or(f64::NAN) / s.peak, s.max_pair / s.peak))
+        .unwrap_or((f64::NAN, f64::NAN));
+    let sok = sg <= SYMMETRY_GAUGE_TOLERANCE && sp <= SYMMETRY_PAIR_TOLERANCE;
+    let _ = writeln!(
+        summary,
+        "| plate 0 deg mirror symmetry at the peak | gauges -L/+L {:.3} %, largest particle pair {:.2} % of the peak | gauges <= {:.0} %, pairs <= {:.0} % | {} |",
+        100.0 * sg,
+        100.0 * sp,
+        100.0 * SYMMETRY_GAUGE_TOLERANCE,
+        100.0 * SYMMETRY_PAIR_TOLERANCE,
+        pf(sok)
+    );
+    let mut st = String::new();
+    if let Some(s) = &sym {
+        let _ = writeln!(
+            st,
+            "peak {:.1} Pa at t = {:.5} s (Cp {:.1}); |gauge(-L) - gauge(+L)| = {:.2} Pa ({:.3} %); largest |P_k - P_mirror(k)| = {:.1} Pa ({:.2} %) between body particles {} and {}; bottom row only {:.1} Pa ({:.2} %)",
+            s.peak,
+            s.time,
+            p0.cp(),
+            s.gauge_difference.unwrap_or(f64::NAN),
+            100.0 * sg,
+            s.max_pair,
+            100.0 * sp,
+            s.pair.0,
+            s.pair.1,
+            s.max_bottom_pair,
+            100.0 * s.max_bottom_pair / s.peak
+        );
+    } else {
+        st.push_str("no pressure peak was recorded\n");
+    }
+    let _ = writeln!(
+        body,
+        "## Plate at 0 degrees: left-right symmetry ({})\n\nThe flat plate is symmetric about its centre: body particle k = ky nx + kx mirrors ky nx + (nx - 1 - kx). At the step of the overall peak ({plate_end} s run):\n\n```text\n{st}```\n\nTolerances: gauges within {:.0} % and every mirror pair within {:.0} % of the peak: **{}**.\n\n![0-degree symmetry](plate_0deg_symmetry.svg)\n",
+        pf(sok),
+        100.0 * SYMMETRY_GAUGE_TOLERANCE,
+        100.0 * SYMMETRY_PAIR_TOLERANCE,
+        pf(sok)
+    );
+
+    // Plate 4..10 degrees against Wagner.
+    let mut wt = String::from("| alpha (deg) | Cp MPS | t_peak (s) | Cp Wagner | ratio | in band |\n| ---: | ---: | ---: | ---: | ---: | --- |\n");
+    let mut csv = String::from("alpha_deg,cp_mps,t_peak_s,cp_wagner,ratio\n");
+    let mut all_in = true;
+    let mut ratios = Vec::new();
+    let mut pts = Vec::new();
+    for p in &plates[1..] {
+        let a = p.case.angle_deg as f64;
+        let w = wagner_cp(a);
+        let r = p.cp() / w;
+        let ok = r >= WAGNER_BAND.0 && r <= WAGNER_BAND.1;
+        all_in &= ok;
+        ratios.push(format!("{a}: {r:.2}"));
+        pts.push((a, p.cp()));
+        let _ = writeln!(wt, "| {a} | {:.1} | {:.4} | {:.1} | {:.3} | {} |", p.cp(), p.t_peak(), w, r, if ok { "yes" } else { "no" });
+        let _ = writeln!(csv, "{a},{},{},{w},{r}", p.cp(), p.t_peak());
+    }
+    put("plate_cp_wagner.csv", csv)?;
+    put("plate_cp_wagner.svg", plot::cp_vs_angle(&pts, &[], wagner_cp)?)?;
+    let _ = writeln!(
+        summary,
+        "| plate Cp / Wagner, 4-10 deg | {} | every ratio in [{}, {}] | {} |",
+        ratios.join(", "),
+        WAGNER_BAND.0,
+        WAGNER_BAND.1,
+        pf(all_in)
+    );
+    let _ = writeln!(
+        body,
+        "## Plate Cp against Wagner (1932), 4-10 degrees ({})\n\nCp = P_max / (0.5 rho U^2), the largest of the three gauges, over {plate_end} s (the peaks come at 0.039-0.052 s); Wagner's Cp = 1 + pi^2/(4 tan^2 alpha). Wagner's theory ignores compressibility, air and the plate's finite length and over-predicts at small angles; the band counted as agreement is a factor of two, [{}, {}].\n\n{wt}\n![Cp against Wagner](plate_cp_wagner.svg)\n",
+        pf(all_in),
+        WAGNER_BAND.0,
+        WAGNER_BAND.1
+    );
+
+    let mut run_lines = String::new();
+    let _ = writeln!(run_lines, "| case | particles | steps | wall (s) |\n| --- | ---: | ---: | ---: |");
+    let _ = writeln!(run_lines, "| hydrostatic | {} | {} | {:.1} |", hydro.stats.counts.total(), hydro.stats.steps, hydro.stats.wall_seconds);
+    let _ = writeln!(run_lines, "| dam break | {} | {} | {:.1} |", dam.stats.counts.total(), dam.stats.steps, dam.stats.wall_seconds);
+    for p in &plates {
+        let _ = writeln!(run_lines, "| plate {} deg | {} | {} | {:.1} |", p.case.angle_deg, p.stats.counts.total(), p.stats.steps, p.stats.wall_seconds);
+    }
+    let build = if cfg!(debug_assertions) { "debug" } else { "release" };
+    let head = format!(
+        "# Validation report\n\nWritten by `harness validate` ({build} build, {} case(s) at a time): {} runs in {} wall time (the harness's clock).\n\n## Summary\n\n{summary}\n",
+        threads(cli),
+        2 + plates.len(),
+        hms(total)
+    );
+    let report = format!("{head}{body}## Runs\n\n{run_lines}");
+    put("summary.md", format!("{head}").trim_end().to_string() + "\n")?;
+    let report_p = out.join("report.md");
+    write_file(&report_p, report.as_bytes())?;
+    say!("\n{}", summary.trim_end());
+    say!("  total wall time {} ({build} build, --jobs {})", hms(total), threads(cli));
+    say!("  report: {}", shown(&report_p));
+    let _ = files;
+    Ok(())
+}

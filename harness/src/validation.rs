@@ -1,0 +1,712 @@
+//! Validation runs beyond the paper (issue 6): the dam break against Martin
+//! & Moyce (1952), still water against `rho g h`, and generic-capacity runs
+//! of the plate and the block for `harness converge` and `harness
+//! validate`. Every run here is generic over the solver's capacity (see
+//! [`crate::sizes`]), single-threaded and deterministic; several run at once
+//! through [`run_tasks`].
+
+use crate::casefile::BlockAnalysis;
+use crate::error::HarnessError;
+use crate::output::write_file;
+use crate::progress::{self, Slot};
+use crate::sim::{BlockTracker, WindowEnd, SOLVER_STACK};
+use crate::vtk;
+use crate::with_capacity;
+use mps_core::cases::{build_block, build_dam_break, build_hydrostatic, build_plate, BlockCase, Counts, DamBreakCase, HydrostaticCase, PlateCase};
+use mps_core::{Kind, Solver};
+use std::collections::VecDeque;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
+
+/// What every run reports about itself.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunStats {
+    /// Steps taken.
+    pub steps: u32,
+    /// Simulated time reached (s).
+    pub time: f32,
+    /// Wall time of the time loop (s).
+    pub wall_seconds: f64,
+    /// PPE solves that missed the tolerance.
+    pub unconverged: u32,
+    /// Most PPE iterations of one step.
+    pub max_iterations: u32,
+    /// Fluid particles that left the domain.
+    pub out_of_domain: u32,
+    /// Particle counts.
+    pub counts: Counts,
+    /// The compiled capacity used (particles) and its alias.
+    pub capacity: (usize, &'static str),
+}
+
+/// VTK snapshots of a run: folder and interval (s).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Snapshots {
+    /// Output folder (the `.pvd` goes here, the `.vtu` files in `vtk/`).
+    pub dir: PathBuf,
+    /// Interval (s).
+    pub interval: f64,
+}
+
+fn runtime(name: &str, e: mps_core::Error) -> HarnessError {
+    HarnessError::runtime(format!("{name}: {e}"))
+}
+
+fn capacity_of<const N: usize>() -> (usize, &'static str) {
+    crate::sizes::SIZES.iter().copied().find(|(n, _)| *n == N).unwrap_or((N, "Solver"))
+}
+
+/// Steps `s` to `end` (s), calling `each` after every step; writes VTK
+/// snapshots when asked.
+fn step_loop<const N: usize, const M: usize>(
+    s: &mut Solver<N, M>,
+    name: &str,
+    end: f64,
+    slot: &Slot,
+    snaps: Option<&Snapshots>,
+    mut each: impl FnMut(&Solver<N, M>),
+) -> Result<RunStats, HarnessError> {
+    let mut entries: Vec<(f64, String)> = Vec::new();
+    let snap = |s: &Solver<N, M>, entries: &mut Vec<(f64, String)>| -> Result<(), HarnessError> {
+        if let Some(sn) = snaps {
+            let rel = format!("vtk/particles_{:05}.vtu", entries.len());
+            let (text, _) = vtk::vtu(s);
+            write_file(&sn.dir.join(&rel), text.as_bytes())?;
+            entries.push((s.time() as f64, rel));
+            write_file(&sn.dir.join("particles.pvd"), vtk::pvd(entries).as_bytes())?;
+        }
+        Ok(())
+    };
+    if let Some(sn) = snaps {
+        let d = sn.dir.join("vtk");
+        std::fs::create_dir_all(&d).map_err(|e| HarnessError::runtime(format!("{}: cannot create: {e}", d.display())))?;
+    }
+    snap(s, &mut entries)?;
+    let mut next_k = 1usize;
+    let (mut unconverged, mut max_it, mut last_snap) = (0u32, 0u32, 0u32);
+    slot.start();
+    let t0 = Instant::now();
+    while (s.time() as f64) < end {
+        let r = s.step().map_err(|e| HarnessError::runtime(format!("{name}: the solver failed at t = {} s: {e}", s.time())))?;
+        if !r.converged {
+            unconverged += 1;
+        }
+        max_it = max_it.max(r.iterations);
+        each(s);
+        let t = s.time() as f64;
+        if let Some(sn) = snaps {
+            if t + 1e-9 >= next_k as f64 * sn.interval {
+                snap(s, &mut entries)?;
+                last_snap = s.steps();
+                next_k = (t / sn.interval + 1e-9).floor() as usize + 1;
+            }
+        }
+        slot.update(t, s.steps() as u64);
+    }
+    if snaps.is_some() && last_snap != s.steps() {
+        snap(s, &mut entries)?;
+    }
+    let wall = t0.elapsed().as_secs_f64();
+    slot.finish();
+    Ok(RunStats {
+        steps: s.steps(),
+        time: s.time(),
+        wall_seconds: wall,
+        unconverged,
+        max_iterations: max_it,
+        out_of_domain: s.last_report().out_of_domain,
+        counts: Counts::of(s),
+        capacity: capacity_of::<N>(),
+    })
+}
+
+// ---------------------------------------------------------------- dam break
+
+/// How the surge front is measured.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrontRule {
+    /// Fluid particles with `y < y_floor + band l0` count (`y_floor` = the
+    /// innermost floor layer, `-l0`).
+    pub band_l0: f32,
+    /// `z` = their largest x plus this (in `l0`); x = 0 is the first fluid column.
+    pub offset_l0: f32,
+}
+
+/// A dam-break run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DamBreakRun {
+    /// The case.
+    pub case: DamBreakCase,
+    /// The front rule.
+    pub rule: FrontRule,
+    /// Column width `a` (m).
+    pub a: f64,
+    /// Gravity (m/s^2, positive).
+    pub g: f64,
+    /// `(t, z)` after every step, starting at t = 0 (s, m).
+    pub front: Vec<(f64, f64)>,
+    /// Run statistics.
+    pub stats: RunStats,
+}
+
+impl DamBreakRun {
+    /// `(T, Z)` with `T = t sqrt(2g/a)`, `Z = z/a`.
+    pub fn nondimensional(&self) -> Vec<(f64, f64)> {
+        let k = (2.0 * self.g / self.a).sqrt();
+        self.front.iter().filter(|p| p.1.is_finite()).map(|&(t, z)| (t * k, z / self.a)).collect()
+    }
+}
+
+/// Particles the dam break needs.
+pub fn dam_break_need(c: &DamBreakCase) -> u64 {
+    let (f, t) = crate::casefile::dam_break_particles(c);
+    f + t
+}
+
+fn front_of<const N: usize, const M: usize>(s: &Solver<N, M>, rule: FrontRule) -> f64 {
+    let l0 = s.config().l0;
+    let top = -l0 + rule.band_l0 * l0;
+    let p = s.particles();
+    let mut xmax = f32::NEG_INFINITY;
+    for i in 0..s.len() {
+        if p.kind[i] == Kind::Fluid && s.is_active(i) && p.y[i] < top {
+            xmax = xmax.max(p.x[i]);
+        }
+    }
+    if xmax.is_finite() {
+        (xmax + rule.offset_l0 * l0) as f64
+    } else {
+        f64::NAN
+    }
+}
+
+fn dam_break_on<const N: usize, const M: usize>(
+    case: DamBreakCase,
+    rule: FrontRule,
+    end: f64,
+    name: &str,
+    slot: &Slot,
+    snaps: Option<&Snapshots>,
+) -> Result<DamBreakRun, HarnessError> {
+    let mut s: Box<Solver<N, M>> = Box::new(Solver::new());
+    build_dam_break(&mut s, &case).map_err(|e| runtime(name, e))?;
+    let mut front = vec![(0.0, front_of(&s, rule))];
+    let stats = step_loop(&mut s, name, end, slot, snaps, |s| front.push((s.time() as f64, front_of(s, rule))))?;
+    Ok(DamBreakRun { case, rule, a: case.a() as f64, g: (-case.config.gy) as f64, front, stats })
+}
+
+/// Runs a dam break (on the current thread, which needs a large stack).
+pub fn run_dam_break(
+    case: DamBreakCase,
+    rule: FrontRule,
+    end: f64,
+    name: &str,
+    slot: &Slot,
+    snaps: Option<&Snapshots>,
+) -> Result<DamBreakRun, HarnessError> {
+    with_capacity!(dam_break_need(&case), dam_break_on(case, rule, end, name, slot, snaps))
+}
+
+/// Linear interpolation of `series` (sorted by x) at `x`; `None` outside it.
+pub fn interpolate(series: &[(f64, f64)], x: f64) -> Option<f64> {
+    let k = series.partition_point(|p| p.0 < x);
+    if k == 0 {
+        return series.first().filter(|p| p.0 == x).map(|p| p.1);
+    }
+    let (a, b) = (series[k - 1], *series.get(k)?);
+    if b.0 == a.0 {
+        return Some(b.1);
+    }
+    Some(a.1 + (b.1 - a.1) * (x - a.0) / (b.0 - a.0))
+}
+
+/// The simulated front against the data.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrontDeviation {
+    /// `(T, Z data, Z simulated)` of the data points used.
+    pub points: Vec<(f64, f64, f64)>,
+    /// RMS of `(Z_sim - Z_data) / Z_data` (%).
+    pub rms_relative_percent: f64,
+    /// RMS of `Z_sim - Z_data`.
+    pub rms_absolute: f64,
+    /// Mean of `(Z_sim - Z_data) / Z_data` (%): the bias.
+    pub mean_relative_percent: f64,
+}
+
+/// The RMS deviation over the data points with `T <= t_max` that the
+/// simulated series covers; `None` if there is none.
+pub fn front_deviation(sim: &[(f64, f64)], data: &[(f64, f64)], t_max: f64) -> Option<FrontDeviation> {
+    let points: Vec<(f64, f64, f64)> =
+        data.iter().filter(|d| d.0 <= t_max).filter_map(|&(t, z)| interpolate(sim, t).map(|zs| (t, z, zs))).collect();
+    if points.is_empty() {
+        return None;
+    }
+    let n = points.len() as f64;
+    let rel2 = points.iter().map(|p| ((p.2 - p.1) / p.1).powi(2)).sum::<f64>() / n;
+    let abs2 = points.iter().map(|p| (p.2 - p.1).powi(2)).sum::<f64>() / n;
+    let mean = points.iter().map(|p| (p.2 - p.1) / p.1).sum::<f64>() / n;
+    Some(FrontDeviation {
+        points,
+        rms_relative_percent: 100.0 * rel2.sqrt(),
+        rms_absolute: abs2.sqrt(),
+        mean_relative_percent: 100.0 * mean,
+    })
+}
+
+/// Reads `cases/reference/dambreak_martin_moyce.csv`: `(T, Z)` rows after
+/// `#` comments and the header `T,Z,source`.
+pub fn load_martin_moyce(reference_dir: &Path) -> Result<Vec<(f64, f64)>, HarnessError> {
+    let path = reference_dir.join("dambreak_martin_moyce.csv");
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| HarnessError::input(format!("{}: cannot read the dam-break data: {e}", path.display())))?;
+    let mut out = Vec::new();
+    let mut header = false;
+    for (k, line) in text.lines().enumerate() {
+        let l = line.trim();
+        if l.is_empty() || l.starts_with('#') {
+            continue;
+        }
+        let f = crate::reference::split_csv(l).map_err(|e| HarnessError::input(format!("{}:{}: {e}", path.display(), k + 1)))?;
+        if !header {
+            if f.len() < 2 || f[0] != "T" || f[1] != "Z" {
+                return Err(HarnessError::input(format!("{}:{}: expected the header `T,Z,source`", path.display(), k + 1)));
+            }
+            header = true;
+            continue;
+        }
+        let num = |i: usize, what: &str| -> Result<f64, HarnessError> {
+            f.get(i)
+                .and_then(|v| v.trim().parse::<f64>().ok())
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| HarnessError::input(format!("{}:{}: {what} is not a number", path.display(), k + 1)))
+        };
+        out.push((num(0, "T")?, num(1, "Z")?));
+    }
+    if out.is_empty() {
+        return Err(HarnessError::input(format!("{}: no data rows", path.display())));
+    }
+    if out.windows(2).any(|w| w[1].0 <= w[0].0) {
+        return Err(HarnessError::input(format!("{}: T must increase from row to row", path.display())));
+    }
+    Ok(out)
+}
+
+/// CSV of a dam-break run: `t_s,z_m,T,Z` per step.
+pub fn dam_break_csv(run: &DamBreakRun) -> String {
+    let k = (2.0 * run.g / run.a).sqrt();
+    let mut o = String::from("t_s,z_m,T,Z\n");
+    for &(t, z) in &run.front {
+        o.push_str(&format!("{t},{z},{},{}\n", t * k, z / run.a));
+    }
+    o
+}
+
+// -------------------------------------------------------------- still water
+
+/// The time-averaged pressure of one fluid row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RowPressure {
+    /// Row index `j` (0 = bottom), by the particle's current height `round(y / l0)`.
+    pub row: u32,
+    /// Height of the row, `j l0` (m).
+    pub y: f64,
+    /// Pressure head, `HydrostaticCase::head(j)` (m).
+    pub head: f64,
+    /// Mean pressure over the particles and steps of the window (Pa).
+    pub mean: f64,
+    /// `rho g head` (Pa).
+    pub reference: f64,
+    /// Particle samples averaged.
+    pub samples: u64,
+}
+
+/// A still-water run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HydrostaticRun {
+    /// The case.
+    pub case: HydrostaticCase,
+    /// Start of the averaging window (s); it ends at the end time.
+    pub average_from: f64,
+    /// Rows, bottom first.
+    pub rows: Vec<RowPressure>,
+    /// Largest fluid speed in the window (m/s).
+    pub speed_max: f64,
+    /// Run statistics.
+    pub stats: RunStats,
+}
+
+impl HydrostaticRun {
+    /// Relative error of the bottom row, `(P - rho g h) / rho g h`.
+    pub fn bottom_error(&self) -> Option<f64> {
+        self.rows.first().filter(|r| r.samples > 0 && r.reference > 0.0).map(|r| (r.mean - r.reference) / r.reference)
+    }
+}
+
+/// Particles the still-water case needs.
+pub fn hydrostatic_need(c: &HydrostaticCase) -> u64 {
+    let (f, t) = crate::casefile::hydrostatic_particles(c);
+    f + t
+}
+
+fn hydrostatic_on<const N: usize, const M: usize>(
+    case: HydrostaticCase,
+    average_from: f64,
+    end: f64,
+    name: &str,
+    slot: &Slot,
+    snaps: Option<&Snapshots>,
+) -> Result<HydrostaticRun, HarnessError> {
+    let mut s: Box<Solver<N, M>> = Box::new(Solver::new());
+    build_hydrostatic(&mut s, &case).map_err(|e| runtime(name, e))?;
+    let depth = case.depth as usize;
+    let mut sum = vec![0.0f64; depth];
+    let mut cnt = vec![0u64; depth];
+    let mut speed = 0.0f64;
+    let l0 = case.config.l0;
+    let stats = step_loop(&mut s, name, end, slot, snaps, |s| {
+        if (s.time() as f64) < average_from {
+            return;
+        }
+        let p = s.particles();
+        for i in 0..s.len() {
+            if p.kind[i] != Kind::Fluid || !s.is_active(i) {
+                continue;
+            }
+            let j = (p.y[i] / l0 + 0.5).floor();
+            if j >= 0.0 && (j as usize) < depth {
+                sum[j as usize] += p.p[i] as f64;
+                cnt[j as usize] += 1;
+            }
+            speed = speed.max(((p.u[i] * p.u[i] + p.v[i] * p.v[i]) as f64).sqrt());
+        }
+    })?;
+    let rho_g = case.config.rho as f64 * (-case.config.gy) as f64;
+    let rows = (0..depth)
+        .map(|j| {
+            let head = case.head(j as u32) as f64;
+            RowPressure {
+                row: j as u32,
+                y: j as f64 * l0 as f64,
+                head,
+                mean: if cnt[j] > 0 { sum[j] / cnt[j] as f64 } else { f64::NAN },
+                reference: rho_g * head,
+                samples: cnt[j],
+            }
+        })
+        .collect();
+    Ok(HydrostaticRun { case, average_from, rows, speed_max: speed, stats })
+}
+
+/// Runs the still-water case (on a large-stack thread).
+pub fn run_hydrostatic(
+    case: HydrostaticCase,
+    average_from: f64,
+    end: f64,
+    name: &str,
+    slot: &Slot,
+    snaps: Option<&Snapshots>,
+) -> Result<HydrostaticRun, HarnessError> {
+    with_capacity!(hydrostatic_need(&case), hydrostatic_on(case, average_from, end, name, slot, snaps))
+}
+
+/// CSV of the pressure profile.
+pub fn hydrostatic_csv(run: &HydrostaticRun) -> String {
+    let mut o = String::from("row,y_m,head_m,p_mean_pa,rho_g_head_pa,error_percent,samples\n");
+    for r in &run.rows {
+        let e = if r.reference > 0.0 { format!("{}", 100.0 * (r.mean - r.reference) / r.reference) } else { String::new() };
+        o.push_str(&format!("{},{},{},{},{},{e},{}\n", r.row, r.y, r.head, r.mean, r.reference, r.samples));
+    }
+    o
+}
+
+// -------------------------------------------------------------------- plate
+
+/// The plate's state when the overall gauge maximum last rose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlatePeak {
+    /// Time (s).
+    pub time: f32,
+    /// Step.
+    pub step: u32,
+    /// Gauge that set it.
+    pub gauge: usize,
+    /// The overall maximum (Pa).
+    pub pressure: f32,
+    /// Every gauge's value at that step (Pa).
+    pub gauge_values: Vec<f32>,
+    /// Pressure of every plate particle at that step, body order
+    /// `k = ky nx + kx` (Pa).
+    pub body: Vec<f32>,
+    /// Plate particles along its length.
+    pub nx: usize,
+    /// Plate particles across it.
+    pub ny: usize,
+}
+
+/// A plate run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlateRun {
+    /// The case.
+    pub case: PlateCase,
+    /// `0.5 rho U^2` (Pa).
+    pub q: f64,
+    /// Per gauge: body-frame x (m), running maximum (Pa), its time (s).
+    pub gauges: Vec<(f32, f32, f32)>,
+    /// State at the overall peak.
+    pub peak: Option<PlatePeak>,
+    /// Run statistics.
+    pub stats: RunStats,
+}
+
+impl PlateRun {
+    /// The overall Cp (the largest gauge maximum over `0.5 rho U^2`).
+    pub fn cp(&self) -> f64 {
+        self.gauges.iter().map(|g| g.1 as f64).fold(0.0, f64::max) / self.q
+    }
+    /// Time of the overall peak (s).
+    pub fn t_peak(&self) -> f64 {
+        self.peak.as_ref().map(|p| p.time as f64).unwrap_or(f64::NAN)
+    }
+}
+
+/// Particles a plate case needs.
+pub fn plate_need(c: &PlateCase) -> u64 {
+    let (f, t, b) = crate::casefile::needed_particles(&c.tank, c.fluid_nx, c.fluid_ny, c.plate_nx, c.plate_ny);
+    f + t + b
+}
+
+fn plate_on<const N: usize, const M: usize>(case: PlateCase, end: f64, name: &str, slot: &Slot) -> Result<PlateRun, HarnessError> {
+    let mut s: Box<Solver<N, M>> = Box::new(Solver::new());
+    let built = build_plate(&mut s, &case).map_err(|e| runtime(name, e))?;
+    let mut best = 0.0f32;
+    let mut peak: Option<PlatePeak> = None;
+    let stats = step_loop(&mut s, name, end, slot, None, |s| {
+        let mut which = usize::MAX;
+        for (k, g) in s.gauges().iter().enumerate() {
+            if g.max > best {
+                best = g.max;
+                which = k;
+            }
+        }
+        if which == usize::MAX {
+            return;
+        }
+        let b = s.bodies()[built.body];
+        let p = s.particles();
+        peak = Some(PlatePeak {
+            time: s.time(),
+            step: s.steps(),
+            gauge: which,
+            pressure: best,
+            gauge_values: s.gauges().iter().map(|g| g.value).collect(),
+            body: p.p[b.start..b.start + b.count].to_vec(),
+            nx: b.spec.nx as usize,
+            ny: b.spec.ny as usize,
+        });
+    })?;
+    let gauges = s.gauges().iter().map(|g| (g.local_x, g.max, g.t_max)).collect();
+    let q = 0.5 * case.config.rho as f64 * (case.velocity as f64).powi(2);
+    Ok(PlateRun { case, q, gauges, peak, stats })
+}
+
+/// Runs a plate case (large-stack thread), without VTK output.
+pub fn run_plate(case: PlateCase, end: f64, name: &str, slot: &Slot) -> Result<PlateRun, HarnessError> {
+    with_capacity!(plate_need(&case), plate_on(case, end, name, slot))
+}
+
+/// Left-right mirror asymmetry of the plate at its peak.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Symmetry {
+    /// The overall peak (Pa), the reference of the relative figures.
+    pub peak: f64,
+    /// Time of the peak (s).
+    pub time: f64,
+    /// Largest `|P_k - P_mirror(k)|` over all plate particles (Pa).
+    pub max_pair: f64,
+    /// Its particle pair (body indices).
+    pub pair: (usize, usize),
+    /// Largest difference over the bottom row only (Pa).
+    pub max_bottom_pair: f64,
+    /// `|gauge(-L) - gauge(+L)|` at the peak (Pa), if the gauges are mirrored.
+    pub gauge_difference: Option<f64>,
+    /// Bottom-row pressures at the peak, `(x along the plate (m), P)`.
+    pub bottom_row: Vec<(f64, f64)>,
+}
+
+/// The mirror asymmetry at the peak: body particle `k = ky nx + kx` mirrors
+/// `ky nx + (nx - 1 - kx)` (the plate at 0 degrees is symmetric about its centre).
+pub fn symmetry(run: &PlateRun) -> Option<Symmetry> {
+    let p = run.peak.as_ref()?;
+    let (nx, ny) = (p.nx, p.ny);
+    let l0 = run.case.config.l0 as f64;
+    let (mut max_pair, mut pair, mut max_bottom) = (0.0f64, (0usize, nx.saturating_sub(1)), 0.0f64);
+    for ky in 0..ny {
+        for kx in 0..nx / 2 {
+            let (a, b) = (ky * nx + kx, ky * nx + (nx - 1 - kx));
+            let d = (p.body[a] as f64 - p.body[b] as f64).abs();
+            if d > max_pair {
+                max_pair = d;
+                pair = (a, b);
+            }
+            if ky == 0 {
+                max_bottom = max_bottom.max(d);
+            }
+        }
+    }
+    let xs: Vec<f32> = run.gauges.iter().map(|g| g.0).collect();
+    let mut gauge_difference = None;
+    for (i, xi) in xs.iter().enumerate() {
+        if *xi < 0.0 {
+            if let Some(j) = xs.iter().position(|xj| (xj + xi).abs() < 1e-7) {
+                let d = (p.gauge_values[i] as f64 - p.gauge_values[j] as f64).abs();
+                gauge_difference = Some(gauge_difference.map_or(d, |g: f64| g.max(d)));
+            }
+        }
+    }
+    let hx = (nx as f64 - 1.0) * 0.5;
+    let bottom_row = (0..nx).map(|kx| ((kx as f64 - hx) * l0, p.body[kx] as f64)).collect();
+    Some(Symmetry {
+        peak: p.pressure as f64,
+        time: p.time as f64,
+        max_pair,
+        pair,
+        max_bottom_pair: max_bottom,
+        gauge_difference,
+        bottom_row,
+    })
+}
+
+// -------------------------------------------------------------------- block
+
+/// A block run: the impact peak at the bottom centre.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BlockRun {
+    /// The case.
+    pub case: BlockCase,
+    /// Impact peak of gauge 0 in the entry window (Pa).
+    pub impact_peak: f32,
+    /// Its time (s).
+    pub impact_time: f32,
+    /// Why the window closed.
+    pub window_end: WindowEnd,
+    /// Run statistics.
+    pub stats: RunStats,
+}
+
+/// Particles a block case needs.
+pub fn block_need(c: &BlockCase) -> u64 {
+    let (f, t, b) = crate::casefile::needed_particles(&c.tank, c.fluid_nx, c.fluid_ny, c.block_nx, c.block_ny);
+    f + t + b
+}
+
+fn block_on<const N: usize, const M: usize>(
+    case: BlockCase,
+    analysis: BlockAnalysis,
+    end: f64,
+    name: &str,
+    slot: &Slot,
+) -> Result<BlockRun, HarnessError> {
+    let mut s: Box<Solver<N, M>> = Box::new(Solver::new());
+    let built = build_block(&mut s, &case).map_err(|e| runtime(name, e))?;
+    let mut t = BlockTracker::new(analysis, -case.config.l0);
+    let stats = step_loop(&mut s, name, end, slot, None, |s| t.after_step(s, &built))?;
+    let window_end = if t.open { WindowEnd::EndOfRun } else { t.end };
+    Ok(BlockRun { case, impact_peak: t.peak, impact_time: t.peak_time, window_end, stats })
+}
+
+/// Runs a block case (large-stack thread), without VTK output.
+pub fn run_block(case: BlockCase, analysis: BlockAnalysis, end: f64, name: &str, slot: &Slot) -> Result<BlockRun, HarnessError> {
+    with_capacity!(block_need(&case), block_on(case, analysis, end, name, slot))
+}
+
+// ----------------------------------------------------------- parallel tasks
+
+/// The work of one task.
+pub type TaskFn<T> = Box<dyn FnOnce(&Slot) -> Result<T, HarnessError> + Send>;
+
+/// One run for [`run_tasks`].
+pub struct Task<T> {
+    /// Name (progress lines).
+    pub name: String,
+    /// Simulated end time (s), for the progress display.
+    pub end_time: f64,
+    /// Estimated cost (any unit): costlier tasks start first.
+    pub cost: f64,
+    /// The work.
+    pub run: TaskFn<T>,
+}
+
+/// Runs `tasks` on up to `threads` large-stack workers (costliest first),
+/// with progress in `mode`; results come back in the tasks' order.
+pub fn run_tasks<T: Send + 'static>(tasks: Vec<Task<T>>, threads: usize, mode: progress::Mode) -> Vec<Result<T, HarnessError>> {
+    let n = tasks.len();
+    let slots: Vec<Arc<Slot>> = tasks.iter().map(|t| Slot::new(&t.name, t.end_time)).collect();
+    let mut order: Vec<(usize, Task<T>)> = tasks.into_iter().enumerate().collect();
+    // Stable: equal costs keep their order.
+    order.sort_by(|a, b| b.1.cost.partial_cmp(&a.1.cost).unwrap_or(std::cmp::Ordering::Equal));
+    let queue: Arc<Mutex<VecDeque<(usize, Task<T>)>>> = Arc::new(Mutex::new(order.into_iter().collect()));
+    let results: Arc<Mutex<Vec<Option<Result<T, HarnessError>>>>> = Arc::new(Mutex::new((0..n).map(|_| None).collect()));
+    let workers = threads.clamp(1, n.max(1));
+    let mut handles = Vec::new();
+    for w in 0..workers {
+        let (queue, res_w, slots) = (queue.clone(), results.clone(), slots.clone());
+        let h = std::thread::Builder::new().name(format!("validation-{w}")).stack_size(SOLVER_STACK).spawn(move || loop {
+            let next = queue.lock().ok().and_then(|mut q| q.pop_front());
+            let Some((k, task)) = next else { break };
+            let name = task.name.clone();
+            let slot = slots[k].clone();
+            let run = task.run;
+            let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(&slot)))
+                .unwrap_or_else(|_| Err(HarnessError::runtime(format!("{name}: the solver thread panicked"))));
+            slot.finish();
+            if let Ok(mut res) = res_w.lock() {
+                res[k] = Some(r);
+            }
+        });
+        match h {
+            Ok(h) => handles.push(h),
+            Err(e) => {
+                if let Ok(mut res) = results.lock() {
+                    for r in res.iter_mut().filter(|r| r.is_none()) {
+                        *r = Some(Err(HarnessError::runtime(format!("cannot start a worker thread: {e}"))));
+                    }
+                }
+            }
+        }
+    }
+    progress::watch(&slots, mode, || handles.iter().all(|h| h.is_finished()));
+    for h in handles {
+        let _ = h.join();
+    }
+    let mut res = results.lock().map(|mut r| std::mem::take(&mut *r)).unwrap_or_default();
+    res.resize_with(n, || None);
+    res.into_iter()
+        .enumerate()
+        .map(|(k, r)| r.unwrap_or_else(|| Err(HarnessError::runtime(format!("task {k} did not run")))))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interpolation_and_deviation() {
+        let s = [(0.0, 1.0), (1.0, 2.0), (2.0, 4.0)];
+        assert_eq!(interpolate(&s, 0.5), Some(1.5));
+        assert_eq!(interpolate(&s, 1.5), Some(3.0));
+        assert_eq!(interpolate(&s, 0.0), Some(1.0));
+        assert_eq!(interpolate(&s, 2.5), None);
+        assert_eq!(interpolate(&s, -0.1), None);
+        // Simulation 10 % above the data at both points.
+        let data = [(0.5, 1.5 / 1.1), (1.5, 3.0 / 1.1), (3.0, 9.0)];
+        let d = front_deviation(&s, &data, 2.0).unwrap();
+        assert_eq!(d.points.len(), 2);
+        assert!((d.rms_relative_percent - 10.0).abs() < 1e-9, "{d:?}");
+        assert!((d.mean_relative_percent - 10.0).abs() < 1e-9);
+        let abs = (((1.5 - 1.5 / 1.1f64).powi(2) + (3.0 - 3.0 / 1.1f64).powi(2)) / 2.0).sqrt();
+        assert!((d.rms_absolute - abs).abs() < 1e-12);
+        assert!(front_deviation(&s, &data[2..], 10.0).is_none());
+    }
+}
