@@ -1,0 +1,215 @@
+#!/usr/bin/env bash
+# Cross-platform regression check (see README, "Cross-platform regression").
+#
+# Builds `mps-core --features defmt` and the regression firmware
+# (tests/firmware: a `block` and a `plate` binary) for the Cortex-M4F
+# (thumbv7em-none-eabihf) and the soft-float Cortex-M3 (thumbv7m-none-eabi),
+# prints each firmware's static RAM and flash, runs the four firmwares under
+# QEMU (mps2-an386 / mps2-an385), two at a time, each under a time limit, and
+# checks that each one reports every variant identical to the golden table of
+# mps-regression (tests/src/golden.rs), checkpoint by checkpoint. The script
+# also compares every digest line the firmware printed with the golden table
+# itself. Exits non-zero on any mismatch, build error, crash or timeout.
+#
+# Installs what is missing (Debian packages; needs root): rustc-web,
+# cargo-web, rust-web-src (Rust 1.96 with the standard library's sources, for
+# -Z build-std), lld-22, qemu-system-arm, and llvm-22 or binutils for the size
+# report.
+#
+# Environment: CROSS_CHECK_JOB_TIMEOUT (s, per QEMU job, default 900),
+# CROSS_CHECK_JOBS (parallel QEMU jobs, default 2).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$(pwd)
+FW="$ROOT/tests/firmware"
+OUT="$FW/target/cross-check"
+JOB_TIMEOUT=${CROSS_CHECK_JOB_TIMEOUT:-900}
+JOBS=${CROSS_CHECK_JOBS:-2}
+T0=$(date +%s)
+say() { printf '[cross-check %4ds] %s\n' "$(($(date +%s) - T0))" "$*"; }
+
+# ---------------------------------------------------------------- toolchain
+sysroot_has_src() {
+    [ -x /usr/bin/rustc ] && [ -f "$(/usr/bin/rustc --print sysroot)/lib/rustlib/src/rust/library/core/Cargo.toml" ]
+}
+missing=()
+[ -x /usr/bin/rustc ] || missing+=(rustc-web)
+[ -x /usr/bin/cargo ] || missing+=(cargo-web)
+sysroot_has_src || missing+=(rust-web-src)
+command -v lld-22 >/dev/null || missing+=(lld-22)
+command -v qemu-system-arm >/dev/null || missing+=(qemu-system-arm)
+command -v python3 >/dev/null || missing+=(python3)
+if ! command -v llvm-size-22 >/dev/null && ! command -v llvm-size >/dev/null && ! command -v size >/dev/null; then
+    missing+=(binutils)
+fi
+if [ ${#missing[@]} -gt 0 ]; then
+    say "installing: ${missing[*]}"
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -qq
+    apt-get install -y -qq "${missing[@]}" >/dev/null
+fi
+# Debian's toolchain (with the library sources) first; rustup's cargo has no
+# Cortex-M targets here.
+export PATH=/usr/bin:$PATH
+CARGO=/usr/bin/cargo
+command -v rust-lld >/dev/null || { echo "cross-check: rust-lld missing (package rust-web-llvm, a dependency of rustc-web)" >&2; exit 1; }
+SIZE=$(command -v llvm-size-22 || command -v llvm-size || command -v size)
+say "toolchain: $(/usr/bin/rustc --version), $(qemu-system-arm --version | head -1)"
+export RUSTC_BOOTSTRAP=1 # for -Z build-std on a stable compiler
+export CARGO_TERM_COLOR=never
+unset CARGO_TARGET_DIR   # the firmware builds in tests/firmware/target
+rm -rf "$OUT"
+mkdir -p "$OUT"
+
+build_firmware() { # target
+    say "building the firmware for $1"
+    (cd "$FW" && $CARGO build --quiet -Z build-std=core --release --target "$1")
+}
+
+# -------------------------------------------------------------- QEMU jobs
+# job NAME TARGET BINARY MACHINE CPU
+declare -A JOB_PID=()
+declare -A JOB_START=()
+FAILED=0
+stop_jobs() { # on an early exit: stop the QEMU jobs still running (by their pid)
+    local f
+    for f in "$OUT"/*.pid; do
+        [ -e "$f" ] && [ ! -e "${f%.pid}.rc" ] && kill "$(cat "$f")" 2>/dev/null || true
+    done
+}
+trap stop_jobs EXIT
+start_job() {
+    local name=$1 target=$2 bin=$3 machine=$4 cpu=$5
+    local elf="$FW/target/$target/release/$bin"
+    say "start $name ($machine, $cpu, limit ${JOB_TIMEOUT}s)"
+    (
+        set +e
+        s=$(date +%s)
+        timeout "$JOB_TIMEOUT" qemu-system-arm -machine "$machine" -cpu "$cpu" -nographic \
+            -semihosting-config enable=on,target=native -kernel "$elf" >"$OUT/$name.log" 2>&1 </dev/null &
+        echo $! >"$OUT/$name.pid"
+        wait $!
+        echo $? >"$OUT/$name.rc"
+        # Wall time, and the CPU time of QEMU (the second line of `times`).
+        echo "$(($(date +%s) - s))s wall, $(times | sed -n 2p | cut -d' ' -f1) CPU" >"$OUT/$name.time"
+    ) &
+    JOB_PID[$name]=$!
+}
+wait_for_slot() { # until fewer than JOBS jobs run
+    while [ "$(jobs -rp | wc -l)" -ge "$JOBS" ]; do
+        wait -n || true
+    done
+}
+run_queue() { # JOB... (each "name,target,binary,machine,cpu")
+    for j in "$@"; do
+        wait_for_slot
+        # shellcheck disable=SC2086
+        start_job ${j//,/ }
+    done
+}
+
+M4="thumbv7em-none-eabihf"
+M3="thumbv7m-none-eabi"
+# Longest first: the soft-float jobs take most of the time, so they start as
+# soon as their build is done and the other builds overlap them.
+build_firmware "$M3"
+run_queue "m3-block,$M3,block,mps2-an385,cortex-m3"
+build_firmware "$M4"
+run_queue "m3-plate,$M3,plate,mps2-an385,cortex-m3"
+# mps-core with its defmt feature, for the Cortex-M4F: built through the
+# firmware's `defmt` feature (library only), which reuses the firmware's
+# build of `core` instead of building the standard library again.
+say "building mps-core --features defmt for $M4"
+(cd "$FW" && $CARGO build --quiet -Z build-std=core --release --target "$M4" --lib --features defmt)
+say "mps-core --features defmt: built"
+
+# ------------------------------------------------------------- size report
+size_report() {
+    printf '\n%-30s %10s %10s %10s %10s %10s %12s %12s\n' firmware .vector .text .rodata .data .bss "flash (B)" "RAM (B)"
+    for target in "$M4" "$M3"; do
+        for bin in block plate; do
+            local elf="$FW/target/$target/release/$bin"
+            "$SIZE" -A "$elf" | awk -v name="$bin/$target" '
+                $1 == ".vector_table" { vt = $2 } $1 == ".text" { t = $2 } $1 == ".rodata" { r = $2 }
+                $1 == ".data" { d = $2 } $1 == ".bss" { b = $2 }
+                END { printf "%-30s %10d %10d %10d %10d %10d %12d %12d\n", name, vt, t, r, d, b, vt + t + r + d, d + b }'
+        done
+    done
+    echo "flash = .vector_table + .text + .rodata (+ .data's load image); RAM = .data + .bss (static; the stack is the rest of the 4 MiB)"
+    echo
+}
+size_report | tee "$OUT/sizes.txt"
+
+run_queue "m4-block,$M4,block,mps2-an386,cortex-m4" "m4-plate,$M4,plate,mps2-an386,cortex-m4"
+wait
+say "all QEMU jobs ended"
+
+# ---------------------------------------------------------------- verdict
+for name in m4-block m4-plate m3-block m3-plate; do
+    rc=$(cat "$OUT/$name.rc" 2>/dev/null || echo missing)
+    t=$(cat "$OUT/$name.time" 2>/dev/null || echo '?')
+    echo "== $name: exit status $rc, $t"
+    grep -E '^(PASS|FAIL|STACK|RESULT)' "$OUT/$name.log" || true
+    if [ "$rc" = 124 ]; then
+        echo "   TIMEOUT after ${JOB_TIMEOUT}s"
+    fi
+    if [ "$rc" != 0 ]; then
+        FAILED=1
+        grep -vE '^(BAND|RUN|START|PASS|FAIL|STACK|RESULT)' "$OUT/$name.log" | tail -5 || true
+    fi
+done
+
+# Independent of the firmware's own verdict: every digest it printed must be
+# the golden one, every checkpoint of the expected steps must be there, and
+# each variant must have passed.
+python3 - "$ROOT/tests/src/lib.rs" "$ROOT/tests/src/golden.rs" "$OUT" <<'EOF' || FAILED=1
+import re, sys, pathlib
+lib, golden, out = pathlib.Path(sys.argv[1]).read_text(), pathlib.Path(sys.argv[2]).read_text(), pathlib.Path(sys.argv[3])
+names = ["flags", "x", "y", "u", "v", "p", "bodies"]
+band = int(re.search(r"pub const BAND: u32 = (\d+);", lib).group(1))
+variants = {m[0]: (int(m[1]), int(m[2])) for m in
+            re.findall(r'name: "([^"]+)",[^}]*?\}, steps: (\d+), soft_float_steps: (\d+)', lib)}
+want = {}
+for block in golden.split("Golden {")[1:]:
+    name = re.search(r'variant: "([^"]+)"', block).group(1)
+    for m in re.finditer(r"d\(([^)]*)\), // step (\d+)", block):
+        want[(name, int(m.group(2)))] = [int(x, 16) for x in m.group(1).split(",")]
+jobs = {"m4-block": ("cortex-m4f", "block"), "m4-plate": ("cortex-m4f", "plate"),
+        "m3-block": ("cortex-m3", "block"), "m3-plate": ("cortex-m3", "plate")}
+bad = 0
+for job, (target, kind) in jobs.items():
+    log = (out / f"{job}.log").read_text(errors="replace") if (out / f"{job}.log").exists() else ""
+    got, passed = {}, set()
+    for line in log.splitlines():
+        f = line.split()
+        if f[:1] == ["BAND"]:
+            got[(f[1], int(f[2]))] = [int(kv.split("=")[1], 16) for kv in f[3:]]
+        elif f[:1] == ["PASS"]:
+            passed.add(f[1])
+    for name, (steps, soft) in variants.items():
+        if not name.startswith(kind):
+            continue
+        n = steps if target == "cortex-m4f" else soft
+        expect = [k for k in range(1, n + 1) if k <= band or k % band == 0]
+        for k in expect:
+            if (name, k) not in want:
+                print(f"FAIL {name} {target}: no golden digests for step {k}"); bad = 1; break
+            if (name, k) not in got:
+                print(f"FAIL {name} {target}: no digests printed for step {k}"); bad = 1; break
+            diff = [names[i] for i in range(7) if got[(name, k)][i] != want[(name, k)][i]]
+            if diff:
+                print(f"FAIL {name} {target} band_end_step={k} field={diff[0]}"); bad = 1; break
+        else:
+            if name not in passed:
+                print(f"FAIL {name} {target}: no PASS line"); bad = 1
+            else:
+                print(f"ok   {name:11} {target:10} steps 1..{n}: {len(expect)} checkpoints identical to the golden table")
+sys.exit(bad)
+EOF
+
+say "done in $(($(date +%s) - T0))s"
+if [ "$FAILED" != 0 ]; then
+    echo "cross-check: FAILED (logs in $OUT)" >&2
+    exit 1
+fi
+echo "cross-check: all variants identical on Cortex-M4F and Cortex-M3 (logs in $OUT)"
