@@ -565,7 +565,7 @@ pub fn validate_command(cli: &Cli, cases: &Path) -> Result<(), HarnessError> {
         hms(total)
     );
     let report = format!("{head}{body}## Runs\n\n{run_lines}");
-    put("summary.md", format!("{head}").trim_end().to_string() + "\n")?;
+    put("summary.md", head.trim_end().to_string() + "\n")?;
     let report_p = out.join("report.md");
     write_file(&report_p, report.as_bytes())?;
     say!("\n{}", summary.trim_end());

@@ -47,7 +47,7 @@ fn dambreak_file_equals_the_standard_case() {
     assert_eq!(spec.file.analysis.compare_t_max, 3.0);
     // The end time reaches T = 3.2 at a = 0.1 m.
     let t = spec.settings.end_time * (2.0 * 9.81 / 0.1f64).sqrt();
-    assert!(t >= 3.2 && t < 3.3, "T_end = {t}");
+    assert!((3.2..3.3).contains(&t), "T_end = {t}");
 }
 
 #[test]
