@@ -287,7 +287,7 @@ pub fn table(title: &str, study: &Study, rows: &[Row], end: f64) -> (String, Str
     for r in rows {
         let _ = writeln!(
             t,
-            "  {:<11} {:>8.4} {:>6} {:>9.2e} {:<36} {:>9} {:<11} {:>6} {:>8} {:>14.4} {:>12.4}",
+            "  {:<11} {:>8.4} {:>6.3} {:>9.2e} {:<36} {:>9} {:<11} {:>6} {:>8} {:>14.4} {:>12.4}",
             r.variant.label,
             r.l0 * 1e3,
             r.courant,
@@ -302,7 +302,7 @@ pub fn table(title: &str, study: &Study, rows: &[Row], end: f64) -> (String, Str
         );
         let _ = writeln!(
             md,
-            "| {} | {:.4} | {} | {:.2e} | {} | {} | {} | {} | {} | {:.4} | {:.4} |",
+            "| {} | {:.4} | {:.3} | {:.2e} | {} | {} | {} | {} | {} | {:.4} | {:.4} |",
             r.variant.label,
             r.l0 * 1e3,
             r.courant,
