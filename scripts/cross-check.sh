@@ -90,8 +90,10 @@ start_job() {
         echo $! >"$OUT/$name.pid"
         wait $!
         echo $? >"$OUT/$name.rc"
-        # Wall time, and the CPU time of QEMU (the second line of `times`).
-        echo "$(($(date +%s) - s))s wall, $(times | sed -n 2p | cut -d' ' -f1) CPU" >"$OUT/$name.time"
+        # Wall time, and the CPU time of QEMU (the second line of `times`,
+        # the children of this subshell).
+        times >"$OUT/$name.times"
+        echo "$(($(date +%s) - s))s wall, $(sed -n 2p "$OUT/$name.times" | cut -d' ' -f1) CPU" >"$OUT/$name.time"
     ) &
     JOB_PID[$name]=$!
 }

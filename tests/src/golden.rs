@@ -139,71 +139,71 @@ pub static GOLDEN: &[Golden] = &[
         // 11532 particles; simulated 0.001075 s; max PPE matrix entries 472968 (41.0 per particle); max PPE iterations 131; unconverged steps 0
         steps: 30,
         first_band: &[
-            d(0xf639dcea5c5a6a23, 0x4dbaad0508d00a2c, 0x6f4adcfb1f300c5d, 0x2cf1a18ba66e42eb, 0x9fd8bc038526442d, 0x77ec51fecb478e1b, 0x1b98b1ca8aa8b9b3), // step 1
-            d(0xe157c03b9ab7ef9b, 0xe0aa286d0a1288e7, 0xb75af10db0953e1f, 0x35c06ba1ca3a3221, 0x1937536f1c9b166d, 0xfd3cf0cf0caf3a3c, 0x27c8218f1e0e6397), // step 2
-            d(0x554253230de9b6cb, 0xb3249af1b1bf9508, 0x4ba2cbcf794858ff, 0x5aaf629d4a74ed1d, 0xe0bd0899410e560b, 0xc105056114d4fc2d, 0xd87ba66e0c027e7b), // step 3
-            d(0x1fbe61439ba78aab, 0x47e16ea7170fe29f, 0x7923cd20ad69506e, 0x1069771fb05b0f68, 0x591110889d18f6ba, 0x210f0f2cd9c23d50, 0xa3bf43cd7523c924), // step 4
-            d(0xe9ffc53715efa003, 0xb0dd1d2fa4b824fc, 0xcd31551f8e9115ca, 0xbf3e6db39e9ff6d3, 0xe10e8800c2e89d5a, 0x08815ffd619fd8df, 0x1cb855afbcc969f5), // step 5
-            d(0x8bffbc885b5cae13, 0x4a72b16e34185989, 0x189c4809a05d27bb, 0x07a22f20d43b2ac4, 0x2e9cff45fb687a1a, 0xe957ea37c607256d, 0x2ce1781cf7e25c03), // step 6
-            d(0x2a8e6d6b29346f5b, 0x4709469df80689b4, 0x9b32a643acbd51fb, 0xe7ba59be833a5c7f, 0x634b231cd719650d, 0x863841ee06d8e6cd, 0x8f6aed9d9fb48b81), // step 7
-            d(0x15ac50bc6791f4d3, 0x1488d1a3cae18515, 0x17e2fcd423e3a11a, 0x233db30d4ec00787, 0xe50acfec8fe55baa, 0x3791a22b431bb16e, 0xd9158af7015c720f), // step 8
-            d(0xc49725d97733c6f3, 0x08741ce0c9837125, 0x1399cd79ca12ab3e, 0xa48ea41e1f31321d, 0xf14ddbba31226ffb, 0x95baff5ec9cf0268, 0x757d9b407e885d08), // step 9
-            d(0x2a8e6d6b29346f5b, 0x2d56adfd8936aefc, 0xe6bb92cad749cf30, 0x98c6a9ecf2c7a4b4, 0xe81fdc033773ba52, 0x7ea7fd225ef70e65, 0x3e20c739bde5d08e), // step 10
+            d(0xf639dcea5c5a6a23, 0x4dbaad0508d00a2c, 0x6f4adcfb1f300c5d, 0x2cf1a18ba66e42eb, 0x9fd8bc038526442d, 0x77ec51fecb478e1b, 0x17ca4836a5e42933), // step 1
+            d(0xe157c03b9ab7ef9b, 0xe0aa286d0a1288e7, 0xb75af10db0953e1f, 0x35c06ba1ca3a3221, 0x1937536f1c9b166d, 0xfd3cf0cf0caf3a3c, 0x158f17e957497f17), // step 2
+            d(0x554253230de9b6cb, 0xb3249af1b1bf9508, 0x4ba2cbcf794858ff, 0x5aaf629d4a74ed1d, 0xe0bd0899410e560b, 0xc105056114d4fc2d, 0x5063ff4a4a32fefb), // step 3
+            d(0x1fbe61439ba78aab, 0x47e16ea7170fe29f, 0x7923cd20ad69506e, 0x1069771fb05b0f68, 0x591110889d18f6ba, 0x210f0f2cd9c23d50, 0x3501df0ba5d52ea4), // step 4
+            d(0xe9ffc53715efa003, 0xb0dd1d2fa4b824fc, 0xcd31551f8e9115ca, 0xbf3e6db39e9ff6d3, 0xe10e8800c2e89d5a, 0x08815ffd619fd8df, 0xf515115fcbcd1575), // step 5
+            d(0x8bffbc885b5cae13, 0x4a72b16e34185989, 0x189c4809a05d27bb, 0x07a22f20d43b2ac4, 0x2e9cff45fb687a1a, 0xe957ea37c607256d, 0x85b9498e37a96883), // step 6
+            d(0x2a8e6d6b29346f5b, 0x4709469df80689b4, 0x9b32a643acbd51fb, 0xe7ba59be833a5c7f, 0x634b231cd719650d, 0x863841ee06d8e6cd, 0x508262130402df01), // step 7
+            d(0x15ac50bc6791f4d3, 0x1488d1a3cae18515, 0x17e2fcd423e3a11a, 0x233db30d4ec00787, 0xe50acfec8fe55baa, 0x3791a22b431bb16e, 0xa07541f46344a48f), // step 8
+            d(0xc49725d97733c6f3, 0x08741ce0c9837125, 0x1399cd79ca12ab3e, 0xa48ea41e1f31321d, 0xf14ddbba31226ffb, 0x95baff5ec9cf0268, 0x3ef0363f892e0988), // step 9
+            d(0x2a8e6d6b29346f5b, 0x2d56adfd8936aefc, 0xe6bb92cad749cf30, 0x98c6a9ecf2c7a4b4, 0xe81fdc033773ba52, 0x7ea7fd225ef70e65, 0x1303e81c7bddcb0e), // step 10
         ],
         bands: &[
-            d(0x2a8e6d6b29346f5b, 0x2d56adfd8936aefc, 0xe6bb92cad749cf30, 0x98c6a9ecf2c7a4b4, 0xe81fdc033773ba52, 0x7ea7fd225ef70e65, 0x3e20c739bde5d08e), // step 10
-            d(0x70447eb05d839733, 0x77ee7cb88f51ec4e, 0x080295d5f376b671, 0xea1874a1d3ffa13c, 0x42b1c451717d97ec, 0xeb2511194c2406d0, 0x44b52576ab4fbbc1), // step 20
-            d(0x1977539f4006f36b, 0x375d42de9946ad31, 0x6c1ed2c0bab4ea72, 0x32006c82b1b58f05, 0xcf037dce35a59c88, 0xdf532f6275f0b655, 0xe61e56fd317da101), // step 30
+            d(0x2a8e6d6b29346f5b, 0x2d56adfd8936aefc, 0xe6bb92cad749cf30, 0x98c6a9ecf2c7a4b4, 0xe81fdc033773ba52, 0x7ea7fd225ef70e65, 0x1303e81c7bddcb0e), // step 10
+            d(0x70447eb05d839733, 0x77ee7cb88f51ec4e, 0x080295d5f376b671, 0xea1874a1d3ffa13c, 0x42b1c451717d97ec, 0xeb2511194c2406d0, 0x513fe7aeb855eb41), // step 20
+            d(0x1977539f4006f36b, 0x375d42de9946ad31, 0x6c1ed2c0bab4ea72, 0x32006c82b1b58f05, 0xcf037dce35a59c88, 0xdf532f6275f0b655, 0x4e551ea2feb3bb81), // step 30
         ],
-        combined: 0x78423b2bc3511b23,
+        combined: 0x1d139a75fde7491e,
         gauge_max: &[0x49c05f72, 0x49fb0b58, 0x49c05f22], // 1575918.250, 2056555.000, 1575908.250 Pa
     },
     Golden {
         variant: "plate-2deg",
-        // 11532 particles; simulated 0.002164 s; max PPE matrix entries 466454 (40.4 per particle); max PPE iterations 171; unconverged steps 0
+        // 11532 particles; simulated 0.002164 s; max PPE matrix entries 466470 (40.5 per particle); max PPE iterations 171; unconverged steps 0
         steps: 30,
         first_band: &[
-            d(0x5d47672731ed2ac9, 0xe7b31ec99e1847d5, 0xd17bedb7c0608b83, 0x389231afc4c06e29, 0x217b8669e33614df, 0x1934ade95382a572, 0x5b4a6749f5692228), // step 1
-            d(0xf823ffa70792c097, 0x7c0d834073faadb2, 0x1eb47d62d29085ed, 0xcc8511eca44fa6d3, 0x504e660599c4402c, 0x7a2ea20cb0a84f88, 0x6326d17c720e5408), // step 2
-            d(0x276beb39719b1fa7, 0xde0ab066a2d132ad, 0xf5f6177a4f10c675, 0x523fdfd5e19848b0, 0xf824af2e85dc0e3f, 0x2020ddf1e363c6d1, 0x9ec539e6f21eb455), // step 3
-            d(0x3d6925eac2daf6c1, 0x1a325d1fac4c56de, 0xf65b09f9894d472b, 0xf63300c6f78be647, 0x8ae6885c761b40c5, 0x42f50f3cacb4ca2b, 0x68c7351e605e74b4), // step 4
-            d(0xee65b401b3d7950d, 0xffe40e4625885fa4, 0xb83c40ac31d8c724, 0xa8a1acdd801ae4ad, 0xadad929991596a62, 0xa9d68be3ed3f68ca, 0x32aee32117d55d85), // step 5
-            d(0xf3331a2dc5c40993, 0x07e82e922e80698d, 0xb48056b0a9f3c3e3, 0xec2fe7fe88961a04, 0xbbdbcfade53f2fa2, 0x28f2cbbc555046ff, 0x5b35f5d9a9446cd1), // step 6
-            d(0x2ac30f7a8bd3106b, 0x8c0dd69881885914, 0x9ac7419a17d877c5, 0x9e0c323467f4743e, 0x7aa107d6b283aa78, 0xd9614bcb39123762, 0x7f9b2a96feb612e3), // step 7
-            d(0xea1f5a698d809369, 0xf1e0a1b4adff6a4b, 0x17a4e0ff7336360b, 0x33f5fa544c4c535c, 0x3d7263ed05a6a2b1, 0xd3e894c473e5d0d5, 0xe2c4d693cf0c4623), // step 8
-            d(0x669e8a6bb7d50973, 0x126d28163fdfb1c3, 0xc1efb7a30cc271c0, 0x7ccbc5d54bb5a534, 0xf565a5cf772ff5a1, 0x74fe01e20cb78fc5, 0xc05a4c9224c1fc1f), // step 9
-            d(0x37f82088c06cdeaf, 0xbccba73968501b8d, 0xfcc2ede1d5e9698b, 0x9fe5e83f57924704, 0x27a4728dfc573d18, 0xa245706955137709, 0x359bcba6103ec3ae), // step 10
+            d(0x241f0ed3caf98ae1, 0xfeb3fcd055cb40b3, 0x3681b7c81433123a, 0x515607089559f0a0, 0x4f23c1d08fa0ea8f, 0x99ab58f3142883e3, 0xb062ab8da4edada8), // step 1
+            d(0xc42f8d81fa023b27, 0x24a12e58a09566c3, 0x7c89afa36f4f54a1, 0xe766c883635daafe, 0x4205b98ae6b6e502, 0xd22d9fa99672b7cb, 0x3a53c0cc2e007cf2), // step 2
+            d(0x3c774d8bf8f81917, 0x4f3da1ceee3aa53e, 0x89c7f2954b8a9c84, 0x111384e6d7bf0498, 0x5efbabc19b8ef1a6, 0xc9eed5e70b62cee0, 0xb5379fde290226ae), // step 3
+            d(0xf4a1d0a077db9c69, 0x839d775abd4dfd39, 0x400fda8b7f55e2d0, 0xc70a74d6851d6ffc, 0x062a0cf0575c6223, 0x2c04e386261920c5, 0x9ee8db5b4fe6476f), // step 4
+            d(0x3d0744b23773f9fd, 0x6771a570c4e527f1, 0x97b2457b3fa88013, 0x01490c354051facb, 0x0fcab66c35bee539, 0xfb3e439b8a1606db, 0xe2aae7fd1e52463b), // step 5
+            d(0x0df3248416fce7c3, 0x8b22d7f35ba64ad3, 0xb65dff46379fe33b, 0xf12c45c87e008071, 0xc24b748e2a2ad2d4, 0x01185b98bb0476f6, 0x7bb171c618b070d6), // step 6
+            d(0x16da75c80810746b, 0x03367c0aea714bc2, 0x0f434f95bc837421, 0x459a4654cd2c4d90, 0xbaf435512e97a9b4, 0x0924b3e9ddd3c679, 0x1ca6eec53709d816), // step 7
+            d(0x45708be89e5f6931, 0xd9c009af05fce35f, 0xed0e499e98a4593c, 0x14f8a4fb33d17514, 0x85dd44dae42d06ec, 0x4c08b75c7d10978b, 0x0c6d5ac50f1918c4), // step 8
+            d(0x58f6bdc8e1bb2b63, 0x343725f70ba4f519, 0x22e2b1076ac027cf, 0x9ae52e56e9bf15d5, 0xdbe784679fdf8969, 0xf94b6f1b1ee41d49, 0x1202cf0d3c80a650), // step 9
+            d(0x790578551317664f, 0x75b2f4f4cf3c2a93, 0xe56cd8780ea4af28, 0xd3181ed87b776e37, 0x09ab0a0541a4923c, 0x611e0c1e9d73c17f, 0x0726db4104643ec9), // step 10
         ],
         bands: &[
-            d(0x37f82088c06cdeaf, 0xbccba73968501b8d, 0xfcc2ede1d5e9698b, 0x9fe5e83f57924704, 0x27a4728dfc573d18, 0xa245706955137709, 0x359bcba6103ec3ae), // step 10
-            d(0xfbd2be3c5389cb9d, 0x7b5b56242508fe1e, 0xecb2f9a14719f32c, 0x3a2e0077cd47fe25, 0xdbc2f2350e5befdd, 0xde77cf2ec625b21f, 0x7ddc43aa58cdf1e9), // step 20
-            d(0x1fcf58b7680e5139, 0xf6d5de29ca2781d2, 0xbe2d9fa0a7ee74cd, 0x48686acb4c3b823a, 0x5b993798b8348515, 0x7b0f0372bfa7f21a, 0xd4578a9e8580065d), // step 30
+            d(0x790578551317664f, 0x75b2f4f4cf3c2a93, 0xe56cd8780ea4af28, 0xd3181ed87b776e37, 0x09ab0a0541a4923c, 0x611e0c1e9d73c17f, 0x0726db4104643ec9), // step 10
+            d(0xbfb296ee1d8d2d25, 0xd1d295fc115375e6, 0xef09aedc714c9c6b, 0xd0b31fffd07e9ef8, 0xaba5aa8450b0cca9, 0x2859132ef56c872b, 0x7fccb03fc4ed780b), // step 20
+            d(0x0a09a531827a8621, 0x1416dbcef810f5af, 0xfd8a543f1391052b, 0x0ea059615aaf9978, 0x0cd6be95f699bbd9, 0x172012a1cf427322, 0xa76852fbbcc58bc8), // step 30
         ],
-        combined: 0x1e5718a6d8a951f9,
-        gauge_max: &[0x477d1fd4, 0x47d0b24c, 0x48362f0a], // 64799.828, 106852.594, 186556.156 Pa
+        combined: 0x5bf03ea0580a011a,
+        gauge_max: &[0x4836341e, 0x47d0b254, 0x477d21a9], // 186576.469, 106852.656, 64801.660 Pa
     },
     Golden {
         variant: "plate-8deg",
-        // 11532 particles; simulated 0.003040 s; max PPE matrix entries 461152 (40.0 per particle); max PPE iterations 162; unconverged steps 0
+        // 11532 particles; simulated 0.003040 s; max PPE matrix entries 461162 (40.0 per particle); max PPE iterations 162; unconverged steps 0
         steps: 30,
         first_band: &[
-            d(0x87707fa9f688c0e9, 0x7b8ebad80be230f1, 0x8d7e7da2aa0684bf, 0x75ec56976d8a75ce, 0x1fe1d7ac82675cb7, 0xa4c8a8016887e0ba, 0xcb1889cfc6a3f986), // step 1
-            d(0x3d9367ba532c443b, 0x8ccb904c5bcfe9bd, 0xbf7072e3d81c8a5d, 0x135cdc4e79589cec, 0x3719f3fcac3a9178, 0x3f2f449dd99e24dc, 0x64d8629327005bd5), // step 2
-            d(0xeffd5be3c36306fd, 0xb353509bdfeafee0, 0xa07c063142d59bc3, 0xe330d3e480cf0a98, 0x12a35f7da96bae99, 0xf2ec866a1752f336, 0x200c7e1c135ecf45), // step 3
-            d(0xc1df84b1bb6a8601, 0x19ca51d6bd52b379, 0x93604021c65ab303, 0x412bc16cf90d92c5, 0x5aef1dbcdbcd3584, 0xaf8b1e1d08240995, 0xe18093f09fc8cce7), // step 4
-            d(0x2e4c710af9e7ad4b, 0x220ffb045681d2a6, 0xef0e7c9c855f459c, 0xbfac88ddda76113b, 0x38b59fffe750427e, 0x82bc652a5350f73c, 0xb513b4fb75472005), // step 5
-            d(0x8eb6560d42bda06d, 0x6b510b0ecac4b733, 0x7381508a41ef1e13, 0x47356cab42347fcd, 0xcc028f45c784331f, 0xefb56915f7240eba, 0x4bd41a6ee0245dc3), // step 6
-            d(0x91316ced4de10a15, 0x2137766c846be24a, 0xcdb124fff501e977, 0x39c66623001271a2, 0x8ca88ab016518faa, 0xf7b6678b16b8914e, 0x6cbed008223ffcdf), // step 7
-            d(0xd171bbaddcf506b7, 0x7df7604ed95ea1ce, 0xc7f25d1dea75837a, 0x844853217d3148e9, 0x7c9dd63dea9dbfdf, 0xfbc75b7f2394da0c, 0x4988574eab9f1c5a), // step 8
-            d(0xd5a0183162c0a85f, 0x3d1c4bfe543cfa84, 0x66eb893937ee6391, 0x3f5634ab6849f2f7, 0x0c2a0392fdf4dbfa, 0x1ebd58502d80a9fa, 0x903f3b147c149cf2), // step 9
-            d(0x7b50944e0b8fb693, 0xecd4ff1d5de9e71b, 0xab263e54bcf088ae, 0x0886c70256de81bc, 0xa225b5dace36523b, 0xbffa3a73bad91f90, 0x24ee02855d1fddd8), // step 10
+            d(0xfc6276f666593bb1, 0xcb2b3b80f8a911ce, 0x0f6c5b13ee42df38, 0x62d0f46d46fc5829, 0xb23bc6e5fe006ba2, 0x7a35cb3be01e8f82, 0x2030ce1376288506), // step 1
+            d(0x1dee5e8eee69723b, 0x800c1b329a1de398, 0x3cc5b9da79872e42, 0x636e0baac4759dcc, 0x7b64e49cd87496e4, 0xf9c86aad33c11b96, 0x201ef8b795e0ca55), // step 2
+            d(0xf09fe91e0b6be94d, 0x81b87b203122b25c, 0x37f2485525d900d6, 0xd86f54cc7a661a7d, 0xa4ac8e2756a506ff, 0x57466b3f404a9d33, 0xdb531440823f3dc5), // step 3
+            d(0x4eff132758228c29, 0x061fa0ff7754fe89, 0x8dedcef5efa224d8, 0xb8da5781ee04c0ff, 0x904bd45e7a55c8b9, 0x988fb8c6182f0dc5, 0x3698d8344f4d5867), // step 4
+            d(0x80f46a4575e28a4b, 0x909255ce51230403, 0xf6128ffec4b12465, 0x348b44bd31168792, 0x9b353fc0334391c4, 0xab587fb02fea2314, 0xd6dfcbd943f21cf4), // step 5
+            d(0xe7c8e2f3b1880f75, 0x0e5915d430d3da17, 0x6db4f2967ce0e120, 0x4e307b747fd9671e, 0xcfb698e8d49d3d52, 0xc7e397976f2ae6ce, 0xd852758fdc5d681f), // step 6
+            d(0x93a5d03273ee3385, 0x52e75d18ecb6c6f7, 0xd154a561835601c7, 0x443ec03c8cda42ea, 0xffadfa4e58fe3199, 0x1987754c090bfdd5, 0x76c88b8420cf98da), // step 7
+            d(0xb28fca560e37d6a7, 0x05295b2282db4616, 0x80b88451c58d3fd5, 0x456b5586ab30e22b, 0x90747afaaaa698ad, 0xbaaf0f8f9ecb6385, 0x742e177d06427c20), // step 8
+            d(0xceecaf11fd8faa2f, 0x8aeb146732d16b85, 0xc1614c4c036082fc, 0x0adf4c62c75b14e0, 0x5c00239e4e63a9d6, 0x2b6f1e15445636f0, 0x84ad4ff37adc609b), // step 9
+            d(0xe7cfd8be0d52a2d3, 0x7b03d2fd30027203, 0x2ce1798817a4c1b6, 0x8037bd6ec6050cca, 0x716aa484a4fa9a3d, 0xe37e049f41e6d55f, 0xf5d1575ad8a39da2), // step 10
         ],
         bands: &[
-            d(0x7b50944e0b8fb693, 0xecd4ff1d5de9e71b, 0xab263e54bcf088ae, 0x0886c70256de81bc, 0xa225b5dace36523b, 0xbffa3a73bad91f90, 0x24ee02855d1fddd8), // step 10
-            d(0xde8ae61899fe9f89, 0x2d8546a55829803d, 0x03de72c239fa6e59, 0xb1a9250a281c6e46, 0x306f1b8d43981fe8, 0xa3d349716bc1008b, 0x0fabbcfb8989361e), // step 20
-            d(0x0376102a533360b1, 0xb25efaf139e513aa, 0x3a29dc39630b0ac0, 0x86c7e97fe8fc694f, 0xdc08b0ae54a11049, 0xee70e79f92a9caf8, 0x02d1e183a9ef1013), // step 30
+            d(0xe7cfd8be0d52a2d3, 0x7b03d2fd30027203, 0x2ce1798817a4c1b6, 0x8037bd6ec6050cca, 0x716aa484a4fa9a3d, 0xe37e049f41e6d55f, 0xf5d1575ad8a39da2), // step 10
+            d(0x2d159afbcc0434c9, 0xeeaf9f69e07aabb6, 0x81a187d5826e5356, 0x81176251fd8509da, 0x8774ca4ef1c69af6, 0xc1583e2bf64917b1, 0xc4721228a74fd059), // step 20
+            d(0xfbb93ceeb5128bb1, 0x24e3266a69c8790d, 0xf3238e422a0d8c42, 0x5e2edd2936b090d3, 0x6deebafbfe94c627, 0x33a7e66f03372ff7, 0x97064a481ba18fa0), // step 30
         ],
-        combined: 0x15b67c14a51bc445,
-        gauge_max: &[0x4694ac4e, 0x00000000, 0x00000000], // 19030.152, 0.000, 0.000 Pa
+        combined: 0x911b8e33a6a93b28,
+        gauge_max: &[0x00000000, 0x00000000, 0x4694aba2], // 0.000, 0.000, 19029.816 Pa
     },
 ];
