@@ -116,9 +116,9 @@ pub const BLOCK_VARIANTS: [Variant; 3] = [
 
 /// The plate variants: incident angles 0, 2 and 8 degrees.
 pub const PLATE_VARIANTS: [Variant; 3] = [
-    Variant { name: "plate-0deg", case: Case::Plate { angle_deg: 0.0 }, steps: 30, soft_float_steps: 2 },
-    Variant { name: "plate-2deg", case: Case::Plate { angle_deg: 2.0 }, steps: 30, soft_float_steps: 2 },
-    Variant { name: "plate-8deg", case: Case::Plate { angle_deg: 8.0 }, steps: 30, soft_float_steps: 2 },
+    Variant { name: "plate-0deg", case: Case::Plate { angle_deg: 0.0 }, steps: 30, soft_float_steps: 1 },
+    Variant { name: "plate-2deg", case: Case::Plate { angle_deg: 2.0 }, steps: 30, soft_float_steps: 1 },
+    Variant { name: "plate-8deg", case: Case::Plate { angle_deg: 8.0 }, steps: 30, soft_float_steps: 1 },
 ];
 
 /// Every variant, block first.
