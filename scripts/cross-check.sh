@@ -13,8 +13,8 @@
 #
 # Installs what is missing (Debian packages; needs root): rustc-web,
 # cargo-web, rust-web-src (Rust 1.96 with the standard library's sources, for
-# -Z build-std), lld-22, qemu-system-arm, and llvm-22 or binutils for the size
-# report.
+# -Z build-std), rust-web-llvm (rust-lld), lld-22, qemu-system-arm, python3,
+# and binutils for the size report when there is no llvm-size-22.
 #
 # Environment: CROSS_CHECK_JOB_TIMEOUT (s, per QEMU job, default 900),
 # CROSS_CHECK_JOBS (parallel QEMU jobs, default 2).
@@ -37,6 +37,7 @@ missing=()
 [ -x /usr/bin/cargo ] || missing+=(cargo-web)
 sysroot_has_src || missing+=(rust-web-src)
 command -v lld-22 >/dev/null || missing+=(lld-22)
+command -v rust-lld >/dev/null || missing+=(rust-web-llvm) # rust-lld (recommended by rustc-web)
 command -v qemu-system-arm >/dev/null || missing+=(qemu-system-arm)
 command -v python3 >/dev/null || missing+=(python3)
 if ! command -v llvm-size-22 >/dev/null && ! command -v llvm-size >/dev/null && ! command -v size >/dev/null; then
@@ -52,7 +53,7 @@ fi
 # Cortex-M targets here.
 export PATH=/usr/bin:$PATH
 CARGO=/usr/bin/cargo
-command -v rust-lld >/dev/null || { echo "cross-check: rust-lld missing (package rust-web-llvm, a dependency of rustc-web)" >&2; exit 1; }
+command -v rust-lld >/dev/null || { echo "cross-check: rust-lld missing (package rust-web-llvm)" >&2; exit 1; }
 SIZE=$(command -v llvm-size-22 || command -v llvm-size || command -v size)
 say "toolchain: $(/usr/bin/rustc --version), $(qemu-system-arm --version | head -1)"
 export RUSTC_BOOTSTRAP=1 # for -Z build-std on a stable compiler
