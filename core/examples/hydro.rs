@@ -2,7 +2,12 @@
 use mps_core::cases::{add_tank, Tank};
 use mps_core::{Config, Domain, Kind, Solver};
 type Small = Solver<1400, { 1400 * 56 }>;
-fn env(k: &str, d: f32) -> f32 { std::env::var(k).ok().and_then(|v| v.parse().ok()).unwrap_or(d) }
+fn env(k: &str, d: f32) -> f32 {
+    std::env::var(k)
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(d)
+}
 fn main() {
     std::thread::Builder::new().stack_size(256 << 20).spawn(|| {
         let mut s: Box<Small> = Box::new(Small::new());

@@ -68,30 +68,59 @@ impl Counts {
     }
     /// Counts of a solver's particles.
     pub fn of<const N: usize, const M: usize>(s: &Solver<N, M>) -> Counts {
-        Counts { fluid: s.count(Kind::Fluid), rigid: s.count(Kind::Rigid), wall: s.count(Kind::Wall), dummy: s.count(Kind::Dummy) }
+        Counts {
+            fluid: s.count(Kind::Fluid),
+            rigid: s.count(Kind::Rigid),
+            wall: s.count(Kind::Wall),
+            dummy: s.count(Kind::Dummy),
+        }
     }
 }
 
 /// Adds the tank's particles (bottom rows, then the left and right columns).
-pub fn add_tank<const N: usize, const M: usize>(s: &mut Solver<N, M>, t: &Tank) -> Result<(), Error> {
+pub fn add_tank<const N: usize, const M: usize>(
+    s: &mut Solver<N, M>,
+    t: &Tank,
+) -> Result<(), Error> {
     if t.wall_layers == 0 {
-        return Err(Error::InvalidParameter { name: "tank.wall_layers", reason: "must be >= 1" });
+        return Err(Error::InvalidParameter {
+            name: "tank.wall_layers",
+            reason: "must be >= 1",
+        });
     }
     if t.inner_width == 0 {
-        return Err(Error::InvalidParameter { name: "tank.inner_width", reason: "must be >= 1" });
+        return Err(Error::InvalidParameter {
+            name: "tank.inner_width",
+            reason: "must be >= 1",
+        });
     }
     let need = s.len() + t.particle_count();
     if need > N {
-        return Err(Error::CapacityExceeded { what: "particles", capacity: N });
+        return Err(Error::CapacityExceeded {
+            what: "particles",
+            capacity: N,
+        });
     }
     let l0 = s.config().l0;
     let l = (t.wall_layers + t.dummy_layers) as i64;
     let w = t.inner_width as i64;
-    let kind_of = |layer: i64| if layer <= t.wall_layers as i64 { Kind::Wall } else { Kind::Dummy };
+    let kind_of = |layer: i64| {
+        if layer <= t.wall_layers as i64 {
+            Kind::Wall
+        } else {
+            Kind::Dummy
+        }
+    };
     // Bottom: rows y = -1 .. -l, columns -l .. w + l - 1.
     for jy in 1..=l {
         for ix in -l..w + l {
-            let ox = if ix < 0 { -ix } else if ix >= w { ix - w + 1 } else { 0 };
+            let ox = if ix < 0 {
+                -ix
+            } else if ix >= w {
+                ix - w + 1
+            } else {
+                0
+            };
             let layer = ox.max(jy);
             s.add_particle(kind_of(layer), ix as f32 * l0, -(jy as f32) * l0)?;
         }
@@ -135,10 +164,19 @@ pub struct BlockCase {
 impl BlockCase {
     /// The paper's layout (see the module docs), `l0` = 1 cm, a 10 cm gap.
     pub fn paper(density: f32) -> BlockCase {
-        let config = Config { l0: 0.01, dt_max: 1.0e-3, ..Config::default() };
+        let config = Config {
+            l0: 0.01,
+            dt_max: 1.0e-3,
+            ..Config::default()
+        };
         BlockCase {
             config,
-            tank: Tank { inner_width: 50, side_height: 90, wall_layers: 1, dummy_layers: 2 },
+            tank: Tank {
+                inner_width: 50,
+                side_height: 90,
+                wall_layers: 1,
+                dummy_layers: 2,
+            },
             fluid_nx: 50,
             fluid_ny: 50,
             block_nx: 10,
@@ -176,18 +214,33 @@ fn tank_domain(l0: f32, t: &Tank, top: f32) -> Domain {
 
 /// Builds the block drop into `s` (which is reset). The block's bottom-centre
 /// gauge is gauge 0.
-pub fn build_block<const N: usize, const M: usize>(s: &mut Solver<N, M>, c: &BlockCase) -> Result<Built, Error> {
+pub fn build_block<const N: usize, const M: usize>(
+    s: &mut Solver<N, M>,
+    c: &BlockCase,
+) -> Result<Built, Error> {
     if !(c.density.is_finite() && c.density > 0.0) {
-        return Err(Error::InvalidParameter { name: "density", reason: "must be > 0" });
+        return Err(Error::InvalidParameter {
+            name: "density",
+            reason: "must be > 0",
+        });
     }
     if !(c.gap.is_finite() && c.gap >= 0.0) {
-        return Err(Error::InvalidParameter { name: "gap", reason: "must be >= 0" });
+        return Err(Error::InvalidParameter {
+            name: "gap",
+            reason: "must be >= 0",
+        });
     }
     if !(c.headroom.is_finite() && c.headroom >= 0.0) {
-        return Err(Error::InvalidParameter { name: "headroom", reason: "must be >= 0" });
+        return Err(Error::InvalidParameter {
+            name: "headroom",
+            reason: "must be >= 0",
+        });
     }
     if c.fluid_nx > c.tank.inner_width {
-        return Err(Error::InvalidParameter { name: "fluid_nx", reason: "wider than the tank" });
+        return Err(Error::InvalidParameter {
+            name: "fluid_nx",
+            reason: "wider than the tank",
+        });
     }
     let l0 = c.config.l0;
     let top_fluid = (c.fluid_ny as f32 - 1.0) * l0;
@@ -209,7 +262,11 @@ pub fn build_block<const N: usize, const M: usize>(s: &mut Solver<N, M>, c: &Blo
         motion: Motion::Free { density: c.density },
     })?;
     s.add_gauge(body, 0.0, -hb)?;
-    Ok(Built { counts: Counts::of(s), body, gauges: 1 })
+    Ok(Built {
+        counts: Counts::of(s),
+        body,
+        gauges: 1,
+    })
 }
 
 /// The forced entry of a flat plate (section 4.2, Table 1).
@@ -247,10 +304,19 @@ impl PlateCase {
     /// The paper's layout (see the module docs) at `angle_deg`: `l0` = 1 mm,
     /// U = 0.786 m/s, a 3 cm gap, gauges at the centre and +-L (L = 2 cm).
     pub fn paper(angle_deg: f32) -> PlateCase {
-        let config = Config { l0: 0.001, dt_max: 5.0e-4, ..Config::default() };
+        let config = Config {
+            l0: 0.001,
+            dt_max: 5.0e-4,
+            ..Config::default()
+        };
         PlateCase {
             config,
-            tank: Tank { inner_width: 100, side_height: 100, wall_layers: 1, dummy_layers: 3 },
+            tank: Tank {
+                inner_width: 100,
+                side_height: 100,
+                wall_layers: 1,
+                dummy_layers: 3,
+            },
             fluid_nx: 100,
             fluid_ny: 100,
             plate_nx: 60,
@@ -270,21 +336,39 @@ fn maxf_(a: f32, b: f32) -> f32 {
 
 /// Builds the plate entry into `s` (which is reset). Gauges 0, 1, 2 are at
 /// `gauges[0..3]` along the plate's bottom.
-pub fn build_plate<const N: usize, const M: usize>(s: &mut Solver<N, M>, c: &PlateCase) -> Result<Built, Error> {
+pub fn build_plate<const N: usize, const M: usize>(
+    s: &mut Solver<N, M>,
+    c: &PlateCase,
+) -> Result<Built, Error> {
     if !(c.angle_deg.is_finite() && c.angle_deg >= 0.0 && c.angle_deg <= 45.0) {
-        return Err(Error::InvalidParameter { name: "angle_deg", reason: "must be in [0, 45] degrees" });
+        return Err(Error::InvalidParameter {
+            name: "angle_deg",
+            reason: "must be in [0, 45] degrees",
+        });
     }
     if !(c.velocity.is_finite() && c.velocity > 0.0) {
-        return Err(Error::InvalidParameter { name: "velocity", reason: "must be > 0" });
+        return Err(Error::InvalidParameter {
+            name: "velocity",
+            reason: "must be > 0",
+        });
     }
     if !(c.gap.is_finite() && c.gap >= 0.0) {
-        return Err(Error::InvalidParameter { name: "gap", reason: "must be >= 0" });
+        return Err(Error::InvalidParameter {
+            name: "gap",
+            reason: "must be >= 0",
+        });
     }
     if !(c.headroom.is_finite() && c.headroom >= 0.0) {
-        return Err(Error::InvalidParameter { name: "headroom", reason: "must be >= 0" });
+        return Err(Error::InvalidParameter {
+            name: "headroom",
+            reason: "must be >= 0",
+        });
     }
     if c.fluid_nx > c.tank.inner_width {
-        return Err(Error::InvalidParameter { name: "fluid_nx", reason: "wider than the tank" });
+        return Err(Error::InvalidParameter {
+            name: "fluid_nx",
+            reason: "wider than the tank",
+        });
     }
     let l0 = c.config.l0;
     let a = c.angle_deg * (core::f32::consts::PI / 180.0);
@@ -312,12 +396,19 @@ pub fn build_plate<const N: usize, const M: usize>(s: &mut Solver<N, M>, c: &Pla
         nx: c.plate_nx,
         ny: c.plate_ny,
         angle: -a,
-        motion: Motion::Forced { vx: 0.0, vy: -c.velocity },
+        motion: Motion::Forced {
+            vx: 0.0,
+            vy: -c.velocity,
+        },
     })?;
     for g in c.gauges {
         s.add_gauge(body, g, -hy)?;
     }
-    Ok(Built { counts: Counts::of(s), body, gauges: c.gauges.len() })
+    Ok(Built {
+        counts: Counts::of(s),
+        body,
+        gauges: c.gauges.len(),
+    })
 }
 
 /// The dam break of Koshizuka & Oka (1996) / Martin & Moyce (1952): a water
@@ -343,7 +434,11 @@ impl DamBreakCase {
     /// `a` = 0.1 m at `l0` = 5 mm (20 x 40 particles), tank 0.4 m long.
     pub fn standard() -> DamBreakCase {
         DamBreakCase {
-            config: Config { l0: 0.005, dt_max: 1.0e-3, ..Config::default() },
+            config: Config {
+                l0: 0.005,
+                dt_max: 1.0e-3,
+                ..Config::default()
+            },
             width: 20,
             tank_widths: 4,
             wall_layers: 1,
@@ -358,12 +453,21 @@ impl DamBreakCase {
 }
 
 /// Builds the dam break into `s` (which is reset).
-pub fn build_dam_break<const N: usize, const M: usize>(s: &mut Solver<N, M>, c: &DamBreakCase) -> Result<Counts, Error> {
+pub fn build_dam_break<const N: usize, const M: usize>(
+    s: &mut Solver<N, M>,
+    c: &DamBreakCase,
+) -> Result<Counts, Error> {
     if c.width == 0 {
-        return Err(Error::InvalidParameter { name: "width", reason: "must be >= 1" });
+        return Err(Error::InvalidParameter {
+            name: "width",
+            reason: "must be >= 1",
+        });
     }
     if c.tank_widths < 2 {
-        return Err(Error::InvalidParameter { name: "tank_widths", reason: "must be >= 2" });
+        return Err(Error::InvalidParameter {
+            name: "tank_widths",
+            reason: "must be >= 2",
+        });
     }
     let l0 = c.config.l0;
     let tank = Tank {
@@ -401,7 +505,14 @@ impl HydrostaticCase {
     /// test (radii 3.1 `l0`, `nu` = 2e-3 m^2/s as a damper).
     pub fn standard() -> HydrostaticCase {
         HydrostaticCase {
-            config: Config { l0: 0.01, dt_max: 1.0e-3, re_small: 3.1, re_lap: 3.1, nu: 2.0e-3, ..Config::default() },
+            config: Config {
+                l0: 0.01,
+                dt_max: 1.0e-3,
+                re_small: 3.1,
+                re_lap: 3.1,
+                nu: 2.0e-3,
+                ..Config::default()
+            },
             width: 20,
             depth: 20,
             wall_layers: 1,
@@ -417,12 +528,23 @@ impl HydrostaticCase {
 }
 
 /// Builds the still-water tank into `s` (which is reset).
-pub fn build_hydrostatic<const N: usize, const M: usize>(s: &mut Solver<N, M>, c: &HydrostaticCase) -> Result<Counts, Error> {
+pub fn build_hydrostatic<const N: usize, const M: usize>(
+    s: &mut Solver<N, M>,
+    c: &HydrostaticCase,
+) -> Result<Counts, Error> {
     if c.width == 0 || c.depth == 0 {
-        return Err(Error::InvalidParameter { name: "width", reason: "width and depth must be >= 1" });
+        return Err(Error::InvalidParameter {
+            name: "width",
+            reason: "width and depth must be >= 1",
+        });
     }
     let l0 = c.config.l0;
-    let tank = Tank { inner_width: c.width, side_height: c.depth + c.depth / 2, wall_layers: c.wall_layers, dummy_layers: c.dummy_layers };
+    let tank = Tank {
+        inner_width: c.width,
+        side_height: c.depth + c.depth / 2,
+        wall_layers: c.wall_layers,
+        dummy_layers: c.dummy_layers,
+    };
     let mut cfg = c.config;
     cfg.domain = tank_domain(l0, &tank, (tank.side_height as f32 + 4.0) * l0);
     s.reset(cfg)?;

@@ -143,8 +143,16 @@ impl Default for Config {
             source: Source::Density,
             relaxation: 0.2,
             compressibility: 4.5e-10,
-            collision: Some(Collision { distance: 0.5, restitution: 0.2 }),
-            domain: Domain { xmin: -1.0, ymin: -1.0, xmax: 1.0, ymax: 1.0 },
+            collision: Some(Collision {
+                distance: 0.5,
+                restitution: 0.2,
+            }),
+            domain: Domain {
+                xmin: -1.0,
+                ymin: -1.0,
+                xmax: 1.0,
+                ymax: 1.0,
+            },
         }
     }
 }
@@ -212,8 +220,12 @@ impl Config {
             }
         }
         let d = &self.domain;
-        for (v, name) in [(d.xmin, "domain.xmin"), (d.ymin, "domain.ymin"), (d.xmax, "domain.xmax"), (d.ymax, "domain.ymax")]
-        {
+        for (v, name) in [
+            (d.xmin, "domain.xmin"),
+            (d.ymin, "domain.ymin"),
+            (d.xmax, "domain.xmax"),
+            (d.ymax, "domain.ymax"),
+        ] {
             if !v.is_finite() {
                 return Err(bad(name, "must be finite"));
             }

@@ -70,7 +70,15 @@ impl FieldDigests {
 
     /// The fields as an array, in the order of [`FieldDigests::NAMES`].
     pub fn as_array(&self) -> [u64; 7] {
-        [self.flags, self.x, self.y, self.u, self.v, self.p, self.bodies]
+        [
+            self.flags,
+            self.x,
+            self.y,
+            self.u,
+            self.v,
+            self.p,
+            self.bodies,
+        ]
     }
 
     /// One digest combining all fields.

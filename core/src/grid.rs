@@ -63,22 +63,38 @@ impl<const N: usize> Grid<N> {
     }
 
     /// Sets the domain `[xmin, xmax) x [ymin, ymax)` and the cell side `h`.
-    pub fn configure(&mut self, xmin: f32, ymin: f32, xmax: f32, ymax: f32, h: f32) -> Result<(), Error> {
+    pub fn configure(
+        &mut self,
+        xmin: f32,
+        ymin: f32,
+        xmax: f32,
+        ymax: f32,
+        h: f32,
+    ) -> Result<(), Error> {
         if !(h > 0.0 && h.is_finite()) {
-            return Err(Error::InvalidParameter { name: "cell size", reason: "must be > 0" });
+            return Err(Error::InvalidParameter {
+                name: "cell size",
+                reason: "must be > 0",
+            });
         }
         let fx = (xmax - xmin) / h;
         let fy = (ymax - ymin) / h;
         // One slot of `start` per cell, and NO_CELL must stay unused.
         let cap = N.saturating_sub(1).min(MAX_PARTICLES - 1);
         if !(fx < cap as f32 && fy < cap as f32) {
-            return Err(Error::CapacityExceeded { what: "grid cells", capacity: cap });
+            return Err(Error::CapacityExceeded {
+                what: "grid cells",
+                capacity: cap,
+            });
         }
         let nx = (fx as u32).max(1) + if (fx as u32) as f32 == fx { 0 } else { 1 };
         let ny = (fy as u32).max(1) + if (fy as u32) as f32 == fy { 0 } else { 1 };
         let ncells = nx as usize * ny as usize;
         if ncells > cap {
-            return Err(Error::CapacityExceeded { what: "grid cells", capacity: cap });
+            return Err(Error::CapacityExceeded {
+                what: "grid cells",
+                capacity: cap,
+            });
         }
         self.xmin = xmin;
         self.ymin = ymin;
@@ -126,7 +142,14 @@ impl<const N: usize> Grid<N> {
 
     /// Bins particles `0..len` whose `include(i)` is true. Calls `out(i)` for
     /// each included particle outside the domain (it is left unbinned).
-    pub fn bin(&mut self, x: &[f32], y: &[f32], len: usize, include: impl Fn(usize) -> bool, mut out: impl FnMut(usize)) {
+    pub fn bin(
+        &mut self,
+        x: &[f32],
+        y: &[f32],
+        len: usize,
+        include: impl Fn(usize) -> bool,
+        mut out: impl FnMut(usize),
+    ) {
         let len = len.min(N).min(MAX_PARTICLES);
         let nc = self.ncells;
         for c in self.start[..nc].iter_mut() {
@@ -205,7 +228,11 @@ impl<const N: usize> Grid<N> {
             let c0 = (yy * self.nx + x0) as usize;
             let c1 = (yy * self.nx + x1) as usize;
             let s = self.start[c0] as u32;
-            let e = if c1 + 1 < self.ncells { self.start[c1 + 1] as u32 } else { self.binned };
+            let e = if c1 + 1 < self.ncells {
+                self.start[c1 + 1] as u32
+            } else {
+                self.binned
+            };
             out[k] = (s, e);
             k += 1;
         }
@@ -222,7 +249,14 @@ impl<const N: usize> Grid<N> {
     /// `r2 = |r_j - r_i|^2 < radius^2`, in the grid's fixed order.
     /// `radius` must not exceed `MAX_REACH` cell sizes.
     #[inline]
-    pub fn for_each_neighbour(&self, x: &[f32], y: &[f32], i: usize, radius: f32, mut f: impl FnMut(usize, f32, f32, f32)) {
+    pub fn for_each_neighbour(
+        &self,
+        x: &[f32],
+        y: &[f32],
+        i: usize,
+        radius: f32,
+        mut f: impl FnMut(usize, f32, f32, f32),
+    ) {
         let r2max = radius * radius;
         let (runs, nr) = self.runs(self.cell[i] as u32, self.reach(radius));
         let (xi, yi) = (x[i], y[i]);

@@ -80,6 +80,10 @@ impl Lattice {
             }
             i += 1;
         }
-        Some(Lattice { re, n0: sw as f32, lambda: (swr2 / sw) as f32 })
+        Some(Lattice {
+            re,
+            n0: sw as f32,
+            lambda: (swr2 / sw) as f32,
+        })
     }
 }

@@ -63,7 +63,15 @@ pub struct Csr<const N: usize, const M: usize> {
 impl<const N: usize, const M: usize> Csr<N, M> {
     /// Empty matrix (all zero bits).
     pub const fn new() -> Self {
-        Csr { rows: 0, nnz: 0, row_end: [0; N], diag: [0.0; N], rem: [0.0; N], col: [0; M], val: [0.0; M] }
+        Csr {
+            rows: 0,
+            nnz: 0,
+            row_end: [0; N],
+            diag: [0.0; N],
+            rem: [0.0; N],
+            col: [0; M],
+            val: [0.0; M],
+        }
     }
 
     /// Starts an empty matrix of `rows` rows.
@@ -76,7 +84,10 @@ impl<const N: usize, const M: usize> Csr<N, M> {
     #[inline(always)]
     pub fn push(&mut self, col: usize, a: f32) -> Result<(), Error> {
         if self.nnz >= M {
-            return Err(Error::CapacityExceeded { what: "matrix entries", capacity: M });
+            return Err(Error::CapacityExceeded {
+                what: "matrix entries",
+                capacity: M,
+            });
         }
         self.col[self.nnz] = col as u16;
         self.val[self.nnz] = a;
@@ -118,13 +129,16 @@ impl<const N: usize, const M: usize> Csr<N, M> {
             s = e;
         }
     }
-
 }
 
 impl<const N: usize, const M: usize> Operator for Csr<N, M> {
     #[inline]
     fn off_row_part(&self, i: usize, x: &[f32], lower: bool) -> f32 {
-        let s = if i == 0 { 0 } else { self.row_end[i - 1] as usize };
+        let s = if i == 0 {
+            0
+        } else {
+            self.row_end[i - 1] as usize
+        };
         let e = self.row_end[i] as usize;
         let mut acc = 0.0f32;
         for (c, v) in self.col[s..e].iter().zip(&self.val[s..e]) {
@@ -146,7 +160,11 @@ impl<const N: usize, const M: usize> Operator for Csr<N, M> {
     }
     #[inline]
     fn off_row(&self, i: usize, x: &[f32]) -> f32 {
-        let s = if i == 0 { 0 } else { self.row_end[i - 1] as usize };
+        let s = if i == 0 {
+            0
+        } else {
+            self.row_end[i - 1] as usize
+        };
         let e = self.row_end[i] as usize;
         let mut acc = 0.0f32;
         for (c, v) in self.col[s..e].iter().zip(&self.val[s..e]) {
@@ -204,13 +222,14 @@ impl<const N: usize> MatrixFree<'_, N> {
     fn pairs(&self, i: usize, mut f: impl FnMut(usize, f32)) {
         let rho_i = self.rho_of(i);
         let (x, y, flags, kind) = (self.x, self.y, self.flags, self.kind);
-        self.grid.for_each_neighbour(x, y, i, self.re, |j, _, _, r2| {
-            if flags[j] & ACTIVE == 0 || kind[j] == Kind::Dummy {
-                return;
-            }
-            let w = weight(sqrtf(r2), self.re);
-            f(j, self.coef * w * 2.0 / (rho_i + self.rho_of(j)));
-        });
+        self.grid
+            .for_each_neighbour(x, y, i, self.re, |j, _, _, r2| {
+                if flags[j] & ACTIVE == 0 || kind[j] == Kind::Dummy {
+                    return;
+                }
+                let w = weight(sqrtf(r2), self.re);
+                f(j, self.coef * w * 2.0 / (rho_i + self.rho_of(j)));
+            });
     }
 }
 
@@ -242,7 +261,11 @@ impl<const N: usize> Operator for MatrixFree<'_, N> {
             let xi = x[i];
             let mut acc = 0.0f32;
             self.pairs(i, |j, a| {
-                let xj = if self.flags[j] & UNKNOWN != 0 { x[j] } else { 0.0 };
+                let xj = if self.flags[j] & UNKNOWN != 0 {
+                    x[j]
+                } else {
+                    0.0
+                };
                 acc += a * (xi - xj);
             });
             y[i] = self.comp * xi + acc;
@@ -281,7 +304,11 @@ pub struct Work<const N: usize> {
 impl<const N: usize> Work<N> {
     /// Zeroed vectors.
     pub const fn new() -> Self {
-        Work { r: [0.0; N], d: [0.0; N], q: [0.0; N] }
+        Work {
+            r: [0.0; N],
+            d: [0.0; N],
+            q: [0.0; N],
+        }
     }
 }
 
@@ -322,7 +349,12 @@ pub fn dot_precond(r: &[f32], d: &[f32]) -> (f32, f32) {
     let (mut t0, mut t1, mut t2, mut t3) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
     let mut k = 0;
     while k + 4 <= n {
-        let (a, b, c, e) = (r[k] * r[k], r[k + 1] * r[k + 1], r[k + 2] * r[k + 2], r[k + 3] * r[k + 3]);
+        let (a, b, c, e) = (
+            r[k] * r[k],
+            r[k + 1] * r[k + 1],
+            r[k + 2] * r[k + 2],
+            r[k + 3] * r[k + 3],
+        );
         s0 += a / d[k];
         s1 += b / d[k + 1];
         s2 += c / d[k + 2];
@@ -393,7 +425,11 @@ impl LinearSolver for Jacobi {
         let bnorm = crate::math::sqrtf(dot(&b[..n], &b[..n]));
         if bnorm == 0.0 {
             x[..n].iter_mut().for_each(|v| *v = 0.0);
-            return SolveReport { iterations: 0, residual: 0.0, converged: true };
+            return SolveReport {
+                iterations: 0,
+                residual: 0.0,
+                converged: true,
+            };
         }
         let diag = a.diag();
         let mut it = 0;
@@ -416,7 +452,11 @@ impl LinearSolver for Jacobi {
                 }
             }
         }
-        SolveReport { iterations: it, residual: res, converged: res <= tolerance }
+        SolveReport {
+            iterations: it,
+            residual: res,
+            converged: res <= tolerance,
+        }
     }
 }
 
@@ -436,7 +476,11 @@ impl LinearSolver for Pcg {
         let bnorm = crate::math::sqrtf(dot(&b[..n], &b[..n]));
         if bnorm == 0.0 {
             x[..n].iter_mut().for_each(|v| *v = 0.0);
-            return SolveReport { iterations: 0, residual: 0.0, converged: true };
+            return SolveReport {
+                iterations: 0,
+                residual: 0.0,
+                converged: true,
+            };
         }
         let diag = a.diag();
         let Work { r, d, q } = w;
@@ -484,7 +528,11 @@ impl LinearSolver for Pcg {
                 break;
             }
         }
-        SolveReport { iterations: it, residual: res, converged: res <= tolerance }
+        SolveReport {
+            iterations: it,
+            residual: res,
+            converged: res <= tolerance,
+        }
     }
 }
 
@@ -522,7 +570,11 @@ impl LinearSolver for PcgSgs {
         let bnorm = sqrtf(dot(&b[..n], &b[..n]));
         if bnorm == 0.0 {
             x[..n].iter_mut().for_each(|v| *v = 0.0);
-            return SolveReport { iterations: 0, residual: 0.0, converged: true };
+            return SolveReport {
+                iterations: 0,
+                residual: 0.0,
+                converged: true,
+            };
         }
         let Work { r, d, q } = w;
         let mut it = 0;
@@ -564,7 +616,11 @@ impl LinearSolver for PcgSgs {
                 break;
             }
         }
-        SolveReport { iterations: it, residual: res, converged: res <= tolerance }
+        SolveReport {
+            iterations: it,
+            residual: res,
+            converged: res <= tolerance,
+        }
     }
 }
 

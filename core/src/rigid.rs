@@ -121,7 +121,15 @@ impl Body {
 
     /// Makes a free body rigid again after a fluid step, eqs. (13)-(17), then
     /// rebuilds its particles (18). `dt` advances the angle by `omega dt`.
-    pub fn project(&mut self, l0: f32, dt: f32, x: &mut [f32], y: &mut [f32], u: &mut [f32], v: &mut [f32]) {
+    pub fn project(
+        &mut self,
+        l0: f32,
+        dt: f32,
+        x: &mut [f32],
+        y: &mut [f32],
+        u: &mut [f32],
+        v: &mut [f32],
+    ) {
         let n = self.count as f32;
         let r = self.start..self.start + self.count;
         // (13) and (16).
@@ -155,7 +163,15 @@ impl Body {
     }
 
     /// Advances a forced body by `dt` along its prescribed velocity.
-    pub fn advance_forced(&mut self, l0: f32, dt: f32, x: &mut [f32], y: &mut [f32], u: &mut [f32], v: &mut [f32]) {
+    pub fn advance_forced(
+        &mut self,
+        l0: f32,
+        dt: f32,
+        x: &mut [f32],
+        y: &mut [f32],
+        u: &mut [f32],
+        v: &mut [f32],
+    ) {
         if let Motion::Forced { vx, vy } = self.spec.motion {
             self.vx = vx;
             self.vy = vy;

@@ -105,7 +105,11 @@ pub struct Solver<const N: usize, const M: usize> {
     last: StepReport,
 }
 
-const EMPTY_LATTICE: Lattice = Lattice { re: 0.0, n0: 0.0, lambda: 0.0 };
+const EMPTY_LATTICE: Lattice = Lattice {
+    re: 0.0,
+    n0: 0.0,
+    lambda: 0.0,
+};
 
 impl<const N: usize, const M: usize> Default for Solver<N, M> {
     fn default() -> Self {
@@ -139,7 +143,12 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 relaxation: 0.0,
                 compressibility: 0.0,
                 collision: None,
-                domain: crate::config::Domain { xmin: 0.0, ymin: 0.0, xmax: 0.0, ymax: 0.0 },
+                domain: crate::config::Domain {
+                    xmin: 0.0,
+                    ymin: 0.0,
+                    xmax: 0.0,
+                    ymax: 0.0,
+                },
             },
             configured: false,
             parts: Particles::new(),
@@ -176,10 +185,19 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         self.configured = false;
         cfg.validate()?;
         if N > crate::grid::MAX_PARTICLES {
-            return Err(Error::CapacityExceeded { what: "particles (u16 indices)", capacity: crate::grid::MAX_PARTICLES });
+            return Err(Error::CapacityExceeded {
+                what: "particles (u16 indices)",
+                capacity: crate::grid::MAX_PARTICLES,
+            });
         }
-        let small = Lattice::new(cfg.re_small).ok_or(Error::InvalidParameter { name: "re_small", reason: "must be in (1, 64] l0" })?;
-        let lap = Lattice::new(cfg.re_lap).ok_or(Error::InvalidParameter { name: "re_lap", reason: "must be in (1, 64] l0" })?;
+        let small = Lattice::new(cfg.re_small).ok_or(Error::InvalidParameter {
+            name: "re_small",
+            reason: "must be in (1, 64] l0",
+        })?;
+        let lap = Lattice::new(cfg.re_lap).ok_or(Error::InvalidParameter {
+            name: "re_lap",
+            reason: "must be in (1, 64] l0",
+        })?;
         // Cells cover the small radius in one cell and the Laplacian radius in
         // two; a hair above, so that rounding in the cell coordinates can
         // never separate two neighbours by one cell more.
@@ -199,7 +217,10 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         self.time = 0.0;
         self.steps = 0;
         self.out_count = 0;
-        self.last = StepReport { converged: true, ..StepReport::default() };
+        self.last = StepReport {
+            converged: true,
+            ..StepReport::default()
+        };
         self.configured = true;
         Ok(())
     }
@@ -219,10 +240,16 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         self.check_configured()?;
         let i = self.parts.len;
         if i >= N {
-            return Err(Error::CapacityExceeded { what: "particles", capacity: N });
+            return Err(Error::CapacityExceeded {
+                what: "particles",
+                capacity: N,
+            });
         }
         if kind == Kind::Rigid {
-            return Err(Error::InvalidParameter { name: "kind", reason: "rigid particles are added with add_body" });
+            return Err(Error::InvalidParameter {
+                name: "kind",
+                reason: "rigid particles are added with add_body",
+            });
         }
         if self.grid.coords(x, y).is_none() {
             return Err(Error::OutOfDomain { particle: i });
@@ -248,12 +275,22 @@ impl<const N: usize, const M: usize> Solver<N, M> {
 
     /// Adds an `nx x ny` block of particles of `kind` at spacing `l0`, the
     /// first at `(x0, y0)`, row by row. Returns the index range's start.
-    pub fn add_rect(&mut self, kind: Kind, x0: f32, y0: f32, nx: u32, ny: u32) -> Result<usize, Error> {
+    pub fn add_rect(
+        &mut self,
+        kind: Kind,
+        x0: f32,
+        y0: f32,
+        nx: u32,
+        ny: u32,
+    ) -> Result<usize, Error> {
         self.check_configured()?;
         let start = self.parts.len;
         let total = nx as usize * ny as usize;
         if start + total > N {
-            return Err(Error::CapacityExceeded { what: "particles", capacity: N });
+            return Err(Error::CapacityExceeded {
+                what: "particles",
+                capacity: N,
+            });
         }
         let l0 = self.cfg.l0;
         for j in 0..ny {
@@ -268,36 +305,64 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     pub fn add_body(&mut self, spec: BodySpec) -> Result<usize, Error> {
         self.check_configured()?;
         if self.bodies.len() >= MAX_BODIES {
-            return Err(Error::CapacityExceeded { what: "bodies", capacity: MAX_BODIES });
+            return Err(Error::CapacityExceeded {
+                what: "bodies",
+                capacity: MAX_BODIES,
+            });
         }
         if spec.nx == 0 || spec.ny == 0 {
-            return Err(Error::InvalidParameter { name: "body size", reason: "nx and ny must be >= 1" });
+            return Err(Error::InvalidParameter {
+                name: "body size",
+                reason: "nx and ny must be >= 1",
+            });
         }
         if !(spec.cx.is_finite() && spec.cy.is_finite() && spec.angle.is_finite()) {
-            return Err(Error::InvalidParameter { name: "body position", reason: "must be finite" });
+            return Err(Error::InvalidParameter {
+                name: "body position",
+                reason: "must be finite",
+            });
         }
         match spec.motion {
             Motion::Free { density } => {
                 if !(density.is_finite() && density > 0.0) {
-                    return Err(Error::InvalidParameter { name: "body density", reason: "must be > 0" });
+                    return Err(Error::InvalidParameter {
+                        name: "body density",
+                        reason: "must be > 0",
+                    });
                 }
             }
             Motion::Forced { vx, vy } => {
                 if !(vx.is_finite() && vy.is_finite()) {
-                    return Err(Error::InvalidParameter { name: "body velocity", reason: "must be finite" });
+                    return Err(Error::InvalidParameter {
+                        name: "body velocity",
+                        reason: "must be finite",
+                    });
                 }
             }
         }
         let count = spec.nx as usize * spec.ny as usize;
         let start = self.parts.len;
         if start + count > N {
-            return Err(Error::CapacityExceeded { what: "particles", capacity: N });
+            return Err(Error::CapacityExceeded {
+                what: "particles",
+                capacity: N,
+            });
         }
         let (vx, vy) = match spec.motion {
             Motion::Free { .. } => (0.0, 0.0),
             Motion::Forced { vx, vy } => (vx, vy),
         };
-        let body = Body { spec, start, count, cx: spec.cx, cy: spec.cy, angle: spec.angle, vx, vy, omega: 0.0 };
+        let body = Body {
+            spec,
+            start,
+            count,
+            cx: spec.cx,
+            cy: spec.cy,
+            angle: spec.angle,
+            vx,
+            vy,
+            omega: 0.0,
+        };
         let index = self.bodies.len();
         for _ in 0..count {
             self.push_raw(Kind::Rigid, index as u8, 0.0, 0.0);
@@ -320,10 +385,16 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         self.check_configured()?;
         let b = *self.bodies.get(body).ok_or(Error::UnknownBody { body })?;
         if self.gauges.len() >= MAX_GAUGES {
-            return Err(Error::CapacityExceeded { what: "gauges", capacity: MAX_GAUGES });
+            return Err(Error::CapacityExceeded {
+                what: "gauges",
+                capacity: MAX_GAUGES,
+            });
         }
         if !(local_x.is_finite() && local_y.is_finite()) {
-            return Err(Error::InvalidParameter { name: "gauge position", reason: "must be finite" });
+            return Err(Error::InvalidParameter {
+                name: "gauge position",
+                reason: "must be finite",
+            });
         }
         let l0 = self.cfg.l0;
         let r2max = (GAUGE_RADIUS * l0) * (GAUGE_RADIUS * l0);
@@ -339,9 +410,22 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             }
         }
         if count == 0 {
-            return Err(Error::InvalidParameter { name: "gauge position", reason: "no body particle within 0.75 l0 of it" });
+            return Err(Error::InvalidParameter {
+                name: "gauge position",
+                reason: "no body particle within 0.75 l0 of it",
+            });
         }
-        let g = Gauge { body, local_x, local_y, particles, count, value: 0.0, max: 0.0, t_max: 0.0, step_max: 0 };
+        let g = Gauge {
+            body,
+            local_x,
+            local_y,
+            particles,
+            count,
+            value: 0.0,
+            max: 0.0,
+            t_max: 0.0,
+            step_max: 0,
+        };
         let index = self.gauges.len();
         let _ = self.gauges.push(g);
         Ok(index)
@@ -387,7 +471,10 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     }
     /// Count of particles of `kind`.
     pub fn count(&self, kind: Kind) -> usize {
-        self.parts.kind[..self.parts.len].iter().filter(|k| **k == kind).count()
+        self.parts.kind[..self.parts.len]
+            .iter()
+            .filter(|k| **k == kind)
+            .count()
     }
     /// The bodies.
     pub fn bodies(&self) -> &[Body] {
@@ -429,7 +516,10 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     /// Sets particle `i`'s velocity (for initial conditions and tests).
     pub fn set_velocity(&mut self, i: usize, u: f32, v: f32) -> Result<(), Error> {
         if i >= self.parts.len {
-            return Err(Error::InvalidParameter { name: "particle", reason: "index past the end" });
+            return Err(Error::InvalidParameter {
+                name: "particle",
+                reason: "index past the end",
+            });
         }
         self.parts.u[i] = u;
         self.parts.v[i] = v;
@@ -440,7 +530,10 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     /// from their body at the end of each step).
     pub fn set_position(&mut self, i: usize, x: f32, y: f32) -> Result<(), Error> {
         if i >= self.parts.len {
-            return Err(Error::InvalidParameter { name: "particle", reason: "index past the end" });
+            return Err(Error::InvalidParameter {
+                name: "particle",
+                reason: "index past the end",
+            });
         }
         self.parts.x[i] = x;
         self.parts.y[i] = y;
@@ -482,10 +575,16 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             // Collect out-of-domain particles into the scratch vector `z`.
             let outs = &mut self.work.d;
             let mut nout = 0usize;
-            g.bin(x, y, len, |i| fl[i] & ACTIVE != 0, |i| {
-                outs[nout] = i as f32;
-                nout += 1;
-            });
+            g.bin(
+                x,
+                y,
+                len,
+                |i| fl[i] & ACTIVE != 0,
+                |i| {
+                    outs[nout] = i as f32;
+                    nout += 1;
+                },
+            );
             for &o in &outs[..nout] {
                 let i = o as usize;
                 match kinds[i] {
@@ -552,7 +651,11 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             }
         }
         if !(dt.is_finite() && dt > 0.0) {
-            return Err(Error::NonFinite { step: self.steps, particle: 0, field: Field::Dt });
+            return Err(Error::NonFinite {
+                step: self.steps,
+                particle: 0,
+                field: Field::Dt,
+            });
         }
 
         // 2. Explicit part: viscosity and gravity give u*, then r* (8).
@@ -603,10 +706,22 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             if !p.active(i) {
                 continue;
             }
-            let n = operators::number_density(&self.grid, &p.x, &p.y, i, re_s, |j| p.flags[j] & ACTIVE != 0);
+            let n = operators::number_density(&self.grid, &p.x, &p.y, i, re_s, |j| {
+                p.flags[j] & ACTIVE != 0
+            });
             // The divergence of u* for the mixed source, kept in `work.q`.
             self.work.q[i] = if mixed && p.kind[i] != Kind::Dummy {
-                operators::divergence(&self.grid, &p.x, &p.y, &p.u, &p.v, i, re_s, self.small.n0, |j| p.flags[j] & ACTIVE != 0)
+                operators::divergence(
+                    &self.grid,
+                    &p.x,
+                    &p.y,
+                    &p.u,
+                    &p.v,
+                    i,
+                    re_s,
+                    self.small.n0,
+                    |j| p.flags[j] & ACTIVE != 0,
+                )
             } else {
                 0.0
             };
@@ -659,9 +774,25 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 diag: &self.a.diag,
                 rows: len,
             };
-            ppe::solve(cfg.solver, &op, &self.b, &mut p.p, &mut self.work, cfg.tolerance, cfg.max_iterations)
+            ppe::solve(
+                cfg.solver,
+                &op,
+                &self.b,
+                &mut p.p,
+                &mut self.work,
+                cfg.tolerance,
+                cfg.max_iterations,
+            )
         } else {
-            ppe::solve(cfg.solver, &self.a, &self.b, &mut self.parts.p, &mut self.work, cfg.tolerance, cfg.max_iterations)
+            ppe::solve(
+                cfg.solver,
+                &self.a,
+                &self.b,
+                &mut self.parts.p,
+                &mut self.work,
+                cfg.tolerance,
+                cfg.max_iterations,
+            )
         };
         if cfg.clamp_negative {
             for pi in self.parts.p[..len].iter_mut() {
@@ -672,7 +803,11 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         }
         mark(Phase::Solve);
         if !rep.converged && cfg.require_convergence {
-            return Err(Error::SolverNotConverged { step: self.steps + 1, iterations: rep.iterations, residual: rep.residual });
+            return Err(Error::SolverNotConverged {
+                step: self.steps + 1,
+                iterations: rep.iterations,
+                residual: rep.residual,
+            });
         }
 
         // 6. Correction (10)-(12).
@@ -730,10 +865,20 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             if !p.active(i) {
                 continue;
             }
-            let fields = [(p.x[i], Field::X), (p.y[i], Field::Y), (p.u[i], Field::U), (p.v[i], Field::V), (p.p[i], Field::P)];
+            let fields = [
+                (p.x[i], Field::X),
+                (p.y[i], Field::Y),
+                (p.u[i], Field::U),
+                (p.v[i], Field::V),
+                (p.p[i], Field::P),
+            ];
             for (v, f) in fields {
                 if !v.is_finite() {
-                    return Err(Error::NonFinite { step: self.steps, particle: i, field: f });
+                    return Err(Error::NonFinite {
+                        step: self.steps,
+                        particle: i,
+                        field: f,
+                    });
                 }
             }
         }
@@ -748,7 +893,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         let lambda = self.small.lambda * cfg.l0 * cfg.l0;
         let n0 = self.small.n0;
         let len = self.parts.len;
-        let include = |j: usize| self.parts.flags[j] & ACTIVE != 0 && self.parts.kind[j] != Kind::Dummy;
+        let include =
+            |j: usize| self.parts.flags[j] & ACTIVE != 0 && self.parts.kind[j] != Kind::Dummy;
         for i in 0..len {
             let p = &self.parts;
             if !(p.active(i) && p.kind[i] == Kind::Fluid) {
@@ -756,8 +902,10 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 self.work.q[i] = 0.0;
                 continue;
             }
-            self.work.r[i] = operators::laplacian(&self.grid, &p.x, &p.y, &p.u, i, re, n0, lambda, include);
-            self.work.q[i] = operators::laplacian(&self.grid, &p.x, &p.y, &p.v, i, re, n0, lambda, include);
+            self.work.r[i] =
+                operators::laplacian(&self.grid, &p.x, &p.y, &p.u, i, re, n0, lambda, include);
+            self.work.q[i] =
+                operators::laplacian(&self.grid, &p.x, &p.y, &p.v, i, re, n0, lambda, include);
         }
         for i in 0..len {
             self.parts.u[i] += dt * cfg.nu * self.work.r[i];
@@ -785,29 +933,33 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             let (ui, vi) = (p.u[i], p.v[i]);
             let (mut nu, mut nv) = (ui, vi);
             let this = &*self;
-            self.grid.for_each_neighbour(&p.x, &p.y, i, dist, |j, dx, dy, r2| {
-                if p.flags[j] & ACTIVE == 0 || r2 <= 0.0 {
-                    return;
-                }
-                // Two particles of one body never collide with each other.
-                if p.kind[i] == Kind::Rigid && p.kind[j] == Kind::Rigid && p.body[i] == p.body[j] {
-                    return;
-                }
-                let r = sqrtf(r2);
-                let (ex, ey) = (dx / r, dy / r);
-                let vn = (ui - p.u[j]) * ex + (vi - p.v[j]) * ey;
-                if vn > 0.0 {
-                    let share = if this.moves_freely(j) {
-                        let mj = this.density_of(j);
-                        mj / (mi + mj)
-                    } else {
-                        1.0
-                    };
-                    let k = (1.0 + e) * share * vn;
-                    nu -= k * ex;
-                    nv -= k * ey;
-                }
-            });
+            self.grid
+                .for_each_neighbour(&p.x, &p.y, i, dist, |j, dx, dy, r2| {
+                    if p.flags[j] & ACTIVE == 0 || r2 <= 0.0 {
+                        return;
+                    }
+                    // Two particles of one body never collide with each other.
+                    if p.kind[i] == Kind::Rigid
+                        && p.kind[j] == Kind::Rigid
+                        && p.body[i] == p.body[j]
+                    {
+                        return;
+                    }
+                    let r = sqrtf(r2);
+                    let (ex, ey) = (dx / r, dy / r);
+                    let vn = (ui - p.u[j]) * ex + (vi - p.v[j]) * ey;
+                    if vn > 0.0 {
+                        let share = if this.moves_freely(j) {
+                            let mj = this.density_of(j);
+                            mj / (mi + mj)
+                        } else {
+                            1.0
+                        };
+                        let k = (1.0 + e) * share * vn;
+                        nu -= k * ex;
+                        nv -= k * ey;
+                    }
+                });
             if nu != ui || nv != vi {
                 any = true;
             }
@@ -923,9 +1075,10 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 continue;
             }
             let p = &self.parts;
-            let (gx, gy) = operators::gradient(&self.grid, &p.x, &p.y, &p.p, i, re, n0, stab, |j| {
-                p.flags[j] & ACTIVE != 0 && p.kind[j] != Kind::Dummy
-            });
+            let (gx, gy) =
+                operators::gradient(&self.grid, &p.x, &p.y, &p.p, i, re, n0, stab, |j| {
+                    p.flags[j] & ACTIVE != 0 && p.kind[j] != Kind::Dummy
+                });
             let k = -dt / self.density_of(i);
             self.work.r[i] = k * gx;
             self.work.q[i] = k * gy;
@@ -948,13 +1101,27 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     pub fn number_density_in<S: Scalar>(&self, i: usize, re_l0: f32) -> Result<S, Error> {
         self.check_configured()?;
         if i >= self.parts.len || self.grid.cell_of(i) == NO_CELL {
-            return Err(Error::InvalidParameter { name: "particle", reason: "past the end or not binned" });
+            return Err(Error::InvalidParameter {
+                name: "particle",
+                reason: "past the end or not binned",
+            });
         }
         if !(re_l0 > 0.0 && re_l0 * self.cfg.l0 <= 2.0 * self.grid.cell_size()) {
-            return Err(Error::InvalidParameter { name: "re", reason: "must be in (0, 2 cell sizes]" });
+            return Err(Error::InvalidParameter {
+                name: "re",
+                reason: "must be in (0, 2 cell sizes]",
+            });
         }
         let p = &self.parts;
-        Ok(operators::number_density_in::<S, N>(&self.grid, &p.x, &p.y, i, self.cfg.l0, re_l0, |j| p.flags[j] & ACTIVE != 0))
+        Ok(operators::number_density_in::<S, N>(
+            &self.grid,
+            &p.x,
+            &p.y,
+            i,
+            self.cfg.l0,
+            re_l0,
+            |j| p.flags[j] & ACTIVE != 0,
+        ))
     }
 
     /// Digests of the state, field by field.
@@ -985,7 +1152,15 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             hb.f32(g.max);
             hb.f32(g.t_max);
         }
-        FieldDigests { flags: hf.finish(), x: f32s(&p.x), y: f32s(&p.y), u: f32s(&p.u), v: f32s(&p.v), p: f32s(&p.p), bodies: hb.finish() }
+        FieldDigests {
+            flags: hf.finish(),
+            x: f32s(&p.x),
+            y: f32s(&p.y),
+            u: f32s(&p.u),
+            v: f32s(&p.v),
+            p: f32s(&p.p),
+            bodies: hb.finish(),
+        }
     }
 
     /// One 64-bit digest of the whole state.

@@ -7,7 +7,16 @@ use mps_core::{BodySpec, Config, Domain, Error, Field, Kind, Motion, Solver};
 type S = Solver<256, 4096>;
 
 fn base() -> Config {
-    Config { l0: 0.01, domain: Domain { xmin: -0.1, ymin: -0.1, xmax: 0.2, ymax: 0.2 }, ..Config::default() }
+    Config {
+        l0: 0.01,
+        domain: Domain {
+            xmin: -0.1,
+            ymin: -0.1,
+            xmax: 0.2,
+            ymax: 0.2,
+        },
+        ..Config::default()
+    }
 }
 
 fn name_of(e: Error) -> &'static str {
@@ -42,8 +51,24 @@ fn each_bad_parameter_is_named() {
         ("relaxation", Box::new(|c| c.relaxation = 0.0)),
         ("relaxation", Box::new(|c| c.relaxation = 2.0)),
         ("compressibility", Box::new(|c| c.compressibility = -1e-9)),
-        ("collision.distance", Box::new(|c| c.collision = Some(Collision { distance: 1.5, restitution: 0.2 }))),
-        ("collision.restitution", Box::new(|c| c.collision = Some(Collision { distance: 0.5, restitution: -0.1 }))),
+        (
+            "collision.distance",
+            Box::new(|c| {
+                c.collision = Some(Collision {
+                    distance: 1.5,
+                    restitution: 0.2,
+                })
+            }),
+        ),
+        (
+            "collision.restitution",
+            Box::new(|c| {
+                c.collision = Some(Collision {
+                    distance: 0.5,
+                    restitution: -0.1,
+                })
+            }),
+        ),
         ("domain.xmax", Box::new(|c| c.domain.xmax = c.domain.xmin)),
         ("domain.ymax", Box::new(|c| c.domain.ymax = -1.0)),
         ("domain.xmin", Box::new(move |c| c.domain.xmin = nan)),
@@ -67,28 +92,67 @@ fn capacity_errors() {
     big_stack(|| {
         let mut s: Box<S> = Box::new(S::new());
         s.reset(base()).unwrap();
-        assert!(matches!(s.add_rect(Kind::Fluid, 0.0, 0.0, 20, 20), Err(Error::CapacityExceeded { what: "particles", capacity: 256 })));
+        assert!(matches!(
+            s.add_rect(Kind::Fluid, 0.0, 0.0, 20, 20),
+            Err(Error::CapacityExceeded {
+                what: "particles",
+                capacity: 256
+            })
+        ));
         // Bodies.
         for k in 0..mps_core::MAX_BODIES {
-            s.add_body(BodySpec { cx: 0.01 * k as f32, cy: 0.1, nx: 1, ny: 1, angle: 0.0, motion: Motion::Free { density: 500.0 } }).unwrap();
+            s.add_body(BodySpec {
+                cx: 0.01 * k as f32,
+                cy: 0.1,
+                nx: 1,
+                ny: 1,
+                angle: 0.0,
+                motion: Motion::Free { density: 500.0 },
+            })
+            .unwrap();
         }
-        let e = s.add_body(BodySpec { cx: 0.0, cy: 0.0, nx: 1, ny: 1, angle: 0.0, motion: Motion::Free { density: 500.0 } });
-        assert!(matches!(e, Err(Error::CapacityExceeded { what: "bodies", .. })));
+        let e = s.add_body(BodySpec {
+            cx: 0.0,
+            cy: 0.0,
+            nx: 1,
+            ny: 1,
+            angle: 0.0,
+            motion: Motion::Free { density: 500.0 },
+        });
+        assert!(matches!(
+            e,
+            Err(Error::CapacityExceeded { what: "bodies", .. })
+        ));
         // Gauges.
         for _ in 0..mps_core::MAX_GAUGES {
             s.add_gauge(0, 0.0, 0.0).unwrap();
         }
-        assert!(matches!(s.add_gauge(0, 0.0, 0.0), Err(Error::CapacityExceeded { what: "gauges", .. })));
+        assert!(matches!(
+            s.add_gauge(0, 0.0, 0.0),
+            Err(Error::CapacityExceeded { what: "gauges", .. })
+        ));
         // Grid cells: a domain too large for 255 cells.
         let mut c = base();
         c.domain.xmax = 10.0;
-        assert!(matches!(s.reset(c), Err(Error::CapacityExceeded { what: "grid cells", .. })));
+        assert!(matches!(
+            s.reset(c),
+            Err(Error::CapacityExceeded {
+                what: "grid cells",
+                ..
+            })
+        ));
         // Matrix entries: a dense block of water with a tiny entry budget.
         let mut t: Box<Solver<256, 64>> = Box::new(Solver::new());
         t.reset(base()).unwrap();
         t.add_rect(Kind::Fluid, 0.0, 0.0, 10, 10).unwrap();
         t.add_rect(Kind::Wall, 0.0, -0.01, 10, 1).unwrap();
-        assert!(matches!(t.step(), Err(Error::CapacityExceeded { what: "matrix entries", capacity: 64 })));
+        assert!(matches!(
+            t.step(),
+            Err(Error::CapacityExceeded {
+                what: "matrix entries",
+                capacity: 64
+            })
+        ));
     });
 }
 
@@ -96,21 +160,66 @@ fn capacity_errors() {
 fn domain_body_and_finite_errors() {
     big_stack(|| {
         let mut s: Box<S> = Box::new(S::new());
-        assert_eq!(s.add_particle(Kind::Fluid, 0.0, 0.0), Err(Error::NotConfigured));
+        assert_eq!(
+            s.add_particle(Kind::Fluid, 0.0, 0.0),
+            Err(Error::NotConfigured)
+        );
         s.reset(base()).unwrap();
-        assert_eq!(s.add_particle(Kind::Fluid, 1.0, 0.0), Err(Error::OutOfDomain { particle: 0 }));
-        assert!(matches!(s.add_particle(Kind::Rigid, 0.0, 0.0), Err(Error::InvalidParameter { name: "kind", .. })));
-        assert_eq!(s.add_gauge(3, 0.0, 0.0), Err(Error::UnknownBody { body: 3 }));
-        let e = s.add_body(BodySpec { cx: 0.0, cy: 0.0, nx: 2, ny: 2, angle: 0.0, motion: Motion::Free { density: -1.0 } });
+        assert_eq!(
+            s.add_particle(Kind::Fluid, 1.0, 0.0),
+            Err(Error::OutOfDomain { particle: 0 })
+        );
+        assert!(matches!(
+            s.add_particle(Kind::Rigid, 0.0, 0.0),
+            Err(Error::InvalidParameter { name: "kind", .. })
+        ));
+        assert_eq!(
+            s.add_gauge(3, 0.0, 0.0),
+            Err(Error::UnknownBody { body: 3 })
+        );
+        let e = s.add_body(BodySpec {
+            cx: 0.0,
+            cy: 0.0,
+            nx: 2,
+            ny: 2,
+            angle: 0.0,
+            motion: Motion::Free { density: -1.0 },
+        });
         assert_eq!(name_of(e.unwrap_err()), "body density");
-        let e = s.add_body(BodySpec { cx: 0.0, cy: 0.0, nx: 0, ny: 2, angle: 0.0, motion: Motion::Free { density: 1.0 } });
+        let e = s.add_body(BodySpec {
+            cx: 0.0,
+            cy: 0.0,
+            nx: 0,
+            ny: 2,
+            angle: 0.0,
+            motion: Motion::Free { density: 1.0 },
+        });
         assert_eq!(name_of(e.unwrap_err()), "body size");
-        let e = s.add_body(BodySpec { cx: 0.19, cy: 0.0, nx: 4, ny: 2, angle: 0.0, motion: Motion::Free { density: 1.0 } });
+        let e = s.add_body(BodySpec {
+            cx: 0.19,
+            cy: 0.0,
+            nx: 4,
+            ny: 2,
+            angle: 0.0,
+            motion: Motion::Free { density: 1.0 },
+        });
         assert!(matches!(e, Err(Error::OutOfDomain { .. })));
         assert_eq!(s.len(), 0, "a rejected body leaves no particles");
         // A forced body driven out of the domain.
-        let b = s.add_body(BodySpec { cx: 0.1, cy: 0.0, nx: 2, ny: 2, angle: 0.0, motion: Motion::Forced { vx: 50.0, vy: 0.0 } }).unwrap();
-        assert_eq!(name_of(s.add_gauge(b, 1.0, 1.0).unwrap_err()), "gauge position");
+        let b = s
+            .add_body(BodySpec {
+                cx: 0.1,
+                cy: 0.0,
+                nx: 2,
+                ny: 2,
+                angle: 0.0,
+                motion: Motion::Forced { vx: 50.0, vy: 0.0 },
+            })
+            .unwrap();
+        assert_eq!(
+            name_of(s.add_gauge(b, 1.0, 1.0).unwrap_err()),
+            "gauge position"
+        );
         let mut err = None;
         for _ in 0..100 {
             if let Err(e) = s.step() {
@@ -124,12 +233,26 @@ fn domain_body_and_finite_errors() {
         s.add_rect(Kind::Fluid, 0.0, 0.0, 3, 3).unwrap();
         s.set_velocity(4, f32::INFINITY, 0.0).unwrap();
         let e = s.step().unwrap_err();
-        assert_eq!(e, Error::NonFinite { step: 0, particle: 4, field: Field::U });
+        assert_eq!(
+            e,
+            Error::NonFinite {
+                step: 0,
+                particle: 4,
+                field: Field::U
+            }
+        );
         s.reset(base()).unwrap();
         s.add_rect(Kind::Fluid, 0.0, 0.0, 3, 3).unwrap();
         s.set_velocity(4, 0.0, f32::NAN).unwrap();
         let e = s.step().unwrap_err();
-        assert_eq!(e, Error::NonFinite { step: 0, particle: 4, field: Field::V });
+        assert_eq!(
+            e,
+            Error::NonFinite {
+                step: 0,
+                particle: 4,
+                field: Field::V
+            }
+        );
         assert!(s.set_velocity(99, 0.0, 0.0).is_err());
     });
 }
@@ -159,6 +282,9 @@ fn unconverged_solve_is_flagged_or_an_error() {
                 break;
             }
         }
-        assert!(matches!(got, Some(Error::SolverNotConverged { iterations: 1, .. })), "{got:?}");
+        assert!(
+            matches!(got, Some(Error::SolverNotConverged { iterations: 1, .. })),
+            "{got:?}"
+        );
     });
 }

@@ -1,21 +1,47 @@
 //! Static memory of the solver for the paper's capacities (no heap at all:
 //! the crate is `no_std` without `alloc`).
-use mps_core::{BlockSolver, BlockSolverLean, PlateSolver, PlateSolverLean, BLOCK_PARTICLES, PLATE_PARTICLES};
+use mps_core::{
+    BlockSolver, BlockSolverLean, PlateSolver, PlateSolverLean, BLOCK_PARTICLES, PLATE_PARTICLES,
+};
 
 #[test]
 fn solver_sizes() {
     let b = core::mem::size_of::<BlockSolver>();
     let p = core::mem::size_of::<PlateSolver>();
-    println!("BlockSolver ({BLOCK_PARTICLES} particles): {b} bytes, {:.1} B/particle", b as f64 / BLOCK_PARTICLES as f64);
-    println!("PlateSolver ({PLATE_PARTICLES} particles): {p} bytes, {:.1} B/particle", p as f64 / PLATE_PARTICLES as f64);
+    println!(
+        "BlockSolver ({BLOCK_PARTICLES} particles): {b} bytes, {:.1} B/particle",
+        b as f64 / BLOCK_PARTICLES as f64
+    );
+    println!(
+        "PlateSolver ({PLATE_PARTICLES} particles): {p} bytes, {:.1} B/particle",
+        p as f64 / PLATE_PARTICLES as f64
+    );
     let bl = core::mem::size_of::<BlockSolverLean>();
     let pl = core::mem::size_of::<PlateSolverLean>();
-    println!("BlockSolverLean (matrix-free): {bl} bytes, {:.1} B/particle", bl as f64 / BLOCK_PARTICLES as f64);
-    println!("PlateSolverLean (matrix-free): {pl} bytes, {:.1} B/particle", pl as f64 / PLATE_PARTICLES as f64);
-    assert!(bl <= 64 * BLOCK_PARTICLES, "matrix-free block solver above 64 B/particle");
-    assert!(pl <= 64 * PLATE_PARTICLES, "matrix-free plate solver above 64 B/particle");
+    println!(
+        "BlockSolverLean (matrix-free): {bl} bytes, {:.1} B/particle",
+        bl as f64 / BLOCK_PARTICLES as f64
+    );
+    println!(
+        "PlateSolverLean (matrix-free): {pl} bytes, {:.1} B/particle",
+        pl as f64 / PLATE_PARTICLES as f64
+    );
+    assert!(
+        bl <= 64 * BLOCK_PARTICLES,
+        "matrix-free block solver above 64 B/particle"
+    );
+    assert!(
+        pl <= 64 * PLATE_PARTICLES,
+        "matrix-free plate solver above 64 B/particle"
+    );
     // State 27 B, grid 6 B, matrix rows 12 B + solver vectors 16 B, matrix 6 B per entry.
     let per = 27 + 6 + 28 + 6 * mps_core::ENTRIES_PER_PARTICLE;
-    assert!(b < BLOCK_PARTICLES * (per + 8), "block solver larger than its budget");
-    assert!(p < PLATE_PARTICLES * (per + 8), "plate solver larger than its budget");
+    assert!(
+        b < BLOCK_PARTICLES * (per + 8),
+        "block solver larger than its budget"
+    );
+    assert!(
+        p < PLATE_PARTICLES * (per + 8),
+        "plate solver larger than its budget"
+    );
 }

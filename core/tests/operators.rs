@@ -38,7 +38,10 @@ fn n0_and_lambda_match_a_direct_sum() {
     for re in [2.1f32, 4.0] {
         let l = Lattice::new(re).unwrap();
         let (n0, lambda) = direct(re as f64);
-        println!("re = {re} l0: n0 = {:.5} (direct {n0:.5}), lambda = {:.5} l0^2 (direct {lambda:.5})", l.n0, l.lambda);
+        println!(
+            "re = {re} l0: n0 = {:.5} (direct {n0:.5}), lambda = {:.5} l0^2 (direct {lambda:.5})",
+            l.n0, l.lambda
+        );
         assert!(((l.n0 as f64 - n0) / n0).abs() < 1e-6);
         assert!(((l.lambda as f64 - lambda) / lambda).abs() < 1e-6);
     }
@@ -57,7 +60,12 @@ fn lattice(re_small: f32, re_lap: f32) -> (Box<Lat>, usize) {
         l0: 0.01,
         re_small,
         re_lap,
-        domain: Domain { xmin: -0.15, ymin: -0.15, xmax: 0.15, ymax: 0.15 },
+        domain: Domain {
+            xmin: -0.15,
+            ymin: -0.15,
+            xmax: 0.15,
+            ymax: 0.15,
+        },
         ..Config::default()
     };
     s.reset(cfg).unwrap();
@@ -76,18 +84,40 @@ fn gradient_of_linear_and_laplacian_of_quadratic_fields() {
             // Linear field 3 + 2x - 5y (Pa, m).
             let lin: Vec<f32> = (0..n).map(|i| 3.0 + 2.0 * p.x[i] - 5.0 * p.y[i]).collect();
             // Quadratic field x^2 + 3y^2 (Laplacian 8).
-            let quad: Vec<f32> = (0..n).map(|i| p.x[i] * p.x[i] + 3.0 * p.y[i] * p.y[i]).collect();
+            let quad: Vec<f32> = (0..n)
+                .map(|i| p.x[i] * p.x[i] + 3.0 * p.y[i] * p.y[i])
+                .collect();
             for re_l0 in [rs, rl] {
                 let lat = Lattice::new(re_l0).unwrap();
                 let re = re_l0 * 0.01;
                 for form in [GradientForm::Printed, GradientForm::Stabilised] {
                     let stab = form == GradientForm::Stabilised;
-                    let (gx, gy) = operators::gradient(s.grid(), &p.x, &p.y, &lin, c, re, lat.n0, stab, |_| true);
+                    let (gx, gy) = operators::gradient(
+                        s.grid(),
+                        &p.x,
+                        &p.y,
+                        &lin,
+                        c,
+                        re,
+                        lat.n0,
+                        stab,
+                        |_| true,
+                    );
                     println!("re {re_l0}, {form:?}: grad = ({gx}, {gy})");
                     assert!(((gx - 2.0) / 2.0).abs() < 1e-4, "grad x {gx}");
                     assert!(((gy + 5.0) / 5.0).abs() < 1e-4, "grad y {gy}");
                 }
-                let lap = operators::laplacian(s.grid(), &p.x, &p.y, &quad, c, re, lat.n0, lat.lambda * 1e-4, |_| true);
+                let lap = operators::laplacian(
+                    s.grid(),
+                    &p.x,
+                    &p.y,
+                    &quad,
+                    c,
+                    re,
+                    lat.n0,
+                    lat.lambda * 1e-4,
+                    |_| true,
+                );
                 println!("re {re_l0}: laplacian = {lap}");
                 assert!(((lap - 8.0) / 8.0).abs() < 1e-4, "laplacian {lap}");
             }
@@ -116,7 +146,12 @@ fn grid_search_equals_brute_force() {
                     re_small: 2.1,
                     re_lap: re.max(2.1),
                     collision: None,
-                    domain: Domain { xmin: 0.0, ymin: 0.0, xmax: 0.5, ymax: 0.4 },
+                    domain: Domain {
+                        xmin: 0.0,
+                        ymin: 0.0,
+                        xmax: 0.5,
+                        ymax: 0.4,
+                    },
                     ..Config::default()
                 };
                 s.reset(cfg).unwrap();
@@ -127,10 +162,12 @@ fn grid_search_equals_brute_force() {
                     let x = (k % 8) as f32 * h;
                     let y = (k / 8) as f32 * h;
                     s.add_particle(Kind::Fluid, x, y).unwrap();
-                    s.add_particle(Kind::Fluid, (x + re * 0.01).min(0.499), y).unwrap();
+                    s.add_particle(Kind::Fluid, (x + re * 0.01).min(0.499), y)
+                        .unwrap();
                 }
                 while s.len() < 500 {
-                    s.add_particle(Kind::Fluid, rng.unit() * 0.499, rng.unit() * 0.399).unwrap();
+                    s.add_particle(Kind::Fluid, rng.unit() * 0.499, rng.unit() * 0.399)
+                        .unwrap();
                 }
                 s.rebin().unwrap();
                 let p = s.particles();
@@ -138,7 +175,8 @@ fn grid_search_equals_brute_force() {
                 for i in 0..n {
                     for radius in [2.1f32 * 0.01, re * 0.01] {
                         let mut got = Vec::new();
-                        s.grid().for_each_neighbour(&p.x, &p.y, i, radius, |j, _, _, _| got.push(j));
+                        s.grid()
+                            .for_each_neighbour(&p.x, &p.y, i, radius, |j, _, _, _| got.push(j));
                         let mut sorted = got.clone();
                         sorted.sort();
                         let want = brute(&p.x[..n], &p.y[..n], i, radius);
@@ -172,7 +210,9 @@ fn dense_solve(a: &[Vec<f64>], b: &[f64]) -> Vec<f64> {
     let mut m: Vec<Vec<f64>> = a.to_vec();
     let mut x = b.to_vec();
     for k in 0..n {
-        let piv = (k..n).max_by(|&i, &j| m[i][k].abs().partial_cmp(&m[j][k].abs()).unwrap()).unwrap();
+        let piv = (k..n)
+            .max_by(|&i, &j| m[i][k].abs().partial_cmp(&m[j][k].abs()).unwrap())
+            .unwrap();
         m.swap(k, piv);
         x.swap(k, piv);
         for i in k + 1..n {
@@ -237,8 +277,17 @@ fn jacobi_and_pcg_match_a_dense_solve() {
             } else {
                 Pcg::solve(&*csr, &b, &mut x, &mut work, 1e-5, 200)
             };
-            let err = x.iter().zip(&exact).map(|(a, e)| (*a as f64 - e).powi(2)).sum::<f64>().sqrt() / norm;
-            println!("seed {seed} {name}: {} iterations, residual {:.1e}, error {err:.1e}", rep.iterations, rep.residual);
+            let err = x
+                .iter()
+                .zip(&exact)
+                .map(|(a, e)| (*a as f64 - e).powi(2))
+                .sum::<f64>()
+                .sqrt()
+                / norm;
+            println!(
+                "seed {seed} {name}: {} iterations, residual {:.1e}, error {err:.1e}",
+                rep.iterations, rep.residual
+            );
             assert!(rep.converged, "{name} did not converge");
             assert!(err < 1e-4, "{name} error {err}");
             if name == "pcg" {
@@ -279,7 +328,10 @@ fn fixed_point_number_density_matches_f32() {
         // Disturb the lattice so distances are not only lattice values.
         for i in 0..s.len() {
             let p = s.particles();
-            let (x, y) = (p.x[i] + (rng.unit() - 0.5) * 0.003, p.y[i] + (rng.unit() - 0.5) * 0.003);
+            let (x, y) = (
+                p.x[i] + (rng.unit() - 0.5) * 0.003,
+                p.y[i] + (rng.unit() - 0.5) * 0.003,
+            );
             s.set_position(i, x, y).unwrap();
         }
         s.rebin().unwrap();
@@ -297,11 +349,31 @@ fn fixed_point_number_density_matches_f32() {
 #[test]
 fn rigid_restoration_keeps_pair_distances() {
     let l0 = 0.01f32;
-    let spec = BodySpec { cx: 0.3, cy: -0.2, nx: 10, ny: 6, angle: 0.3, motion: Motion::Free { density: 800.0 } };
-    let mut b = Body { spec, start: 0, count: 60, cx: spec.cx, cy: spec.cy, angle: spec.angle, vx: 0.0, vy: 0.0, omega: 0.0 };
+    let spec = BodySpec {
+        cx: 0.3,
+        cy: -0.2,
+        nx: 10,
+        ny: 6,
+        angle: 0.3,
+        motion: Motion::Free { density: 800.0 },
+    };
+    let mut b = Body {
+        spec,
+        start: 0,
+        count: 60,
+        cx: spec.cx,
+        cy: spec.cy,
+        angle: spec.angle,
+        vx: 0.0,
+        vy: 0.0,
+        omega: 0.0,
+    };
     let (mut x, mut y, mut u, mut v) = ([0f32; 60], [0f32; 60], [0f32; 60], [0f32; 60]);
     b.place(l0, &mut x, &mut y, &mut u, &mut v);
-    let d0: Vec<f32> = (0..60).flat_map(|i| (0..60).map(move |j| (i, j))).map(|(i, j)| ((x[i] - x[j]).powi(2) + (y[i] - y[j]).powi(2)).sqrt()).collect();
+    let d0: Vec<f32> = (0..60)
+        .flat_map(|i| (0..60).map(move |j| (i, j)))
+        .map(|(i, j)| ((x[i] - x[j]).powi(2) + (y[i] - y[j]).powi(2)).sqrt())
+        .collect();
     let mut rng = Rng(9);
     let dt = 1e-3;
     for _ in 0..50 {

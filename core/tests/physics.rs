@@ -24,7 +24,12 @@ fn still_tank<const N: usize, const M: usize>(s: &mut Solver<N, M>, body: Option
         re_small: 3.1,
         re_lap: 3.1,
         nu: 2.0e-3,
-        domain: Domain { xmin: -0.055, ymin: -0.035, xmax: 0.245, ymax: 0.40 },
+        domain: Domain {
+            xmin: -0.055,
+            ymin: -0.035,
+            xmax: 0.245,
+            ymax: 0.40,
+        },
         ..Config::default()
     };
     s.reset(cfg).unwrap();
@@ -33,13 +38,31 @@ fn still_tank<const N: usize, const M: usize>(s: &mut Solver<N, M>, body: Option
         for i in 0..20 {
             let inside = body.is_some() && i >= bx0 && i < bx1 && j >= by0 && j < by1;
             if !inside {
-                s.add_particle(Kind::Fluid, i as f32 * 0.01, j as f32 * 0.01).unwrap();
+                s.add_particle(Kind::Fluid, i as f32 * 0.01, j as f32 * 0.01)
+                    .unwrap();
             }
         }
     }
-    add_tank(s, &Tank { inner_width: 20, side_height: 30, wall_layers: 1, dummy_layers: 2 }).unwrap();
+    add_tank(
+        s,
+        &Tank {
+            inner_width: 20,
+            side_height: 30,
+            wall_layers: 1,
+            dummy_layers: 2,
+        },
+    )
+    .unwrap();
     if let Some(density) = body {
-        s.add_body(BodySpec { cx: 0.095, cy: 0.095, nx: 4, ny: 4, angle: 0.0, motion: Motion::Free { density } }).unwrap();
+        s.add_body(BodySpec {
+            cx: 0.095,
+            cy: 0.095,
+            nx: 4,
+            ny: 4,
+            angle: 0.0,
+            motion: Motion::Free { density },
+        })
+        .unwrap();
     }
     cfg
 }
@@ -76,12 +99,22 @@ fn hydrostatic<const N: usize, const M: usize>(label: &'static str) {
                 }
             }
         }
-        ((sum / cnt as f64) as f32, cfg.rho * g * h, v_late, v_all, (g * h).sqrt())
+        (
+            (sum / cnt as f64) as f32,
+            cfg.rho * g * h,
+            v_late,
+            v_all,
+            (g * h).sqrt(),
+        )
     });
     let err = (p_mean - p_ref) / p_ref;
     println!("hydrostatic ({label}): mean bottom-row pressure over 2-3 s {p_mean:.1} Pa, rho g h {p_ref:.1} Pa, error {:+.2} %", 100.0 * err);
     println!("hydrostatic ({label}): largest fluid speed after 1 s {v_late:.4} m/s = {:.2} % of sqrt(gh); over the whole run {v_all:.4} m/s", 100.0 * v_late / sqrt_gh);
-    assert!(err.abs() < 0.05, "bottom pressure off by {:.2} %", 100.0 * err);
+    assert!(
+        err.abs() < 0.05,
+        "bottom pressure off by {:.2} %",
+        100.0 * err
+    );
     assert!(v_late < 0.05 * sqrt_gh, "still water moves at {v_late} m/s");
 }
 
@@ -108,8 +141,15 @@ fn neutral_body_stays_put() {
         }
         (dy_max, cfg.l0)
     });
-    println!("neutral body: largest vertical drift over 1 s {:.4} l0", dy_max / l0);
-    assert!(dy_max < 0.5 * l0, "body of water's density drifted {:.3} l0", dy_max / l0);
+    println!(
+        "neutral body: largest vertical drift over 1 s {:.4} l0",
+        dy_max / l0
+    );
+    assert!(
+        dy_max < 0.5 * l0,
+        "body of water's density drifted {:.3} l0",
+        dy_max / l0
+    );
 }
 
 fn drop_block(density: f32, t_end: f32) -> (f32, f32, f32) {
@@ -139,13 +179,21 @@ fn light_block_floats() {
     // Still-water level: the top fluid row, 49 l0; half the block is 4.5 l0
     // (particle centres) + 0.5 l0.
     let level = 49.0 * l0;
-    println!("block 500: lowest centre over 1.0-1.5 s {ymin_late:.4} m (still-water level {level:.2} m)");
-    assert!(ymin_late > level - 5.0 * l0, "the 500 kg/m^3 block sank: centre {ymin_late}");
+    println!(
+        "block 500: lowest centre over 1.0-1.5 s {ymin_late:.4} m (still-water level {level:.2} m)"
+    );
+    assert!(
+        ymin_late > level - 5.0 * l0,
+        "the 500 kg/m^3 block sank: centre {ymin_late}"
+    );
 }
 
 #[test]
 fn heavy_block_reaches_bottom() {
     let (_, lowest, l0) = drop_block(2000.0, 1.0);
     println!("block 2000: lowest body particle {lowest:.4} m (first fluid row at 0, wall at -l0)");
-    assert!(lowest < 1.0 * l0, "the 2000 kg/m^3 block did not reach the bottom: lowest particle {lowest}");
+    assert!(
+        lowest < 1.0 * l0,
+        "the 2000 kg/m^3 block did not reach the bottom: lowest particle {lowest}"
+    );
 }

@@ -1,7 +1,9 @@
 //! The subcommands: every input is checked and every case built before any
 //! output directory is created, so that bad input leaves no files.
 
-use crate::casefile::{self, check_block, check_plate_case, BlockSpec, CaseSpec, PlateSpec, RunSettings};
+use crate::casefile::{
+    self, check_block, check_plate_case, BlockSpec, CaseSpec, PlateSpec, RunSettings,
+};
 use crate::cli::{angle_label, density_label, Cli, Command, DensityArg, SweepCase};
 use crate::error::HarnessError;
 use crate::output::{prepare_dir, write_file};
@@ -27,7 +29,12 @@ pub fn run(cli: &Cli) -> Result<(), HarnessError> {
     let cases = cases_dir(cli);
     match &cli.command {
         Command::List => list(&cases),
-        Command::Bench { which, runs, solver, matrix_free } => bench(which, *runs, *solver, *matrix_free),
+        Command::Bench {
+            which,
+            runs,
+            solver,
+            matrix_free,
+        } => bench(which, *runs, *solver, *matrix_free),
         Command::Plate { angle } => {
             let spec = plate_file(&cases.join("plate.toml"))?;
             run_plates(cli, &cases, &spec, &[*angle], "plate", None, true)
@@ -53,8 +60,12 @@ pub fn run(cli: &Cli) -> Result<(), HarnessError> {
                 let group = (ds.len() > 1).then(|| format!("{stem}_all"));
                 run_blocks_named(cli, &spec, &ds, false, group, &stem)
             }
-            CaseSpec::DamBreak(spec) => crate::validate::dam_break_command(cli, &cases, &spec, &stem(case)),
-            CaseSpec::Hydrostatic(spec) => crate::validate::hydrostatic_command(cli, &spec, &stem(case)),
+            CaseSpec::DamBreak(spec) => {
+                crate::validate::dam_break_command(cli, &cases, &spec, &stem(case))
+            }
+            CaseSpec::Hydrostatic(spec) => {
+                crate::validate::hydrostatic_command(cli, &spec, &stem(case))
+            }
         },
         Command::Dambreak => {
             let spec = crate::validate::dam_break_file(&cases.join("dambreak.toml"))?;
@@ -64,9 +75,16 @@ pub fn run(cli: &Cli) -> Result<(), HarnessError> {
             let spec = crate::validate::hydrostatic_file(&cases.join("hydrostatic.toml"))?;
             crate::validate::hydrostatic_command(cli, &spec, "hydrostatic")
         }
-        Command::Converge { case, angle, density } => crate::validate::converge_command(cli, &cases, *case, *angle, *density),
+        Command::Converge {
+            case,
+            angle,
+            density,
+        } => crate::validate::converge_command(cli, &cases, *case, *angle, *density),
         Command::Validate => crate::validate::validate_command(cli, &cases),
-        Command::Sweep { case: SweepCase::Plate, angles } => {
+        Command::Sweep {
+            case: SweepCase::Plate,
+            angles,
+        } => {
             let spec = plate_file(&cases.join("plate.toml"))?;
             let list = match angles {
                 Some(a) => a.0.clone(),
@@ -77,10 +95,20 @@ pub fn run(cli: &Cli) -> Result<(), HarnessError> {
             }
             for (k, a) in list.iter().enumerate() {
                 if list[..k].iter().any(|b| (a - b).abs() < 1e-6) {
-                    return Err(HarnessError::input(format!("--angles: angle {a} deg is given twice")));
+                    return Err(HarnessError::input(format!(
+                        "--angles: angle {a} deg is given twice"
+                    )));
                 }
             }
-            run_plates(cli, &cases, &spec, &list, "plate", Some("sweep_plate".into()), true)
+            run_plates(
+                cli,
+                &cases,
+                &spec,
+                &list,
+                "plate",
+                Some("sweep_plate".into()),
+                true,
+            )
         }
     }
 }
@@ -100,20 +128,28 @@ pub fn cases_dir(cli: &Cli) -> PathBuf {
 }
 
 fn stem(p: &Path) -> String {
-    p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "case".into())
+    p.file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "case".into())
 }
 
 pub(crate) fn plate_file(path: &Path) -> Result<PlateSpec, HarnessError> {
     match casefile::load_kind(path, "plate")? {
         CaseSpec::Plate(s) => Ok(s),
-        _ => Err(HarnessError::input(format!("{}: case.kind: expected `plate`", path.display()))),
+        _ => Err(HarnessError::input(format!(
+            "{}: case.kind: expected `plate`",
+            path.display()
+        ))),
     }
 }
 
 pub(crate) fn block_file(path: &Path) -> Result<BlockSpec, HarnessError> {
     match casefile::load_kind(path, "block")? {
         CaseSpec::Block(s) => Ok(s),
-        _ => Err(HarnessError::input(format!("{}: case.kind: expected `block`", path.display()))),
+        _ => Err(HarnessError::input(format!(
+            "{}: case.kind: expected `block`",
+            path.display()
+        ))),
     }
 }
 
@@ -125,17 +161,26 @@ pub(crate) fn settings(cli: &Cli, s: RunSettings) -> RunSettings {
 }
 
 pub(crate) fn threads(cli: &Cli) -> usize {
-    cli.jobs
-        .map(|n| n.get())
-        .unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1))
+    cli.jobs.map(|n| n.get()).unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    })
 }
 
 /// Output folders: a single case in `--out` or `out/<name>`; a group in
 /// `--out` or `out/<group>`, one sub-folder per case.
-fn out_dirs(cli: &Cli, names: &[String], group: &Option<String>) -> (Option<PathBuf>, Vec<PathBuf>) {
+fn out_dirs(
+    cli: &Cli,
+    names: &[String],
+    group: &Option<String>,
+) -> (Option<PathBuf>, Vec<PathBuf>) {
     match group {
         None => {
-            let d = cli.out.clone().unwrap_or_else(|| Path::new("out").join(&names[0]));
+            let d = cli
+                .out
+                .clone()
+                .unwrap_or_else(|| Path::new("out").join(&names[0]));
             (None, vec![d])
         }
         Some(g) => {
@@ -166,7 +211,10 @@ fn run_plates(
     from_cli: bool,
 ) -> Result<(), HarnessError> {
     let settings = settings(cli, spec.settings);
-    let names: Vec<String> = angles.iter().map(|a| format!("{prefix}_{}deg", angle_label(*a))).collect();
+    let names: Vec<String> = angles
+        .iter()
+        .map(|a| format!("{prefix}_{}deg", angle_label(*a)))
+        .collect();
     // 1. Check every case and the reference table.
     let mut cases_v = Vec::new();
     for a in angles {
@@ -178,7 +226,14 @@ fn run_plates(
     let (root, dirs) = out_dirs(cli, &names, &group);
     let mut jobs: Vec<Job> = Vec::new();
     for ((case, name), dir) in cases_v.into_iter().zip(&names).zip(&dirs) {
-        jobs.push(sim::prepare_plate(name.clone(), &spec.path, &spec.text, case, settings, dir.clone())?);
+        jobs.push(sim::prepare_plate(
+            name.clone(),
+            &spec.path,
+            &spec.text,
+            case,
+            settings,
+            dir.clone(),
+        )?);
     }
     let reference = Reference::load(&cases.join("reference"))?;
     // 3. Only now create the output folders.
@@ -195,7 +250,12 @@ fn run_plates(
     say!("  {}", counts_line(&first.built.counts, "plate"));
     for j in &jobs {
         if let sim::Prepared::Plate { case, .. } = &j.prepared {
-            say!("  {}: alpha = {} deg -> {}", j.name, case.angle_deg, shown(&j.out_dir));
+            say!(
+                "  {}: alpha = {} deg -> {}",
+                j.name,
+                case.angle_deg,
+                shown(&j.out_dir)
+            );
         }
     }
     let mode = Mode::detect(cli.quiet);
@@ -219,19 +279,27 @@ fn run_plates(
         }
     }
     if let Some(root) = &root {
-        let runs: Vec<(&Outcome, &sim::PlateOutcome)> = ok.iter().filter_map(|o| report::as_plate(o).map(|p| (o, p))).collect();
+        let runs: Vec<(&Outcome, &sim::PlateOutcome)> = ok
+            .iter()
+            .filter_map(|o| report::as_plate(o).map(|p| (o, p)))
+            .collect();
         if !runs.is_empty() {
             let (text, j) = report::sweep_report(&runs, &reference);
             let csv_path = root.join("cp_vs_angle.csv");
             write_file(&csv_path, report::sweep_csv(&runs, &reference).as_bytes())?;
-            let overall: Vec<(f64, f64)> = runs.iter().map(|(o, p)| (p.case.angle_deg as f64, report::plate_cps(o, p).1)).collect();
+            let overall: Vec<(f64, f64)> = runs
+                .iter()
+                .map(|(o, p)| (p.case.angle_deg as f64, report::plate_cps(o, p).1))
+                .collect();
             let ng = runs[0].0.gauges.len();
             let per_gauge: Vec<(String, Vec<(f64, f64)>)> = (0..ng)
                 .map(|g| {
                     let x = runs[0].0.gauges[g].local_x;
                     (
                         format!("MPS gauge {g} (x = {x:+.3} m)"),
-                        runs.iter().map(|(o, p)| (p.case.angle_deg as f64, report::plate_cps(o, p).0[g])).collect(),
+                        runs.iter()
+                            .map(|(o, p)| (p.case.angle_deg as f64, report::plate_cps(o, p).0[g]))
+                            .collect(),
                     )
                 })
                 .collect();
@@ -243,13 +311,24 @@ fn run_plates(
                 "outputs": {"cp_vs_angle_csv": shown(&csv_path), "cp_vs_angle_svg": shown(&svg_path)}});
             write_file(&summary_path, pretty(&summary).as_bytes())?;
             say!("\n{}", text.trim_end());
-            say!("  outputs: {}, {}, {}", shown(&csv_path), shown(&svg_path), shown(&summary_path));
+            say!(
+                "  outputs: {}, {}, {}",
+                shown(&csv_path),
+                shown(&svg_path),
+                shown(&summary_path)
+            );
         }
     }
     finish(failed)
 }
 
-fn run_blocks(cli: &Cli, spec: &BlockSpec, densities: &[f32], from_cli: bool, group: Option<String>) -> Result<(), HarnessError> {
+fn run_blocks(
+    cli: &Cli,
+    spec: &BlockSpec,
+    densities: &[f32],
+    from_cli: bool,
+    group: Option<String>,
+) -> Result<(), HarnessError> {
     run_blocks_named(cli, spec, densities, from_cli, group, "block")
 }
 
@@ -273,7 +352,10 @@ fn run_blocks_named(
         }
     }
     let settings = settings(cli, spec.settings);
-    let names: Vec<String> = densities.iter().map(|d| format!("{prefix}_{}", density_label(*d))).collect();
+    let names: Vec<String> = densities
+        .iter()
+        .map(|d| format!("{prefix}_{}", density_label(*d)))
+        .collect();
     let mut cases_v = Vec::new();
     for d in densities {
         let case = spec.file.case_at(*d);
@@ -283,7 +365,15 @@ fn run_blocks_named(
     let (root, dirs) = out_dirs(cli, &names, &group);
     let mut jobs = Vec::new();
     for ((case, name), dir) in cases_v.into_iter().zip(&names).zip(&dirs) {
-        jobs.push(sim::prepare_block(name.clone(), &spec.path, &spec.text, case, spec.analysis, settings, dir.clone())?);
+        jobs.push(sim::prepare_block(
+            name.clone(),
+            &spec.path,
+            &spec.text,
+            case,
+            spec.analysis,
+            settings,
+            dir.clone(),
+        )?);
     }
     create_dirs(&root, &dirs)?;
     say!(
@@ -296,7 +386,12 @@ fn run_blocks_named(
     say!("  {}", counts_line(&jobs[0].built.counts, "rigid"));
     for j in &jobs {
         if let sim::Prepared::Block { case, .. } = &j.prepared {
-            say!("  {}: density {} kg/m^3 -> {}", j.name, case.density, shown(&j.out_dir));
+            say!(
+                "  {}: density {} kg/m^3 -> {}",
+                j.name,
+                case.density,
+                shown(&j.out_dir)
+            );
         }
     }
     let results = sim::execute(jobs, threads(cli), Mode::detect(cli.quiet));
@@ -319,12 +414,21 @@ fn run_blocks_named(
         }
     }
     if let Some(root) = &root {
-        let runs: Vec<(&Outcome, &sim::BlockOutcome)> = ok.iter().filter_map(|o| report::as_block(o).map(|b| (o, b))).collect();
+        let runs: Vec<(&Outcome, &sim::BlockOutcome)> = ok
+            .iter()
+            .filter_map(|o| report::as_block(o).map(|b| (o, b)))
+            .collect();
         if !runs.is_empty() {
             let (text, j) = report::block_all_report(&runs);
-            let pts: Vec<(f64, f64)> = runs.iter().map(|(_, b)| (b.case.density as f64, b.impact_peak as f64)).collect();
+            let pts: Vec<(f64, f64)> = runs
+                .iter()
+                .map(|(_, b)| (b.case.density as f64, b.impact_peak as f64))
+                .collect();
             let fit = j.get("fit").and_then(|f| {
-                Some((f.get("intercept_pa")?.as_f64()?, f.get("slope_pa_per_kg_m3")?.as_f64()?))
+                Some((
+                    f.get("intercept_pa")?.as_f64()?,
+                    f.get("slope_pa_per_kg_m3")?.as_f64()?,
+                ))
             });
             let svg_path = root.join("peak_vs_density.svg");
             write_file(&svg_path, plot::peak_vs_density(&pts, fit)?.as_bytes())?;
@@ -342,8 +446,13 @@ fn run_blocks_named(
 fn finish(failed: Vec<HarnessError>) -> Result<(), HarnessError> {
     match failed.len() {
         0 => Ok(()),
-        1 => Err(failed.into_iter().next().unwrap_or_else(|| HarnessError::runtime("a case failed"))),
-        n => Err(HarnessError::runtime(format!("{n} cases failed (see above)"))),
+        1 => Err(failed
+            .into_iter()
+            .next()
+            .unwrap_or_else(|| HarnessError::runtime("a case failed"))),
+        n => Err(HarnessError::runtime(format!(
+            "{n} cases failed (see above)"
+        ))),
     }
 }
 
@@ -357,10 +466,16 @@ pub(crate) fn pretty(v: &serde_json::Value) -> String {
 
 /// `harness list`: the case files, sorted by name.
 fn list(cases: &Path) -> Result<(), HarnessError> {
-    let rd = std::fs::read_dir(cases)
-        .map_err(|e| HarnessError::input(format!("{}: cannot read the cases directory: {e}", cases.display())))?;
-    let mut files: Vec<PathBuf> =
-        rd.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().map(|x| x == "toml").unwrap_or(false)).collect();
+    let rd = std::fs::read_dir(cases).map_err(|e| {
+        HarnessError::input(format!(
+            "{}: cannot read the cases directory: {e}",
+            cases.display()
+        ))
+    })?;
+    let mut files: Vec<PathBuf> = rd
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().map(|x| x == "toml").unwrap_or(false))
+        .collect();
     files.sort();
     say!("cases in {}:", shown(cases));
     for f in &files {
@@ -401,7 +516,12 @@ fn list(cases: &Path) -> Result<(), HarnessError> {
 }
 
 /// `harness bench`.
-fn bench(which: &[crate::cli::BenchArg], runs: usize, solver: crate::cli::SolverArg, matrix_free: bool) -> Result<(), HarnessError> {
+fn bench(
+    which: &[crate::cli::BenchArg],
+    runs: usize,
+    solver: crate::cli::SolverArg,
+    matrix_free: bool,
+) -> Result<(), HarnessError> {
     use crate::bench::{report, run_once, BenchCase};
     use crate::cli::{BenchArg, SolverArg};
     use mps_core::{LinearSolverKind, BLOCK_PARTICLES, ENTRIES_PER_PARTICLE, PLATE_PARTICLES};
@@ -416,12 +536,29 @@ fn bench(which: &[crate::cli::BenchArg], runs: usize, solver: crate::cli::Solver
     let cases: Vec<BenchCase> = if which.is_empty() {
         vec![BenchCase::Block, BenchCase::Plate]
     } else {
-        which.iter().map(|w| if *w == BenchArg::Block { BenchCase::Block } else { BenchCase::Plate }).collect()
+        which
+            .iter()
+            .map(|w| {
+                if *w == BenchArg::Block {
+                    BenchCase::Block
+                } else {
+                    BenchCase::Plate
+                }
+            })
+            .collect()
     };
     if cfg!(debug_assertions) {
         println!("note: this is a debug build; benchmark figures are meant for `cargo run --release -p harness -- bench`");
     }
-    let label = format!("{:?}{}", kind, if matrix_free { ", matrix-free" } else { ", assembled matrix" });
+    let label = format!(
+        "{:?}{}",
+        kind,
+        if matrix_free {
+            ", matrix-free"
+        } else {
+            ", assembled matrix"
+        }
+    );
     for case in cases {
         let mut stats = Vec::new();
         for _ in 0..runs {
@@ -438,7 +575,9 @@ fn bench(which: &[crate::cli::BenchArg], runs: usize, solver: crate::cli::Solver
                     }
                 })
                 .map_err(|e| HarnessError::runtime(format!("bench: cannot start a thread: {e}")))?;
-            let r = handle.join().map_err(|_| HarnessError::runtime("bench: the run panicked"))?;
+            let r = handle
+                .join()
+                .map_err(|_| HarnessError::runtime("bench: the run panicked"))?;
             stats.push(r.map_err(|e| HarnessError::runtime(format!("bench: {e}")))?);
         }
         print!("{}", report(case, &label, &stats));

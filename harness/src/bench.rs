@@ -24,7 +24,14 @@ pub const BLOCK_INTERVAL: f32 = 0.25;
 pub const PLATE_INTERVAL: f32 = 0.06;
 
 /// Phase names, in the order of [`Phase`].
-pub const PHASES: [&str; 6] = ["explicit", "neighbours", "density+surface", "PPE assembly", "PPE solve", "rest"];
+pub const PHASES: [&str; 6] = [
+    "explicit",
+    "neighbours",
+    "density+surface",
+    "PPE assembly",
+    "PPE solve",
+    "rest",
+];
 
 fn phase_index(p: Phase) -> usize {
     match p {
@@ -60,7 +67,10 @@ pub struct RunStats {
     pub tolerance: f32,
 }
 
-fn time_loop<const N: usize, const M: usize>(s: &mut Solver<N, M>, t_end: f32) -> Result<RunStats, mps_core::Error> {
+fn time_loop<const N: usize, const M: usize>(
+    s: &mut Solver<N, M>,
+    t_end: f32,
+) -> Result<RunStats, mps_core::Error> {
     let mut phases = [0f64; 6];
     let (mut steps, mut it_sum, mut it_max, mut worst, mut unconv) = (0u64, 0u64, 0u32, 0f32, 0u32);
     let t0 = Instant::now();
@@ -126,7 +136,9 @@ pub fn report(case: BenchCase, label: &str, runs: &[RunStats]) -> String {
     use std::fmt::Write;
     let mut o = String::new();
     let walls: Vec<f64> = runs.iter().map(|r| r.wall).collect();
-    let (mn, mx) = walls.iter().fold((f64::MAX, 0f64), |(a, b), w| (a.min(*w), b.max(*w)));
+    let (mn, mx) = walls
+        .iter()
+        .fold((f64::MAX, 0f64), |(a, b), w| (a.min(*w), b.max(*w)));
     let med = median(walls.clone());
     // The run whose wall time is the median gives the split.
     let mi = walls.iter().position(|w| *w == med).unwrap_or(0);
@@ -135,10 +147,23 @@ pub fn report(case: BenchCase, label: &str, runs: &[RunStats]) -> String {
         BenchCase::Block => ("block 1000 kg/m^3", BLOCK_INTERVAL),
         BenchCase::Plate => ("plate 2 deg", PLATE_INTERVAL),
     };
-    let _ = writeln!(o, "bench {name} [{label}]: 0 to {interval} s simulated, {} particles, {} run(s), one thread", r.particles, runs.len());
-    let _ = writeln!(o, "  wall time      median {med:.3} s   (min {mn:.3}, max {mx:.3})");
+    let _ = writeln!(
+        o,
+        "bench {name} [{label}]: 0 to {interval} s simulated, {} particles, {} run(s), one thread",
+        r.particles,
+        runs.len()
+    );
+    let _ = writeln!(
+        o,
+        "  wall time      median {med:.3} s   (min {mn:.3}, max {mx:.3})"
+    );
     let ms = 1e3 * med / r.steps as f64;
-    let _ = writeln!(o, "  steps          {}   {ms:.2} ms/step   {:.3e} particle-steps/s", r.steps, (r.steps as f64 * r.particles as f64) / med);
+    let _ = writeln!(
+        o,
+        "  steps          {}   {ms:.2} ms/step   {:.3e} particle-steps/s",
+        r.steps,
+        (r.steps as f64 * r.particles as f64) / med
+    );
     let _ = writeln!(
         o,
         "  PPE            {:.1} iterations/step (max {}), worst residual {:.2e} (tolerance {:.0e}), {} unconverged",
@@ -151,7 +176,12 @@ pub fn report(case: BenchCase, label: &str, runs: &[RunStats]) -> String {
     let total: f64 = r.phases.iter().sum();
     let _ = write!(o, "  split (ms/step)");
     for (n, t) in PHASES.iter().zip(r.phases) {
-        let _ = write!(o, "  {n} {:.2} ({:.0}%)", 1e3 * t / r.steps as f64, 100.0 * t / total.max(1e-12));
+        let _ = write!(
+            o,
+            "  {n} {:.2} ({:.0}%)",
+            1e3 * t / r.steps as f64,
+            100.0 * t / total.max(1e-12)
+        );
     }
     let _ = writeln!(o);
     let _ = writeln!(o, "  largest gauge maximum {:.1} Pa", r.peak);

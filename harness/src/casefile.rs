@@ -482,13 +482,25 @@ pub fn dam_break_particles(c: &DamBreakCase) -> (u64, u64) {
 
 /// Particles of a still-water case: (fluid, tank).
 pub fn hydrostatic_particles(c: &HydrostaticCase) -> (u64, u64) {
-    let tank = Tank { inner_width: c.width, side_height: c.depth + c.depth / 2, wall_layers: c.wall_layers, dummy_layers: c.dummy_layers };
+    let tank = Tank {
+        inner_width: c.width,
+        side_height: c.depth + c.depth / 2,
+        wall_layers: c.wall_layers,
+        dummy_layers: c.dummy_layers,
+    };
     let (f, t, _) = needed_particles(&tank, c.width, c.depth, 0, 0);
     (f, t)
 }
 
-fn check_validation_case(path: &Path, text: &str, cfg: &Config, need: u64, table: &str) -> Result<(), HarnessError> {
-    cfg.validate().map_err(|e| core_error(path, text, table, &e, None))?;
+fn check_validation_case(
+    path: &Path,
+    text: &str,
+    cfg: &Config,
+    need: u64,
+    table: &str,
+) -> Result<(), HarnessError> {
+    cfg.validate()
+        .map_err(|e| core_error(path, text, table, &e, None))?;
     let cap = crate::sizes::LARGEST;
     if need > cap as u64 {
         return Err(HarnessError::input(format!(
@@ -500,38 +512,79 @@ fn check_validation_case(path: &Path, text: &str, cfg: &Config, need: u64, table
 }
 
 fn load_dam_break(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
-    let file: DamBreakFile = toml::from_str(&text).map_err(|e| toml_error(path, &text, &e, false))?;
+    let file: DamBreakFile =
+        toml::from_str(&text).map_err(|e| toml_error(path, &text, &e, false))?;
     let settings = settings(path, &text, &file.output)?;
     let c = &file.column;
     if c.width < 2 {
         return Err(key_error(path, &text, "column", "width", "must be >= 2"));
     }
     if c.tank_widths < 2 {
-        return Err(key_error(path, &text, "column", "tank_widths", "must be >= 2"));
+        return Err(key_error(
+            path,
+            &text,
+            "column",
+            "tank_widths",
+            "must be >= 2",
+        ));
     }
     if file.tank.wall_layers == 0 {
-        return Err(key_error(path, &text, "tank", "wall_layers", "must be >= 1"));
+        return Err(key_error(
+            path,
+            &text,
+            "tank",
+            "wall_layers",
+            "must be >= 1",
+        ));
     }
     let a = &file.analysis;
-    for (v, k) in [(a.front_band_l0, "front_band_l0"), (a.front_offset_l0, "front_offset_l0")] {
+    for (v, k) in [
+        (a.front_band_l0, "front_band_l0"),
+        (a.front_offset_l0, "front_offset_l0"),
+    ] {
         if !(v.is_finite() && v >= 0.0) {
-            return Err(key_error(path, &text, "analysis", k, "must be finite and >= 0"));
+            return Err(key_error(
+                path,
+                &text,
+                "analysis",
+                k,
+                "must be finite and >= 0",
+            ));
         }
     }
     if !(a.front_band_l0 > 0.0) {
-        return Err(key_error(path, &text, "analysis", "front_band_l0", "must be > 0"));
+        return Err(key_error(
+            path,
+            &text,
+            "analysis",
+            "front_band_l0",
+            "must be > 0",
+        ));
     }
     if !(a.compare_t_max.is_finite() && a.compare_t_max > 0.0) {
-        return Err(key_error(path, &text, "analysis", "compare_t_max", "must be finite and > 0"));
+        return Err(key_error(
+            path,
+            &text,
+            "analysis",
+            "compare_t_max",
+            "must be finite and > 0",
+        ));
     }
     let case = file.case();
     let (f, t) = dam_break_particles(&case);
     check_validation_case(path, &text, &case.config, f + t, "column")?;
-    Ok(CaseSpec::DamBreak(DamBreakSpec { path: path.to_path_buf(), text, file, case, settings }))
+    Ok(CaseSpec::DamBreak(DamBreakSpec {
+        path: path.to_path_buf(),
+        text,
+        file,
+        case,
+        settings,
+    }))
 }
 
 fn load_hydrostatic(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
-    let file: HydrostaticFile = toml::from_str(&text).map_err(|e| toml_error(path, &text, &e, false))?;
+    let file: HydrostaticFile =
+        toml::from_str(&text).map_err(|e| toml_error(path, &text, &e, false))?;
     let settings = settings(path, &text, &file.output)?;
     if file.water.width == 0 {
         return Err(key_error(path, &text, "water", "width", "must be >= 1"));
@@ -540,19 +593,43 @@ fn load_hydrostatic(path: &Path, text: String) -> Result<CaseSpec, HarnessError>
         return Err(key_error(path, &text, "water", "depth", "must be >= 2"));
     }
     if file.tank.wall_layers == 0 {
-        return Err(key_error(path, &text, "tank", "wall_layers", "must be >= 1"));
+        return Err(key_error(
+            path,
+            &text,
+            "tank",
+            "wall_layers",
+            "must be >= 1",
+        ));
     }
     let a = file.analysis.average_from_s;
     if !(a.is_finite() && a >= 0.0) {
-        return Err(key_error(path, &text, "analysis", "average_from_s", "must be finite and >= 0"));
+        return Err(key_error(
+            path,
+            &text,
+            "analysis",
+            "average_from_s",
+            "must be finite and >= 0",
+        ));
     }
     if a >= settings.end_time {
-        return Err(key_error(path, &text, "analysis", "average_from_s", "must be before output.end_time_s"));
+        return Err(key_error(
+            path,
+            &text,
+            "analysis",
+            "average_from_s",
+            "must be before output.end_time_s",
+        ));
     }
     let case = file.case();
     let (f, t) = hydrostatic_particles(&case);
     check_validation_case(path, &text, &case.config, f + t, "water")?;
-    Ok(CaseSpec::Hydrostatic(HydrostaticSpec { path: path.to_path_buf(), text, file, case, settings }))
+    Ok(CaseSpec::Hydrostatic(HydrostaticSpec {
+        path: path.to_path_buf(),
+        text,
+        file,
+        case,
+        settings,
+    }))
 }
 
 impl Numerics {
@@ -590,7 +667,10 @@ impl Numerics {
             relaxation: self.relaxation,
             compressibility: self.compressibility_per_pa,
             collision: if self.collision {
-                Some(Collision { distance: self.collision_distance_l0, restitution: self.collision_restitution })
+                Some(Collision {
+                    distance: self.collision_distance_l0,
+                    restitution: self.collision_restitution,
+                })
             } else {
                 None
             },
@@ -648,7 +728,11 @@ impl BlockFile {
 
 /// 1-based line of byte `offset` in `text`.
 fn line_of(text: &str, offset: usize) -> usize {
-    text[..offset.min(text.len())].bytes().filter(|b| *b == b'\n').count() + 1
+    text[..offset.min(text.len())]
+        .bytes()
+        .filter(|b| *b == b'\n')
+        .count()
+        + 1
 }
 
 /// The `[table]` header in force at line `line` (1-based), if any.
@@ -722,13 +806,25 @@ fn toml_error(path: &Path, text: &str, e: &toml::de::Error, syntax: bool) -> Har
     };
     let line = line_of(text, span.start);
     if syntax {
-        let col = span.start - text[..span.start.min(text.len())].rfind('\n').map(|i| i + 1).unwrap_or(0) + 1;
-        return HarnessError::input(format!("{}:{line}:{col}: malformed TOML: {msg}", path.display()));
+        let col = span.start
+            - text[..span.start.min(text.len())]
+                .rfind('\n')
+                .map(|i| i + 1)
+                .unwrap_or(0)
+            + 1;
+        return HarnessError::input(format!(
+            "{}:{line}:{col}: malformed TOML: {msg}",
+            path.display()
+        ));
     }
     let table = table_at(text, line);
     let key = key_on_line(text, line);
-    let missing = msg.strip_prefix("missing field `").and_then(|r| r.split('`').next().map(str::to_string));
-    let unknown = msg.strip_prefix("unknown field `").and_then(|r| r.split('`').next().map(str::to_string));
+    let missing = msg
+        .strip_prefix("missing field `")
+        .and_then(|r| r.split('`').next().map(str::to_string));
+    let unknown = msg
+        .strip_prefix("unknown field `")
+        .and_then(|r| r.split('`').next().map(str::to_string));
     let field = match (missing.or(unknown), table, key) {
         // A missing key is reported on its table's header (or line 1 for
         // a missing table); an unknown key on its own line.
@@ -744,14 +840,34 @@ fn toml_error(path: &Path, text: &str, e: &toml::de::Error, syntax: bool) -> Har
 
 /// Reads and parses a case file of either kind.
 pub fn load(path: &Path) -> Result<CaseSpec, HarnessError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| HarnessError::input(format!("{}: cannot read the case file: {e}", path.display())))?;
-    let table: toml::Table = toml::from_str(&text).map_err(|e| toml_error(path, &text, &e, true))?;
-    let kind = match table.get("case").and_then(|c| c.get("kind")) {
-        Some(toml::Value::String(k)) => k.clone(),
-        Some(_) => return Err(key_error(path, &text, "case", "kind", "must be a string (\"block\" or \"plate\")")),
-        None => return Err(key_error(path, &text, "case", "kind", "missing: the case kind (\"block\", \"plate\", \"dambreak\" or \"hydrostatic\")")),
-    };
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        HarnessError::input(format!(
+            "{}: cannot read the case file: {e}",
+            path.display()
+        ))
+    })?;
+    let table: toml::Table =
+        toml::from_str(&text).map_err(|e| toml_error(path, &text, &e, true))?;
+    let kind =
+        match table.get("case").and_then(|c| c.get("kind")) {
+            Some(toml::Value::String(k)) => k.clone(),
+            Some(_) => {
+                return Err(key_error(
+                    path,
+                    &text,
+                    "case",
+                    "kind",
+                    "must be a string (\"block\" or \"plate\")",
+                ))
+            }
+            None => return Err(key_error(
+                path,
+                &text,
+                "case",
+                "kind",
+                "missing: the case kind (\"block\", \"plate\", \"dambreak\" or \"hydrostatic\")",
+            )),
+        };
     match kind.as_str() {
         "plate" => {
             let file: PlateFile = toml::from_str(&text).map_err(|e| toml_error(path, &text, &e, false))?;
@@ -797,17 +913,36 @@ pub fn load(path: &Path) -> Result<CaseSpec, HarnessError> {
 
 fn settings(path: &Path, text: &str, o: &OutputFile) -> Result<RunSettings, HarnessError> {
     if !(o.end_time_s.is_finite() && o.end_time_s > 0.0) {
-        return Err(key_error(path, text, "output", "end_time_s", "must be finite and > 0"));
+        return Err(key_error(
+            path,
+            text,
+            "output",
+            "end_time_s",
+            "must be finite and > 0",
+        ));
     }
     if !(o.output_interval_s.is_finite() && o.output_interval_s > 0.0) {
-        return Err(key_error(path, text, "output", "output_interval_s", "must be finite and > 0"));
+        return Err(key_error(
+            path,
+            text,
+            "output",
+            "output_interval_s",
+            "must be finite and > 0",
+        ));
     }
-    Ok(RunSettings { end_time: o.end_time_s, output_interval: o.output_interval_s })
+    Ok(RunSettings {
+        end_time: o.end_time_s,
+        output_interval: o.output_interval_s,
+    })
 }
 
 /// The TOML key (`table`, `key`) of a core parameter name.
 fn core_key(name: &str, body_table: &str) -> (&'static str, &'static str) {
-    let body: &'static str = if body_table == "plate" { "plate" } else { "block" };
+    let body: &'static str = if body_table == "plate" {
+        "plate"
+    } else {
+        "block"
+    };
     match name {
         "l0" => ("numerics", "l0_m"),
         "re_small" => ("numerics", "re_small_l0"),
@@ -841,7 +976,13 @@ fn core_key(name: &str, body_table: &str) -> (&'static str, &'static str) {
 }
 
 /// Maps an error of the core (validation or builder) to the case file's key.
-pub fn core_error(path: &Path, text: &str, body_table: &str, e: &mps_core::Error, override_note: Option<(&str, &str)>) -> HarnessError {
+pub fn core_error(
+    path: &Path,
+    text: &str,
+    body_table: &str,
+    e: &mps_core::Error,
+    override_note: Option<(&str, &str)>,
+) -> HarnessError {
     match *e {
         mps_core::Error::InvalidParameter { name, reason } => {
             if let Some((core_name, what)) = override_note {
@@ -867,14 +1008,30 @@ pub fn core_error(path: &Path, text: &str, body_table: &str, e: &mps_core::Error
 }
 
 /// Particles a layout needs: (fluid, wall + dummy, body).
-pub fn needed_particles(tank: &Tank, fluid_nx: u32, fluid_ny: u32, body_nx: u16, body_ny: u16) -> (u64, u64, u64) {
+pub fn needed_particles(
+    tank: &Tank,
+    fluid_nx: u32,
+    fluid_ny: u32,
+    body_nx: u16,
+    body_ny: u16,
+) -> (u64, u64, u64) {
     let l = tank.wall_layers as u64 + tank.dummy_layers as u64;
     let w = tank.inner_width as u64;
     let tank_n = l * (w + 2 * l) + 2 * l * tank.side_height as u64;
-    (fluid_nx as u64 * fluid_ny as u64, tank_n, body_nx as u64 * body_ny as u64)
+    (
+        fluid_nx as u64 * fluid_ny as u64,
+        tank_n,
+        body_nx as u64 * body_ny as u64,
+    )
 }
 
-fn capacity_check(path: &Path, body: &str, need: (u64, u64, u64), capacity: usize, alias: &str) -> Result<(), HarnessError> {
+fn capacity_check(
+    path: &Path,
+    body: &str,
+    need: (u64, u64, u64),
+    capacity: usize,
+    alias: &str,
+) -> Result<(), HarnessError> {
     let total = need.0 + need.1 + need.2;
     if total > capacity as u64 {
         return Err(HarnessError::input(format!(
@@ -890,20 +1047,49 @@ fn capacity_check(path: &Path, body: &str, need: (u64, u64, u64), capacity: usiz
 
 /// Checks a plate case before it is built: the core's `Config::validate`,
 /// the capacity, and the harness's own ranges.
-pub fn check_plate_case(path: &Path, text: &str, case: &PlateCase, angle_from_cli: bool) -> Result<(), HarnessError> {
+pub fn check_plate_case(
+    path: &Path,
+    text: &str,
+    case: &PlateCase,
+    angle_from_cli: bool,
+) -> Result<(), HarnessError> {
     let note = angle_from_cli.then_some(("angle_deg", "angle (command line)"));
-    case.config.validate().map_err(|e| core_error(path, text, "plate", &e, note))?;
-    if !(case.angle_deg.is_finite() && (0.0..=crate::cli::MAX_ANGLE_DEG).contains(&case.angle_deg)) {
-        let e = mps_core::Error::InvalidParameter { name: "angle_deg", reason: "must be in [0, 45] degrees" };
+    case.config
+        .validate()
+        .map_err(|e| core_error(path, text, "plate", &e, note))?;
+    if !(case.angle_deg.is_finite() && (0.0..=crate::cli::MAX_ANGLE_DEG).contains(&case.angle_deg))
+    {
+        let e = mps_core::Error::InvalidParameter {
+            name: "angle_deg",
+            reason: "must be in [0, 45] degrees",
+        };
         return Err(core_error(path, text, "plate", &e, note));
     }
     for (k, g) in case.gauges.iter().enumerate() {
         if !g.is_finite() {
-            return Err(key_error(path, text, "plate", "gauges_m", &format!("gauge {k} is not finite")));
+            return Err(key_error(
+                path,
+                text,
+                "plate",
+                "gauges_m",
+                &format!("gauge {k} is not finite"),
+            ));
         }
     }
-    let need = needed_particles(&case.tank, case.fluid_nx, case.fluid_ny, case.plate_nx, case.plate_ny);
-    capacity_check(path, "plate", need, mps_core::PLATE_PARTICLES, "PlateSolver")
+    let need = needed_particles(
+        &case.tank,
+        case.fluid_nx,
+        case.fluid_ny,
+        case.plate_nx,
+        case.plate_ny,
+    );
+    capacity_check(
+        path,
+        "plate",
+        need,
+        mps_core::PLATE_PARTICLES,
+        "PlateSolver",
+    )
 }
 
 fn check_plate(spec: &PlateSpec) -> Result<(), HarnessError> {
@@ -920,21 +1106,48 @@ fn check_plate(spec: &PlateSpec) -> Result<(), HarnessError> {
         }
     }
     if spec.file.sweep.angles_deg.is_empty() {
-        return Err(key_error(&spec.path, &spec.text, "sweep", "angles_deg", "must list at least one angle"));
+        return Err(key_error(
+            &spec.path,
+            &spec.text,
+            "sweep",
+            "angles_deg",
+            "must list at least one angle",
+        ));
     }
     Ok(())
 }
 
 /// Checks a block case before it is built.
-pub fn check_block(spec: &BlockSpec, case: &BlockCase, density_from_cli: bool) -> Result<(), HarnessError> {
+pub fn check_block(
+    spec: &BlockSpec,
+    case: &BlockCase,
+    density_from_cli: bool,
+) -> Result<(), HarnessError> {
     let note = density_from_cli.then_some(("density", "density (command line)"));
-    case.config.validate().map_err(|e| core_error(&spec.path, &spec.text, "block", &e, note))?;
+    case.config
+        .validate()
+        .map_err(|e| core_error(&spec.path, &spec.text, "block", &e, note))?;
     if !(case.density.is_finite() && case.density > 0.0) {
-        let e = mps_core::Error::InvalidParameter { name: "density", reason: "must be > 0 kg/m^3" };
+        let e = mps_core::Error::InvalidParameter {
+            name: "density",
+            reason: "must be > 0 kg/m^3",
+        };
         return Err(core_error(&spec.path, &spec.text, "block", &e, note));
     }
-    let need = needed_particles(&case.tank, case.fluid_nx, case.fluid_ny, case.block_nx, case.block_ny);
-    capacity_check(&spec.path, "block", need, mps_core::BLOCK_PARTICLES, "BlockSolver")
+    let need = needed_particles(
+        &case.tank,
+        case.fluid_nx,
+        case.fluid_ny,
+        case.block_nx,
+        case.block_ny,
+    );
+    capacity_check(
+        &spec.path,
+        "block",
+        need,
+        mps_core::BLOCK_PARTICLES,
+        "BlockSolver",
+    )
 }
 
 /// Loads a file that must be of `kind`.
@@ -943,7 +1156,13 @@ pub fn load_kind(path: &Path, kind: &str) -> Result<CaseSpec, HarnessError> {
     let got = spec.kind();
     if got != kind {
         let text = std::fs::read_to_string(path).unwrap_or_default();
-        return Err(key_error(path, &text, "case", "kind", &format!("is `{got}`, expected `{kind}`")));
+        return Err(key_error(
+            path,
+            &text,
+            "case",
+            "kind",
+            &format!("is `{got}`, expected `{kind}`"),
+        ));
     }
     Ok(spec)
 }

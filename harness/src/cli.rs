@@ -173,12 +173,16 @@ pub fn parse_angle(s: &str) -> Result<f32, String> {
         .or_else(|| t.strip_suffix('°'))
         .unwrap_or(t)
         .trim_end();
-    let v: f32 = num.parse().map_err(|_| format!("`{s}` is not an angle (expected e.g. 2deg, 2 or 2.5deg)"))?;
+    let v: f32 = num
+        .parse()
+        .map_err(|_| format!("`{s}` is not an angle (expected e.g. 2deg, 2 or 2.5deg)"))?;
     if !v.is_finite() {
         return Err(format!("`{s}` is not a finite angle"));
     }
     if !(0.0..=MAX_ANGLE_DEG).contains(&v) {
-        return Err(format!("angle {v} deg is outside 0 to {MAX_ANGLE_DEG} degrees"));
+        return Err(format!(
+            "angle {v} deg is outside 0 to {MAX_ANGLE_DEG} degrees"
+        ));
     }
     Ok(v)
 }
@@ -220,7 +224,9 @@ pub fn parse_density(s: &str) -> Result<DensityArg, String> {
     if t.eq_ignore_ascii_case("all") {
         return Ok(DensityArg::All);
     }
-    let v: f32 = t.parse().map_err(|_| format!("`{s}` is neither a density in kg/m^3 nor `all`"))?;
+    let v: f32 = t
+        .parse()
+        .map_err(|_| format!("`{s}` is neither a density in kg/m^3 nor `all`"))?;
     if !v.is_finite() {
         return Err(format!("density `{s}` is not finite"));
     }
@@ -234,7 +240,9 @@ pub fn parse_density(s: &str) -> Result<DensityArg, String> {
 pub fn parse_seconds(s: &str) -> Result<f64, String> {
     let t = s.trim();
     let num = t.strip_suffix('s').unwrap_or(t).trim_end();
-    let v: f64 = num.parse().map_err(|_| format!("`{s}` is not a time in seconds"))?;
+    let v: f64 = num
+        .parse()
+        .map_err(|_| format!("`{s}` is not a time in seconds"))?;
     if !v.is_finite() || !(v > 0.0) {
         return Err(format!("{s} s must be a finite time > 0"));
     }

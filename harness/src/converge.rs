@@ -35,15 +35,36 @@ pub struct Variant {
 
 /// The five runs: three resolutions, two more Courant numbers.
 pub const VARIANTS: [Variant; 5] = [
-    Variant { label: "l0", factor: 1.0, courant_div: 1.0 },
-    Variant { label: "l0/sqrt(2)", factor: std::f64::consts::SQRT_2, courant_div: 1.0 },
-    Variant { label: "l0/2", factor: 2.0, courant_div: 1.0 },
-    Variant { label: "C/2", factor: 1.0, courant_div: 2.0 },
-    Variant { label: "C/4", factor: 1.0, courant_div: 4.0 },
+    Variant {
+        label: "l0",
+        factor: 1.0,
+        courant_div: 1.0,
+    },
+    Variant {
+        label: "l0/sqrt(2)",
+        factor: std::f64::consts::SQRT_2,
+        courant_div: 1.0,
+    },
+    Variant {
+        label: "l0/2",
+        factor: 2.0,
+        courant_div: 1.0,
+    },
+    Variant {
+        label: "C/2",
+        factor: 1.0,
+        courant_div: 2.0,
+    },
+    Variant {
+        label: "C/4",
+        factor: 1.0,
+        courant_div: 4.0,
+    },
 ];
 
 /// The two series, as indices into [`VARIANTS`], successive pairs compared.
-pub const SERIES: [(&str, [usize; 3]); 2] = [("resolution", [0, 1, 2]), ("Courant number", [0, 3, 4])];
+pub const SERIES: [(&str, [usize; 3]); 2] =
+    [("resolution", [0, 1, 2]), ("Courant number", [0, 3, 4])];
 
 fn count(n: u32, f: f64) -> u32 {
     ((n as f64 * f).round() as u32).max(1)
@@ -169,15 +190,31 @@ impl Study {
         match self {
             Study::Plate(c) => {
                 let s = scale_plate(c, v);
-                format!("fluid {}x{}, plate {}x{}, tank {} wide", s.fluid_nx, s.fluid_ny, s.plate_nx, s.plate_ny, s.tank.inner_width)
+                format!(
+                    "fluid {}x{}, plate {}x{}, tank {} wide",
+                    s.fluid_nx, s.fluid_ny, s.plate_nx, s.plate_ny, s.tank.inner_width
+                )
             }
             Study::Block(c, _) => {
                 let s = scale_block(c, v);
-                format!("fluid {}x{}, block {}x{}, tank {}x{}", s.fluid_nx, s.fluid_ny, s.block_nx, s.block_ny, s.tank.inner_width, s.tank.side_height)
+                format!(
+                    "fluid {}x{}, block {}x{}, tank {}x{}",
+                    s.fluid_nx,
+                    s.fluid_ny,
+                    s.block_nx,
+                    s.block_ny,
+                    s.tank.inner_width,
+                    s.tank.side_height
+                )
             }
             Study::DamBreak(c, ..) => {
                 let s = scale_dam_break(c, v);
-                format!("column {}x{}, tank {} long", s.width, 2 * s.width, s.width * s.tank_widths)
+                format!(
+                    "column {}x{}, tank {} long",
+                    s.width,
+                    2 * s.width,
+                    s.width * s.tank_widths
+                )
             }
         }
     }
@@ -191,9 +228,9 @@ impl Study {
     /// Checks every variant (configuration and capacity) before anything runs.
     pub fn check(&self) -> Result<(), HarnessError> {
         for v in &VARIANTS {
-            self.config(v)
-                .validate()
-                .map_err(|e| HarnessError::input(format!("converge {}: invalid scaled case: {e}", v.label)))?;
+            self.config(v).validate().map_err(|e| {
+                HarnessError::input(format!("converge {}: invalid scaled case: {e}", v.label))
+            })?;
             let need = self.need(v);
             if sizes::fitting(need).is_none() {
                 return Err(HarnessError::input(format!(
@@ -243,11 +280,18 @@ impl Study {
                         let r = run_dam_break(scale_dam_break(&c, &v), rule, end, &n2, slot, None)?;
                         let nd = r.nondimensional();
                         let z2 = validation::interpolate(&nd, 2.0).unwrap_or(f64::NAN);
-                        let rms = validation::front_deviation(&nd, &data, t_max).map(|d| d.rms_relative_percent).unwrap_or(f64::NAN);
+                        let rms = validation::front_deviation(&nd, &data, t_max)
+                            .map(|d| d.rms_relative_percent)
+                            .unwrap_or(f64::NAN);
                         Ok(base(&r.stats, z2, rms))
                     }),
                 };
-                Task { name, end_time: end, cost, run }
+                Task {
+                    name,
+                    end_time: end,
+                    cost,
+                    run,
+                }
             })
             .collect()
     }
@@ -316,7 +360,12 @@ pub fn table(title: &str, study: &Study, rows: &[Row], end: f64) -> (String, Str
             r.extra
         );
     }
-    let _ = writeln!(t, "  ({}; extra = {})", study.quantity(), study.extra_name());
+    let _ = writeln!(
+        t,
+        "  ({}; extra = {})",
+        study.quantity(),
+        study.extra_name()
+    );
     let mut changes = Vec::new();
     let _ = writeln!(md);
     for (name, idx) in SERIES {
@@ -325,8 +374,16 @@ pub fn table(title: &str, study: &Study, rows: &[Row], end: f64) -> (String, Str
         for w in idx.windows(2) {
             let (a, b) = (&rows[w[0]], &rows[w[1]]);
             let c = change_percent(a.value, b.value);
-            let _ = write!(line, "  {} -> {}: {:.4} -> {:.4} ({:+.1} %)", a.variant.label, b.variant.label, a.value, b.value, c);
-            let _ = write!(mdl, " {} -> {}: {:.4} -> {:.4} ({:+.1} %);", a.variant.label, b.variant.label, a.value, b.value, c);
+            let _ = write!(
+                line,
+                "  {} -> {}: {:.4} -> {:.4} ({:+.1} %)",
+                a.variant.label, b.variant.label, a.value, b.value, c
+            );
+            let _ = write!(
+                mdl,
+                " {} -> {}: {:.4} -> {:.4} ({:+.1} %);",
+                a.variant.label, b.variant.label, a.value, b.value, c
+            );
             changes.push(json!({"series": name, "from": a.variant.label, "to": b.variant.label, "from_value": a.value, "to_value": b.value, "change_percent": c}));
         }
         let _ = writeln!(t, "{line}");
@@ -349,12 +406,22 @@ pub fn table(title: &str, study: &Study, rows: &[Row], end: f64) -> (String, Str
 
 /// CSV of the table.
 pub fn csv(rows: &[Row]) -> String {
-    let mut o = String::from("run,l0_m,courant,dt_max_s,particles,solver,steps,wall_s,value,extra\n");
+    let mut o =
+        String::from("run,l0_m,courant,dt_max_s,particles,solver,steps,wall_s,value,extra\n");
     for r in rows {
         let _ = writeln!(
             o,
             "{},{},{},{},{},{},{},{},{},{}",
-            r.variant.label, r.l0, r.courant, r.dt_max, r.particles, r.capacity, r.steps, r.wall, r.value, r.extra
+            r.variant.label,
+            r.l0,
+            r.courant,
+            r.dt_max,
+            r.particles,
+            r.capacity,
+            r.steps,
+            r.wall,
+            r.value,
+            r.extra
         );
     }
     o
@@ -368,7 +435,10 @@ mod tests {
     fn scaling_keeps_metres_and_rounds_counts() {
         let c = PlateCase::paper(2.0);
         let s = scale_plate(&c, &VARIANTS[2]);
-        assert_eq!((s.fluid_nx, s.fluid_ny, s.plate_nx, s.plate_ny), (200, 200, 120, 10));
+        assert_eq!(
+            (s.fluid_nx, s.fluid_ny, s.plate_nx, s.plate_ny),
+            (200, 200, 120, 10)
+        );
         assert_eq!(s.gauges, c.gauges);
         assert_eq!(s.gap, c.gap);
         assert!((s.config.l0 - 0.0005).abs() < 1e-9);

@@ -24,11 +24,17 @@ pub enum ErrorKind {
 impl HarnessError {
     /// A bad-input error.
     pub fn input(message: impl Into<String>) -> Self {
-        HarnessError { kind: ErrorKind::Input, message: one_line(message.into()) }
+        HarnessError {
+            kind: ErrorKind::Input,
+            message: one_line(message.into()),
+        }
     }
     /// A run-time error.
     pub fn runtime(message: impl Into<String>) -> Self {
-        HarnessError { kind: ErrorKind::Runtime, message: one_line(message.into()) }
+        HarnessError {
+            kind: ErrorKind::Runtime,
+            message: one_line(message.into()),
+        }
     }
     /// The process exit code.
     pub fn exit_code(&self) -> i32 {

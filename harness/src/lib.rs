@@ -52,7 +52,10 @@ where
                     2
                 }
                 _ => {
-                    eprintln!("harness: error: {} (see `harness --help`)", clap_one_line(&e));
+                    eprintln!(
+                        "harness: error: {} (see `harness --help`)",
+                        clap_one_line(&e)
+                    );
                     2
                 }
             };
@@ -77,7 +80,10 @@ fn clap_one_line(e: &clap::Error) -> String {
         .filter(|l| !l.is_empty())
         .collect();
     let joined = parts.join("; ");
-    let joined = joined.strip_prefix("error: ").unwrap_or(&joined).to_string();
+    let joined = joined
+        .strip_prefix("error: ")
+        .unwrap_or(&joined)
+        .to_string();
     if joined.is_empty() {
         "invalid command line".to_string()
     } else {

@@ -9,7 +9,10 @@ use std::path::{Path, PathBuf};
 
 /// The temporary name of `path`: `.NAME.tmp` beside it.
 pub fn temp_name(path: &Path) -> PathBuf {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
     path.with_file_name(format!(".{name}.tmp"))
 }
 
@@ -31,17 +34,26 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
 
 /// [`write_atomic`] with the error as a run-time [`HarnessError`].
 pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), HarnessError> {
-    write_atomic(path, bytes).map_err(|e| HarnessError::runtime(format!("{}: cannot write: {e}", path.display())))
+    write_atomic(path, bytes)
+        .map_err(|e| HarnessError::runtime(format!("{}: cannot write: {e}", path.display())))
 }
 
 /// Creates `dir` (and its parents) and checks that a file can be written
 /// in it (a probe file is written and removed). Errors are bad input.
 pub fn prepare_dir(dir: &Path, what: &str) -> Result<(), HarnessError> {
-    fs::create_dir_all(dir)
-        .map_err(|e| HarnessError::input(format!("{what} {}: cannot create the directory: {e}", dir.display())))?;
+    fs::create_dir_all(dir).map_err(|e| {
+        HarnessError::input(format!(
+            "{what} {}: cannot create the directory: {e}",
+            dir.display()
+        ))
+    })?;
     let probe = dir.join(".harness-write-probe.tmp");
-    fs::write(&probe, b"probe")
-        .map_err(|e| HarnessError::input(format!("{what} {}: cannot write into the directory: {e}", dir.display())))?;
+    fs::write(&probe, b"probe").map_err(|e| {
+        HarnessError::input(format!(
+            "{what} {}: cannot write into the directory: {e}",
+            dir.display()
+        ))
+    })?;
     let _ = fs::remove_file(&probe);
     Ok(())
 }

@@ -35,14 +35,26 @@ fn span(lo: f64, hi: f64) -> (f64, f64) {
 }
 
 /// Pressure history of each gauge: `series` of (label, values at `times`).
-pub fn pressure_history(title: &str, times: &[f64], series: &[(String, Vec<f64>)]) -> Result<String, HarnessError> {
+pub fn pressure_history(
+    title: &str,
+    times: &[f64],
+    series: &[(String, Vec<f64>)],
+) -> Result<String, HarnessError> {
     let mut buf = String::new();
     {
         let root = SVGBackend::with_string(&mut buf, SIZE).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
         let t1 = times.last().copied().unwrap_or(1.0).max(1e-9);
-        let pmax = series.iter().flat_map(|(_, v)| v.iter().copied()).filter(|v| v.is_finite()).fold(0.0f64, f64::max);
-        let pmin = series.iter().flat_map(|(_, v)| v.iter().copied()).filter(|v| v.is_finite()).fold(0.0f64, f64::min);
+        let pmax = series
+            .iter()
+            .flat_map(|(_, v)| v.iter().copied())
+            .filter(|v| v.is_finite())
+            .fold(0.0f64, f64::max);
+        let pmin = series
+            .iter()
+            .flat_map(|(_, v)| v.iter().copied())
+            .filter(|v| v.is_finite())
+            .fold(0.0f64, f64::min);
         let (y0, y1) = span(pmin, if pmax > pmin { pmax } else { pmin + 1.0 });
         let mut chart = ChartBuilder::on(&root)
             .caption(title, ("sans-serif", 22))
@@ -51,14 +63,24 @@ pub fn pressure_history(title: &str, times: &[f64], series: &[(String, Vec<f64>)
             .y_label_area_size(72)
             .build_cartesian_2d(0.0..t1, y0..y1)
             .map_err(err)?;
-        chart.configure_mesh().x_desc("time (s)").y_desc("pressure (Pa)").draw().map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("time (s)")
+            .y_desc("pressure (Pa)")
+            .draw()
+            .map_err(err)?;
         for (k, (label, v)) in series.iter().enumerate() {
             let c = colour(k);
             chart
-                .draw_series(LineSeries::new(times.iter().copied().zip(v.iter().copied()), c.stroke_width(1)))
+                .draw_series(LineSeries::new(
+                    times.iter().copied().zip(v.iter().copied()),
+                    c.stroke_width(1),
+                ))
                 .map_err(err)?
                 .label(label.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                });
         }
         chart
             .configure_series_labels()
@@ -84,13 +106,30 @@ pub fn cp_vs_angle(
         let root = SVGBackend::with_string(&mut buf, SIZE).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
         let amax = overall.iter().map(|p| p.0).fold(1.0f64, f64::max).max(10.0);
-        let all = overall.iter().chain(per_gauge.iter().flat_map(|(_, v)| v.iter())).map(|p| p.1);
-        let lo = all.clone().filter(|v| v.is_finite() && *v > 0.0).fold(f64::INFINITY, f64::min).min(10.0);
-        let hi = all.filter(|v| v.is_finite()).fold(0.0f64, f64::max).max(wagner(1.0).min(1e5));
-        let y0 = if lo.is_finite() { 10f64.powf(lo.log10().floor()) } else { 1.0 };
+        let all = overall
+            .iter()
+            .chain(per_gauge.iter().flat_map(|(_, v)| v.iter()))
+            .map(|p| p.1);
+        let lo = all
+            .clone()
+            .filter(|v| v.is_finite() && *v > 0.0)
+            .fold(f64::INFINITY, f64::min)
+            .min(10.0);
+        let hi = all
+            .filter(|v| v.is_finite())
+            .fold(0.0f64, f64::max)
+            .max(wagner(1.0).min(1e5));
+        let y0 = if lo.is_finite() {
+            10f64.powf(lo.log10().floor())
+        } else {
+            1.0
+        };
         let y1 = 10f64.powf(hi.log10().ceil());
         let mut chart = ChartBuilder::on(&root)
-            .caption("Cp against incident angle: MPS and Wagner (1932)", ("sans-serif", 22))
+            .caption(
+                "Cp against incident angle: MPS and Wagner (1932)",
+                ("sans-serif", 22),
+            )
             .margin(16)
             .x_label_area_size(44)
             .y_label_area_size(72)
@@ -117,10 +156,16 @@ pub fn cp_vs_angle(
             .draw_series(LineSeries::new(curve, black.stroke_width(2)))
             .map_err(err)?
             .label("Wagner (1932): 1 + pi^2/(4 tan^2 alpha)")
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], black.stroke_width(2)));
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], black.stroke_width(2))
+            });
         for (k, (label, pts)) in per_gauge.iter().enumerate() {
             let c = colour(k + 1);
-            let pts: Vec<(f64, f64)> = pts.iter().copied().filter(|p| p.1 > 0.0 && p.1.is_finite()).collect();
+            let pts: Vec<(f64, f64)> = pts
+                .iter()
+                .copied()
+                .filter(|p| p.1 > 0.0 && p.1.is_finite())
+                .collect();
             chart
                 .draw_series(pts.iter().map(|&p| Circle::new(p, 3, c.filled())))
                 .map_err(err)?
@@ -128,8 +173,14 @@ pub fn cp_vs_angle(
                 .legend(move |(x, y)| Circle::new((x + 10, y), 3, c.filled()));
         }
         let c = colour(0);
-        let pts: Vec<(f64, f64)> = overall.iter().copied().filter(|p| p.1 > 0.0 && p.1.is_finite()).collect();
-        chart.draw_series(LineSeries::new(pts.clone(), c.stroke_width(2))).map_err(err)?;
+        let pts: Vec<(f64, f64)> = overall
+            .iter()
+            .copied()
+            .filter(|p| p.1 > 0.0 && p.1.is_finite())
+            .collect();
+        chart
+            .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))
+            .map_err(err)?;
         chart
             .draw_series(pts.iter().map(|&p| Circle::new(p, 5, c.filled())))
             .map_err(err)?
@@ -149,28 +200,52 @@ pub fn cp_vs_angle(
 
 /// Impact peak pressure against block density with the least-squares line
 /// `a + b rho`.
-pub fn peak_vs_density(points: &[(f64, f64)], fit: Option<(f64, f64)>) -> Result<String, HarnessError> {
+pub fn peak_vs_density(
+    points: &[(f64, f64)],
+    fit: Option<(f64, f64)>,
+) -> Result<String, HarnessError> {
     let mut buf = String::new();
     {
         let root = SVGBackend::with_string(&mut buf, SIZE).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
         let xmax = points.iter().map(|p| p.0).fold(0.0f64, f64::max) * 1.1 + 1.0;
-        let ymax = points.iter().map(|p| p.1).filter(|v| v.is_finite()).fold(0.0f64, f64::max) * 1.15 + 1.0;
+        let ymax = points
+            .iter()
+            .map(|p| p.1)
+            .filter(|v| v.is_finite())
+            .fold(0.0f64, f64::max)
+            * 1.15
+            + 1.0;
         let mut chart = ChartBuilder::on(&root)
-            .caption("Impact pressure at the block's bottom centre against density", ("sans-serif", 22))
+            .caption(
+                "Impact pressure at the block's bottom centre against density",
+                ("sans-serif", 22),
+            )
             .margin(16)
             .x_label_area_size(44)
             .y_label_area_size(72)
             .build_cartesian_2d(0.0..xmax, 0.0..ymax)
             .map_err(err)?;
-        chart.configure_mesh().x_desc("block density (kg/m^3)").y_desc("impact peak pressure (Pa)").draw().map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("block density (kg/m^3)")
+            .y_desc("impact peak pressure (Pa)")
+            .draw()
+            .map_err(err)?;
         if let Some((a, b)) = fit {
             let c = colour(1);
             chart
-                .draw_series(LineSeries::new(vec![(0.0, a), (xmax, a + b * xmax)], c.stroke_width(2)))
+                .draw_series(LineSeries::new(
+                    vec![(0.0, a), (xmax, a + b * xmax)],
+                    c.stroke_width(2),
+                ))
                 .map_err(err)?
-                .label(format!("least squares: {a:.0} Pa + {b:.3} Pa/(kg/m^3) x rho"))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+                .label(format!(
+                    "least squares: {a:.0} Pa + {b:.3} Pa/(kg/m^3) x rho"
+                ))
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                });
         }
         let c = colour(0);
         chart
@@ -214,10 +289,21 @@ pub fn xy_plot(
     {
         let root = SVGBackend::with_string(&mut buf, SIZE).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
-        let pts = || series.iter().flat_map(|(_, _, v)| v.iter().copied()).filter(|p| p.0.is_finite() && p.1.is_finite());
+        let pts = || {
+            series
+                .iter()
+                .flat_map(|(_, _, v)| v.iter().copied())
+                .filter(|p| p.0.is_finite() && p.1.is_finite())
+        };
         let z = if from_zero { 0.0 } else { f64::INFINITY };
-        let (x0, x1) = span(pts().map(|p| p.0).fold(z, f64::min), pts().map(|p| p.0).fold(-z, f64::max));
-        let (y0, y1) = span(pts().map(|p| p.1).fold(z, f64::min), pts().map(|p| p.1).fold(-z, f64::max));
+        let (x0, x1) = span(
+            pts().map(|p| p.0).fold(z, f64::min),
+            pts().map(|p| p.0).fold(-z, f64::max),
+        );
+        let (y0, y1) = span(
+            pts().map(|p| p.1).fold(z, f64::min),
+            pts().map(|p| p.1).fold(-z, f64::max),
+        );
         let mut chart = ChartBuilder::on(&root)
             .caption(title, ("sans-serif", 20))
             .margin(16)
@@ -225,17 +311,28 @@ pub fn xy_plot(
             .y_label_area_size(72)
             .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(err)?;
-        chart.configure_mesh().x_desc(x_desc).y_desc(y_desc).draw().map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc(x_desc)
+            .y_desc(y_desc)
+            .draw()
+            .map_err(err)?;
         for (k, (label, style, v)) in series.iter().enumerate() {
             let c = colour(k);
-            let v: Vec<(f64, f64)> = v.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
+            let v: Vec<(f64, f64)> = v
+                .iter()
+                .copied()
+                .filter(|p| p.0.is_finite() && p.1.is_finite())
+                .collect();
             match style {
                 Style::Line => {
                     chart
                         .draw_series(LineSeries::new(v, c.stroke_width(2)))
                         .map_err(err)?
                         .label(label.clone())
-                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+                        .legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                        });
                 }
                 Style::Points => {
                     chart

@@ -51,7 +51,11 @@ pub struct Slot {
 impl Slot {
     /// A case not started yet.
     pub fn new(name: &str, end_time: f64) -> Arc<Slot> {
-        Arc::new(Slot { name: name.to_string(), end_time, state: Mutex::new(State::default()) })
+        Arc::new(Slot {
+            name: name.to_string(),
+            end_time,
+            state: Mutex::new(State::default()),
+        })
     }
     /// The worker starts.
     pub fn start(&self) {
@@ -138,14 +142,31 @@ fn terminal_line(slots: &[Arc<Slot>], t0: Instant, now: Instant) -> String {
     }
     let done = states.iter().filter(|s| s.finished.is_some()).count();
     let total_sim: f64 = slots.iter().map(|s| s.end_time).sum();
-    let done_sim: f64 = slots.iter().zip(&states).map(|(s, st)| st.time.min(s.end_time)).sum();
+    let done_sim: f64 = slots
+        .iter()
+        .zip(&states)
+        .map(|(s, st)| st.time.min(s.end_time))
+        .sum();
     let el = now.duration_since(t0).as_secs_f64();
-    let eta = if done_sim > 0.0 { el * (total_sim - done_sim) / done_sim } else { f64::NAN };
-    let rates: f64 = states.iter().filter(|s| s.finished.is_none()).map(|s| rate(s, now)).sum();
+    let eta = if done_sim > 0.0 {
+        el * (total_sim - done_sim) / done_sim
+    } else {
+        f64::NAN
+    };
+    let rates: f64 = states
+        .iter()
+        .filter(|s| s.finished.is_none())
+        .map(|s| rate(s, now))
+        .sum();
     let mut line = format!("{done}/{} done", slots.len());
     for (s, st) in slots.iter().zip(&states) {
         if st.started.is_some() && st.finished.is_none() {
-            line.push_str(&format!(" | {} t = {:.3} s {:.0}%", s.name, st.time, 100.0 * frac(st, s.end_time)));
+            line.push_str(&format!(
+                " | {} t = {:.3} s {:.0}%",
+                s.name,
+                st.time,
+                100.0 * frac(st, s.end_time)
+            ));
         }
     }
     line.push_str(&format!(" | {rates:.1} steps/s | ETA {}", hms(eta)));
@@ -181,7 +202,9 @@ pub fn watch(slots: &[Arc<Slot>], mode: Mode, finished: impl Fn() -> bool) {
                     let decile = (10.0 * frac(&st, s.end_time)).floor() as u32;
                     if st.finished.is_some() {
                         if !done_printed[k] {
-                            let el = st.started.map(|t| st.finished.unwrap_or(now).duration_since(t).as_secs_f64());
+                            let el = st.started.map(|t| {
+                                st.finished.unwrap_or(now).duration_since(t).as_secs_f64()
+                            });
                             let _ = writeln!(
                                 err,
                                 "{}: finished, t = {:.4} s, {} steps in {}",

@@ -119,11 +119,21 @@ pub fn csv_field(s: &str) -> String {
 }
 
 fn read_csv(path: &Path, header: &[&str]) -> Result<Vec<(usize, Vec<String>)>, HarnessError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| HarnessError::input(format!("{}: cannot read the reference table: {e}", path.display())))?;
-    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
-    let (_, first) = lines.next().ok_or_else(|| HarnessError::input(format!("{}: empty file", path.display())))?;
-    let got = split_csv(first).map_err(|e| HarnessError::input(format!("{}:1: {e}", path.display())))?;
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        HarnessError::input(format!(
+            "{}: cannot read the reference table: {e}",
+            path.display()
+        ))
+    })?;
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty());
+    let (_, first) = lines
+        .next()
+        .ok_or_else(|| HarnessError::input(format!("{}: empty file", path.display())))?;
+    let got =
+        split_csv(first).map_err(|e| HarnessError::input(format!("{}:1: {e}", path.display())))?;
     if got != header {
         return Err(HarnessError::input(format!(
             "{}:1: header: expected `{}`, found `{}`",
@@ -134,7 +144,8 @@ fn read_csv(path: &Path, header: &[&str]) -> Result<Vec<(usize, Vec<String>)>, H
     }
     let mut rows = Vec::new();
     for (k, l) in lines {
-        let f = split_csv(l).map_err(|e| HarnessError::input(format!("{}:{}: {e}", path.display(), k + 1)))?;
+        let f = split_csv(l)
+            .map_err(|e| HarnessError::input(format!("{}:{}: {e}", path.display(), k + 1)))?;
         if f.len() != header.len() {
             return Err(HarnessError::input(format!(
                 "{}:{}: expected {} fields, found {}",
@@ -157,7 +168,12 @@ fn num(path: &Path, line: usize, col: &str, s: &str) -> Result<f64, HarnessError
     t.parse::<f64>()
         .ok()
         .filter(|v| !v.is_nan())
-        .ok_or_else(|| HarnessError::input(format!("{}:{line}: {col}: `{s}` is not a number", path.display())))
+        .ok_or_else(|| {
+            HarnessError::input(format!(
+                "{}:{line}: {col}: `{s}` is not a number",
+                path.display()
+            ))
+        })
 }
 
 impl Reference {
@@ -169,10 +185,16 @@ impl Reference {
         let mut plot_only = Vec::new();
         for (line, f) in read_csv(&cp_path, &["angle_deg", "cp", "source", "note"])? {
             if f[2].trim().is_empty() {
-                return Err(HarnessError::input(format!("{}:{line}: source: every row needs a source", cp_path.display())));
+                return Err(HarnessError::input(format!(
+                    "{}:{line}: source: every row needs a source",
+                    cp_path.display()
+                )));
             }
             if f[0].trim().is_empty() && f[1].trim().is_empty() {
-                plot_only.push(PlotOnly { source: f[2].clone(), note: f[3].clone() });
+                plot_only.push(PlotOnly {
+                    source: f[2].clone(),
+                    note: f[3].clone(),
+                });
                 continue;
             }
             cp.push(CpRow {
@@ -183,7 +205,10 @@ impl Reference {
             });
         }
         let mut table2 = Vec::new();
-        for (line, f) in read_csv(&table2_path, &["angle_deg", "u_m_s", "v_m_s", "source", "note"])? {
+        for (line, f) in read_csv(
+            &table2_path,
+            &["angle_deg", "u_m_s", "v_m_s", "source", "note"],
+        )? {
             if f[3].trim().is_empty() {
                 return Err(HarnessError::input(format!(
                     "{}:{line}: source: every row needs a source",
@@ -197,13 +222,23 @@ impl Reference {
                 source: f[3].clone(),
             });
         }
-        Ok(Reference { cp_path, table2_path, cp, plot_only, table2 })
+        Ok(Reference {
+            cp_path,
+            table2_path,
+            cp,
+            plot_only,
+            table2,
+        })
     }
 
     /// The Cp row at `angle_deg` (within 1e-4 degrees), else Wagner's formula
     /// evaluated there (marked as not from the file).
     pub fn cp_at(&self, angle_deg: f64) -> CpRow {
-        match self.cp.iter().find(|r| (r.angle_deg - angle_deg).abs() < 1e-4) {
+        match self
+            .cp
+            .iter()
+            .find(|r| (r.angle_deg - angle_deg).abs() < 1e-4)
+        {
             Some(r) => r.clone(),
             None => CpRow {
                 angle_deg,
@@ -216,6 +251,8 @@ impl Reference {
 
     /// The Table 2 row at `angle_deg`, if the paper gives one.
     pub fn table2_at(&self, angle_deg: f64) -> Option<&Table2Row> {
-        self.table2.iter().find(|r| (r.angle_deg - angle_deg).abs() < 1e-4)
+        self.table2
+            .iter()
+            .find(|r| (r.angle_deg - angle_deg).abs() < 1e-4)
     }
 }

@@ -162,7 +162,13 @@ pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference) -> (String, Va
         o.name, p.case.angle_deg, p.case.velocity, q
     );
     let _ = writeln!(t, "{}", run_line(o));
-    let _ = writeln!(t, "  reference Cp: {} ({}), {}", ref_cp_text(rc.cp), rc.source, rc.note);
+    let _ = writeln!(
+        t,
+        "  reference Cp: {} ({}), {}",
+        ref_cp_text(rc.cp),
+        rc.source,
+        rc.note
+    );
     let _ = writeln!(
         t,
         "  {:<6} {:>12} {:>12} {:>11} {:>9} {:>10} {:>19}",
@@ -220,13 +226,25 @@ pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference) -> (String, Va
             let mut rj = Value::Null;
             match t2 {
                 Some(row) => {
-                    let _ = writeln!(t, "  {:<11} {:>10.4} {:>10.4}   {}, {} deg", "reference", row.u, row.v, row.source, row.angle_deg);
+                    let _ = writeln!(
+                        t,
+                        "  {:<11} {:>10.4} {:>10.4}   {}, {} deg",
+                        "reference", row.u, row.v, row.source, row.angle_deg
+                    );
                     let (du, dv) = (pk.u as f64 - row.u, pk.v as f64 - row.v);
-                    let _ = writeln!(t, "  {:<11} {:>+10.4} {:>+10.4}   (MPS - reference, m/s)", "deviation", du, dv);
+                    let _ = writeln!(
+                        t,
+                        "  {:<11} {:>+10.4} {:>+10.4}   (MPS - reference, m/s)",
+                        "deviation", du, dv
+                    );
                     rj = json!({"u_m_s": row.u, "v_m_s": row.v, "source": row.source, "deviation_u_m_s": du, "deviation_v_m_s": dv});
                 }
                 None => {
-                    let _ = writeln!(t, "  {:<11} {:>10} {:>10}   (Table 2 gives only 0, 2 and 8 deg)", "reference", "-", "-");
+                    let _ = writeln!(
+                        t,
+                        "  {:<11} {:>10} {:>10}   (Table 2 gives only 0, 2 and 8 deg)",
+                        "reference", "-", "-"
+                    );
                 }
             }
             peak_json = json!({
@@ -282,7 +300,11 @@ pub fn block_report(o: &Outcome, b: &BlockOutcome) -> (String, Value) {
         b.window_end.describe()
     );
     if let Some(g) = o.gauges.first() {
-        let _ = writeln!(t, "  maximum of gauge 0 over the whole run: {:.1} Pa at t = {:.4} s", g.max, g.t_max);
+        let _ = writeln!(
+            t,
+            "  maximum of gauge 0 over the whole run: {:.1} Pa at t = {:.4} s",
+            g.max, g.t_max
+        );
     }
     let _ = writeln!(
         t,
@@ -335,12 +357,24 @@ pub fn linear_fit(xs: &[f64], ys: &[f64]) -> Option<(f64, f64, f64)> {
     if !(sxx > 0.0) {
         return None;
     }
-    let sxy: f64 = xs[..n].iter().zip(&ys[..n]).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxy: f64 = xs[..n]
+        .iter()
+        .zip(&ys[..n])
+        .map(|(x, y)| (x - mx) * (y - my))
+        .sum();
     let b = sxy / sxx;
     let a = my - b * mx;
     let ss_tot: f64 = ys[..n].iter().map(|y| (y - my).powi(2)).sum();
-    let ss_res: f64 = xs[..n].iter().zip(&ys[..n]).map(|(x, y)| (y - a - b * x).powi(2)).sum();
-    let r2 = if ss_tot > 0.0 { 1.0 - ss_res / ss_tot } else { 1.0 };
+    let ss_res: f64 = xs[..n]
+        .iter()
+        .zip(&ys[..n])
+        .map(|(x, y)| (y - a - b * x).powi(2))
+        .sum();
+    let r2 = if ss_tot > 0.0 {
+        1.0 - ss_res / ss_tot
+    } else {
+        1.0
+    };
     Some((a, b, r2))
 }
 
@@ -364,7 +398,13 @@ pub fn block_all_report(runs: &[(&Outcome, &BlockOutcome)]) -> (String, Value) {
     let _ = writeln!(
         t,
         "  {:>16} {:>17} {:>11} {:>12} {:>13} {:>10} {:>24}",
-        "density (kg/m^3)", "impact peak (Pa)", "t_peak (s)", "final state", "bottom y (m)", "top y (m)", "paper (section 4.1)"
+        "density (kg/m^3)",
+        "impact peak (Pa)",
+        "t_peak (s)",
+        "final state",
+        "bottom y (m)",
+        "top y (m)",
+        "paper (section 4.1)"
     );
     let mut rows = Vec::new();
     for (o, b) in runs {
@@ -405,7 +445,10 @@ pub fn block_all_report(runs: &[(&Outcome, &BlockOutcome)]) -> (String, Value) {
             json!({"intercept_pa": a, "slope_pa_per_kg_m3": b, "r_squared": r2, "points": xs.len()})
         }
         None => {
-            let _ = writeln!(t, "  least-squares fit: needs at least two different densities");
+            let _ = writeln!(
+                t,
+                "  least-squares fit: needs at least two different densities"
+            );
             Value::Null
         }
     };
@@ -463,8 +506,11 @@ pub fn trend(points: &[(f64, f64)]) -> Trend {
         Some(f) => pts.iter().copied().filter(|p| p.0 >= f - 1e-4).collect(),
         None => Vec::new(),
     };
-    let rises: Vec<(f64, f64, f64, f64)> =
-        tail.windows(2).filter(|w| !(w[1].1 < w[0].1)).map(|w| (w[0].0, w[1].0, w[0].1, w[1].1)).collect();
+    let rises: Vec<(f64, f64, f64, f64)> = tail
+        .windows(2)
+        .filter(|w| !(w[1].1 < w[0].1))
+        .map(|w| (w[0].0, w[1].0, w[0].1, w[1].1))
+        .collect();
     let xs: Vec<f64> = tail.iter().map(|p| p.0).collect();
     let ys: Vec<f64> = tail.iter().map(|p| p.1).collect();
     Trend {
@@ -480,8 +526,14 @@ pub fn trend(points: &[(f64, f64)]) -> Trend {
 /// The sweep's table, trend check and JSON.
 pub fn sweep_report(runs: &[(&Outcome, &PlateOutcome)], r: &Reference) -> (String, Value) {
     let mut t = String::new();
-    let q = runs.first().map(|(_, p)| dynamic_pressure(p)).unwrap_or(0.0);
-    let _ = writeln!(t, "plate sweep: Cp = P_max / (0.5 rho U^2) against incident angle (0.5 rho U^2 = {q:.3} Pa)");
+    let q = runs
+        .first()
+        .map(|(_, p)| dynamic_pressure(p))
+        .unwrap_or(0.0);
+    let _ = writeln!(
+        t,
+        "plate sweep: Cp = P_max / (0.5 rho U^2) against incident angle (0.5 rho U^2 = {q:.3} Pa)"
+    );
     let ng = runs.first().map(|(o, _)| o.gauges.len()).unwrap_or(0);
     let mut head = format!("  {:>11}", "alpha (deg)");
     for g in 0..ng {
@@ -503,8 +555,14 @@ pub fn sweep_report(runs: &[(&Outcome, &PlateOutcome)], r: &Reference) -> (Strin
         for c in &cps {
             line.push_str(&format!(" {c:>9.3}"));
         }
-        let (u, v) = p.peak.map(|k| (format!("{:.4}", k.u), format!("{:.4}", k.v))).unwrap_or(("-".into(), "-".into()));
-        let t2 = r.table2_at(a).map(|row| format!("{:.4}, {:.4}", row.u, row.v)).unwrap_or_else(|| "-".into());
+        let (u, v) = p
+            .peak
+            .map(|k| (format!("{:.4}", k.u), format!("{:.4}", k.v)))
+            .unwrap_or(("-".into(), "-".into()));
+        let t2 = r
+            .table2_at(a)
+            .map(|row| format!("{:.4}, {:.4}", row.u, row.v))
+            .unwrap_or_else(|| "-".into());
         line.push_str(&format!(
             " {:>9.3} {:>10.5} {:>10} {:>11} {:>9} {:>9} {:>18}",
             cp_all,
@@ -536,8 +594,11 @@ pub fn sweep_report(runs: &[(&Outcome, &PlateOutcome)], r: &Reference) -> (Strin
                     tr.pairs
                 );
             } else {
-                let list: Vec<String> =
-                    tr.rises.iter().map(|(a, b, ca, cb)| format!("{a}->{b} deg: {ca:.3} -> {cb:.3}")).collect();
+                let list: Vec<String> = tr
+                    .rises
+                    .iter()
+                    .map(|(a, b, ca, cb)| format!("{a}->{b} deg: {ca:.3} -> {cb:.3}"))
+                    .collect();
                 let _ = writeln!(
                     t,
                     "    Cp falls at every step from {f} deg up: DOES NOT HOLD at {} of {} steps ({})",
@@ -550,12 +611,19 @@ pub fn sweep_report(runs: &[(&Outcome, &PlateOutcome)], r: &Reference) -> (Strin
                 let _ = writeln!(
                     t,
                     "    least-squares slope of Cp from {f} deg up: {s:+.4} per degree ({})",
-                    if s < 0.0 { "falls on the whole" } else { "does not fall on the whole" }
+                    if s < 0.0 {
+                        "falls on the whole"
+                    } else {
+                        "does not fall on the whole"
+                    }
                 );
             }
         }
         _ => {
-            let _ = writeln!(t, "    not enough angles of 1 degree or more to check the fall");
+            let _ = writeln!(
+                t,
+                "    not enough angles of 1 degree or more to check the fall"
+            );
         }
     }
     let yn = |b: Option<bool>| match b {
@@ -598,13 +666,20 @@ pub fn sweep_csv(runs: &[(&Outcome, &PlateOutcome)], r: &Reference) -> String {
         for c in cps {
             let _ = write!(o, ",{c}");
         }
-        let (u, v) = p.peak.map(|k| (k.u.to_string(), k.v.to_string())).unwrap_or_default();
+        let (u, v) = p
+            .peak
+            .map(|k| (k.u.to_string(), k.v.to_string()))
+            .unwrap_or_default();
         let w = r.cp_at(p.case.angle_deg as f64).cp;
         let _ = writeln!(
             o,
             ",{cp_all},{},{u},{v},{}",
             out.gauges.get(best).map(|g| g.t_max).unwrap_or(0.0),
-            if w.is_finite() { w.to_string() } else { "inf".into() }
+            if w.is_finite() {
+                w.to_string()
+            } else {
+                "inf".into()
+            }
         );
     }
     o

@@ -56,7 +56,10 @@ pub struct Job {
 }
 
 /// Runs `f` on a thread with [`SOLVER_STACK`] and returns its result.
-pub fn on_big_stack<T: Send + 'static>(name: &str, f: impl FnOnce() -> T + Send + 'static) -> Result<T, HarnessError> {
+pub fn on_big_stack<T: Send + 'static>(
+    name: &str,
+    f: impl FnOnce() -> T + Send + 'static,
+) -> Result<T, HarnessError> {
     std::thread::Builder::new()
         .name(name.to_string())
         .stack_size(SOLVER_STACK)
@@ -80,7 +83,14 @@ pub fn prepare_plate(
         build_plate(&mut s, &case).map(|b| (s, b))
     })?;
     let (solver, built) = res.map_err(|e| core_error(source, text, "plate", &e, None))?;
-    Ok(Job { name, source: source.to_path_buf(), settings, out_dir, built, prepared: Prepared::Plate { solver, case } })
+    Ok(Job {
+        name,
+        source: source.to_path_buf(),
+        settings,
+        out_dir,
+        built,
+        prepared: Prepared::Plate { solver, case },
+    })
 }
 
 /// Builds a block case (on a large-stack thread).
@@ -104,7 +114,11 @@ pub fn prepare_block(
         settings,
         out_dir,
         built,
-        prepared: Prepared::Block { solver, case, analysis },
+        prepared: Prepared::Block {
+            solver,
+            case,
+            analysis,
+        },
     })
 }
 
@@ -178,7 +192,9 @@ impl WindowEnd {
     pub fn describe(&self) -> &'static str {
         match self {
             WindowEnd::StoppedDescending => "the block stopped descending",
-            WindowEnd::NearFloor => "the block's bottom came within floor_clearance_l0 of the floor",
+            WindowEnd::NearFloor => {
+                "the block's bottom came within floor_clearance_l0 of the floor"
+            }
             WindowEnd::EndOfRun => "the run ended",
         }
     }
@@ -315,7 +331,14 @@ fn csv(rows: &[Row], ngauges: usize) -> String {
         let _ = write!(
             o,
             "{},{},{},{},{},{},{},{}",
-            r.time, r.dt, r.iterations, r.residual, r.converged as u8, r.u_max, r.surface, r.out_of_domain
+            r.time,
+            r.dt,
+            r.iterations,
+            r.residual,
+            r.converged as u8,
+            r.u_max,
+            r.surface,
+            r.out_of_domain
         );
         for g in &row.gauges {
             let _ = write!(o, ",{g}");
@@ -348,7 +371,12 @@ struct PlateTracker {
 }
 
 impl PlateTracker {
-    fn after_step<const N: usize, const M: usize>(&mut self, s: &Solver<N, M>, built: &Built, plate_ny: u16) {
+    fn after_step<const N: usize, const M: usize>(
+        &mut self,
+        s: &Solver<N, M>,
+        built: &Built,
+        plate_ny: u16,
+    ) {
         let (mut best, mut which) = (self.best, usize::MAX);
         for (k, g) in s.gauges().iter().enumerate() {
             if g.max > best {
@@ -425,7 +453,11 @@ impl BlockTracker {
         }
     }
 
-    pub(crate) fn after_step<const N: usize, const M: usize>(&mut self, s: &Solver<N, M>, built: &Built) {
+    pub(crate) fn after_step<const N: usize, const M: usize>(
+        &mut self,
+        s: &Solver<N, M>,
+        built: &Built,
+    ) {
         let (lo, _) = body_extent(s, built.body);
         self.min_bottom = self.min_bottom.min(lo);
         if !self.open {
@@ -515,7 +547,14 @@ fn simulate<const N: usize, const M: usize>(
     }
     let ngauges = s.gauges().len();
     let mut rows = Vec::new();
-    rows.push(row_of(s, StepReport { converged: true, ..StepReport::default() }, built.body));
+    rows.push(row_of(
+        s,
+        StepReport {
+            converged: true,
+            ..StepReport::default()
+        },
+        built.body,
+    ));
     let mut entries = Vec::new();
     snapshot(s, out, 0, &mut entries)?;
     let mut next_k = 1usize;
@@ -524,9 +563,12 @@ fn simulate<const N: usize, const M: usize>(
     slot.start();
     let t0 = Instant::now();
     while (s.time() as f64) < settings.end_time {
-        let r = s
-            .step()
-            .map_err(|e| HarnessError::runtime(format!("{job_name}: the solver failed at t = {} s: {e}", s.time())))?;
+        let r = s.step().map_err(|e| {
+            HarnessError::runtime(format!(
+                "{job_name}: the solver failed at t = {} s: {e}",
+                s.time()
+            ))
+        })?;
         if !r.converged {
             unconverged += 1;
         }
@@ -553,7 +595,13 @@ fn simulate<const N: usize, const M: usize>(
     let gauges: Vec<GaugeStat> = s
         .gauges()
         .iter()
-        .map(|g| GaugeStat { local_x: g.local_x, local_y: g.local_y, max: g.max, t_max: g.t_max, step_max: g.step_max })
+        .map(|g| GaugeStat {
+            local_x: g.local_x,
+            local_y: g.local_y,
+            max: g.max,
+            t_max: g.t_max,
+            step_max: g.step_max,
+        })
         .collect();
     let series: Vec<(String, Vec<f64>)> = (0..ngauges)
         .map(|k| {
@@ -565,17 +613,30 @@ fn simulate<const N: usize, const M: usize>(
         })
         .collect();
     let title = match &tracker {
-        Tracker::Plate(_, c) => format!("{job_name}: plate bottom pressure, alpha = {} deg, U = {} m/s", c.angle_deg, c.velocity),
-        Tracker::Block(_, c) => format!("{job_name}: block bottom-centre pressure, {} kg/m^3", c.density),
+        Tracker::Plate(_, c) => format!(
+            "{job_name}: plate bottom pressure, alpha = {} deg, U = {} m/s",
+            c.angle_deg, c.velocity
+        ),
+        Tracker::Block(_, c) => format!(
+            "{job_name}: block bottom-centre pressure, {} kg/m^3",
+            c.density
+        ),
     };
     let plot_path = out.join("pressure.svg");
-    write_file(&plot_path, plot::pressure_history(&title, &times, &series)?.as_bytes())?;
+    write_file(
+        &plot_path,
+        plot::pressure_history(&title, &times, &series)?.as_bytes(),
+    )?;
 
     let last = s.last_report();
     let specific = match tracker {
         Tracker::Plate(t, case) => {
             let (lo, _) = body_extent(s, built.body);
-            Specific::Plate(PlateOutcome { case, peak: t.peak, final_low_y: lo })
+            Specific::Plate(PlateOutcome {
+                case,
+                peak: t.peak,
+                final_low_y: lo,
+            })
         }
         Tracker::Block(t, case) => {
             let l0 = case.config.l0;
@@ -589,7 +650,11 @@ fn simulate<const N: usize, const M: usize>(
             } else {
                 FinalState::Hangs
             };
-            let (end_time, end) = if t.open { (s.time(), WindowEnd::EndOfRun) } else { (t.end_time, t.end) };
+            let (end_time, end) = if t.open {
+                (s.time(), WindowEnd::EndOfRun)
+            } else {
+                (t.end_time, t.end)
+            };
             Specific::Block(BlockOutcome {
                 case,
                 analysis: t.analysis,
@@ -631,13 +696,39 @@ fn simulate<const N: usize, const M: usize>(
 
 /// Runs one job on the current thread (which must have a large stack).
 pub fn run_job(job: Job, slot: &Slot) -> Result<Outcome, HarnessError> {
-    let Job { name, source, settings, out_dir, built, prepared } = job;
+    let Job {
+        name,
+        source,
+        settings,
+        out_dir,
+        built,
+        prepared,
+    } = job;
     match prepared {
         Prepared::Plate { mut solver, case } => {
-            let t = Tracker::Plate(PlateTracker { best: 0.0, peak: None }, case);
-            simulate(&mut solver, &name, &source, settings, &out_dir, built, t, slot)
+            let t = Tracker::Plate(
+                PlateTracker {
+                    best: 0.0,
+                    peak: None,
+                },
+                case,
+            );
+            simulate(
+                &mut solver,
+                &name,
+                &source,
+                settings,
+                &out_dir,
+                built,
+                t,
+                slot,
+            )
         }
-        Prepared::Block { mut solver, case, analysis } => {
+        Prepared::Block {
+            mut solver,
+            case,
+            analysis,
+        } => {
             let t = Tracker::Block(
                 BlockTracker {
                     analysis,
@@ -652,40 +743,68 @@ pub fn run_job(job: Job, slot: &Slot) -> Result<Outcome, HarnessError> {
                 },
                 case,
             );
-            simulate(&mut solver, &name, &source, settings, &out_dir, built, t, slot)
+            simulate(
+                &mut solver,
+                &name,
+                &source,
+                settings,
+                &out_dir,
+                built,
+                t,
+                slot,
+            )
         }
     }
 }
 
 /// Runs `jobs` on up to `threads` large-stack worker threads, showing
 /// progress in `mode`. Results come back in the jobs' order.
-pub fn execute(jobs: Vec<Job>, threads: usize, mode: progress::Mode) -> Vec<Result<Outcome, HarnessError>> {
+pub fn execute(
+    jobs: Vec<Job>,
+    threads: usize,
+    mode: progress::Mode,
+) -> Vec<Result<Outcome, HarnessError>> {
     let n = jobs.len();
-    let slots: Vec<Arc<Slot>> = jobs.iter().map(|j| Slot::new(&j.name, j.settings.end_time)).collect();
-    let queue: Arc<Mutex<VecDeque<(usize, Job)>>> = Arc::new(Mutex::new(jobs.into_iter().enumerate().collect()));
-    let results: Arc<Mutex<Vec<Option<Result<Outcome, HarnessError>>>>> = Arc::new(Mutex::new((0..n).map(|_| None).collect()));
+    let slots: Vec<Arc<Slot>> = jobs
+        .iter()
+        .map(|j| Slot::new(&j.name, j.settings.end_time))
+        .collect();
+    let queue: Arc<Mutex<VecDeque<(usize, Job)>>> =
+        Arc::new(Mutex::new(jobs.into_iter().enumerate().collect()));
+    let results: Arc<Mutex<Vec<Option<Result<Outcome, HarnessError>>>>> =
+        Arc::new(Mutex::new((0..n).map(|_| None).collect()));
     let workers = threads.clamp(1, n.max(1));
     let mut handles = Vec::new();
     for w in 0..workers {
         let (queue, res_w, slots) = (queue.clone(), results.clone(), slots.clone());
-        let h = std::thread::Builder::new().name(format!("worker-{w}")).stack_size(SOLVER_STACK).spawn(move || loop {
-            let next = queue.lock().ok().and_then(|mut q| q.pop_front());
-            let Some((k, job)) = next else { break };
-            let name = job.name.clone();
-            let slot = slots[k].clone();
-            let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run_job(job, &slot)))
-                .unwrap_or_else(|_| Err(HarnessError::runtime(format!("{name}: the solver thread panicked"))));
-            slot.finish();
-            if let Ok(mut res) = res_w.lock() {
-                res[k] = Some(r);
-            }
-        });
+        let h = std::thread::Builder::new()
+            .name(format!("worker-{w}"))
+            .stack_size(SOLVER_STACK)
+            .spawn(move || loop {
+                let next = queue.lock().ok().and_then(|mut q| q.pop_front());
+                let Some((k, job)) = next else { break };
+                let name = job.name.clone();
+                let slot = slots[k].clone();
+                let r =
+                    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run_job(job, &slot)))
+                        .unwrap_or_else(|_| {
+                            Err(HarnessError::runtime(format!(
+                                "{name}: the solver thread panicked"
+                            )))
+                        });
+                slot.finish();
+                if let Ok(mut res) = res_w.lock() {
+                    res[k] = Some(r);
+                }
+            });
         match h {
             Ok(h) => handles.push(h),
             Err(e) => {
                 if let Ok(mut res) = results.lock() {
                     for r in res.iter_mut().filter(|r| r.is_none()) {
-                        *r = Some(Err(HarnessError::runtime(format!("cannot start a worker thread: {e}"))));
+                        *r = Some(Err(HarnessError::runtime(format!(
+                            "cannot start a worker thread: {e}"
+                        ))));
                     }
                 }
             }
@@ -695,11 +814,16 @@ pub fn execute(jobs: Vec<Job>, threads: usize, mode: progress::Mode) -> Vec<Resu
     for h in handles {
         let _ = h.join();
     }
-    let mut res = results.lock().map(|mut r| std::mem::take(&mut *r)).unwrap_or_default();
+    let mut res = results
+        .lock()
+        .map(|mut r| std::mem::take(&mut *r))
+        .unwrap_or_default();
     res.resize_with(n, || None);
     res.into_iter()
         .enumerate()
-        .map(|(k, r)| r.unwrap_or_else(|| Err(HarnessError::runtime(format!("case {k} did not run")))))
+        .map(|(k, r)| {
+            r.unwrap_or_else(|| Err(HarnessError::runtime(format!("case {k} did not run"))))
+        })
         .collect()
 }
 

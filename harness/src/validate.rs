@@ -13,8 +13,9 @@ use crate::progress::{hms, Mode, Slot};
 use crate::reference::wagner_cp;
 use crate::sim::shown;
 use crate::validation::{
-    self, dam_break_csv, front_deviation, hydrostatic_csv, load_martin_moyce, run_dam_break, run_hydrostatic, run_plate, symmetry,
-    DamBreakRun, FrontDeviation, FrontRule, HydrostaticRun, PlateRun, Snapshots, Task,
+    self, dam_break_csv, front_deviation, hydrostatic_csv, load_martin_moyce, run_dam_break,
+    run_hydrostatic, run_plate, symmetry, DamBreakRun, FrontDeviation, FrontRule, HydrostaticRun,
+    PlateRun, Snapshots, Task,
 };
 use serde_json::json;
 use std::fmt::Write as _;
@@ -49,7 +50,10 @@ pub const WAGNER_ANGLES: [f32; 7] = [4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0];
 pub fn dam_break_file(path: &Path) -> Result<DamBreakSpec, HarnessError> {
     match casefile::load_kind(path, "dambreak")? {
         CaseSpec::DamBreak(s) => Ok(s),
-        _ => Err(HarnessError::input(format!("{}: case.kind: expected `dambreak`", path.display()))),
+        _ => Err(HarnessError::input(format!(
+            "{}: case.kind: expected `dambreak`",
+            path.display()
+        ))),
     }
 }
 
@@ -57,16 +61,24 @@ pub fn dam_break_file(path: &Path) -> Result<DamBreakSpec, HarnessError> {
 pub fn hydrostatic_file(path: &Path) -> Result<HydrostaticSpec, HarnessError> {
     match casefile::load_kind(path, "hydrostatic")? {
         CaseSpec::Hydrostatic(s) => Ok(s),
-        _ => Err(HarnessError::input(format!("{}: case.kind: expected `hydrostatic`", path.display()))),
+        _ => Err(HarnessError::input(format!(
+            "{}: case.kind: expected `hydrostatic`",
+            path.display()
+        ))),
     }
 }
 
 fn rule_of(spec: &DamBreakSpec) -> FrontRule {
-    FrontRule { band_l0: spec.file.analysis.front_band_l0, offset_l0: spec.file.analysis.front_offset_l0 }
+    FrontRule {
+        band_l0: spec.file.analysis.front_band_l0,
+        offset_l0: spec.file.analysis.front_offset_l0,
+    }
 }
 
 fn one<T: Send + 'static>(cli: &Cli, task: Task<T>) -> Result<T, HarnessError> {
-    validation::run_tasks(vec![task], 1, Mode::detect(cli.quiet)).pop().unwrap_or_else(|| Err(HarnessError::runtime("no result")))
+    validation::run_tasks(vec![task], 1, Mode::detect(cli.quiet))
+        .pop()
+        .unwrap_or_else(|| Err(HarnessError::runtime("no result")))
 }
 
 fn t_of(run: &DamBreakRun, t: f64) -> f64 {
@@ -109,7 +121,14 @@ fn dam_break_text(run: &DamBreakRun, dev: &Option<FrontDeviation>, t_max: f64) -
         Some(d) => {
             let _ = writeln!(o, "      T   Z Martin & Moyce   Z MPS   deviation");
             for p in &d.points {
-                let _ = writeln!(o, "  {:>5.3}   {:>14.3}   {:>5.3}   {:>+8.1}%", p.0, p.1, p.2, 100.0 * (p.2 - p.1) / p.1);
+                let _ = writeln!(
+                    o,
+                    "  {:>5.3}   {:>14.3}   {:>5.3}   {:>+8.1}%",
+                    p.0,
+                    p.1,
+                    p.2,
+                    100.0 * (p.2 - p.1) / p.1
+                );
             }
             let _ = writeln!(
                 o,
@@ -132,30 +151,60 @@ fn dam_break_svg(run: &DamBreakRun, data: &[(f64, f64)]) -> Result<String, Harne
     let tmax = nd.last().map(|p| p.0).unwrap_or(1.0);
     let shown: Vec<(f64, f64)> = data.iter().copied().filter(|p| p.0 <= tmax + 0.5).collect();
     plot::xy_plot(
-        &format!("Dam break: surge front, MPS (a = {:.3} m, l0 = {:.3} mm) and Martin & Moyce (1952)", run.a, run.case.config.l0 * 1e3),
+        &format!(
+            "Dam break: surge front, MPS (a = {:.3} m, l0 = {:.3} mm) and Martin & Moyce (1952)",
+            run.a,
+            run.case.config.l0 * 1e3
+        ),
         "T = t sqrt(2g/a)",
         "Z = z/a",
         &[
             ("MPS".to_string(), Style::Line, nd),
-            ("Martin & Moyce (1952), n^2 = 2 (via pysph)".to_string(), Style::Points, shown),
+            (
+                "Martin & Moyce (1952), n^2 = 2 (via pysph)".to_string(),
+                Style::Points,
+                shown,
+            ),
         ],
         true,
     )
 }
 
 /// `harness dambreak` / `harness run cases/dambreak.toml`.
-pub fn dam_break_command(cli: &Cli, cases: &Path, spec: &DamBreakSpec, name: &str) -> Result<(), HarnessError> {
+pub fn dam_break_command(
+    cli: &Cli,
+    cases: &Path,
+    spec: &DamBreakSpec,
+    name: &str,
+) -> Result<(), HarnessError> {
     let st = settings(cli, spec.settings);
     let data = load_martin_moyce(&cases.join("reference"))?;
-    let out = cli.out.clone().unwrap_or_else(|| Path::new("out").join(name));
+    let out = cli
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("out").join(name));
     prepare_dir(&out, "output directory")?;
     let (case, rule, end) = (spec.case, rule_of(spec), st.end_time);
-    say!("harness: dam break from {} -> {}", shown(&spec.path), shown(&out));
-    let snaps = Snapshots { dir: out.clone(), interval: st.output_interval };
+    say!(
+        "harness: dam break from {} -> {}",
+        shown(&spec.path),
+        shown(&out)
+    );
+    let snaps = Snapshots {
+        dir: out.clone(),
+        interval: st.output_interval,
+    };
     let n = name.to_string();
     let run = one(
         cli,
-        Task { name: n.clone(), end_time: end, cost: 1.0, run: Box::new(move |slot: &Slot| run_dam_break(case, rule, end, &n, slot, Some(&snaps))) },
+        Task {
+            name: n.clone(),
+            end_time: end,
+            cost: 1.0,
+            run: Box::new(move |slot: &Slot| {
+                run_dam_break(case, rule, end, &n, slot, Some(&snaps))
+            }),
+        },
     )?;
     let t_max = spec.file.analysis.compare_t_max;
     let dev = front_deviation(&run.nondimensional(), &data, t_max);
@@ -176,7 +225,13 @@ pub fn dam_break_command(cli: &Cli, cases: &Path, spec: &DamBreakSpec, name: &st
     let sum_p = out.join("summary.json");
     write_file(&sum_p, pretty(&summary).as_bytes())?;
     say!("\n{}", text.trim_end());
-    say!("  outputs: {}, {}, {}, {}", shown(&csv_p), shown(&svg_p), shown(&sum_p), shown(&out.join("particles.pvd")));
+    say!(
+        "  outputs: {}, {}, {}, {}",
+        shown(&csv_p),
+        shown(&svg_p),
+        shown(&sum_p),
+        shown(&out.join("particles.pvd"))
+    );
     Ok(())
 }
 
@@ -198,14 +253,30 @@ fn hydrostatic_text(run: &HydrostaticRun) -> String {
         run.average_from,
         run.stats.time
     );
-    let _ = writeln!(o, "  row   y (m)   head (m)   P mean (Pa)   rho g head (Pa)   error");
+    let _ = writeln!(
+        o,
+        "  row   y (m)   head (m)   P mean (Pa)   rho g head (Pa)   error"
+    );
     for r in &run.rows {
-        let e = if r.reference > 0.0 { format!("{:+.2}%", 100.0 * (r.mean - r.reference) / r.reference) } else { "(surface)".into() };
-        let _ = writeln!(o, "  {:>3}   {:>5.3}   {:>8.3}   {:>11.1}   {:>15.1}   {e}", r.row, r.y, r.head, r.mean, r.reference);
+        let e = if r.reference > 0.0 {
+            format!("{:+.2}%", 100.0 * (r.mean - r.reference) / r.reference)
+        } else {
+            "(surface)".into()
+        };
+        let _ = writeln!(
+            o,
+            "  {:>3}   {:>5.3}   {:>8.3}   {:>11.1}   {:>15.1}   {e}",
+            r.row, r.y, r.head, r.mean, r.reference
+        );
     }
     match run.bottom_error() {
         Some(e) => {
-            let _ = writeln!(o, "  bottom row: {:+.2} % of rho g h; largest fluid speed in the window {:.4} m/s", 100.0 * e, run.speed_max);
+            let _ = writeln!(
+                o,
+                "  bottom row: {:+.2} % of rho g h; largest fluid speed in the window {:.4} m/s",
+                100.0 * e,
+                run.speed_max
+            );
         }
         None => {
             let _ = writeln!(o, "  bottom row: no samples");
@@ -218,16 +289,26 @@ fn hydrostatic_svg(run: &HydrostaticRun) -> Result<String, HarnessError> {
     let mps: Vec<(f64, f64)> = run.rows.iter().map(|r| (r.mean, r.y)).collect();
     let refl: Vec<(f64, f64)> = run.rows.iter().map(|r| (r.reference, r.y)).collect();
     plot::xy_plot(
-        &format!("Still water: time-averaged pressure per row ({:.1}-{:.1} s) and rho g (h - y)", run.average_from, run.stats.time),
+        &format!(
+            "Still water: time-averaged pressure per row ({:.1}-{:.1} s) and rho g (h - y)",
+            run.average_from, run.stats.time
+        ),
         "pressure (Pa)",
         "row height y (m)",
-        &[("rho g head(j)".to_string(), Style::Line, refl), ("MPS, row mean".to_string(), Style::Points, mps)],
+        &[
+            ("rho g head(j)".to_string(), Style::Line, refl),
+            ("MPS, row mean".to_string(), Style::Points, mps),
+        ],
         true,
     )
 }
 
 /// `harness hydrostatic` / `harness run cases/hydrostatic.toml`.
-pub fn hydrostatic_command(cli: &Cli, spec: &HydrostaticSpec, name: &str) -> Result<(), HarnessError> {
+pub fn hydrostatic_command(
+    cli: &Cli,
+    spec: &HydrostaticSpec,
+    name: &str,
+) -> Result<(), HarnessError> {
     let st = settings(cli, spec.settings);
     let from = spec.file.analysis.average_from_s;
     if from >= st.end_time {
@@ -237,15 +318,32 @@ pub fn hydrostatic_command(cli: &Cli, spec: &HydrostaticSpec, name: &str) -> Res
             shown(&spec.path)
         )));
     }
-    let out = cli.out.clone().unwrap_or_else(|| Path::new("out").join(name));
+    let out = cli
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("out").join(name));
     prepare_dir(&out, "output directory")?;
-    say!("harness: still water from {} -> {}", shown(&spec.path), shown(&out));
+    say!(
+        "harness: still water from {} -> {}",
+        shown(&spec.path),
+        shown(&out)
+    );
     let (case, end) = (spec.case, st.end_time);
-    let snaps = Snapshots { dir: out.clone(), interval: st.output_interval };
+    let snaps = Snapshots {
+        dir: out.clone(),
+        interval: st.output_interval,
+    };
     let n = name.to_string();
     let run = one(
         cli,
-        Task { name: n.clone(), end_time: end, cost: 1.0, run: Box::new(move |slot: &Slot| run_hydrostatic(case, from, end, &n, slot, Some(&snaps))) },
+        Task {
+            name: n.clone(),
+            end_time: end,
+            cost: 1.0,
+            run: Box::new(move |slot: &Slot| {
+                run_hydrostatic(case, from, end, &n, slot, Some(&snaps))
+            }),
+        },
     )?;
     let csv_p = out.join("profile.csv");
     let svg_p = out.join("profile.svg");
@@ -257,17 +355,33 @@ pub fn hydrostatic_command(cli: &Cli, spec: &HydrostaticSpec, name: &str) -> Res
         "rows": run.rows.iter().map(|r| json!({"row": r.row, "y_m": r.y, "head_m": r.head, "p_mean_pa": r.mean, "rho_g_head_pa": r.reference})).collect::<Vec<_>>()});
     write_file(&sum_p, pretty(&summary).as_bytes())?;
     say!("\n{}", hydrostatic_text(&run).trim_end());
-    say!("  outputs: {}, {}, {}, {}", shown(&csv_p), shown(&svg_p), shown(&sum_p), shown(&out.join("particles.pvd")));
+    say!(
+        "  outputs: {}, {}, {}, {}",
+        shown(&csv_p),
+        shown(&svg_p),
+        shown(&sum_p),
+        shown(&out.join("particles.pvd"))
+    );
     Ok(())
 }
 
 /// `harness converge <case>`.
-pub fn converge_command(cli: &Cli, cases: &Path, which: ConvergeCase, angle: Option<f32>, density: Option<f32>) -> Result<(), HarnessError> {
+pub fn converge_command(
+    cli: &Cli,
+    cases: &Path,
+    which: ConvergeCase,
+    angle: Option<f32>,
+    density: Option<f32>,
+) -> Result<(), HarnessError> {
     if angle.is_some() && which != ConvergeCase::Plate {
-        return Err(HarnessError::input("converge: --angle applies to `converge plate` only"));
+        return Err(HarnessError::input(
+            "converge: --angle applies to `converge plate` only",
+        ));
     }
     if density.is_some() && which != ConvergeCase::Block {
-        return Err(HarnessError::input("converge: --density applies to `converge block` only"));
+        return Err(HarnessError::input(
+            "converge: --density applies to `converge block` only",
+        ));
     }
     let (study, title, end, name, note) = match which {
         ConvergeCase::Plate => {
@@ -276,8 +390,13 @@ pub fn converge_command(cli: &Cli, cases: &Path, which: ConvergeCase, angle: Opt
             let case = spec.file.case_at(a);
             casefile::check_plate_case(&spec.path, &spec.text, &case, angle.is_some())?;
             let end = cli.end_time.unwrap_or(PLATE_SHORT_END);
-            (Study::Plate(case), format!("converge plate, alpha = {a} deg"), end, format!("converge_plate_{a}deg"),
-                format!("end time {end} s: the Cp peaks come at 0.039-0.052 s, so it covers them"))
+            (
+                Study::Plate(case),
+                format!("converge plate, alpha = {a} deg"),
+                end,
+                format!("converge_plate_{a}deg"),
+                format!("end time {end} s: the Cp peaks come at 0.039-0.052 s, so it covers them"),
+            )
         }
         ConvergeCase::Block => {
             let spec = block_file(&cases.join("block.toml"))?;
@@ -285,29 +404,55 @@ pub fn converge_command(cli: &Cli, cases: &Path, which: ConvergeCase, angle: Opt
             let case = spec.file.case_at(d);
             casefile::check_block(&spec, &case, density.is_some())?;
             let end = cli.end_time.unwrap_or(BLOCK_SHORT_END);
-            (Study::Block(case, spec.analysis), format!("converge block, {d} kg/m^3"), end, format!("converge_block_{d}"),
-                format!("end time {end} s: the impact peak comes at about 0.145 s"))
+            (
+                Study::Block(case, spec.analysis),
+                format!("converge block, {d} kg/m^3"),
+                end,
+                format!("converge_block_{d}"),
+                format!("end time {end} s: the impact peak comes at about 0.145 s"),
+            )
         }
         ConvergeCase::Dambreak => {
             let spec = dam_break_file(&cases.join("dambreak.toml"))?;
             let data = load_martin_moyce(&cases.join("reference"))?;
             let end = settings(cli, spec.settings).end_time;
             let t_max = spec.file.analysis.compare_t_max;
-            (Study::DamBreak(spec.case, rule_of(&spec), t_max, data), "converge dambreak".to_string(), end, "converge_dambreak".to_string(),
-                format!("end time {end} s; extra = RMS deviation from Martin & Moyce over T <= {t_max}"))
+            (
+                Study::DamBreak(spec.case, rule_of(&spec), t_max, data),
+                "converge dambreak".to_string(),
+                end,
+                "converge_dambreak".to_string(),
+                format!(
+                    "end time {end} s; extra = RMS deviation from Martin & Moyce over T <= {t_max}"
+                ),
+            )
         }
     };
     study.check()?;
-    let out = cli.out.clone().unwrap_or_else(|| Path::new("out").join(&name));
+    let out = cli
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("out").join(&name));
     prepare_dir(&out, "output directory")?;
-    say!("harness: {title}: 5 runs, {} at a time; {note}", threads(cli).min(5));
+    say!(
+        "harness: {title}: 5 runs, {} at a time; {note}",
+        threads(cli).min(5)
+    );
     for v in &converge::VARIANTS {
         let need = study.need(v);
         let cap = crate::sizes::fitting(need).map(|c| c.1).unwrap_or("?");
-        say!("  {:<11} {} ({need} particles, mps_core::Solver capacity {cap})", v.label, study.layout(v));
+        say!(
+            "  {:<11} {} ({need} particles, mps_core::Solver capacity {cap})",
+            v.label,
+            study.layout(v)
+        );
     }
     let t0 = Instant::now();
-    let results = validation::run_tasks(study.tasks(&name, end), threads(cli), Mode::detect(cli.quiet));
+    let results = validation::run_tasks(
+        study.tasks(&name, end),
+        threads(cli),
+        Mode::detect(cli.quiet),
+    );
     let mut rows = Vec::new();
     for r in results {
         rows.push(r?);
@@ -315,11 +460,26 @@ pub fn converge_command(cli: &Cli, cases: &Path, which: ConvergeCase, angle: Opt
     let total = t0.elapsed().as_secs_f64();
     let (text, md, j) = converge::table(&title, &study, &rows, end);
     write_file(&out.join("converge.csv"), converge::csv(&rows).as_bytes())?;
-    write_file(&out.join("converge.md"), format!("{title} ({note}); total {}\n\n{md}", hms(total)).as_bytes())?;
-    write_file(&out.join("summary.json"), pretty(&json!({"converge": j, "note": note, "total_wall_s": total})).as_bytes())?;
+    write_file(
+        &out.join("converge.md"),
+        format!("{title} ({note}); total {}\n\n{md}", hms(total)).as_bytes(),
+    )?;
+    write_file(
+        &out.join("summary.json"),
+        pretty(&json!({"converge": j, "note": note, "total_wall_s": total})).as_bytes(),
+    )?;
     say!("\n{}", text.trim_end());
-    say!("  total wall time {} with --jobs {}", hms(total), threads(cli));
-    say!("  outputs: {}, {}, {}", shown(&out.join("converge.csv")), shown(&out.join("converge.md")), shown(&out.join("summary.json")));
+    say!(
+        "  total wall time {} with --jobs {}",
+        hms(total),
+        threads(cli)
+    );
+    say!(
+        "  outputs: {}, {}, {}",
+        shown(&out.join("converge.csv")),
+        shown(&out.join("converge.md")),
+        shown(&out.join("summary.json"))
+    );
     Ok(())
 }
 
@@ -349,28 +509,44 @@ pub fn validate_command(cli: &Cli, cases: &Path) -> Result<(), HarnessError> {
     for a in &angles {
         casefile::check_plate_case(&pspec.path, &pspec.text, &pspec.file.case_at(*a), false)?;
     }
-    let out = cli.out.clone().unwrap_or_else(|| Path::new("out").join("validate"));
+    let out = cli
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("out").join("validate"));
     prepare_dir(&out, "output directory")?;
     let mut tasks: Vec<Task<Piece>> = Vec::new();
-    let (hc, hfrom, hend) = (hspec.case, hspec.file.analysis.average_from_s, hspec.settings.end_time);
+    let (hc, hfrom, hend) = (
+        hspec.case,
+        hspec.file.analysis.average_from_s,
+        hspec.settings.end_time,
+    );
     tasks.push(Task {
         name: "hydrostatic".into(),
         end_time: hend,
         cost: 1.0,
-        run: Box::new(move |s: &Slot| run_hydrostatic(hc, hfrom, hend, "hydrostatic", s, None).map(Piece::Hydro)),
+        run: Box::new(move |s: &Slot| {
+            run_hydrostatic(hc, hfrom, hend, "hydrostatic", s, None).map(Piece::Hydro)
+        }),
     });
     let (dc, drule, dend) = (dspec.case, rule_of(&dspec), dspec.settings.end_time);
     tasks.push(Task {
         name: "dambreak".into(),
         end_time: dend,
         cost: 1.0,
-        run: Box::new(move |s: &Slot| run_dam_break(dc, drule, dend, "dambreak", s, None).map(Piece::Dam)),
+        run: Box::new(move |s: &Slot| {
+            run_dam_break(dc, drule, dend, "dambreak", s, None).map(Piece::Dam)
+        }),
     });
     for a in &angles {
         let case = pspec.file.case_at(*a);
         let name = format!("plate_{a}deg");
         let n2 = name.clone();
-        tasks.push(Task { name, end_time: plate_end, cost: 10.0, run: Box::new(move |s: &Slot| run_plate(case, plate_end, &n2, s).map(Piece::Plate)) });
+        tasks.push(Task {
+            name,
+            end_time: plate_end,
+            cost: 10.0,
+            run: Box::new(move |s: &Slot| run_plate(case, plate_end, &n2, s).map(Piece::Plate)),
+        });
     }
     say!(
         "harness: validate: hydrostatic ({hend} s), dam break ({dend} s), plate at 0 deg and {}..{} deg ({plate_end} s each); {} case(s) at a time -> {}",
@@ -390,8 +566,11 @@ pub fn validate_command(cli: &Cli, cases: &Path) -> Result<(), HarnessError> {
             Piece::Plate(p) => plates.push(p),
         }
     }
-    let (Some(hydro), Some(dam)) = (hydro, dam) else { return Err(HarnessError::runtime("validate: a case is missing")) };
-    let mut summary = String::from("| check | measured | tolerance | result |\n| --- | --- | --- | --- |\n");
+    let (Some(hydro), Some(dam)) = (hydro, dam) else {
+        return Err(HarnessError::runtime("validate: a case is missing"));
+    };
+    let mut summary =
+        String::from("| check | measured | tolerance | result |\n| --- | --- | --- | --- |\n");
     let mut body = String::new();
     let mut files: Vec<PathBuf> = Vec::new();
     let mut put = |name: &str, bytes: String| -> Result<(), HarnessError> {
@@ -431,7 +610,10 @@ pub fn validate_command(cli: &Cli, cases: &Path) -> Result<(), HarnessError> {
     let dev = front_deviation(&dam.nondimensional(), &data, t_max);
     put("dambreak_front.csv", dam_break_csv(&dam))?;
     put("dambreak_front.svg", dam_break_svg(&dam, &data)?)?;
-    let rms = dev.as_ref().map(|d| d.rms_relative_percent).unwrap_or(f64::NAN);
+    let rms = dev
+        .as_ref()
+        .map(|d| d.rms_relative_percent)
+        .unwrap_or(f64::NAN);
     let dok = rms <= DAM_BREAK_TOLERANCE_PERCENT;
     let _ = writeln!(
         summary,
@@ -474,7 +656,12 @@ pub fn validate_command(cli: &Cli, cases: &Path) -> Result<(), HarnessError> {
     }
     let (sg, sp) = sym
         .as_ref()
-        .map(|s| (s.gauge_difference.unwrap_or(f64::NAN) / s.peak, s.max_pair / s.peak))
+        .map(|s| {
+            (
+                s.gauge_difference.unwrap_or(f64::NAN) / s.peak,
+                s.max_pair / s.peak,
+            )
+        })
         .unwrap_or((f64::NAN, f64::NAN));
     let sok = sg <= SYMMETRY_GAUGE_TOLERANCE && sp <= SYMMETRY_PAIR_TOLERANCE;
     let _ = writeln!(
@@ -529,11 +716,22 @@ pub fn validate_command(cli: &Cli, cases: &Path) -> Result<(), HarnessError> {
         all_in &= ok;
         ratios.push(format!("{a}: {r:.2}"));
         pts.push((a, p.cp()));
-        let _ = writeln!(wt, "| {a} | {:.1} | {:.4} | {:.1} | {:.3} | {} |", p.cp(), p.t_peak(), w, r, if ok { "yes" } else { "no" });
+        let _ = writeln!(
+            wt,
+            "| {a} | {:.1} | {:.4} | {:.1} | {:.3} | {} |",
+            p.cp(),
+            p.t_peak(),
+            w,
+            r,
+            if ok { "yes" } else { "no" }
+        );
         let _ = writeln!(csv, "{a},{},{},{w},{r}", p.cp(), p.t_peak());
     }
     put("plate_cp_wagner.csv", csv)?;
-    put("plate_cp_wagner.svg", plot::cp_vs_angle(&pts, &[], wagner_cp)?)?;
+    put(
+        "plate_cp_wagner.svg",
+        plot::cp_vs_angle(&pts, &[], wagner_cp)?,
+    )?;
     let _ = writeln!(
         summary,
         "| plate Cp / Wagner, 4-10 deg | {} | every ratio in [{}, {}] | {} |",
@@ -551,13 +749,39 @@ pub fn validate_command(cli: &Cli, cases: &Path) -> Result<(), HarnessError> {
     );
 
     let mut run_lines = String::new();
-    let _ = writeln!(run_lines, "| case | particles | steps | wall (s) |\n| --- | ---: | ---: | ---: |");
-    let _ = writeln!(run_lines, "| hydrostatic | {} | {} | {:.1} |", hydro.stats.counts.total(), hydro.stats.steps, hydro.stats.wall_seconds);
-    let _ = writeln!(run_lines, "| dam break | {} | {} | {:.1} |", dam.stats.counts.total(), dam.stats.steps, dam.stats.wall_seconds);
+    let _ = writeln!(
+        run_lines,
+        "| case | particles | steps | wall (s) |\n| --- | ---: | ---: | ---: |"
+    );
+    let _ = writeln!(
+        run_lines,
+        "| hydrostatic | {} | {} | {:.1} |",
+        hydro.stats.counts.total(),
+        hydro.stats.steps,
+        hydro.stats.wall_seconds
+    );
+    let _ = writeln!(
+        run_lines,
+        "| dam break | {} | {} | {:.1} |",
+        dam.stats.counts.total(),
+        dam.stats.steps,
+        dam.stats.wall_seconds
+    );
     for p in &plates {
-        let _ = writeln!(run_lines, "| plate {} deg | {} | {} | {:.1} |", p.case.angle_deg, p.stats.counts.total(), p.stats.steps, p.stats.wall_seconds);
+        let _ = writeln!(
+            run_lines,
+            "| plate {} deg | {} | {} | {:.1} |",
+            p.case.angle_deg,
+            p.stats.counts.total(),
+            p.stats.steps,
+            p.stats.wall_seconds
+        );
     }
-    let build = if cfg!(debug_assertions) { "debug" } else { "release" };
+    let build = if cfg!(debug_assertions) {
+        "debug"
+    } else {
+        "release"
+    };
     let head = format!(
         "# Validation report\n\nWritten by `harness validate` ({build} build, {} case(s) at a time): {} runs in {} wall time (the harness's clock).\n\n## Summary\n\n{summary}\n",
         threads(cli),
@@ -569,7 +793,11 @@ pub fn validate_command(cli: &Cli, cases: &Path) -> Result<(), HarnessError> {
     let report_p = out.join("report.md");
     write_file(&report_p, report.as_bytes())?;
     say!("\n{}", summary.trim_end());
-    say!("  total wall time {} ({build} build, --jobs {})", hms(total), threads(cli));
+    say!(
+        "  total wall time {} ({build} build, --jobs {})",
+        hms(total),
+        threads(cli)
+    );
     say!("  report: {}", shown(&report_p));
     let _ = files;
     Ok(())

@@ -12,7 +12,10 @@ use crate::progress::{self, Slot};
 use crate::sim::{BlockTracker, WindowEnd, SOLVER_STACK};
 use crate::vtk;
 use crate::with_capacity;
-use mps_core::cases::{build_block, build_dam_break, build_hydrostatic, build_plate, BlockCase, Counts, DamBreakCase, HydrostaticCase, PlateCase};
+use mps_core::cases::{
+    build_block, build_dam_break, build_hydrostatic, build_plate, BlockCase, Counts, DamBreakCase,
+    HydrostaticCase, PlateCase,
+};
 use mps_core::{Kind, Solver};
 use std::collections::VecDeque;
 use std::path::{Path, PathBuf};
@@ -54,7 +57,11 @@ fn runtime(name: &str, e: mps_core::Error) -> HarnessError {
 }
 
 fn capacity_of<const N: usize>() -> (usize, &'static str) {
-    crate::sizes::SIZES.iter().copied().find(|(n, _)| *n == N).unwrap_or((N, "Solver"))
+    crate::sizes::SIZES
+        .iter()
+        .copied()
+        .find(|(n, _)| *n == N)
+        .unwrap_or((N, "Solver"))
 }
 
 /// Steps `s` to `end` (s), calling `each` after every step; writes VTK
@@ -80,7 +87,8 @@ fn step_loop<const N: usize, const M: usize>(
     };
     if let Some(sn) = snaps {
         let d = sn.dir.join("vtk");
-        std::fs::create_dir_all(&d).map_err(|e| HarnessError::runtime(format!("{}: cannot create: {e}", d.display())))?;
+        std::fs::create_dir_all(&d)
+            .map_err(|e| HarnessError::runtime(format!("{}: cannot create: {e}", d.display())))?;
     }
     snap(s, &mut entries)?;
     let mut next_k = 1usize;
@@ -88,7 +96,12 @@ fn step_loop<const N: usize, const M: usize>(
     slot.start();
     let t0 = Instant::now();
     while (s.time() as f64) < end {
-        let r = s.step().map_err(|e| HarnessError::runtime(format!("{name}: the solver failed at t = {} s: {e}", s.time())))?;
+        let r = s.step().map_err(|e| {
+            HarnessError::runtime(format!(
+                "{name}: the solver failed at t = {} s: {e}",
+                s.time()
+            ))
+        })?;
         if !r.converged {
             unconverged += 1;
         }
@@ -154,7 +167,11 @@ impl DamBreakRun {
     /// `(T, Z)` with `T = t sqrt(2g/a)`, `Z = z/a`.
     pub fn nondimensional(&self) -> Vec<(f64, f64)> {
         let k = (2.0 * self.g / self.a).sqrt();
-        self.front.iter().filter(|p| p.1.is_finite()).map(|&(t, z)| (t * k, z / self.a)).collect()
+        self.front
+            .iter()
+            .filter(|p| p.1.is_finite())
+            .map(|&(t, z)| (t * k, z / self.a))
+            .collect()
     }
 }
 
@@ -192,8 +209,17 @@ fn dam_break_on<const N: usize, const M: usize>(
     let mut s: Box<Solver<N, M>> = Box::new(Solver::new());
     build_dam_break(&mut s, &case).map_err(|e| runtime(name, e))?;
     let mut front = vec![(0.0, front_of(&s, rule))];
-    let stats = step_loop(&mut s, name, end, slot, snaps, |s| front.push((s.time() as f64, front_of(s, rule))))?;
-    Ok(DamBreakRun { case, rule, a: case.a() as f64, g: (-case.config.gy) as f64, front, stats })
+    let stats = step_loop(&mut s, name, end, slot, snaps, |s| {
+        front.push((s.time() as f64, front_of(s, rule)))
+    })?;
+    Ok(DamBreakRun {
+        case,
+        rule,
+        a: case.a() as f64,
+        g: (-case.config.gy) as f64,
+        front,
+        stats,
+    })
 }
 
 /// Runs a dam break (on the current thread, which needs a large stack).
@@ -205,7 +231,10 @@ pub fn run_dam_break(
     slot: &Slot,
     snaps: Option<&Snapshots>,
 ) -> Result<DamBreakRun, HarnessError> {
-    with_capacity!(dam_break_need(&case), dam_break_on(case, rule, end, name, slot, snaps))
+    with_capacity!(
+        dam_break_need(&case),
+        dam_break_on(case, rule, end, name, slot, snaps)
+    )
 }
 
 /// Linear interpolation of `series` (sorted by x) at `x`; `None` outside it.
@@ -236,14 +265,25 @@ pub struct FrontDeviation {
 
 /// The RMS deviation over the data points with `T <= t_max` that the
 /// simulated series covers; `None` if there is none.
-pub fn front_deviation(sim: &[(f64, f64)], data: &[(f64, f64)], t_max: f64) -> Option<FrontDeviation> {
-    let points: Vec<(f64, f64, f64)> =
-        data.iter().filter(|d| d.0 <= t_max).filter_map(|&(t, z)| interpolate(sim, t).map(|zs| (t, z, zs))).collect();
+pub fn front_deviation(
+    sim: &[(f64, f64)],
+    data: &[(f64, f64)],
+    t_max: f64,
+) -> Option<FrontDeviation> {
+    let points: Vec<(f64, f64, f64)> = data
+        .iter()
+        .filter(|d| d.0 <= t_max)
+        .filter_map(|&(t, z)| interpolate(sim, t).map(|zs| (t, z, zs)))
+        .collect();
     if points.is_empty() {
         return None;
     }
     let n = points.len() as f64;
-    let rel2 = points.iter().map(|p| ((p.2 - p.1) / p.1).powi(2)).sum::<f64>() / n;
+    let rel2 = points
+        .iter()
+        .map(|p| ((p.2 - p.1) / p.1).powi(2))
+        .sum::<f64>()
+        / n;
     let abs2 = points.iter().map(|p| (p.2 - p.1).powi(2)).sum::<f64>() / n;
     let mean = points.iter().map(|p| (p.2 - p.1) / p.1).sum::<f64>() / n;
     Some(FrontDeviation {
@@ -258,8 +298,12 @@ pub fn front_deviation(sim: &[(f64, f64)], data: &[(f64, f64)], t_max: f64) -> O
 /// `#` comments and the header `T,Z,source`.
 pub fn load_martin_moyce(reference_dir: &Path) -> Result<Vec<(f64, f64)>, HarnessError> {
     let path = reference_dir.join("dambreak_martin_moyce.csv");
-    let text = std::fs::read_to_string(&path)
-        .map_err(|e| HarnessError::input(format!("{}: cannot read the dam-break data: {e}", path.display())))?;
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        HarnessError::input(format!(
+            "{}: cannot read the dam-break data: {e}",
+            path.display()
+        ))
+    })?;
     let mut out = Vec::new();
     let mut header = false;
     for (k, line) in text.lines().enumerate() {
@@ -267,10 +311,15 @@ pub fn load_martin_moyce(reference_dir: &Path) -> Result<Vec<(f64, f64)>, Harnes
         if l.is_empty() || l.starts_with('#') {
             continue;
         }
-        let f = crate::reference::split_csv(l).map_err(|e| HarnessError::input(format!("{}:{}: {e}", path.display(), k + 1)))?;
+        let f = crate::reference::split_csv(l)
+            .map_err(|e| HarnessError::input(format!("{}:{}: {e}", path.display(), k + 1)))?;
         if !header {
             if f.len() < 2 || f[0] != "T" || f[1] != "Z" {
-                return Err(HarnessError::input(format!("{}:{}: expected the header `T,Z,source`", path.display(), k + 1)));
+                return Err(HarnessError::input(format!(
+                    "{}:{}: expected the header `T,Z,source`",
+                    path.display(),
+                    k + 1
+                )));
             }
             header = true;
             continue;
@@ -279,15 +328,27 @@ pub fn load_martin_moyce(reference_dir: &Path) -> Result<Vec<(f64, f64)>, Harnes
             f.get(i)
                 .and_then(|v| v.trim().parse::<f64>().ok())
                 .filter(|v| v.is_finite())
-                .ok_or_else(|| HarnessError::input(format!("{}:{}: {what} is not a number", path.display(), k + 1)))
+                .ok_or_else(|| {
+                    HarnessError::input(format!(
+                        "{}:{}: {what} is not a number",
+                        path.display(),
+                        k + 1
+                    ))
+                })
         };
         out.push((num(0, "T")?, num(1, "Z")?));
     }
     if out.is_empty() {
-        return Err(HarnessError::input(format!("{}: no data rows", path.display())));
+        return Err(HarnessError::input(format!(
+            "{}: no data rows",
+            path.display()
+        )));
     }
     if out.windows(2).any(|w| w[1].0 <= w[0].0) {
-        return Err(HarnessError::input(format!("{}: T must increase from row to row", path.display())));
+        return Err(HarnessError::input(format!(
+            "{}: T must increase from row to row",
+            path.display()
+        )));
     }
     Ok(out)
 }
@@ -339,7 +400,10 @@ pub struct HydrostaticRun {
 impl HydrostaticRun {
     /// Relative error of the bottom row, `(P - rho g h) / rho g h`.
     pub fn bottom_error(&self) -> Option<f64> {
-        self.rows.first().filter(|r| r.samples > 0 && r.reference > 0.0).map(|r| (r.mean - r.reference) / r.reference)
+        self.rows
+            .first()
+            .filter(|r| r.samples > 0 && r.reference > 0.0)
+            .map(|r| (r.mean - r.reference) / r.reference)
     }
 }
 
@@ -389,13 +453,23 @@ fn hydrostatic_on<const N: usize, const M: usize>(
                 row: j as u32,
                 y: j as f64 * l0 as f64,
                 head,
-                mean: if cnt[j] > 0 { sum[j] / cnt[j] as f64 } else { f64::NAN },
+                mean: if cnt[j] > 0 {
+                    sum[j] / cnt[j] as f64
+                } else {
+                    f64::NAN
+                },
                 reference: rho_g * head,
                 samples: cnt[j],
             }
         })
         .collect();
-    Ok(HydrostaticRun { case, average_from, rows, speed_max: speed, stats })
+    Ok(HydrostaticRun {
+        case,
+        average_from,
+        rows,
+        speed_max: speed,
+        stats,
+    })
 }
 
 /// Runs the still-water case (on a large-stack thread).
@@ -407,15 +481,25 @@ pub fn run_hydrostatic(
     slot: &Slot,
     snaps: Option<&Snapshots>,
 ) -> Result<HydrostaticRun, HarnessError> {
-    with_capacity!(hydrostatic_need(&case), hydrostatic_on(case, average_from, end, name, slot, snaps))
+    with_capacity!(
+        hydrostatic_need(&case),
+        hydrostatic_on(case, average_from, end, name, slot, snaps)
+    )
 }
 
 /// CSV of the pressure profile.
 pub fn hydrostatic_csv(run: &HydrostaticRun) -> String {
     let mut o = String::from("row,y_m,head_m,p_mean_pa,rho_g_head_pa,error_percent,samples\n");
     for r in &run.rows {
-        let e = if r.reference > 0.0 { format!("{}", 100.0 * (r.mean - r.reference) / r.reference) } else { String::new() };
-        o.push_str(&format!("{},{},{},{},{},{e},{}\n", r.row, r.y, r.head, r.mean, r.reference, r.samples));
+        let e = if r.reference > 0.0 {
+            format!("{}", 100.0 * (r.mean - r.reference) / r.reference)
+        } else {
+            String::new()
+        };
+        o.push_str(&format!(
+            "{},{},{},{},{},{e},{}\n",
+            r.row, r.y, r.head, r.mean, r.reference, r.samples
+        ));
     }
     o
 }
@@ -466,17 +550,26 @@ impl PlateRun {
     }
     /// Time of the overall peak (s).
     pub fn t_peak(&self) -> f64 {
-        self.peak.as_ref().map(|p| p.time as f64).unwrap_or(f64::NAN)
+        self.peak
+            .as_ref()
+            .map(|p| p.time as f64)
+            .unwrap_or(f64::NAN)
     }
 }
 
 /// Particles a plate case needs.
 pub fn plate_need(c: &PlateCase) -> u64 {
-    let (f, t, b) = crate::casefile::needed_particles(&c.tank, c.fluid_nx, c.fluid_ny, c.plate_nx, c.plate_ny);
+    let (f, t, b) =
+        crate::casefile::needed_particles(&c.tank, c.fluid_nx, c.fluid_ny, c.plate_nx, c.plate_ny);
     f + t + b
 }
 
-fn plate_on<const N: usize, const M: usize>(case: PlateCase, end: f64, name: &str, slot: &Slot) -> Result<PlateRun, HarnessError> {
+fn plate_on<const N: usize, const M: usize>(
+    case: PlateCase,
+    end: f64,
+    name: &str,
+    slot: &Slot,
+) -> Result<PlateRun, HarnessError> {
     let mut s: Box<Solver<N, M>> = Box::new(Solver::new());
     let built = build_plate(&mut s, &case).map_err(|e| runtime(name, e))?;
     let mut best = 0.0f32;
@@ -505,13 +598,28 @@ fn plate_on<const N: usize, const M: usize>(case: PlateCase, end: f64, name: &st
             ny: b.spec.ny as usize,
         });
     })?;
-    let gauges = s.gauges().iter().map(|g| (g.local_x, g.max, g.t_max)).collect();
+    let gauges = s
+        .gauges()
+        .iter()
+        .map(|g| (g.local_x, g.max, g.t_max))
+        .collect();
     let q = 0.5 * case.config.rho as f64 * (case.velocity as f64).powi(2);
-    Ok(PlateRun { case, q, gauges, peak, stats })
+    Ok(PlateRun {
+        case,
+        q,
+        gauges,
+        peak,
+        stats,
+    })
 }
 
 /// Runs a plate case (large-stack thread), without VTK output.
-pub fn run_plate(case: PlateCase, end: f64, name: &str, slot: &Slot) -> Result<PlateRun, HarnessError> {
+pub fn run_plate(
+    case: PlateCase,
+    end: f64,
+    name: &str,
+    slot: &Slot,
+) -> Result<PlateRun, HarnessError> {
     with_capacity!(plate_need(&case), plate_on(case, end, name, slot))
 }
 
@@ -565,7 +673,9 @@ pub fn symmetry(run: &PlateRun) -> Option<Symmetry> {
         }
     }
     let hx = (nx as f64 - 1.0) * 0.5;
-    let bottom_row = (0..nx).map(|kx| ((kx as f64 - hx) * l0, p.body[kx] as f64)).collect();
+    let bottom_row = (0..nx)
+        .map(|kx| ((kx as f64 - hx) * l0, p.body[kx] as f64))
+        .collect();
     Some(Symmetry {
         peak: p.pressure as f64,
         time: p.time as f64,
@@ -596,7 +706,8 @@ pub struct BlockRun {
 
 /// Particles a block case needs.
 pub fn block_need(c: &BlockCase) -> u64 {
-    let (f, t, b) = crate::casefile::needed_particles(&c.tank, c.fluid_nx, c.fluid_ny, c.block_nx, c.block_ny);
+    let (f, t, b) =
+        crate::casefile::needed_particles(&c.tank, c.fluid_nx, c.fluid_ny, c.block_nx, c.block_ny);
     f + t + b
 }
 
@@ -612,11 +723,23 @@ fn block_on<const N: usize, const M: usize>(
     let mut t = BlockTracker::new(analysis, -case.config.l0);
     let stats = step_loop(&mut s, name, end, slot, None, |s| t.after_step(s, &built))?;
     let window_end = if t.open { WindowEnd::EndOfRun } else { t.end };
-    Ok(BlockRun { case, impact_peak: t.peak, impact_time: t.peak_time, window_end, stats })
+    Ok(BlockRun {
+        case,
+        impact_peak: t.peak,
+        impact_time: t.peak_time,
+        window_end,
+        stats,
+    })
 }
 
 /// Runs a block case (large-stack thread), without VTK output.
-pub fn run_block(case: BlockCase, analysis: BlockAnalysis, end: f64, name: &str, slot: &Slot) -> Result<BlockRun, HarnessError> {
+pub fn run_block(
+    case: BlockCase,
+    analysis: BlockAnalysis,
+    end: f64,
+    name: &str,
+    slot: &Slot,
+) -> Result<BlockRun, HarnessError> {
     with_capacity!(block_need(&case), block_on(case, analysis, end, name, slot))
 }
 
@@ -639,37 +762,59 @@ pub struct Task<T> {
 
 /// Runs `tasks` on up to `threads` large-stack workers (costliest first),
 /// with progress in `mode`; results come back in the tasks' order.
-pub fn run_tasks<T: Send + 'static>(tasks: Vec<Task<T>>, threads: usize, mode: progress::Mode) -> Vec<Result<T, HarnessError>> {
+pub fn run_tasks<T: Send + 'static>(
+    tasks: Vec<Task<T>>,
+    threads: usize,
+    mode: progress::Mode,
+) -> Vec<Result<T, HarnessError>> {
     let n = tasks.len();
-    let slots: Vec<Arc<Slot>> = tasks.iter().map(|t| Slot::new(&t.name, t.end_time)).collect();
+    let slots: Vec<Arc<Slot>> = tasks
+        .iter()
+        .map(|t| Slot::new(&t.name, t.end_time))
+        .collect();
     let mut order: Vec<(usize, Task<T>)> = tasks.into_iter().enumerate().collect();
     // Stable: equal costs keep their order.
-    order.sort_by(|a, b| b.1.cost.partial_cmp(&a.1.cost).unwrap_or(std::cmp::Ordering::Equal));
-    let queue: Arc<Mutex<VecDeque<(usize, Task<T>)>>> = Arc::new(Mutex::new(order.into_iter().collect()));
-    let results: Arc<Mutex<Vec<Option<Result<T, HarnessError>>>>> = Arc::new(Mutex::new((0..n).map(|_| None).collect()));
+    order.sort_by(|a, b| {
+        b.1.cost
+            .partial_cmp(&a.1.cost)
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    let queue: Arc<Mutex<VecDeque<(usize, Task<T>)>>> =
+        Arc::new(Mutex::new(order.into_iter().collect()));
+    let results: Arc<Mutex<Vec<Option<Result<T, HarnessError>>>>> =
+        Arc::new(Mutex::new((0..n).map(|_| None).collect()));
     let workers = threads.clamp(1, n.max(1));
     let mut handles = Vec::new();
     for w in 0..workers {
         let (queue, res_w, slots) = (queue.clone(), results.clone(), slots.clone());
-        let h = std::thread::Builder::new().name(format!("validation-{w}")).stack_size(SOLVER_STACK).spawn(move || loop {
-            let next = queue.lock().ok().and_then(|mut q| q.pop_front());
-            let Some((k, task)) = next else { break };
-            let name = task.name.clone();
-            let slot = slots[k].clone();
-            let run = task.run;
-            let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(&slot)))
-                .unwrap_or_else(|_| Err(HarnessError::runtime(format!("{name}: the solver thread panicked"))));
-            slot.finish();
-            if let Ok(mut res) = res_w.lock() {
-                res[k] = Some(r);
-            }
-        });
+        let h = std::thread::Builder::new()
+            .name(format!("validation-{w}"))
+            .stack_size(SOLVER_STACK)
+            .spawn(move || loop {
+                let next = queue.lock().ok().and_then(|mut q| q.pop_front());
+                let Some((k, task)) = next else { break };
+                let name = task.name.clone();
+                let slot = slots[k].clone();
+                let run = task.run;
+                let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(&slot)))
+                    .unwrap_or_else(|_| {
+                        Err(HarnessError::runtime(format!(
+                            "{name}: the solver thread panicked"
+                        )))
+                    });
+                slot.finish();
+                if let Ok(mut res) = res_w.lock() {
+                    res[k] = Some(r);
+                }
+            });
         match h {
             Ok(h) => handles.push(h),
             Err(e) => {
                 if let Ok(mut res) = results.lock() {
                     for r in res.iter_mut().filter(|r| r.is_none()) {
-                        *r = Some(Err(HarnessError::runtime(format!("cannot start a worker thread: {e}"))));
+                        *r = Some(Err(HarnessError::runtime(format!(
+                            "cannot start a worker thread: {e}"
+                        ))));
                     }
                 }
             }
@@ -679,11 +824,16 @@ pub fn run_tasks<T: Send + 'static>(tasks: Vec<Task<T>>, threads: usize, mode: p
     for h in handles {
         let _ = h.join();
     }
-    let mut res = results.lock().map(|mut r| std::mem::take(&mut *r)).unwrap_or_default();
+    let mut res = results
+        .lock()
+        .map(|mut r| std::mem::take(&mut *r))
+        .unwrap_or_default();
     res.resize_with(n, || None);
     res.into_iter()
         .enumerate()
-        .map(|(k, r)| r.unwrap_or_else(|| Err(HarnessError::runtime(format!("task {k} did not run")))))
+        .map(|(k, r)| {
+            r.unwrap_or_else(|| Err(HarnessError::runtime(format!("task {k} did not run"))))
+        })
         .collect()
 }
 

@@ -20,7 +20,10 @@ pub fn vtu<const N: usize, const M: usize>(s: &Solver<N, M>) -> (String, usize) 
     o.push_str("<?xml version=\"1.0\"?>\n");
     o.push_str("<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n");
     o.push_str("  <UnstructuredGrid>\n");
-    let _ = writeln!(o, "    <Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{n}\">");
+    let _ = writeln!(
+        o,
+        "    <Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{n}\">"
+    );
     o.push_str("      <PointData Scalars=\"pressure\" Vectors=\"velocity\">\n");
     o.push_str("        <DataArray type=\"Float32\" Name=\"pressure\" format=\"ascii\">\n");
     for &i in &idx {
@@ -80,7 +83,11 @@ pub fn pvd(entries: &[(f64, String)]) -> String {
     o.push_str("<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n");
     o.push_str("  <Collection>\n");
     for (t, file) in entries {
-        let _ = writeln!(o, "    <DataSet timestep=\"{t}\" group=\"\" part=\"0\" file=\"{}\"/>", xml_escape(file));
+        let _ = writeln!(
+            o,
+            "    <DataSet timestep=\"{t}\" group=\"\" part=\"0\" file=\"{}\"/>",
+            xml_escape(file)
+        );
     }
     o.push_str("  </Collection>\n");
     o.push_str("</VTKFile>\n");
@@ -88,5 +95,8 @@ pub fn pvd(entries: &[(f64, String)]) -> String {
 }
 
 fn xml_escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('"', "&quot;").replace('<', "&lt;").replace('>', "&gt;")
+    s.replace('&', "&amp;")
+        .replace('"', "&quot;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
 }

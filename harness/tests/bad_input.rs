@@ -16,14 +16,26 @@ fn fails(setup: impl FnOnce(&Path), args: &[&str], expect: &[&str]) {
     let before = tree(dir.path());
     let out = harness(dir.path(), args);
     let err = stderr(&out);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: exit code; stderr: {err}");
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{args:?}: exit code; stderr: {err}"
+    );
     let lines: Vec<&str> = err.lines().collect();
-    assert_eq!(lines.len(), 1, "{args:?}: the error must be one line, got: {err:?}");
+    assert_eq!(
+        lines.len(),
+        1,
+        "{args:?}: the error must be one line, got: {err:?}"
+    );
     assert!(lines[0].starts_with("harness: error: "), "{args:?}: {err}");
     for e in expect {
         assert!(lines[0].contains(e), "{args:?}: `{e}` missing from: {err}");
     }
-    assert_eq!(stdout(&out), "", "{args:?}: nothing may be printed on stdout");
+    assert_eq!(
+        stdout(&out),
+        "",
+        "{args:?}: nothing may be printed on stdout"
+    );
     assert_eq!(tree(dir.path()), before, "{args:?}: files were created");
 }
 
@@ -43,7 +55,13 @@ fn edited(file: &'static str, edit: impl Fn(&str) -> String) -> impl FnOnce(&Pat
 fn replace_line(prefix: &'static str, with: &'static str) -> impl Fn(&str) -> String {
     move |t: &str| {
         t.lines()
-            .map(|l| if l.starts_with(prefix) { with.to_string() } else { l.to_string() })
+            .map(|l| {
+                if l.starts_with(prefix) {
+                    with.to_string()
+                } else {
+                    l.to_string()
+                }
+            })
             .collect::<Vec<_>>()
             .join("\n")
     }
@@ -53,13 +71,25 @@ fn nothing(_: &Path) {}
 
 #[test]
 fn unknown_subcommand() {
-    fails(nothing, &["frobnicate"], &["unrecognized subcommand", "frobnicate"]);
+    fails(
+        nothing,
+        &["frobnicate"],
+        &["unrecognized subcommand", "frobnicate"],
+    );
 }
 
 #[test]
 fn unknown_case() {
-    fails(nothing, &["run", "nosuch.toml"], &["nosuch.toml", "cannot read"]);
-    fails(nothing, &["sweep", "block"], &["block", "possible values: plate"]);
+    fails(
+        nothing,
+        &["run", "nosuch.toml"],
+        &["nosuch.toml", "cannot read"],
+    );
+    fails(
+        nothing,
+        &["sweep", "block"],
+        &["block", "possible values: plate"],
+    );
     fails(
         edited("plate.toml", replace_line("kind = ", "kind = \"boat\"")),
         &["run", "cases/plate.toml"],
@@ -103,12 +133,18 @@ fn missing_parameter() {
 #[test]
 fn wrong_type_or_unknown_key() {
     fails(
-        edited("plate.toml", replace_line("courant = ", "courant = \"fast\"")),
+        edited(
+            "plate.toml",
+            replace_line("courant = ", "courant = \"fast\""),
+        ),
         &["--cases", "cases", "plate", "2"],
         &["plate.toml:", "numerics.courant", "invalid type"],
     );
     fails(
-        edited("plate.toml", replace_line("courant = ", "courant = 0.2\ncourrant = 0.3")),
+        edited(
+            "plate.toml",
+            replace_line("courant = ", "courant = 0.2\ncourrant = 0.3"),
+        ),
         &["--cases", "cases", "plate", "2"],
         &["plate.toml:", "numerics.courrant", "unknown field"],
     );
@@ -123,13 +159,19 @@ fn negative_parameter() {
         &["plate.toml:", "numerics.l0_m", "must be > 0"],
     );
     fails(
-        edited("block.toml", replace_line("dt_max_s = ", "dt_max_s = -1e-3")),
+        edited(
+            "block.toml",
+            replace_line("dt_max_s = ", "dt_max_s = -1e-3"),
+        ),
         &["--cases", "cases", "block", "500"],
         &["block.toml:", "numerics.dt_max_s", "must be > 0"],
     );
     // Checked by the core's builder.
     fails(
-        edited("plate.toml", replace_line("velocity_m_s = ", "velocity_m_s = -0.786")),
+        edited(
+            "plate.toml",
+            replace_line("velocity_m_s = ", "velocity_m_s = -0.786"),
+        ),
         &["--cases", "cases", "plate", "2deg"],
         &["plate.toml:", "plate.velocity_m_s", "must be > 0"],
     );
@@ -139,36 +181,63 @@ fn negative_parameter() {
         &["block.toml:", "block.gap_m", "must be >= 0"],
     );
     fails(
-        edited("block.toml", replace_line("densities_kg_m3 = ", "densities_kg_m3 = [500.0, -1000.0]")),
+        edited(
+            "block.toml",
+            replace_line("densities_kg_m3 = ", "densities_kg_m3 = [500.0, -1000.0]"),
+        ),
         &["--cases", "cases", "block", "all"],
         &["block.toml:", "block.densities_kg_m3", "must be > 0"],
     );
     fails(
-        edited("plate.toml", replace_line("wall_layers = ", "wall_layers = -1")),
+        edited(
+            "plate.toml",
+            replace_line("wall_layers = ", "wall_layers = -1"),
+        ),
         &["--cases", "cases", "plate", "2"],
         &["plate.toml:", "tank.wall_layers", "invalid value"],
     );
     fails(
-        edited("plate.toml", replace_line("end_time_s = ", "end_time_s = -0.15")),
+        edited(
+            "plate.toml",
+            replace_line("end_time_s = ", "end_time_s = -0.15"),
+        ),
         &["--cases", "cases", "plate", "2"],
         &["plate.toml:", "output.end_time_s", "must be finite and > 0"],
     );
     fails(nothing, &["block", "-500"], &["density", "must be > 0"]);
-    fails(nothing, &["plate", "2", "--end-time", "-1"], &["--end-time", "> 0"]);
+    fails(
+        nothing,
+        &["plate", "2", "--end-time", "-1"],
+        &["--end-time", "> 0"],
+    );
 }
 
 #[test]
 fn angle_outside_0_to_45_degrees() {
-    fails(nothing, &["plate", "50deg"], &["50deg", "outside 0 to 45 degrees"]);
-    fails(nothing, &["plate", "-2"], &["outside 0 to 45 degrees"]);
-    fails(nothing, &["sweep", "plate", "--angles", "0,46"], &["--angles", "outside 0 to 45 degrees"]);
     fails(
-        edited("plate.toml", replace_line("angle_deg = ", "angle_deg = 60.0")),
+        nothing,
+        &["plate", "50deg"],
+        &["50deg", "outside 0 to 45 degrees"],
+    );
+    fails(nothing, &["plate", "-2"], &["outside 0 to 45 degrees"]);
+    fails(
+        nothing,
+        &["sweep", "plate", "--angles", "0,46"],
+        &["--angles", "outside 0 to 45 degrees"],
+    );
+    fails(
+        edited(
+            "plate.toml",
+            replace_line("angle_deg = ", "angle_deg = 60.0"),
+        ),
         &["run", "cases/plate.toml"],
         &["plate.toml:", "plate.angle_deg", "[0, 45]"],
     );
     fails(
-        edited("plate.toml", replace_line("angles_deg = ", "angles_deg = [0, 5, 90]")),
+        edited(
+            "plate.toml",
+            replace_line("angles_deg = ", "angles_deg = [0, 5, 90]"),
+        ),
         &["--cases", "cases", "sweep", "plate"],
         &["plate.toml:", "sweep.angles_deg", "outside 0 to 45"],
     );
@@ -179,12 +248,22 @@ fn particle_counts_above_the_compiled_capacity() {
     fails(
         edited("plate.toml", replace_line("ny = 100 ", "ny = 120")),
         &["--cases", "cases", "plate", "2"],
-        &["plate.toml:", "fluid.nx*fluid.ny", "13532 particles", "compiled capacity 11532"],
+        &[
+            "plate.toml:",
+            "fluid.nx*fluid.ny",
+            "13532 particles",
+            "compiled capacity 11532",
+        ],
     );
     fails(
         edited("block.toml", replace_line("nx = 10 ", "nx = 20")),
         &["--cases", "cases", "block", "500"],
-        &["block.toml:", "block.nx*block.ny", "3408 particles", "compiled capacity 3308"],
+        &[
+            "block.toml:",
+            "block.nx*block.ny",
+            "3408 particles",
+            "compiled capacity 3308",
+        ],
     );
 }
 
@@ -193,7 +272,14 @@ fn output_directory_that_cannot_be_written() {
     // A path below a regular file cannot be created, even by root.
     fails(
         |d: &Path| std::fs::write(d.join("a-file"), b"x").unwrap(),
-        &["plate", "2deg", "--end-time", "0.001", "--out", "a-file/out"],
+        &[
+            "plate",
+            "2deg",
+            "--end-time",
+            "0.001",
+            "--out",
+            "a-file/out",
+        ],
         &["output directory", "a-file/out", "cannot create"],
     );
     fails(

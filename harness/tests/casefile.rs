@@ -36,7 +36,10 @@ fn same_config(a: &mps_core::Config, b: &mps_core::Config) {
     assert_eq!(a.solver, b.solver, "solver");
     assert_eq!(a.tolerance, b.tolerance, "tolerance");
     assert_eq!(a.max_iterations, b.max_iterations, "max_iterations");
-    assert_eq!(a.require_convergence, b.require_convergence, "require_convergence");
+    assert_eq!(
+        a.require_convergence, b.require_convergence,
+        "require_convergence"
+    );
     assert_eq!(a.source, b.source, "source");
     assert_eq!(a.relaxation, b.relaxation, "relaxation");
     assert_eq!(a.compressibility, b.compressibility, "compressibility");
@@ -68,7 +71,10 @@ fn plate_toml_equals_the_paper_builder() {
     assert_eq!(spec.case, PlateCase::paper(spec.file.plate.angle_deg));
     assert_eq!(spec.settings.end_time, 0.15);
     assert!(spec.settings.output_interval > 0.0 && spec.settings.output_interval < 0.15);
-    assert_eq!(spec.file.sweep.angles_deg, (0..=10).map(|a| a as f32).collect::<Vec<_>>());
+    assert_eq!(
+        spec.file.sweep.angles_deg,
+        (0..=10).map(|a| a as f32).collect::<Vec<_>>()
+    );
 }
 
 #[test]

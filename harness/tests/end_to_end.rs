@@ -42,49 +42,110 @@ for ds in root.find('Collection').findall('DataSet'):
     out.append({'time': float(ds.get('timestep')), 'points': n, 'cells': nc, 'arrays': arrays, 'kinds': kinds})
 print(json.dumps(out))
 "#;
-    let o = Command::new("python3").arg("-c").arg(script).arg(pvd).output().expect("python3 is needed to parse the VTK output");
-    assert!(o.status.success(), "python: {}", String::from_utf8_lossy(&o.stderr));
+    let o = Command::new("python3")
+        .arg("-c")
+        .arg(script)
+        .arg(pvd)
+        .output()
+        .expect("python3 is needed to parse the VTK output");
+    assert!(
+        o.status.success(),
+        "python: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     serde_json::from_slice(&o.stdout).unwrap()
 }
 
 #[test]
 fn short_plate_run_writes_parseable_outputs() {
     let dir = Scratch::new("plate");
-    let out = harness(dir.path(), &["plate", "2deg", "--end-time", "0.002", "--output-interval", "0.0005", "--out", "run"]);
+    let out = harness(
+        dir.path(),
+        &[
+            "plate",
+            "2deg",
+            "--end-time",
+            "0.002",
+            "--output-interval",
+            "0.0005",
+            "--out",
+            "run",
+        ],
+    );
     let (so, se) = (stdout(&out), stderr(&out));
     assert_eq!(out.status.code(), Some(0), "stdout: {so}\nstderr: {se}");
     // The counts, printed at the start.
-    assert!(so.contains("11532 particles = 10000 fluid + 300 plate + 1232 wall/dummy"), "{so}");
+    assert!(
+        so.contains("11532 particles = 10000 fluid + 300 plate + 1232 wall/dummy"),
+        "{so}"
+    );
     // The report: one row per gauge and the overall one beside Wagner's Cp.
     for row in ["  0 ", "  1 ", "  2 ", "  all "] {
-        assert!(so.lines().any(|l| l.starts_with(row) && l.contains("2024.36")), "row `{row}` missing: {so}");
+        assert!(
+            so.lines()
+                .any(|l| l.starts_with(row) && l.contains("2024.36")),
+            "row `{row}` missing: {so}"
+        );
     }
-    assert!(so.contains("not compared: Lee et al. (2008) fig. 11"), "{so}");
+    assert!(
+        so.contains("not compared: Lee et al. (2008) fig. 11"),
+        "{so}"
+    );
     // Progress goes to stderr as plain lines (not a terminal here).
     assert!(se.contains("plate_2deg: finished"), "{se}");
 
     let run = dir.path().join("run");
-    for f in ["gauges.csv", "summary.json", "pressure.svg", "particles.pvd"] {
+    for f in [
+        "gauges.csv",
+        "summary.json",
+        "pressure.svg",
+        "particles.pvd",
+    ] {
         assert!(run.join(f).is_file(), "{f} missing: {:?}", tree(&run));
     }
-    assert!(!tree(dir.path()).iter().any(|f| f.ends_with(".tmp")), "temporary files left: {:?}", tree(dir.path()));
+    assert!(
+        !tree(dir.path()).iter().any(|f| f.ends_with(".tmp")),
+        "temporary files left: {:?}",
+        tree(dir.path())
+    );
 
     // The time series: a header and one row per step plus the initial state.
     let csv = std::fs::read_to_string(run.join("gauges.csv")).unwrap();
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    for col in ["time_s", "dt_s", "ppe_iterations", "ppe_residual", "gauge0_pa", "gauge1_pa", "gauge2_pa", "body_x_m", "body_y_m", "body_vx_m_s", "body_vy_m_s"] {
+    for col in [
+        "time_s",
+        "dt_s",
+        "ppe_iterations",
+        "ppe_residual",
+        "gauge0_pa",
+        "gauge1_pa",
+        "gauge2_pa",
+        "body_x_m",
+        "body_y_m",
+        "body_vx_m_s",
+        "body_vy_m_s",
+    ] {
         assert!(header.contains(&col), "column {col} missing: {header:?}");
     }
-    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
-    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(run.join("summary.json")).unwrap()).unwrap();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run.join("summary.json")).unwrap()).unwrap();
     let steps = summary["run"]["steps"].as_u64().unwrap() as usize;
     assert_eq!(rows.len(), steps + 1);
     let t = header.iter().position(|c| *c == "time_s").unwrap();
     let vy = header.iter().position(|c| *c == "body_vy_m_s").unwrap();
-    assert!(rows.windows(2).all(|w| w[1][t] > w[0][t]), "time must increase");
+    assert!(
+        rows.windows(2).all(|w| w[1][t] > w[0][t]),
+        "time must increase"
+    );
     assert!(rows.last().unwrap()[t] >= 0.002);
-    assert!((rows.last().unwrap()[vy] + 0.786).abs() < 1e-6, "the plate moves down at U");
+    assert!(
+        (rows.last().unwrap()[vy] + 0.786).abs() < 1e-6,
+        "the plate moves down at U"
+    );
     assert_eq!(summary["counts"]["total"], 11532);
     assert_eq!(summary["angle_deg"], 2.0);
 
@@ -96,12 +157,23 @@ fn short_plate_run_writes_parseable_outputs() {
     let snaps = snaps.as_array().unwrap();
     assert!(snaps.len() >= 4 && snaps.len() <= 6, "{snaps:?}");
     assert_eq!(snaps[0]["time"], 0.0);
-    let vtus = tree(&run.join("vtk")).iter().filter(|f| f.ends_with(".vtu")).count();
+    let vtus = tree(&run.join("vtk"))
+        .iter()
+        .filter(|f| f.ends_with(".vtu"))
+        .count();
     assert_eq!(vtus, snaps.len(), "every .vtu is in the .pvd");
     for s in snaps {
         assert_eq!(s["points"], 11532, "{s}");
         assert_eq!(s["cells"], 11532, "{s}");
-        for a in ["pressure", "velocity", "kind", "position", "connectivity", "offsets", "types"] {
+        for a in [
+            "pressure",
+            "velocity",
+            "kind",
+            "position",
+            "connectivity",
+            "offsets",
+            "types",
+        ] {
             assert_eq!(s["arrays"][a], 11532, "{a} in {s}");
         }
         assert_eq!(s["kinds"], serde_json::json!([0, 1, 2, 3]));
@@ -113,15 +185,29 @@ fn short_plate_run_writes_parseable_outputs() {
 #[test]
 fn block_run_prints_the_counts_and_quiet_prints_no_progress() {
     let dir = Scratch::new("block");
-    let out = harness(dir.path(), &["block", "500", "--end-time", "0.003", "--quiet"]);
+    let out = harness(
+        dir.path(),
+        &["block", "500", "--end-time", "0.003", "--quiet"],
+    );
     let (so, se) = (stdout(&out), stderr(&out));
     assert_eq!(out.status.code(), Some(0), "stdout: {so}\nstderr: {se}");
-    assert!(so.contains("3308 particles = 2500 fluid + 100 rigid + 708 wall/dummy"), "{so}");
-    assert!(so.contains("impact peak at the block's bottom centre (gauge 0)"), "{so}");
+    assert!(
+        so.contains("3308 particles = 2500 fluid + 100 rigid + 708 wall/dummy"),
+        "{so}"
+    );
+    assert!(
+        so.contains("impact peak at the block's bottom centre (gauge 0)"),
+        "{so}"
+    );
     assert_eq!(se, "", "--quiet shows no progress");
     // Default output folder out/<case>.
     let run = dir.path().join("out").join("block_500");
-    for f in ["gauges.csv", "summary.json", "pressure.svg", "particles.pvd"] {
+    for f in [
+        "gauges.csv",
+        "summary.json",
+        "pressure.svg",
+        "particles.pvd",
+    ] {
         assert!(run.join(f).is_file(), "{f} missing: {:?}", tree(dir.path()));
     }
     let snaps = check_vtk(&run.join("particles.pvd"));
@@ -134,22 +220,53 @@ fn block_run_prints_the_counts_and_quiet_prints_no_progress() {
 fn block_all_fits_the_peak_against_density() {
     // Long enough for each block to enter the water (at about 0.14 s).
     let dir = Scratch::new("block-all");
-    let out = harness(dir.path(), &["block", "all", "--end-time", "0.17", "--output-interval", "1", "--out", "all"]);
+    let out = harness(
+        dir.path(),
+        &[
+            "block",
+            "all",
+            "--end-time",
+            "0.17",
+            "--output-interval",
+            "1",
+            "--out",
+            "all",
+        ],
+    );
     let (so, se) = (stdout(&out), stderr(&out));
     assert_eq!(out.status.code(), Some(0), "stdout: {so}\nstderr: {se}");
-    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.path().join("all/summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("all/summary.json")).unwrap(),
+    )
+    .unwrap();
     let runs = summary["result"]["runs"].as_array().unwrap();
-    let dens: Vec<f64> = runs.iter().map(|r| r["density_kg_m3"].as_f64().unwrap()).collect();
+    let dens: Vec<f64> = runs
+        .iter()
+        .map(|r| r["density_kg_m3"].as_f64().unwrap())
+        .collect();
     assert_eq!(dens, vec![500.0, 1000.0, 2000.0]);
-    let peaks: Vec<f64> = runs.iter().map(|r| r["impact_peak_pa"].as_f64().unwrap()).collect();
+    let peaks: Vec<f64> = runs
+        .iter()
+        .map(|r| r["impact_peak_pa"].as_f64().unwrap())
+        .collect();
     // The paper's fig. 8: the impact pressure grows with the density.
-    assert!(peaks[0] > 0.0 && peaks[0] < peaks[1] && peaks[1] < peaks[2], "{peaks:?}");
+    assert!(
+        peaks[0] > 0.0 && peaks[0] < peaks[1] && peaks[1] < peaks[2],
+        "{peaks:?}"
+    );
     let r2 = summary["result"]["fit"]["r_squared"].as_f64().unwrap();
     assert!((0.0..=1.0).contains(&r2));
     assert!(so.contains("least-squares fit: P_peak ="), "{so}");
     assert!(so.contains(&format!("R^2 = {r2:.4}")), "{so}");
     for d in ["block_500", "block_1000", "block_2000"] {
-        assert!(dir.path().join("all").join(d).join("summary.json").is_file(), "{d}");
+        assert!(
+            dir.path()
+                .join("all")
+                .join(d)
+                .join("summary.json")
+                .is_file(),
+            "{d}"
+        );
     }
     assert!(dir.path().join("all/peak_vs_density.svg").is_file());
 }
@@ -157,29 +274,81 @@ fn block_all_fits_the_peak_against_density() {
 #[test]
 fn sweep_runs_cases_in_parallel_and_prints_the_table() {
     let dir = Scratch::new("sweep");
-    let out = harness(dir.path(), &["sweep", "plate", "--angles", "0,2", "--end-time", "0.001", "--jobs", "2", "--out", "sw"]);
+    let out = harness(
+        dir.path(),
+        &[
+            "sweep",
+            "plate",
+            "--angles",
+            "0,2",
+            "--end-time",
+            "0.001",
+            "--jobs",
+            "2",
+            "--out",
+            "sw",
+        ],
+    );
     let (so, se) = (stdout(&out), stderr(&out));
     assert_eq!(out.status.code(), Some(0), "stdout: {so}\nstderr: {se}");
-    assert!(so.contains("plate sweep: Cp = P_max / (0.5 rho U^2) against incident angle"), "{so}");
+    assert!(
+        so.contains("plate sweep: Cp = P_max / (0.5 rho U^2) against incident angle"),
+        "{so}"
+    );
     assert!(so.contains("trend check"), "{so}");
     assert!(so.contains("Cp(0) < Cp(1): not run"), "{so}");
     let csv = std::fs::read_to_string(dir.path().join("sw/cp_vs_angle.csv")).unwrap();
-    let angles: Vec<&str> = csv.lines().skip(1).map(|l| l.split(',').next().unwrap()).collect();
+    let angles: Vec<&str> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
     assert_eq!(angles, vec!["0", "2"]);
-    assert!(csv.lines().nth(1).unwrap().ends_with(",inf"), "Wagner's Cp(0) is infinite: {csv}");
-    assert!(std::fs::read_to_string(dir.path().join("sw/cp_vs_angle.svg")).unwrap().contains("Wagner"));
+    assert!(
+        csv.lines().nth(1).unwrap().ends_with(",inf"),
+        "Wagner's Cp(0) is infinite: {csv}"
+    );
+    assert!(
+        std::fs::read_to_string(dir.path().join("sw/cp_vs_angle.svg"))
+            .unwrap()
+            .contains("Wagner")
+    );
     for a in ["plate_0deg", "plate_2deg"] {
-        assert!(dir.path().join("sw").join(a).join("particles.pvd").is_file(), "{a}");
+        assert!(
+            dir.path()
+                .join("sw")
+                .join(a)
+                .join("particles.pvd")
+                .is_file(),
+            "{a}"
+        );
     }
     // Each case is deterministic: run alone, 2 deg gives the same bytes as
     // in the parallel sweep (time series and every particle of the last
     // snapshot).
-    let out = harness(dir.path(), &["plate", "2", "--end-time", "0.001", "--quiet", "--out", "single"]);
+    let out = harness(
+        dir.path(),
+        &[
+            "plate",
+            "2",
+            "--end-time",
+            "0.001",
+            "--quiet",
+            "--out",
+            "single",
+        ],
+    );
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let read = |p: &str| std::fs::read(dir.path().join(p)).unwrap();
     assert_eq!(read("single/gauges.csv"), read("sw/plate_2deg/gauges.csv"));
-    let last = tree(&dir.path().join("single/vtk")).into_iter().rfind(|f| f.ends_with(".vtu")).unwrap();
-    assert_eq!(read(&format!("single/vtk/{last}")), read(&format!("sw/plate_2deg/vtk/{last}")));
+    let last = tree(&dir.path().join("single/vtk"))
+        .into_iter()
+        .rfind(|f| f.ends_with(".vtu"))
+        .unwrap();
+    assert_eq!(
+        read(&format!("single/vtk/{last}")),
+        read(&format!("sw/plate_2deg/vtk/{last}"))
+    );
 }
 
 #[test]
@@ -188,7 +357,15 @@ fn list_shows_both_cases() {
     let out = harness(dir.path(), &["list"]);
     let so = stdout(&out);
     assert_eq!(out.status.code(), Some(0));
-    assert!(so.lines().any(|l| l.trim_start().starts_with("block") && l.contains("section 4.1")), "{so}");
-    assert!(so.lines().any(|l| l.trim_start().starts_with("plate") && l.contains("section 4.2")), "{so}");
+    assert!(
+        so.lines()
+            .any(|l| l.trim_start().starts_with("block") && l.contains("section 4.1")),
+        "{so}"
+    );
+    assert!(
+        so.lines()
+            .any(|l| l.trim_start().starts_with("plate") && l.contains("section 4.2")),
+        "{so}"
+    );
     assert!(tree(dir.path()).is_empty(), "list writes nothing");
 }

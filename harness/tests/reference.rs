@@ -18,10 +18,19 @@ fn wagner_rows_match_the_formula_at_every_angle() {
         assert!(row.source.contains("Wagner"), "{row:?}");
         let w = wagner_cp(row.angle_deg);
         if row.angle_deg == 0.0 {
-            assert!(row.cp.is_infinite() && w.is_infinite(), "Cp(0) must be written as inf");
+            assert!(
+                row.cp.is_infinite() && w.is_infinite(),
+                "Cp(0) must be written as inf"
+            );
             assert!(row.note.contains("infinite"));
         } else {
-            assert!(((row.cp - w) / w).abs() < 1e-8, "{}: {} vs {}", row.angle_deg, row.cp, w);
+            assert!(
+                ((row.cp - w) / w).abs() < 1e-8,
+                "{}: {} vs {}",
+                row.angle_deg,
+                row.cp,
+                w
+            );
         }
     }
     // 1 + pi^2 / (4 tan^2 10deg) by hand.
@@ -36,7 +45,14 @@ fn wagner_rows_match_the_formula_at_every_angle() {
 fn table2_is_the_papers() {
     let r = reference();
     let rows: Vec<(f64, f64, f64)> = r.table2.iter().map(|t| (t.angle_deg, t.u, t.v)).collect();
-    assert_eq!(rows, vec![(0.0, 0.0, -1.0261), (2.0, -0.3241, -1.0407), (8.0, -0.5846, -0.9589)]);
+    assert_eq!(
+        rows,
+        vec![
+            (0.0, 0.0, -1.0261),
+            (2.0, -0.3241, -1.0407),
+            (8.0, -0.5846, -0.9589)
+        ]
+    );
     assert!(r.table2.iter().all(|t| t.source.contains("Table 2")));
     assert!(r.table2_at(5.0).is_none());
 }
@@ -56,7 +72,11 @@ fn every_csv_row_has_a_source() {
         let text = std::fs::read_to_string(common::cases_dir().join("reference").join(f)).unwrap();
         for (k, line) in text.lines().enumerate().skip(1) {
             let fields = split_csv(line).unwrap();
-            assert!(!fields[col].trim().is_empty(), "{f}:{} has no source", k + 1);
+            assert!(
+                !fields[col].trim().is_empty(),
+                "{f}:{} has no source",
+                k + 1
+            );
         }
     }
 }

@@ -14,17 +14,35 @@ use std::path::Path;
 fn copy_validation_cases(dst: &Path) {
     let src = common::cases_dir();
     std::fs::create_dir_all(dst.join("reference")).unwrap();
-    for f in ["dambreak.toml", "hydrostatic.toml", "plate.toml", "block.toml"] {
+    for f in [
+        "dambreak.toml",
+        "hydrostatic.toml",
+        "plate.toml",
+        "block.toml",
+    ] {
         std::fs::copy(src.join(f), dst.join(f)).unwrap();
     }
-    for f in ["dambreak_martin_moyce.csv", "plate_cp.csv", "plate_table2.csv"] {
+    for f in [
+        "dambreak_martin_moyce.csv",
+        "plate_cp.csv",
+        "plate_table2.csv",
+    ] {
         std::fs::copy(src.join("reference").join(f), dst.join("reference").join(f)).unwrap();
     }
 }
 
 fn edit(path: &Path, prefix: &str, line: &str) {
     let t = std::fs::read_to_string(path).unwrap();
-    let n: Vec<String> = t.lines().map(|l| if l.starts_with(prefix) { line.to_string() } else { l.to_string() }).collect();
+    let n: Vec<String> = t
+        .lines()
+        .map(|l| {
+            if l.starts_with(prefix) {
+                line.to_string()
+            } else {
+                l.to_string()
+            }
+        })
+        .collect();
     let n = n.join("\n") + "\n";
     assert_ne!(n, t, "edit of `{prefix}` changed nothing");
     std::fs::write(path, n).unwrap();
@@ -32,7 +50,14 @@ fn edit(path: &Path, prefix: &str, line: &str) {
 
 fn csv_rows(path: &Path) -> Vec<Vec<f64>> {
     let text = std::fs::read_to_string(path).unwrap();
-    text.lines().skip(1).map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap_or(f64::NAN)).collect()).collect()
+    text.lines()
+        .skip(1)
+        .map(|l| {
+            l.split(',')
+                .map(|v| v.parse::<f64>().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect()
 }
 
 #[test]
@@ -75,13 +100,34 @@ fn short_dam_break_run_end_to_end() {
     let dir = Scratch::new("dambreak");
     copy_validation_cases(&dir.path().join("cases"));
     // T = 0.07 * 14.007 = 0.98: covers the first data point (T = 0.832).
-    let out = harness(dir.path(), &["dambreak", "--end-time", "0.07", "--output-interval", "0.05", "--out", "run", "--quiet"]);
+    let out = harness(
+        dir.path(),
+        &[
+            "dambreak",
+            "--end-time",
+            "0.07",
+            "--output-interval",
+            "0.05",
+            "--out",
+            "run",
+            "--quiet",
+        ],
+    );
     let (so, se) = (stdout(&out), stderr(&out));
     assert_eq!(out.status.code(), Some(0), "stdout: {so}\nstderr: {se}");
     assert!(so.contains("20 x 40 fluid particles"), "{so}");
-    assert!(so.contains("RMS deviation over the 1 data point(s) with T <= 3"), "{so}");
+    assert!(
+        so.contains("RMS deviation over the 1 data point(s) with T <= 3"),
+        "{so}"
+    );
     let files = tree(&dir.path().join("run"));
-    for f in ["front.csv", "front.svg", "summary.json", "particles.pvd", "vtk/particles_00000.vtu"] {
+    for f in [
+        "front.csv",
+        "front.svg",
+        "summary.json",
+        "particles.pvd",
+        "vtk/particles_00000.vtu",
+    ] {
         assert!(files.iter().any(|x| x == f), "{f} missing: {files:?}");
     }
     let rows = csv_rows(&dir.path().join("run/front.csv"));
@@ -89,16 +135,25 @@ fn short_dam_break_run_end_to_end() {
     assert_eq!(rows[0][0], 0.0);
     assert!((rows[0][3] - 0.975).abs() < 1e-6, "{:?}", rows[0]);
     let last = rows.last().unwrap();
-    assert!(last[0] >= 0.07 && last[3] > 1.1, "the front did not move: {last:?}");
+    assert!(
+        last[0] >= 0.07 && last[3] > 1.1,
+        "the front did not move: {last:?}"
+    );
     // The deviation in summary.json is the front's value at T = 0.832,
     // interpolated from the CSV, against Z = 1.217.
     let k = rows.iter().position(|r| r[2] >= 0.832).unwrap();
     let (a, b) = (&rows[k - 1], &rows[k]);
     let z = a[3] + (b[3] - a[3]) * (0.832 - a[2]) / (b[2] - a[2]);
-    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.path().join("run/summary.json")).unwrap()).unwrap();
+    let s: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("run/summary.json")).unwrap(),
+    )
+    .unwrap();
     let rms = s["rms_relative_percent"].as_f64().unwrap();
     let expect = 100.0 * ((z - 1.217) / 1.217f64).abs();
-    assert!((rms - expect).abs() < 1e-3 * expect.max(1.0), "rms {rms} vs {expect}");
+    assert!(
+        (rms - expect).abs() < 1e-3 * expect.max(1.0),
+        "rms {rms} vs {expect}"
+    );
 }
 
 #[test]
@@ -106,30 +161,57 @@ fn short_hydrostatic_run_end_to_end() {
     let dir = Scratch::new("hydro");
     let cases = dir.path().join("cases");
     copy_validation_cases(&cases);
-    edit(&cases.join("hydrostatic.toml"), "average_from_s", "average_from_s = 0.15");
-    let out = harness(dir.path(), &["hydrostatic", "--end-time", "0.25", "--output-interval", "0.1", "--out", "run", "--quiet"]);
+    edit(
+        &cases.join("hydrostatic.toml"),
+        "average_from_s",
+        "average_from_s = 0.15",
+    );
+    let out = harness(
+        dir.path(),
+        &[
+            "hydrostatic",
+            "--end-time",
+            "0.25",
+            "--output-interval",
+            "0.1",
+            "--out",
+            "run",
+            "--quiet",
+        ],
+    );
     let (so, se) = (stdout(&out), stderr(&out));
     assert_eq!(out.status.code(), Some(0), "stdout: {so}\nstderr: {se}");
     assert!(so.contains("bottom row:"), "{so}");
     let rows = csv_rows(&dir.path().join("run/profile.csv"));
     assert_eq!(rows.len(), 20);
     // Row 0 has the head 19 l0 = 0.19 m, the top row none.
-    assert!((rows[0][2] - 0.19).abs() < 1e-6 && rows[19][2].abs() < 1e-9, "{rows:?}");
+    assert!(
+        (rows[0][2] - 0.19).abs() < 1e-6 && rows[19][2].abs() < 1e-9,
+        "{rows:?}"
+    );
     for r in &rows {
         assert!(r[3].is_finite() && r[6] > 0.0, "row without samples: {r:?}");
     }
     // Pressure grows with depth and the bottom is within 50 % of rho g h
     // after a quarter second.
-    assert!(rows[0][3] > rows[10][3] && rows[10][3] > rows[18][3], "{rows:?}");
+    assert!(
+        rows[0][3] > rows[10][3] && rows[10][3] > rows[18][3],
+        "{rows:?}"
+    );
     assert!((rows[0][3] / rows[0][4] - 1.0).abs() < 0.5, "{:?}", rows[0]);
-    assert!(tree(&dir.path().join("run")).iter().any(|f| f == "profile.svg"));
+    assert!(tree(&dir.path().join("run"))
+        .iter()
+        .any(|f| f == "profile.svg"));
 }
 
 #[test]
 fn hydrostatic_end_before_the_window_is_bad_input() {
     let dir = Scratch::new("hydro-bad");
     copy_validation_cases(&dir.path().join("cases"));
-    let out = harness(dir.path(), &["hydrostatic", "--end-time", "1.0", "--out", "run"]);
+    let out = harness(
+        dir.path(),
+        &["hydrostatic", "--end-time", "1.0", "--out", "run"],
+    );
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
     assert_eq!(stderr(&out).lines().count(), 1, "{}", stderr(&out));
     assert!(stderr(&out).contains("average_from_s"), "{}", stderr(&out));
@@ -146,7 +228,10 @@ fn bad_dambreak_file_names_its_key() {
     let se = stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{se}");
     assert_eq!(se.lines().count(), 1, "{se}");
-    assert!(se.contains("dambreak.toml:") && se.contains("column.width: must be >= 2"), "{se}");
+    assert!(
+        se.contains("dambreak.toml:") && se.contains("column.width: must be >= 2"),
+        "{se}"
+    );
     assert!(!dir.path().join("run").exists());
 }
 
@@ -158,13 +243,34 @@ fn parse(args: &[&str]) -> Result<Cli, clap::Error> {
 #[test]
 fn converge_arguments_parse() {
     let c = parse(&["converge", "plate", "--angle", "3deg", "--jobs", "2"]).unwrap();
-    assert_eq!(c.command, Command::Converge { case: ConvergeCase::Plate, angle: Some(3.0), density: None });
+    assert_eq!(
+        c.command,
+        Command::Converge {
+            case: ConvergeCase::Plate,
+            angle: Some(3.0),
+            density: None
+        }
+    );
     assert_eq!(c.jobs.map(|j| j.get()), Some(2));
     let c = parse(&["converge", "block", "--density", "500", "--end-time", "0.2"]).unwrap();
-    assert_eq!(c.command, Command::Converge { case: ConvergeCase::Block, angle: None, density: Some(500.0) });
+    assert_eq!(
+        c.command,
+        Command::Converge {
+            case: ConvergeCase::Block,
+            angle: None,
+            density: Some(500.0)
+        }
+    );
     assert_eq!(c.end_time, Some(0.2));
     let c = parse(&["converge", "dambreak"]).unwrap();
-    assert_eq!(c.command, Command::Converge { case: ConvergeCase::Dambreak, angle: None, density: None });
+    assert_eq!(
+        c.command,
+        Command::Converge {
+            case: ConvergeCase::Dambreak,
+            angle: None,
+            density: None
+        }
+    );
     assert!(parse(&["converge"]).is_err());
     assert!(parse(&["converge", "plate", "--angle", "50"]).is_err());
     assert!(parse(&["converge", "block", "--density", "all"]).is_err());
@@ -193,7 +299,14 @@ fn converge_bad_input_exits_2_with_one_line_and_no_files() {
             assert!(se.starts_with("harness: error: "), "{args:?}: {se}");
         }
         assert!(!dir.path().join("run").exists(), "{args:?} left files");
-        assert_eq!(tree(dir.path()).iter().filter(|f| !f.starts_with("cases")).count(), 0, "{args:?}");
+        assert_eq!(
+            tree(dir.path())
+                .iter()
+                .filter(|f| !f.starts_with("cases"))
+                .count(),
+            0,
+            "{args:?}"
+        );
     }
     // The unknown case is named.
     let dir = Scratch::new("conv-boat");

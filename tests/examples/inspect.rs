@@ -16,7 +16,11 @@ fn go<const N: usize, const M: usize>(s: &mut Solver<N, M>, v: &Variant, steps: 
         let t = Instant::now();
         let r = s.step().unwrap_or_else(|e| panic!("{e}"));
         let b = s.bodies()[0];
-        let g: Vec<String> = s.gauges().iter().map(|g| format!("{:.0}", g.value)).collect();
+        let g: Vec<String> = s
+            .gauges()
+            .iter()
+            .map(|g| format!("{:.0}", g.value))
+            .collect();
         println!(
             "step {:4} t={:.6} dt={:.2e} it={:4} conv={} entries={:6} ({:.2}/p) body y={:.5} vy={:+.4} gauges=[{}] {:.1} ms",
             r.step,

@@ -29,17 +29,27 @@ struct Record {
 
 fn record<const N: usize, const M: usize>(s: &mut Solver<N, M>, v: &'static Variant) -> Record {
     let (mut first_band, mut bands) = (Vec::new(), Vec::new());
-    let stats = run(s, v, v.steps, |_| Ok(()), |step, d| {
-        if step <= BAND {
-            first_band.push(*d);
-        }
-        if step % BAND == 0 {
-            bands.push(*d);
-        }
-        true
-    })
+    let stats = run(
+        s,
+        v,
+        v.steps,
+        |_| Ok(()),
+        |step, d| {
+            if step <= BAND {
+                first_band.push(*d);
+            }
+            if step % BAND == 0 {
+                bands.push(*d);
+            }
+            true
+        },
+    )
     .unwrap_or_else(|e| panic!("{e}"));
-    assert!(v.steps % BAND == 0 && stats.steps == v.steps, "{}: steps must be a multiple of {BAND}", v.name);
+    assert!(
+        v.steps % BAND == 0 && stats.steps == v.steps,
+        "{}: steps must be a multiple of {BAND}",
+        v.name
+    );
     if !v.is_block() {
         // The firmware's smaller matrix budget must hold the golden run.
         let cap = (mps_core::PLATE_PARTICLES * PLATE_ENTRIES_PER_PARTICLE) as u32;
@@ -132,7 +142,10 @@ fn main() {
         )
         .unwrap();
         writeln!(src, "        steps: {},", st.steps).unwrap();
-        for (field, list, first, stride) in [("first_band", &r.first_band, 1, 1), ("bands", &r.bands, BAND, BAND)] {
+        for (field, list, first, stride) in [
+            ("first_band", &r.first_band, 1, 1),
+            ("bands", &r.bands, BAND, BAND),
+        ] {
             writeln!(src, "        {field}: &[").unwrap();
             for (k, b) in list.iter().enumerate() {
                 let a = b.as_array();
@@ -153,9 +166,19 @@ fn main() {
             writeln!(src, "        ],").unwrap();
         }
         writeln!(src, "        combined: {:#018x},", r.combined).unwrap();
-        let gm: Vec<String> = r.gauge_max.iter().map(|g| format!("{:#010x}", g.to_bits())).collect();
+        let gm: Vec<String> = r
+            .gauge_max
+            .iter()
+            .map(|g| format!("{:#010x}", g.to_bits()))
+            .collect();
         let gv: Vec<String> = r.gauge_max.iter().map(|g| format!("{g:.3}")).collect();
-        writeln!(src, "        gauge_max: &[{}], // {} Pa", gm.join(", "), gv.join(", ")).unwrap();
+        writeln!(
+            src,
+            "        gauge_max: &[{}], // {} Pa",
+            gm.join(", "),
+            gv.join(", ")
+        )
+        .unwrap();
         writeln!(src, "    }},").unwrap();
         eprintln!(
             "{}: {} steps, t = {:.6} s, max entries {} ({:.2}/particle), max iterations {}, unconverged {}, gauge max {:?}",

@@ -66,7 +66,8 @@ pub const PLATE_ENTRIES_PER_PARTICLE: usize = 42;
 /// tests. The digests do not depend on the matrix capacity as long as it is
 /// not exceeded: the golden table is generated with the core's
 /// [`mps_core::PlateSolver`] and checked with this one.
-pub type PlateRegressionSolver = Solver<PLATE_PARTICLES, { PLATE_PARTICLES * PLATE_ENTRIES_PER_PARTICLE }>;
+pub type PlateRegressionSolver =
+    Solver<PLATE_PARTICLES, { PLATE_PARTICLES * PLATE_ENTRIES_PER_PARTICLE }>;
 
 /// Which of the paper's cases a variant builds.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -109,21 +110,57 @@ impl Variant {
 
 /// The block variants: densities 500, 1000 and 2000 kg/m^3.
 pub const BLOCK_VARIANTS: [Variant; 3] = [
-    Variant { name: "block-500", case: Case::Block { density: 500.0 }, steps: 200, soft_float_steps: 20 },
-    Variant { name: "block-1000", case: Case::Block { density: 1000.0 }, steps: 200, soft_float_steps: 20 },
-    Variant { name: "block-2000", case: Case::Block { density: 2000.0 }, steps: 200, soft_float_steps: 20 },
+    Variant {
+        name: "block-500",
+        case: Case::Block { density: 500.0 },
+        steps: 200,
+        soft_float_steps: 20,
+    },
+    Variant {
+        name: "block-1000",
+        case: Case::Block { density: 1000.0 },
+        steps: 200,
+        soft_float_steps: 20,
+    },
+    Variant {
+        name: "block-2000",
+        case: Case::Block { density: 2000.0 },
+        steps: 200,
+        soft_float_steps: 20,
+    },
 ];
 
 /// The plate variants: incident angles 0, 2 and 8 degrees.
 pub const PLATE_VARIANTS: [Variant; 3] = [
-    Variant { name: "plate-0deg", case: Case::Plate { angle_deg: 0.0 }, steps: 30, soft_float_steps: 1 },
-    Variant { name: "plate-2deg", case: Case::Plate { angle_deg: 2.0 }, steps: 30, soft_float_steps: 1 },
-    Variant { name: "plate-8deg", case: Case::Plate { angle_deg: 8.0 }, steps: 30, soft_float_steps: 1 },
+    Variant {
+        name: "plate-0deg",
+        case: Case::Plate { angle_deg: 0.0 },
+        steps: 30,
+        soft_float_steps: 1,
+    },
+    Variant {
+        name: "plate-2deg",
+        case: Case::Plate { angle_deg: 2.0 },
+        steps: 30,
+        soft_float_steps: 1,
+    },
+    Variant {
+        name: "plate-8deg",
+        case: Case::Plate { angle_deg: 8.0 },
+        steps: 30,
+        soft_float_steps: 1,
+    },
 ];
 
 /// Every variant, block first.
-pub const VARIANTS: [Variant; 6] =
-    [BLOCK_VARIANTS[0], BLOCK_VARIANTS[1], BLOCK_VARIANTS[2], PLATE_VARIANTS[0], PLATE_VARIANTS[1], PLATE_VARIANTS[2]];
+pub const VARIANTS: [Variant; 6] = [
+    BLOCK_VARIANTS[0],
+    BLOCK_VARIANTS[1],
+    BLOCK_VARIANTS[2],
+    PLATE_VARIANTS[0],
+    PLATE_VARIANTS[1],
+    PLATE_VARIANTS[2],
+];
 
 /// The variant called `name`.
 pub fn variant(name: &str) -> Option<&'static Variant> {
@@ -147,7 +184,10 @@ pub fn plate_case(angle_deg: f32) -> PlateCase {
 }
 
 /// Builds `v` into `s` (which is reset) through the core's builders.
-pub fn build<const N: usize, const M: usize>(s: &mut Solver<N, M>, v: &Variant) -> Result<(), Error> {
+pub fn build<const N: usize, const M: usize>(
+    s: &mut Solver<N, M>,
+    v: &Variant,
+) -> Result<(), Error> {
     match v.case {
         Case::Block { density } => build_block(s, &block_case(density)).map(|_| ()),
         Case::Plate { angle_deg } => build_plate(s, &plate_case(angle_deg)).map(|_| ()),
@@ -180,7 +220,13 @@ pub fn run<const N: usize, const M: usize>(
     setup: impl FnOnce(&mut Solver<N, M>) -> Result<(), Error>,
     mut band: impl FnMut(u32, &FieldDigests) -> bool,
 ) -> Result<RunStats, Failure> {
-    let fail = |step: u32| move |error: Error| Failure::Solver { variant: v.name, step, error };
+    let fail = |step: u32| {
+        move |error: Error| Failure::Solver {
+            variant: v.name,
+            step,
+            error,
+        }
+    };
     build(s, v).map_err(fail(0))?;
     setup(s).map_err(fail(0))?;
     let mut stats = RunStats::default();
@@ -213,7 +259,11 @@ pub struct Mismatch {
 
 impl core::fmt::Display for Mismatch {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        write!(f, "{}: band ending at step {} differs first in field `{}`", self.variant, self.band_end_step, self.field)
+        write!(
+            f,
+            "{}: band ending at step {} differs first in field `{}`",
+            self.variant, self.band_end_step, self.field
+        )
     }
 }
 
@@ -244,8 +294,14 @@ impl core::fmt::Display for Failure {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
             Failure::Mismatch(m) => m.fmt(f),
-            Failure::Solver { variant, step, error } => write!(f, "{variant}: solver error at step {step}: {error}"),
-            Failure::NoGolden { variant, steps } => write!(f, "{variant}: no golden digests for {steps} steps"),
+            Failure::Solver {
+                variant,
+                step,
+                error,
+            } => write!(f, "{variant}: solver error at step {step}: {error}"),
+            Failure::NoGolden { variant, steps } => {
+                write!(f, "{variant}: no golden digests for {steps} steps")
+            }
         }
     }
 }
@@ -276,7 +332,9 @@ pub fn golden_of(name: &str) -> Option<&'static Golden> {
 /// [`FieldDigests::NAMES`] order.
 pub fn first_difference(want: &FieldDigests, got: &FieldDigests) -> Option<&'static str> {
     let (w, g) = (want.as_array(), got.as_array());
-    (0..w.len()).find(|&k| w[k] != g[k]).map(|k| FieldDigests::NAMES[k])
+    (0..w.len())
+        .find(|&k| w[k] != g[k])
+        .map(|k| FieldDigests::NAMES[k])
 }
 
 /// The golden digests after `step`, if it is a checkpoint of `g`.
@@ -293,8 +351,13 @@ pub fn golden_at(g: &Golden, step: u32) -> Option<&'static FieldDigests> {
 /// Compares the digests taken after `step` (a checkpoint, see
 /// [`is_checkpoint`]) with the golden ones of `g`.
 pub fn compare_band(g: &Golden, step: u32, got: &FieldDigests) -> Result<(), Mismatch> {
-    let mismatch = |field| Mismatch { variant: g.variant, band_end_step: step, field };
-    let want = golden_at(g, step).ok_or(mismatch("checkpoint (no golden digests for this step)"))?;
+    let mismatch = |field| Mismatch {
+        variant: g.variant,
+        band_end_step: step,
+        field,
+    };
+    let want =
+        golden_at(g, step).ok_or(mismatch("checkpoint (no golden digests for this step)"))?;
     match first_difference(want, got) {
         Some(field) => Err(mismatch(field)),
         None => Ok(()),
@@ -302,13 +365,28 @@ pub fn compare_band(g: &Golden, step: u32, got: &FieldDigests) -> Result<(), Mis
 }
 
 /// Names of the gauge-maximum entries of a [`Mismatch`].
-pub const GAUGE_MAX_NAMES: [&str; MAX_GAUGES] =
-    ["gauge_max[0]", "gauge_max[1]", "gauge_max[2]", "gauge_max[3]", "gauge_max[4]", "gauge_max[5]", "gauge_max[6]", "gauge_max[7]"];
+pub const GAUGE_MAX_NAMES: [&str; MAX_GAUGES] = [
+    "gauge_max[0]",
+    "gauge_max[1]",
+    "gauge_max[2]",
+    "gauge_max[3]",
+    "gauge_max[4]",
+    "gauge_max[5]",
+    "gauge_max[6]",
+    "gauge_max[7]",
+];
 
 /// Compares the final state of a run that covered all of `g`'s steps: the
 /// combined digest and the gauge maxima (as f32 bit patterns).
-pub fn compare_final<const N: usize, const M: usize>(g: &Golden, s: &Solver<N, M>) -> Result<(), Mismatch> {
-    let mismatch = |field| Mismatch { variant: g.variant, band_end_step: g.steps, field };
+pub fn compare_final<const N: usize, const M: usize>(
+    g: &Golden,
+    s: &Solver<N, M>,
+) -> Result<(), Mismatch> {
+    let mismatch = |field| Mismatch {
+        variant: g.variant,
+        band_end_step: g.steps,
+        field,
+    };
     if s.steps() != g.steps {
         return Err(mismatch("steps"));
     }
@@ -339,9 +417,15 @@ pub fn check_with<const N: usize, const M: usize>(
     setup: impl FnOnce(&mut Solver<N, M>) -> Result<(), Error>,
     mut band: impl FnMut(u32, &FieldDigests),
 ) -> Result<RunStats, Failure> {
-    let g = golden_of(v.name).ok_or(Failure::NoGolden { variant: v.name, steps })?;
+    let g = golden_of(v.name).ok_or(Failure::NoGolden {
+        variant: v.name,
+        steps,
+    })?;
     if !is_checkpoint(steps) || steps > g.steps {
-        return Err(Failure::NoGolden { variant: v.name, steps });
+        return Err(Failure::NoGolden {
+            variant: v.name,
+            steps,
+        });
     }
     let mut first: Option<Mismatch> = None;
     let stats = run(s, v, steps, setup, |step, d| {
@@ -365,6 +449,10 @@ pub fn check_with<const N: usize, const M: usize>(
 
 /// Runs `v` for `steps` steps in `s` and compares it checkpoint by
 /// checkpoint with the golden table (see [`check_with`]).
-pub fn check<const N: usize, const M: usize>(s: &mut Solver<N, M>, v: &Variant, steps: u32) -> Result<RunStats, Failure> {
+pub fn check<const N: usize, const M: usize>(
+    s: &mut Solver<N, M>,
+    v: &Variant,
+    steps: u32,
+) -> Result<RunStats, Failure> {
     check_with(s, v, steps, |_| Ok(()), |_, _| {})
 }

@@ -5,14 +5,19 @@
 use mps_core::digest::FieldDigests;
 use mps_core::{BlockSolver, Kind, Solver};
 use mps_regression::{
-    check, check_with, compare_band, first_difference, golden_at, golden_of, is_checkpoint, run, variant, Failure,
-    Mismatch, PlateRegressionSolver, Variant, BAND, VARIANTS,
+    check, check_with, compare_band, first_difference, golden_at, golden_of, is_checkpoint, run,
+    variant, Failure, Mismatch, PlateRegressionSolver, Variant, BAND, VARIANTS,
 };
 
 /// Runs `f` on a thread with a stack big enough to build a solver (the
 /// unoptimised build constructs it on the stack before boxing it).
 fn big_stack<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> T {
-    std::thread::Builder::new().stack_size(64 << 20).spawn(f).unwrap().join().unwrap()
+    std::thread::Builder::new()
+        .stack_size(64 << 20)
+        .spawn(f)
+        .unwrap()
+        .join()
+        .unwrap()
 }
 
 fn check_variant(name: &'static str) {
@@ -67,24 +72,45 @@ fn golden_table_covers_every_variant() {
         assert_eq!(g.steps, v.steps, "{}", v.name);
         assert_eq!(g.bands.len() as u32, v.steps / BAND, "{}", v.name);
         assert_eq!(g.first_band.len() as u32, BAND, "{}", v.name);
-        assert_eq!(g.first_band.last(), g.bands.first(), "{}: step {BAND} is in both lists", v.name);
+        assert_eq!(
+            g.first_band.last(),
+            g.bands.first(),
+            "{}: step {BAND} is in both lists",
+            v.name
+        );
         assert!(v.steps % BAND == 0, "{}", v.name);
-        assert!(is_checkpoint(v.soft_float_steps) && v.soft_float_steps <= v.steps, "{}", v.name);
+        assert!(
+            is_checkpoint(v.soft_float_steps) && v.soft_float_steps <= v.steps,
+            "{}",
+            v.name
+        );
         // The final combined digest is the last band's.
         assert_eq!(g.bands.last().unwrap().combined(), g.combined, "{}", v.name);
         // Consecutive checkpoints differ: the state moves every step.
         let all: Vec<_> = (1..=v.steps).filter_map(|k| golden_at(g, k)).collect();
         assert_eq!(all.len() as u32, BAND + v.steps / BAND - 1, "{}", v.name);
-        assert!(all.windows(2).all(|w| w[0].combined() != w[1].combined()), "{}", v.name);
+        assert!(
+            all.windows(2).all(|w| w[0].combined() != w[1].combined()),
+            "{}",
+            v.name
+        );
         if v.is_block() {
-            assert!(v.steps >= 200, "{}: the block runs at least 200 steps", v.name);
+            assert!(
+                v.steps >= 200,
+                "{}: the block runs at least 200 steps",
+                v.name
+            );
             assert_eq!(g.gauge_max.len(), 1, "{}", v.name);
         } else {
             assert_eq!(g.gauge_max.len(), 3, "{}", v.name);
         }
         // Every variant is past the impact by its last step: a gauge on the
         // body has read a pressure.
-        assert!(g.gauge_max.iter().any(|b| f32::from_bits(*b) > 0.0), "{}: no impact in the golden run", v.name);
+        assert!(
+            g.gauge_max.iter().any(|b| f32::from_bits(*b) > 0.0),
+            "{}: no impact in the golden run",
+            v.name
+        );
     }
     let mut names: Vec<_> = VARIANTS.iter().map(|v| v.name).collect();
     names.sort();
@@ -131,7 +157,11 @@ fn the_soft_float_prefix_of_block_and_flat_plate_is_past_the_impact() {
     // their gauges, further up the plate, wet later.)
     for name in ["block-500", "block-2000", "plate-0deg"] {
         let v = variant(name).unwrap();
-        assert!(loaded_by(name, v.soft_float_steps), "{name}: no gauge pressure in the first {} steps", v.soft_float_steps);
+        assert!(
+            loaded_by(name, v.soft_float_steps),
+            "{name}: no gauge pressure in the first {} steps",
+            v.soft_float_steps
+        );
     }
 }
 
@@ -162,7 +192,10 @@ fn one_ulp_perturbation_changes_the_digest_and_is_reported() {
         );
         (result, digests, initial)
     });
-    assert_ne!(initial.0, initial.1, "a one-ulp move must change the initial digest");
+    assert_ne!(
+        initial.0, initial.1,
+        "a one-ulp move must change the initial digest"
+    );
     // The check stops at the first checkpoint (step 1), which differs from
     // the golden one.
     assert_eq!(digests.len(), 1);
@@ -171,9 +204,19 @@ fn one_ulp_perturbation_changes_the_digest_and_is_reported() {
     let field = first_difference(&g.first_band[0], &digests[0]).unwrap();
     // Moving a fluid particle along x shows first in the positions.
     assert_eq!(field, "x");
-    assert_eq!(result, Err(Failure::Mismatch(Mismatch { variant: "block-1000", band_end_step: 1, field })));
+    assert_eq!(
+        result,
+        Err(Failure::Mismatch(Mismatch {
+            variant: "block-1000",
+            band_end_step: 1,
+            field
+        }))
+    );
     let text = format!("{}", result.unwrap_err());
-    assert!(text.contains("block-1000") && text.contains("step 1 ") && text.contains("`x`"), "{text}");
+    assert!(
+        text.contains("block-1000") && text.contains("step 1 ") && text.contains("`x`"),
+        "{text}"
+    );
 }
 
 #[test]
@@ -183,10 +226,16 @@ fn unperturbed_run_reproduces_its_first_bands() {
     let g = golden_of(v.name).unwrap();
     let bands = big_stack(move || {
         let mut bands = Vec::new();
-        run(&mut Box::new(BlockSolver::new()), &v, 2 * BAND, |_| Ok(()), |_, d| {
-            bands.push(*d);
-            true
-        })
+        run(
+            &mut Box::new(BlockSolver::new()),
+            &v,
+            2 * BAND,
+            |_| Ok(()),
+            |_, d| {
+                bands.push(*d);
+                true
+            },
+        )
         .unwrap();
         bands
     });
@@ -207,16 +256,33 @@ fn compare_band_names_the_band_and_first_differing_field() {
         for d in a.iter_mut().skip(k) {
             *d ^= 1;
         }
-        let got = FieldDigests { flags: a[0], x: a[1], y: a[2], u: a[3], v: a[4], p: a[5], bodies: a[6] };
+        let got = FieldDigests {
+            flags: a[0],
+            x: a[1],
+            y: a[2],
+            u: a[3],
+            v: a[4],
+            p: a[5],
+            bodies: a[6],
+        };
         assert_eq!(
             compare_band(g, step, &got),
-            Err(Mismatch { variant: "plate-2deg", band_end_step: step, field: name }),
+            Err(Mismatch {
+                variant: "plate-2deg",
+                band_end_step: step,
+                field: name
+            }),
             "field {name}"
         );
     }
     // Inside the first band every step is a checkpoint.
     assert_eq!(compare_band(g, 3, &g.first_band[2]), Ok(()));
-    assert_eq!(compare_band(g, 3, &g.first_band[3]).unwrap_err().band_end_step, 3);
+    assert_eq!(
+        compare_band(g, 3, &g.first_band[3])
+            .unwrap_err()
+            .band_end_step,
+        3
+    );
     // A step that is no checkpoint, or past the golden run, is reported too.
     assert!(compare_band(g, step + 1, &want).is_err());
     assert!(compare_band(g, g.steps + BAND, &want).is_err());
@@ -228,9 +294,22 @@ fn check_refuses_steps_without_golden_bands() {
     let v: Variant = *variant("block-500").unwrap();
     let r = big_stack(move || {
         let mut s = Box::new(BlockSolver::new());
-        [check(&mut s, &v, v.steps + BAND), check(&mut s, &v, BAND + 1), check(&mut s, &v, 0)]
+        [
+            check(&mut s, &v, v.steps + BAND),
+            check(&mut s, &v, BAND + 1),
+            check(&mut s, &v, 0),
+        ]
     });
     for e in r {
-        assert!(matches!(e, Err(Failure::NoGolden { variant: "block-500", .. })), "{e:?}");
+        assert!(
+            matches!(
+                e,
+                Err(Failure::NoGolden {
+                    variant: "block-500",
+                    ..
+                })
+            ),
+            "{e:?}"
+        );
     }
 }

@@ -3,7 +3,12 @@
 
 /// Runs `f` on a thread with a stack big enough for a solver by value.
 pub fn big_stack<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> T {
-    std::thread::Builder::new().stack_size(512 << 20).spawn(f).expect("spawn").join().expect("test thread panicked")
+    std::thread::Builder::new()
+        .stack_size(512 << 20)
+        .spawn(f)
+        .expect("spawn")
+        .join()
+        .expect("test thread panicked")
 }
 
 /// xorshift64* pseudo-random numbers (deterministic).
