@@ -170,17 +170,26 @@ import re, sys, pathlib
 lib, golden, out = pathlib.Path(sys.argv[1]).read_text(), pathlib.Path(sys.argv[2]).read_text(), pathlib.Path(sys.argv[3])
 names = ["flags", "x", "y", "u", "v", "p", "bodies"]
 band = int(re.search(r"pub const BAND: u32 = (\d+);", lib).group(1))
-variants = {m[0]: (int(m[1]), int(m[2])) for m in
-            re.findall(r'name: "([^"]+)",[^}]*?\}, steps: (\d+), soft_float_steps: (\d+)', lib)}
+# Whitespace-agnostic: the sources may be formatted either way.
+variants = {}
+for block in re.split(r"\bVariant \{", lib)[1:]:
+    m = [re.search(p, block) for p in (r'name: "([^"]+)"', r"\bsteps: (\d+)", r"soft_float_steps: (\d+)")]
+    if all(m):
+        variants[m[0].group(1)] = (int(m[1].group(1)), int(m[2].group(1)))
 want = {}
 for block in golden.split("Golden {")[1:]:
     name = re.search(r'variant: "([^"]+)"', block).group(1)
     for m in re.finditer(r"d\(([^)]*)\), // step (\d+)", block):
-        want[(name, int(m.group(2)))] = [int(x, 16) for x in m.group(1).split(",")]
+        want[(name, int(m.group(2)))] = [int(x, 16) for x in m.group(1).split(",") if x.strip()]
+if len(variants) < 2 or not want:
+    print(f"FAIL checker: read {len(variants)} variants and {len(want)} golden records; the sources changed shape")
+    sys.exit(1)
 jobs = {"m4-block": ("cortex-m4f", "block"), "m4-plate": ("cortex-m4f", "plate"),
         "m3-block": ("cortex-m3", "block"), "m3-plate": ("cortex-m3", "plate")}
 bad = 0
 for job, (target, kind) in jobs.items():
+    if not any(n.startswith(kind) for n in variants):
+        print(f"FAIL checker: no {kind} variant read for {job}"); bad = 1
     log = (out / f"{job}.log").read_text(errors="replace") if (out / f"{job}.log").exists() else ""
     got, passed = {}, set()
     for line in log.splitlines():

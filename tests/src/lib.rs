@@ -25,6 +25,9 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+// Generated one record to a line; rustfmt would split every digest call over
+// nine lines and break the cross-check's line-based reader.
+#[rustfmt::skip]
 pub mod golden;
 
 use mps_core::cases::{build_block, build_plate, BlockCase, PlateCase};
