@@ -142,6 +142,12 @@ size_report() {
     echo
 }
 size_report | tee "$OUT/sizes.txt"
+# The solvers are `static`s of `Solver::new()`, which is all zero bits: they
+# must be in .bss. A non-zero field would move megabytes into .data (and an
+# initial image of them into flash).
+if awk '$1 ~ /^(block|plate)\// && $5 > 1024 { bad = 1; print "FAIL " $1 ": .data is " $5 " B (the solver static is not all zero bits)" } END { exit !bad }' "$OUT/sizes.txt"; then
+    FAILED=1
+fi
 
 run_queue "m4-block,$M4,block,mps2-an386,cortex-m4" "m4-plate,$M4,plate,mps2-an386,cortex-m4"
 wait

@@ -450,6 +450,17 @@ impl DamBreakCase {
     pub fn a(&self) -> f32 {
         self.width as f32 * self.config.l0
     }
+
+    /// The tank: `tank_widths` columns long, side walls 2.5 `a` high (the
+    /// column's 2 `a` and headroom for the run-up).
+    pub fn tank(&self) -> Tank {
+        Tank {
+            inner_width: self.width.saturating_mul(self.tank_widths),
+            side_height: self.width.saturating_mul(2).saturating_add(self.width / 2),
+            wall_layers: self.wall_layers,
+            dummy_layers: self.dummy_layers,
+        }
+    }
 }
 
 /// Builds the dam break into `s` (which is reset).
@@ -470,12 +481,7 @@ pub fn build_dam_break<const N: usize, const M: usize>(
         });
     }
     let l0 = c.config.l0;
-    let tank = Tank {
-        inner_width: c.width * c.tank_widths,
-        side_height: c.width * 2 + c.width / 2,
-        wall_layers: c.wall_layers,
-        dummy_layers: c.dummy_layers,
-    };
+    let tank = c.tank();
     let mut cfg = c.config;
     cfg.domain = tank_domain(l0, &tank, (tank.side_height as f32 + c.width as f32) * l0);
     s.reset(cfg)?;
@@ -525,6 +531,16 @@ impl HydrostaticCase {
     pub fn head(&self, j: u32) -> f32 {
         (self.depth as f32 - 1.0 - j as f32) * self.config.l0
     }
+
+    /// The tank: as wide as the water, side walls 1.5 times its depth.
+    pub fn tank(&self) -> Tank {
+        Tank {
+            inner_width: self.width,
+            side_height: self.depth.saturating_add(self.depth / 2),
+            wall_layers: self.wall_layers,
+            dummy_layers: self.dummy_layers,
+        }
+    }
 }
 
 /// Builds the still-water tank into `s` (which is reset).
@@ -539,12 +555,7 @@ pub fn build_hydrostatic<const N: usize, const M: usize>(
         });
     }
     let l0 = c.config.l0;
-    let tank = Tank {
-        inner_width: c.width,
-        side_height: c.depth + c.depth / 2,
-        wall_layers: c.wall_layers,
-        dummy_layers: c.dummy_layers,
-    };
+    let tank = c.tank();
     let mut cfg = c.config;
     cfg.domain = tank_domain(l0, &tank, (tank.side_height as f32 + 4.0) * l0);
     s.reset(cfg)?;

@@ -118,8 +118,12 @@ impl<const N: usize, const M: usize> Default for Solver<N, M> {
 }
 
 impl<const N: usize, const M: usize> Solver<N, M> {
-    /// An empty, unconfigured solver. `const`, and all zero bits apart from
-    /// the configuration, so that a `static` of it is cheap.
+    /// An empty, unconfigured solver: `const` and all zero bits, so that a
+    /// `static` of it lands in `.bss` and takes no flash for an initial image.
+    /// The configuration here is a placeholder (every enum at its first
+    /// variant, every flag off); [`Solver::reset`] must install a real one
+    /// before any use; until then the fallible calls return
+    /// [`Error::NotConfigured`].
     pub const fn new() -> Self {
         Solver {
             cfg: Config {
@@ -133,9 +137,9 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 gx: 0.0,
                 gy: 0.0,
                 nu: 0.0,
-                gradient: GradientForm::Stabilised,
-                clamp_negative: true,
-                solver: crate::config::LinearSolverKind::Pcg,
+                gradient: GradientForm::Printed,
+                clamp_negative: false,
+                solver: crate::config::LinearSolverKind::Jacobi,
                 tolerance: 0.0,
                 max_iterations: 0,
                 require_convergence: false,
@@ -170,7 +174,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 u_max: 0.0,
                 iterations: 0,
                 residual: 0.0,
-                converged: true,
+                // No solve yet; `reset` sets it (nothing unconverged so far).
+                converged: false,
                 unknowns: 0,
                 entries: 0,
                 surface: 0,

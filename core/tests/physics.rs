@@ -6,8 +6,6 @@ use mps_core::cases::{add_tank, build_block, BlockCase, Tank};
 use mps_core::{BodySpec, Config, Domain, Kind, Motion, Solver};
 
 type Small = Solver<1400, { 1400 * 56 }>;
-/// The same capacity with the matrix-free PPE.
-type SmallLean = Solver<1400, 0>;
 
 /// 20 x 20 water (l0 = 1 cm) in a 1-wall + 2-dummy tank, optionally with a
 /// 4 x 4 body of `density` centred at mid-depth in place of fluid particles.

@@ -260,24 +260,9 @@ fn run_plates(
     }
     let mode = Mode::detect(cli.quiet);
     let results = sim::execute(jobs, threads(cli), mode);
-    let mut ok: Vec<Outcome> = Vec::new();
-    let mut failed = Vec::new();
-    for r in results {
-        match r {
-            Ok(o) => {
-                if let Some(p) = report::as_plate(&o) {
-                    let (text, summary) = report::plate_report(&o, p, &reference);
-                    write_file(&o.out_dir.join("summary.json"), pretty(&summary).as_bytes())?;
-                    say!("\n{}", text.trim_end());
-                }
-                ok.push(o);
-            }
-            Err(e) => {
-                eprintln!("harness: error: {e}");
-                failed.push(e);
-            }
-        }
-    }
+    let (ok, failed) = summarise(results, |o| {
+        report::as_plate(o).map(|p| report::plate_report(o, p, &reference))
+    })?;
     if let Some(root) = &root {
         let runs: Vec<(&Outcome, &sim::PlateOutcome)> = ok
             .iter()
@@ -395,24 +380,9 @@ fn run_blocks_named(
         }
     }
     let results = sim::execute(jobs, threads(cli), Mode::detect(cli.quiet));
-    let mut ok = Vec::new();
-    let mut failed = Vec::new();
-    for r in results {
-        match r {
-            Ok(o) => {
-                if let Some(b) = report::as_block(&o) {
-                    let (text, summary) = report::block_report(&o, b);
-                    write_file(&o.out_dir.join("summary.json"), pretty(&summary).as_bytes())?;
-                    say!("\n{}", text.trim_end());
-                }
-                ok.push(o);
-            }
-            Err(e) => {
-                eprintln!("harness: error: {e}");
-                failed.push(e);
-            }
-        }
-    }
+    let (ok, failed) = summarise(results, |o| {
+        report::as_block(o).map(|b| report::block_report(o, b))
+    })?;
     if let Some(root) = &root {
         let runs: Vec<(&Outcome, &sim::BlockOutcome)> = ok
             .iter()
@@ -454,6 +424,33 @@ fn finish(failed: Vec<HarnessError>) -> Result<(), HarnessError> {
             "{n} cases failed (see above)"
         ))),
     }
+}
+
+/// Splits finished runs into outcomes and errors. For each outcome that
+/// `report` describes, writes its `summary.json` and prints its text; each
+/// error is printed as it comes, so one failed case does not hide the others.
+fn summarise(
+    results: Vec<Result<Outcome, HarnessError>>,
+    report: impl Fn(&Outcome) -> Option<(String, serde_json::Value)>,
+) -> Result<(Vec<Outcome>, Vec<HarnessError>), HarnessError> {
+    let mut ok = Vec::new();
+    let mut failed = Vec::new();
+    for r in results {
+        match r {
+            Ok(o) => {
+                if let Some((text, summary)) = report(&o) {
+                    write_file(&o.out_dir.join("summary.json"), pretty(&summary).as_bytes())?;
+                    say!("\n{}", text.trim_end());
+                }
+                ok.push(o);
+            }
+            Err(e) => {
+                eprintln!("harness: error: {e}");
+                failed.push(e);
+            }
+        }
+    }
+    Ok((ok, failed))
 }
 
 pub(crate) fn pretty(v: &serde_json::Value) -> String {

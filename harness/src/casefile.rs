@@ -470,25 +470,13 @@ impl HydrostaticFile {
 
 /// Particles of a dam-break case: (fluid, tank).
 pub fn dam_break_particles(c: &DamBreakCase) -> (u64, u64) {
-    let tank = Tank {
-        inner_width: c.width * c.tank_widths,
-        side_height: c.width * 2 + c.width / 2,
-        wall_layers: c.wall_layers,
-        dummy_layers: c.dummy_layers,
-    };
-    let (f, t, _) = needed_particles(&tank, c.width, 2 * c.width, 0, 0);
+    let (f, t, _) = needed_particles(&c.tank(), c.width, c.width.saturating_mul(2), 0, 0);
     (f, t)
 }
 
 /// Particles of a still-water case: (fluid, tank).
 pub fn hydrostatic_particles(c: &HydrostaticCase) -> (u64, u64) {
-    let tank = Tank {
-        inner_width: c.width,
-        side_height: c.depth + c.depth / 2,
-        wall_layers: c.wall_layers,
-        dummy_layers: c.dummy_layers,
-    };
-    let (f, t, _) = needed_particles(&tank, c.width, c.depth, 0, 0);
+    let (f, t, _) = needed_particles(&c.tank(), c.width, c.depth, 0, 0);
     (f, t)
 }
 

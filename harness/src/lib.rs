@@ -18,6 +18,7 @@ pub mod converge;
 pub mod error;
 pub mod output;
 pub mod plot;
+pub mod pool;
 pub mod progress;
 pub mod reference;
 pub mod report;

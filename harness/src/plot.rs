@@ -22,6 +22,48 @@ fn colour(k: usize) -> RGBColor {
     C[k % C.len()]
 }
 
+type Root<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
+
+/// Draws one SVG figure of [`SIZE`] on white and returns its text.
+fn svg(draw: impl FnOnce(&Root<'_>) -> Result<(), HarnessError>) -> Result<String, HarnessError> {
+    let mut buf = String::new();
+    {
+        let root = SVGBackend::with_string(&mut buf, SIZE).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        draw(&root)?;
+        root.present().map_err(err)?;
+    }
+    Ok(buf)
+}
+
+/// The frame every figure shares: caption, margin and axis label areas.
+fn frame<'a, 'b>(
+    root: &'a Root<'b>,
+    title: &str,
+    font: u32,
+) -> ChartBuilder<'a, 'static, SVGBackend<'b>> {
+    let mut b = ChartBuilder::on(root);
+    b.caption(title, ("sans-serif", font))
+        .margin(16)
+        .x_label_area_size(44)
+        .y_label_area_size(72);
+    b
+}
+
+/// The legend box every figure shares.
+fn legend<'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, SVGBackend<'a>, CT>,
+    at: SeriesLabelPosition,
+) -> Result<(), HarnessError> {
+    chart
+        .configure_series_labels()
+        .position(at)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(err)
+}
+
 fn span(lo: f64, hi: f64) -> (f64, f64) {
     if !(lo.is_finite() && hi.is_finite()) {
         return (0.0, 1.0);
@@ -40,10 +82,7 @@ pub fn pressure_history(
     times: &[f64],
     series: &[(String, Vec<f64>)],
 ) -> Result<String, HarnessError> {
-    let mut buf = String::new();
-    {
-        let root = SVGBackend::with_string(&mut buf, SIZE).into_drawing_area();
-        root.fill(&WHITE).map_err(err)?;
+    svg(|root| {
         let t1 = times.last().copied().unwrap_or(1.0).max(1e-9);
         let pmax = series
             .iter()
@@ -56,11 +95,7 @@ pub fn pressure_history(
             .filter(|v| v.is_finite())
             .fold(0.0f64, f64::min);
         let (y0, y1) = span(pmin, if pmax > pmin { pmax } else { pmin + 1.0 });
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 22))
-            .margin(16)
-            .x_label_area_size(44)
-            .y_label_area_size(72)
+        let mut chart = frame(root, title, 22)
             .build_cartesian_2d(0.0..t1, y0..y1)
             .map_err(err)?;
         chart
@@ -82,16 +117,8 @@ pub fn pressure_history(
                     PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
                 });
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(err)?;
-        root.present().map_err(err)?;
-    }
-    Ok(buf)
+        legend(&mut chart, SeriesLabelPosition::UpperRight)
+    })
 }
 
 /// Cp against the incident angle: the MPS points (overall and per gauge)
@@ -101,10 +128,7 @@ pub fn cp_vs_angle(
     per_gauge: &[(String, Vec<(f64, f64)>)],
     wagner: impl Fn(f64) -> f64,
 ) -> Result<String, HarnessError> {
-    let mut buf = String::new();
-    {
-        let root = SVGBackend::with_string(&mut buf, SIZE).into_drawing_area();
-        root.fill(&WHITE).map_err(err)?;
+    svg(|root| {
         let amax = overall.iter().map(|p| p.0).fold(1.0f64, f64::max).max(10.0);
         let all = overall
             .iter()
@@ -125,14 +149,7 @@ pub fn cp_vs_angle(
             1.0
         };
         let y1 = 10f64.powf(hi.log10().ceil());
-        let mut chart = ChartBuilder::on(&root)
-            .caption(
-                "Cp against incident angle: MPS and Wagner (1932)",
-                ("sans-serif", 22),
-            )
-            .margin(16)
-            .x_label_area_size(44)
-            .y_label_area_size(72)
+        let mut chart = frame(root, "Cp against incident angle: MPS and Wagner (1932)", 22)
             .build_cartesian_2d(-0.25..amax + 0.25, (y0..y1).log_scale())
             .map_err(err)?;
         chart
@@ -186,16 +203,8 @@ pub fn cp_vs_angle(
             .map_err(err)?
             .label("MPS, max over the gauges")
             .legend(move |(x, y)| Circle::new((x + 10, y), 5, c.filled()));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(err)?;
-        root.present().map_err(err)?;
-    }
-    Ok(buf)
+        legend(&mut chart, SeriesLabelPosition::UpperRight)
+    })
 }
 
 /// Impact peak pressure against block density with the least-squares line
@@ -204,10 +213,7 @@ pub fn peak_vs_density(
     points: &[(f64, f64)],
     fit: Option<(f64, f64)>,
 ) -> Result<String, HarnessError> {
-    let mut buf = String::new();
-    {
-        let root = SVGBackend::with_string(&mut buf, SIZE).into_drawing_area();
-        root.fill(&WHITE).map_err(err)?;
+    svg(|root| {
         let xmax = points.iter().map(|p| p.0).fold(0.0f64, f64::max) * 1.1 + 1.0;
         let ymax = points
             .iter()
@@ -216,16 +222,13 @@ pub fn peak_vs_density(
             .fold(0.0f64, f64::max)
             * 1.15
             + 1.0;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(
-                "Impact pressure at the block's bottom centre against density",
-                ("sans-serif", 22),
-            )
-            .margin(16)
-            .x_label_area_size(44)
-            .y_label_area_size(72)
-            .build_cartesian_2d(0.0..xmax, 0.0..ymax)
-            .map_err(err)?;
+        let mut chart = frame(
+            root,
+            "Impact pressure at the block's bottom centre against density",
+            22,
+        )
+        .build_cartesian_2d(0.0..xmax, 0.0..ymax)
+        .map_err(err)?;
         chart
             .configure_mesh()
             .x_desc("block density (kg/m^3)")
@@ -253,16 +256,8 @@ pub fn peak_vs_density(
             .map_err(err)?
             .label("MPS")
             .legend(move |(x, y)| Circle::new((x + 10, y), 5, c.filled()));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(err)?;
-        root.present().map_err(err)?;
-    }
-    Ok(buf)
+        legend(&mut chart, SeriesLabelPosition::UpperLeft)
+    })
 }
 
 /// How an [`xy_plot`] series is drawn.
@@ -285,10 +280,7 @@ pub fn xy_plot(
     series: &[(String, Style, Vec<(f64, f64)>)],
     from_zero: bool,
 ) -> Result<String, HarnessError> {
-    let mut buf = String::new();
-    {
-        let root = SVGBackend::with_string(&mut buf, SIZE).into_drawing_area();
-        root.fill(&WHITE).map_err(err)?;
+    svg(|root| {
         let pts = || {
             series
                 .iter()
@@ -304,11 +296,7 @@ pub fn xy_plot(
             pts().map(|p| p.1).fold(z, f64::min),
             pts().map(|p| p.1).fold(-z, f64::max),
         );
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 20))
-            .margin(16)
-            .x_label_area_size(44)
-            .y_label_area_size(72)
+        let mut chart = frame(root, title, 20)
             .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(err)?;
         chart
@@ -350,14 +338,6 @@ pub fn xy_plot(
                 }
             }
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(err)?;
-        root.present().map_err(err)?;
-    }
-    Ok(buf)
+        legend(&mut chart, SeriesLabelPosition::UpperLeft)
+    })
 }

@@ -6,14 +6,14 @@ use crate::casefile::{core_error, BlockAnalysis, RunSettings};
 use crate::error::HarnessError;
 use crate::output::{self, write_file};
 use crate::plot;
+use crate::pool::{self, Task};
 use crate::progress::{self, Slot};
 use crate::vtk;
 use mps_core::cases::{build_block, build_plate, BlockCase, Built, Counts, PlateCase};
 use mps_core::{BlockSolver, Kind, PlateSolver, Solver, StepReport};
-use std::collections::VecDeque;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::sync::{Arc, Mutex};
+
 use std::time::Instant;
 
 /// Stack of the threads that own a solver (the plate solver is ~4.7 MB).
@@ -758,73 +758,23 @@ pub fn run_job(job: Job, slot: &Slot) -> Result<Outcome, HarnessError> {
 }
 
 /// Runs `jobs` on up to `threads` large-stack worker threads, showing
-/// progress in `mode`. Results come back in the jobs' order.
+/// progress in `mode`. Jobs start in the given order; results come back in it.
 pub fn execute(
     jobs: Vec<Job>,
     threads: usize,
     mode: progress::Mode,
 ) -> Vec<Result<Outcome, HarnessError>> {
-    let n = jobs.len();
-    let slots: Vec<Arc<Slot>> = jobs
-        .iter()
-        .map(|j| Slot::new(&j.name, j.settings.end_time))
-        .collect();
-    let queue: Arc<Mutex<VecDeque<(usize, Job)>>> =
-        Arc::new(Mutex::new(jobs.into_iter().enumerate().collect()));
-    let results: Arc<Mutex<Vec<Option<Result<Outcome, HarnessError>>>>> =
-        Arc::new(Mutex::new((0..n).map(|_| None).collect()));
-    let workers = threads.clamp(1, n.max(1));
-    let mut handles = Vec::new();
-    for w in 0..workers {
-        let (queue, res_w, slots) = (queue.clone(), results.clone(), slots.clone());
-        let h = std::thread::Builder::new()
-            .name(format!("worker-{w}"))
-            .stack_size(SOLVER_STACK)
-            .spawn(move || loop {
-                let next = queue.lock().ok().and_then(|mut q| q.pop_front());
-                let Some((k, job)) = next else { break };
-                let name = job.name.clone();
-                let slot = slots[k].clone();
-                let r =
-                    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run_job(job, &slot)))
-                        .unwrap_or_else(|_| {
-                            Err(HarnessError::runtime(format!(
-                                "{name}: the solver thread panicked"
-                            )))
-                        });
-                slot.finish();
-                if let Ok(mut res) = res_w.lock() {
-                    res[k] = Some(r);
-                }
-            });
-        match h {
-            Ok(h) => handles.push(h),
-            Err(e) => {
-                if let Ok(mut res) = results.lock() {
-                    for r in res.iter_mut().filter(|r| r.is_none()) {
-                        *r = Some(Err(HarnessError::runtime(format!(
-                            "cannot start a worker thread: {e}"
-                        ))));
-                    }
-                }
-            }
-        }
-    }
-    progress::watch(&slots, mode, || handles.iter().all(|h| h.is_finished()));
-    for h in handles {
-        let _ = h.join();
-    }
-    let mut res = results
-        .lock()
-        .map(|mut r| std::mem::take(&mut *r))
-        .unwrap_or_default();
-    res.resize_with(n, || None);
-    res.into_iter()
-        .enumerate()
-        .map(|(k, r)| {
-            r.unwrap_or_else(|| Err(HarnessError::runtime(format!("case {k} did not run"))))
+    let tasks = jobs
+        .into_iter()
+        .map(|job| Task {
+            name: job.name.clone(),
+            end_time: job.settings.end_time,
+            // Equal costs: the pool keeps the given order.
+            cost: 0.0,
+            run: Box::new(move |slot: &Slot| run_job(job, slot)),
         })
-        .collect()
+        .collect();
+    pool::run_tasks(tasks, threads, mode)
 }
 
 /// A one-line description of the particle counts.

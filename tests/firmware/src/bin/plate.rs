@@ -4,21 +4,21 @@
 #![no_std]
 #![no_main]
 
-use core::mem::MaybeUninit;
 use cortex_m_rt::entry;
 use mps_firmware::{check_all, finish, paint_stack, stack_report};
 use mps_regression::{PlateRegressionSolver, PLATE_VARIANTS};
 use panic_semihosting as _;
 
-/// The solver, in .bss (see `block.rs` for why `MaybeUninit::zeroed`).
-static mut SOLVER: MaybeUninit<PlateRegressionSolver> = MaybeUninit::zeroed();
+/// The solver, in .bss: `Solver::new()` is all zero bits, so the static
+/// takes no flash (the cross-check fails if it ever lands in .data).
+static mut SOLVER: PlateRegressionSolver = PlateRegressionSolver::new();
 
 #[entry]
 fn main() -> ! {
     paint_stack();
-    // SAFETY: as in `block.rs`: the only reference, and all-zero bits are a
-    // valid (unconfigured) `Solver`, which `build_plate` resets before use.
-    let solver: &'static mut PlateRegressionSolver = unsafe { (*(&raw mut SOLVER)).assume_init_mut() };
+    // SAFETY: `main` runs once and nothing else touches SOLVER, so this is
+    // the only reference to it. (`build_plate` resets it before use.)
+    let solver: &'static mut PlateRegressionSolver = unsafe { &mut *(&raw mut SOLVER) };
     let pass = check_all(solver, &PLATE_VARIANTS);
     stack_report();
     finish(pass)
