@@ -212,6 +212,30 @@ fn tank_domain(l0: f32, t: &Tank, top: f32) -> Domain {
     }
 }
 
+/// The checks the block and the plate layouts share: gap and headroom
+/// finite and >= 0, the fluid no wider than the tank.
+fn check_layout(gap: f32, headroom: f32, fluid_nx: u32, tank: &Tank) -> Result<(), Error> {
+    if !(gap.is_finite() && gap >= 0.0) {
+        return Err(Error::InvalidParameter {
+            name: "gap",
+            reason: "must be >= 0",
+        });
+    }
+    if !(headroom.is_finite() && headroom >= 0.0) {
+        return Err(Error::InvalidParameter {
+            name: "headroom",
+            reason: "must be >= 0",
+        });
+    }
+    if fluid_nx > tank.inner_width {
+        return Err(Error::InvalidParameter {
+            name: "fluid_nx",
+            reason: "wider than the tank",
+        });
+    }
+    Ok(())
+}
+
 /// Builds the block drop into `s` (which is reset). The block's bottom-centre
 /// gauge is gauge 0.
 pub fn build_block<const N: usize, const M: usize>(
@@ -224,24 +248,7 @@ pub fn build_block<const N: usize, const M: usize>(
             reason: "must be > 0",
         });
     }
-    if !(c.gap.is_finite() && c.gap >= 0.0) {
-        return Err(Error::InvalidParameter {
-            name: "gap",
-            reason: "must be >= 0",
-        });
-    }
-    if !(c.headroom.is_finite() && c.headroom >= 0.0) {
-        return Err(Error::InvalidParameter {
-            name: "headroom",
-            reason: "must be >= 0",
-        });
-    }
-    if c.fluid_nx > c.tank.inner_width {
-        return Err(Error::InvalidParameter {
-            name: "fluid_nx",
-            reason: "wider than the tank",
-        });
-    }
+    check_layout(c.gap, c.headroom, c.fluid_nx, &c.tank)?;
     let l0 = c.config.l0;
     let top_fluid = (c.fluid_ny as f32 - 1.0) * l0;
     let hb = (c.block_ny as f32 - 1.0) * 0.5 * l0;
@@ -352,24 +359,7 @@ pub fn build_plate<const N: usize, const M: usize>(
             reason: "must be > 0",
         });
     }
-    if !(c.gap.is_finite() && c.gap >= 0.0) {
-        return Err(Error::InvalidParameter {
-            name: "gap",
-            reason: "must be >= 0",
-        });
-    }
-    if !(c.headroom.is_finite() && c.headroom >= 0.0) {
-        return Err(Error::InvalidParameter {
-            name: "headroom",
-            reason: "must be >= 0",
-        });
-    }
-    if c.fluid_nx > c.tank.inner_width {
-        return Err(Error::InvalidParameter {
-            name: "fluid_nx",
-            reason: "wider than the tank",
-        });
-    }
+    check_layout(c.gap, c.headroom, c.fluid_nx, &c.tank)?;
     let l0 = c.config.l0;
     let a = c.angle_deg * (core::f32::consts::PI / 180.0);
     let (sa, ca) = (crate::math::sinf(a), crate::math::cosf(a));

@@ -75,7 +75,21 @@ fn rule_of(spec: &DamBreakSpec) -> FrontRule {
     }
 }
 
-fn one<T: Send + 'static>(cli: &Cli, task: Task<T>) -> Result<T, HarnessError> {
+/// Runs one case named `name` to `end` (s) on a large-stack worker, with
+/// progress; `run` gets the progress slot and the name.
+fn one<T: Send + 'static>(
+    cli: &Cli,
+    name: &str,
+    end: f64,
+    run: impl FnOnce(&Slot, &str) -> Result<T, HarnessError> + Send + 'static,
+) -> Result<T, HarnessError> {
+    let n = name.to_string();
+    let task = Task {
+        name: n.clone(),
+        end_time: end,
+        cost: 1.0,
+        run: Box::new(move |slot: &Slot| run(slot, &n)),
+    };
     validation::run_tasks(vec![task], 1, Mode::detect(cli.quiet))
         .pop()
         .unwrap_or_else(|| Err(HarnessError::runtime("no result")))
@@ -194,18 +208,9 @@ pub fn dam_break_command(
         dir: out.clone(),
         interval: st.output_interval,
     };
-    let n = name.to_string();
-    let run = one(
-        cli,
-        Task {
-            name: n.clone(),
-            end_time: end,
-            cost: 1.0,
-            run: Box::new(move |slot: &Slot| {
-                run_dam_break(case, rule, end, &n, slot, Some(&snaps))
-            }),
-        },
-    )?;
+    let run = one(cli, name, end, move |slot, n| {
+        run_dam_break(case, rule, end, n, slot, Some(&snaps))
+    })?;
     let t_max = spec.file.analysis.compare_t_max;
     let dev = front_deviation(&run.nondimensional(), &data, t_max);
     let text = dam_break_text(&run, &dev, t_max);
@@ -333,18 +338,9 @@ pub fn hydrostatic_command(
         dir: out.clone(),
         interval: st.output_interval,
     };
-    let n = name.to_string();
-    let run = one(
-        cli,
-        Task {
-            name: n.clone(),
-            end_time: end,
-            cost: 1.0,
-            run: Box::new(move |slot: &Slot| {
-                run_hydrostatic(case, from, end, &n, slot, Some(&snaps))
-            }),
-        },
-    )?;
+    let run = one(cli, name, end, move |slot, n| {
+        run_hydrostatic(case, from, end, n, slot, Some(&snaps))
+    })?;
     let csv_p = out.join("profile.csv");
     let svg_p = out.join("profile.svg");
     write_file(&csv_p, hydrostatic_csv(&run).as_bytes())?;
