@@ -409,6 +409,59 @@ fn true_residual<A: Operator>(a: &A, b: &[f32], x: &[f32], r: &mut [f32]) -> f32
     crate::math::sqrtf(dot(&r[..n], &r[..n]))
 }
 
+/// `|b|`, or, for `b = 0`, the exact solution `x = 0` as a finished report.
+fn rhs_norm(b: &[f32], x: &mut [f32]) -> Result<f32, SolveReport> {
+    let bnorm = crate::math::sqrtf(dot(b, b));
+    if bnorm == 0.0 {
+        x.iter_mut().for_each(|v| *v = 0.0);
+        return Err(SolveReport {
+            iterations: 0,
+            residual: 0.0,
+            converged: true,
+        });
+    }
+    Ok(bnorm)
+}
+
+/// The restart loop of both CG variants. In f32 the recurrence's residual
+/// drifts from the true one; when the recurrence claims convergence but the
+/// true residual does not, CG is restarted from the true residual (at most
+/// `RESTARTS` times, and only while that still halves it). `cycle(x, r,
+/// res, it)` runs one CG cycle from the true residual `r` (relative norm
+/// `res`), counting its iterations in `it`. The report carries the true
+/// residual, not the recurrence's.
+#[allow(clippy::too_many_arguments)]
+fn restarted<A: Operator>(
+    a: &A,
+    b: &[f32],
+    x: &mut [f32],
+    r: &mut [f32],
+    bnorm: f32,
+    tolerance: f32,
+    max_iterations: u32,
+    mut cycle: impl FnMut(&mut [f32], &mut [f32], f32, &mut u32),
+) -> SolveReport {
+    const RESTARTS: u32 = 4;
+    let mut it = 0;
+    let mut res = true_residual(a, b, x, r) / bnorm;
+    let mut restarts = 0;
+    while res > tolerance && it < max_iterations {
+        cycle(x, r, res, &mut it);
+        let new_res = true_residual(a, b, x, r) / bnorm;
+        let gained = new_res < 0.5 * res;
+        res = new_res;
+        restarts += 1;
+        if restarts > RESTARTS || !gained {
+            break;
+        }
+    }
+    SolveReport {
+        iterations: it,
+        residual: res,
+        converged: res <= tolerance,
+    }
+}
+
 /// Jacobi iteration: `x_i <- (b_i - sum_j A_ij x_j) / A_ii`.
 pub struct Jacobi;
 
@@ -422,15 +475,10 @@ impl LinearSolver for Jacobi {
         max_iterations: u32,
     ) -> SolveReport {
         let n = a.rows();
-        let bnorm = crate::math::sqrtf(dot(&b[..n], &b[..n]));
-        if bnorm == 0.0 {
-            x[..n].iter_mut().for_each(|v| *v = 0.0);
-            return SolveReport {
-                iterations: 0,
-                residual: 0.0,
-                converged: true,
-            };
-        }
+        let bnorm = match rhs_norm(&b[..n], &mut x[..n]) {
+            Ok(bnorm) => bnorm,
+            Err(zero) => return zero,
+        };
         let diag = a.diag();
         let mut it = 0;
         // Check the residual every few sweeps only: it costs a sweep itself.
@@ -473,66 +521,50 @@ impl LinearSolver for Pcg {
         max_iterations: u32,
     ) -> SolveReport {
         let n = a.rows();
-        let bnorm = crate::math::sqrtf(dot(&b[..n], &b[..n]));
-        if bnorm == 0.0 {
-            x[..n].iter_mut().for_each(|v| *v = 0.0);
-            return SolveReport {
-                iterations: 0,
-                residual: 0.0,
-                converged: true,
-            };
-        }
+        let bnorm = match rhs_norm(&b[..n], &mut x[..n]) {
+            Ok(bnorm) => bnorm,
+            Err(zero) => return zero,
+        };
         let diag = a.diag();
         let Work { r, d, q } = w;
-        let mut it = 0;
-        let mut res = true_residual(a, b, x, r) / bnorm;
-        // In f32 the recurrence's residual drifts from the true one; when the
-        // recurrence claims convergence but the true residual does not, CG is
-        // restarted from the true residual (at most `RESTARTS` times, and
-        // only while that still gains). The preconditioned residual
-        // `z = r / diag` is never stored: it is formed where it is used.
-        const RESTARTS: u32 = 4;
-        let mut restarts = 0;
-        while res > tolerance && it < max_iterations {
-            let (mut rz, rr) = dot_precond(&r[..n], diag);
-            let mut rnorm = sqrtf(rr);
-            for i in 0..n {
-                d[i] = r[i] / diag[i];
-            }
-            while rnorm / bnorm > tolerance && it < max_iterations {
-                a.apply(d, q);
-                let dq = dot(&d[..n], &q[..n]);
-                if !(dq > 0.0) {
-                    break; // breakdown (exact solution or loss of precision)
-                }
-                let alpha = rz / dq;
+        // The preconditioned residual `z = r / diag` is never stored: it is
+        // formed where it is used.
+        restarted(
+            a,
+            b,
+            x,
+            r,
+            bnorm,
+            tolerance,
+            max_iterations,
+            |x, r, _, it| {
+                let (mut rz, rr) = dot_precond(&r[..n], diag);
+                let mut rnorm = sqrtf(rr);
                 for i in 0..n {
-                    x[i] += alpha * d[i];
-                    r[i] -= alpha * q[i];
+                    d[i] = r[i] / diag[i];
                 }
-                let (rz_new, rr) = dot_precond(&r[..n], diag);
-                let beta = rz_new / rz;
-                rz = rz_new;
-                for i in 0..n {
-                    d[i] = r[i] / diag[i] + beta * d[i];
+                while rnorm / bnorm > tolerance && *it < max_iterations {
+                    a.apply(d, q);
+                    let dq = dot(&d[..n], &q[..n]);
+                    if !(dq > 0.0) {
+                        break; // breakdown (exact solution or loss of precision)
+                    }
+                    let alpha = rz / dq;
+                    for i in 0..n {
+                        x[i] += alpha * d[i];
+                        r[i] -= alpha * q[i];
+                    }
+                    let (rz_new, rr) = dot_precond(&r[..n], diag);
+                    let beta = rz_new / rz;
+                    rz = rz_new;
+                    for i in 0..n {
+                        d[i] = r[i] / diag[i] + beta * d[i];
+                    }
+                    rnorm = sqrtf(rr);
+                    *it += 1;
                 }
-                rnorm = sqrtf(rr);
-                it += 1;
-            }
-            // Report the true residual, not the recurrence's.
-            let new_res = true_residual(a, b, x, r) / bnorm;
-            let gained = new_res < 0.5 * res;
-            res = new_res;
-            restarts += 1;
-            if restarts > RESTARTS || !gained {
-                break;
-            }
-        }
-        SolveReport {
-            iterations: it,
-            residual: res,
-            converged: res <= tolerance,
-        }
+            },
+        )
     }
 }
 
@@ -567,60 +599,48 @@ impl LinearSolver for PcgSgs {
         max_iterations: u32,
     ) -> SolveReport {
         let n = a.rows();
-        let bnorm = sqrtf(dot(&b[..n], &b[..n]));
-        if bnorm == 0.0 {
-            x[..n].iter_mut().for_each(|v| *v = 0.0);
-            return SolveReport {
-                iterations: 0,
-                residual: 0.0,
-                converged: true,
-            };
-        }
+        let bnorm = match rhs_norm(&b[..n], &mut x[..n]) {
+            Ok(bnorm) => bnorm,
+            Err(zero) => return zero,
+        };
         let Work { r, d, q } = w;
-        let mut it = 0;
-        let mut res = true_residual(a, b, x, r) / bnorm;
-        const RESTARTS: u32 = 4;
-        let mut restarts = 0;
-        while res > tolerance && it < max_iterations {
-            // z lives in q between the preconditioner and the next product.
-            sgs_apply(a, &r[..n], &mut q[..n]);
-            d[..n].copy_from_slice(&q[..n]);
-            let mut rz = dot(&r[..n], &q[..n]);
-            let mut rnorm = res * bnorm;
-            while rnorm / bnorm > tolerance && it < max_iterations {
-                a.apply(d, q);
-                let dq = dot(&d[..n], &q[..n]);
-                if !(dq > 0.0) {
-                    break;
-                }
-                let alpha = rz / dq;
-                for i in 0..n {
-                    x[i] += alpha * d[i];
-                    r[i] -= alpha * q[i];
-                }
-                rnorm = sqrtf(dot(&r[..n], &r[..n]));
+        restarted(
+            a,
+            b,
+            x,
+            r,
+            bnorm,
+            tolerance,
+            max_iterations,
+            |x, r, res, it| {
+                // z lives in q between the preconditioner and the next product.
                 sgs_apply(a, &r[..n], &mut q[..n]);
-                let rz_new = dot(&r[..n], &q[..n]);
-                let beta = rz_new / rz;
-                rz = rz_new;
-                for i in 0..n {
-                    d[i] = q[i] + beta * d[i];
+                d[..n].copy_from_slice(&q[..n]);
+                let mut rz = dot(&r[..n], &q[..n]);
+                let mut rnorm = res * bnorm;
+                while rnorm / bnorm > tolerance && *it < max_iterations {
+                    a.apply(d, q);
+                    let dq = dot(&d[..n], &q[..n]);
+                    if !(dq > 0.0) {
+                        break;
+                    }
+                    let alpha = rz / dq;
+                    for i in 0..n {
+                        x[i] += alpha * d[i];
+                        r[i] -= alpha * q[i];
+                    }
+                    rnorm = sqrtf(dot(&r[..n], &r[..n]));
+                    sgs_apply(a, &r[..n], &mut q[..n]);
+                    let rz_new = dot(&r[..n], &q[..n]);
+                    let beta = rz_new / rz;
+                    rz = rz_new;
+                    for i in 0..n {
+                        d[i] = q[i] + beta * d[i];
+                    }
+                    *it += 1;
                 }
-                it += 1;
-            }
-            let new_res = true_residual(a, b, x, r) / bnorm;
-            let gained = new_res < 0.5 * res;
-            res = new_res;
-            restarts += 1;
-            if restarts > RESTARTS || !gained {
-                break;
-            }
-        }
-        SolveReport {
-            iterations: it,
-            residual: res,
-            converged: res <= tolerance,
-        }
+            },
+        )
     }
 }
 
