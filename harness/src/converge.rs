@@ -17,7 +17,7 @@ use crate::error::HarnessError;
 use crate::progress::{hms, Slot};
 use crate::sizes;
 use crate::validation::{self, run_block, run_dam_break, run_plate, FrontRule, Task};
-use mps_core::cases::{BlockCase, DamBreakCase, PlateCase};
+use mps_core::cases::{BlockCase, DamBreakCase, PlateCase, Tank};
 use mps_core::Config;
 use serde_json::{json, Value};
 use std::fmt::Write as _;
@@ -85,32 +85,44 @@ fn scaled_config(c: &Config, l0: f32, v: &Variant) -> Config {
 
 /// The plate case at a variant.
 pub fn scale_plate(c: &PlateCase, v: &Variant) -> PlateCase {
-    let f = v.factor;
-    let l0 = (c.config.l0 as f64 / f) as f32;
     let mut o = *c;
-    o.config = scaled_config(&c.config, l0, v);
-    o.tank.inner_width = count(c.tank.inner_width, f);
-    o.tank.side_height = count(c.tank.side_height, f);
-    o.fluid_nx = count(c.fluid_nx, f);
-    o.fluid_ny = count(c.fluid_ny, f);
-    o.plate_nx = count16(c.plate_nx, f);
-    o.plate_ny = count16(c.plate_ny, f);
+    scale_layout(
+        &mut o.config,
+        &mut o.tank,
+        &mut o.fluid_nx,
+        &mut o.fluid_ny,
+        v,
+    );
+    o.plate_nx = count16(c.plate_nx, v.factor);
+    o.plate_ny = count16(c.plate_ny, v.factor);
     o
 }
 
 /// The block case at a variant.
 pub fn scale_block(c: &BlockCase, v: &Variant) -> BlockCase {
-    let f = v.factor;
-    let l0 = (c.config.l0 as f64 / f) as f32;
     let mut o = *c;
-    o.config = scaled_config(&c.config, l0, v);
-    o.tank.inner_width = count(c.tank.inner_width, f);
-    o.tank.side_height = count(c.tank.side_height, f);
-    o.fluid_nx = count(c.fluid_nx, f);
-    o.fluid_ny = count(c.fluid_ny, f);
-    o.block_nx = count16(c.block_nx, f);
-    o.block_ny = count16(c.block_ny, f);
+    scale_layout(
+        &mut o.config,
+        &mut o.tank,
+        &mut o.fluid_nx,
+        &mut o.fluid_ny,
+        v,
+    );
+    o.block_nx = count16(c.block_nx, v.factor);
+    o.block_ny = count16(c.block_ny, v.factor);
     o
+}
+
+/// What the plate and block layouts scale alike: `l0` and the time step,
+/// the tank and the fluid block (counts rounded).
+fn scale_layout(config: &mut Config, tank: &mut Tank, nx: &mut u32, ny: &mut u32, v: &Variant) {
+    let f = v.factor;
+    let l0 = (config.l0 as f64 / f) as f32;
+    *config = scaled_config(config, l0, v);
+    tank.inner_width = count(tank.inner_width, f);
+    tank.side_height = count(tank.side_height, f);
+    *nx = count(*nx, f);
+    *ny = count(*ny, f);
 }
 
 /// The dam break at a variant (`a` kept).
