@@ -5,7 +5,7 @@ use common::{big_stack, Rng};
 use mps_core::config::GradientForm;
 use mps_core::kernel::{weight, Lattice};
 use mps_core::operators;
-use mps_core::ppe::{Csr, Jacobi, LinearSolver, Pcg, Work};
+use mps_core::ppe::{Csr, Jacobi, LinearSolver, Pcg, PcgSgs, Work};
 use mps_core::rigid::{Body, BodySpec, Motion};
 use mps_core::scalar::{Fix, Scalar};
 use mps_core::{Config, Domain, Kind, Solver};
@@ -234,7 +234,7 @@ fn dense_solve(a: &[Vec<f64>], b: &[f64]) -> Vec<f64> {
 }
 
 #[test]
-fn jacobi_and_pcg_match_a_dense_solve() {
+fn jacobi_pcg_and_sgs_pcg_match_a_dense_solve() {
     const N: usize = 24;
     for seed in 1..=3u64 {
         let mut rng = Rng(seed * 104729);
@@ -270,13 +270,17 @@ fn jacobi_and_pcg_match_a_dense_solve() {
         let exact = dense_solve(&dense, &b.iter().map(|v| *v as f64).collect::<Vec<_>>());
         let norm = exact.iter().map(|v| v * v).sum::<f64>().sqrt();
         let mut work: Box<Work<N>> = Box::new(Work::new());
-        for name in ["jacobi", "pcg"] {
+        for name in ["jacobi", "pcg", "pcg_sgs"] {
             let mut x = [0.0f32; N];
-            let rep = if name == "jacobi" {
-                Jacobi::solve(&*csr, &b, &mut x, &mut work, 1e-5, 20000)
-            } else {
-                Pcg::solve(&*csr, &b, &mut x, &mut work, 1e-5, 200)
+            let rep = match name {
+                "jacobi" => Jacobi::solve(&*csr, &b, &mut x, &mut work, 1e-5, 20000),
+                "pcg" => Pcg::solve(&*csr, &b, &mut x, &mut work, 1e-5, 200),
+                _ => PcgSgs::solve(&*csr, &b, &mut x, &mut work, 1e-5, 200),
             };
+            // The bits of the solution, to compare storage layouts run to run.
+            let bits = x.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, v| {
+                (h ^ v.to_bits() as u64).wrapping_mul(0x0100_0000_01b3)
+            });
             let err = x
                 .iter()
                 .zip(&exact)
@@ -285,12 +289,12 @@ fn jacobi_and_pcg_match_a_dense_solve() {
                 .sqrt()
                 / norm;
             println!(
-                "seed {seed} {name}: {} iterations, residual {:.1e}, error {err:.1e}",
+                "seed {seed} {name}: {} iterations, residual {:.1e}, error {err:.1e}, x bits {bits:016x}",
                 rep.iterations, rep.residual
             );
             assert!(rep.converged, "{name} did not converge");
             assert!(err < 1e-4, "{name} error {err}");
-            if name == "pcg" {
+            if name != "jacobi" {
                 assert!(rep.iterations <= 2 * N as u32);
             }
         }
