@@ -77,9 +77,10 @@ pub const BLOCK_PARTICLES: usize = 3308;
 /// Particle capacity of the paper's plate case (section 4.2): 10000 fluid,
 /// 300 plate and 1232 wall/dummy particles.
 pub const PLATE_PARTICLES: usize = 11532;
-/// Matrix entries per particle budgeted for the paper's cases. At
-/// `re = 4.0 l0` a particle in a full lattice has 48 neighbours; 56 leaves
-/// room for compression.
+/// Matrix slots per particle budgeted for the paper's cases. At
+/// `re = 4.0 l0` a particle in a full lattice has 48 neighbours, and each
+/// row takes two more slots for its markers (see [`ppe::Csr`]); 56 leaves
+/// room for compression (the paper's cases use at most 43 per particle).
 pub const ENTRIES_PER_PARTICLE: usize = 56;
 
 /// Solver sized for the block drop (3308 particles).

@@ -25,7 +25,8 @@ use crate::math::sqrtf;
 use crate::particles::{Kind, ACTIVE, UNKNOWN};
 use crate::MAX_BODIES;
 
-/// A linear operator `A` of the PPE, as the solvers see it.
+/// A linear operator `A` of the PPE, as the solvers see it. Rows are
+/// visited in order (the assembled matrix is stored row after row).
 pub trait Operator {
     /// Rows in use.
     fn rows(&self) -> usize;
@@ -33,31 +34,43 @@ pub trait Operator {
     fn diag(&self) -> &[f32];
     /// `y = A x`.
     fn apply(&self, x: &[f32], y: &mut [f32]);
-    /// `sum_j a_ij x_j` over row `i`'s off-diagonal weights (`A_ij = -a_ij`).
-    fn off_row(&self, i: usize, x: &[f32]) -> f32;
-    /// The same sum restricted to `j < i` (`lower`) or `j > i`.
-    fn off_row_part(&self, i: usize, x: &[f32], lower: bool) -> f32;
+    /// One Jacobi sweep: `out_i = (b_i + sum_j a_ij x_j) / A_ii` for every
+    /// row (`A_ij = -a_ij`).
+    fn jacobi_sweep(&self, b: &[f32], x: &[f32], out: &mut [f32]);
+    /// The symmetric Gauss-Seidel preconditioner `z = M^-1 r`,
+    /// `M = (D - L) D^-1 (D - U)`: a forward sweep
+    /// `z_i = (r_i + sum_(j<i) a_ij z_j) / A_ii`, then a backward one
+    /// `z_i += (sum_(j>i) a_ij z_j) / A_ii`.
+    fn sgs(&self, r: &[f32], z: &mut [f32]);
 }
 
 /// Sparse matrix in compressed-row form with a separate diagonal, for up to
-/// `N` rows and `M` off-diagonal entries. Column indices are `u16`, which
-/// limits `N` to 65 536.
+/// `N` rows and `M` entry slots. Column indices are `u16`, which limits `N`
+/// to 65 536.
+///
+/// Rows are stored one after the other in the slots, each as a header
+/// (column = the row's entry count, value = [`Csr::rem`]'s `c_i`), its
+/// off-diagonal entries, and a trailer (column = the entry count again) that
+/// lets the backward sweep walk the rows in reverse. So a matrix needs
+/// `entries + 2 rows` slots, and the per-row bookkeeping costs nothing when
+/// `M = 0` (the matrix-free mode keeps only the diagonal).
 pub struct Csr<const N: usize, const M: usize> {
-    /// Rows in use.
+    /// Rows closed so far (see [`Csr::end_row`]).
     pub rows: usize,
     /// Off-diagonal entries in use.
     pub nnz: usize,
-    /// End of each row's entries (row `i` starts at `row_end[i - 1]`, row 0 at 0).
-    pub row_end: [u32; N],
+    /// Slots in use (entries, headers and trailers).
+    used: usize,
+    /// Whether the row being built has its header slot yet.
+    open: bool,
+    /// Slot of the header of the row being built.
+    head: usize,
     /// Diagonal `A_ii`.
     pub diag: [f32; N],
-    /// `c_i = A_ii - sum_(unknown j) a_ij`: the part of the diagonal not
-    /// balanced by off-diagonal entries.
-    pub rem: [f32; N],
-    /// Column of each off-diagonal entry.
-    pub col: [u16; M],
-    /// Weight `a_ij > 0` of each off-diagonal entry (`A_ij = -a_ij`).
-    pub val: [f32; M],
+    /// Column of each entry (entry count in headers and trailers).
+    col: [u16; M],
+    /// Weight `a_ij > 0` of each entry (`A_ij = -a_ij`); `c_i` in headers.
+    val: [f32; M],
 }
 
 impl<const N: usize, const M: usize> Csr<N, M> {
@@ -66,52 +79,122 @@ impl<const N: usize, const M: usize> Csr<N, M> {
         Csr {
             rows: 0,
             nnz: 0,
-            row_end: [0; N],
+            used: 0,
+            open: false,
+            head: 0,
             diag: [0.0; N],
-            rem: [0.0; N],
             col: [0; M],
             val: [0.0; M],
         }
     }
 
-    /// Starts an empty matrix of `rows` rows.
-    pub fn clear(&mut self, rows: usize) {
-        self.rows = rows.min(N);
+    /// Starts an empty matrix; rows are then built in order `0, 1, ...`.
+    pub fn clear(&mut self, _rows: usize) {
+        self.rows = 0;
         self.nnz = 0;
+        self.used = 0;
+        self.open = false;
+        self.head = 0;
     }
 
-    /// Appends an off-diagonal entry `A_ij = -a` to the row being built.
+    /// Slots used so far: entries plus two per closed row.
+    pub fn slots(&self) -> usize {
+        self.used
+    }
+
+    /// Takes the next slot, or says the capacity is exhausted.
     #[inline(always)]
-    pub fn push(&mut self, col: usize, a: f32) -> Result<(), Error> {
-        if self.nnz >= M {
+    fn take(&mut self) -> Result<usize, Error> {
+        if self.used >= M {
             return Err(Error::CapacityExceeded {
                 what: "matrix entries",
                 capacity: M,
             });
         }
-        self.col[self.nnz] = col as u16;
-        self.val[self.nnz] = a;
+        self.used += 1;
+        Ok(self.used - 1)
+    }
+
+    /// Reserves the header of the row being built, once.
+    #[inline(always)]
+    fn open_row(&mut self) -> Result<(), Error> {
+        if !self.open {
+            self.head = self.take()?;
+            self.open = true;
+        }
+        Ok(())
+    }
+
+    /// Appends an off-diagonal entry `A_ij = -a` to the row being built.
+    #[inline(always)]
+    pub fn push(&mut self, col: usize, a: f32) -> Result<(), Error> {
+        self.open_row()?;
+        let k = self.take()?;
+        self.col[k] = col as u16;
+        self.val[k] = a;
         self.nnz += 1;
         Ok(())
     }
 
-    /// Closes row `i` with diagonal `d` and unbalanced part `c` (see [`Csr::rem`]).
+    /// Closes row `i` (which must be the next row, `i == rows`) with
+    /// diagonal `d` and unbalanced part `c = A_ii - sum_(unknown j) a_ij`.
+    /// With `M = 0` only the diagonal is kept.
     #[inline(always)]
-    pub fn end_row(&mut self, i: usize, d: f32, c: f32) {
-        self.row_end[i] = self.nnz as u32;
+    pub fn end_row(&mut self, i: usize, d: f32, c: f32) -> Result<(), Error> {
+        if i != self.rows || i >= N {
+            return Err(Error::InvalidParameter {
+                name: "row",
+                reason: "rows must be closed in order 0, 1, ... within the capacity",
+            });
+        }
         self.diag[i] = d;
-        self.rem[i] = c;
+        self.rows += 1;
+        if M == 0 {
+            return Ok(());
+        }
+        self.open_row()?;
+        let len = (self.used - self.head - 1) as u16;
+        let t = self.take()?;
+        self.col[self.head] = len;
+        self.val[self.head] = c;
+        self.col[t] = len;
+        self.val[t] = 0.0;
+        self.open = false;
+        Ok(())
+    }
+
+    /// `c_i` of row `i` (`A_ii` itself when `M = 0`): a walk over the
+    /// headers, for inspection, not for the solvers.
+    pub fn rem(&self, i: usize) -> Option<f32> {
+        if i >= self.rows {
+            return None;
+        }
+        if M == 0 {
+            return Some(self.diag[i]);
+        }
+        let mut s = 0usize;
+        for _ in 0..i {
+            s += self.col[s] as usize + 2;
+        }
+        Some(self.val[s])
     }
 
     /// `y = A x`.
     pub fn mul(&self, x: &[f32], y: &mut [f32]) {
+        if M == 0 {
+            for i in 0..self.rows {
+                y[i] = self.diag[i] * x[i];
+            }
+            return;
+        }
         let mut s = 0usize;
         for i in 0..self.rows {
-            let e = self.row_end[i] as usize;
+            let len = self.col[s] as usize;
+            let rem = self.val[s];
             let xi = x[i];
             // Four partial sums in a fixed order: the adds of one row do not
             // wait on each other (a single running sum is latency-bound).
-            let (cols, vals) = (&self.col[s..e], &self.val[s..e]);
+            let (cols, vals) = (&self.col[s + 1..s + 1 + len], &self.val[s + 1..s + 1 + len]);
             let (mut a0, mut a1, mut a2, mut a3) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
             let mut k = 0;
             while k + 4 <= cols.len() {
@@ -125,30 +208,20 @@ impl<const N: usize, const M: usize> Csr<N, M> {
                 a0 += vals[k] * (xi - x[cols[k] as usize]);
                 k += 1;
             }
-            y[i] = self.rem[i] * xi + ((a0 + a1) + (a2 + a3));
-            s = e;
+            y[i] = rem * xi + ((a0 + a1) + (a2 + a3));
+            s += len + 2;
         }
+    }
+
+    /// The entries of the row whose header is at slot `s`.
+    #[inline(always)]
+    fn row_at(&self, s: usize) -> (&[u16], &[f32]) {
+        let len = self.col[s] as usize;
+        (&self.col[s + 1..s + 1 + len], &self.val[s + 1..s + 1 + len])
     }
 }
 
 impl<const N: usize, const M: usize> Operator for Csr<N, M> {
-    #[inline]
-    fn off_row_part(&self, i: usize, x: &[f32], lower: bool) -> f32 {
-        let s = if i == 0 {
-            0
-        } else {
-            self.row_end[i - 1] as usize
-        };
-        let e = self.row_end[i] as usize;
-        let mut acc = 0.0f32;
-        for (c, v) in self.col[s..e].iter().zip(&self.val[s..e]) {
-            let c = *c as usize;
-            if (c < i) == lower {
-                acc += v * x[c];
-            }
-        }
-        acc
-    }
     fn rows(&self) -> usize {
         self.rows
     }
@@ -158,19 +231,58 @@ impl<const N: usize, const M: usize> Operator for Csr<N, M> {
     fn apply(&self, x: &[f32], y: &mut [f32]) {
         self.mul(x, y)
     }
-    #[inline]
-    fn off_row(&self, i: usize, x: &[f32]) -> f32 {
-        let s = if i == 0 {
-            0
-        } else {
-            self.row_end[i - 1] as usize
-        };
-        let e = self.row_end[i] as usize;
-        let mut acc = 0.0f32;
-        for (c, v) in self.col[s..e].iter().zip(&self.val[s..e]) {
-            acc += v * x[*c as usize];
+    fn jacobi_sweep(&self, b: &[f32], x: &[f32], out: &mut [f32]) {
+        let mut s = 0usize;
+        for i in 0..self.rows {
+            let mut acc = 0.0f32;
+            if M > 0 {
+                let (cols, vals) = self.row_at(s);
+                for (c, v) in cols.iter().zip(vals) {
+                    acc += v * x[*c as usize];
+                }
+                s += cols.len() + 2;
+            }
+            out[i] = (b[i] + acc) / self.diag[i];
         }
-        acc
+    }
+    fn sgs(&self, r: &[f32], z: &mut [f32]) {
+        let n = self.rows;
+        // Forward: (D - L) t = r.
+        let mut s = 0usize;
+        for i in 0..n {
+            let mut acc = 0.0f32;
+            if M > 0 {
+                let (cols, vals) = self.row_at(s);
+                for (c, v) in cols.iter().zip(vals) {
+                    let c = *c as usize;
+                    if c < i {
+                        acc += v * z[c];
+                    }
+                }
+                s += cols.len() + 2;
+            }
+            z[i] = (r[i] + acc) / self.diag[i];
+        }
+        // Backward: (D - U) z = D t, walking the rows back by their trailers.
+        let mut e = self.used;
+        let mut i = n;
+        while i > 0 {
+            i -= 1;
+            let mut acc = 0.0f32;
+            if M > 0 {
+                let len = self.col[e - 1] as usize;
+                let s = e - 2 - len;
+                let (cols, vals) = self.row_at(s);
+                for (c, v) in cols.iter().zip(vals) {
+                    let c = *c as usize;
+                    if c > i {
+                        acc += v * z[c];
+                    }
+                }
+                e = s;
+            }
+            z[i] += acc / self.diag[i];
+        }
     }
 }
 
@@ -233,7 +345,21 @@ impl<const N: usize> MatrixFree<'_, N> {
     }
 }
 
-impl<const N: usize> Operator for MatrixFree<'_, N> {
+impl<const N: usize> MatrixFree<'_, N> {
+    /// `sum_j a_ij x_j` over row `i`'s unknown neighbours.
+    fn off_row(&self, i: usize, x: &[f32]) -> f32 {
+        if self.flags[i] & UNKNOWN == 0 {
+            return 0.0;
+        }
+        let mut acc = 0.0f32;
+        self.pairs(i, |j, a| {
+            if self.flags[j] & UNKNOWN != 0 {
+                acc += a * x[j];
+            }
+        });
+        acc
+    }
+    /// The same sum restricted to `j < i` (`lower`) or `j > i`.
     fn off_row_part(&self, i: usize, x: &[f32], lower: bool) -> f32 {
         if self.flags[i] & UNKNOWN == 0 {
             return 0.0;
@@ -246,6 +372,9 @@ impl<const N: usize> Operator for MatrixFree<'_, N> {
         });
         acc
     }
+}
+
+impl<const N: usize> Operator for MatrixFree<'_, N> {
     fn rows(&self) -> usize {
         self.rows
     }
@@ -271,17 +400,21 @@ impl<const N: usize> Operator for MatrixFree<'_, N> {
             y[i] = self.comp * xi + acc;
         }
     }
-    fn off_row(&self, i: usize, x: &[f32]) -> f32 {
-        if self.flags[i] & UNKNOWN == 0 {
-            return 0.0;
+    fn jacobi_sweep(&self, b: &[f32], x: &[f32], out: &mut [f32]) {
+        for i in 0..self.rows {
+            out[i] = (b[i] + self.off_row(i, x)) / self.diag[i];
         }
-        let mut acc = 0.0f32;
-        self.pairs(i, |j, a| {
-            if self.flags[j] & UNKNOWN != 0 {
-                acc += a * x[j];
-            }
-        });
-        acc
+    }
+    fn sgs(&self, r: &[f32], z: &mut [f32]) {
+        let n = self.rows;
+        for i in 0..n {
+            z[i] = (r[i] + self.off_row_part(i, z, true)) / self.diag[i];
+        }
+        let mut i = n;
+        while i > 0 {
+            i -= 1;
+            z[i] += self.off_row_part(i, z, false) / self.diag[i];
+        }
     }
 }
 
@@ -479,15 +612,12 @@ impl LinearSolver for Jacobi {
             Ok(bnorm) => bnorm,
             Err(zero) => return zero,
         };
-        let diag = a.diag();
         let mut it = 0;
         // Check the residual every few sweeps only: it costs a sweep itself.
         const CHECK: u32 = 8;
         let mut res = true_residual(a, b, x, &mut w.r) / bnorm;
         while res > tolerance && it < max_iterations {
-            for i in 0..n {
-                w.q[i] = (b[i] + a.off_row(i, x)) / diag[i];
-            }
+            a.jacobi_sweep(b, x, &mut w.q);
             x[..n].copy_from_slice(&w.q[..n]);
             it += 1;
             if it % CHECK == 0 || it == max_iterations {
@@ -573,22 +703,6 @@ impl LinearSolver for Pcg {
 /// sweep over `A` per iteration, no storage beyond [`Work`].
 pub struct PcgSgs;
 
-/// `z = M^-1 r` for the symmetric Gauss-Seidel preconditioner.
-fn sgs_apply<A: Operator>(a: &A, r: &[f32], z: &mut [f32]) {
-    let n = a.rows();
-    let diag = a.diag();
-    // Forward: (D - L) t = r.
-    for i in 0..n {
-        z[i] = (r[i] + a.off_row_part(i, z, true)) / diag[i];
-    }
-    // Backward: (D - U) z = D t.
-    let mut i = n;
-    while i > 0 {
-        i -= 1;
-        z[i] += a.off_row_part(i, z, false) / diag[i];
-    }
-}
-
 impl LinearSolver for PcgSgs {
     fn solve<const N: usize, A: Operator>(
         a: &A,
@@ -614,7 +728,7 @@ impl LinearSolver for PcgSgs {
             max_iterations,
             |x, r, res, it| {
                 // z lives in q between the preconditioner and the next product.
-                sgs_apply(a, &r[..n], &mut q[..n]);
+                a.sgs(&r[..n], &mut q[..n]);
                 d[..n].copy_from_slice(&q[..n]);
                 let mut rz = dot(&r[..n], &q[..n]);
                 let mut rnorm = res * bnorm;
@@ -630,7 +744,7 @@ impl LinearSolver for PcgSgs {
                         r[i] -= alpha * q[i];
                     }
                     rnorm = sqrtf(dot(&r[..n], &r[..n]));
-                    sgs_apply(a, &r[..n], &mut q[..n]);
+                    a.sgs(&r[..n], &mut q[..n]);
                     let rz_new = dot(&r[..n], &q[..n]);
                     let beta = rz_new / rz;
                     rz = rz_new;

@@ -1008,7 +1008,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             let p = &self.parts;
             if p.flags[i] & UNKNOWN == 0 {
                 self.b[i] = 0.0;
-                self.a.end_row(i, 1.0, 1.0);
+                self.a.end_row(i, 1.0, 1.0)?;
                 continue;
             }
             let rho_i = self.work.d[i];
@@ -1050,11 +1050,11 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 self.b[i] -= self.work.q[i] / dt;
             }
             if diag > 0.0 {
-                self.a.end_row(i, diag, dirichlet + comp);
+                self.a.end_row(i, diag, dirichlet + comp)?;
             } else {
                 // Isolated with no compressibility: behave as Dirichlet.
                 self.b[i] = 0.0;
-                self.a.end_row(i, 1.0, 1.0);
+                self.a.end_row(i, 1.0, 1.0)?;
             }
         }
         Ok(self.a.nnz as u32)

@@ -34,8 +34,15 @@ fn solver_sizes() {
         pl <= 64 * PLATE_PARTICLES,
         "matrix-free plate solver above 64 B/particle"
     );
-    // State 27 B, grid 6 B, matrix rows 12 B + solver vectors 16 B, matrix 6 B per entry.
-    let per = 27 + 6 + 28 + 6 * mps_core::ENTRIES_PER_PARTICLE;
+    // The block case must fit a 192 KiB-SRAM Cortex-M4 part in the
+    // matrix-free mode, with 16 KiB left for the stack (the firmware's
+    // deepest use is about 2.5 KiB) and the rest of the program's statics.
+    assert!(
+        bl + 16 * 1024 <= 192 * 1024,
+        "matrix-free block solver ({bl} B) does not fit 192 KiB with a 16 KiB stack"
+    );
+    // State 27 B, grid 6 B, diagonal 4 B + solver vectors 16 B, matrix 6 B per slot.
+    let per = 27 + 6 + 20 + 6 * mps_core::ENTRIES_PER_PARTICLE;
     assert!(
         b < BLOCK_PARTICLES * (per + 8),
         "block solver larger than its budget"

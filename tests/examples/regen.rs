@@ -13,8 +13,8 @@
 //! it onto `src/golden.rs` directly: the shell would empty the file before
 //! the crate is compiled). Run statistics go to standard error.
 use mps_core::digest::FieldDigests;
-use mps_core::{BlockSolver, PlateSolver, Solver};
-use mps_regression::{run, Variant, BAND, PLATE_ENTRIES_PER_PARTICLE, VARIANTS};
+use mps_core::{BlockSolver, BlockSolverLean, PlateSolver, Solver};
+use mps_regression::{run, Variant, BAND, LEAN_VARIANTS, PLATE_ENTRIES_PER_PARTICLE, VARIANTS};
 use std::fmt::Write as _;
 
 struct Record {
@@ -52,9 +52,10 @@ fn record<const N: usize, const M: usize>(s: &mut Solver<N, M>, v: &'static Vari
     );
     if !v.is_block() {
         // The firmware's smaller matrix budget must hold the golden run.
+        // Slots: the entries plus the two markers of every row.
         let cap = (mps_core::PLATE_PARTICLES * PLATE_ENTRIES_PER_PARTICLE) as u32;
         assert!(
-            stats.max_entries <= cap,
+            stats.max_entries + 2 * mps_core::PLATE_PARTICLES as u32 <= cap,
             "{}: {} matrix entries exceed the {cap} of PlateRegressionSolver: raise PLATE_ENTRIES_PER_PARTICLE",
             v.name,
             stats.max_entries
@@ -76,7 +77,9 @@ fn record_variant(v: &'static Variant) -> Record {
     std::thread::Builder::new()
         .stack_size(256 << 20)
         .spawn(move || {
-            if v.is_block() {
+            if v.matrix_free {
+                record(&mut Box::new(BlockSolverLean::new()), v)
+            } else if v.is_block() {
                 record(&mut Box::new(BlockSolver::new()), v)
             } else {
                 record(&mut Box::new(PlateSolver::new()), v)
@@ -99,13 +102,11 @@ fn main() {
     };
     // Two variants at a time (this is a two-core machine); order is kept.
     let mut records = Vec::new();
-    for pair in VARIANTS.chunks(2) {
+    let all: Vec<&'static Variant> = VARIANTS.iter().chain(LEAN_VARIANTS.iter()).collect();
+    for pair in all.chunks(2) {
         let handles: Vec<_> = pair
             .iter()
-            .map(|v| {
-                let v: &'static Variant = VARIANTS.iter().find(|w| w.name == v.name).unwrap();
-                std::thread::spawn(move || record_variant(v))
-            })
+            .map(|&v| std::thread::spawn(move || record_variant(v)))
             .collect();
         for h in handles {
             records.push(h.join().expect("variant thread"));

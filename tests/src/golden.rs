@@ -206,4 +206,27 @@ pub static GOLDEN: &[Golden] = &[
         combined: 0x911b8e33a6a93b28,
         gauge_max: &[0x00000000, 0x00000000, 0x4694aba2], // 0.000, 0.000, 19029.816 Pa
     },
+    Golden {
+        variant: "lean-block-1000",
+        // 3308 particles; simulated 0.020000 s; max PPE matrix entries 0 (0.0 per particle); max PPE iterations 71; unconverged steps 0
+        steps: 20,
+        first_band: &[
+            d(0x6f29a7a7f3173c41, 0xd3ddee076864c1c7, 0x6b5ee36205a66d3c, 0x45783f24d3934d60, 0x1d952f6b0c87fb2a, 0x5f61a43ac2ee5cb1, 0x02592cac256184fb), // step 1
+            d(0x6f29a7a7f3173c41, 0x0bf147f55d925fd1, 0x797f246290483a7e, 0x0db06179f74a6a79, 0xb00a8901b596669e, 0xee45fe90bf1ae247, 0x54f5a8eb23784600), // step 2
+            d(0x6f29a7a7f3173c41, 0x3935600591cbb20a, 0x6ea9ffd285f8f27a, 0x07d0f048984b69b3, 0x75489593d4800ce1, 0xd334e9975b83ddfc, 0x1bfa477edf07ea16), // step 3
+            d(0x6f29a7a7f3173c41, 0x6bbebee811421d95, 0xe995e065566e74ce, 0x418daa52e1e58a7f, 0xaf3d975c27e78d46, 0x4c6bcbc70712ce75, 0x9201a70140665d16), // step 4
+            d(0x6f29a7a7f3173c41, 0x91742f352d49f297, 0x48086a89a520a23e, 0x437c972ad8826db1, 0x04548c66010e42de, 0xf29a92306b1da24b, 0x3ad93781478a38c8), // step 5
+            d(0x6f29a7a7f3173c41, 0xb11e17f7d88cde39, 0x99ecd485f9f585a1, 0x604acdf0c2891a2e, 0xec480e29b14ee3b1, 0x630981dd0bbba6d1, 0x6d6fab4f0363a31d), // step 6
+            d(0x6f29a7a7f3173c41, 0xf1a952e3e64c5297, 0xa2c8f16f305d856e, 0x0e9b2e78219e5801, 0x4de14b42be223a1f, 0xb99e0fe89ca487bc, 0x57f92ba1a19e1a07), // step 7
+            d(0x6f29a7a7f3173c41, 0x13d6b3ef93d9ad0e, 0x031a42651b64feca, 0x82d6dc39fa9e1cc0, 0x42b912f961f0d201, 0xb32e6732e140c698, 0x7145af8d713e7df1), // step 8
+            d(0x6f29a7a7f3173c41, 0xcf5da0756a9d2ea3, 0x35b6f6cf0533e3d2, 0xfdf02aad0c6bebe4, 0x5872399dbcba409c, 0xa2e07dbec063b000, 0x9c0ef77139c6a345), // step 9
+            d(0xe6e77fc705ed59c1, 0x1a26e176f1ef6bf1, 0x0918015821ec0352, 0xcf01bf03258ae1b4, 0x77fed28ffcd8d317, 0xc4cc93083dffd5cd, 0x7ac08a98948b1b22), // step 10
+        ],
+        bands: &[
+            d(0xe6e77fc705ed59c1, 0x1a26e176f1ef6bf1, 0x0918015821ec0352, 0xcf01bf03258ae1b4, 0x77fed28ffcd8d317, 0xc4cc93083dffd5cd, 0x7ac08a98948b1b22), // step 10
+            d(0x849f072b7bac869d, 0x1c23f088fc1e3032, 0x00e314085b7cc437, 0xdd7211033108ea04, 0x61ffbb703665f587, 0xd72eb19d591080fa, 0x1942e7bdaf52cd50), // step 20
+        ],
+        combined: 0x33c45ee6291ca15f,
+        gauge_max: &[0x44d370c2], // 1691.524 Pa
+    },
 ];

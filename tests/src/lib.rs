@@ -58,12 +58,13 @@ pub const BLOCK_GAP: f32 = 0.001;
 /// first step. The paper's layout ([`PlateCase::paper`]) has 0.03 m.
 pub const PLATE_GAP: f32 = 0.0;
 
-/// PPE matrix entries per particle budgeted by [`PlateRegressionSolver`]:
+/// PPE matrix slots per particle budgeted by [`PlateRegressionSolver`]:
 /// the smallest whole number that runs the plate variants without
-/// `CapacityExceeded` (measured maximum: see the README), so that the plate
-/// firmware fits the 4 MiB of RAM of the emulated board. The core's
+/// `CapacityExceeded` (the variants need at most 41.01 off-diagonal entries
+/// per particle, plus the two row markers of [`mps_core::ppe::Csr`]), so that
+/// the plate firmware fits the 4 MiB of RAM of the emulated board. The core's
 /// [`mps_core::PlateSolver`] budgets [`mps_core::ENTRIES_PER_PARTICLE`].
-pub const PLATE_ENTRIES_PER_PARTICLE: usize = 42;
+pub const PLATE_ENTRIES_PER_PARTICLE: usize = 44;
 
 /// The solver the plate variants run in on the firmware and in the host
 /// tests. The digests do not depend on the matrix capacity as long as it is
@@ -102,6 +103,9 @@ pub struct Variant {
     /// checkpoint): a prefix of the golden run, past the impact, chosen so
     /// that the emulated cross check stays within its time budget.
     pub soft_float_steps: u32,
+    /// Whether the variant runs in the matrix-free PPE mode (`Solver<N, 0>`,
+    /// e.g. [`mps_core::BlockSolverLean`]) instead of an assembled matrix.
+    pub matrix_free: bool,
 }
 
 impl Variant {
@@ -118,18 +122,21 @@ pub const BLOCK_VARIANTS: [Variant; 3] = [
         case: Case::Block { density: 500.0 },
         steps: 200,
         soft_float_steps: 20,
+        matrix_free: false,
     },
     Variant {
         name: "block-1000",
         case: Case::Block { density: 1000.0 },
         steps: 200,
         soft_float_steps: 20,
+        matrix_free: false,
     },
     Variant {
         name: "block-2000",
         case: Case::Block { density: 2000.0 },
         steps: 200,
         soft_float_steps: 20,
+        matrix_free: false,
     },
 ];
 
@@ -140,22 +147,38 @@ pub const PLATE_VARIANTS: [Variant; 3] = [
         case: Case::Plate { angle_deg: 0.0 },
         steps: 30,
         soft_float_steps: 1,
+        matrix_free: false,
     },
     Variant {
         name: "plate-2deg",
         case: Case::Plate { angle_deg: 2.0 },
         steps: 30,
         soft_float_steps: 1,
+        matrix_free: false,
     },
     Variant {
         name: "plate-8deg",
         case: Case::Plate { angle_deg: 8.0 },
         steps: 30,
         soft_float_steps: 1,
+        matrix_free: false,
     },
 ];
 
-/// Every variant, block first.
+/// The matrix-free variant: the block at 1000 kg/m^3 in
+/// [`mps_core::BlockSolverLean`], the mode that fits a 192 KiB part. Its
+/// firmware (`block_lean`) is linked into 192 KiB of RAM and runs on the
+/// Cortex-M4F only: matrix-free products are about 18 times the work, too
+/// slow for the soft-float emulation (`soft_float_steps` is 0).
+pub const LEAN_VARIANTS: [Variant; 1] = [Variant {
+    name: "lean-block-1000",
+    case: Case::Block { density: 1000.0 },
+    steps: 20,
+    soft_float_steps: 0,
+    matrix_free: true,
+}];
+
+/// Every variant with an assembled matrix, block first.
 pub const VARIANTS: [Variant; 6] = [
     BLOCK_VARIANTS[0],
     BLOCK_VARIANTS[1],
@@ -167,7 +190,10 @@ pub const VARIANTS: [Variant; 6] = [
 
 /// The variant called `name`.
 pub fn variant(name: &str) -> Option<&'static Variant> {
-    VARIANTS.iter().find(|v| v.name == name)
+    VARIANTS
+        .iter()
+        .chain(LEAN_VARIANTS.iter())
+        .find(|v| v.name == name)
 }
 
 /// The block case of a variant: [`BlockCase::paper`] with the gap

@@ -3,10 +3,10 @@
 //! one-ulp change of the input is caught and reported with its band and
 //! field.
 use mps_core::digest::FieldDigests;
-use mps_core::{BlockSolver, Kind, Solver};
+use mps_core::{BlockSolver, BlockSolverLean, Kind, Solver};
 use mps_regression::{
     check, check_with, compare_band, first_difference, golden_at, golden_of, is_checkpoint, run,
-    variant, Failure, Mismatch, PlateRegressionSolver, Variant, BAND, VARIANTS,
+    variant, Failure, Mismatch, PlateRegressionSolver, Variant, BAND, LEAN_VARIANTS, VARIANTS,
 };
 
 /// Runs `f` on a thread with a stack big enough to build a solver (the
@@ -23,7 +23,9 @@ fn big_stack<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> T {
 fn check_variant(name: &'static str) {
     let v = *variant(name).unwrap();
     let r = big_stack(move || {
-        if v.is_block() {
+        if v.matrix_free {
+            check(&mut Box::new(BlockSolverLean::new()), &v, v.steps)
+        } else if v.is_block() {
             check(&mut Box::new(BlockSolver::new()), &v, v.steps)
         } else {
             check(&mut Box::new(PlateRegressionSolver::new()), &v, v.steps)
@@ -66,8 +68,13 @@ fn plate_8deg_matches_golden() {
 }
 
 #[test]
+fn lean_block_1000_matches_golden() {
+    check_variant("lean-block-1000");
+}
+
+#[test]
 fn golden_table_covers_every_variant() {
-    for v in VARIANTS.iter() {
+    for v in VARIANTS.iter().chain(LEAN_VARIANTS.iter()) {
         let g = golden_of(v.name).unwrap_or_else(|| panic!("{}: no golden record", v.name));
         assert_eq!(g.steps, v.steps, "{}", v.name);
         assert_eq!(g.bands.len() as u32, v.steps / BAND, "{}", v.name);
@@ -79,8 +86,10 @@ fn golden_table_covers_every_variant() {
             v.name
         );
         assert!(v.steps % BAND == 0, "{}", v.name);
+        // The matrix-free variant does not run in soft float (0 steps).
         assert!(
-            is_checkpoint(v.soft_float_steps) && v.soft_float_steps <= v.steps,
+            (v.matrix_free && v.soft_float_steps == 0)
+                || (is_checkpoint(v.soft_float_steps) && v.soft_float_steps <= v.steps),
             "{}",
             v.name
         );
@@ -96,7 +105,7 @@ fn golden_table_covers_every_variant() {
         );
         if v.is_block() {
             assert!(
-                v.steps >= 200,
+                v.matrix_free || v.steps >= 200,
                 "{}: the block runs at least 200 steps",
                 v.name
             );
@@ -112,10 +121,14 @@ fn golden_table_covers_every_variant() {
             v.name
         );
     }
-    let mut names: Vec<_> = VARIANTS.iter().map(|v| v.name).collect();
+    let mut names: Vec<_> = VARIANTS
+        .iter()
+        .chain(LEAN_VARIANTS.iter())
+        .map(|v| v.name)
+        .collect();
     names.sort();
     names.dedup();
-    assert_eq!(names.len(), VARIANTS.len());
+    assert_eq!(names.len(), VARIANTS.len() + LEAN_VARIANTS.len());
 }
 
 /// A fluid particle in the middle of the top row of the block's water.
