@@ -4,8 +4,9 @@
 # Builds `mps-core --features defmt` and the regression firmware
 # (tests/firmware: a `block` and a `plate` binary) for the Cortex-M4F
 # (thumbv7em-none-eabihf) and the soft-float Cortex-M3 (thumbv7m-none-eabi),
-# prints each firmware's static RAM and flash, runs the four firmwares under
-# QEMU (mps2-an386 / mps2-an385), two at a time, each under a time limit, and
+# and the matrix-free `block_lean` for the Cortex-M4F linked into 192 KiB of
+# RAM; prints each firmware's static RAM and flash, runs the five firmwares
+# under QEMU (mps2-an386 / mps2-an385), two at a time, each under a time limit, and
 # checks that each one reports every variant identical to the golden table of
 # mps-regression (tests/src/golden.rs), checkpoint by checkpoint. The script
 # also compares every digest line the firmware printed with the golden table
@@ -125,12 +126,18 @@ run_queue "m3-plate,$M3,plate,mps2-an385,cortex-m3"
 say "building mps-core --features defmt for $M4"
 (cd "$FW" && $CARGO build --quiet -Z build-std=core --release --target "$M4" --lib --features defmt)
 say "mps-core --features defmt: built"
+# The matrix-free block, linked into 192 KiB of RAM (statics and stack): the
+# link fails if it does not fit, and its run checks the lean golden record.
+say "building block_lean for $M4 into 192 KiB of RAM (feature ram192k)"
+(cd "$FW" && $CARGO build --quiet -Z build-std=core --release --target "$M4" --bin block_lean --features ram192k)
 
 # ------------------------------------------------------------- size report
 size_report() {
     printf '\n%-30s %10s %10s %10s %10s %10s %12s %12s\n' firmware .vector .text .rodata .data .bss "flash (B)" "RAM (B)"
     for target in "$M4" "$M3"; do
-        for bin in block plate; do
+        local bins="block plate"
+        [ "$target" = "$M4" ] && bins="block plate block_lean"
+        for bin in $bins; do
             local elf="$FW/target/$target/release/$bin"
             "$SIZE" -A "$elf" | awk -v name="$bin/$target" '
                 $1 == ".vector_table" { vt = $2 } $1 == ".text" { t = $2 } $1 == ".rodata" { r = $2 }
@@ -145,16 +152,17 @@ size_report | tee "$OUT/sizes.txt"
 # The solvers are `static`s of `Solver::new()`, which is all zero bits: they
 # must be in .bss. A non-zero field would move megabytes into .data (and an
 # initial image of them into flash).
-if awk '$1 ~ /^(block|plate)\// && $5 > 1024 { bad = 1; print "FAIL " $1 ": .data is " $5 " B (the solver static is not all zero bits)" } END { exit !bad }' "$OUT/sizes.txt"; then
+if awk '$1 ~ /^(block|plate|block_lean)\// && $5 > 1024 { bad = 1; print "FAIL " $1 ": .data is " $5 " B (the solver static is not all zero bits)" } END { exit !bad }' "$OUT/sizes.txt"; then
     FAILED=1
 fi
 
-run_queue "m4-block,$M4,block,mps2-an386,cortex-m4" "m4-plate,$M4,plate,mps2-an386,cortex-m4"
+run_queue "m4-block,$M4,block,mps2-an386,cortex-m4" "m4-plate,$M4,plate,mps2-an386,cortex-m4" \
+    "m4-lean,$M4,block_lean,mps2-an386,cortex-m4"
 wait
 say "all QEMU jobs ended"
 
 # ---------------------------------------------------------------- verdict
-for name in m4-block m4-plate m3-block m3-plate; do
+for name in m4-block m4-plate m4-lean m3-block m3-plate; do
     rc=$(cat "$OUT/$name.rc" 2>/dev/null || echo missing)
     t=$(cat "$OUT/$name.time" 2>/dev/null || echo '?')
     echo "== $name: exit status $rc, $t"
@@ -191,6 +199,7 @@ if len(variants) < 2 or not want:
     print(f"FAIL checker: read {len(variants)} variants and {len(want)} golden records; the sources changed shape")
     sys.exit(1)
 jobs = {"m4-block": ("cortex-m4f", "block"), "m4-plate": ("cortex-m4f", "plate"),
+        "m4-lean": ("cortex-m4f", "lean"),
         "m3-block": ("cortex-m3", "block"), "m3-plate": ("cortex-m3", "plate")}
 bad = 0
 for job, (target, kind) in jobs.items():
