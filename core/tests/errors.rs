@@ -288,3 +288,45 @@ fn unconverged_solve_is_flagged_or_an_error() {
         );
     });
 }
+
+#[test]
+fn matrix_rows_out_of_order_or_over_capacity_are_errors() {
+    use mps_core::ppe::{Csr, Operator};
+    // 3 rows, 6 slots: row 0 with one entry takes 3 slots (header, entry,
+    // trailer), row 1 with none takes 2, row 2 with one more entry needs 3.
+    let mut a: Csr<3, 6> = Csr::new();
+    a.clear(3);
+    assert_eq!(
+        a.end_row(1, 1.0, 1.0),
+        Err(Error::InvalidParameter {
+            name: "row",
+            reason: "rows must be closed in order 0, 1, ... within the capacity",
+        })
+    );
+    a.push(1, 0.5).unwrap();
+    a.end_row(0, 1.5, 1.0).unwrap();
+    a.end_row(1, 2.0, 2.0).unwrap();
+    assert_eq!(a.slots(), 5);
+    assert_eq!(a.rem(0), Some(1.0));
+    assert_eq!(a.rem(1), Some(2.0));
+    assert_eq!(
+        a.push(0, 0.5),
+        Err(Error::CapacityExceeded {
+            what: "matrix entries",
+            capacity: 6,
+        })
+    );
+    // A row past the row capacity.
+    let mut b: Csr<1, 8> = Csr::new();
+    b.clear(1);
+    b.end_row(0, 1.0, 1.0).unwrap();
+    assert!(matches!(
+        b.end_row(1, 1.0, 1.0),
+        Err(Error::InvalidParameter { name: "row", .. })
+    ));
+    // What was built stays a valid operator: y = A x with A = [[1.5, -0.5], [0, 2]]
+    // restricted to its closed rows (row 1 has no entries; c_1 = 2).
+    let (x, mut y) = ([1.0f32, 2.0, 0.0], [0.0f32; 3]);
+    a.apply(&x, &mut y);
+    assert_eq!(&y[..2], &[1.0 * 1.0 + 0.5 * (1.0 - 2.0), 2.0 * 2.0]);
+}

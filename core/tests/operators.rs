@@ -263,7 +263,7 @@ fn jacobi_pcg_and_sgs_pcg_match_a_dense_solve() {
                     d += w[i][j];
                 }
             }
-            csr.end_row(i, d, c);
+            csr.end_row(i, d, c).unwrap();
             dense[i][i] = d as f64;
         }
         let b: Vec<f32> = (0..N).map(|_| rng.unit() * 2.0 - 0.5).collect();
