@@ -1,5 +1,6 @@
-//! Shared code of the two regression firmwares (`src/bin/block.rs`,
-//! `src/bin/plate.rs`): runs variants through `mps_regression::check_with`,
+//! Shared code of the regression firmwares (`src/bin/block.rs`,
+//! `src/bin/plate.rs`, `src/bin/block_lean.rs`, each one
+//! [`firmware_main!`]): runs variants through `mps_regression::check_with`,
 //! prints each band's digests and a PASS/FAIL line per variant over
 //! semihosting, and measures the stack the run used.
 //!
@@ -119,4 +120,27 @@ pub fn finish(pass: bool) -> ! {
     loop {
         debug::exit(if pass { debug::EXIT_SUCCESS } else { debug::EXIT_FAILURE });
     }
+}
+
+/// The whole `main` of a regression firmware: a `static` solver of type
+/// `$solver` (a `Solver::new()`, all zero bits, so it lands in .bss and
+/// takes no flash), checked on `$variants`, then the stack report and the
+/// exit status.
+#[macro_export]
+macro_rules! firmware_main {
+    ($solver:ty, $variants:expr) => {
+        static mut SOLVER: $solver = <$solver>::new();
+
+        #[cortex_m_rt::entry]
+        fn main() -> ! {
+            $crate::paint_stack();
+            // SAFETY: `main` runs once and nothing else touches SOLVER, so
+            // this is the only reference to it. (The case builders reset it
+            // before use.)
+            let solver: &'static mut $solver = unsafe { &mut *(&raw mut SOLVER) };
+            let pass = $crate::check_all(solver, &$variants);
+            $crate::stack_report();
+            $crate::finish(pass)
+        }
+    };
 }
