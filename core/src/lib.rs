@@ -8,12 +8,13 @@
 //!
 //! All storage is fixed at compile time by a const-generic capacity: a
 //! [`Solver<N, M>`] holds at most `N` particles and `M` pressure-matrix
-//! entries. Every fallible operation returns [`Error`]; the public API never
+//! slots (a row of `k` off-diagonal entries takes `k + 2`, see
+//! [`ppe::Csr`]). Every fallible operation returns [`Error`]; the public API never
 //! panics on bad input.
 //!
 //! ```
 //! use mps_core::{Config, Kind, Solver};
-//! // A small solver: 256 particles, 256 * 56 matrix entries.
+//! // A small solver: 256 particles, 256 * 56 matrix slots.
 //! let mut s: Box<Solver<256, { 256 * 56 }>> = Box::new(Solver::new());
 //! let mut cfg = Config::default();
 //! cfg.l0 = 0.01;

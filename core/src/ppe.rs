@@ -1,6 +1,7 @@
-//! The pressure Poisson equation (9) as a sparse linear system, and the two
-//! f32 solvers behind one interface ([`LinearSolver`]): [`Jacobi`] and
-//! [`Pcg`] (conjugate gradients with a diagonal preconditioner).
+//! The pressure Poisson equation (9) as a sparse linear system, and the
+//! f32 solvers behind one interface ([`LinearSolver`]): [`Jacobi`], [`Pcg`]
+//! (conjugate gradients with a diagonal preconditioner) and [`PcgSgs`]
+//! (with a symmetric Gauss-Seidel preconditioner).
 //!
 //! The system is `A P = b` with, for each unknown particle `i`,
 //! `A_ii = sum_j a_ij + alpha/dt^2`, `A_ij = -a_ij` (for unknown `j`),
@@ -56,21 +57,50 @@ pub trait Operator {
 /// `M = 0` (the matrix-free mode keeps only the diagonal).
 pub struct Csr<const N: usize, const M: usize> {
     /// Rows closed so far (see [`Csr::end_row`]).
-    pub rows: usize,
-    /// Off-diagonal entries in use.
-    pub nnz: usize,
+    rows: usize,
     /// Slots in use (entries, headers and trailers).
     used: usize,
-    /// Whether the row being built has its header slot yet.
-    open: bool,
-    /// Slot of the header of the row being built.
+    /// Slot of the header of the row being built; the row has taken it once
+    /// `used > head`.
     head: usize,
     /// Diagonal `A_ii`.
-    pub diag: [f32; N],
+    diag: [f32; N],
     /// Column of each entry (entry count in headers and trailers).
     col: [u16; M],
     /// Weight `a_ij > 0` of each entry (`A_ij = -a_ij`); `c_i` in headers.
     val: [f32; M],
+}
+
+/// The stored rows of a [`Csr`] in order: `(c_i, columns, weights)`.
+struct Rows<'a, const N: usize, const M: usize> {
+    a: &'a Csr<N, M>,
+    /// Next row.
+    i: usize,
+    /// Slot of its header.
+    s: usize,
+}
+
+impl<'a, const N: usize, const M: usize> Iterator for Rows<'a, N, M> {
+    type Item = (f32, &'a [u16], &'a [f32]);
+    #[inline(always)]
+    fn next(&mut self) -> Option<Self::Item> {
+        let a = self.a;
+        if self.i >= a.rows {
+            return None;
+        }
+        self.i += 1;
+        if M == 0 {
+            // Only the diagonal is kept: `c_i = A_ii`, no entries.
+            return Some((a.diag[self.i - 1], &[], &[]));
+        }
+        let (s, len) = (self.s, a.col[self.s] as usize);
+        self.s += len + 2;
+        Some((
+            a.val[s],
+            &a.col[s + 1..s + 1 + len],
+            &a.val[s + 1..s + 1 + len],
+        ))
+    }
 }
 
 impl<const N: usize, const M: usize> Csr<N, M> {
@@ -78,9 +108,7 @@ impl<const N: usize, const M: usize> Csr<N, M> {
     pub const fn new() -> Self {
         Csr {
             rows: 0,
-            nnz: 0,
             used: 0,
-            open: false,
             head: 0,
             diag: [0.0; N],
             col: [0; M],
@@ -91,15 +119,23 @@ impl<const N: usize, const M: usize> Csr<N, M> {
     /// Starts an empty matrix; rows are then built in order `0, 1, ...`.
     pub fn clear(&mut self, _rows: usize) {
         self.rows = 0;
-        self.nnz = 0;
         self.used = 0;
-        self.open = false;
         self.head = 0;
     }
 
     /// Slots used so far: entries plus two per closed row.
     pub fn slots(&self) -> usize {
         self.used
+    }
+
+    /// Off-diagonal entries of the closed rows (the slots less their two
+    /// markers each).
+    pub fn entries(&self) -> usize {
+        if M == 0 {
+            return 0;
+        }
+        let open = usize::from(self.used > self.head);
+        self.used - open - 2 * self.rows
     }
 
     /// Takes the next slot, or says the capacity is exhausted.
@@ -118,9 +154,8 @@ impl<const N: usize, const M: usize> Csr<N, M> {
     /// Reserves the header of the row being built, once.
     #[inline(always)]
     fn open_row(&mut self) -> Result<(), Error> {
-        if !self.open {
-            self.head = self.take()?;
-            self.open = true;
+        if self.used == self.head {
+            self.take()?;
         }
         Ok(())
     }
@@ -132,13 +167,13 @@ impl<const N: usize, const M: usize> Csr<N, M> {
         let k = self.take()?;
         self.col[k] = col as u16;
         self.val[k] = a;
-        self.nnz += 1;
         Ok(())
     }
 
     /// Closes row `i` (which must be the next row, `i == rows`) with
     /// diagonal `d` and unbalanced part `c = A_ii - sum_(unknown j) a_ij`.
-    /// With `M = 0` only the diagonal is kept.
+    /// With `M = 0` only the diagonal is kept. On an error the row stays
+    /// open and is not counted.
     #[inline(always)]
     pub fn end_row(&mut self, i: usize, d: f32, c: f32) -> Result<(), Error> {
         if i != self.rows || i >= N {
@@ -147,54 +182,42 @@ impl<const N: usize, const M: usize> Csr<N, M> {
                 reason: "rows must be closed in order 0, 1, ... within the capacity",
             });
         }
+        if M > 0 {
+            self.open_row()?;
+            let len = (self.used - self.head - 1) as u16;
+            let t = self.take()?;
+            self.col[self.head] = len;
+            self.val[self.head] = c;
+            // The trailer's value is not read.
+            self.col[t] = len;
+            self.head = self.used;
+        }
         self.diag[i] = d;
         self.rows += 1;
-        if M == 0 {
-            return Ok(());
-        }
-        self.open_row()?;
-        let len = (self.used - self.head - 1) as u16;
-        let t = self.take()?;
-        self.col[self.head] = len;
-        self.val[self.head] = c;
-        self.col[t] = len;
-        self.val[t] = 0.0;
-        self.open = false;
         Ok(())
+    }
+
+    /// The stored rows in order.
+    fn rows_iter(&self) -> Rows<'_, N, M> {
+        Rows {
+            a: self,
+            i: 0,
+            s: 0,
+        }
     }
 
     /// `c_i` of row `i` (`A_ii` itself when `M = 0`): a walk over the
     /// headers, for inspection, not for the solvers.
     pub fn rem(&self, i: usize) -> Option<f32> {
-        if i >= self.rows {
-            return None;
-        }
-        if M == 0 {
-            return Some(self.diag[i]);
-        }
-        let mut s = 0usize;
-        for _ in 0..i {
-            s += self.col[s] as usize + 2;
-        }
-        Some(self.val[s])
+        self.rows_iter().nth(i).map(|(c, _, _)| c)
     }
 
     /// `y = A x`.
     pub fn mul(&self, x: &[f32], y: &mut [f32]) {
-        if M == 0 {
-            for i in 0..self.rows {
-                y[i] = self.diag[i] * x[i];
-            }
-            return;
-        }
-        let mut s = 0usize;
-        for i in 0..self.rows {
-            let len = self.col[s] as usize;
-            let rem = self.val[s];
+        for (i, (rem, cols, vals)) in self.rows_iter().enumerate() {
             let xi = x[i];
             // Four partial sums in a fixed order: the adds of one row do not
             // wait on each other (a single running sum is latency-bound).
-            let (cols, vals) = (&self.col[s + 1..s + 1 + len], &self.val[s + 1..s + 1 + len]);
             let (mut a0, mut a1, mut a2, mut a3) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
             let mut k = 0;
             while k + 4 <= cols.len() {
@@ -209,15 +232,7 @@ impl<const N: usize, const M: usize> Csr<N, M> {
                 k += 1;
             }
             y[i] = rem * xi + ((a0 + a1) + (a2 + a3));
-            s += len + 2;
         }
-    }
-
-    /// The entries of the row whose header is at slot `s`.
-    #[inline(always)]
-    fn row_at(&self, s: usize) -> (&[u16], &[f32]) {
-        let len = self.col[s] as usize;
-        (&self.col[s + 1..s + 1 + len], &self.val[s + 1..s + 1 + len])
     }
 }
 
@@ -232,48 +247,39 @@ impl<const N: usize, const M: usize> Operator for Csr<N, M> {
         self.mul(x, y)
     }
     fn jacobi_sweep(&self, b: &[f32], x: &[f32], out: &mut [f32]) {
-        let mut s = 0usize;
-        for i in 0..self.rows {
+        for (i, (_, cols, vals)) in self.rows_iter().enumerate() {
             let mut acc = 0.0f32;
-            if M > 0 {
-                let (cols, vals) = self.row_at(s);
-                for (c, v) in cols.iter().zip(vals) {
-                    acc += v * x[*c as usize];
-                }
-                s += cols.len() + 2;
+            for (c, v) in cols.iter().zip(vals) {
+                acc += v * x[*c as usize];
             }
             out[i] = (b[i] + acc) / self.diag[i];
         }
     }
     fn sgs(&self, r: &[f32], z: &mut [f32]) {
-        let n = self.rows;
         // Forward: (D - L) t = r.
-        let mut s = 0usize;
-        for i in 0..n {
+        for (i, (_, cols, vals)) in self.rows_iter().enumerate() {
             let mut acc = 0.0f32;
-            if M > 0 {
-                let (cols, vals) = self.row_at(s);
-                for (c, v) in cols.iter().zip(vals) {
-                    let c = *c as usize;
-                    if c < i {
-                        acc += v * z[c];
-                    }
+            for (c, v) in cols.iter().zip(vals) {
+                let c = *c as usize;
+                if c < i {
+                    acc += v * z[c];
                 }
-                s += cols.len() + 2;
             }
             z[i] = (r[i] + acc) / self.diag[i];
         }
         // Backward: (D - U) z = D t, walking the rows back by their trailers.
         let mut e = self.used;
-        let mut i = n;
+        let mut i = self.rows;
         while i > 0 {
             i -= 1;
             let mut acc = 0.0f32;
             if M > 0 {
                 let len = self.col[e - 1] as usize;
                 let s = e - 2 - len;
-                let (cols, vals) = self.row_at(s);
-                for (c, v) in cols.iter().zip(vals) {
+                for (c, v) in self.col[s + 1..s + 1 + len]
+                    .iter()
+                    .zip(&self.val[s + 1..s + 1 + len])
+                {
                     let c = *c as usize;
                     if c > i {
                         acc += v * z[c];
@@ -544,7 +550,7 @@ fn true_residual<A: Operator>(a: &A, b: &[f32], x: &[f32], r: &mut [f32]) -> f32
 
 /// `|b|`, or, for `b = 0`, the exact solution `x = 0` as a finished report.
 fn rhs_norm(b: &[f32], x: &mut [f32]) -> Result<f32, SolveReport> {
-    let bnorm = crate::math::sqrtf(dot(b, b));
+    let bnorm = sqrtf(dot(b, b));
     if bnorm == 0.0 {
         x.iter_mut().for_each(|v| *v = 0.0);
         return Err(SolveReport {

@@ -75,7 +75,8 @@ pub struct StepReport {
     pub converged: bool,
     /// PPE unknowns.
     pub unknowns: u32,
-    /// Matrix entries used.
+    /// Off-diagonal matrix entries used (the matrix takes two more slots
+    /// per row, see [`crate::ppe::Csr`]).
     pub entries: u32,
     /// Free-surface particles.
     pub surface: u32,
@@ -83,7 +84,7 @@ pub struct StepReport {
     pub out_of_domain: u32,
 }
 
-/// The MPS solver for up to `N` particles and `M` PPE matrix entries.
+/// The MPS solver for up to `N` particles and `M` PPE matrix slots.
 ///
 /// It is large (hundreds of bytes per particle): keep it in a `static`, on a
 /// thread with a big stack, or in a `Box` built on such a thread.
@@ -776,7 +777,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 re: cfg.re_lap * l0,
                 coef,
                 comp: cfg.compressibility / (dt * dt),
-                diag: &self.a.diag,
+                diag: ppe::Operator::diag(&self.a),
                 rows: len,
             };
             ppe::solve(
@@ -986,7 +987,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         any
     }
 
-    /// Assembles the PPE (see [`crate::ppe`]). Returns the entries used.
+    /// Assembles the PPE (see [`crate::ppe`]). Returns the off-diagonal
+    /// entries used.
     fn assemble(&mut self, dt: f32) -> Result<u32, Error> {
         let cfg = self.cfg;
         let l0 = cfg.l0;
@@ -1057,7 +1059,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 self.a.end_row(i, 1.0, 1.0)?;
             }
         }
-        Ok(self.a.nnz as u32)
+        Ok(self.a.entries() as u32)
     }
 
     /// `2d / (lambda n0)` of the Laplacian (6) (1/m^2).
