@@ -15,15 +15,6 @@ use crate::sim::{self, counts_line, shown, Job, Outcome};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
-/// `println!` that ignores a closed standard output (e.g. `| head`)
-/// instead of panicking: the run still finishes and writes its files.
-macro_rules! say {
-    ($($t:tt)*) => {{
-        use std::io::Write as _;
-        let _ = writeln!(std::io::stdout(), $($t)*);
-    }};
-}
-
 /// Runs a parsed command line.
 pub fn run(cli: &Cli) -> Result<(), HarnessError> {
     let cases = cases_dir(cli);
@@ -559,22 +550,16 @@ fn bench(
     for case in cases {
         let mut stats = Vec::new();
         for _ in 0..runs {
-            let handle = std::thread::Builder::new()
-                .stack_size(256 << 20)
-                .spawn(move || {
-                    const BM: usize = BLOCK_PARTICLES * ENTRIES_PER_PARTICLE;
-                    const PM: usize = PLATE_PARTICLES * ENTRIES_PER_PARTICLE;
-                    match (case, matrix_free) {
-                        (BenchCase::Block, false) => run_once::<BLOCK_PARTICLES, BM>(case, kind),
-                        (BenchCase::Block, true) => run_once::<BLOCK_PARTICLES, 0>(case, kind),
-                        (BenchCase::Plate, false) => run_once::<PLATE_PARTICLES, PM>(case, kind),
-                        (BenchCase::Plate, true) => run_once::<PLATE_PARTICLES, 0>(case, kind),
-                    }
-                })
-                .map_err(|e| HarnessError::runtime(format!("bench: cannot start a thread: {e}")))?;
-            let r = handle
-                .join()
-                .map_err(|_| HarnessError::runtime("bench: the run panicked"))?;
+            let r = sim::on_big_stack("bench", move || {
+                const BM: usize = BLOCK_PARTICLES * ENTRIES_PER_PARTICLE;
+                const PM: usize = PLATE_PARTICLES * ENTRIES_PER_PARTICLE;
+                match (case, matrix_free) {
+                    (BenchCase::Block, false) => run_once::<BLOCK_PARTICLES, BM>(case, kind),
+                    (BenchCase::Block, true) => run_once::<BLOCK_PARTICLES, 0>(case, kind),
+                    (BenchCase::Plate, false) => run_once::<PLATE_PARTICLES, PM>(case, kind),
+                    (BenchCase::Plate, true) => run_once::<PLATE_PARTICLES, 0>(case, kind),
+                }
+            })?;
             stats.push(r.map_err(|e| HarnessError::runtime(format!("bench: {e}")))?);
         }
         print!("{}", report(case, &label, &stats));

@@ -845,7 +845,7 @@ pub fn load(path: &Path) -> Result<CaseSpec, HarnessError> {
                     &text,
                     "case",
                     "kind",
-                    "must be a string (\"block\" or \"plate\")",
+                    "must be a string (\"block\", \"plate\", \"dambreak\" or \"hydrostatic\")",
                 ))
             }
             None => return Err(key_error(

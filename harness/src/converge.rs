@@ -184,8 +184,7 @@ impl Study {
     /// Name of the extra figure.
     pub fn extra_name(&self) -> &'static str {
         match self {
-            Study::Plate(_) => "t_peak (s)",
-            Study::Block(..) => "t_peak (s)",
+            Study::Plate(_) | Study::Block(..) => "t_peak (s)",
             Study::DamBreak(..) => "RMS dev. T<=3 (%)",
         }
     }

@@ -10,6 +10,15 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 #![allow(clippy::too_many_arguments, clippy::type_complexity)]
 
+/// `println!` that ignores a closed standard output (e.g. `| head`) instead
+/// of panicking. Defined before the modules, which use it.
+macro_rules! say {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($t)*);
+    }};
+}
+
 pub mod app;
 pub mod bench;
 pub mod casefile;

@@ -502,7 +502,8 @@ impl Tracker {
     }
 }
 
-fn snapshot<const N: usize, const M: usize>(
+/// Writes VTK snapshot `k` of `s` under `out` and rewrites the `.pvd` index.
+pub(crate) fn snapshot<const N: usize, const M: usize>(
     s: &Solver<N, M>,
     out: &Path,
     k: usize,
@@ -729,20 +730,7 @@ pub fn run_job(job: Job, slot: &Slot) -> Result<Outcome, HarnessError> {
             case,
             analysis,
         } => {
-            let t = Tracker::Block(
-                BlockTracker {
-                    analysis,
-                    floor: -case.config.l0,
-                    open: true,
-                    descended: false,
-                    peak: 0.0,
-                    peak_time: 0.0,
-                    end_time: 0.0,
-                    end: WindowEnd::EndOfRun,
-                    min_bottom: f32::INFINITY,
-                },
-                case,
-            );
+            let t = Tracker::Block(BlockTracker::new(analysis, -case.config.l0), case);
             simulate(
                 &mut solver,
                 &name,

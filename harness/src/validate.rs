@@ -19,15 +19,8 @@ use crate::validation::{
 };
 use serde_json::json;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
-
-macro_rules! say {
-    ($($t:tt)*) => {{
-        use std::io::Write as _;
-        let _ = writeln!(std::io::stdout(), $($t)*);
-    }};
-}
 
 /// Tolerance of the hydrostatic bottom pressure (fraction of `rho g h`).
 pub const HYDROSTATIC_TOLERANCE: f64 = 0.05;
@@ -568,12 +561,8 @@ pub fn validate_command(cli: &Cli, cases: &Path) -> Result<(), HarnessError> {
     let mut summary =
         String::from("| check | measured | tolerance | result |\n| --- | --- | --- | --- |\n");
     let mut body = String::new();
-    let mut files: Vec<PathBuf> = Vec::new();
-    let mut put = |name: &str, bytes: String| -> Result<(), HarnessError> {
-        let p = out.join(name);
-        write_file(&p, bytes.as_bytes())?;
-        files.push(p);
-        Ok(())
+    let put = |name: &str, bytes: String| -> Result<(), HarnessError> {
+        write_file(&out.join(name), bytes.as_bytes())
     };
 
     // Hydrostatic.
@@ -795,6 +784,5 @@ pub fn validate_command(cli: &Cli, cases: &Path) -> Result<(), HarnessError> {
         threads(cli)
     );
     say!("  report: {}", shown(&report_p));
-    let _ = files;
     Ok(())
 }

@@ -7,10 +7,8 @@
 
 use crate::casefile::BlockAnalysis;
 use crate::error::HarnessError;
-use crate::output::write_file;
 use crate::progress::Slot;
 use crate::sim::{BlockTracker, WindowEnd};
-use crate::vtk;
 use crate::with_capacity;
 use mps_core::cases::{
     build_block, build_dam_break, build_hydrostatic, build_plate, BlockCase, Counts, DamBreakCase,
@@ -75,14 +73,10 @@ fn step_loop<const N: usize, const M: usize>(
 ) -> Result<RunStats, HarnessError> {
     let mut entries: Vec<(f64, String)> = Vec::new();
     let snap = |s: &Solver<N, M>, entries: &mut Vec<(f64, String)>| -> Result<(), HarnessError> {
-        if let Some(sn) = snaps {
-            let rel = format!("vtk/particles_{:05}.vtu", entries.len());
-            let (text, _) = vtk::vtu(s);
-            write_file(&sn.dir.join(&rel), text.as_bytes())?;
-            entries.push((s.time() as f64, rel));
-            write_file(&sn.dir.join("particles.pvd"), vtk::pvd(entries).as_bytes())?;
+        match snaps {
+            Some(sn) => crate::sim::snapshot(s, &sn.dir, entries.len(), entries),
+            None => Ok(()),
         }
-        Ok(())
     };
     if let Some(sn) = snaps {
         let d = sn.dir.join("vtk");
