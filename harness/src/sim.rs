@@ -14,8 +14,6 @@ use mps_core::{BlockSolver, Kind, PlateSolver, Solver, StepReport};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use std::time::Instant;
-
 /// Stack of the threads that own a solver (the plate solver is ~4.7 MB).
 pub const SOLVER_STACK: usize = 256 << 20;
 
@@ -556,39 +554,22 @@ fn simulate<const N: usize, const M: usize>(
         },
         built.body,
     ));
-    let mut entries = Vec::new();
-    snapshot(s, out, 0, &mut entries)?;
-    let mut next_k = 1usize;
-    let interval = settings.output_interval;
-    let (mut unconverged, mut max_it, mut last_snap_step) = (0u32, 0u32, 0u32);
-    slot.start();
-    let t0 = Instant::now();
-    while (s.time() as f64) < settings.end_time {
-        let r = s.step().map_err(|e| {
-            HarnessError::runtime(format!(
-                "{job_name}: the solver failed at t = {} s: {e}",
-                s.time()
-            ))
-        })?;
-        if !r.converged {
-            unconverged += 1;
-        }
-        max_it = max_it.max(r.iterations);
-        tracker.after_step(s, &built);
-        rows.push(row_of(s, r, built.body));
-        let t = s.time() as f64;
-        if t + 1e-9 >= next_k as f64 * interval {
-            snapshot(s, out, entries.len(), &mut entries)?;
-            last_snap_step = s.steps();
-            next_k = (t / interval + 1e-9).floor() as usize + 1;
-        }
-        slot.update(t, s.steps() as u64);
-    }
-    if last_snap_step != s.steps() {
-        snapshot(s, out, entries.len(), &mut entries)?;
-    }
-    let wall = t0.elapsed().as_secs_f64();
-    slot.finish();
+    let snaps = crate::validation::Snapshots {
+        dir: out.to_path_buf(),
+        interval: settings.output_interval,
+    };
+    let stats = crate::validation::step_loop(
+        s,
+        job_name,
+        settings.end_time,
+        slot,
+        Some(&snaps),
+        |s, r| {
+            tracker.after_step(s, &built);
+            rows.push(row_of(s, r, built.body));
+        },
+    )?;
+    let (wall, unconverged, max_it) = (stats.wall_seconds, stats.unconverged, stats.max_iterations);
 
     let timeseries = out.join("gauges.csv");
     write_file(&timeseries, csv(&rows, ngauges).as_bytes())?;
@@ -691,7 +672,7 @@ fn simulate<const N: usize, const M: usize>(
         timeseries,
         plot: plot_path,
         pvd: out.join("particles.pvd"),
-        snapshots: entries.len(),
+        snapshots: stats.snapshots,
     })
 }
 

@@ -14,7 +14,7 @@ use mps_core::cases::{
     build_block, build_dam_break, build_hydrostatic, build_plate, BlockCase, Counts, DamBreakCase,
     HydrostaticCase, PlateCase,
 };
-use mps_core::{Kind, Solver};
+use mps_core::{Kind, Solver, StepReport};
 use std::path::{Path, PathBuf};
 
 use std::time::Instant;
@@ -38,6 +38,8 @@ pub struct RunStats {
     pub counts: Counts,
     /// The compiled capacity used (particles) and its alias.
     pub capacity: (usize, &'static str),
+    /// VTK snapshots written (0 without [`Snapshots`]).
+    pub snapshots: usize,
 }
 
 /// VTK snapshots of a run: folder and interval (s).
@@ -61,15 +63,17 @@ fn capacity_of<const N: usize>() -> (usize, &'static str) {
         .unwrap_or((N, "Solver"))
 }
 
-/// Steps `s` to `end` (s), calling `each` after every step; writes VTK
-/// snapshots when asked.
-fn step_loop<const N: usize, const M: usize>(
+/// Steps `s` to `end` (s), calling `each` with the solver and the step's
+/// report after every step; writes VTK snapshots when asked (one at the
+/// start, one per `interval`, one at the end). The one time loop of the
+/// harness: `harness run/plate/block` and the validation runs share it.
+pub(crate) fn step_loop<const N: usize, const M: usize>(
     s: &mut Solver<N, M>,
     name: &str,
     end: f64,
     slot: &Slot,
     snaps: Option<&Snapshots>,
-    mut each: impl FnMut(&Solver<N, M>),
+    mut each: impl FnMut(&Solver<N, M>, StepReport),
 ) -> Result<RunStats, HarnessError> {
     let mut entries: Vec<(f64, String)> = Vec::new();
     let snap = |s: &Solver<N, M>, entries: &mut Vec<(f64, String)>| -> Result<(), HarnessError> {
@@ -99,7 +103,7 @@ fn step_loop<const N: usize, const M: usize>(
             unconverged += 1;
         }
         max_it = max_it.max(r.iterations);
-        each(s);
+        each(s, r);
         let t = s.time() as f64;
         if let Some(sn) = snaps {
             if t + 1e-9 >= next_k as f64 * sn.interval {
@@ -124,6 +128,7 @@ fn step_loop<const N: usize, const M: usize>(
         out_of_domain: s.last_report().out_of_domain,
         counts: Counts::of(s),
         capacity: capacity_of::<N>(),
+        snapshots: entries.len(),
     })
 }
 
@@ -202,7 +207,7 @@ fn dam_break_on<const N: usize, const M: usize>(
     let mut s: Box<Solver<N, M>> = Box::new(Solver::new());
     build_dam_break(&mut s, &case).map_err(|e| runtime(name, e))?;
     let mut front = vec![(0.0, front_of(&s, rule))];
-    let stats = step_loop(&mut s, name, end, slot, snaps, |s| {
+    let stats = step_loop(&mut s, name, end, slot, snaps, |s, _| {
         front.push((s.time() as f64, front_of(s, rule)))
     })?;
     Ok(DamBreakRun {
@@ -421,7 +426,7 @@ fn hydrostatic_on<const N: usize, const M: usize>(
     let mut cnt = vec![0u64; depth];
     let mut speed = 0.0f64;
     let l0 = case.config.l0;
-    let stats = step_loop(&mut s, name, end, slot, snaps, |s| {
+    let stats = step_loop(&mut s, name, end, slot, snaps, |s, _| {
         if (s.time() as f64) < average_from {
             return;
         }
@@ -567,7 +572,7 @@ fn plate_on<const N: usize, const M: usize>(
     let built = build_plate(&mut s, &case).map_err(|e| runtime(name, e))?;
     let mut best = 0.0f32;
     let mut peak: Option<PlatePeak> = None;
-    let stats = step_loop(&mut s, name, end, slot, None, |s| {
+    let stats = step_loop(&mut s, name, end, slot, None, |s, _| {
         let mut which = usize::MAX;
         for (k, g) in s.gauges().iter().enumerate() {
             if g.max > best {
@@ -714,7 +719,9 @@ fn block_on<const N: usize, const M: usize>(
     let mut s: Box<Solver<N, M>> = Box::new(Solver::new());
     let built = build_block(&mut s, &case).map_err(|e| runtime(name, e))?;
     let mut t = BlockTracker::new(analysis, -case.config.l0);
-    let stats = step_loop(&mut s, name, end, slot, None, |s| t.after_step(s, &built))?;
+    let stats = step_loop(&mut s, name, end, slot, None, |s, _| {
+        t.after_step(s, &built)
+    })?;
     let window_end = if t.open { WindowEnd::EndOfRun } else { t.end };
     Ok(BlockRun {
         case,
