@@ -35,10 +35,17 @@ pub enum LinearSolverKind {
 pub enum GradientForm {
     /// Eq. (4) as printed: `(P_j - P_i)`.
     Printed,
-    /// Koshizuka & Oka's stabilised form (default): `P_i` is replaced by the
+    /// Koshizuka & Oka's stabilised form: `P_i` is replaced by the
     /// minimum pressure of `i` and its neighbours, which keeps every pair
-    /// force repulsive and prevents particle clustering.
+    /// force repulsive and prevents particle clustering. Not antisymmetric:
+    /// the pair terms of `i` and `j` differ, so momentum is not conserved.
     Stabilised,
+    /// Pairwise-antisymmetric form `(P_i + P_j)`: the pair force on `j` is
+    /// minus the one on `i` (momentum and angular momentum conserved), and
+    /// the gradient is minus the adjoint of the velocity divergence
+    /// `d/n0 sum (u_j - u_i).r_ij w / r^2`, which makes the projection
+    /// energy-consistent (see [`crate::solver`]).
+    Pairwise,
 }
 
 /// Source term of the pressure Poisson equation.
@@ -51,7 +58,26 @@ pub enum Source {
     /// The divergence term makes the velocity field itself (not only the
     /// positions) incompressible, which removes most of the velocity noise of
     /// the density-only source; `gamma` then only stops the density drift.
+    /// The compressibility enters as a rate, `alpha (P - P^n)/dt^2`.
     Mixed,
+}
+
+/// How free-surface particles are found (they get `P = 0`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum SurfaceTest {
+    /// Eq. (19): `n* < beta n0`.
+    NumberDensity,
+    /// Eq. (19), confirmed by the neighbour-distribution test (as in
+    /// MPS-Basic): a particle with `n* < beta n0` is on the surface only if
+    /// `|sum_j (r_j - r_i)|` over its neighbours within the small radius
+    /// exceeds `threshold l0` in x or y, i.e. its neighbours sit on one side.
+    /// Particles inside a dense crowd that happen to have a low `n*` stay
+    /// unknowns, which removes most surface flicker in still water.
+    Distribution {
+        /// Threshold in `l0` (MPS-Basic uses 0.2).
+        threshold: f32,
+    },
 }
 
 /// Particle collision model (as most MPS codes have; off in the paper's
@@ -117,6 +143,8 @@ pub struct Config {
     pub compressibility: f32,
     /// Collision model, `None` to disable.
     pub collision: Option<Collision>,
+    /// Free-surface test (default: eq. (19) alone).
+    pub surface: SurfaceTest,
     /// The neighbour-grid domain.
     pub domain: Domain,
 }
@@ -147,6 +175,7 @@ impl Default for Config {
                 distance: 0.5,
                 restitution: 0.2,
             }),
+            surface: SurfaceTest::NumberDensity,
             domain: Domain {
                 xmin: -1.0,
                 ymin: -1.0,
@@ -217,6 +246,11 @@ impl Config {
             }
             if !(c.restitution >= 0.0 && c.restitution <= 1.0) {
                 return Err(bad("collision.restitution", "must be in [0, 1]"));
+            }
+        }
+        if let SurfaceTest::Distribution { threshold } = self.surface {
+            if !(threshold.is_finite() && threshold > 0.0) {
+                return Err(bad("surface.threshold", "must be > 0 l0"));
             }
         }
         let d = &self.domain;

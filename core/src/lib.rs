@@ -37,6 +37,7 @@
 //! - [`gauge`]: pressure gauges on bodies;
 //! - [`solver`]: the world object that owns the semi-implicit step (8)-(12);
 //! - [`cases`]: builders for the paper's two cases;
+//! - [`energy`]: the energy budget (state energies and work terms);
 //! - [`digest`]: a 64-bit state digest for regression tests.
 #![no_std]
 #![forbid(unsafe_code)]
@@ -49,6 +50,7 @@
 pub mod cases;
 pub mod config;
 pub mod digest;
+pub mod energy;
 pub mod error;
 pub mod gauge;
 pub mod grid;
@@ -61,7 +63,8 @@ pub mod rigid;
 pub mod scalar;
 pub mod solver;
 
-pub use config::{Config, Domain, LinearSolverKind};
+pub use config::{Config, Domain, GradientForm, LinearSolverKind, Source, SurfaceTest};
+pub use energy::Energy;
 pub use error::{Error, Field};
 pub use particles::Kind;
 pub use rigid::{BodySpec, Motion};

@@ -4,6 +4,7 @@
 //! `include(j)` selects which neighbours take part (for example, dummy wall
 //! particles count in the number density but not in the gradient).
 
+use crate::config::GradientForm;
 use crate::grid::Grid;
 use crate::kernel::{weight, R_MIN_FRACTION};
 use crate::math::{minf, sqrtf};
@@ -58,12 +59,37 @@ pub fn number_density_in<S: Scalar, const N: usize>(
     n
 }
 
-/// Pressure gradient of particle `i`, eq. (4).
+/// `min(P_i, min_j P_j)` over the included neighbours of `i` within `re`:
+/// the `P^_i` of the stabilised gradient.
+#[inline]
+pub fn neighbour_min<const N: usize>(
+    grid: &Grid<N>,
+    x: &[f32],
+    y: &[f32],
+    p: &[f32],
+    i: usize,
+    re: f32,
+    include: impl Fn(usize) -> bool,
+) -> f32 {
+    let mut m = p[i];
+    grid.for_each_neighbour(x, y, i, re, |j, _, _, _| {
+        if include(j) {
+            m = minf(m, p[j]);
+        }
+    });
+    m
+}
+
+/// Pressure gradient of particle `i`, eq. (4), in the given `form`.
 ///
-/// With `stabilised`, `P_i` is replaced by `P^_i = min(P_i, min_j P_j)`
-/// (Koshizuka & Oka 1996), so every pair term pushes particles apart.
-/// Evaluated in one pass as `d/n0 (sum P_j e_ij w/r - P^ sum e_ij w/r)`,
-/// with `e_ij = r_j - r_i`.
+/// One pass gathers `A = sum P_j e_ij f` and `B = sum e_ij f`, with
+/// `e_ij = r_j - r_i` and `f = w / r^2`; then, times `d/n0`:
+/// - printed (4): `A - P_i B`;
+/// - stabilised (Koshizuka & Oka 1996): `A - P^_i B`;
+/// - pairwise: `A + P_i B`, i.e. `sum (P_i + P_j) e_ij f`.
+///
+/// `pmin` holds `P^` ([`neighbour_min`]) for the stabilised form and is not
+/// read by the others.
 #[allow(clippy::too_many_arguments)]
 #[inline]
 pub fn gradient<const N: usize>(
@@ -71,15 +97,15 @@ pub fn gradient<const N: usize>(
     x: &[f32],
     y: &[f32],
     p: &[f32],
+    pmin: &[f32],
     i: usize,
     re: f32,
     n0: f32,
-    stabilised: bool,
+    form: GradientForm,
     include: impl Fn(usize) -> bool,
 ) -> (f32, f32) {
     let r2min = (re * R_MIN_FRACTION) * (re * R_MIN_FRACTION);
     let (mut ax, mut ay, mut bx, mut by) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
-    let mut pmin = p[i];
     grid.for_each_neighbour(x, y, i, re, |j, dx, dy, r2| {
         if include(j) {
             let r2c = if r2 < r2min { r2min } else { r2 };
@@ -88,12 +114,14 @@ pub fn gradient<const N: usize>(
             ay += p[j] * dy * f;
             bx += dx * f;
             by += dy * f;
-            pmin = minf(pmin, p[j]);
         }
     });
-    let ph = if stabilised { pmin } else { p[i] };
     let c = DIM / n0;
-    (c * (ax - ph * bx), c * (ay - ph * by))
+    match form {
+        GradientForm::Printed => (c * (ax - p[i] * bx), c * (ay - p[i] * by)),
+        GradientForm::Stabilised => (c * (ax - pmin[i] * bx), c * (ay - pmin[i] * by)),
+        GradientForm::Pairwise => (c * (ax + p[i] * bx), c * (ay + p[i] * by)),
+    }
 }
 
 /// Laplacian of the field `phi` at particle `i`, eq. (6), with the initial

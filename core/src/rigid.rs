@@ -74,6 +74,12 @@ pub struct Body {
     pub vy: f32,
     /// Angular velocity (rad/s, counter-clockwise).
     pub omega: f32,
+    /// Pressure force of the fluid (and walls) on the body in the last
+    /// step, x (N per metre of depth): `-l0^2 sum <grad P>` (4) over its
+    /// particles.
+    pub fx: f32,
+    /// The same, y (N/m).
+    pub fy: f32,
 }
 
 impl Body {

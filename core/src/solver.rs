@@ -22,7 +22,8 @@
 //! For water alone this is exactly (9). A free body uses its own density;
 //! walls and forced bodies use the water's.
 
-use crate::config::{Config, GradientForm};
+use crate::config::{Config, GradientForm, SurfaceTest};
+use crate::energy::{self, Energy};
 use crate::digest::{FieldDigests, Fnv64};
 use crate::error::{Error, Field};
 use crate::gauge::{Gauge, GAUGE_PARTICLES, GAUGE_RADIUS};
@@ -104,6 +105,7 @@ pub struct Solver<const N: usize, const M: usize> {
     steps: u32,
     out_count: u32,
     last: StepReport,
+    work_done: energy::Work,
 }
 
 const EMPTY_LATTICE: Lattice = Lattice {
@@ -148,6 +150,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 relaxation: 0.0,
                 compressibility: 0.0,
                 collision: None,
+                surface: SurfaceTest::NumberDensity,
                 domain: crate::config::Domain {
                     xmin: 0.0,
                     ymin: 0.0,
@@ -182,6 +185,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 surface: 0,
                 out_of_domain: 0,
             },
+            work_done: energy::Work::ZERO,
         }
     }
 
@@ -223,6 +227,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         self.time = 0.0;
         self.steps = 0;
         self.out_count = 0;
+        self.work_done = energy::Work::ZERO;
         self.last = StepReport {
             converged: true,
             ..StepReport::default()
@@ -368,6 +373,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             vx,
             vy,
             omega: 0.0,
+            fx: 0.0,
+            fy: 0.0,
         };
         let index = self.bodies.len();
         for _ in 0..count {
@@ -731,11 +738,20 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             } else {
                 0.0
             };
+            let on_surface = n < threshold
+                && match cfg.surface {
+                    SurfaceTest::NumberDensity => true,
+                    SurfaceTest::Distribution { threshold } => {
+                        one_sided(&self.grid, &p.x, &p.y, i, re_s, threshold * l0, |j| {
+                            p.flags[j] & ACTIVE != 0
+                        })
+                    }
+                };
             let p = &mut self.parts;
             p.n[i] = n;
             let mut f = p.flags[i] & !(SURFACE | UNKNOWN);
             if p.kind[i] != Kind::Dummy {
-                if n < threshold {
+                if on_surface {
                     f |= SURFACE;
                     surface += 1;
                 } else {
@@ -829,6 +845,18 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 body.advance_forced(l0, dt, &mut p.x, &mut p.y, &mut p.u, &mut p.v);
             }
         }
+
+        // Work of gravity on the fluid, with the final velocities (see
+        // `energy`).
+        let m = self.particle_mass(cfg.rho);
+        let mut wg = 0.0f64;
+        for i in 0..len {
+            let p = &self.parts;
+            if p.active(i) && p.kind[i] == Kind::Fluid {
+                wg += (cfg.gx * p.u[i] + cfg.gy * p.v[i]) as f64;
+            }
+        }
+        self.work_done.gravity += m * dt as f64 * wg;
 
         self.time += dt;
         self.steps += 1;
@@ -973,16 +1001,22 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             self.work.q[i] = nv;
         }
         if any {
+            let m = self.particle_mass(self.cfg.rho);
             let p = &mut self.parts;
+            let mut de = 0.0f64;
             for i in 0..len {
                 let (nu, nv) = (self.work.r[i], self.work.q[i]);
                 if nu != p.u[i] || nv != p.v[i] {
+                    if p.kind[i] == Kind::Fluid {
+                        de += ke2(nu, nv) - ke2(p.u[i], p.v[i]);
+                    }
                     p.x[i] += dt * (nu - p.u[i]);
                     p.y[i] += dt * (nv - p.v[i]);
                     p.u[i] = nu;
                     p.v[i] = nv;
                 }
             }
+            self.work_done.collision += 0.5 * m * de;
         }
         any
     }
@@ -1048,8 +1082,11 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             let diag = sum + comp;
             self.b[i] = src * (p.n[i] - n0s) / n0s;
             if mixed {
-                // -(1/dt) div u*, in the density-divided form of (9).
+                // -(1/dt) div u*, in the density-divided form of (9), and the
+                // compressibility as a rate: alpha (P - P^n)/dt^2 (P^n is
+                // still in `p` here).
                 self.b[i] -= self.work.q[i] / dt;
+                self.b[i] += comp * p.p[i];
             }
             if diag > 0.0 {
                 self.a.end_row(i, diag, dirichlet + comp)?;
@@ -1068,35 +1105,129 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         2.0 * operators::DIM / (self.lap.lambda * l0 * l0 * self.lap.n0)
     }
 
-    /// Correction (10)-(12) for fluid and free-body particles.
+    /// Correction (10)-(12) for fluid and free-body particles; the pressure
+    /// force on every body, and the energy terms of the correction.
     fn correct(&mut self, dt: f32) {
         let cfg = self.cfg;
-        let re = cfg.re_small * cfg.l0;
+        let l0 = cfg.l0;
+        let re = cfg.re_small * l0;
         let n0 = self.small.n0;
-        let stab = cfg.gradient == GradientForm::Stabilised;
+        let form = cfg.gradient;
         let len = self.parts.len;
+        if form == GradientForm::Stabilised {
+            // P^ of every particle, into scratch (`d` is free here).
+            for i in 0..len {
+                let p = &self.parts;
+                self.work.d[i] = if p.active(i) {
+                    operators::neighbour_min(&self.grid, &p.x, &p.y, &p.p, i, re, |j| {
+                        p.flags[j] & ACTIVE != 0 && p.kind[j] != Kind::Dummy
+                    })
+                } else {
+                    p.p[i]
+                };
+            }
+        }
+        // Pressure force on each body: -V sum grad P over its particles.
+        let mut force = [(0.0f64, 0.0f64); MAX_BODIES];
+        let vol = l0 * l0;
         for i in 0..len {
             self.work.r[i] = 0.0;
             self.work.q[i] = 0.0;
-            if !self.parts.active(i) || !self.moves_freely(i) {
+            let p = &self.parts;
+            let rigid = p.kind[i] == Kind::Rigid;
+            let free = self.moves_freely(i);
+            if !p.active(i) || !(free || rigid) {
                 continue;
             }
-            let p = &self.parts;
-            let (gx, gy) =
-                operators::gradient(&self.grid, &p.x, &p.y, &p.p, i, re, n0, stab, |j| {
-                    p.flags[j] & ACTIVE != 0 && p.kind[j] != Kind::Dummy
-                });
-            let k = -dt / self.density_of(i);
-            self.work.r[i] = k * gx;
-            self.work.q[i] = k * gy;
+            let (gx, gy) = operators::gradient(
+                &self.grid,
+                &p.x,
+                &p.y,
+                &p.p,
+                &self.work.d,
+                i,
+                re,
+                n0,
+                form,
+                |j| p.flags[j] & ACTIVE != 0 && p.kind[j] != Kind::Dummy,
+            );
+            if rigid {
+                let f = &mut force[p.body[i] as usize];
+                f.0 -= (vol * gx) as f64;
+                f.1 -= (vol * gy) as f64;
+            }
+            if free {
+                let k = -dt / self.density_of(i);
+                self.work.r[i] = k * gx;
+                self.work.q[i] = k * gy;
+            }
         }
+        for (k, b) in self.bodies.iter_mut().enumerate() {
+            b.fx = force[k].0 as f32;
+            b.fy = force[k].1 as f32;
+            if let crate::rigid::Motion::Forced { vx, vy } = b.spec.motion {
+                // The body pushes the fluid with -F while moving at (vx, vy).
+                self.work_done.forced -= dt as f64 * (vx as f64 * force[k].0 + vy as f64 * force[k].1);
+            }
+        }
+        let m = self.particle_mass(cfg.rho);
         let p = &mut self.parts;
+        let mut de = 0.0f64;
         for i in 0..len {
             let (du, dv) = (self.work.r[i], self.work.q[i]);
+            if p.kind[i] == Kind::Fluid && p.active(i) {
+                de -= ke2(p.u[i], p.v[i]);
+            }
             p.u[i] += du;
             p.v[i] += dv;
             p.x[i] += dt * du;
             p.y[i] += dt * dv;
+            if p.kind[i] == Kind::Fluid && p.active(i) {
+                de += ke2(p.u[i], p.v[i]);
+            }
+        }
+        self.work_done.pressure += 0.5 * m * de;
+    }
+
+    /// Mass of a particle of density `rho` per metre of depth (kg/m).
+    fn particle_mass(&self, rho: f32) -> f64 {
+        let l0 = self.cfg.l0 as f64;
+        rho as f64 * l0 * l0
+    }
+
+    /// The energy budget now (see [`crate::energy`]).
+    pub fn energy(&self) -> Energy {
+        let cfg = &self.cfg;
+        let (gx, gy) = (cfg.gx as f64, cfg.gy as f64);
+        let m = self.particle_mass(cfg.rho);
+        let p = &self.parts;
+        let (mut k, mut u) = (0.0f64, 0.0f64);
+        for i in 0..p.len {
+            if p.active(i) && p.kind[i] == Kind::Fluid {
+                k += ke2(p.u[i], p.v[i]);
+                u -= gx * p.x[i] as f64 + gy * p.y[i] as f64;
+            }
+        }
+        let (mut bk, mut bu) = (0.0f64, 0.0f64);
+        for b in self.bodies.iter() {
+            if let crate::rigid::Motion::Free { density } = b.spec.motion {
+                let mp = self.particle_mass(density);
+                let mass = mp * b.count as f64;
+                let mut i2 = 0.0f64;
+                for q in 0..b.count {
+                    let (qx, qy) = b.local(q, cfg.l0);
+                    i2 += qx as f64 * qx as f64 + qy as f64 * qy as f64;
+                }
+                bk += 0.5 * mass * ke2(b.vx, b.vy) + 0.5 * mp * i2 * (b.omega as f64 * b.omega as f64);
+                bu -= mass * (gx * b.cx as f64 + gy * b.cy as f64);
+            }
+        }
+        Energy {
+            fluid_kinetic: 0.5 * m * k,
+            fluid_potential: m * u,
+            bodies_kinetic: bk,
+            bodies_potential: bu,
+            work: self.work_done,
         }
     }
 
@@ -1174,4 +1305,35 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     pub fn digest(&self) -> u64 {
         self.field_digests().combined()
     }
+}
+
+/// `|u|^2` in f64.
+#[inline(always)]
+fn ke2(u: f32, v: f32) -> f64 {
+    let (u, v) = (u as f64, v as f64);
+    u * u + v * v
+}
+
+/// The neighbour-distribution test of [`SurfaceTest::Distribution`]: whether
+/// `|sum_j (r_j - r_i)|` over the included neighbours within `re` exceeds
+/// `limit` in x or in y.
+fn one_sided<const N: usize>(
+    grid: &Grid<N>,
+    x: &[f32],
+    y: &[f32],
+    i: usize,
+    re: f32,
+    limit: f32,
+    include: impl Fn(usize) -> bool,
+) -> bool {
+    let (mut sx, mut sy) = (0.0f32, 0.0f32);
+    let mut any = false;
+    grid.for_each_neighbour(x, y, i, re, |j, dx, dy, _| {
+        if include(j) {
+            sx += dx;
+            sy += dy;
+            any = true;
+        }
+    });
+    !any || sx.abs() > limit || sy.abs() > limit
 }

@@ -90,17 +90,24 @@ fn gradient_of_linear_and_laplacian_of_quadratic_fields() {
             for re_l0 in [rs, rl] {
                 let lat = Lattice::new(re_l0).unwrap();
                 let re = re_l0 * 0.01;
-                for form in [GradientForm::Printed, GradientForm::Stabilised] {
-                    let stab = form == GradientForm::Stabilised;
+                let pmin: Vec<f32> = (0..n)
+                    .map(|i| operators::neighbour_min(s.grid(), &p.x, &p.y, &lin, i, re, |_| true))
+                    .collect();
+                for form in [
+                    GradientForm::Printed,
+                    GradientForm::Stabilised,
+                    GradientForm::Pairwise,
+                ] {
                     let (gx, gy) = operators::gradient(
                         s.grid(),
                         &p.x,
                         &p.y,
                         &lin,
+                        &pmin,
                         c,
                         re,
                         lat.n0,
-                        stab,
+                        form,
                         |_| true,
                     );
                     println!("re {re_l0}, {form:?}: grad = ({gx}, {gy})");
@@ -371,6 +378,8 @@ fn rigid_restoration_keeps_pair_distances() {
         vx: 0.0,
         vy: 0.0,
         omega: 0.0,
+        fx: 0.0,
+        fy: 0.0,
     };
     let (mut x, mut y, mut u, mut v) = ([0f32; 60], [0f32; 60], [0f32; 60], [0f32; 60]);
     b.place(l0, &mut x, &mut y, &mut u, &mut v);

@@ -9,7 +9,7 @@
 
 use crate::error::HarnessError;
 use mps_core::cases::{BlockCase, DamBreakCase, HydrostaticCase, PlateCase, Tank};
-use mps_core::config::{Collision, GradientForm, Source};
+use mps_core::config::{Collision, GradientForm, Source, SurfaceTest};
 use mps_core::{Config, LinearSolverKind};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -48,7 +48,7 @@ pub struct Numerics {
     pub max_iterations: u32,
     /// Stop with an error when the PPE solve does not converge.
     pub require_convergence: bool,
-    /// `"stabilised"` or `"printed"`.
+    /// `"pairwise"`, `"stabilised"` or `"printed"`.
     pub gradient: GradientName,
     /// Clamp negative pressures to 0 after each solve.
     pub clamp_negative_pressure: bool,
@@ -64,6 +64,20 @@ pub struct Numerics {
     pub collision_distance_l0: f32,
     /// Collision restitution coefficient (dimensionless).
     pub collision_restitution: f32,
+    /// `"number_density"` (eq. (19) alone) or `"distribution"`.
+    pub surface_test: SurfaceName,
+    /// Threshold of the neighbour-distribution test (in `l0`).
+    pub surface_threshold_l0: f32,
+}
+
+/// Free-surface test names.
+#[derive(Deserialize, Debug, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum SurfaceName {
+    /// Eq. (19) alone.
+    NumberDensity,
+    /// Eq. (19) confirmed by the neighbour-distribution test.
+    Distribution,
 }
 
 /// PPE linear solver names.
@@ -87,6 +101,8 @@ pub enum GradientName {
     Stabilised,
     /// Eq. (4) as printed.
     Printed,
+    /// The pairwise-antisymmetric form `(P_i + P_j)`.
+    Pairwise,
 }
 
 /// PPE source names.
@@ -638,6 +654,7 @@ impl Numerics {
             gradient: match self.gradient {
                 GradientName::Stabilised => GradientForm::Stabilised,
                 GradientName::Printed => GradientForm::Printed,
+                GradientName::Pairwise => GradientForm::Pairwise,
             },
             clamp_negative: self.clamp_negative_pressure,
             solver: match self.linear_solver {
@@ -661,6 +678,12 @@ impl Numerics {
                 })
             } else {
                 None
+            },
+            surface: match self.surface_test {
+                SurfaceName::NumberDensity => SurfaceTest::NumberDensity,
+                SurfaceName::Distribution => SurfaceTest::Distribution {
+                    threshold: self.surface_threshold_l0,
+                },
             },
             domain: Config::default().domain,
         }

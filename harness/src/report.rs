@@ -4,7 +4,7 @@
 
 use crate::reference::{wagner_cp, Reference};
 use crate::sim::{shown, BlockOutcome, FinalState, Outcome, PlateOutcome, Specific};
-use mps_core::config::{GradientForm, Source};
+use mps_core::config::{GradientForm, Source, SurfaceTest};
 use mps_core::{Config, LinearSolverKind};
 use serde_json::{json, Value};
 use std::fmt::Write as _;
@@ -82,7 +82,9 @@ pub fn config_json(c: &Config) -> Value {
         "l0_m": c.l0, "re_small_l0": c.re_small, "re_lap_l0": c.re_lap, "beta": c.beta,
         "courant": c.courant, "dt_max_s": c.dt_max, "water_density_kg_m3": c.rho,
         "gravity_x_m_s2": c.gx, "gravity_y_m_s2": c.gy, "viscosity_m2_s": c.nu,
-        "gradient": match c.gradient { GradientForm::Stabilised => "stabilised", GradientForm::Printed => "printed" },
+        "gradient": match c.gradient { GradientForm::Stabilised => "stabilised", GradientForm::Printed => "printed", GradientForm::Pairwise => "pairwise" },
+        "surface_test": match c.surface { SurfaceTest::NumberDensity => "number_density", SurfaceTest::Distribution { .. } => "distribution" },
+        "surface_threshold_l0": match c.surface { SurfaceTest::NumberDensity => None, SurfaceTest::Distribution { threshold } => Some(threshold) },
         "clamp_negative_pressure": c.clamp_negative,
         "linear_solver": match c.solver {
             LinearSolverKind::Pcg => "pcg", LinearSolverKind::PcgSgs => "pcg_sgs", LinearSolverKind::Jacobi => "jacobi",
