@@ -60,6 +60,36 @@ pub enum Source {
     /// the density-only source; `gamma` then only stops the density drift.
     /// The compressibility enters as a rate, `alpha (P - P^n)/dt^2`.
     Mixed,
+    /// Velocity divergence with a calibrated density term: the projection
+    /// makes `<div u^{n+1}> = gamma (n* - n0) / (kappa n0 dt)`, where
+    /// `kappa` is the number density's response to a volumetric strain on
+    /// the initial lattice ([`crate::kernel::Lattice::strain`]; 1.417 at
+    /// `re = 2.1 l0`), so that `gamma` is the fraction of the density error
+    /// removed per step whatever the radius. The divergence is the
+    /// difference form `d/n0 sum (u_j - u_i).r_ij w / r^2` over the same
+    /// neighbours as the gradient. Compressibility as a rate, as for
+    /// [`Source::Mixed`].
+    Divergence,
+}
+
+/// The operator of the pressure equation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum PpeOperator {
+    /// The Laplacian model (6) at `re_lap` (the paper's).
+    Laplacian,
+    /// The discrete projection `(1 - blend) D M^-1 D^T + blend L`: `D` the
+    /// divergence of [`Source::Divergence`], `D^T` (minus) the pairwise
+    /// gradient, `M` the particle densities, `L` the Laplacian (6). With
+    /// `blend = 0` the pressure makes the corrected velocity exactly
+    /// divergence-free in the discrete sense used by the source; `L` fills
+    /// in the pressure modes that `D^T` does not see (the checkerboard).
+    /// For `blend <= 1/2` and the pairwise gradient the correction can only
+    /// remove kinetic energy (see [`crate::ppe::Projection`]).
+    Projection {
+        /// Weight of the Laplacian, in `[0, 1]`.
+        blend: f32,
+    },
 }
 
 /// How free-surface particles are found (they get `P = 0`).
@@ -90,6 +120,23 @@ pub struct Collision {
     pub distance: f32,
     /// Restitution coefficient in `[0, 1]` (default 0.2).
     pub restitution: f32,
+}
+
+/// Particle shifting (Lind et al. 2012, in the Fickian form of Skillen et
+/// al. 2013 with the MPS number density as the concentration): after the
+/// correction (12) each fluid particle moves by
+/// `dr_i = -coefficient l0^2 (grad n)_i / n0`, away from crowded
+/// neighbours, with `(grad n)_i = sum_j (re/r^3)(r_j - r_i)` the gradient of
+/// (5). Free-surface particles and their neighbours within the small radius
+/// move only along the surface (the component along `grad n` is removed),
+/// so the surface is not pushed out. Velocities are not changed: shifting
+/// does no work on the kinetic energy (its potential-energy change is
+/// booked in [`crate::energy::Work::shifting`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Shifting {
+    /// Dimensionless coefficient (a fraction of `l0^2` per step).
+    pub coefficient: f32,
 }
 
 /// All parameters of a run. `Default` gives the paper's settings where the
@@ -145,6 +192,15 @@ pub struct Config {
     pub collision: Option<Collision>,
     /// Free-surface test (default: eq. (19) alone).
     pub surface: SurfaceTest,
+    /// Operator of the pressure equation.
+    pub operator: PpeOperator,
+    /// Whether wall particles can be free-surface particles (eq. (19)
+    /// applied to them, as in the paper). With `false` every wall particle
+    /// is a PPE unknown, which a tank built of wall layers only (no
+    /// dummies) needs: its outer layers have a low number density.
+    pub wall_surface: bool,
+    /// Particle shifting, `None` to disable (the paper has none).
+    pub shifting: Option<Shifting>,
     /// The neighbour-grid domain.
     pub domain: Domain,
 }
@@ -176,6 +232,9 @@ impl Default for Config {
                 restitution: 0.2,
             }),
             surface: SurfaceTest::NumberDensity,
+            operator: PpeOperator::Laplacian,
+            wall_surface: true,
+            shifting: None,
             domain: Domain {
                 xmin: -1.0,
                 ymin: -1.0,
@@ -251,6 +310,22 @@ impl Config {
         if let SurfaceTest::Distribution { threshold } = self.surface {
             if !(threshold.is_finite() && threshold > 0.0) {
                 return Err(bad("surface.threshold", "must be > 0 l0"));
+            }
+        }
+        if let Some(sh) = self.shifting {
+            if !(sh.coefficient.is_finite() && sh.coefficient > 0.0 && sh.coefficient <= 0.5) {
+                return Err(bad("shifting.coefficient", "must be in (0, 0.5]"));
+            }
+        }
+        if let PpeOperator::Projection { blend } = self.operator {
+            if !(blend >= 0.0 && blend <= 1.0) {
+                return Err(bad("operator.blend", "must be in [0, 1]"));
+            }
+            if self.solver == LinearSolverKind::PcgSgs {
+                return Err(bad(
+                    "solver",
+                    "the projection operator has no Gauss-Seidel sweep: use pcg or jacobi",
+                ));
             }
         }
         let d = &self.domain;

@@ -38,6 +38,8 @@ pub struct Work {
     pub pressure: f64,
     /// Kinetic energy added to the fluid by the collision model.
     pub collision: f64,
+    /// Potential energy added to the fluid by particle shifting.
+    pub shifting: f64,
 }
 
 impl Work {
@@ -47,6 +49,7 @@ impl Work {
         gravity: 0.0,
         pressure: 0.0,
         collision: 0.0,
+        shifting: 0.0,
     };
 }
 

@@ -47,6 +47,12 @@ pub struct Lattice {
     pub n0: f32,
     /// `lambda` of eq. (7) in units of `l0^2`.
     pub lambda: f32,
+    /// Response of the number density to a volumetric strain, relative to
+    /// the true one: `(1/n0) dn/d(epsilon_v)` on the lattice, i.e.
+    /// `sum (re/r) / (d n0) = (n0 + neighbours) / (d n0)` for the kernel (3).
+    /// Scaling the lattice by `1 - e` raises `n` by `e sum re/r` while the
+    /// area falls by `d e`; 1.417 at `re = 2.1`, 1.12 at `4.0`.
+    pub strain: f32,
 }
 
 impl Lattice {
@@ -63,6 +69,7 @@ impl Lattice {
         let k = re as i32 + 1;
         let mut sw = 0.0f64;
         let mut swr2 = 0.0f64;
+        let mut count = 0u32;
         let mut i = -k;
         while i <= k {
             let mut j = -k;
@@ -74,6 +81,7 @@ impl Lattice {
                         let w = re64 / r - 1.0;
                         sw += w;
                         swr2 += w * r2;
+                        count += 1;
                     }
                 }
                 j += 1;
@@ -84,6 +92,7 @@ impl Lattice {
             re,
             n0: sw as f32,
             lambda: (swr2 / sw) as f32,
+            strain: ((sw + count as f64) / (2.0 * sw)) as f32,
         })
     }
 }

@@ -21,7 +21,7 @@
 use crate::config::LinearSolverKind;
 use crate::error::Error;
 use crate::grid::Grid;
-use crate::kernel::weight;
+use crate::kernel::{weight, R_MIN_FRACTION};
 use crate::math::sqrtf;
 use crate::particles::{Kind, ACTIVE, UNKNOWN};
 use crate::MAX_BODIES;
@@ -195,6 +195,14 @@ impl<const N: usize, const M: usize> Csr<N, M> {
         self.diag[i] = d;
         self.rows += 1;
         Ok(())
+    }
+
+    /// Replaces the diagonal `A_ii` of the closed rows (the preconditioner
+    /// of a composite operator built around this one, see [`Projection`]).
+    /// The product reads its own row data, not this diagonal, when `M > 0`.
+    pub fn set_diag(&mut self, d: &[f32]) {
+        let n = d.len().min(self.rows);
+        self.diag[..n].copy_from_slice(&d[..n]);
     }
 
     /// The stored rows in order.
@@ -420,6 +428,207 @@ impl<const N: usize> Operator for MatrixFree<'_, N> {
         while i > 0 {
             i -= 1;
             z[i] += self.off_row_part(i, z, false) / self.diag[i];
+        }
+    }
+}
+
+/// What the projection operator needs of the particles: the neighbour
+/// rule, the kernel and the densities of the divergence `D` and the
+/// pairwise gradient `G = -D^T` at the small radius.
+pub struct ProjectionParts<'a, const N: usize> {
+    /// Neighbour grid of this step.
+    pub grid: &'a Grid<N>,
+    /// Positions.
+    pub x: &'a [f32],
+    /// Positions.
+    pub y: &'a [f32],
+    /// Particle flags ([`ACTIVE`], [`UNKNOWN`]).
+    pub flags: &'a [u8],
+    /// Particle kinds.
+    pub kind: &'a [Kind],
+    /// Body index of rigid particles.
+    pub body: &'a [u8],
+    /// Density of each body (kg/m^3).
+    pub body_rho: [f32; MAX_BODIES],
+    /// Whether each body is free (moved by the pressure).
+    pub free: [bool; MAX_BODIES],
+    /// Water density (kg/m^3).
+    pub rho: f32,
+    /// Small radius (m).
+    pub re: f32,
+    /// `d / n0` of the small radius.
+    pub c0: f32,
+    /// Rows in use.
+    pub rows: usize,
+}
+
+impl<const N: usize> ProjectionParts<'_, N> {
+    /// Whether particle `j` is moved by the pressure (fluid, free bodies).
+    #[inline(always)]
+    fn moving(&self, j: usize) -> bool {
+        match self.kind[j] {
+            Kind::Fluid => true,
+            Kind::Rigid => self.free[self.body[j] as usize],
+            _ => false,
+        }
+    }
+
+    #[inline(always)]
+    fn rho_of(&self, j: usize) -> f32 {
+        if self.kind[j] == Kind::Rigid {
+            self.body_rho[self.body[j] as usize]
+        } else {
+            self.rho
+        }
+    }
+
+    /// Calls `f(k, cx, cy)` with `c_jk = (d/n0) w (r_k - r_j) / r^2` for
+    /// every neighbour `k` of `j` (active, not a dummy), in the grid's order:
+    /// the coefficients of the divergence and gradient models (4).
+    #[inline(always)]
+    fn coefficients(&self, j: usize, mut f: impl FnMut(usize, f32, f32)) {
+        let re = self.re;
+        let r2min = (re * R_MIN_FRACTION) * (re * R_MIN_FRACTION);
+        let (flags, kind) = (self.flags, self.kind);
+        self.grid
+            .for_each_neighbour(self.x, self.y, j, re, |k, dx, dy, r2| {
+                if flags[k] & ACTIVE == 0 || kind[k] == Kind::Dummy {
+                    return;
+                }
+                let r2c = if r2 < r2min { r2min } else { r2 };
+                let c = self.c0 * weight(sqrtf(r2), re) / r2c;
+                f(k, c * dx, c * dy);
+            });
+    }
+
+    /// `(D M^-1 D^T)_ii = [i moves] |B_i|^2 / rho_i + sum_j [j moves]
+    /// |c_ij|^2 / rho_j`, with `B_i = sum_j c_ij`.
+    pub fn k_diag(&self, i: usize) -> f32 {
+        let (mut bx, mut by, mut s) = (0.0f32, 0.0f32, 0.0f32);
+        self.coefficients(i, |j, cx, cy| {
+            bx += cx;
+            by += cy;
+            if self.moving(j) {
+                s += (cx * cx + cy * cy) / self.rho_of(j);
+            }
+        });
+        if self.moving(i) {
+            s += (bx * bx + by * by) / self.rho_of(i);
+        }
+        s
+    }
+}
+
+/// The projection operator of [`crate::config::PpeOperator::Projection`]:
+/// `A = (1 - e) (K + alpha/dt^2) + e A_L`, with `K = D M^-1 D^T`, `A_L` the
+/// Laplacian operator (6) (with its compressibility and Dirichlet rows)
+/// and `e` the blend.
+///
+/// `D_i u = sum_j c_ij . (u_j - u_i)` is the velocity divergence of the
+/// source and `G_j P = sum_k c_jk (P_j + P_k)` the pairwise gradient, with
+/// `P = 0` off the unknowns; then `sum_i P_i D_i u = -sum_j u_j . G_j P`
+/// exactly (`c_ij = -c_ji`), so `G = -D^T`. The correction
+/// `u' = -(dt/rho) G P` with `K P = -D u*/dt` makes `D u^{n+1} = 0` and
+/// changes the kinetic energy by `-1/2 dt^2 V |G P|^2_(M^-1)` (`V` the
+/// particle volume): it can only remove energy, for any particle
+/// arrangement. With the blend, the change is `-dt^2 V P.((1/2 - e) K +
+/// e L')P`, still never positive for `e <= 1/2` (`L' = A_L`, positive
+/// definite). `K` alone does not see a checkerboard pressure (`G` of it
+/// vanishes on a lattice); the blend gives such modes the Laplacian's
+/// stiffness, so they stay small.
+///
+/// The product is gathered by `j` and scattered to its neighbours:
+/// `g_j = G_j x / rho_j` for each moving `j`, then `(K x)_j += B_j . g_j`
+/// and `(K x)_i += c_ji . g_j` for each neighbour `i` (`(K x)_i =
+/// sum_j c_ij . (g_i - g_j)`). No storage beyond the output vector.
+pub struct Projection<'a, const N: usize, L: Operator> {
+    parts: ProjectionParts<'a, N>,
+    lap: &'a L,
+    blend: f32,
+    comp: f32,
+}
+
+impl<'a, const N: usize, L: Operator> Projection<'a, N, L> {
+    /// The operator around the Laplacian `lap` (whose diagonal must hold
+    /// the blended diagonal, see [`Csr::set_diag`]); `comp = alpha/dt^2`.
+    pub fn new(parts: ProjectionParts<'a, N>, lap: &'a L, blend: f32, comp: f32) -> Self {
+        Projection {
+            parts,
+            lap,
+            blend,
+            comp,
+        }
+    }
+}
+
+impl<const N: usize, L: Operator> Operator for Projection<'_, N, L> {
+    fn rows(&self) -> usize {
+        self.parts.rows
+    }
+    fn diag(&self) -> &[f32] {
+        self.lap.diag()
+    }
+    fn apply(&self, x: &[f32], y: &mut [f32]) {
+        let pp = &self.parts;
+        let n = pp.rows;
+        let e = self.blend;
+        let k = 1.0 - e;
+        let flags = pp.flags;
+        let unknown = |i: usize| flags[i] & UNKNOWN != 0;
+        self.lap.apply(x, y);
+        for i in 0..n {
+            y[i] = if unknown(i) {
+                e * y[i] + k * self.comp * x[i]
+            } else {
+                x[i]
+            };
+        }
+        if k == 0.0 {
+            return;
+        }
+        for j in 0..n {
+            if flags[j] & ACTIVE == 0 || !pp.moving(j) {
+                continue;
+            }
+            let xj = if unknown(j) { x[j] } else { 0.0 };
+            let (mut gx, mut gy, mut bx, mut by) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
+            pp.coefficients(j, |m, cx, cy| {
+                let xm = if unknown(m) { x[m] } else { 0.0 };
+                gx += cx * (xj + xm);
+                gy += cy * (xj + xm);
+                bx += cx;
+                by += cy;
+            });
+            let s = k / pp.rho_of(j);
+            let (gx, gy) = (s * gx, s * gy);
+            if gx == 0.0 && gy == 0.0 {
+                continue;
+            }
+            if unknown(j) {
+                y[j] += bx * gx + by * gy;
+            }
+            // The coefficients seen from j are c_ji = -c_ij, so the
+            // neighbour's row gets -c_ij . g_j = c_ji . g_j.
+            pp.coefficients(j, |i, cx, cy| {
+                if unknown(i) {
+                    y[i] += cx * gx + cy * gy;
+                }
+            });
+        }
+    }
+    fn jacobi_sweep(&self, b: &[f32], x: &[f32], out: &mut [f32]) {
+        self.apply(x, out);
+        let d = self.diag();
+        for i in 0..self.parts.rows {
+            out[i] = x[i] + (b[i] - out[i]) / d[i];
+        }
+    }
+    /// No sweep of this operator is available: the diagonal instead (the
+    /// configuration rejects the SGS-preconditioned CG with it).
+    fn sgs(&self, r: &[f32], z: &mut [f32]) {
+        let d = self.diag();
+        for i in 0..self.parts.rows {
+            z[i] = r[i] / d[i];
         }
     }
 }

@@ -136,29 +136,37 @@ impl Body {
         u: &mut [f32],
         v: &mut [f32],
     ) {
-        let n = self.count as f32;
+        // Summed in f64, positions relative to the last centre and
+        // velocities relative to the mean: the body sits far from the
+        // origin and moves as a whole, so f32 sums of absolute values
+        // would round the lattice's symmetry away and turn that rounding
+        // into spin (a free, neutral body has nothing to stop it).
+        let n = self.count as f64;
         let r = self.start..self.start + self.count;
+        let (ox, oy) = (self.cx as f64, self.cy as f64);
         // (13) and (16).
-        let (mut tx, mut ty, mut gx, mut gy) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
+        let (mut tx, mut ty, mut gx, mut gy) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
         for i in r.clone() {
-            tx += u[i];
-            ty += v[i];
-            gx += x[i];
-            gy += y[i];
+            tx += u[i] as f64;
+            ty += v[i] as f64;
+            gx += x[i] as f64 - ox;
+            gy += y[i] as f64 - oy;
         }
         tx /= n;
         ty /= n;
         gx /= n;
         gy /= n;
-        // (15), (17) and (14).
-        let (mut inertia, mut l) = (0.0f32, 0.0f32);
+        // (15), (17) and (14), with q_i about the new centre.
+        let (mut inertia, mut l) = (0.0f64, 0.0f64);
         for i in r {
-            let qx = x[i] - gx;
-            let qy = y[i] - gy;
+            let qx = x[i] as f64 - ox - gx;
+            let qy = y[i] as f64 - oy - gy;
             inertia += qx * qx + qy * qy;
-            l += qx * v[i] - qy * u[i];
+            l += qx * (v[i] as f64 - ty) - qy * (u[i] as f64 - tx);
         }
-        let omega = if inertia > 0.0 { l / inertia } else { 0.0 };
+        let omega = if inertia > 0.0 { (l / inertia) as f32 } else { 0.0 };
+        let (tx, ty) = (tx as f32, ty as f32);
+        let (gx, gy) = ((ox + gx) as f32, (oy + gy) as f32);
         self.cx = gx;
         self.cy = gy;
         self.vx = tx;

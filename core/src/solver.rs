@@ -112,6 +112,7 @@ const EMPTY_LATTICE: Lattice = Lattice {
     re: 0.0,
     n0: 0.0,
     lambda: 0.0,
+    strain: 0.0,
 };
 
 impl<const N: usize, const M: usize> Default for Solver<N, M> {
@@ -151,6 +152,9 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 compressibility: 0.0,
                 collision: None,
                 surface: SurfaceTest::NumberDensity,
+                operator: crate::config::PpeOperator::Laplacian,
+                wall_surface: false,
+                shifting: None,
                 domain: crate::config::Domain {
                     xmin: 0.0,
                     ymin: 0.0,
@@ -714,6 +718,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         let threshold = cfg.beta * self.small.n0;
         let mut surface = 0u32;
         let mixed = cfg.source == crate::config::Source::Mixed;
+        let divergence = cfg.source == crate::config::Source::Divergence;
         for i in 0..len {
             let p = &self.parts;
             if !p.active(i) {
@@ -722,8 +727,11 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             let n = operators::number_density(&self.grid, &p.x, &p.y, i, re_s, |j| {
                 p.flags[j] & ACTIVE != 0
             });
-            // The divergence of u* for the mixed source, kept in `work.q`.
-            self.work.q[i] = if mixed && p.kind[i] != Kind::Dummy {
+            // The divergence of u* for the mixed and divergence sources, kept
+            // in `work.q`. The divergence source uses the gradient's
+            // neighbours (no dummies), so that its `D` is the adjoint of the
+            // pairwise gradient (see `ppe::Projection`).
+            self.work.q[i] = if (mixed || divergence) && p.kind[i] != Kind::Dummy {
                 operators::divergence(
                     &self.grid,
                     &p.x,
@@ -733,12 +741,13 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                     i,
                     re_s,
                     self.small.n0,
-                    |j| p.flags[j] & ACTIVE != 0,
+                    |j| p.flags[j] & ACTIVE != 0 && (mixed || p.kind[j] != Kind::Dummy),
                 )
             } else {
                 0.0
             };
             let on_surface = n < threshold
+                && (cfg.wall_surface || !(p.kind[i] == Kind::Wall || (p.kind[i] == Kind::Rigid && !self.bodies[p.body[i] as usize].is_free())))
                 && match cfg.surface {
                     SurfaceTest::NumberDensity => true,
                     SurfaceTest::Distribution { threshold } => {
@@ -773,49 +782,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 self.parts.p[i] = 0.0;
             }
         }
-        let rep = if M == 0 {
-            // Matrix-free mode: the operator is recomputed from positions.
-            let coef = self.lap_coef();
-            let p = &mut self.parts;
-            let mut body_rho = [cfg.rho; MAX_BODIES];
-            for (k, b) in self.bodies.iter().enumerate() {
-                body_rho[k] = b.density(cfg.rho);
-            }
-            let op = ppe::MatrixFree {
-                grid: &self.grid,
-                x: &p.x,
-                y: &p.y,
-                flags: &p.flags,
-                kind: &p.kind,
-                body: &p.body,
-                body_rho,
-                rho: cfg.rho,
-                re: cfg.re_lap * l0,
-                coef,
-                comp: cfg.compressibility / (dt * dt),
-                diag: ppe::Operator::diag(&self.a),
-                rows: len,
-            };
-            ppe::solve(
-                cfg.solver,
-                &op,
-                &self.b,
-                &mut p.p,
-                &mut self.work,
-                cfg.tolerance,
-                cfg.max_iterations,
-            )
-        } else {
-            ppe::solve(
-                cfg.solver,
-                &self.a,
-                &self.b,
-                &mut self.parts.p,
-                &mut self.work,
-                cfg.tolerance,
-                cfg.max_iterations,
-            )
-        };
+        let rep = self.solve_pressure(dt);
         if cfg.clamp_negative {
             for pi in self.parts.p[..len].iter_mut() {
                 if *pi < 0.0 {
@@ -832,8 +799,11 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             });
         }
 
-        // 6. Correction (10)-(12).
+        // 6. Correction (10)-(12), then particle shifting.
         self.correct(dt);
+        if let Some(sh) = cfg.shifting {
+            self.shift(sh.coefficient)?;
+        }
 
         // 7. Rigid bodies (13)-(18) and forced bodies.
         for b in 0..self.bodies.len() {
@@ -1035,6 +1005,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         let src = cfg.relaxation * inv_dt2;
         let len = self.parts.len;
         let mixed = cfg.source == crate::config::Source::Mixed;
+        let divergence = cfg.source == crate::config::Source::Divergence;
+        let src_div = cfg.relaxation * inv_dt2 / self.small.strain;
         self.a.clear(len);
         // Densities into scratch, to keep the pair loop cheap.
         for i in 0..len {
@@ -1080,7 +1052,19 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 }
             }
             let diag = sum + comp;
-            self.b[i] = src * (p.n[i] - n0s) / n0s;
+            self.b[i] = if divergence {
+                // The density term corrects the positions of the particles
+                // that the pressure moves; a wall or a forced body does not
+                // move, and its own number density says nothing of the fluid.
+                let e = if self.moves_freely(i) {
+                    (p.n[i] - n0s) / n0s
+                } else {
+                    0.0
+                };
+                src_div * e - self.work.q[i] / dt + comp * p.p[i]
+            } else {
+                src * (p.n[i] - n0s) / n0s
+            };
             if mixed {
                 // -(1/dt) div u*, in the density-divided form of (9), and the
                 // compressibility as a rate: alpha (P - P^n)/dt^2 (P^n is
@@ -1103,6 +1087,147 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     fn lap_coef(&self) -> f32 {
         let l0 = self.cfg.l0;
         2.0 * operators::DIM / (self.lap.lambda * l0 * l0 * self.lap.n0)
+    }
+
+    /// Solves the pressure equation with the configured operator (the
+    /// Laplacian assembled or matrix-free, or the projection around it).
+    fn solve_pressure(&mut self, dt: f32) -> ppe::SolveReport {
+        let cfg = self.cfg;
+        let l0 = cfg.l0;
+        let len = self.parts.len;
+        let comp = cfg.compressibility / (dt * dt);
+        let mut body_rho = [cfg.rho; MAX_BODIES];
+        let mut free = [false; MAX_BODIES];
+        for (k, b) in self.bodies.iter().enumerate() {
+            body_rho[k] = b.density(cfg.rho);
+            free[k] = b.is_free();
+        }
+        let blend = match cfg.operator {
+            crate::config::PpeOperator::Laplacian => None,
+            crate::config::PpeOperator::Projection { blend } => Some(blend),
+        };
+        if let Some(blend) = blend {
+            // The blended diagonal replaces the Laplacian's (the products
+            // of the Laplacian read their own row data, not this diagonal).
+            let p = &self.parts;
+            let parts = ppe::ProjectionParts {
+                grid: &self.grid,
+                x: &p.x,
+                y: &p.y,
+                flags: &p.flags,
+                kind: &p.kind,
+                body: &p.body,
+                body_rho,
+                free,
+                rho: cfg.rho,
+                re: cfg.re_small * l0,
+                c0: operators::DIM / self.small.n0,
+                rows: len,
+            };
+            let lap_diag = ppe::Operator::diag(&self.a);
+            for i in 0..len {
+                self.work.r[i] = if p.flags[i] & UNKNOWN != 0 {
+                    (1.0 - blend) * (parts.k_diag(i) + comp) + blend * lap_diag[i]
+                } else {
+                    1.0
+                };
+            }
+            self.a.set_diag(&self.work.r[..len]);
+        }
+        let p = &mut self.parts;
+        if M == 0 {
+            // Matrix-free mode: the operator is recomputed from positions.
+            let op = ppe::MatrixFree {
+                grid: &self.grid,
+                x: &p.x,
+                y: &p.y,
+                flags: &p.flags,
+                kind: &p.kind,
+                body: &p.body,
+                body_rho,
+                rho: cfg.rho,
+                re: cfg.re_lap * l0,
+                coef: 2.0 * operators::DIM / (self.lap.lambda * l0 * l0 * self.lap.n0),
+                comp,
+                diag: ppe::Operator::diag(&self.a),
+                rows: len,
+            };
+            match blend {
+                None => ppe::solve(
+                    cfg.solver,
+                    &op,
+                    &self.b,
+                    &mut p.p,
+                    &mut self.work,
+                    cfg.tolerance,
+                    cfg.max_iterations,
+                ),
+                Some(blend) => {
+                    let parts = ppe::ProjectionParts {
+                        grid: &self.grid,
+                        x: &p.x,
+                        y: &p.y,
+                        flags: &p.flags,
+                        kind: &p.kind,
+                        body: &p.body,
+                        body_rho,
+                        free,
+                        rho: cfg.rho,
+                        re: cfg.re_small * l0,
+                        c0: operators::DIM / self.small.n0,
+                        rows: len,
+                    };
+                    let op = ppe::Projection::new(parts, &op, blend, comp);
+                    ppe::solve(
+                        cfg.solver,
+                        &op,
+                        &self.b,
+                        &mut p.p,
+                        &mut self.work,
+                        cfg.tolerance,
+                        cfg.max_iterations,
+                    )
+                }
+            }
+        } else {
+            match blend {
+                None => ppe::solve(
+                    cfg.solver,
+                    &self.a,
+                    &self.b,
+                    &mut p.p,
+                    &mut self.work,
+                    cfg.tolerance,
+                    cfg.max_iterations,
+                ),
+                Some(blend) => {
+                    let parts = ppe::ProjectionParts {
+                        grid: &self.grid,
+                        x: &p.x,
+                        y: &p.y,
+                        flags: &p.flags,
+                        kind: &p.kind,
+                        body: &p.body,
+                        body_rho,
+                        free,
+                        rho: cfg.rho,
+                        re: cfg.re_small * l0,
+                        c0: operators::DIM / self.small.n0,
+                        rows: len,
+                    };
+                    let op = ppe::Projection::new(parts, &self.a, blend, comp);
+                    ppe::solve(
+                        cfg.solver,
+                        &op,
+                        &self.b,
+                        &mut p.p,
+                        &mut self.work,
+                        cfg.tolerance,
+                        cfg.max_iterations,
+                    )
+                }
+            }
+        }
     }
 
     /// Correction (10)-(12) for fluid and free-body particles; the pressure
@@ -1187,6 +1312,83 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             }
         }
         self.work_done.pressure += 0.5 * m * de;
+    }
+
+    /// Particle shifting (see [`crate::config::Shifting`]), at the corrected
+    /// positions `r^{n+1}`.
+    fn shift(&mut self, coefficient: f32) -> Result<(), Error> {
+        self.rebin()?;
+        let cfg = self.cfg;
+        let l0 = cfg.l0;
+        let re = cfg.re_small * l0;
+        let n0 = self.small.n0;
+        let len = self.parts.len;
+        let k = coefficient * l0 * l0 / n0;
+        let r2min = (re * crate::kernel::R_MIN_FRACTION) * (re * crate::kernel::R_MIN_FRACTION);
+        // Particles whose neighbourhood holds a surface particle shift along
+        // the surface only (`d` marks them: 1 near the surface).
+        for i in 0..len {
+            self.work.d[i] = 0.0;
+        }
+        for i in 0..len {
+            let p = &self.parts;
+            if p.flags[i] & SURFACE != 0 {
+                self.work.d[i] = 1.0;
+                let d = &mut self.work.d;
+                self.grid
+                    .for_each_neighbour(&p.x, &p.y, i, re, |j, _, _, _| d[j] = 1.0);
+            }
+        }
+        for i in 0..len {
+            self.work.r[i] = 0.0;
+            self.work.q[i] = 0.0;
+            let p = &self.parts;
+            if !(p.active(i) && p.kind[i] == Kind::Fluid) {
+                continue;
+            }
+            let (mut gx, mut gy) = (0.0f32, 0.0f32);
+            self.grid.for_each_neighbour(&p.x, &p.y, i, re, |j, dx, dy, r2| {
+                if p.flags[j] & ACTIVE == 0 {
+                    return;
+                }
+                let r2c = if r2 < r2min { r2min } else { r2 };
+                let f = re / (r2c * sqrtf(r2c));
+                gx += f * dx;
+                gy += f * dy;
+            });
+            let (mut sx, mut sy) = (-k * gx, -k * gy);
+            if self.work.d[i] != 0.0 {
+                let g2 = gx * gx + gy * gy;
+                if g2 > 0.0 {
+                    let a = (sx * gx + sy * gy) / g2;
+                    sx -= a * gx;
+                    sy -= a * gy;
+                }
+            }
+            // At most a tenth of a spacing per step.
+            let s2 = sx * sx + sy * sy;
+            let lim = 0.1 * l0;
+            if s2 > lim * lim {
+                let f = lim / sqrtf(s2);
+                sx *= f;
+                sy *= f;
+            }
+            self.work.r[i] = sx;
+            self.work.q[i] = sy;
+        }
+        let m = self.particle_mass(cfg.rho);
+        let mut de = 0.0f64;
+        let p = &mut self.parts;
+        for i in 0..len {
+            let (sx, sy) = (self.work.r[i], self.work.q[i]);
+            if sx != 0.0 || sy != 0.0 {
+                de -= (cfg.gx * sx + cfg.gy * sy) as f64;
+                p.x[i] += sx;
+                p.y[i] += sy;
+            }
+        }
+        self.work_done.shifting += m * de;
+        Ok(())
     }
 
     /// Mass of a particle of density `rho` per metre of depth (kg/m).

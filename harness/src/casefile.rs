@@ -9,7 +9,7 @@
 
 use crate::error::HarnessError;
 use mps_core::cases::{BlockCase, DamBreakCase, HydrostaticCase, PlateCase, Tank};
-use mps_core::config::{Collision, GradientForm, Source, SurfaceTest};
+use mps_core::config::{Collision, GradientForm, PpeOperator, Source, SurfaceTest};
 use mps_core::{Config, LinearSolverKind};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -68,6 +68,20 @@ pub struct Numerics {
     pub surface_test: SurfaceName,
     /// Threshold of the neighbour-distribution test (in `l0`).
     pub surface_threshold_l0: f32,
+    /// `"laplacian"` (eq. (6)) or `"projection"`.
+    pub ppe_operator: OperatorName,
+    /// Weight of the Laplacian in the projection operator (dimensionless).
+    pub projection_blend: f32,
+}
+
+/// PPE operator names.
+#[derive(Deserialize, Debug, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum OperatorName {
+    /// The Laplacian model (6).
+    Laplacian,
+    /// The blended discrete projection.
+    Projection,
 }
 
 /// Free-surface test names.
@@ -113,6 +127,8 @@ pub enum SourceName {
     Density,
     /// Tanaka & Masunaga's mixed source.
     Mixed,
+    /// Velocity divergence with a calibrated density term.
+    Divergence,
 }
 
 /// `[physics]`.
@@ -668,6 +684,7 @@ impl Numerics {
             source: match self.ppe_source {
                 SourceName::Density => Source::Density,
                 SourceName::Mixed => Source::Mixed,
+                SourceName::Divergence => Source::Divergence,
             },
             relaxation: self.relaxation,
             compressibility: self.compressibility_per_pa,
@@ -685,6 +702,14 @@ impl Numerics {
                     threshold: self.surface_threshold_l0,
                 },
             },
+            operator: match self.ppe_operator {
+                OperatorName::Laplacian => PpeOperator::Laplacian,
+                OperatorName::Projection => PpeOperator::Projection {
+                    blend: self.projection_blend,
+                },
+            },
+            wall_surface: true,
+            shifting: None,
             domain: Config::default().domain,
         }
     }

@@ -25,6 +25,7 @@ pub mod casefile;
 pub mod cli;
 pub mod converge;
 pub mod error;
+pub mod impulse;
 pub mod output;
 pub mod plot;
 pub mod pool;

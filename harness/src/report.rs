@@ -4,7 +4,7 @@
 
 use crate::reference::{wagner_cp, Reference};
 use crate::sim::{shown, BlockOutcome, FinalState, Outcome, PlateOutcome, Specific};
-use mps_core::config::{GradientForm, Source, SurfaceTest};
+use mps_core::config::{GradientForm, PpeOperator, Source, SurfaceTest};
 use mps_core::{Config, LinearSolverKind};
 use serde_json::{json, Value};
 use std::fmt::Write as _;
@@ -91,7 +91,9 @@ pub fn config_json(c: &Config) -> Value {
         },
         "tolerance": c.tolerance,
         "max_iterations": c.max_iterations, "require_convergence": c.require_convergence,
-        "ppe_source": match c.source { Source::Density => "density", Source::Mixed => "mixed" },
+        "ppe_source": match c.source { Source::Density => "density", Source::Mixed => "mixed", Source::Divergence => "divergence" },
+        "ppe_operator": match c.operator { PpeOperator::Laplacian => "laplacian", PpeOperator::Projection { .. } => "projection" },
+        "projection_blend": match c.operator { PpeOperator::Laplacian => None, PpeOperator::Projection { blend } => Some(blend) },
         "relaxation": c.relaxation,
         "compressibility_per_pa": c.compressibility,
         "collision": c.collision.map(|k| json!({"distance_l0": k.distance, "restitution": k.restitution})),
