@@ -199,6 +199,19 @@ pub struct Config {
     /// is a PPE unknown, which a tank built of wall layers only (no
     /// dummies) needs: its outer layers have a low number density.
     pub wall_surface: bool,
+    /// Courant number of the bodies' own speed, 0 for `courant`: `dt <=
+    /// body_courant l0 / max |u_body|`. A body particle meets a fluid
+    /// particle over one spacing; the contact (and with it the impact
+    /// impulse) is resolved only if the body advances a small fraction of
+    /// a spacing per step.
+    pub body_courant: f32,
+    /// Relaxation time of the density term of [`Source::Divergence`] (s):
+    /// the projection targets `<div u^{n+1}> = (n* - n0) / (kappa n0
+    /// density_time)`, so a density error decays as `exp(-t/density_time)`
+    /// whatever the step, and the pressure it takes is `O(rho l0^2 e /
+    /// (density_time dt))`, whose velocity does not grow as `dt` shrinks.
+    /// 0: the per-step form with `relaxation` (`gamma/dt`).
+    pub density_time: f32,
     /// Particle shifting, `None` to disable (the paper has none).
     pub shifting: Option<Shifting>,
     /// The neighbour-grid domain.
@@ -234,6 +247,8 @@ impl Default for Config {
             surface: SurfaceTest::NumberDensity,
             operator: PpeOperator::Laplacian,
             wall_surface: true,
+            body_courant: 0.0,
+            density_time: 0.0,
             shifting: None,
             domain: Domain {
                 xmin: -1.0,
@@ -311,6 +326,12 @@ impl Config {
             if !(threshold.is_finite() && threshold > 0.0) {
                 return Err(bad("surface.threshold", "must be > 0 l0"));
             }
+        }
+        if !(self.body_courant.is_finite() && self.body_courant >= 0.0 && self.body_courant <= 1.0) {
+            return Err(bad("body_courant", "must be in [0, 1]"));
+        }
+        if !(self.density_time.is_finite() && self.density_time >= 0.0) {
+            return Err(bad("density_time", "must be finite and >= 0"));
         }
         if let Some(sh) = self.shifting {
             if !(sh.coefficient.is_finite() && sh.coefficient > 0.0 && sh.coefficient <= 0.5) {

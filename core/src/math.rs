@@ -49,6 +49,13 @@ pub fn cosf(x: f32) -> f32 {
     }
 }
 
+/// Exponential (f32), for the transducer's low-pass. Always `libm`'s
+/// (micromath's `exp` error is not documented).
+#[inline]
+pub fn expf(x: f32) -> f32 {
+    libm::expf(x)
+}
+
 /// Square root (f64), used only for the lattice constants.
 #[inline]
 pub fn sqrt(x: f64) -> f64 {

@@ -154,6 +154,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 surface: SurfaceTest::NumberDensity,
                 operator: crate::config::PpeOperator::Laplacian,
                 wall_surface: false,
+                body_courant: 0.0,
+                density_time: 0.0,
                 shifting: None,
                 domain: crate::config::Domain {
                     xmin: 0.0,
@@ -397,8 +399,24 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         Ok(index)
     }
 
-    /// Adds a gauge on `body` at the body-frame point `(local_x, local_y)` (m).
+    /// Adds a point gauge on `body` at the body-frame point `(local_x,
+    /// local_y)` (m): its transducer reading is the point reading.
     pub fn add_gauge(&mut self, body: usize, local_x: f32, local_y: f32) -> Result<usize, Error> {
+        self.add_transducer(body, local_x, local_y, 0.0, 0.0)
+    }
+
+    /// Adds a gauge whose transducer reading averages the pressure over a
+    /// face of length `face` (m) along the body's x axis, centred on the
+    /// point, and low-passes it with time constant `tau` (s); see
+    /// [`crate::gauge`].
+    pub fn add_transducer(
+        &mut self,
+        body: usize,
+        local_x: f32,
+        local_y: f32,
+        face: f32,
+        tau: f32,
+    ) -> Result<usize, Error> {
         self.check_configured()?;
         let b = *self.bodies.get(body).ok_or(Error::UnknownBody { body })?;
         if self.gauges.len() >= MAX_GAUGES {
@@ -411,6 +429,18 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             return Err(Error::InvalidParameter {
                 name: "gauge position",
                 reason: "must be finite",
+            });
+        }
+        if !(face.is_finite() && face >= 0.0) {
+            return Err(Error::InvalidParameter {
+                name: "gauge face",
+                reason: "must be finite and >= 0",
+            });
+        }
+        if !(tau.is_finite() && tau >= 0.0) {
+            return Err(Error::InvalidParameter {
+                name: "gauge time constant",
+                reason: "must be finite and >= 0",
             });
         }
         let l0 = self.cfg.l0;
@@ -432,16 +462,67 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 reason: "no body particle within 0.75 l0 of it",
             });
         }
+        // The face: particles of the point's row (within l0/2 of local_y)
+        // whose strip [qx - l0/2, qx + l0/2] overlaps [x - face/2, x + face/2].
+        let (mut face_particles, mut face_weights) = ([0u32; GAUGE_PARTICLES], [0.0f32; GAUGE_PARTICLES]);
+        let mut face_count = 0u8;
+        if face > 0.0 {
+            let (lo, hi) = (local_x - 0.5 * face, local_x + 0.5 * face);
+            let mut total = 0.0f32;
+            for k in 0..b.count {
+                let (qx, qy) = b.local(k, l0);
+                if !((qy - local_y).abs() <= 0.5 * l0) {
+                    continue;
+                }
+                let overlap = crate::math::minf(qx + 0.5 * l0, hi) - maxf(qx - 0.5 * l0, lo);
+                if overlap > 0.0 {
+                    if face_count as usize >= GAUGE_PARTICLES {
+                        return Err(Error::CapacityExceeded {
+                            what: "gauge face particles",
+                            capacity: GAUGE_PARTICLES,
+                        });
+                    }
+                    face_particles[face_count as usize] = (b.start + k) as u32;
+                    face_weights[face_count as usize] = overlap;
+                    total += overlap;
+                    face_count += 1;
+                }
+            }
+            if face_count == 0 {
+                return Err(Error::InvalidParameter {
+                    name: "gauge face",
+                    reason: "covers no body particle of the gauge's row",
+                });
+            }
+            for w in face_weights[..face_count as usize].iter_mut() {
+                *w /= total;
+            }
+        } else {
+            let w = 1.0 / count as f32;
+            for k in 0..count as usize {
+                face_particles[k] = particles[k];
+                face_weights[k] = w;
+            }
+            face_count = count;
+        }
         let g = Gauge {
             body,
             local_x,
             local_y,
             particles,
             count,
+            face,
+            tau,
+            face_particles,
+            face_weights,
+            face_count,
             value: 0.0,
             max: 0.0,
             t_max: 0.0,
             step_max: 0,
+            reading: 0.0,
+            reading_max: 0.0,
+            reading_t_max: 0.0,
         };
         let index = self.gauges.len();
         let _ = self.gauges.push(g);
@@ -643,19 +724,29 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         // silently dropped as out of the domain.
         self.check_finite()?;
 
-        // 1. Time step (20), from the speeds of the moving particles.
-        let mut umax = 0.0f32;
+        // 1. Time step (20), from the speeds of the moving particles (the
+        // bodies' with their own Courant number when one is set).
+        let (mut umax, mut ubody) = (0.0f32, 0.0f32);
         for i in 0..len {
             let k = self.parts.kind[i];
             if self.parts.active(i) && (k == Kind::Fluid || k == Kind::Rigid) {
                 let (u, v) = (self.parts.u[i], self.parts.v[i]);
                 umax = maxf(umax, u * u + v * v);
+                if k == Kind::Rigid {
+                    ubody = maxf(ubody, u * u + v * v);
+                }
             }
         }
         let umax = sqrtf(umax);
         let mut dt = cfg.dt_max;
         if umax > 0.0 {
             let c = cfg.courant * l0 / umax;
+            if c < dt {
+                dt = c;
+            }
+        }
+        if cfg.body_courant > 0.0 && ubody > 0.0 {
+            let c = cfg.body_courant * l0 / sqrtf(ubody);
             if c < dt {
                 dt = c;
             }
@@ -747,7 +838,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 0.0
             };
             let on_surface = n < threshold
-                && (cfg.wall_surface || !(p.kind[i] == Kind::Wall || (p.kind[i] == Kind::Rigid && !self.bodies[p.body[i] as usize].is_free())))
+                && (cfg.wall_surface || p.kind[i] != Kind::Wall)
                 && match cfg.surface {
                     SurfaceTest::NumberDensity => true,
                     SurfaceTest::Distribution { threshold } => {
@@ -833,16 +924,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
 
         // 8. Gauges and checks.
         for g in self.gauges.iter_mut() {
-            let mut s = 0.0f32;
-            for k in 0..g.count as usize {
-                s += self.parts.p[g.particles[k] as usize];
-            }
-            g.value = s / g.count as f32;
-            if g.value > g.max {
-                g.max = g.value;
-                g.t_max = self.time;
-                g.step_max = self.steps;
-            }
+            g.update(&self.parts.p, dt, self.time, self.steps);
         }
         self.check_finite()?;
         mark(Phase::Rest);
@@ -1006,7 +1088,11 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         let len = self.parts.len;
         let mixed = cfg.source == crate::config::Source::Mixed;
         let divergence = cfg.source == crate::config::Source::Divergence;
-        let src_div = cfg.relaxation * inv_dt2 / self.small.strain;
+        let src_div = if cfg.density_time > 0.0 {
+            1.0 / (self.small.strain * cfg.density_time * dt)
+        } else {
+            cfg.relaxation * inv_dt2 / self.small.strain
+        };
         self.a.clear(len);
         // Densities into scratch, to keep the pair loop cheap.
         for i in 0..len {

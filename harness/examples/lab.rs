@@ -69,6 +69,8 @@ fn apply(cfg: &mut Config, kv: &[(String, String)], extra: &mut Vec<(String, Str
             "clamp" => cfg.clamp_negative = v == "on",
             "tol" => cfg.tolerance = f(),
             "wallsurf" => cfg.wall_surface = v == "on",
+            "cbody" => cfg.body_courant = f(),
+            "tdens" => cfg.density_time = f(),
             "shift" => cfg.shifting = Some(mps_core::config::Shifting { coefficient: f() }),
             _ => extra.push((k.clone(), v.clone())),
         }
@@ -84,7 +86,7 @@ fn get(extra: &[(String, String)], k: &str) -> Option<f64> {
 
 type S = PlateSolver;
 
-fn fluid_speeds(s: &S) -> (f64, f64) {
+fn fluid_speeds<const N: usize, const M: usize>(s: &mps_core::Solver<N, M>) -> (f64, f64) {
     let p = s.particles();
     let (mut sum, mut n, mut mx) = (0.0f64, 0usize, 0.0f64);
     for i in 0..s.len() {
@@ -98,10 +100,10 @@ fn fluid_speeds(s: &S) -> (f64, f64) {
     ((sum / n.max(1) as f64).sqrt(), mx.sqrt())
 }
 
-fn run_loop(
-    s: &mut S,
+fn run_loop<const N: usize, const M: usize>(
+    s: &mut mps_core::Solver<N, M>,
     end: f64,
-    mut each: impl FnMut(&S, &StepReport),
+    mut each: impl FnMut(&mps_core::Solver<N, M>, &StepReport),
 ) -> Result<(), String> {
     while (s.time() as f64) < end {
         match s.step() {
@@ -233,7 +235,21 @@ fn still(kv: &[(String, String)]) {
 }
 
 fn plate(angle: f32, kv: &[(String, String)]) {
+    let mut extra = vec![];
+    let mut cfg = mps_core::Config::default();
+    apply(&mut cfg, kv, &mut extra);
+    match get(&extra, "refine") {
+        Some(f) if f > 1.6 => plate_n::<48000, { 48000 * 56 }>(angle, kv, f),
+        Some(f) if f > 1.0 => plate_n::<24000, { 24000 * 56 }>(angle, kv, f),
+        _ => plate_n::<11532, { 11532 * 56 }>(angle, kv, 1.0),
+    }
+}
+
+fn plate_n<const N: usize, const M: usize>(angle: f32, kv: &[(String, String)], refine: f64) {
     let mut c = PlateCase::paper(angle);
+    if refine > 1.0 {
+        c = harness::converge::scale_plate(&c, &harness::converge::Variant { label: "r", factor: refine, courant_div: 1.0 });
+    }
     let mut extra = vec![];
     apply(&mut c.config, kv, &mut extra);
     if get(&extra, "layers").is_some() {
@@ -246,7 +262,7 @@ fn plate(angle: f32, kv: &[(String, String)]) {
     }
     let end = get(&extra, "end").unwrap_or(0.045);
     let window = get(&extra, "window").unwrap_or(0.002);
-    let mut s: Box<S> = Box::new(S::new());
+    let mut s: Box<mps_core::Solver<N, M>> = Box::new(mps_core::Solver::new());
     build_plate(&mut s, &c).unwrap();
     let e0 = s.energy();
     let hy = (c.plate_ny as f32 - 1.0) * 0.5 * c.config.l0;
@@ -322,6 +338,33 @@ fn plate(angle: f32, kv: &[(String, String)]) {
         (imp, fimp)
     };
     let (imp, fimp) = integ(window);
+    {
+        // Geometric contact: the plate's bottom face reaches the still-water
+        // surface (top row + l0/2): travel = gap.
+        let l0 = c.config.l0 as f64;
+        let u = c.velocity as f64;
+        let t0 = c.gap as f64 / u;
+        let (a, b, e) = (t0 - l0 / u, t0 + 2.0 * l0 / u, t0 + 4.0 * l0 / u);
+        let mean = |k: usize, lo: f64, hi: f64| {
+            let (mut s, mut w) = (0.0, 0.0);
+            for h in &hist {
+                if h.0 > lo && h.0 <= hi {
+                    let v = if k < 3 { h.2[k] } else { h.3 };
+                    s += v * h.1;
+                    w += h.1;
+                }
+            }
+            (s, w)
+        };
+        let mut out = vec![];
+        for k in 0..4 {
+            let (s_imp, _) = mean(k, a, b);
+            let (s_base, w_base) = mean(k, b, e);
+            let base = s_base / w_base.max(1e-12);
+            out.push((s_imp - base * (b - a), base));
+        }
+        println!("  pulse impulse [t0-l0/U, t0+2l0/U] above the plateau of the next 2 l0/U: gauges {:.2}/{:.2}/{:.2} Pa s (plateaus {:.0}/{:.0}/{:.0} Pa), plate {:.3} N s/m (plateau {:.1} N/m)", out[0].0, out[1].0, out[2].0, out[0].1, out[1].1, out[2].1, out[3].0, out[3].1);
+    }
     let (_, f1) = integ(0.001);
     let (i3, f3) = integ(0.003);
     println!("  F impulse over 1/2/3 ms: {f1:.3}/{fimp:.3}/{f3:.3} N s/m; centre over 3 ms {:.2}", i3[1]);

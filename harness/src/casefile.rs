@@ -709,6 +709,8 @@ impl Numerics {
                 },
             },
             wall_surface: true,
+            body_courant: 0.0,
+            density_time: 0.0,
             shifting: None,
             domain: Config::default().domain,
         }
