@@ -5,12 +5,12 @@
 //! counts exactly):
 //! - **Block drop** (section 4.1, fig. 6): 50 x 50 fluid particles, a 10 x 10
 //!   block, a tank of inner width 50 `l0` and side height 90 `l0` with walls
-//!   3 layers thick (1 wall + 2 dummy): 3 * 56 + 2 * 3 * 90 = 708, in all
+//!   3 layers thick (all wall particles, PPE unknowns, no dummies): 3 * 56 + 2 * 3 * 90 = 708, in all
 //!   2500 + 100 + 708 = 3308.
 //! - **Plate entry** (section 4.2, fig. 9): `l0` = 1 mm, 100 x 100 fluid
 //!   (10 cm deep), a 60 x 5 plate (6 cm x 5 mm, 3L = 6 cm of Table 1), a tank
 //!   of inner width and side height 100 `l0` with walls 4 layers thick
-//!   (1 wall + 3 dummy): 4 * 108 + 2 * 4 * 100 = 1232, in all
+//!   (all wall particles): 4 * 108 + 2 * 4 * 100 = 1232, in all
 //!   10000 + 300 + 1232 = 11532.
 //!
 //! Coordinates: the bottom-left fluid particle is at the origin; fluid
@@ -174,8 +174,8 @@ impl BlockCase {
             tank: Tank {
                 inner_width: 50,
                 side_height: 90,
-                wall_layers: 1,
-                dummy_layers: 2,
+                wall_layers: 3,
+                dummy_layers: 0,
             },
             fluid_nx: 50,
             fluid_ny: 50,
@@ -303,6 +303,12 @@ pub struct PlateCase {
     pub gap: f32,
     /// Gauge positions along the plate's bottom, from its centre (m).
     pub gauges: [f32; 3],
+    /// Sensing face of each gauge's transducer reading (m), see
+    /// [`crate::gauge`]: 5 mm, the face of a miniature tank-test transducer.
+    pub sensor_face: f32,
+    /// Time constant of the transducer reading (s): 0.1 ms, a 1.6 kHz
+    /// bandwidth, well inside what a 10-50 kHz tank-test acquisition records.
+    pub sensor_tau: f32,
     /// Domain above the plate's top (m).
     pub headroom: f32,
 }
@@ -321,8 +327,8 @@ impl PlateCase {
             tank: Tank {
                 inner_width: 100,
                 side_height: 100,
-                wall_layers: 1,
-                dummy_layers: 3,
+                wall_layers: 4,
+                dummy_layers: 0,
             },
             fluid_nx: 100,
             fluid_ny: 100,
@@ -332,6 +338,8 @@ impl PlateCase {
             velocity: 0.786,
             gap: 0.03,
             gauges: [-0.02, 0.0, 0.02],
+            sensor_face: 0.005,
+            sensor_tau: 1.0e-4,
             headroom: 0.01,
         }
     }
@@ -392,7 +400,7 @@ pub fn build_plate<const N: usize, const M: usize>(
         },
     })?;
     for g in c.gauges {
-        s.add_gauge(body, g, -hy)?;
+        s.add_transducer(body, g, -hy, c.sensor_face, c.sensor_tau)?;
     }
     Ok(Built {
         counts: Counts::of(s),
@@ -431,8 +439,8 @@ impl DamBreakCase {
             },
             width: 20,
             tank_widths: 4,
-            wall_layers: 1,
-            dummy_layers: 2,
+            wall_layers: 3,
+            dummy_layers: 0,
         }
     }
 
@@ -497,29 +505,30 @@ pub struct HydrostaticCase {
 }
 
 impl HydrostaticCase {
-    /// 20 x 20 water at `l0` = 1 cm with the settling settings of the core's
-    /// test (radii 3.1 `l0`, `nu` = 2e-3 m^2/s as a damper).
+    /// 20 x 20 water at `l0` = 1 cm with the default scheme at the paper's
+    /// radii, no viscosity, in a tank of 3 wall layers.
     pub fn standard() -> HydrostaticCase {
         HydrostaticCase {
             config: Config {
                 l0: 0.01,
                 dt_max: 1.0e-3,
-                re_small: 3.1,
-                re_lap: 3.1,
-                nu: 2.0e-3,
                 ..Config::default()
             },
             width: 20,
             depth: 20,
-            wall_layers: 1,
-            dummy_layers: 2,
+            wall_layers: 3,
+            dummy_layers: 0,
         }
     }
 
-    /// Pressure head of a fluid row `j` (m): the top row is a free-surface
-    /// particle at `P = 0`, so the head at row `j` is `(depth - 1 - j) l0`.
+    /// Pressure head of a fluid row `j` (m). Each particle stands for an
+    /// `l0 x l0` cell, so the water of `depth` rows is `depth l0` deep and
+    /// its surface is half a spacing above the top row: the head at row `j`
+    /// is `(depth - 1/2 - j) l0`. (The top row, held at `P = 0` by the
+    /// Dirichlet condition, puts the discrete surface between `depth - 1`
+    /// and `depth`; the difference is first order in `l0`.)
     pub fn head(&self, j: u32) -> f32 {
-        (self.depth as f32 - 1.0 - j as f32) * self.config.l0
+        (self.depth as f32 - 0.5 - j as f32) * self.config.l0
     }
 
     /// The tank: as wide as the water, side walls 1.5 times its depth.

@@ -139,9 +139,16 @@ pub struct Shifting {
     pub coefficient: f32,
 }
 
-/// All parameters of a run. `Default` gives the paper's settings where the
-/// paper states them (radii 2.1/4.0 `l0`, no viscosity) and documented choices
-/// elsewhere.
+/// All parameters of a run.
+///
+/// `Default` is the project's scheme: the paper's radii (2.1/4.0 `l0`), no
+/// viscosity, no collision model, and an energy-consistent projection in
+/// place of the printed PPE (9): the pairwise-antisymmetric gradient, the
+/// divergence source with a relaxed density term and the blended discrete
+/// projection operator (see [`PpeOperator::Projection`] and
+/// [`crate::ppe::Projection`]). [`Config::printed`] is eq. (9)-(10) as the
+/// paper prints them; [`Config::legacy`] the stabilised scheme of the
+/// project's first releases.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Config {
@@ -200,7 +207,8 @@ pub struct Config {
     /// dummies) needs: its outer layers have a low number density.
     pub wall_surface: bool,
     /// Courant number of the bodies' own speed, 0 for `courant`: `dt <=
-    /// body_courant l0 / max |u_body|`. A body particle meets a fluid
+    /// body_courant l0 / max |u_body|` while a moving body is within the
+    /// Laplacian radius (plus a step's travel) of the fluid. A body particle meets a fluid
     /// particle over one spacing; the contact (and with it the impact
     /// impulse) is resolved only if the body advances a small fraction of
     /// a spacing per step.
@@ -219,7 +227,7 @@ pub struct Config {
 }
 
 impl Default for Config {
-    fn default() -> Self {
+    fn default() -> Config {
         Config {
             l0: 0.01,
             re_small: 2.1,
@@ -231,24 +239,21 @@ impl Default for Config {
             gx: 0.0,
             gy: -9.81,
             nu: 0.0,
-            gradient: GradientForm::Stabilised,
+            gradient: GradientForm::Pairwise,
             clamp_negative: true,
             solver: LinearSolverKind::Pcg,
             tolerance: 1.0e-5,
             max_iterations: 2000,
             require_convergence: false,
-            source: Source::Density,
-            relaxation: 0.2,
+            source: Source::Divergence,
+            relaxation: 0.05,
             compressibility: 4.5e-10,
-            collision: Some(Collision {
-                distance: 0.5,
-                restitution: 0.2,
-            }),
+            collision: None,
             surface: SurfaceTest::NumberDensity,
-            operator: PpeOperator::Laplacian,
-            wall_surface: true,
-            body_courant: 0.0,
-            density_time: 0.0,
+            operator: PpeOperator::Projection { blend: 0.5 },
+            wall_surface: false,
+            body_courant: 0.05,
+            density_time: DENSITY_TIME,
             shifting: None,
             domain: Domain {
                 xmin: -1.0,
@@ -257,6 +262,54 @@ impl Default for Config {
                 ymax: 1.0,
             },
         }
+    }
+}
+
+/// Default relaxation time of the density term (s), see [`Config::density_time`].
+const DENSITY_TIME: f32 = 0.01;
+
+impl Config {
+    /// Eqs. (4), (9), (10) as the paper prints them: the gradient with
+    /// `(P_j - P_i)`, the density source with relaxation 1, no
+    /// compressibility, the Laplacian operator (6), wall particles subject
+    /// to the surface test (19), no collision model. Unstable at the
+    /// paper's radii (see the README's formulation section); kept to
+    /// measure it.
+    pub fn printed() -> Config {
+        Config {
+            gradient: GradientForm::Printed,
+            source: Source::Density,
+            relaxation: 1.0,
+            compressibility: 0.0,
+            operator: PpeOperator::Laplacian,
+            wall_surface: true,
+            body_courant: 0.0,
+            density_time: 0.0,
+            ..Config::default()
+        }
+    }
+
+    /// The stabilised scheme of the project's first releases: the
+    /// minimum-pressure gradient, the density source relaxed by 0.2 with
+    /// artificial compressibility 4.5e-10 /Pa, the Laplacian operator and
+    /// the collision model (distance 0.5 `l0`, restitution 0.2). It creates
+    /// energy at impact (see the README).
+    pub fn legacy() -> Config {
+        Config {
+            gradient: GradientForm::Stabilised,
+            relaxation: 0.2,
+            collision: Some(Collision {
+                distance: 0.5,
+                restitution: 0.2,
+            }),
+            ..Config::printed()
+        }
+        .with_compressibility(4.5e-10)
+    }
+
+    fn with_compressibility(mut self, alpha: f32) -> Config {
+        self.compressibility = alpha;
+        self
     }
 }
 

@@ -519,6 +519,11 @@ impl<const N: usize> ProjectionParts<'_, N> {
     }
 }
 
+/// Neighbours of one particle whose projection coefficients are kept
+/// between the gather and the scatter of [`Projection`]'s product (at the
+/// paper's 2.1 `l0` a lattice has 12; a crowd at impact a few more).
+const SCATTER_BUFFER: usize = 40;
+
 /// The projection operator of [`crate::config::PpeOperator::Projection`]:
 /// `A = (1 - e) (K + alpha/dt^2) + e A_L`, with `K = D M^-1 D^T`, `A_L` the
 /// Laplacian operator (6) (with its compressibility and Dirichlet rows)
@@ -592,12 +597,24 @@ impl<const N: usize, L: Operator> Operator for Projection<'_, N, L> {
             }
             let xj = if unknown(j) { x[j] } else { 0.0 };
             let (mut gx, mut gy, mut bx, mut by) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
+            // The neighbours and their coefficients are kept for the
+            // scatter below (one kernel evaluation per pair instead of two);
+            // a crowd beyond the buffer is evaluated again, identically.
+            let mut kept = [(0u32, 0.0f32, 0.0f32); SCATTER_BUFFER];
+            let mut nk = 0usize;
+            let mut all_kept = true;
             pp.coefficients(j, |m, cx, cy| {
                 let xm = if unknown(m) { x[m] } else { 0.0 };
                 gx += cx * (xj + xm);
                 gy += cy * (xj + xm);
                 bx += cx;
                 by += cy;
+                if nk < SCATTER_BUFFER {
+                    kept[nk] = (m as u32, cx, cy);
+                    nk += 1;
+                } else {
+                    all_kept = false;
+                }
             });
             let s = k / pp.rho_of(j);
             let (gx, gy) = (s * gx, s * gy);
@@ -609,11 +626,20 @@ impl<const N: usize, L: Operator> Operator for Projection<'_, N, L> {
             }
             // The coefficients seen from j are c_ji = -c_ij, so the
             // neighbour's row gets -c_ij . g_j = c_ji . g_j.
-            pp.coefficients(j, |i, cx, cy| {
-                if unknown(i) {
-                    y[i] += cx * gx + cy * gy;
+            if all_kept {
+                for &(i, cx, cy) in &kept[..nk] {
+                    let i = i as usize;
+                    if unknown(i) {
+                        y[i] += cx * gx + cy * gy;
+                    }
                 }
-            });
+            } else {
+                pp.coefficients(j, |i, cx, cy| {
+                    if unknown(i) {
+                        y[i] += cx * gx + cy * gy;
+                    }
+                });
+            }
         }
     }
     fn jacobi_sweep(&self, b: &[f32], x: &[f32], out: &mut [f32]) {

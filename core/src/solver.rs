@@ -747,7 +747,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         }
         if cfg.body_courant > 0.0 && ubody > 0.0 {
             let c = cfg.body_courant * l0 / sqrtf(ubody);
-            if c < dt {
+            if c < dt && self.body_near_fluid(cfg.re_lap * l0 + dt * (umax + sqrtf(ubody))) {
                 dt = c;
             }
         }
@@ -1398,6 +1398,41 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             }
         }
         self.work_done.pressure += 0.5 * m * de;
+    }
+
+    /// Whether a moving body's particles come within `margin` (m) of an
+    /// active fluid particle: the bounding box of each moving body, grown by
+    /// `margin`, holds one. Gates [`Config::body_courant`] to the contact,
+    /// where it is needed; a body in the air or at rest keeps the step of (20).
+    fn body_near_fluid(&self, margin: f32) -> bool {
+        let p = &self.parts;
+        for b in self.bodies.iter() {
+            let (mut x0, mut y0, mut x1, mut y1) = (f32::MAX, f32::MAX, f32::MIN, f32::MIN);
+            let mut moving = false;
+            for i in b.start..b.start + b.count {
+                x0 = crate::math::minf(x0, p.x[i]);
+                x1 = maxf(x1, p.x[i]);
+                y0 = crate::math::minf(y0, p.y[i]);
+                y1 = maxf(y1, p.y[i]);
+                moving |= p.u[i] != 0.0 || p.v[i] != 0.0;
+            }
+            if !moving {
+                continue;
+            }
+            let (x0, y0, x1, y1) = (x0 - margin, y0 - margin, x1 + margin, y1 + margin);
+            for i in 0..p.len {
+                if p.kind[i] == Kind::Fluid
+                    && p.active(i)
+                    && p.x[i] >= x0
+                    && p.x[i] <= x1
+                    && p.y[i] >= y0
+                    && p.y[i] <= y1
+                {
+                    return true;
+                }
+            }
+        }
+        false
     }
 
     /// Particle shifting (see [`crate::config::Shifting`]), at the corrected

@@ -7,21 +7,14 @@ use mps_core::{BodySpec, Config, Domain, Kind, Motion, Solver};
 
 type Small = Solver<1400, { 1400 * 56 }>;
 
-/// 20 x 20 water (l0 = 1 cm) in a 1-wall + 2-dummy tank, optionally with a
+/// 20 x 20 water (l0 = 1 cm) in a tank of 3 wall layers, optionally with a
 /// 4 x 4 body of `density` centred at mid-depth in place of fluid particles.
 ///
-/// Settings of the still-water checks, stated plainly: radii 3.1 l0 for the
-/// number density and the Laplacian (as MPS-Basic's hydrostatic case) and
-/// nu = 2e-3 m^2/s as a damper. Neither changes the hydrostatic equilibrium
-/// being tested; with the paper's 2.1/4.0 radii and no viscosity, still water
-/// keeps a velocity noise of about 0.1 m/s rms (see the README).
+/// The default scheme at the paper's radii (2.1 / 4.0 l0), no viscosity.
 fn still_tank<const N: usize, const M: usize>(s: &mut Solver<N, M>, body: Option<f32>) -> Config {
     let cfg = Config {
         l0: 0.01,
         dt_max: 1.0e-3,
-        re_small: 3.1,
-        re_lap: 3.1,
-        nu: 2.0e-3,
         domain: Domain {
             xmin: -0.055,
             ymin: -0.035,
@@ -46,8 +39,8 @@ fn still_tank<const N: usize, const M: usize>(s: &mut Solver<N, M>, body: Option
         &Tank {
             inner_width: 20,
             side_height: 30,
-            wall_layers: 1,
-            dummy_layers: 2,
+            wall_layers: 3,
+            dummy_layers: 0,
         },
     )
     .unwrap();
@@ -66,27 +59,31 @@ fn still_tank<const N: usize, const M: usize>(s: &mut Solver<N, M>, body: Option
 }
 
 fn hydrostatic<const N: usize, const M: usize>(label: &'static str) {
-    let (p_mean, p_ref, v_late, v_all, sqrt_gh) = big_stack(|| {
+    let (p_mean, p_ref, v_late, v_all, rms_late, sqrt_gh) = big_stack(|| {
         let mut s: Box<Solver<N, M>> = Box::new(Solver::new());
         let cfg = still_tank(&mut s, None);
         let g = -cfg.gy;
-        // Depth of the bottom row: the top row (y = 19 l0) is a free-surface
-        // particle held at P = 0, so the pressure head at y = 0 is 19 l0.
-        let h = 19.0 * cfg.l0;
+        // Depth of the bottom row: 20 rows stand for 20 l0 of water, whose
+        // surface is half a spacing above the top row (y = 19 l0).
+        let h = 19.5 * cfg.l0;
         let (mut sum, mut cnt) = (0.0f64, 0u32);
-        let (mut v_late, mut v_all) = (0.0f32, 0.0f32);
+        let (mut v_late, mut v_all, mut rms_late) = (0.0f32, 0.0f32, 0.0f32);
         while s.time() < 3.0 {
             let r = s.step().unwrap();
             let p = s.particles();
-            let mut vmax = 0.0f32;
+            let (mut vmax, mut v2, mut nf) = (0.0f32, 0.0f64, 0u32);
             for i in 0..s.len() {
                 if p.kind[i] == Kind::Fluid {
-                    vmax = vmax.max((p.u[i] * p.u[i] + p.v[i] * p.v[i]).sqrt());
+                    let q = p.u[i] * p.u[i] + p.v[i] * p.v[i];
+                    vmax = vmax.max(q.sqrt());
+                    v2 += q as f64;
+                    nf += 1;
                 }
             }
             v_all = v_all.max(vmax);
             if r.time > 1.0 {
                 v_late = v_late.max(vmax);
+                rms_late = rms_late.max((v2 / nf as f64).sqrt() as f32);
             }
             if r.time > 2.0 {
                 for i in 0..s.len() {
@@ -102,18 +99,21 @@ fn hydrostatic<const N: usize, const M: usize>(label: &'static str) {
             cfg.rho * g * h,
             v_late,
             v_all,
+            rms_late,
             (g * h).sqrt(),
         )
     });
     let err = (p_mean - p_ref) / p_ref;
     println!("hydrostatic ({label}): mean bottom-row pressure over 2-3 s {p_mean:.1} Pa, rho g h {p_ref:.1} Pa, error {:+.2} %", 100.0 * err);
-    println!("hydrostatic ({label}): largest fluid speed after 1 s {v_late:.4} m/s = {:.2} % of sqrt(gh); over the whole run {v_all:.4} m/s", 100.0 * v_late / sqrt_gh);
-    assert!(
-        err.abs() < 0.05,
-        "bottom pressure off by {:.2} %",
-        100.0 * err
+    println!(
+        "hydrostatic ({label}): after 1 s, largest rms speed {:.2} % and largest speed {:.2} % of sqrt(gh); largest speed over the whole run {:.2} %",
+        100.0 * rms_late / sqrt_gh,
+        100.0 * v_late / sqrt_gh,
+        100.0 * v_all / sqrt_gh
     );
-    assert!(v_late < 0.05 * sqrt_gh, "still water moves at {v_late} m/s");
+    assert!(err.abs() < 0.02, "bottom pressure off by {:.2} %", 100.0 * err);
+    assert!(rms_late < 0.02 * sqrt_gh, "rms speed {rms_late} m/s");
+    assert!(v_late < 0.10 * sqrt_gh, "still water moves at {v_late} m/s");
 }
 
 #[test]

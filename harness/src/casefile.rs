@@ -72,6 +72,12 @@ pub struct Numerics {
     pub ppe_operator: OperatorName,
     /// Weight of the Laplacian in the projection operator (dimensionless).
     pub projection_blend: f32,
+    /// Whether wall particles may be free-surface particles (eq. (19)).
+    pub wall_surface: bool,
+    /// Courant number of the bodies' speed (dimensionless, 0 = none).
+    pub body_courant: f32,
+    /// Relaxation time of the divergence source's density term (s, 0 = per step).
+    pub density_time_s: f32,
 }
 
 /// PPE operator names.
@@ -197,6 +203,10 @@ pub struct PlateBody {
     pub headroom_m: f32,
     /// Gauge positions along the bottom, from the centre (m).
     pub gauges_m: [f32; 3],
+    /// Sensing face of the transducer reading (m).
+    pub sensor_face_m: f32,
+    /// Time constant of the transducer reading (s).
+    pub sensor_time_constant_s: f32,
 }
 
 /// `[sweep]`.
@@ -708,9 +718,9 @@ impl Numerics {
                     blend: self.projection_blend,
                 },
             },
-            wall_surface: true,
-            body_courant: 0.0,
-            density_time: 0.0,
+            wall_surface: self.wall_surface,
+            body_courant: self.body_courant,
+            density_time: self.density_time_s,
             shifting: None,
             domain: Config::default().domain,
         }
@@ -742,6 +752,8 @@ impl PlateFile {
             velocity: self.plate.velocity_m_s,
             gap: self.plate.gap_m,
             gauges: self.plate.gauges_m,
+            sensor_face: self.plate.sensor_face_m,
+            sensor_tau: self.plate.sensor_time_constant_s,
             headroom: self.plate.headroom_m,
         }
     }
@@ -994,6 +1006,9 @@ fn core_key(name: &str, body_table: &str) -> (&'static str, &'static str) {
         "compressibility" => ("numerics", "compressibility_per_pa"),
         "collision.distance" => ("numerics", "collision_distance_l0"),
         "collision.restitution" => ("numerics", "collision_restitution"),
+        "body_courant" => ("numerics", "body_courant"),
+        "density_time" => ("numerics", "density_time_s"),
+        "projection.blend" => ("numerics", "projection_blend"),
         "rho" => ("physics", "water_density_kg_m3"),
         "gx" => ("physics", "gravity_x_m_s2"),
         "gy" => ("physics", "gravity_y_m_s2"),
@@ -1008,6 +1023,8 @@ fn core_key(name: &str, body_table: &str) -> (&'static str, &'static str) {
         "density" | "body density" => ("block", "densities_kg_m3"),
         "body size" => (body, "nx"),
         "gauge position" => ("plate", "gauges_m"),
+        "gauge face" => ("plate", "sensor_face_m"),
+        "gauge time constant" => ("plate", "sensor_time_constant_s"),
         n if n.starts_with("domain.") => ("tank", "side_height_l0"),
         _ => ("", ""),
     }

@@ -1,7 +1,7 @@
 //! `harness converge <plate|block|dambreak>`: the same case at `l0`,
 //! `l0/sqrt(2)` and `l0/2` (Courant number of the case file), and at the
-//! base `l0` with the Courant number halved and quartered (0.2, 0.1, 0.05
-//! for the shipped files), with the quantity of interest per run and the
+//! base `l0` with the Courant numbers (of the fluid and of the bodies)
+//! halved and quartered, with the quantity of interest per run and the
 //! observed change between successive runs of each series.
 //!
 //! Scaling. Particle counts per side (fluid, tank, body) are multiplied by
@@ -79,6 +79,8 @@ fn scaled_config(c: &Config, l0: f32, v: &Variant) -> Config {
     let f = c.l0 as f64 / l0 as f64;
     c.l0 = l0;
     c.courant = (c.courant as f64 / v.courant_div) as f32;
+    // The bodies' Courant number binds at the contact: it is divided too.
+    c.body_courant = (c.body_courant as f64 / v.courant_div) as f32;
     c.dt_max = (c.dt_max as f64 / (f * v.courant_div)) as f32;
     c
 }
@@ -176,7 +178,7 @@ impl Study {
     /// Name of the quantity.
     pub fn quantity(&self) -> &'static str {
         match self {
-            Study::Plate(_) => "Cp (max over gauges)",
+            Study::Plate(_) => "transducer Cp (max over gauges)",
             Study::Block(..) => "impact peak (Pa)",
             Study::DamBreak(..) => "Z at T = 2",
         }
@@ -184,7 +186,8 @@ impl Study {
     /// Name of the extra figure.
     pub fn extra_name(&self) -> &'static str {
         match self {
-            Study::Plate(_) | Study::Block(..) => "t_peak (s)",
+            Study::Plate(_) => "raw Cp",
+            Study::Block(..) => "t_peak (s)",
             Study::DamBreak(..) => "RMS dev. T<=3 (%)",
         }
     }
@@ -281,7 +284,7 @@ impl Study {
                 let run: validation::TaskFn<Row> = match self.clone() {
                     Study::Plate(c) => Box::new(move |slot: &Slot| {
                         let r = run_plate(scale_plate(&c, &v), end, &n2, slot)?;
-                        Ok(base(&r.stats, r.cp(), r.t_peak()))
+                        Ok(base(&r.stats, r.cp(), r.raw_cp()))
                     }),
                     Study::Block(c, a) => Box::new(move |slot: &Slot| {
                         let r = run_block(scale_block(&c, &v), a, end, &n2, slot)?;

@@ -105,7 +105,39 @@ fn run_json(o: &Outcome) -> Value {
         "end_time_s": o.end_time, "time_s": o.time, "steps": o.steps, "wall_seconds": o.wall_seconds,
         "unconverged_ppe_solves": o.unconverged, "max_ppe_iterations": o.max_iterations,
         "fluid_particles_out_of_domain": o.out_of_domain,
+        "energy_j_m": energy_json(&o.energy),
     })
+}
+
+fn energy_json(e: &crate::sim::EnergySummary) -> Value {
+    let state = |x: &mps_core::Energy| json!({
+        "fluid_kinetic": x.fluid_kinetic, "fluid_potential": x.fluid_potential,
+        "bodies_kinetic": x.bodies_kinetic, "bodies_potential": x.bodies_potential,
+        "work_forced": x.work.forced, "work_gravity": x.work.gravity,
+        "work_pressure": x.work.pressure, "work_collision": x.work.collision,
+        "work_shifting": x.work.shifting,
+    });
+    json!({
+        "initial": state(&e.initial), "final": state(&e.last),
+        "excess_max": e.excess_max, "excess_max_time_s": e.excess_t,
+        "excess_final": e.last.excess_over(&e.initial),
+    })
+}
+
+/// One line of the energy budget: what the forced bodies put in, what the
+/// fluid and bodies hold, and the largest excess (energy the scheme created).
+pub fn energy_line(e: &crate::sim::EnergySummary) -> String {
+    let (i, l) = (&e.initial, &e.last);
+    format!(
+        "  energy (J/m): start {:.4}, end {:.4} (fluid kinetic {:.4}), work of forced bodies {:+.4}, pressure correction {:+.4}; largest excess over start + work {:+.4} at t = {:.4} s",
+        i.total(),
+        l.total(),
+        l.fluid_kinetic,
+        l.work.forced - i.work.forced,
+        l.work.pressure - i.work.pressure,
+        e.excess_max,
+        e.excess_t
+    )
 }
 
 fn counts_json(o: &Outcome) -> Value {
@@ -123,8 +155,9 @@ fn outputs_json(o: &Outcome) -> Value {
 
 fn run_line(o: &Outcome) -> String {
     format!(
-        "  simulated {:.4} s in {} steps ({:.1} s wall); PPE: {} unconverged solve(s), at most {} iterations; {} fluid particle(s) left the domain",
-        o.time, o.steps, o.wall_seconds, o.unconverged, o.max_iterations, o.out_of_domain
+        "  simulated {:.4} s in {} steps ({:.1} s wall); PPE: {} unconverged solve(s), at most {} iterations; {} fluid particle(s) left the domain\n{}",
+        o.time, o.steps, o.wall_seconds, o.unconverged, o.max_iterations, o.out_of_domain,
+        energy_line(&o.energy)
     )
 }
 
@@ -141,16 +174,27 @@ fn outputs_line(o: &Outcome) -> String {
 }
 
 /// Cp of each gauge and the overall Cp of a plate run.
+///
+/// Cp is the transducer reading's peak (the face and time constant of the
+/// case file, see [`mps_core::gauge`]); [`plate_raw_cps`] gives the raw
+/// one-particle peaks.
 pub fn plate_cps(o: &Outcome, p: &PlateOutcome) -> (Vec<f64>, f64, usize) {
     let q = dynamic_pressure(p);
-    let cps: Vec<f64> = o.gauges.iter().map(|g| cp(g.max, q)).collect();
+    let cps: Vec<f64> = o.gauges.iter().map(|g| cp(g.reading_max, q)).collect();
     let mut best = 0usize;
     for (k, g) in o.gauges.iter().enumerate() {
-        if g.max > o.gauges[best].max {
+        if g.reading_max > o.gauges[best].reading_max {
             best = k;
         }
     }
     (cps.clone(), cps.get(best).copied().unwrap_or(0.0), best)
+}
+
+/// Cp of each gauge's raw point peak (the largest one-step pressure of the
+/// particles at the gauge), printed beside the transducer Cp.
+pub fn plate_raw_cps(o: &Outcome, p: &PlateOutcome) -> Vec<f64> {
+    let q = dynamic_pressure(p);
+    o.gauges.iter().map(|g| cp(g.max, q)).collect()
 }
 
 /// The printed report and the JSON summary of a plate run.
@@ -159,6 +203,7 @@ pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference) -> (String, Va
     let angle = p.case.angle_deg as f64;
     let rc = r.cp_at(angle);
     let (cps, cp_all, best) = plate_cps(o, p);
+    let raw = plate_raw_cps(o, p);
     let mut t = String::new();
     let _ = writeln!(
         t,
@@ -173,27 +218,40 @@ pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference) -> (String, Va
         rc.source,
         rc.note
     );
+    if let Some(g) = o.gauges.first() {
+        let _ = writeln!(
+            t,
+            "  Cp: transducer reading, face {} mm, time constant {} ms (case file: sensor_face_m, sensor_time_constant_s); raw = one-particle peak",
+            g.face * 1000.0,
+            g.tau * 1000.0
+        );
+    }
     let _ = writeln!(
         t,
-        "  {:<6} {:>12} {:>12} {:>11} {:>9} {:>10} {:>19}",
-        "gauge", "x_plate (m)", "P_max (Pa)", "t_peak (s)", "Cp", "ref. Cp", "deviation"
+        "  {:<6} {:>12} {:>12} {:>11} {:>9} {:>10} {:>19} {:>9} {:>11}",
+        "gauge", "x_plate (m)", "P_max (Pa)", "t_peak (s)", "Cp", "ref. Cp", "deviation", "raw Cp", "t_raw (s)"
     );
     let mut gj = Vec::new();
     for (k, g) in o.gauges.iter().enumerate() {
         let d = deviation_percent(cps[k], rc.cp);
         let _ = writeln!(
             t,
-            "  {:<6} {:>12.4} {:>12.1} {:>11.5} {:>9.3} {:>10} {:>19}",
+            "  {:<6} {:>12.4} {:>12.1} {:>11.5} {:>9.3} {:>10} {:>19} {:>9.1} {:>11.5}",
             k,
             g.local_x,
-            g.max,
-            g.t_max,
+            g.reading_max,
+            g.reading_t_max,
             cps[k],
             ref_cp_text(rc.cp),
-            dev_text(d, rc.cp)
+            dev_text(d, rc.cp),
+            raw[k],
+            g.t_max
         );
         gj.push(json!({
-            "index": k, "local_x_m": g.local_x, "local_y_m": g.local_y, "p_max_pa": g.max,
+            "index": k, "local_x_m": g.local_x, "local_y_m": g.local_y,
+            "sensor_face_m": g.face, "sensor_time_constant_s": g.tau,
+            "sensor_p_max_pa": g.reading_max, "sensor_t_max_s": g.reading_t_max,
+            "raw_p_max_pa": g.max, "raw_cp": raw[k], "p_max_pa": g.reading_max,
             "t_max_s": g.t_max, "step_max": g.step_max, "cp": cps[k],
             "reference_cp": num(rc.cp), "deviation_percent": d.map(|v| json!(v)).unwrap_or(Value::Null),
         }));
@@ -205,8 +263,8 @@ pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference) -> (String, Va
         "  {:<6} {:>12} {:>12.1} {:>11.5} {:>9.3} {:>10} {:>19}",
         "all",
         format!("(gauge {best})"),
-        g.map(|g| g.max).unwrap_or(0.0),
-        g.map(|g| g.t_max).unwrap_or(0.0),
+        g.map(|g| g.reading_max).unwrap_or(0.0),
+        g.map(|g| g.reading_t_max).unwrap_or(0.0),
         cp_all,
         ref_cp_text(rc.cp),
         dev_text(d_all, rc.cp)
@@ -277,7 +335,7 @@ pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference) -> (String, Va
         "dynamic_pressure_pa": q,
         "reference_cp": {"cp": num(rc.cp), "source": rc.source, "note": rc.note},
         "gauges": gj,
-        "overall": {"gauge": best, "cp": cp_all, "p_max_pa": g.map(|g| g.max), "t_max_s": g.map(|g| g.t_max),
+        "overall": {"gauge": best, "cp": cp_all, "p_max_pa": g.map(|g| g.reading_max), "t_max_s": g.map(|g| g.reading_t_max), "raw_p_max_pa": g.map(|g| g.max),
                     "deviation_percent": d_all},
         "peak_particle": peak_json,
         "final_plate_lowest_y_m": p.final_low_y,
@@ -544,8 +602,8 @@ pub fn sweep_report(runs: &[(&Outcome, &PlateOutcome)], r: &Reference) -> (Strin
         head.push_str(&format!(" {:>9}", format!("Cp g{g}")));
     }
     head.push_str(&format!(
-        " {:>9} {:>10} {:>10} {:>11} {:>9} {:>9} {:>18}",
-        "Cp (max)", "t_peak (s)", "Wagner Cp", "deviation", "u (m/s)", "v (m/s)", "Table 2 u, v"
+        " {:>9} {:>10} {:>10} {:>11} {:>9} {:>9} {:>18} {:>10}",
+        "Cp (max)", "t_peak (s)", "Wagner Cp", "deviation", "u (m/s)", "v (m/s)", "Table 2 u, v", "raw Cp"
     ));
     let _ = writeln!(t, "{head}");
     let mut points = Vec::new();
@@ -567,15 +625,17 @@ pub fn sweep_report(runs: &[(&Outcome, &PlateOutcome)], r: &Reference) -> (Strin
             .table2_at(a)
             .map(|row| format!("{:.4}, {:.4}", row.u, row.v))
             .unwrap_or_else(|| "-".into());
+        let raw_max = plate_raw_cps(o, p).into_iter().fold(0.0f64, f64::max);
         line.push_str(&format!(
-            " {:>9.3} {:>10.5} {:>10} {:>11} {:>9} {:>9} {:>18}",
+            " {:>9.3} {:>10.5} {:>10} {:>11} {:>9} {:>9} {:>18} {:>10.1}",
             cp_all,
-            o.gauges.get(best).map(|g| g.t_max).unwrap_or(0.0),
+            o.gauges.get(best).map(|g| g.reading_t_max).unwrap_or(0.0),
             ref_cp_text(rc.cp),
             dev_text(d, rc.cp),
             u,
             v,
-            t2
+            t2,
+            raw_max
         ));
         let _ = writeln!(t, "{line}");
         points.push((a, cp_all));
@@ -663,7 +723,7 @@ pub fn sweep_csv(runs: &[(&Outcome, &PlateOutcome)], r: &Reference) -> String {
     for g in 0..ng {
         let _ = write!(o, ",cp_gauge{g}");
     }
-    o.push_str(",cp_max,t_peak_s,peak_u_m_s,peak_v_m_s,wagner_cp\n");
+    o.push_str(",cp_max,t_peak_s,peak_u_m_s,peak_v_m_s,wagner_cp,raw_cp_max\n");
     for (out, p) in runs {
         let (cps, cp_all, best) = plate_cps(out, p);
         let _ = write!(o, "{}", p.case.angle_deg);
@@ -675,10 +735,11 @@ pub fn sweep_csv(runs: &[(&Outcome, &PlateOutcome)], r: &Reference) -> String {
             .map(|k| (k.u.to_string(), k.v.to_string()))
             .unwrap_or_default();
         let w = r.cp_at(p.case.angle_deg as f64).cp;
+        let raw_max = plate_raw_cps(out, p).into_iter().fold(0.0f64, f64::max);
         let _ = writeln!(
             o,
-            ",{cp_all},{},{u},{v},{}",
-            out.gauges.get(best).map(|g| g.t_max).unwrap_or(0.0),
+            ",{cp_all},{},{u},{v},{},{raw_max}",
+            out.gauges.get(best).map(|g| g.reading_t_max).unwrap_or(0.0),
             if w.is_finite() {
                 w.to_string()
             } else {

@@ -133,6 +133,27 @@ pub struct GaugeStat {
     pub t_max: f32,
     /// Step of the maximum.
     pub step_max: u32,
+    /// Sensing face (m) and time constant (s) of the transducer reading.
+    pub face: f32,
+    /// Time constant of the transducer reading (s).
+    pub tau: f32,
+    /// Largest transducer reading (Pa).
+    pub reading_max: f32,
+    /// Time of the largest transducer reading (s).
+    pub reading_t_max: f32,
+}
+
+/// The energy budget of a run (J/m), see [`mps_core::energy`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EnergySummary {
+    /// At the start.
+    pub initial: mps_core::Energy,
+    /// At the end.
+    pub last: mps_core::Energy,
+    /// Largest `excess_over(initial)` over the steps: energy the scheme created.
+    pub excess_max: f64,
+    /// Time of that largest excess (s).
+    pub excess_t: f32,
 }
 
 /// The fluid particle nearest the plate's bottom centre, captured when the
@@ -289,6 +310,8 @@ pub struct Outcome {
     pub out_of_domain: u32,
     /// Gauges.
     pub gauges: Vec<GaugeStat>,
+    /// The energy budget.
+    pub energy: EnergySummary,
     /// Case-specific results.
     pub specific: Specific,
     /// The time-series CSV.
@@ -305,7 +328,9 @@ pub struct Outcome {
 struct Row {
     r: StepReport,
     gauges: Vec<f32>,
+    readings: Vec<f32>,
     body: [f32; 6],
+    energy: mps_core::Energy,
 }
 
 fn row_of<const N: usize, const M: usize>(s: &Solver<N, M>, r: StepReport, body: usize) -> Row {
@@ -313,7 +338,41 @@ fn row_of<const N: usize, const M: usize>(s: &Solver<N, M>, r: StepReport, body:
     Row {
         r,
         gauges: s.gauges().iter().map(|g| g.value).collect(),
+        readings: s.gauges().iter().map(|g| g.reading).collect(),
         body: [b.cx, b.cy, b.angle, b.vx, b.vy, b.omega],
+        energy: s.energy(),
+    }
+}
+
+/// Columns of the energy budget in the CSV (J/m), in the order written.
+pub const ENERGY_COLUMNS: [&str; 10] = [
+    "fluid_kinetic_j_m",
+    "fluid_potential_j_m",
+    "bodies_kinetic_j_m",
+    "bodies_potential_j_m",
+    "work_forced_j_m",
+    "work_gravity_j_m",
+    "work_pressure_j_m",
+    "work_collision_j_m",
+    "work_shifting_j_m",
+    "energy_excess_j_m",
+];
+
+fn energy_summary(rows: &[Row]) -> EnergySummary {
+    let initial = rows[0].energy;
+    let (mut excess_max, mut excess_t) = (f64::NEG_INFINITY, 0.0f32);
+    for row in rows {
+        let e = row.energy.excess_over(&initial);
+        if e > excess_max {
+            excess_max = e;
+            excess_t = row.r.time;
+        }
+    }
+    EnergySummary {
+        initial,
+        last: rows[rows.len() - 1].energy,
+        excess_max,
+        excess_t,
     }
 }
 
@@ -323,7 +382,15 @@ fn csv(rows: &[Row], ngauges: usize) -> String {
     for g in 0..ngauges {
         let _ = write!(o, ",gauge{g}_pa");
     }
-    o.push_str(",body_x_m,body_y_m,body_angle_rad,body_vx_m_s,body_vy_m_s,body_omega_rad_s\n");
+    for g in 0..ngauges {
+        let _ = write!(o, ",gauge{g}_sensor_pa");
+    }
+    o.push_str(",body_x_m,body_y_m,body_angle_rad,body_vx_m_s,body_vy_m_s,body_omega_rad_s");
+    for c in ENERGY_COLUMNS {
+        let _ = write!(o, ",{c}");
+    }
+    o.push('\n');
+    let e0 = rows.first().map(|r| r.energy).unwrap_or_default();
     for row in rows {
         let r = &row.r;
         let _ = write!(
@@ -338,11 +405,27 @@ fn csv(rows: &[Row], ngauges: usize) -> String {
             r.surface,
             r.out_of_domain
         );
-        for g in &row.gauges {
+        for g in row.gauges.iter().chain(row.readings.iter()) {
             let _ = write!(o, ",{g}");
         }
         for b in &row.body {
             let _ = write!(o, ",{b}");
+        }
+        let e = &row.energy;
+        let w = &e.work;
+        for v in [
+            e.fluid_kinetic,
+            e.fluid_potential,
+            e.bodies_kinetic,
+            e.bodies_potential,
+            w.forced,
+            w.gravity,
+            w.pressure,
+            w.collision,
+            w.shifting,
+            e.excess_over(&e0),
+        ] {
+            let _ = write!(o, ",{v}");
         }
         o.push('\n');
     }
@@ -583,8 +666,13 @@ fn simulate<const N: usize, const M: usize>(
             max: g.max,
             t_max: g.t_max,
             step_max: g.step_max,
+            face: g.face,
+            tau: g.tau,
+            reading_max: g.reading_max,
+            reading_t_max: g.reading_t_max,
         })
         .collect();
+    let energy = energy_summary(&rows);
     let series: Vec<(String, Vec<f64>)> = (0..ngauges)
         .map(|k| {
             let label = match &tracker {
@@ -668,6 +756,7 @@ fn simulate<const N: usize, const M: usize>(
         max_iterations: max_it,
         out_of_domain: last.out_of_domain,
         gauges,
+        energy,
         specific,
         timeseries,
         plot: plot_path,

@@ -22,8 +22,8 @@ use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;
 
-/// Tolerance of the hydrostatic bottom pressure (fraction of `rho g h`).
-pub const HYDROSTATIC_TOLERANCE: f64 = 0.05;
+/// Tolerance of the hydrostatic bottom pressure (fraction of `rho g h`, issue 9: 2 %).
+pub const HYDROSTATIC_TOLERANCE: f64 = 0.02;
 /// Tolerance of the dam-break front: relative RMS deviation (%) for T <= 3.
 pub const DAM_BREAK_TOLERANCE_PERCENT: f64 = 10.0;
 /// The band of `Cp(MPS) / Cp(Wagner)` counted as agreement (4-10 degrees).
@@ -36,6 +36,14 @@ pub const SYMMETRY_PAIR_TOLERANCE: f64 = 0.10;
 pub const PLATE_SHORT_END: f64 = 0.06;
 /// Block end time of `converge block` (s): the impact peak comes at about 0.145 s.
 pub const BLOCK_SHORT_END: f64 = 0.3;
+/// Pressure impulse at 0 degrees: tolerance against potential flow (fraction).
+pub const IMPULSE_TOLERANCE: f64 = 0.20;
+/// Pressure impulse at 0 degrees: the window of `integral p dt` from the
+/// contact (s). 2 ms is 1.6 `l0` of plate travel: the impulsive pulse and
+/// not the quasi-steady penetration pressure after it.
+pub const IMPULSE_WINDOW: f64 = 0.002;
+/// Acoustic limit: Cp below `2 c / U` with `c = 1/sqrt(rho alpha)`.
+pub const ACOUSTIC: &str = "Cp < 2c/U, c = 1/sqrt(rho alpha)";
 /// Angles compared with Wagner.
 pub const WAGNER_ANGLES: [f32; 7] = [4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0];
 
@@ -579,7 +587,7 @@ pub fn validate_command(cli: &Cli, cases: &Path) -> Result<(), HarnessError> {
     );
     let _ = writeln!(
         body,
-        "## Hydrostatic pressure ({})\n\nStill water ({}), time-averaged over {}-{:.2} s, row by row against `rho g head(j)` (the top row is a free-surface particle at P = 0).\nBottom row: **{:+.2} %** (tolerance {:.0} %): **{}**.\n\n![hydrostatic profile](hydrostatic_profile.svg)\n\n```text\n{}```\n",
+        "## Hydrostatic pressure ({})\n\nStill water ({}), time-averaged over {}-{:.2} s, row by row against `rho g head(j)`, `head(j) = (depth - 1/2 - j) l0` (each particle stands for an `l0` cell, so the surface is half a spacing above the top row).\nBottom row: **{:+.2} %** (tolerance {:.0} %): **{}**.\n\n![hydrostatic profile](hydrostatic_profile.svg)\n\n```text\n{}```\n",
         pf(hok),
         shown(&hspec.path),
         hydro.average_from,
@@ -687,6 +695,12 @@ pub fn validate_command(cli: &Cli, cases: &Path) -> Result<(), HarnessError> {
         pf(sok)
     );
 
+    // Plate at 0 degrees: pressure impulse against potential flow, the
+    // acoustic limit and the energy budget.
+    let (isum, ibody) = impulse_section(p0, &put)?;
+    summary.push_str(&isum);
+    body.push_str(&ibody);
+
     // Plate 4..10 degrees against Wagner.
     let mut wt = String::from("| alpha (deg) | Cp MPS | t_peak (s) | Cp Wagner | ratio | in band |\n| ---: | ---: | ---: | ---: | ---: | --- |\n");
     let mut csv = String::from("alpha_deg,cp_mps,t_peak_s,cp_wagner,ratio\n");
@@ -785,4 +799,156 @@ pub fn validate_command(cli: &Cli, cases: &Path) -> Result<(), HarnessError> {
     );
     say!("  report: {}", shown(&report_p));
     Ok(())
+}
+
+/// The 0-degree impact against the pressure impulse of potential flow
+/// ([`crate::impulse`]) for the same tank, the acoustic limit of the
+/// solver's own compressibility, and the energy budget: summary rows and a
+/// report section; writes `plate_0deg_impulse.svg` and
+/// `plate_0deg_energy.svg`.
+fn impulse_section(
+    p0: &PlateRun,
+    put: &dyn Fn(&str, String) -> Result<(), HarnessError>,
+) -> Result<(String, String), HarnessError> {
+    use crate::impulse::{ImpulseProblem, Reference};
+    let c = &p0.case;
+    let l0 = c.config.l0 as f64;
+    // Each particle stands for an l0 x l0 cell: the water spans
+    // [-l0/2, (nx - 1/2) l0] x [-l0/2, (ny - 1/2) l0]; the plate is centred
+    // over the tank's centre line.
+    let width = c.tank.inner_width as f64 * l0;
+    let problem = ImpulseProblem {
+        width,
+        depth: c.fluid_ny as f64 * l0,
+        x_c: 0.5 * width,
+        b: 0.5 * c.plate_nx as f64 * l0,
+        rho: c.config.rho as f64,
+        u: c.velocity as f64,
+    };
+    let reference = Reference::new(problem, 40);
+    let (gi, fi) = p0.impulse(IMPULSE_WINDOW);
+    let mut sum = String::new();
+    let mut body = String::new();
+    let mut table = String::from("| where | MPS (2 ms window) | potential flow | deviation |\n| --- | ---: | ---: | ---: |\n");
+    let mut all_ok = true;
+    let mut centre = (f64::NAN, f64::NAN);
+    let mut pts = Vec::new();
+    for (k, g) in p0.gauges.iter().enumerate() {
+        let x = g.0 as f64;
+        let r = reference.at(problem.x_c + x);
+        let d = (gi[k] - r) / r;
+        if x.abs() < 1e-9 {
+            centre = (gi[k], d);
+        }
+        all_ok &= d.abs() <= IMPULSE_TOLERANCE;
+        pts.push((x, gi[k]));
+        let _ = writeln!(table, "| gauge {k} (x = {x:+.3} m) | {:.2} Pa s | {r:.2} Pa s | {:+.1} % |", gi[k], 100.0 * d);
+    }
+    let fr = reference.plate_total();
+    let fd = (fi - fr) / fr;
+    all_ok &= fd.abs() <= IMPULSE_TOLERANCE;
+    let _ = writeln!(table, "| whole plate (force) | {fi:.3} N s/m | {fr:.3} N s/m | {:+.1} % |", 100.0 * fd);
+    let _ = writeln!(
+        sum,
+        "| plate 0 deg pressure impulse vs potential flow | centre {:+.1} %, plate {:+.1} % | within {:.0} % | {} |",
+        100.0 * centre.1,
+        100.0 * fd,
+        100.0 * IMPULSE_TOLERANCE,
+        pf(all_ok)
+    );
+    // The acoustic limit of the solver's own compressibility.
+    let alpha = c.config.compressibility as f64;
+    let cp_ac = if alpha > 0.0 {
+        2.0 / (c.config.rho as f64 * alpha).sqrt() / c.velocity as f64
+    } else {
+        f64::INFINITY
+    };
+    let raw = p0.raw_cp();
+    let ac_ok = raw < cp_ac;
+    let _ = writeln!(
+        sum,
+        "| plate 0 deg raw peak vs the acoustic limit | raw Cp {raw:.1} (transducer {:.1}) | {ACOUSTIC} = {cp_ac:.0} | {} |",
+        p0.cp(),
+        pf(ac_ok)
+    );
+    // Energy.
+    let (ex, ext) = p0.energy_excess();
+    let e0 = p0.history.first().map(|h| h.energy).unwrap_or_default();
+    let el = p0.history.last().map(|h| h.energy).unwrap_or_default();
+    let w = el.work.forced - e0.work.forced;
+    let tol = 0.02 * w.abs() + 2.0e-3;
+    let e_ok = ex <= tol;
+    let _ = writeln!(
+        sum,
+        "| plate 0 deg energy created (E - E0 - W_plate) | largest {ex:+.4} J/m at {ext:.4} s (W_plate {w:.3} J/m) | <= 2 % of W_plate + 0.002 J/m | {} |",
+        pf(e_ok)
+    );
+    let xs: Vec<f64> = (0..=120).map(|i| -problem.b + 2.0 * problem.b * i as f64 / 120.0).collect();
+    put(
+        "plate_0deg_impulse.svg",
+        plot::xy_plot(
+            "Plate at 0 deg: pressure impulse along the plate",
+            "x along the plate from its centre (m)",
+            "pressure impulse (Pa s)",
+            &[
+                (
+                    "potential flow, this tank".to_string(),
+                    Style::Line,
+                    xs.iter().map(|&x| (x, reference.at(problem.x_c + x))).collect(),
+                ),
+                (
+                    "potential flow, half-space".to_string(),
+                    Style::Dots,
+                    xs.iter()
+                        .map(|&x| (x, crate::impulse::half_space(problem.rho, problem.u, problem.b, x)))
+                        .collect(),
+                ),
+                ("MPS gauges, 2 ms from contact".to_string(), Style::Points, pts),
+            ],
+            true,
+        )?,
+    )?;
+    let t: Vec<f64> = p0.history.iter().map(|h| h.time).collect();
+    let series = |f: &dyn Fn(&mps_core::Energy) -> f64| -> Vec<(f64, f64)> {
+        t.iter().zip(&p0.history).map(|(t, h)| (*t, f(&h.energy))).collect()
+    };
+    put(
+        "plate_0deg_energy.svg",
+        plot::xy_plot(
+            "Plate at 0 deg: energy budget of the water (J/m, from the start)",
+            "time (s)",
+            "energy (J/m)",
+            &[
+                ("kinetic".to_string(), Style::Line, series(&|e| e.fluid_kinetic)),
+                (
+                    "kinetic + potential - start".to_string(),
+                    Style::Line,
+                    series(&|e| e.total() - e0.total()),
+                ),
+                (
+                    "work of the plate".to_string(),
+                    Style::Dots,
+                    series(&|e| e.work.forced - e0.work.forced),
+                ),
+                (
+                    "created: E - E0 - W".to_string(),
+                    Style::Line,
+                    series(&|e| e.excess_over(&e0)),
+                ),
+            ],
+            false,
+        )?,
+    )?;
+    let _ = writeln!(
+        body,
+        "## Plate at 0 degrees: pressure impulse, acoustic limit, energy ({})\n\nThe pressure impulse `integral p dt` over {} ms from the contact (the first step whose plate force exceeds 5 % of its largest) against potential flow for the same tank (Laplace's equation for the impulse, zero on the free surface, `rho U` on the wetted plate; `harness::impulse`, finite volumes extrapolated to zero cell size; the half-space closed form `rho U sqrt(b^2 - x^2)` for scale). Contact at {:.5} s. Tolerance {:.0} %.\n\n{table}\n![pressure impulse](plate_0deg_impulse.svg)\n\nRaw one-particle peak Cp {raw:.1} (transducer Cp {:.1}) against the acoustic limit {ACOUSTIC} = {cp_ac:.0}: **{}**. Energy: largest `E - E0 - W_plate` {ex:+.4} J/m at {ext:.4} s, with the plate's work {w:.3} J/m: **{}**.\n\n![energy budget](plate_0deg_energy.svg)\n",
+        pf(all_ok),
+        1000.0 * IMPULSE_WINDOW,
+        p0.contact_time(),
+        100.0 * IMPULSE_TOLERANCE,
+        p0.cp(),
+        pf(ac_ok),
+        pf(e_ok)
+    );
+    Ok((sum, body))
 }

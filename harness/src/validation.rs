@@ -526,6 +526,21 @@ pub struct PlatePeak {
     pub ny: usize,
 }
 
+/// One step of a plate run's history.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlateSample {
+    /// Time at the end of the step (s).
+    pub time: f64,
+    /// The step (s).
+    pub dt: f64,
+    /// Point reading of each gauge (Pa).
+    pub gauges: Vec<f64>,
+    /// Vertical pressure force of the water on the plate (N/m).
+    pub force: f64,
+    /// Energy state and work so far (J/m).
+    pub energy: mps_core::Energy,
+}
+
 /// A plate run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlateRun {
@@ -535,16 +550,61 @@ pub struct PlateRun {
     pub q: f64,
     /// Per gauge: body-frame x (m), running maximum (Pa), its time (s).
     pub gauges: Vec<(f32, f32, f32)>,
+    /// Per gauge: largest transducer reading (Pa) and its time (s).
+    pub readings: Vec<(f32, f32)>,
     /// State at the overall peak.
     pub peak: Option<PlatePeak>,
+    /// Every step (the initial state first).
+    pub history: Vec<PlateSample>,
     /// Run statistics.
     pub stats: RunStats,
 }
 
 impl PlateRun {
-    /// The overall Cp (the largest gauge maximum over `0.5 rho U^2`).
+    /// The overall Cp: the largest transducer reading over `0.5 rho U^2`.
     pub fn cp(&self) -> f64 {
+        self.readings.iter().map(|g| g.0 as f64).fold(0.0, f64::max) / self.q
+    }
+    /// The largest raw one-particle gauge peak over `0.5 rho U^2`.
+    pub fn raw_cp(&self) -> f64 {
         self.gauges.iter().map(|g| g.1 as f64).fold(0.0, f64::max) / self.q
+    }
+    /// Start of the impact (s): the start of the first step whose plate
+    /// force exceeds 5 % of its largest value.
+    pub fn contact_time(&self) -> f64 {
+        let fmax = self.history.iter().map(|h| h.force).fold(0.0, f64::max);
+        self.history
+            .iter()
+            .find(|h| fmax > 0.0 && h.force > 0.05 * fmax)
+            .map(|h| h.time - h.dt)
+            .unwrap_or(f64::NAN)
+    }
+    /// Pressure impulse over `window` (s) from the contact: `integral p dt`
+    /// at each gauge (Pa s) and `integral F dt` on the plate (N s/m).
+    pub fn impulse(&self, window: f64) -> (Vec<f64>, f64) {
+        let t0 = self.contact_time();
+        let ng = self.gauges.len();
+        let (mut g, mut f) = (vec![0.0f64; ng], 0.0f64);
+        for h in &self.history {
+            if h.time - h.dt >= t0 - 1e-12 && h.time <= t0 + window + 1e-12 {
+                for (k, v) in h.gauges.iter().enumerate() {
+                    g[k] += v * h.dt;
+                }
+                f += h.force * h.dt;
+            }
+        }
+        (g, f)
+    }
+    /// Largest energy created over the run (J/m), see
+    /// [`mps_core::Energy::excess_over`], and its time (s).
+    pub fn energy_excess(&self) -> (f64, f64) {
+        let Some(e0) = self.history.first().map(|h| h.energy) else {
+            return (f64::NAN, f64::NAN);
+        };
+        self.history
+            .iter()
+            .map(|h| (h.energy.excess_over(&e0), h.time))
+            .fold((f64::NEG_INFINITY, 0.0), |a, b| if b.0 > a.0 { b } else { a })
     }
     /// Time of the overall peak (s).
     pub fn t_peak(&self) -> f64 {
@@ -572,7 +632,16 @@ fn plate_on<const N: usize, const M: usize>(
     let built = build_plate(&mut s, &case).map_err(|e| runtime(name, e))?;
     let mut best = 0.0f32;
     let mut peak: Option<PlatePeak> = None;
-    let stats = step_loop(&mut s, name, end, slot, None, |s, _| {
+    let sample = |s: &Solver<N, M>, time: f64, dt: f64| PlateSample {
+        time,
+        dt,
+        gauges: s.gauges().iter().map(|g| g.value as f64).collect(),
+        force: s.bodies()[built.body].fy as f64,
+        energy: s.energy(),
+    };
+    let mut history = vec![sample(&s, 0.0, 0.0)];
+    let stats = step_loop(&mut s, name, end, slot, None, |s, r| {
+        history.push(sample(s, r.time as f64, r.dt as f64));
         let mut which = usize::MAX;
         for (k, g) in s.gauges().iter().enumerate() {
             if g.max > best {
@@ -601,12 +670,19 @@ fn plate_on<const N: usize, const M: usize>(
         .iter()
         .map(|g| (g.local_x, g.max, g.t_max))
         .collect();
+    let readings = s
+        .gauges()
+        .iter()
+        .map(|g| (g.reading_max, g.reading_t_max))
+        .collect();
     let q = 0.5 * case.config.rho as f64 * (case.velocity as f64).powi(2);
     Ok(PlateRun {
         case,
         q,
         gauges,
+        readings,
         peak,
+        history,
         stats,
     })
 }
