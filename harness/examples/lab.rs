@@ -126,6 +126,20 @@ fn still(kv: &[(String, String)]) {
         c.dummy_layers = 0;
         c.config.wall_surface = false;
     }
+    if let Some(d) = get(&extra, "dummies") {
+        // The paper's tank: one wall layer and dummies behind it.
+        let n = c.wall_layers + c.dummy_layers;
+        c.wall_layers = n - d as u32;
+        c.dummy_layers = d as u32;
+    }
+    if extra.iter().any(|(k, v)| k == "preset" && v == "printed") {
+        let (l0, dt_max) = (c.config.l0, c.config.dt_max);
+        c.config = Config { l0, dt_max, ..Config::printed() };
+    }
+    if extra.iter().any(|(k, v)| k == "preset" && v == "legacy") {
+        let (l0, dt_max) = (c.config.l0, c.config.dt_max);
+        c.config = Config { l0, dt_max, ..Config::legacy() };
+    }
     let end = get(&extra, "end").unwrap_or(3.0);
     let mut s: Box<S> = Box::new(S::new());
     build_hydrostatic(&mut s, &c).unwrap();

@@ -176,7 +176,8 @@ fn short_plate_run_writes_parseable_outputs() {
         ] {
             assert_eq!(s["arrays"][a], 11532, "{a} in {s}");
         }
-        assert_eq!(s["kinds"], serde_json::json!([0, 1, 2, 3]));
+        // Fluid, wall and rigid; the tank has no dummy layers (kind 2).
+        assert_eq!(s["kinds"], serde_json::json!([0, 1, 3]));
     }
     let times: Vec<f64> = snaps.iter().map(|s| s["time"].as_f64().unwrap()).collect();
     assert!(times.windows(2).all(|w| w[1] > w[0]), "{times:?}");
@@ -304,8 +305,16 @@ fn sweep_runs_cases_in_parallel_and_prints_the_table() {
         .map(|l| l.split(',').next().unwrap())
         .collect();
     assert_eq!(angles, vec!["0", "2"]);
-    assert!(
-        csv.lines().nth(1).unwrap().ends_with(",inf"),
+    let wagner = csv
+        .lines()
+        .next()
+        .unwrap()
+        .split(',')
+        .position(|c| c == "wagner_cp")
+        .expect("a wagner_cp column");
+    assert_eq!(
+        csv.lines().nth(1).unwrap().split(',').nth(wagner),
+        Some("inf"),
         "Wagner's Cp(0) is infinite: {csv}"
     );
     assert!(

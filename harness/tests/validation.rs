@@ -184,9 +184,10 @@ fn short_hydrostatic_run_end_to_end() {
     assert!(so.contains("bottom row:"), "{so}");
     let rows = csv_rows(&dir.path().join("run/profile.csv"));
     assert_eq!(rows.len(), 20);
-    // Row 0 has the head 19 l0 = 0.19 m, the top row none.
+    // Row 0 has the head 19.5 l0 = 0.195 m (the surface is half a spacing
+    // above the top row), the top row l0/2.
     assert!(
-        (rows[0][2] - 0.19).abs() < 1e-6 && rows[19][2].abs() < 1e-9,
+        (rows[0][2] - 0.195).abs() < 1e-6 && (rows[19][2] - 0.005).abs() < 1e-6,
         "{rows:?}"
     );
     for r in &rows {

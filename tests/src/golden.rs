@@ -13,220 +13,186 @@ const fn d(flags: u64, x: u64, y: u64, u: u64, v: u64, p: u64, bodies: u64) -> F
 pub static GOLDEN: &[Golden] = &[
     Golden {
         variant: "block-500",
-        // 3308 particles; simulated 0.200000 s; max PPE matrix entries 118260 (35.7 per particle); max PPE iterations 82; unconverged steps 0
-        steps: 200,
+        // 3308 particles; simulated 0.100000 s; max PPE matrix entries 141044 (42.6 per particle); max PPE iterations 100; unconverged steps 0
+        steps: 100,
         first_band: &[
-            d(0x6f29a7a7f3173c41, 0x5cc80b91183ce5ed, 0x42f2fd486d06aced, 0x8ccc73fe68e3e2d0, 0xd14cdd147dca8b76, 0xb8aeebfc5af291eb, 0x02592cac256184fb), // step 1
-            d(0x6f29a7a7f3173c41, 0x7d323c91b72d887a, 0x122c50cdd938c304, 0x7eb66e8fe1aea655, 0x872887c66c124e46, 0x1af074cd37d762fa, 0x54f5a8eb23784600), // step 2
-            d(0x6f29a7a7f3173c41, 0x980af257b5032b98, 0xdcbd1f7afb454885, 0xe869993959c9b4a2, 0xceeb1254f55c3710, 0x19f9ea65e515a9d9, 0x1bfa477edf07ea16), // step 3
-            d(0x6f29a7a7f3173c41, 0x5ffab38a7cc59342, 0xf8548ea2cc0f44c9, 0x26e22da7ac719867, 0xbdff62f0ed277c89, 0x835eb3567aa11cd8, 0xe303c735f9176901), // step 4
-            d(0x6f29a7a7f3173c41, 0xb0b8c734fce47241, 0xd295f1190d476275, 0xb03eb64fd8f285a0, 0x5b18020ee1da50e1, 0xb427840d7cdede71, 0x677c4f6b0bbba8db), // step 5
-            d(0x6f29a7a7f3173c41, 0x57aa207c531277d6, 0x4a53f0801ec987f1, 0xca0a5280f2dd7498, 0xe575b628d3aac745, 0x4ea3a65dcf202668, 0x23276e87fd219e21), // step 6
-            d(0x6f29a7a7f3173c41, 0x65d1942a97380c2d, 0xc6988fbd2a26428d, 0x3897b5bd9974049f, 0x38573ecb274a15bf, 0xbc0c9cc9a8ef5171, 0xa2ad38f56883739c), // step 7
-            d(0x6f29a7a7f3173c41, 0x459b9f90e16b2e37, 0x9462ab80b1fba57c, 0xab0cf784f45a43a3, 0x0f59c76860129ad8, 0x46e8e1c89562d269, 0x36e408aad958699a), // step 8
-            d(0x6f29a7a7f3173c41, 0xfacfada7f7ad43f3, 0x51fe3830fb631b66, 0xca050331d6ec6c89, 0x5336f6a0063b0fd4, 0x9d0f13c47ba0484f, 0x19e32e48fa2374f3), // step 9
-            d(0xe6e77fc705ed59c1, 0x5ae0fbec161ade6b, 0x1492ad597b647e9f, 0x8e5caa993ba12040, 0x798a649a391050b8, 0x9fd6d8c4a6c1d19e, 0x3a9d06f82db8a133), // step 10
+            d(0x5f4f86c423eacb6d, 0xc7c46b5580cbc6ff, 0xdee763edb45fa9be, 0xd45f24f3fe8e9e74, 0x93f24b43c6e3c76e, 0xbf238d999e73c43f, 0x59b608cb74f267f7), // step 1
+            d(0x5f4f86c423eacb6d, 0xf8591e436827db16, 0x9ce8ea5699debb92, 0x58e007eb5400fed1, 0x60ef22a6d57cab89, 0x428b4b5c49a839d5, 0xa210a02d74912ab1), // step 2
+            d(0x5f4f86c423eacb6d, 0x0e241497647fd62a, 0x3161d00449740515, 0xee79d69a44a1c568, 0x8d7b8f1893b63c70, 0x1ac65b6d95341af5, 0x97d33b7bcdfaae1c), // step 3
+            d(0x5f4f86c423eacb6d, 0x3f0684344a9787f2, 0x886acae1124f4533, 0xcd3870d7b6acd6fb, 0xdf6687555837afd8, 0xf157e464bf2cd745, 0xdb9ec23608695c64), // step 4
+            d(0x5f4f86c423eacb6d, 0x6c7d3c9b2864a08c, 0xf5fe39c9b7d43edf, 0x36f25f6395f47226, 0x2006d80c73f155ea, 0x94e0f356449a16de, 0x55112aa2079f15eb), // step 5
+            d(0x5f4f86c423eacb6d, 0x7f9a9ac8aa19bb92, 0xcef0e9b906396cfb, 0x7c6e0213a5a46436, 0x69f7aaa109202fd4, 0x0f9f756db773f3b6, 0xb5b5f0dbb27b35a8), // step 6
+            d(0x5f4f86c423eacb6d, 0x9a945ab5ffae0911, 0xf25c6ff2441bc88d, 0x2101f6001f55ce93, 0xe2f8bc33bb364a9a, 0x8ed2732bc95cda2f, 0x1a3a927ab9029a59), // step 7
+            d(0x5f4f86c423eacb6d, 0xbc8fe1c280bf5bfb, 0x1c868bc5a38e4023, 0xb14e07a2817333bf, 0x2db55253f505e11d, 0xf283300bbac6c26c, 0xd15e671d7dab7d9b), // step 8
+            d(0x5f4f86c423eacb6d, 0xec1b769ca2c87dd5, 0x15ec32698cb4e702, 0x33b9701ed12b71da, 0xfeb916934e0be8c1, 0x5f0fe6c454c9666d, 0x0e3b1a9df3ece66d), // step 9
+            d(0xd70d5ee336c0e8ed, 0x3bf17be53465fd3b, 0x45012d1d13ddc70f, 0x3355010191ebfb12, 0xd3696fe392157aec, 0x6fd8ebcf7c09a54a, 0x0e61ac0d07f6dde4), // step 10
         ],
         bands: &[
-            d(0xe6e77fc705ed59c1, 0x5ae0fbec161ade6b, 0x1492ad597b647e9f, 0x8e5caa993ba12040, 0x798a649a391050b8, 0x9fd6d8c4a6c1d19e, 0x3a9d06f82db8a133), // step 10
-            d(0x849f072b7bac869d, 0x9ac5e4a887d6b8ab, 0x37e29f886d22dc32, 0x34e27943444b54a3, 0xddd8e613ba51bc20, 0x400b9024b0b46bd7, 0xc0357132def816d8), // step 20
-            d(0x849f072b7bac869d, 0x998bf1b6ccbe7969, 0x44394c68e82f45c2, 0x3c37ac08a75995a5, 0x332e4fa092b422db, 0xfb9cd568971fc810, 0x71c2fa181d974aed), // step 30
-            d(0x7aca2939131d82e9, 0x594f15469090580b, 0xc3dcab295a9eaab8, 0xfe5e5f5052342fec, 0x3336fcb1ce36ace0, 0xb0509a4528b51c63, 0x14eacdc4cb5579a1), // step 40
-            d(0xf70fd8fb6d699f0d, 0x7ff67dbf4905f527, 0xb6701930270dcf5b, 0x682a65d035717252, 0x8af19824c6b99931, 0x9ebd10b41789d47f, 0x7bf9ae8d9c5d0604), // step 50
-            d(0x914cff194cd220c5, 0xa9e32aeeacc9b1c3, 0x8f5b32d21418e061, 0x7253e331f81a01a4, 0x8c15fb86463e9d6f, 0x4be95d888e03a4d2, 0x5533c96cb7144e63), // step 60
-            d(0xf465c81b6f36e229, 0xdc60986900828dea, 0xcb7a9fd801cb99a9, 0x40745d3850a84f7d, 0x14c412d9ee8d38b8, 0x8e987ef89b5be6cb, 0xa178d8a9d8a66cb4), // step 70
-            d(0xbea39df189dd6855, 0x246225288f0a0fd4, 0x9bd70e1ea7e71269, 0x425a86aa12cc3b0d, 0x822cd3222caefc59, 0x490eed558ea57147, 0xbbc16c568ef4a3a3), // step 80
-            d(0x219c66295ed274c5, 0xa6cea82ad6fd26e5, 0x0d0565b274c2e338, 0x406e51d41b5e5ace, 0x241f3e440ccd61f9, 0xfff8cecc41d57e4a, 0xbc701cda145d35e8), // step 90
-            d(0xb66659b0045cf8c1, 0xab8f5b679954d1f1, 0x15b84373e887b33b, 0xa0a5878f905acbeb, 0x65691626241b8176, 0xf8858fd68da001dd, 0x63ec1ce257e4bdbe), // step 100
-            d(0xec6848d957320679, 0x39ecb31ec05bc256, 0x56a96e9292f8c473, 0x5d27b5c9a88cb0eb, 0x1783a5c2a60fc16f, 0xf94b8e0a17695184, 0x431d56f0364c7e2d), // step 110
-            d(0xf4cd242c725820a1, 0x061460781a87c8e8, 0x68b141c3defacdde, 0xab373ad953164b6b, 0xb65e4268feda9898, 0x491005669cbf656b, 0x347a10baa70f3343), // step 120
-            d(0xae0a8a4b83f4e5c5, 0x75213b6e25a93c28, 0x270bef0172b3a91f, 0x0657a280449d4488, 0x9f13a4aae3d42807, 0x30cd70f79c53a30b, 0xca1754b29e898286), // step 130
-            d(0x5fc4f21ef9c935c1, 0xece8301ba35a6f03, 0x1653e7dded690f21, 0xff7dca23949eeebe, 0xe7497be0946a87ad, 0x866abcb7bed45436, 0x6677749e1495bfe4), // step 140
-            d(0xd3913995739bbd29, 0xab7710be108aecc7, 0x7cbfcfe2b41c5a36, 0x5cfff27b89498eed, 0x3692d5a70b23e38b, 0xa2572ea17bb5bef8, 0xbb5309d9af030700), // step 150
-            d(0x8ddba03382475ab1, 0x234cc4e1d5f2c699, 0x0ef13410d1b36d67, 0xeb03c7bda869145a, 0x904b40437d283a1a, 0x64a783214e3c6a6e, 0xe7be651147a0d6a6), // step 160
-            d(0x6a1362ff80931f25, 0x0aedcf65c77bad8e, 0x94a330650822b457, 0x2ec89d75e0fe0afd, 0x21ee3e922ad3f477, 0xefa5ca07b3d3da50, 0x0533e3881c8136de), // step 170
-            d(0xe3575d9acbf7c107, 0xd41fe6a01a50130b, 0xb54da1fd26afd8d9, 0x30f44cd8989d0223, 0xcff24f5cf18404e1, 0x3bbce87a99e73d8c, 0x28b4b6c1b5dce140), // step 180
-            d(0x7ba955e44a9480cf, 0x30c5a61fd5ba6633, 0x1e85552fc446bf0e, 0xc10ef701d27f2c2d, 0xee8f3172451d3273, 0xa2b348061d7bd818, 0xcef50faf861a479f), // step 190
-            d(0xdb38d6731561f6fb, 0x0fecafaf22b40aad, 0xb7f71e3641dd4935, 0xf453c5240437a7a0, 0x1dad0d1ba2667577, 0x98d4b182bf6b0447, 0x21712c5b6e82f2f3), // step 200
+            d(0xd70d5ee336c0e8ed, 0x3bf17be53465fd3b, 0x45012d1d13ddc70f, 0x3355010191ebfb12, 0xd3696fe392157aec, 0x6fd8ebcf7c09a54a, 0x0e61ac0d07f6dde4), // step 10
+            d(0x74c4e647ac8015c9, 0xcb95426a2bce41bf, 0x2eca589d5dfb3d91, 0x3b74a2d46128edd0, 0x23edad858ef3c1df, 0xd097a2f45ef14ec5, 0x37f58ddebfc52840), // step 20
+            d(0x74c4e647ac8015c9, 0x46f3d9bb635d1769, 0x21607ac77b2162c0, 0xeec5d1bebb4f52b7, 0xcb25c679b50ae038, 0x098264724619d2ce, 0xa27201d499fa3052), // step 30
+            d(0x74c4e647ac8015c9, 0x32b939d4b86cc4f1, 0xbe5b1fd93304f0cd, 0xa20a2d61110117ff, 0xb3783ec0d71b5398, 0xeac6c56b4e10c43a, 0x67885c84766917d3), // step 40
+            d(0xc75eb81b86a63135, 0x893a1b10d10e300e, 0xd5b6f603b171aa34, 0x3929a5a66295a4f4, 0xb104dfa1cb7406af, 0xa7f69b1d30472b24, 0xf251f41075f8222a), // step 50
+            d(0x1a6894faec6d41c1, 0xee72d323b7fd9400, 0x22e0b565841d4f4a, 0x4d2987d2196fafea, 0x0088ded2306e3a7e, 0xd308eb82ad306dcd, 0xd2a08c96ba756cb5), // step 60
+            d(0x25042e6f3af090d1, 0x1aa47823a8ea4a17, 0xd22c4634b535d1a3, 0x20169033e3086c1e, 0x4901728b753d533b, 0xb2dbf2d674a003c9, 0x8e9e429bb5bf349c), // step 70
+            d(0x32689cfb13cbb0bf, 0x1ec9d2e04a1f447d, 0x8e4ace685aeec767, 0x2153bbdf0cbfe5ef, 0x40f04f4122c6b511, 0x7e8244ce21104400, 0x8848a8364b6f2d44), // step 80
+            d(0xe21e03fe7be23505, 0xd73717421a88f543, 0x045e9353310c4ac1, 0xc1fa6119f8334ced, 0x15bd64729dba5fcf, 0x768a1ca2854de06d, 0x7b93397168feaa03), // step 90
+            d(0x3a72219859437613, 0x4d8b24281c001cbc, 0x02c027a3c4dabc6e, 0xc491a4a93dadcc5e, 0x171723a314ca6d2e, 0xef0b60723bf22de3, 0x01d8d303e3712ed8), // step 100
         ],
-        combined: 0x72f9b0a8cae1fb22,
-        gauge_max: &[0x448f5008], // 1146.501 Pa
+        combined: 0xe6bc029f313fbe04,
+        gauge_max: &[0x441a6c0f], // 617.688 Pa
     },
     Golden {
         variant: "block-1000",
-        // 3308 particles; simulated 0.200000 s; max PPE matrix entries 118744 (35.9 per particle); max PPE iterations 80; unconverged steps 0
-        steps: 200,
+        // 3308 particles; simulated 0.100000 s; max PPE matrix entries 140904 (42.6 per particle); max PPE iterations 101; unconverged steps 0
+        steps: 100,
         first_band: &[
-            d(0x6f29a7a7f3173c41, 0x62e0d8253b390e64, 0x483c0a56bd911949, 0x4c52fd592a993c16, 0xa2a348de6bf32549, 0x6fdf3b07795fda52, 0x02592cac256184fb), // step 1
-            d(0x6f29a7a7f3173c41, 0x5665426130540c02, 0x1128dd08da780d2e, 0x89ddfc768d7a6c60, 0x0e39f005bf497781, 0xc617e8366ff7f3e2, 0x54f5a8eb23784600), // step 2
-            d(0x6f29a7a7f3173c41, 0x81a245fcccd6dc9c, 0x413ec83903fb9c8c, 0x56e2d07d9c36625a, 0xc5cebf38a0923036, 0x77860afbfba625f1, 0x1bfa477edf07ea16), // step 3
-            d(0x6f29a7a7f3173c41, 0xb0dbe18cdf6e3aef, 0x368dc53a4262f1dc, 0x8bbb54ac2e334307, 0xdebe42e2f264ab75, 0x4a9397f0c48de2dd, 0x9201a70140665d16), // step 4
-            d(0x6f29a7a7f3173c41, 0xbb91d4c345738c85, 0x6ee35fbeecb6df39, 0x28e5f63973f1ea83, 0x2aa81b469567d65a, 0xfe16fee6ef38ad08, 0x3ad93781478a38c8), // step 5
-            d(0x6f29a7a7f3173c41, 0xf921215f140aaf0a, 0xe84a12e6c6471986, 0xe07126e0be2f75e4, 0x3badb8f527822316, 0x07a4e896c854bbe6, 0x6d6fab4f0363a31d), // step 6
-            d(0x6f29a7a7f3173c41, 0xf1a45535f69ae47d, 0x8a718c08bf666405, 0x7870a007a4b2ce9b, 0xa052e75a74555d9c, 0x8d9d45815d21dcc0, 0x57f92ba1a19e1a07), // step 7
-            d(0x6f29a7a7f3173c41, 0x39af59db9fb084a4, 0xa339b14f6e3ba506, 0x96ab537d6646025f, 0x59ebd559d28de050, 0x0a76adda052d3fa7, 0x495e07b7ea68950c), // step 8
-            d(0x6f29a7a7f3173c41, 0x514e5064e1a1f9cb, 0xad5fe9c7a3c41767, 0xd9428b3a311b49a3, 0x44e28254374fab1e, 0xd35fcd201143c9e3, 0x2a9d05228f66352f), // step 9
-            d(0xe6e77fc705ed59c1, 0x0c47af7fa795320c, 0x4a02370e9c142309, 0x5be7fd3710211e4a, 0xea2adf73c129c81a, 0x58b8c0b6392c449c, 0x6cf36f1a170a902a), // step 10
+            d(0x5f4f86c423eacb6d, 0xd909af8c71a2ffbf, 0x73a3a3684ba37e64, 0x94aaeaadac0e82b6, 0x4cfce7ea11bd15ab, 0x8b9bd0a2b12e2f96, 0x28d6086e255ce308), // step 1
+            d(0x5f4f86c423eacb6d, 0x8519f2e2e9c68dec, 0xd0a52c786d7ad437, 0x23c2b6706b171f4a, 0x2434b7eda54b2e86, 0x2a6ddfc90ffa3803, 0x26c0aa604a4a3899), // step 2
+            d(0x5f4f86c423eacb6d, 0xc7c1c356673aec9a, 0x55544f7f8d89e342, 0xbf2b8f79135f8eac, 0x545d101ab73267a6, 0xa3df9254d1ed9c18, 0xd7c0020cbc7e1694), // step 3
+            d(0x5f4f86c423eacb6d, 0xee47f07eebb25932, 0x1468f45881ba2423, 0x59ba0dd343dc4438, 0x5760160b737a3f58, 0xb617c28a6de8735f, 0x4b67384f3dabee51), // step 4
+            d(0x5f4f86c423eacb6d, 0x915ad227fd0c41e3, 0x3300d41d4a8286f2, 0x7c2306a8c67b19b0, 0xc8c19b4348d00012, 0xc4eb69df1e93d86f, 0x8596a197648e1a8a), // step 5
+            d(0x5f4f86c423eacb6d, 0x6fd94bf7e3845a73, 0x9d2c32350f7add9b, 0xcf60d9272004e15e, 0xb6f4d447559530d5, 0x9b996c9420856630, 0xf3e0034f9b6fbba1), // step 6
+            d(0x5f4f86c423eacb6d, 0x677a12cf21e91f34, 0xc1c96fc1f9a7524f, 0x513f86b55ee16788, 0xf697435a25594f5a, 0xf37c693bbcd29c96, 0xe3c46502e45204ee), // step 7
+            d(0x5f4f86c423eacb6d, 0x88fb2a15db72b218, 0x0c09cb487279b9ee, 0x053dd0d216da6514, 0x69f327c3a1be45f2, 0x4a44fb93fa1c4a8a, 0xbf16449097cb5d1e), // step 8
+            d(0x5f4f86c423eacb6d, 0x67ebea0718b9d50e, 0x63034e640771deac, 0x79b53b85752f82b2, 0xec525fd3f4fa5cea, 0x5937504be99b05a9, 0xd597ea8fee9dd669), // step 9
+            d(0xd70d5ee336c0e8ed, 0x6d7ad36fae6fc03b, 0x26221ef60d733340, 0x902361cec345daf0, 0x9fcae0b5fc312e27, 0x7eda285cbf6bb470, 0x4795dbde9b871119), // step 10
         ],
         bands: &[
-            d(0xe6e77fc705ed59c1, 0x0c47af7fa795320c, 0x4a02370e9c142309, 0x5be7fd3710211e4a, 0xea2adf73c129c81a, 0x58b8c0b6392c449c, 0x6cf36f1a170a902a), // step 10
-            d(0x849f072b7bac869d, 0x9871f7243fb8bdae, 0xab3741dfc81b1c95, 0xda2dc9f0842b785f, 0x268d58cbde995661, 0x72f284d71eed3704, 0xbda37cef2a83a371), // step 20
-            d(0x849f072b7bac869d, 0x8d0a5485c7f79e46, 0xc44e50014ccf1e06, 0x2df7766d18b0914b, 0xb994c43179c8e089, 0xbc7278b9e32dcf46, 0x2e5a6f09102f2b5d), // step 30
-            d(0xb69751c3d2837f91, 0x366379ed024c86e7, 0x362175ce8cc75335, 0xf8d4199b549b2a9e, 0x3c505a8b72fcd08d, 0xd8d76a440ab4fdd5, 0x47ab9e086036d6e3), // step 40
-            d(0x50d477e1b1ec0149, 0x95621e56218af218, 0xcf43c208b7fae233, 0xf28c0229c77caf0e, 0x7bcff4950b487cf4, 0x224845d41a9701ed, 0x9ccfa8dae323e780), // step 50
-            d(0x37b076f248c092c1, 0x5597e561d862005a, 0x1276782c87e3a80b, 0x2a24ddb26d9df70e, 0x88b12bf4e4fe9453, 0xbac67145af1a1646, 0x79399f97a2509dd1), // step 60
-            d(0x605bb71daa4bb77d, 0x82830a0d065a9357, 0x72f81f68291eb092, 0x6a98d32d4b993aa0, 0x94b3dcb880192212, 0xf87e593850ecebb8, 0x9b49280e49c671fe), // step 70
-            d(0x653615e26816c64d, 0xc2b9b07e9358746b, 0xe2df51f52c3179ef, 0x5ef903336c81ae63, 0x601e306b68c6648a, 0x883667bbf0774b0b, 0x9c3be467ba00219c), // step 80
-            d(0x5d5ba2b8612c641d, 0xf258d7747535e557, 0xc69387b58ddea155, 0xb301351010bcf536, 0x69d8ecee6c257987, 0xa7a8654a7f3946cc, 0x6c6922f5666f74c2), // step 90
-            d(0xb0e54c754e6c117d, 0xe6298677c8983368, 0xe49ed8b2a591eb18, 0xdbf4e25a8170213f, 0x9d2ccc6b7b16099e, 0x460ff0a11e74ef87, 0x29763f4c406557ae), // step 100
-            d(0x75fede4a4705add5, 0xb5fc566c8cb63134, 0x981e251f9dbfc939, 0x4dda1674d72759a4, 0xaaa4e4bdaa651d1a, 0x575e998a177f172e, 0x2e6a810512d5098d), // step 110
-            d(0xe340a1a0722eea39, 0x028cee7970c4fde1, 0x429cf59ea5a9e2a9, 0x2c25bd7e7290973c, 0x1f10c44972b9f281, 0xb90d7493c6950d95, 0x752e2f27a0dab1e1), // step 120
-            d(0x6c744dd2eebafca5, 0x146bb57b226aaf7c, 0xa86ec8e5f23781b9, 0xff2de1a4fd4b05a7, 0x439848caa6721381, 0x452798242e3da3a7, 0x9474ccd55e6fc48d), // step 130
-            d(0xff8b9145d4ed0b35, 0x1c5b72607aebbe9d, 0x91cda00c0eec6747, 0x256da196f6a953b3, 0x1da78d2c070074d2, 0xae0b291c4da011b1, 0x020124510157e13c), // step 140
-            d(0x2525b26af36975c1, 0xaab594612fdd1514, 0x7d88b5b2b6a443f6, 0x7ac960dde30a7563, 0xc22ce7573a9dc14b, 0x61eae9faa41da4c7, 0xe858f9761c5bc1b9), // step 150
-            d(0x6142a2418721deb5, 0x00db94189cc535d8, 0xe8f24dec3fc6943f, 0xd562e179222b1340, 0x783a43801855c460, 0x0b884cb079846f17, 0xfea5779f5ef8f64f), // step 160
-            d(0x8c048e8c8a522d71, 0x8fb46fc1c939c774, 0x6ac855741a6b8afd, 0x051e6a580efb658a, 0x834c80fd8cf3f6b1, 0x8438f78814ea3102, 0x11af779d977a086f), // step 170
-            d(0x345ae1d6faa64e9d, 0x6f8cb00885c07087, 0x1c333ad480095930, 0x41e57c705c77b27d, 0x8a857cb5ce3fbc31, 0x3070006647a38e25, 0x3aead2b9239cf2ed), // step 180
-            d(0x23809a490b308945, 0x00fc83bb8e15c128, 0x120747c8ca08e1f7, 0xe29812bb595c4095, 0x3e9e5dbe2adafdef, 0xfcdd60dc742e22fa, 0x33f78d5203819bda), // step 190
-            d(0x91fe672cb513585d, 0x7ecc1f0f88f0c7d9, 0x1d638a6389e127a0, 0xd00d668eaef6e168, 0x00e905dd6308899d, 0xf540d0d7728ea8d5, 0x22d9842944b0fe9a), // step 200
+            d(0xd70d5ee336c0e8ed, 0x6d7ad36fae6fc03b, 0x26221ef60d733340, 0x902361cec345daf0, 0x9fcae0b5fc312e27, 0x7eda285cbf6bb470, 0x4795dbde9b871119), // step 10
+            d(0x74c4e647ac8015c9, 0x635d5ba777c8a430, 0x0bf06db17b8ace59, 0x38849189221caf13, 0xf9ae4fd38a488c1a, 0x13f12805b0489d0f, 0x4fca22baf67257a7), // step 20
+            d(0x74c4e647ac8015c9, 0x81b489b5a9ac896e, 0x2fa877f8d56bb557, 0x0f22654032c49dfe, 0xbeb55c39a7097318, 0xa266e5fde56e5b8f, 0xd89e10360b9caeae), // step 30
+            d(0xb0920ed26be61271, 0xdfc724e7c30ff4bb, 0xecf7920f9997b7be, 0x82c2641c87801d37, 0x16fb29bafeef0af0, 0x6a5ee97aee04a5d1, 0x0079c94b2015624a), // step 40
+            d(0x8b918f90c740348d, 0xbe167a15a901ae72, 0x5be90b2c5757ae2e, 0x3f9973ea6fee9795, 0x636fb442e8ce550f, 0x2ead777e7dd32325, 0xb354ae85bfbd3ad2), // step 50
+            d(0x1a6894faec6d41c1, 0xc1f4d01c20a786f6, 0x137c67127e70aef6, 0x951f5632bf8571cc, 0xcff761258a1334cb, 0x82b103d0cd1af6dd, 0xb11b08a6b6e38e89), // step 60
+            d(0x27d6560e799421ed, 0xff61de4f4fd0533e, 0xaf5a3ddba7d3b560, 0x4dbc33ee9065ca6c, 0xef10e5837b35d3ee, 0x3b0d8533c38a078b, 0xb3c3fa2af5779388), // step 70
+            d(0xa45ae6d9808e7b83, 0xb4eaa4dad934f5d9, 0x236780db0278bd64, 0x38c4fce8bd015e62, 0xb325c38ed75891f1, 0x1a1c735014439f40, 0x4c0149757aad1d63), // step 80
+            d(0x45d752c2b78d6389, 0xf8441f0da0fec9a5, 0x693af61d533c839c, 0x8bb85318a4ea9073, 0x4b388b57c4a68203, 0x7e5fbe5c9cee4954, 0x75fb0e727dadc682), // step 90
+            d(0x40e347772b5983cb, 0x85e231b9df390947, 0xfcd59969a004707f, 0xd7428962458d9a1e, 0xf2eb7808febfeb3d, 0xe14ce9e0ffdc2b61, 0x13b7426b238a538b), // step 100
         ],
-        combined: 0x1ce06abb8c82b7e7,
-        gauge_max: &[0x44fac876], // 2006.264 Pa
+        combined: 0xff87884dd9420eee,
+        gauge_max: &[0x4488f330], // 1095.600 Pa
     },
     Golden {
         variant: "block-2000",
-        // 3308 particles; simulated 0.200000 s; max PPE matrix entries 118730 (35.9 per particle); max PPE iterations 82; unconverged steps 0
-        steps: 200,
+        // 3308 particles; simulated 0.098131 s; max PPE matrix entries 140960 (42.6 per particle); max PPE iterations 101; unconverged steps 0
+        steps: 100,
         first_band: &[
-            d(0x6f29a7a7f3173c41, 0xeeaefce756b0f18f, 0xd40ac9b82c4bfb74, 0x6655ebe5dbd87045, 0xd89e67d2187ac57d, 0x3c6c31b23f5fe6fd, 0x02592cac256184fb), // step 1
-            d(0x6f29a7a7f3173c41, 0x4352be7194298b25, 0xcaf6340fee43a6b7, 0x71dbf4f6ad84695a, 0xe3a0130651b419a5, 0x27ae4c8fde766a7f, 0x54f5a8eb23784600), // step 2
-            d(0x6f29a7a7f3173c41, 0xbf81d2f32d19b1d3, 0x405a504e2f9883f0, 0x414c22ecc84d3929, 0xbfb4036c67412184, 0xbe0b83b4ceb6dec7, 0x1bfa477edf07ea16), // step 3
-            d(0x6f29a7a7f3173c41, 0x2a9e157dbb68e9c4, 0x5476badd62b50cb6, 0x79063762257c023e, 0x3a5d745505761bb0, 0x81b9228c68c09618, 0x2577c9bcee9273d8), // step 4
-            d(0x6f29a7a7f3173c41, 0xf8d33987e4a60a7b, 0xbde2a74970d922e0, 0xfa29988597f162a1, 0x2ece11a791ed55d2, 0x3790f5b9c28759ce, 0x0d6cd3d4ad5c8eb9), // step 5
-            d(0x6f29a7a7f3173c41, 0xd11be15a4bdea209, 0x242621ad18a6d3e0, 0x363438c71a5f132f, 0x3fb1f7bdeff778b5, 0xa26af9f53d316248, 0xd25b43f2eda24d44), // step 6
-            d(0x6f29a7a7f3173c41, 0x9a9e7bbb13b1547f, 0x5133c394a54ef9c1, 0xcc2c0cba38f47a3a, 0x369bc465df147383, 0x33f5ca1a5e86d4a7, 0x1864bbd2ab8d6fc3), // step 7
-            d(0x6f29a7a7f3173c41, 0x460ab9a0dc883d12, 0x690ababcde917007, 0xef8291b79fc5087f, 0x6ea0d070a6f17c7e, 0xa3d25c80210c1a4b, 0xd55aa8fb1c70df15), // step 8
-            d(0x6f29a7a7f3173c41, 0xc4fe9af70c7af916, 0x7d0ff3db9ac922c7, 0x93120605d781b8e9, 0x88ce288135e3191f, 0xc04dbf8d6c7a6233, 0x8411e8e92d3c2dda), // step 9
-            d(0xe6e77fc705ed59c1, 0x1e9ddcecc8d482b7, 0xd0c8c0bccd21e46f, 0x75c7eb590ce77e14, 0x4c38e196783b15b3, 0x0bd2a12b9e8dce35, 0x1b4d220dd42a97cb), // step 10
+            d(0x5f4f86c423eacb6d, 0xf593dc28de15b536, 0x267b14a8acee4004, 0x60c1acd48621f2c2, 0x99cf2c3b07d44c79, 0x61bca8220d8806c9, 0xe1aa646200ca2250), // step 1
+            d(0x5f4f86c423eacb6d, 0xb44573947a50385d, 0x7ebce580d3752505, 0x531257c9b99d0b73, 0x747e3c2970bc075a, 0x21b266c1218d30e2, 0x169c3c1d0d1152bd), // step 2
+            d(0x5f4f86c423eacb6d, 0xf444b22e8f510157, 0x3a27e5baeb053c69, 0x70c74b451066799f, 0xf4131b66771fe7bc, 0xe5ccc8deaef6ad73, 0xe86410367c064503), // step 3
+            d(0x5f4f86c423eacb6d, 0xbdeaf4588c302d47, 0xd1d5bf2a260dbdbd, 0x15bd8dbb8f7799d3, 0x7e36ce553f37716b, 0x9d33f7309af95b24, 0xb028945127c39691), // step 4
+            d(0x5f4f86c423eacb6d, 0x5fb4df7e63aa5fc4, 0x0c19c709acd2590a, 0x7eb11ff2d0cd8fb1, 0x38018741f4cdcd24, 0x83fbe61eb92cd180, 0x31966987186e8606), // step 5
+            d(0x5f4f86c423eacb6d, 0x772fcaa66aa4888d, 0xc9fd501385154e3a, 0x38db414686cb411b, 0x0573a0513206bedf, 0x437923aca18ef23e, 0x604ef68b3d4a6c14), // step 6
+            d(0x5f4f86c423eacb6d, 0x0fd340274c28d17a, 0x1c74ae98944462fd, 0x779a7cb773097978, 0x1316da91e5a55e36, 0xa774088c00d912f9, 0xe1ed64ba5af15280), // step 7
+            d(0x5f4f86c423eacb6d, 0xef79ae7d65d351ab, 0xc30dd9a7dbc3cb96, 0x41553a4d42beed0a, 0x79370e31a153d5aa, 0x4fd56ad8f3ee3eb9, 0x60b5a4c9e3095dd4), // step 8
+            d(0x5f4f86c423eacb6d, 0x138f869f6700cf3b, 0xc76d9a84014638e4, 0x5dd02950d8ea1d3b, 0xf9448c217e8ce3e9, 0x3537b981f0338ef4, 0x2b0593c03a79ed06), // step 9
+            d(0xd70d5ee336c0e8ed, 0x73a0626cd20ac8e4, 0x348a8a203b6d7eae, 0x8e84497dc3af5df4, 0x6b6620f152805f8f, 0x1ad6657fc52ab864, 0x23d1db3eecb91031), // step 10
         ],
         bands: &[
-            d(0xe6e77fc705ed59c1, 0x1e9ddcecc8d482b7, 0xd0c8c0bccd21e46f, 0x75c7eb590ce77e14, 0x4c38e196783b15b3, 0x0bd2a12b9e8dce35, 0x1b4d220dd42a97cb), // step 10
-            d(0x849f072b7bac869d, 0xe28e91ce0f5886b8, 0xf8074d29d7ad25c9, 0xcda7bd5cf809b378, 0x1666799edcd7e4c8, 0xf7eefa411f2780db, 0x8568691457ef2a69), // step 20
-            d(0x849f072b7bac869d, 0x864a45ebdbbc6a5c, 0x5c455f70cb2edbf1, 0xd60b44f2a3ed936a, 0x031b0299233f36a4, 0xe90e43814d7ebc2d, 0xa665302fcc8f2617), // step 30
-            d(0xf70fd8fb6d699f0d, 0x516567852477cce6, 0x6d78b1c54ffd258b, 0x1d114ce89f0bbdd3, 0x18c0607536098140, 0xf02416be41689da6, 0xc45c128263b58e70), // step 40
-            d(0x50d477e1b1ec0149, 0xc351aefcb049ccb1, 0xdcfd21e55a29b9e6, 0xed5d76fb0ffcdb9d, 0x77e8202297864cd5, 0xc5f8a809e90c8d16, 0xd69c7497cd67c9ca), // step 50
-            d(0x80fd3e592d9ad9f5, 0xe0a2e04ff171b76e, 0x6c752a1f86ea1df1, 0xa5653b78cc9a8081, 0x1e88290fa6710e71, 0xc16409ca7b2ae830, 0x01b40e5e1d40cd12), // step 60
-            d(0x1d68eef9cf38940d, 0x0f2b46736f00c559, 0x7ceeaa7bf2f2780f, 0xc2b912f883253c64, 0x01367824ac092bd1, 0xc6a8415602e4ab52, 0xb0a00e345d14994e), // step 70
-            d(0x6866f94d6fd69393, 0x8b3ffe9a2f266d95, 0xf1c6dad769a4efff, 0x199001ba99a4cbdc, 0x809fe557da4c2894, 0x70e64c76244f369e, 0xe204c2b3d6562c4b), // step 80
-            d(0x3ff1f2964471b3d9, 0x453b192e4158baf8, 0xecd75a9e255eae6b, 0x2cb36cdb8782e14b, 0x35f473765b88e178, 0xb1991f01b3b7e731, 0xe47acc19fb2310a6), // step 90
-            d(0xf5d5445fdd6ba47b, 0x56283e195e53a795, 0x1537aa996dd8fcfb, 0x607987174352b23b, 0x36130fc94c127550, 0x7fe866248223107b, 0x32d266250c73ee94), // step 100
-            d(0xf13855c192384675, 0xc72ae17c2714ed15, 0x4cf9210fc3690c8e, 0x7958dc782e8fac09, 0xb0c0692c7c5ea7bc, 0x62c9174714796523, 0xcd93ae0945d02e10), // step 110
-            d(0xe03fcce5499e8651, 0x9aab0a35d0c73a6f, 0xa5f1d675ff840f61, 0xba7c0beae2d286ef, 0x918ef83bbacde615, 0x05f918a2a360ddc0, 0x8909907bf79d45f5), // step 120
-            d(0x6054ab74e2e7b549, 0x6894a44d6806465c, 0xb9d68ea86550bbd5, 0x544b946217c0907c, 0x08afe4fea4768dea, 0x9e14eda39d5b4f74, 0x65c74ec7d83262d8), // step 130
-            d(0x5e37775077890b69, 0x1cb89525f1bc0f94, 0x01d5c26f7118e161, 0x15b9917606f57d02, 0x22c6bffda449fb51, 0x6fae6e6b1a12e2c1, 0x49e260d03c6669df), // step 140
-            d(0x640d6fcad2a3b5e1, 0x719caa4c3f6c874e, 0x11a22a0a6662de7b, 0x9bce523e42e9f99b, 0x9b0ffc53cc5d79ac, 0x1b70e09893f46f39, 0x8b4a7f27a832b091), // step 150
-            d(0xf8e0a0aeb303d495, 0x2c73d986768aced6, 0x1c08a8e90a1b8d46, 0xc351196731a6e2e2, 0xc002db8b4f0e360f, 0x7e63add041c2d368, 0xc0e39485586fe5dc), // step 160
-            d(0x597fb06c06e06d7b, 0x8049bcecc3fba5d7, 0xa1913d9d05ee9242, 0xd870892ab59a126d, 0x8eee57f753505e83, 0xa80b6a81e2b89c83, 0x6cb2038b8a14e052), // step 170
-            d(0xa251cc82ccd67f4d, 0x019f2bf335e141ea, 0xbf8f001d1898814d, 0xbaf496c9e149a04f, 0xe31d054d2d935446, 0x66b66fa8f095c3ce, 0x61d86a0f1c60dc14), // step 180
-            d(0xe9571a28eefb5475, 0xd2bf5b1352bd9e39, 0xf902d6a48c39b403, 0xcce6a45bed5fd056, 0x7122a86f599bfd9c, 0x7d9b1525c12cc0bd, 0x19a0d6cade33cd80), // step 190
-            d(0x856dcce88e094857, 0xbc676c198ef98395, 0x1029a6b578d39cfb, 0x10694becec65e7dc, 0x92e72dad8023ed3f, 0x2937725a6b217380, 0xf93c2cac3d48f972), // step 200
+            d(0xd70d5ee336c0e8ed, 0x73a0626cd20ac8e4, 0x348a8a203b6d7eae, 0x8e84497dc3af5df4, 0x6b6620f152805f8f, 0x1ad6657fc52ab864, 0x23d1db3eecb91031), // step 10
+            d(0x74c4e647ac8015c9, 0x927c036a45dffdbb, 0x04e8bc0e04f10f4b, 0xc71c2b379a767ba4, 0x5f72b6ef5992183b, 0x8a871600acaad89e, 0xb21772260dc56fe8), // step 20
+            d(0x74c4e647ac8015c9, 0xa191ce6c4c51d9a8, 0x687761a781392da1, 0x535ecdce4162b464, 0x1a333d9d6a697acc, 0x36ba5c9078e49271, 0x2f57c322492ee6db), // step 30
+            d(0xc75eb81b86a63135, 0x961b5fb5f33660a1, 0x745e7fa94ac8743d, 0x934efa458b454964, 0xd2bd4f0c003ac459, 0xb940da305748c5aa, 0xb33b1b02366d6a8f), // step 40
+            d(0x8b918f90c740348d, 0x57e7124c468e8220, 0xfcd7528460a7984b, 0x7d789bce469b661f, 0x427d95eb5fdc369e, 0xc3117b4916492482, 0x9d8a38dec2627532), // step 50
+            d(0xa3339883cba0faf7, 0x5e83fd477fa59fc2, 0x700dfcef64d0588e, 0xa38f798d22bd12e2, 0x8e4c7221eb1528b8, 0x34f4f8518126f02d, 0x48eabbe513ca2465), // step 60
+            d(0x98da4f3e4df4d76d, 0xc3a93f784ecd7127, 0xac122d4d1ba85f95, 0x1eff6a80a38d0933, 0x832d24d945f6d019, 0x558dc3954a837d9b, 0x42c799d6ee813c6e), // step 70
+            d(0xe0a5a1cf9f8d3b3b, 0x8698647784e3ae63, 0xb5ad9b6ce4489d80, 0xb02c5e96fed26238, 0x1696a7f819a716f9, 0xc46cf7b661049951, 0x1f8444a3a572d3cc), // step 80
+            d(0x68b421c4642a22bb, 0xb63c13e35b27e598, 0xa986ae3455a77072, 0x29d4c9231850b83e, 0xc2dab4bb39f8ecfc, 0xa3f85c73db63b3c6, 0xe3c022cda35e2238), // step 90
+            d(0x519996dec5160899, 0xa3a6749f10c3e93a, 0x9b778a4c337f015d, 0x65d071343962e91a, 0x94f9baf4d1c2211e, 0xbf0b51be82d94ab7, 0x1a17e5a7700fa725), // step 100
         ],
-        combined: 0xec1804581f6a4568,
-        gauge_max: &[0x4576e008], // 3950.002 Pa
+        combined: 0xb935ff017a681799,
+        gauge_max: &[0x44dd1662], // 1768.699 Pa
     },
     Golden {
         variant: "plate-0deg",
-        // 11532 particles; simulated 0.001075 s; max PPE matrix entries 472968 (41.0 per particle); max PPE iterations 131; unconverged steps 0
-        steps: 30,
+        // 11532 particles; simulated 0.000569 s; max PPE matrix entries 512926 (44.5 per particle); max PPE iterations 125; unconverged steps 0
+        steps: 10,
         first_band: &[
-            d(0xf639dcea5c5a6a23, 0x4dbaad0508d00a2c, 0x6f4adcfb1f300c5d, 0x2cf1a18ba66e42eb, 0x9fd8bc038526442d, 0x77ec51fecb478e1b, 0x17ca4836a5e42933), // step 1
-            d(0xe157c03b9ab7ef9b, 0xe0aa286d0a1288e7, 0xb75af10db0953e1f, 0x35c06ba1ca3a3221, 0x1937536f1c9b166d, 0xfd3cf0cf0caf3a3c, 0x158f17e957497f17), // step 2
-            d(0x554253230de9b6cb, 0xb3249af1b1bf9508, 0x4ba2cbcf794858ff, 0x5aaf629d4a74ed1d, 0xe0bd0899410e560b, 0xc105056114d4fc2d, 0x5063ff4a4a32fefb), // step 3
-            d(0x1fbe61439ba78aab, 0x47e16ea7170fe29f, 0x7923cd20ad69506e, 0x1069771fb05b0f68, 0x591110889d18f6ba, 0x210f0f2cd9c23d50, 0x3501df0ba5d52ea4), // step 4
-            d(0xe9ffc53715efa003, 0xb0dd1d2fa4b824fc, 0xcd31551f8e9115ca, 0xbf3e6db39e9ff6d3, 0xe10e8800c2e89d5a, 0x08815ffd619fd8df, 0xf515115fcbcd1575), // step 5
-            d(0x8bffbc885b5cae13, 0x4a72b16e34185989, 0x189c4809a05d27bb, 0x07a22f20d43b2ac4, 0x2e9cff45fb687a1a, 0xe957ea37c607256d, 0x85b9498e37a96883), // step 6
-            d(0x2a8e6d6b29346f5b, 0x4709469df80689b4, 0x9b32a643acbd51fb, 0xe7ba59be833a5c7f, 0x634b231cd719650d, 0x863841ee06d8e6cd, 0x508262130402df01), // step 7
-            d(0x15ac50bc6791f4d3, 0x1488d1a3cae18515, 0x17e2fcd423e3a11a, 0x233db30d4ec00787, 0xe50acfec8fe55baa, 0x3791a22b431bb16e, 0xa07541f46344a48f), // step 8
-            d(0xc49725d97733c6f3, 0x08741ce0c9837125, 0x1399cd79ca12ab3e, 0xa48ea41e1f31321d, 0xf14ddbba31226ffb, 0x95baff5ec9cf0268, 0x3ef0363f892e0988), // step 9
-            d(0x2a8e6d6b29346f5b, 0x2d56adfd8936aefc, 0xe6bb92cad749cf30, 0x98c6a9ecf2c7a4b4, 0xe81fdc033773ba52, 0x7ea7fd225ef70e65, 0x1303e81c7bddcb0e), // step 10
+            d(0x0304ecfedd21fa5d, 0x6a95c110f3a2b130, 0x38ac4cab81a05ef4, 0xf792462c6707c27c, 0x8b676f4cbbc72141, 0xe272b1aa8947766a, 0xdf3f61fb2753e917), // step 1
+            d(0xceb05c7e1047f525, 0xe6bf8d0ea23a7b52, 0x4c187846cb798e95, 0x31e91f4bf5a02ba2, 0x4e0bc4b32515caa8, 0xf98cd875cbcda4a3, 0x1bdeafb4f3de5987), // step 2
+            d(0xceb05c7e1047f525, 0x5040993ddaea271d, 0x48c4ebb7f458d1a5, 0x7ebe40508aa76aa4, 0x8ba66bbafda392f8, 0xdc1deddaace2ed18, 0xdcf3b2c7a0133342), // step 3
+            d(0xe392792cd1ea6fad, 0x8c064157cffab572, 0xd6866bc6bc718ce9, 0x86a94c785455d054, 0x345a167cfa0ef522, 0x0813676e1487569a, 0x2a045d659524eb93), // step 4
+            d(0xfe079b9fd1a7888d, 0x6c1a362c398a226e, 0x81b052f9e88df8e1, 0x8287650ea5e9480c, 0xf102dd9049b345f8, 0x0eb15c29595bcafc, 0xa75373afc51d92f7), // step 5
+            d(0xe392792cd1ea6fad, 0x49f43eb98be0d2c8, 0xe343bddf610d8835, 0xea45c244a88c4e7e, 0xd0fa780fd1e2a0ed, 0x2286e383e1fb19eb, 0x72adcecc9ecc56f3), // step 6
+            d(0x1c1d75a158a1628d, 0x35080e61d77013ab, 0xa01018e4b19be9a9, 0x50cf2239785dd145, 0x69bd020564ea2c3c, 0xba8fc080b85e9791, 0xb3237b342b9aca1e), // step 7
+            d(0x17e709ad9ec474e5, 0x88e39f1795bcb1bf, 0xa76c2dcd0f0238a0, 0x7118742c6ff4b40c, 0x4f9cfbce4d2a7fe3, 0xd7ac4cde1319c9b6, 0xad0c5a39234ec60b), // step 8
+            d(0x17e709ad9ec474e5, 0xe8a156a03c6b0fa0, 0xe1ffef6d1377275b, 0x120c4dd00bb8bf88, 0xd0a1a31c3af0a508, 0xdf3092860eddbc8b, 0xd6b705ce2147a93a), // step 9
+            d(0x4bb2ce804e8aaa65, 0x9ca415b58ed1832a, 0xe5cb6c5be181453b, 0xb302dd1f32bbe55e, 0xaa6ff6ed53bdf280, 0x0b55d7edecf662a8, 0xb2a51496394e8fa3), // step 10
         ],
         bands: &[
-            d(0x2a8e6d6b29346f5b, 0x2d56adfd8936aefc, 0xe6bb92cad749cf30, 0x98c6a9ecf2c7a4b4, 0xe81fdc033773ba52, 0x7ea7fd225ef70e65, 0x1303e81c7bddcb0e), // step 10
-            d(0x70447eb05d839733, 0x77ee7cb88f51ec4e, 0x080295d5f376b671, 0xea1874a1d3ffa13c, 0x42b1c451717d97ec, 0xeb2511194c2406d0, 0x513fe7aeb855eb41), // step 20
-            d(0x1977539f4006f36b, 0x375d42de9946ad31, 0x6c1ed2c0bab4ea72, 0x32006c82b1b58f05, 0xcf037dce35a59c88, 0xdf532f6275f0b655, 0x4e551ea2feb3bb81), // step 30
+            d(0x4bb2ce804e8aaa65, 0x9ca415b58ed1832a, 0xe5cb6c5be181453b, 0xb302dd1f32bbe55e, 0xaa6ff6ed53bdf280, 0x0b55d7edecf662a8, 0xb2a51496394e8fa3), // step 10
         ],
-        combined: 0x1d139a75fde7491e,
-        gauge_max: &[0x49c05f72, 0x49fb0b58, 0x49c05f22], // 1575918.250, 2056555.000, 1575908.250 Pa
+        combined: 0x90323b2a46542169,
+        gauge_max: &[0x47a62218, 0x47c6dc4c, 0x47a6220c], // 85060.188, 101816.594, 85060.094 Pa
     },
     Golden {
         variant: "plate-2deg",
-        // 11532 particles; simulated 0.002164 s; max PPE matrix entries 466470 (40.5 per particle); max PPE iterations 171; unconverged steps 0
-        steps: 30,
+        // 11532 particles; simulated 0.000636 s; max PPE matrix entries 502974 (43.6 per particle); max PPE iterations 138; unconverged steps 0
+        steps: 10,
         first_band: &[
-            d(0x241f0ed3caf98ae1, 0xfeb3fcd055cb40b3, 0x3681b7c81433123a, 0x515607089559f0a0, 0x4f23c1d08fa0ea8f, 0x99ab58f3142883e3, 0xb062ab8da4edada8), // step 1
-            d(0xc42f8d81fa023b27, 0x24a12e58a09566c3, 0x7c89afa36f4f54a1, 0xe766c883635daafe, 0x4205b98ae6b6e502, 0xd22d9fa99672b7cb, 0x3a53c0cc2e007cf2), // step 2
-            d(0x3c774d8bf8f81917, 0x4f3da1ceee3aa53e, 0x89c7f2954b8a9c84, 0x111384e6d7bf0498, 0x5efbabc19b8ef1a6, 0xc9eed5e70b62cee0, 0xb5379fde290226ae), // step 3
-            d(0xf4a1d0a077db9c69, 0x839d775abd4dfd39, 0x400fda8b7f55e2d0, 0xc70a74d6851d6ffc, 0x062a0cf0575c6223, 0x2c04e386261920c5, 0x9ee8db5b4fe6476f), // step 4
-            d(0x3d0744b23773f9fd, 0x6771a570c4e527f1, 0x97b2457b3fa88013, 0x01490c354051facb, 0x0fcab66c35bee539, 0xfb3e439b8a1606db, 0xe2aae7fd1e52463b), // step 5
-            d(0x0df3248416fce7c3, 0x8b22d7f35ba64ad3, 0xb65dff46379fe33b, 0xf12c45c87e008071, 0xc24b748e2a2ad2d4, 0x01185b98bb0476f6, 0x7bb171c618b070d6), // step 6
-            d(0x16da75c80810746b, 0x03367c0aea714bc2, 0x0f434f95bc837421, 0x459a4654cd2c4d90, 0xbaf435512e97a9b4, 0x0924b3e9ddd3c679, 0x1ca6eec53709d816), // step 7
-            d(0x45708be89e5f6931, 0xd9c009af05fce35f, 0xed0e499e98a4593c, 0x14f8a4fb33d17514, 0x85dd44dae42d06ec, 0x4c08b75c7d10978b, 0x0c6d5ac50f1918c4), // step 8
-            d(0x58f6bdc8e1bb2b63, 0x343725f70ba4f519, 0x22e2b1076ac027cf, 0x9ae52e56e9bf15d5, 0xdbe784679fdf8969, 0xf94b6f1b1ee41d49, 0x1202cf0d3c80a650), // step 9
-            d(0x790578551317664f, 0x75b2f4f4cf3c2a93, 0xe56cd8780ea4af28, 0xd3181ed87b776e37, 0x09ab0a0541a4923c, 0x611e0c1e9d73c17f, 0x0726db4104643ec9), // step 10
+            d(0xf44cacbc27d0f37d, 0x4b3ae57e4cb4a30b, 0xe7110f884c6eecc0, 0x977b6d98aeb211b3, 0x9cb88d003b28891a, 0x24053dd6cc00d254, 0xa7cd408d98fcc7e1), // step 1
+            d(0x76b8b7d7277a15ad, 0xb1390259a6e92aab, 0x4ce986ffe45f22e4, 0xd3e40d8f24cb09d2, 0x665e54bfaa197ab1, 0x8a6bd5bd1ec2be4e, 0x4c882fb9161e5de0), // step 2
+            d(0x3663d913a5a47ef1, 0xa0fca94cc9c8a2ab, 0x5cfbbbb13f845d43, 0x83286963842a8825, 0x500f64287120f92d, 0xfe8772f1af177f73, 0x8ec9975cdf29065a), // step 3
+            d(0x307e4386a59abfe7, 0xf2e67b008fcf5de6, 0x3375bf8aaf41a7e8, 0xd6c1f5797ae70a78, 0x9b7e39a26b512877, 0xda2e262eee1b1985, 0xeeddddca6f6d2099), // step 4
+            d(0x06199f1bffb8ca37, 0x3c6ff9c4b2b2356a, 0xfae5d637d720dc0b, 0x685924f18c94a184, 0xd9e388ad1f658fab, 0x59ca9916188024e7, 0x1cf65c1ef593b3cb), // step 5
+            d(0xc460b63a722697ed, 0x4f8ea18f9a9aaceb, 0xc31ee8f5cd7468d6, 0xcd7f24f8ea32af96, 0xd6ecf3472c942d6e, 0xa32129a121d0bc07, 0xee2f59513e719eeb), // step 6
+            d(0xb05bb1c17ff92d5d, 0xb8bf62513512e92a, 0xe08e244401b88867, 0x741c4f624fcb8cea, 0x28d0dbf25f8c4a6b, 0x6e41b3c98cbacb76, 0x63c48e36afa68330), // step 7
+            d(0x7807406eb3c1201d, 0x74391fcb99b44b50, 0xfddf172314d2faad, 0x2241fe1dbad69475, 0x7685d9de2721f471, 0x50f9d14c3ff1d320, 0x948518920ac8c91c), // step 8
+            d(0x3ebc2b37ba1d2505, 0x86160dca5497538d, 0xe69d193ab26fcbe7, 0xf70590a3efe8e1ea, 0xd8363f24dd4c7fbe, 0x03b2f58c1ddd4ec3, 0xf9b5be43e6c31a21), // step 9
+            d(0xd77a794cf630faf7, 0x4500bfc855847973, 0x0f3975866039638b, 0x1184e1dd0e8820ee, 0x9c764633fa3932bc, 0x7b275690a3040615, 0x1a74121dd7e89648), // step 10
         ],
         bands: &[
-            d(0x790578551317664f, 0x75b2f4f4cf3c2a93, 0xe56cd8780ea4af28, 0xd3181ed87b776e37, 0x09ab0a0541a4923c, 0x611e0c1e9d73c17f, 0x0726db4104643ec9), // step 10
-            d(0xbfb296ee1d8d2d25, 0xd1d295fc115375e6, 0xef09aedc714c9c6b, 0xd0b31fffd07e9ef8, 0xaba5aa8450b0cca9, 0x2859132ef56c872b, 0x7fccb03fc4ed780b), // step 20
-            d(0x0a09a531827a8621, 0x1416dbcef810f5af, 0xfd8a543f1391052b, 0x0ea059615aaf9978, 0x0cd6be95f699bbd9, 0x172012a1cf427322, 0xa76852fbbcc58bc8), // step 30
+            d(0xd77a794cf630faf7, 0x4500bfc855847973, 0x0f3975866039638b, 0x1184e1dd0e8820ee, 0x9c764633fa3932bc, 0x7b275690a3040615, 0x1a74121dd7e89648), // step 10
         ],
-        combined: 0x5bf03ea0580a011a,
-        gauge_max: &[0x4836341e, 0x47d0b254, 0x477d21a9], // 186576.469, 106852.656, 64801.660 Pa
+        combined: 0x4ba215188dd0d43e,
+        gauge_max: &[0x00000000, 0x00000000, 0x46dd8207], // 0.000, 0.000, 28353.014 Pa
     },
     Golden {
         variant: "plate-8deg",
-        // 11532 particles; simulated 0.003040 s; max PPE matrix entries 461162 (40.0 per particle); max PPE iterations 162; unconverged steps 0
+        // 11532 particles; simulated 0.001908 s; max PPE matrix entries 502118 (43.5 per particle); max PPE iterations 150; unconverged steps 0
         steps: 30,
         first_band: &[
-            d(0xfc6276f666593bb1, 0xcb2b3b80f8a911ce, 0x0f6c5b13ee42df38, 0x62d0f46d46fc5829, 0xb23bc6e5fe006ba2, 0x7a35cb3be01e8f82, 0x2030ce1376288506), // step 1
-            d(0x1dee5e8eee69723b, 0x800c1b329a1de398, 0x3cc5b9da79872e42, 0x636e0baac4759dcc, 0x7b64e49cd87496e4, 0xf9c86aad33c11b96, 0x201ef8b795e0ca55), // step 2
-            d(0xf09fe91e0b6be94d, 0x81b87b203122b25c, 0x37f2485525d900d6, 0xd86f54cc7a661a7d, 0xa4ac8e2756a506ff, 0x57466b3f404a9d33, 0xdb531440823f3dc5), // step 3
-            d(0x4eff132758228c29, 0x061fa0ff7754fe89, 0x8dedcef5efa224d8, 0xb8da5781ee04c0ff, 0x904bd45e7a55c8b9, 0x988fb8c6182f0dc5, 0x3698d8344f4d5867), // step 4
-            d(0x80f46a4575e28a4b, 0x909255ce51230403, 0xf6128ffec4b12465, 0x348b44bd31168792, 0x9b353fc0334391c4, 0xab587fb02fea2314, 0xd6dfcbd943f21cf4), // step 5
-            d(0xe7c8e2f3b1880f75, 0x0e5915d430d3da17, 0x6db4f2967ce0e120, 0x4e307b747fd9671e, 0xcfb698e8d49d3d52, 0xc7e397976f2ae6ce, 0xd852758fdc5d681f), // step 6
-            d(0x93a5d03273ee3385, 0x52e75d18ecb6c6f7, 0xd154a561835601c7, 0x443ec03c8cda42ea, 0xffadfa4e58fe3199, 0x1987754c090bfdd5, 0x76c88b8420cf98da), // step 7
-            d(0xb28fca560e37d6a7, 0x05295b2282db4616, 0x80b88451c58d3fd5, 0x456b5586ab30e22b, 0x90747afaaaa698ad, 0xbaaf0f8f9ecb6385, 0x742e177d06427c20), // step 8
-            d(0xceecaf11fd8faa2f, 0x8aeb146732d16b85, 0xc1614c4c036082fc, 0x0adf4c62c75b14e0, 0x5c00239e4e63a9d6, 0x2b6f1e15445636f0, 0x84ad4ff37adc609b), // step 9
-            d(0xe7cfd8be0d52a2d3, 0x7b03d2fd30027203, 0x2ce1798817a4c1b6, 0x8037bd6ec6050cca, 0x716aa484a4fa9a3d, 0xe37e049f41e6d55f, 0xf5d1575ad8a39da2), // step 10
+            d(0x1059900ef6d8be1d, 0x4c1b8b8018e4cc5a, 0x011214e907e07074, 0xcb702d5fcbdecd60, 0x93ae79c4c81bed9e, 0xfb18065503b5136c, 0x2e21c56bcd7d5088), // step 1
+            d(0xc8879ec59a3dd9c3, 0xe4aa2482478c6bca, 0x83c79b2b22aca700, 0xc290424b56f3c7b9, 0xe4ba3df36f43b87b, 0xe92c9927df575f1e, 0xa74daefc2ad383b1), // step 2
+            d(0x23325c944112e5b1, 0xcb2e6ea5aed2aa6b, 0x5504656fb645b50c, 0xe535062965d24032, 0x8ed9bd0b41014c66, 0x000eb9c2db64a381, 0xd11d8d46b1d2f5ef), // step 3
+            d(0x07c2ee538f37f307, 0x9601bb3e564224b6, 0x001a3a03880a2ec7, 0x17302f0746bb418b, 0x1e70737d33d883b4, 0x69a78aca96961454, 0x153a03752489d693), // step 4
+            d(0xd8691cfa3981215f, 0xa1002749691576dd, 0xb8b8cea9f4e39ec2, 0x60a60178e3d63a08, 0x02110ebcc8989039, 0x00888d7fcc962af9, 0x14940b36201d87fa), // step 5
+            d(0xd8691cfa3981215f, 0x9864e2aa283f3f8a, 0x5363e9cca6133c1b, 0x2d212c640fcce9d7, 0x555cb1a09f2924b1, 0x23f543ec64608ebc, 0xd1184bb7d113e26e), // step 6
+            d(0x1a532c665ddb2c17, 0xf0ec8096ad191bae, 0x833492bf50129df1, 0x7d71ab67f63fe2a6, 0x2e668b63d1f7717c, 0xb772485a5a40609f, 0x38501c9a263abac5), // step 7
+            d(0x9d33bc3dbbadfa6d, 0x8d19a0fabe67387f, 0x751923067f097009, 0x661265cb93363b44, 0xeedfb5a94e6b0b1d, 0x4b655542ca5c341d, 0x1ab96786fc48729b), // step 8
+            d(0x0b66fa9be4b24313, 0x6042f2f099f7765f, 0x340b53d87d85505c, 0x8ee0f80f3ff2f219, 0x1f24dc7e0ada5b46, 0xb5c64717b8cf0092, 0x3f6a66fa04be7f3a), // step 9
+            d(0xbc02eefca96c4973, 0x1ce4d84ed0b76553, 0xdd624c62c7d623d9, 0xd3610f94008d3d22, 0x9d251b4e246ecdc7, 0x02b37ae7ac2f019e, 0x464707f3b0a9fa44), // step 10
         ],
         bands: &[
-            d(0xe7cfd8be0d52a2d3, 0x7b03d2fd30027203, 0x2ce1798817a4c1b6, 0x8037bd6ec6050cca, 0x716aa484a4fa9a3d, 0xe37e049f41e6d55f, 0xf5d1575ad8a39da2), // step 10
-            d(0x2d159afbcc0434c9, 0xeeaf9f69e07aabb6, 0x81a187d5826e5356, 0x81176251fd8509da, 0x8774ca4ef1c69af6, 0xc1583e2bf64917b1, 0xc4721228a74fd059), // step 20
-            d(0xfbb93ceeb5128bb1, 0x24e3266a69c8790d, 0xf3238e422a0d8c42, 0x5e2edd2936b090d3, 0x6deebafbfe94c627, 0x33a7e66f03372ff7, 0x97064a481ba18fa0), // step 30
+            d(0xbc02eefca96c4973, 0x1ce4d84ed0b76553, 0xdd624c62c7d623d9, 0xd3610f94008d3d22, 0x9d251b4e246ecdc7, 0x02b37ae7ac2f019e, 0x464707f3b0a9fa44), // step 10
+            d(0xdeb91ef7be1c68e5, 0x074f84ebb605834b, 0xc6acc2893f781405, 0x68671798ed85def4, 0x5bcc06fe0ce9b208, 0xdaa71536ca65a0d8, 0xa52c12726a616413), // step 20
+            d(0x94b600c3d3931a59, 0xb747905432a280aa, 0xff460a24acd4c2c3, 0xf655a5b69e268be5, 0xf8e80fb3f385d687, 0x4b2ebf5fc204eafb, 0x5e4216daac178d68), // step 30
         ],
-        combined: 0x911b8e33a6a93b28,
-        gauge_max: &[0x00000000, 0x00000000, 0x4694aba2], // 0.000, 0.000, 19029.816 Pa
+        combined: 0x23cd155c33b014da,
+        gauge_max: &[0x00000000, 0x00000000, 0x4683e350], // 0.000, 0.000, 16881.656 Pa
     },
     Golden {
         variant: "lean-block-1000",
-        // 3308 particles; simulated 0.020000 s; max PPE matrix entries 0 (0.0 per particle); max PPE iterations 71; unconverged steps 0
+        // 3308 particles; simulated 0.020000 s; max PPE matrix entries 0 (0.0 per particle); max PPE iterations 87; unconverged steps 0
         steps: 20,
         first_band: &[
-            d(0x6f29a7a7f3173c41, 0xd3ddee076864c1c7, 0x6b5ee36205a66d3c, 0x45783f24d3934d60, 0x1d952f6b0c87fb2a, 0x5f61a43ac2ee5cb1, 0x02592cac256184fb), // step 1
-            d(0x6f29a7a7f3173c41, 0x0bf147f55d925fd1, 0x797f246290483a7e, 0x0db06179f74a6a79, 0xb00a8901b596669e, 0xee45fe90bf1ae247, 0x54f5a8eb23784600), // step 2
-            d(0x6f29a7a7f3173c41, 0x3935600591cbb20a, 0x6ea9ffd285f8f27a, 0x07d0f048984b69b3, 0x75489593d4800ce1, 0xd334e9975b83ddfc, 0x1bfa477edf07ea16), // step 3
-            d(0x6f29a7a7f3173c41, 0x6bbebee811421d95, 0xe995e065566e74ce, 0x418daa52e1e58a7f, 0xaf3d975c27e78d46, 0x4c6bcbc70712ce75, 0x9201a70140665d16), // step 4
-            d(0x6f29a7a7f3173c41, 0x91742f352d49f297, 0x48086a89a520a23e, 0x437c972ad8826db1, 0x04548c66010e42de, 0xf29a92306b1da24b, 0x3ad93781478a38c8), // step 5
-            d(0x6f29a7a7f3173c41, 0xb11e17f7d88cde39, 0x99ecd485f9f585a1, 0x604acdf0c2891a2e, 0xec480e29b14ee3b1, 0x630981dd0bbba6d1, 0x6d6fab4f0363a31d), // step 6
-            d(0x6f29a7a7f3173c41, 0xf1a952e3e64c5297, 0xa2c8f16f305d856e, 0x0e9b2e78219e5801, 0x4de14b42be223a1f, 0xb99e0fe89ca487bc, 0x57f92ba1a19e1a07), // step 7
-            d(0x6f29a7a7f3173c41, 0x13d6b3ef93d9ad0e, 0x031a42651b64feca, 0x82d6dc39fa9e1cc0, 0x42b912f961f0d201, 0xb32e6732e140c698, 0x7145af8d713e7df1), // step 8
-            d(0x6f29a7a7f3173c41, 0xcf5da0756a9d2ea3, 0x35b6f6cf0533e3d2, 0xfdf02aad0c6bebe4, 0x5872399dbcba409c, 0xa2e07dbec063b000, 0x9c0ef77139c6a345), // step 9
-            d(0xe6e77fc705ed59c1, 0x1a26e176f1ef6bf1, 0x0918015821ec0352, 0xcf01bf03258ae1b4, 0x77fed28ffcd8d317, 0xc4cc93083dffd5cd, 0x7ac08a98948b1b22), // step 10
+            d(0x5f4f86c423eacb6d, 0x14e062fbf9a07996, 0x9f58e72606cf7f68, 0x2d63da7046729874, 0x05465a68c72b5700, 0x8146033ad9c576bb, 0x380d63c5fca9d2a6), // step 1
+            d(0x5f4f86c423eacb6d, 0xd98342c6870b5b57, 0xa0779e90a13acf92, 0xeb29938f41c1857b, 0x06a6b8bd23aa0b7a, 0x257e6c1cbfedeb1d, 0xf819b0d71b238afd), // step 2
+            d(0x5f4f86c423eacb6d, 0xab46fd4c35859921, 0xa22b6f7578ffdf5c, 0xa947754803679329, 0x1eed7675c587590f, 0xe0818ae4e7f8ed57, 0x0cafb1a9bc82c394), // step 3
+            d(0x5f4f86c423eacb6d, 0x36f638c95956bed9, 0xf369946232b7ad29, 0x88837fa3e26acc8b, 0x1e76a8fd77a78ce6, 0x2110b96f05a1d101, 0x91fa50d58a0937e3), // step 4
+            d(0x5f4f86c423eacb6d, 0xb9d596f0364b44ff, 0x912ac47b1c6845b9, 0x657000d30ae1ee60, 0x7b3599bed896e48e, 0x32ce743547fc7678, 0x64725f10acf07565), // step 5
+            d(0x5f4f86c423eacb6d, 0x748adb767679397d, 0x21302a075c751abf, 0x9af8da11d77c050b, 0x955edd94e8407a04, 0xc08249800994695b, 0xb6bc3a7aaca2ef4d), // step 6
+            d(0x5f4f86c423eacb6d, 0x07ae6dbecae88dff, 0xccd6128e3dda8ab4, 0x9feae6cc42df8160, 0x283ee631b9e0d455, 0xb14cf39868be7fd8, 0xb8bc61733ff813de), // step 7
+            d(0x5f4f86c423eacb6d, 0x75774513cfece941, 0xd08dc643d870b18f, 0x96347a460fe092c3, 0x764884dcfe28d7c1, 0x281b4c46c70c4b3b, 0x58e505093bc67e15), // step 8
+            d(0x5f4f86c423eacb6d, 0xcc590648cbfb01d2, 0x7cd70a866b171083, 0xc0466705b04b82db, 0x4f97cd6eebe89288, 0xaed8ca6554c060eb, 0x385967daf893ce1e), // step 9
+            d(0xd70d5ee336c0e8ed, 0x7c4f10f82827372c, 0x9deee5056663401a, 0x5831e02d6199c8d2, 0xdee491f55fc27b5b, 0xb778162d4ff505e7, 0xf9fbf1eb2a73c11a), // step 10
         ],
         bands: &[
-            d(0xe6e77fc705ed59c1, 0x1a26e176f1ef6bf1, 0x0918015821ec0352, 0xcf01bf03258ae1b4, 0x77fed28ffcd8d317, 0xc4cc93083dffd5cd, 0x7ac08a98948b1b22), // step 10
-            d(0x849f072b7bac869d, 0x1c23f088fc1e3032, 0x00e314085b7cc437, 0xdd7211033108ea04, 0x61ffbb703665f587, 0xd72eb19d591080fa, 0x1942e7bdaf52cd50), // step 20
+            d(0xd70d5ee336c0e8ed, 0x7c4f10f82827372c, 0x9deee5056663401a, 0x5831e02d6199c8d2, 0xdee491f55fc27b5b, 0xb778162d4ff505e7, 0xf9fbf1eb2a73c11a), // step 10
+            d(0x74c4e647ac8015c9, 0xfeed049658e17d71, 0xcd6831f8308f0662, 0x10416fe827484384, 0xb1e1577b445a25fe, 0x2b939198905a3741, 0x9cca0892d9d73ce8), // step 20
         ],
-        combined: 0x33c45ee6291ca15f,
-        gauge_max: &[0x44d370c2], // 1691.524 Pa
+        combined: 0xfc5fd4d3ba9a1ca3,
+        gauge_max: &[0x44696f8c], // 933.743 Pa
     },
 ];

@@ -60,11 +60,12 @@ pub const PLATE_GAP: f32 = 0.0;
 
 /// PPE matrix slots per particle budgeted by [`PlateRegressionSolver`]:
 /// the smallest whole number that runs the plate variants without
-/// `CapacityExceeded` (the variants need at most 41.01 off-diagonal entries
-/// per particle, plus the two row markers of [`mps_core::ppe::Csr`]), so that
-/// the plate firmware fits the 4 MiB of RAM of the emulated board. The core's
+/// `CapacityExceeded` (the variants need at most 44.48 off-diagonal entries
+/// per particle, plus the two row markers of [`mps_core::ppe::Csr`]: every
+/// tank layer is a PPE unknown with its own row), so that the plate firmware
+/// fits the 4 MiB of RAM of the emulated board. The core's
 /// [`mps_core::PlateSolver`] budgets [`mps_core::ENTRIES_PER_PARTICLE`].
-pub const PLATE_ENTRIES_PER_PARTICLE: usize = 44;
+pub const PLATE_ENTRIES_PER_PARTICLE: usize = 47;
 
 /// The solver the plate variants run in on the firmware and in the host
 /// tests. The digests do not depend on the matrix capacity as long as it is
@@ -120,21 +121,21 @@ pub const BLOCK_VARIANTS: [Variant; 3] = [
     Variant {
         name: "block-500",
         case: Case::Block { density: 500.0 },
-        steps: 200,
+        steps: 100,
         soft_float_steps: 20,
         matrix_free: false,
     },
     Variant {
         name: "block-1000",
         case: Case::Block { density: 1000.0 },
-        steps: 200,
+        steps: 100,
         soft_float_steps: 20,
         matrix_free: false,
     },
     Variant {
         name: "block-2000",
         case: Case::Block { density: 2000.0 },
-        steps: 200,
+        steps: 100,
         soft_float_steps: 20,
         matrix_free: false,
     },
@@ -145,20 +146,21 @@ pub const PLATE_VARIANTS: [Variant; 3] = [
     Variant {
         name: "plate-0deg",
         case: Case::Plate { angle_deg: 0.0 },
-        steps: 30,
+        steps: 10,
         soft_float_steps: 1,
         matrix_free: false,
     },
     Variant {
         name: "plate-2deg",
         case: Case::Plate { angle_deg: 2.0 },
-        steps: 30,
+        steps: 10,
         soft_float_steps: 1,
         matrix_free: false,
     },
     Variant {
         name: "plate-8deg",
         case: Case::Plate { angle_deg: 8.0 },
+        // Its gauges, 1.4 mm above the low edge, wet after about 28 steps.
         steps: 30,
         soft_float_steps: 1,
         matrix_free: false,

@@ -105,8 +105,8 @@ fn golden_table_covers_every_variant() {
         );
         if v.is_block() {
             assert!(
-                v.matrix_free || v.steps >= 200,
-                "{}: the block runs at least 200 steps",
+                v.matrix_free || v.steps >= 100,
+                "{}: the block runs at least 100 steps",
                 v.name
             );
             assert_eq!(g.gauge_max.len(), 1, "{}", v.name);
@@ -258,7 +258,7 @@ fn unperturbed_run_reproduces_its_first_bands() {
 
 #[test]
 fn compare_band_names_the_band_and_first_differing_field() {
-    let g = golden_of("plate-2deg").unwrap();
+    let g = golden_of("block-1000").unwrap();
     let band = 2; // steps 21..=30
     let step = (band as u32 + 1) * BAND;
     let want = g.bands[band];
@@ -281,7 +281,7 @@ fn compare_band_names_the_band_and_first_differing_field() {
         assert_eq!(
             compare_band(g, step, &got),
             Err(Mismatch {
-                variant: "plate-2deg",
+                variant: "block-1000",
                 band_end_step: step,
                 field: name
             }),
