@@ -1,7 +1,7 @@
 //! Every bad input gives its typed error, never a panic.
 mod common;
 use common::big_stack;
-use mps_core::config::Collision;
+use mps_core::config::{Collision, PpeOperator, Shifting, SurfaceTest};
 use mps_core::{BodySpec, Config, Domain, Error, Field, Kind, Motion, Solver};
 
 type S = Solver<256, 4096>;
@@ -68,6 +68,22 @@ fn each_bad_parameter_is_named() {
                     restitution: -0.1,
                 })
             }),
+        ),
+        ("body_courant", Box::new(|c| c.body_courant = -0.1)),
+        ("body_courant", Box::new(|c| c.body_courant = 2.0)),
+        ("density_time", Box::new(|c| c.density_time = -1e-3)),
+        ("density_time", Box::new(move |c| c.density_time = nan)),
+        (
+            "operator.blend",
+            Box::new(|c| c.operator = PpeOperator::Projection { blend: 1.5 }),
+        ),
+        (
+            "surface.threshold",
+            Box::new(|c| c.surface = SurfaceTest::Distribution { threshold: 0.0 }),
+        ),
+        (
+            "shifting.coefficient",
+            Box::new(|c| c.shifting = Some(Shifting { coefficient: 0.9 })),
         ),
         ("domain.xmax", Box::new(|c| c.domain.xmax = c.domain.xmin)),
         ("domain.ymax", Box::new(|c| c.domain.ymax = -1.0)),
@@ -219,6 +235,16 @@ fn domain_body_and_finite_errors() {
         assert_eq!(
             name_of(s.add_gauge(b, 1.0, 1.0).unwrap_err()),
             "gauge position"
+        );
+        // A transducer needs a finite face and time constant, and a face
+        // that covers a particle of the gauge's row.
+        assert_eq!(
+            name_of(s.add_transducer(b, 0.0, 0.0, -1.0, 0.0).unwrap_err()),
+            "gauge face"
+        );
+        assert_eq!(
+            name_of(s.add_transducer(b, 0.0, 0.0, 0.005, f32::NAN).unwrap_err()),
+            "gauge time constant"
         );
         let mut err = None;
         for _ in 0..100 {
