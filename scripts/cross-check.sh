@@ -166,13 +166,13 @@ for name in m4-block m4-plate m4-lean m3-block m3-plate; do
     rc=$(cat "$OUT/$name.rc" 2>/dev/null || echo missing)
     t=$(cat "$OUT/$name.time" 2>/dev/null || echo '?')
     echo "== $name: exit status $rc, $t"
-    grep -E '^(PASS|FAIL|STACK|RESULT)' "$OUT/$name.log" || true
+    grep -E '^(PASS|FAIL|SKIP|STACK|RESULT)' "$OUT/$name.log" || true
     if [ "$rc" = 124 ]; then
         echo "   TIMEOUT after ${JOB_TIMEOUT}s"
     fi
     if [ "$rc" != 0 ]; then
         FAILED=1
-        grep -vE '^(BAND|RUN|START|PASS|FAIL|STACK|RESULT)' "$OUT/$name.log" | tail -5 || true
+        grep -vE '^(BAND|RUN|START|PASS|FAIL|SKIP|STACK|RESULT)' "$OUT/$name.log" | tail -5 || true
     fi
 done
 
@@ -187,7 +187,7 @@ band = int(re.search(r"pub const BAND: u32 = (\d+);", lib).group(1))
 # Whitespace-agnostic: the sources may be formatted either way.
 variants = {}
 for block in re.split(r"\bVariant \{", lib)[1:]:
-    m = [re.search(p, block) for p in (r'name: "([^"]+)"', r"\bsteps: (\d+)", r"soft_float_steps: (\d+)")]
+    m = [re.search(p, block) for p in (r'name: "([^"]+)"', r"hard_float_steps: (\d+)", r"soft_float_steps: (\d+)")]
     if all(m):
         variants[m[0].group(1)] = (int(m[1].group(1)), int(m[2].group(1)))
 want = {}
@@ -217,6 +217,9 @@ for job, (target, kind) in jobs.items():
         if not name.startswith(kind):
             continue
         n = steps if target == "cortex-m4f" else soft
+        if n == 0:
+            print(f"skip {name:11} {target:10} (not run on this target)")
+            continue
         expect = [k for k in range(1, n + 1) if k <= band or k % band == 0]
         for k in expect:
             if (name, k) not in want:

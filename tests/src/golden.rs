@@ -13,96 +13,96 @@ const fn d(flags: u64, x: u64, y: u64, u: u64, v: u64, p: u64, bodies: u64) -> F
 pub static GOLDEN: &[Golden] = &[
     Golden {
         variant: "block-500",
-        // 3308 particles; simulated 0.100000 s; max PPE matrix entries 141044 (42.6 per particle); max PPE iterations 100; unconverged steps 0
+        // 3308 particles; simulated 0.100000 s; max PPE matrix entries 141170 (42.7 per particle); max PPE iterations 101; unconverged steps 0
         steps: 100,
         first_band: &[
-            d(0x5f4f86c423eacb6d, 0xc7c46b5580cbc6ff, 0xdee763edb45fa9be, 0xd45f24f3fe8e9e74, 0x93f24b43c6e3c76e, 0xbf238d999e73c43f, 0x59b608cb74f267f7), // step 1
-            d(0x5f4f86c423eacb6d, 0xf8591e436827db16, 0x9ce8ea5699debb92, 0x58e007eb5400fed1, 0x60ef22a6d57cab89, 0x428b4b5c49a839d5, 0xa210a02d74912ab1), // step 2
-            d(0x5f4f86c423eacb6d, 0x0e241497647fd62a, 0x3161d00449740515, 0xee79d69a44a1c568, 0x8d7b8f1893b63c70, 0x1ac65b6d95341af5, 0x97d33b7bcdfaae1c), // step 3
-            d(0x5f4f86c423eacb6d, 0x3f0684344a9787f2, 0x886acae1124f4533, 0xcd3870d7b6acd6fb, 0xdf6687555837afd8, 0xf157e464bf2cd745, 0xdb9ec23608695c64), // step 4
-            d(0x5f4f86c423eacb6d, 0x6c7d3c9b2864a08c, 0xf5fe39c9b7d43edf, 0x36f25f6395f47226, 0x2006d80c73f155ea, 0x94e0f356449a16de, 0x55112aa2079f15eb), // step 5
-            d(0x5f4f86c423eacb6d, 0x7f9a9ac8aa19bb92, 0xcef0e9b906396cfb, 0x7c6e0213a5a46436, 0x69f7aaa109202fd4, 0x0f9f756db773f3b6, 0xb5b5f0dbb27b35a8), // step 6
-            d(0x5f4f86c423eacb6d, 0x9a945ab5ffae0911, 0xf25c6ff2441bc88d, 0x2101f6001f55ce93, 0xe2f8bc33bb364a9a, 0x8ed2732bc95cda2f, 0x1a3a927ab9029a59), // step 7
-            d(0x5f4f86c423eacb6d, 0xbc8fe1c280bf5bfb, 0x1c868bc5a38e4023, 0xb14e07a2817333bf, 0x2db55253f505e11d, 0xf283300bbac6c26c, 0xd15e671d7dab7d9b), // step 8
-            d(0x5f4f86c423eacb6d, 0xec1b769ca2c87dd5, 0x15ec32698cb4e702, 0x33b9701ed12b71da, 0xfeb916934e0be8c1, 0x5f0fe6c454c9666d, 0x0e3b1a9df3ece66d), // step 9
-            d(0xd70d5ee336c0e8ed, 0x3bf17be53465fd3b, 0x45012d1d13ddc70f, 0x3355010191ebfb12, 0xd3696fe392157aec, 0x6fd8ebcf7c09a54a, 0x0e61ac0d07f6dde4), // step 10
+            d(0x8b918f90c740348d, 0x8b8986da9ff534fa, 0xbbfbfe4439fb4f44, 0x3f743b15498b9145, 0x81e0650194db297a, 0x7f95e032f9ae4435, 0xd67162e9d3c787a5), // step 1
+            d(0x8b918f90c740348d, 0x548be3c01dcedbd8, 0x991d956849d6f950, 0x9fae2574d65c0ad8, 0x75f93b978763c86e, 0x1a1ac40c8c36fd42, 0x0618a6672e301d79), // step 2
+            d(0x8b918f90c740348d, 0x46bebc00ea2dea23, 0x5b2c45b5488f5f28, 0x369b9242631d7861, 0xd541127adcabad4b, 0x4a4d732b56c8cb6e, 0xa03cb8f17fb6dfdd), // step 3
+            d(0x8b918f90c740348d, 0xb7511f3f986fbadb, 0x06fdffa0d8bbc038, 0x8dda5948962ee848, 0x3f62630b61a157de, 0x5393f8bbcb9d5781, 0x8141edae79815182), // step 4
+            d(0x8b918f90c740348d, 0x3dac7f72b0c4d005, 0x6a4d31dfbc542498, 0xddc6722e91ce2ad5, 0xc3eb424579562593, 0xfa34ea65f0a87bfe, 0x40db16b0bb569e69), // step 5
+            d(0x8b918f90c740348d, 0x57197a3eda0e2592, 0xbe0e40c08d27c4e3, 0x75091cb8bdd56e81, 0xd415b29e1979ff24, 0x6640b9602e727599, 0x3ba9ec5ba438a2a0), // step 6
+            d(0x8b918f90c740348d, 0x0259f740897d9bfd, 0x8506bbb29e8b7541, 0x6eb23eed3f506cd5, 0xbba45390c027f5bc, 0x3d8e86ecf46e9d5c, 0xea681da5ca62afd7), // step 7
+            d(0x8b918f90c740348d, 0xd836759b354eb830, 0x9bbbf73c196a010a, 0x329900af288e7d0c, 0x37f6cebc03b5bad3, 0x2e594e6747ba7656, 0x5542e67d0547007d), // step 8
+            d(0x8b918f90c740348d, 0xb02a544ef1ff00dd, 0xaeaf633ec11f6fa8, 0x6e21b2440febbc68, 0xd0edfe8df47cb70d, 0x50362419ab0de447, 0x598d5ef55c2a1028), // step 9
+            d(0x8b918f90c740348d, 0x41c8803d9d8dbe14, 0xf2e19aff93c1c49b, 0x28c858b5a1d9dc07, 0x426c1f0414861629, 0xc2500390869c7bb4, 0xf2385761b86ca652), // step 10
         ],
         bands: &[
-            d(0xd70d5ee336c0e8ed, 0x3bf17be53465fd3b, 0x45012d1d13ddc70f, 0x3355010191ebfb12, 0xd3696fe392157aec, 0x6fd8ebcf7c09a54a, 0x0e61ac0d07f6dde4), // step 10
-            d(0x74c4e647ac8015c9, 0xcb95426a2bce41bf, 0x2eca589d5dfb3d91, 0x3b74a2d46128edd0, 0x23edad858ef3c1df, 0xd097a2f45ef14ec5, 0x37f58ddebfc52840), // step 20
-            d(0x74c4e647ac8015c9, 0x46f3d9bb635d1769, 0x21607ac77b2162c0, 0xeec5d1bebb4f52b7, 0xcb25c679b50ae038, 0x098264724619d2ce, 0xa27201d499fa3052), // step 30
-            d(0x74c4e647ac8015c9, 0x32b939d4b86cc4f1, 0xbe5b1fd93304f0cd, 0xa20a2d61110117ff, 0xb3783ec0d71b5398, 0xeac6c56b4e10c43a, 0x67885c84766917d3), // step 40
-            d(0xc75eb81b86a63135, 0x893a1b10d10e300e, 0xd5b6f603b171aa34, 0x3929a5a66295a4f4, 0xb104dfa1cb7406af, 0xa7f69b1d30472b24, 0xf251f41075f8222a), // step 50
-            d(0x1a6894faec6d41c1, 0xee72d323b7fd9400, 0x22e0b565841d4f4a, 0x4d2987d2196fafea, 0x0088ded2306e3a7e, 0xd308eb82ad306dcd, 0xd2a08c96ba756cb5), // step 60
-            d(0x25042e6f3af090d1, 0x1aa47823a8ea4a17, 0xd22c4634b535d1a3, 0x20169033e3086c1e, 0x4901728b753d533b, 0xb2dbf2d674a003c9, 0x8e9e429bb5bf349c), // step 70
-            d(0x32689cfb13cbb0bf, 0x1ec9d2e04a1f447d, 0x8e4ace685aeec767, 0x2153bbdf0cbfe5ef, 0x40f04f4122c6b511, 0x7e8244ce21104400, 0x8848a8364b6f2d44), // step 80
-            d(0xe21e03fe7be23505, 0xd73717421a88f543, 0x045e9353310c4ac1, 0xc1fa6119f8334ced, 0x15bd64729dba5fcf, 0x768a1ca2854de06d, 0x7b93397168feaa03), // step 90
-            d(0x3a72219859437613, 0x4d8b24281c001cbc, 0x02c027a3c4dabc6e, 0xc491a4a93dadcc5e, 0x171723a314ca6d2e, 0xef0b60723bf22de3, 0x01d8d303e3712ed8), // step 100
+            d(0x8b918f90c740348d, 0x41c8803d9d8dbe14, 0xf2e19aff93c1c49b, 0x28c858b5a1d9dc07, 0x426c1f0414861629, 0xc2500390869c7bb4, 0xf2385761b86ca652), // step 10
+            d(0x74c4e647ac8015c9, 0x791f8e88cabf70a5, 0x0ae75dd2708036ab, 0x1aec2a0e2c7d3a5e, 0x146004033bb73164, 0xe4fc7d445ebf49e9, 0x2d5ca0f59af0621f), // step 20
+            d(0x74c4e647ac8015c9, 0x475f0c5ce02e1833, 0x04b259b75249ead7, 0xf74c38eb4321006a, 0x25c5aeabb8b309e6, 0x43f941cf67bfd83c, 0xf89161438c3ac676), // step 30
+            d(0x74c4e647ac8015c9, 0xe97f75a5dc406caa, 0x5ac0ecfde880573b, 0x6c4d4876dfa13e56, 0xb23ab79aa81f52ba, 0x45736ae8323522d7, 0xebd03f34f3bef92a), // step 40
+            d(0xc75eb81b86a63135, 0x6e628c88e10740dc, 0xb4942c184af6e749, 0x28d11d4c98493e3e, 0x42eb2e77a82269a6, 0x1fae06a6568ea141, 0x1d951002b250b772), // step 50
+            d(0x1a6894faec6d41c1, 0xeb8ae85e2f98f849, 0xdb5a0f7dc9def0cb, 0x606c6fe2faa60acf, 0x06eb1564da46fb62, 0xe6f190c5640a3cca, 0xa5504a5c0d2e4bf7), // step 60
+            d(0x25042e6f3af090d1, 0x5deb3b7db79f9259, 0x40ed778b916f13e2, 0xc8bf2a76b48ca4fb, 0x71b38334d2341e6f, 0x23728a406855f225, 0x2a89b2eb094b3748), // step 70
+            d(0x003d97df7e959689, 0x686294f2363ff00d, 0x4d80d8a2ff252f06, 0x8be7a9f910ee3138, 0x999d2abfe3ac788b, 0x8ecf625c30b6eeb1, 0xccfa40a519325fe4), // step 80
+            d(0x740c51e82d53f43f, 0x5e1710f407489691, 0x7508e5f0ba3edfb9, 0x946b852dc50c2200, 0x03ba4947cae67c4e, 0xdb1f7c65175680a9, 0x6d627d2588054d52), // step 90
+            d(0x3bec4cd04973b049, 0x2d3e24704c8bd9ef, 0x9ca34ac668572f3d, 0x46170a7095d20bbd, 0xef8a54a9350b6514, 0xc56690d1b0055ad2, 0x713205b6ecef7f52), // step 100
         ],
-        combined: 0xe6bc029f313fbe04,
-        gauge_max: &[0x441a6c0f], // 617.688 Pa
+        combined: 0xf58f208b3d2b7a71,
+        gauge_max: &[0x441d3912], // 628.892 Pa
     },
     Golden {
         variant: "block-1000",
-        // 3308 particles; simulated 0.100000 s; max PPE matrix entries 140904 (42.6 per particle); max PPE iterations 101; unconverged steps 0
+        // 3308 particles; simulated 0.100000 s; max PPE matrix entries 141648 (42.8 per particle); max PPE iterations 100; unconverged steps 0
         steps: 100,
         first_band: &[
-            d(0x5f4f86c423eacb6d, 0xd909af8c71a2ffbf, 0x73a3a3684ba37e64, 0x94aaeaadac0e82b6, 0x4cfce7ea11bd15ab, 0x8b9bd0a2b12e2f96, 0x28d6086e255ce308), // step 1
-            d(0x5f4f86c423eacb6d, 0x8519f2e2e9c68dec, 0xd0a52c786d7ad437, 0x23c2b6706b171f4a, 0x2434b7eda54b2e86, 0x2a6ddfc90ffa3803, 0x26c0aa604a4a3899), // step 2
-            d(0x5f4f86c423eacb6d, 0xc7c1c356673aec9a, 0x55544f7f8d89e342, 0xbf2b8f79135f8eac, 0x545d101ab73267a6, 0xa3df9254d1ed9c18, 0xd7c0020cbc7e1694), // step 3
-            d(0x5f4f86c423eacb6d, 0xee47f07eebb25932, 0x1468f45881ba2423, 0x59ba0dd343dc4438, 0x5760160b737a3f58, 0xb617c28a6de8735f, 0x4b67384f3dabee51), // step 4
-            d(0x5f4f86c423eacb6d, 0x915ad227fd0c41e3, 0x3300d41d4a8286f2, 0x7c2306a8c67b19b0, 0xc8c19b4348d00012, 0xc4eb69df1e93d86f, 0x8596a197648e1a8a), // step 5
-            d(0x5f4f86c423eacb6d, 0x6fd94bf7e3845a73, 0x9d2c32350f7add9b, 0xcf60d9272004e15e, 0xb6f4d447559530d5, 0x9b996c9420856630, 0xf3e0034f9b6fbba1), // step 6
-            d(0x5f4f86c423eacb6d, 0x677a12cf21e91f34, 0xc1c96fc1f9a7524f, 0x513f86b55ee16788, 0xf697435a25594f5a, 0xf37c693bbcd29c96, 0xe3c46502e45204ee), // step 7
-            d(0x5f4f86c423eacb6d, 0x88fb2a15db72b218, 0x0c09cb487279b9ee, 0x053dd0d216da6514, 0x69f327c3a1be45f2, 0x4a44fb93fa1c4a8a, 0xbf16449097cb5d1e), // step 8
-            d(0x5f4f86c423eacb6d, 0x67ebea0718b9d50e, 0x63034e640771deac, 0x79b53b85752f82b2, 0xec525fd3f4fa5cea, 0x5937504be99b05a9, 0xd597ea8fee9dd669), // step 9
-            d(0xd70d5ee336c0e8ed, 0x6d7ad36fae6fc03b, 0x26221ef60d733340, 0x902361cec345daf0, 0x9fcae0b5fc312e27, 0x7eda285cbf6bb470, 0x4795dbde9b871119), // step 10
+            d(0x8b918f90c740348d, 0x6421b6ee99030a8c, 0x6b8debbf2b321b8d, 0x5de2caa7953e920e, 0x7b65d1c65ead3856, 0x4d4c1cbc560b4db4, 0x6c10d154794f1f44), // step 1
+            d(0x8b918f90c740348d, 0xad6ddebf63670131, 0x15043fe3d510efda, 0x94e6debe3117bd70, 0x60d58989b87d2535, 0x64737a8befe1bfa2, 0xd7da800cb2632946), // step 2
+            d(0x8b918f90c740348d, 0x0ad33d7f2b176264, 0x8fed0f935a254c6a, 0x1e1bcf753960819f, 0x6646ac305cd714ac, 0xb0a52c5d255449ea, 0xa361bc10178a870f), // step 3
+            d(0x8b918f90c740348d, 0x3649d373767603e4, 0x74e0bbd74e586403, 0x7e35a2613182b26e, 0x9ce4b3e08b2accdc, 0x69fd70a43dadc98c, 0x7b71a82541a574a2), // step 4
+            d(0x8b918f90c740348d, 0xd29d808141b75ed9, 0x1be326c767bdae9a, 0xfc3388051545100b, 0xba37d318f7a87e12, 0xdc1544a64664eabc, 0xa7a55dabd9c59bc5), // step 5
+            d(0x8b918f90c740348d, 0xc2be693e34afb77e, 0xcc8dddb451931bfa, 0xb6525924d6774363, 0x9480394a56afa887, 0x35687a41dc8fe3c2, 0x095f941820168bc1), // step 6
+            d(0x8b918f90c740348d, 0xdd7fed39d89b0008, 0x20bfe4b93a24195e, 0xa4b9f37ba9b06ed5, 0xa5ac7458e32a5ead, 0xc703b12170c2b0e1, 0xcaa19b0e5c808ba6), // step 7
+            d(0x8b918f90c740348d, 0xa2ff3e198180acd0, 0x47c6a2edc26f75b6, 0x571c36969817ddc0, 0x0deb5e4b690477f6, 0xabec891b65ab60c4, 0x87cc0a52257ee129), // step 8
+            d(0x8b918f90c740348d, 0xb8269849e64c07b4, 0xc009069271468e87, 0x577b7b59ff488230, 0x0a6e1834889e3d89, 0x2fde0055d576eab9, 0x92776e55c38dfb2f), // step 9
+            d(0x8b918f90c740348d, 0xd113ec3fd2c83db1, 0x2999e01e4b0bb95b, 0x311d40107d060942, 0x93c5d48c83981a83, 0x0440019e29a3652c, 0xb66ef749baa803e3), // step 10
         ],
         bands: &[
-            d(0xd70d5ee336c0e8ed, 0x6d7ad36fae6fc03b, 0x26221ef60d733340, 0x902361cec345daf0, 0x9fcae0b5fc312e27, 0x7eda285cbf6bb470, 0x4795dbde9b871119), // step 10
-            d(0x74c4e647ac8015c9, 0x635d5ba777c8a430, 0x0bf06db17b8ace59, 0x38849189221caf13, 0xf9ae4fd38a488c1a, 0x13f12805b0489d0f, 0x4fca22baf67257a7), // step 20
-            d(0x74c4e647ac8015c9, 0x81b489b5a9ac896e, 0x2fa877f8d56bb557, 0x0f22654032c49dfe, 0xbeb55c39a7097318, 0xa266e5fde56e5b8f, 0xd89e10360b9caeae), // step 30
-            d(0xb0920ed26be61271, 0xdfc724e7c30ff4bb, 0xecf7920f9997b7be, 0x82c2641c87801d37, 0x16fb29bafeef0af0, 0x6a5ee97aee04a5d1, 0x0079c94b2015624a), // step 40
-            d(0x8b918f90c740348d, 0xbe167a15a901ae72, 0x5be90b2c5757ae2e, 0x3f9973ea6fee9795, 0x636fb442e8ce550f, 0x2ead777e7dd32325, 0xb354ae85bfbd3ad2), // step 50
-            d(0x1a6894faec6d41c1, 0xc1f4d01c20a786f6, 0x137c67127e70aef6, 0x951f5632bf8571cc, 0xcff761258a1334cb, 0x82b103d0cd1af6dd, 0xb11b08a6b6e38e89), // step 60
-            d(0x27d6560e799421ed, 0xff61de4f4fd0533e, 0xaf5a3ddba7d3b560, 0x4dbc33ee9065ca6c, 0xef10e5837b35d3ee, 0x3b0d8533c38a078b, 0xb3c3fa2af5779388), // step 70
-            d(0xa45ae6d9808e7b83, 0xb4eaa4dad934f5d9, 0x236780db0278bd64, 0x38c4fce8bd015e62, 0xb325c38ed75891f1, 0x1a1c735014439f40, 0x4c0149757aad1d63), // step 80
-            d(0x45d752c2b78d6389, 0xf8441f0da0fec9a5, 0x693af61d533c839c, 0x8bb85318a4ea9073, 0x4b388b57c4a68203, 0x7e5fbe5c9cee4954, 0x75fb0e727dadc682), // step 90
-            d(0x40e347772b5983cb, 0x85e231b9df390947, 0xfcd59969a004707f, 0xd7428962458d9a1e, 0xf2eb7808febfeb3d, 0xe14ce9e0ffdc2b61, 0x13b7426b238a538b), // step 100
+            d(0x8b918f90c740348d, 0xd113ec3fd2c83db1, 0x2999e01e4b0bb95b, 0x311d40107d060942, 0x93c5d48c83981a83, 0x0440019e29a3652c, 0xb66ef749baa803e3), // step 10
+            d(0x74c4e647ac8015c9, 0x9cfef42df9e80897, 0x52acab14c2531027, 0x363dbc162222543c, 0xf0f683d96cf31748, 0x63dd683fe5d7fea5, 0x784b1536d96daea1), // step 20
+            d(0x74c4e647ac8015c9, 0xeb073e5be9f94398, 0xbf4ac6f268b73a62, 0x0f353a93c195c090, 0x1f6edfbd6e094cf2, 0x45ea33f054bba0dc, 0xf46ae4335fc6c834), // step 30
+            d(0xc75eb81b86a63135, 0xfdf4d31f26254289, 0x73c47fa7d5ea83fe, 0x06f6d8daf6294e94, 0x492a78a085873018, 0xc77f4bea988f38a2, 0x6b75e54cc9e40741), // step 40
+            d(0x8b918f90c740348d, 0x7611412f6b319f84, 0xcde2124edda31788, 0xe74a74b4b4455405, 0xf05e41d862f33c0e, 0xc8c5d0a5413b1260, 0xb5a6bac8b69a5abe), // step 50
+            d(0xa3339883cba0faf7, 0x40a855e73090e340, 0x214db7be85ce4ca7, 0xef538cbbc8e8f040, 0x47f6dd516851ca69, 0xcb86d32f0ad56ae8, 0x4f8ae93faa73dd95), // step 60
+            d(0x075ca10b69a7e4e9, 0x4a395865ba46a496, 0x39cab5563b3efb90, 0x85d55968c71a2e43, 0x6c96f6e3a430999c, 0xe701ff96fb6e4462, 0x2a1b092978025ddb), // step 70
+            d(0xdbc5516b7731c9ed, 0x1ced0ea69f7b472b, 0x02278514d12cca57, 0xb50d3de761aaf8c6, 0xf4b1778bf0c964a2, 0x674b81df7d4b84f5, 0xfc29e1a7b355d6aa), // step 80
+            d(0xc88baba8eac14b3b, 0xa8fe4f7007477f34, 0xa09e97cc774d5584, 0xc1dc487b56ca32ec, 0x71eb43062a1f85ad, 0x33011f5dc9deb89d, 0x0b07d1b39a014c98), // step 90
+            d(0xfaec216d0afdf053, 0x9c3b517e61d12ca6, 0x49e60a7197b2a197, 0x4b46c31b29056d02, 0xffe93f38c6c65539, 0x6d38b6ae37014de9, 0xa12551275a499f52), // step 100
         ],
-        combined: 0xff87884dd9420eee,
-        gauge_max: &[0x4488f330], // 1095.600 Pa
+        combined: 0xd52802526b75a884,
+        gauge_max: &[0x448d5d8e], // 1130.924 Pa
     },
     Golden {
         variant: "block-2000",
-        // 3308 particles; simulated 0.098131 s; max PPE matrix entries 140960 (42.6 per particle); max PPE iterations 101; unconverged steps 0
+        // 3308 particles; simulated 0.098180 s; max PPE matrix entries 141544 (42.8 per particle); max PPE iterations 100; unconverged steps 0
         steps: 100,
         first_band: &[
-            d(0x5f4f86c423eacb6d, 0xf593dc28de15b536, 0x267b14a8acee4004, 0x60c1acd48621f2c2, 0x99cf2c3b07d44c79, 0x61bca8220d8806c9, 0xe1aa646200ca2250), // step 1
-            d(0x5f4f86c423eacb6d, 0xb44573947a50385d, 0x7ebce580d3752505, 0x531257c9b99d0b73, 0x747e3c2970bc075a, 0x21b266c1218d30e2, 0x169c3c1d0d1152bd), // step 2
-            d(0x5f4f86c423eacb6d, 0xf444b22e8f510157, 0x3a27e5baeb053c69, 0x70c74b451066799f, 0xf4131b66771fe7bc, 0xe5ccc8deaef6ad73, 0xe86410367c064503), // step 3
-            d(0x5f4f86c423eacb6d, 0xbdeaf4588c302d47, 0xd1d5bf2a260dbdbd, 0x15bd8dbb8f7799d3, 0x7e36ce553f37716b, 0x9d33f7309af95b24, 0xb028945127c39691), // step 4
-            d(0x5f4f86c423eacb6d, 0x5fb4df7e63aa5fc4, 0x0c19c709acd2590a, 0x7eb11ff2d0cd8fb1, 0x38018741f4cdcd24, 0x83fbe61eb92cd180, 0x31966987186e8606), // step 5
-            d(0x5f4f86c423eacb6d, 0x772fcaa66aa4888d, 0xc9fd501385154e3a, 0x38db414686cb411b, 0x0573a0513206bedf, 0x437923aca18ef23e, 0x604ef68b3d4a6c14), // step 6
-            d(0x5f4f86c423eacb6d, 0x0fd340274c28d17a, 0x1c74ae98944462fd, 0x779a7cb773097978, 0x1316da91e5a55e36, 0xa774088c00d912f9, 0xe1ed64ba5af15280), // step 7
-            d(0x5f4f86c423eacb6d, 0xef79ae7d65d351ab, 0xc30dd9a7dbc3cb96, 0x41553a4d42beed0a, 0x79370e31a153d5aa, 0x4fd56ad8f3ee3eb9, 0x60b5a4c9e3095dd4), // step 8
-            d(0x5f4f86c423eacb6d, 0x138f869f6700cf3b, 0xc76d9a84014638e4, 0x5dd02950d8ea1d3b, 0xf9448c217e8ce3e9, 0x3537b981f0338ef4, 0x2b0593c03a79ed06), // step 9
-            d(0xd70d5ee336c0e8ed, 0x73a0626cd20ac8e4, 0x348a8a203b6d7eae, 0x8e84497dc3af5df4, 0x6b6620f152805f8f, 0x1ad6657fc52ab864, 0x23d1db3eecb91031), // step 10
+            d(0x8b918f90c740348d, 0xf20e9316622cf265, 0x3922782880ade8a1, 0x2b303e351a9771b7, 0x0999655594d4dde4, 0x38a56f34e3676281, 0xc5cf7cd9c2a5efea), // step 1
+            d(0x8b918f90c740348d, 0x90295c163a4babe0, 0xf00c2b96e89d2293, 0xc7eb11787f76cc78, 0xa8724a45d3f73f25, 0x57b346d41681e766, 0x13e9ca0fe99c5514), // step 2
+            d(0x8b918f90c740348d, 0x30720cb3763ea689, 0x13ee856becbe95e8, 0x944f0fd47237541d, 0xf8d70a1693a2aeca, 0xc76d46f0fa137cb3, 0x384b5bfdb78260ee), // step 3
+            d(0x8b918f90c740348d, 0x58f71d510f3d852c, 0x0eeffe484ee72357, 0xfd522bcb3965f076, 0x4647d4a504097574, 0x5fcd7d28642dc94d, 0xa90ab1af374d4a31), // step 4
+            d(0x8b918f90c740348d, 0xf2ac38b003f88f58, 0x7672ff739daf3b56, 0x0a2c49331922ede9, 0x04333544faa632b3, 0x841a1f36f239abbd, 0x70a0e4e7a887a737), // step 5
+            d(0x8b918f90c740348d, 0xcb09e179c244108b, 0x00be4c8fdc79f3a6, 0x7518219aa4a354c3, 0xb759c1923012982b, 0x79d3f4255e4e2ae4, 0x702219d72ca16336), // step 6
+            d(0x8b918f90c740348d, 0xe30503a73f5a567f, 0x3ff45d1cafa6dc97, 0x7c2f40b85178d2d2, 0xb2d4e945d4352625, 0xb58e54d2ec1cd145, 0x8a63503c9811d0b2), // step 7
+            d(0x8b918f90c740348d, 0x233705ca6c486e19, 0xea27482b54a8fcb3, 0xa486633fea39b838, 0xdd5bdd6d65315f2f, 0xfe1c8a917699d6f3, 0x0ac75822fda946fc), // step 8
+            d(0x8b918f90c740348d, 0x70704133a7f38a38, 0xab77b5ad4eb0e815, 0x494abc994c921c19, 0x988fdedb963f39b0, 0xa0a39e6162e38909, 0x02053e8f86005942), // step 9
+            d(0x8b918f90c740348d, 0xf7acbef37f8015ce, 0x9539baad4b67834f, 0x3db5412e4569085e, 0x14a19850ca2834b0, 0x4e32db519ef7f73c, 0xd0ec5f9c8691ca67), // step 10
         ],
         bands: &[
-            d(0xd70d5ee336c0e8ed, 0x73a0626cd20ac8e4, 0x348a8a203b6d7eae, 0x8e84497dc3af5df4, 0x6b6620f152805f8f, 0x1ad6657fc52ab864, 0x23d1db3eecb91031), // step 10
-            d(0x74c4e647ac8015c9, 0x927c036a45dffdbb, 0x04e8bc0e04f10f4b, 0xc71c2b379a767ba4, 0x5f72b6ef5992183b, 0x8a871600acaad89e, 0xb21772260dc56fe8), // step 20
-            d(0x74c4e647ac8015c9, 0xa191ce6c4c51d9a8, 0x687761a781392da1, 0x535ecdce4162b464, 0x1a333d9d6a697acc, 0x36ba5c9078e49271, 0x2f57c322492ee6db), // step 30
-            d(0xc75eb81b86a63135, 0x961b5fb5f33660a1, 0x745e7fa94ac8743d, 0x934efa458b454964, 0xd2bd4f0c003ac459, 0xb940da305748c5aa, 0xb33b1b02366d6a8f), // step 40
-            d(0x8b918f90c740348d, 0x57e7124c468e8220, 0xfcd7528460a7984b, 0x7d789bce469b661f, 0x427d95eb5fdc369e, 0xc3117b4916492482, 0x9d8a38dec2627532), // step 50
-            d(0xa3339883cba0faf7, 0x5e83fd477fa59fc2, 0x700dfcef64d0588e, 0xa38f798d22bd12e2, 0x8e4c7221eb1528b8, 0x34f4f8518126f02d, 0x48eabbe513ca2465), // step 60
-            d(0x98da4f3e4df4d76d, 0xc3a93f784ecd7127, 0xac122d4d1ba85f95, 0x1eff6a80a38d0933, 0x832d24d945f6d019, 0x558dc3954a837d9b, 0x42c799d6ee813c6e), // step 70
-            d(0xe0a5a1cf9f8d3b3b, 0x8698647784e3ae63, 0xb5ad9b6ce4489d80, 0xb02c5e96fed26238, 0x1696a7f819a716f9, 0xc46cf7b661049951, 0x1f8444a3a572d3cc), // step 80
-            d(0x68b421c4642a22bb, 0xb63c13e35b27e598, 0xa986ae3455a77072, 0x29d4c9231850b83e, 0xc2dab4bb39f8ecfc, 0xa3f85c73db63b3c6, 0xe3c022cda35e2238), // step 90
-            d(0x519996dec5160899, 0xa3a6749f10c3e93a, 0x9b778a4c337f015d, 0x65d071343962e91a, 0x94f9baf4d1c2211e, 0xbf0b51be82d94ab7, 0x1a17e5a7700fa725), // step 100
+            d(0x8b918f90c740348d, 0xf7acbef37f8015ce, 0x9539baad4b67834f, 0x3db5412e4569085e, 0x14a19850ca2834b0, 0x4e32db519ef7f73c, 0xd0ec5f9c8691ca67), // step 10
+            d(0x74c4e647ac8015c9, 0x81804cb7880b729d, 0x8e10a4f0d6076d54, 0x13de83a2f6ab9557, 0x28a6cd26d4e2a318, 0xda7d96a8181eea40, 0x1845fb71c118a71b), // step 20
+            d(0x74c4e647ac8015c9, 0x1d40781abd048104, 0x1958b48830e202c6, 0x887065837ddbabe8, 0xba2649d5162b70ea, 0xea150ae82dcc2722, 0x540e7e02d5b1762b), // step 30
+            d(0xc75eb81b86a63135, 0xf06ec4ac4eabc339, 0x946fd58b77ad0d38, 0x839cfc05f008db1d, 0xa755076b84cf1a0e, 0xd3c9325de2c3c2c6, 0x5124e6ee7609b9e3), // step 40
+            d(0x8b918f90c740348d, 0x7021f41f5fe90744, 0xf51f94b858fba9ad, 0xee4d7a5cc3851991, 0xaca763c029d9e281, 0xd2b4e365649f9d9a, 0x120b37b1edc02a33), // step 50
+            d(0xa3339883cba0faf7, 0xc59806e25d36c771, 0xbd5c3c8a1d83df5e, 0x6bcf8a5daca735e8, 0x66245c7bb63681e8, 0x1a3ae401a8f1007a, 0xa3e3be994df9aaf0), // step 60
+            d(0xd014f7633b34fccd, 0xd4b597d9f09b8faf, 0xdfe521d04ec62347, 0xcdfea6a88e98f18c, 0x423b74321cedefd2, 0x1f9b272517d985c2, 0x6603e25779b98f77), // step 70
+            d(0xd60515277565fa7d, 0x2ce1f5161e807b0f, 0xe109a21e2312fa54, 0x67c3b3d5c0808bf9, 0x4a9b4ac96bd725dd, 0x88ba0400184d0cd2, 0x4c032d7274fbd5f2), // step 80
+            d(0x1bbe7af1a4d128ab, 0x637c63405005dece, 0x5d739f463d822a35, 0x0235b0881c46062f, 0xae05bad3146134ba, 0xe6c18cbcf19302fb, 0xbf4165c1d1635435), // step 90
+            d(0x59a307299169629d, 0x98c080e24e586eeb, 0x2b83ddb40b218423, 0xe17cba39b728567b, 0x71c3d4369a4417c5, 0xce0c8767c1dfd81f, 0x7fb7402437a178ff), // step 100
         ],
-        combined: 0xb935ff017a681799,
-        gauge_max: &[0x44dd1662], // 1768.699 Pa
+        combined: 0xe6d5e6e9db088eb9,
+        gauge_max: &[0x44c5b71a], // 1581.722 Pa
     },
     Golden {
         variant: "plate-0deg",
@@ -174,25 +174,25 @@ pub static GOLDEN: &[Golden] = &[
     },
     Golden {
         variant: "lean-block-1000",
-        // 3308 particles; simulated 0.020000 s; max PPE matrix entries 0 (0.0 per particle); max PPE iterations 87; unconverged steps 0
+        // 3308 particles; simulated 0.020000 s; max PPE matrix entries 0 (0.0 per particle); max PPE iterations 87; unconverged steps 1
         steps: 20,
         first_band: &[
-            d(0x5f4f86c423eacb6d, 0x14e062fbf9a07996, 0x9f58e72606cf7f68, 0x2d63da7046729874, 0x05465a68c72b5700, 0x8146033ad9c576bb, 0x380d63c5fca9d2a6), // step 1
-            d(0x5f4f86c423eacb6d, 0xd98342c6870b5b57, 0xa0779e90a13acf92, 0xeb29938f41c1857b, 0x06a6b8bd23aa0b7a, 0x257e6c1cbfedeb1d, 0xf819b0d71b238afd), // step 2
-            d(0x5f4f86c423eacb6d, 0xab46fd4c35859921, 0xa22b6f7578ffdf5c, 0xa947754803679329, 0x1eed7675c587590f, 0xe0818ae4e7f8ed57, 0x0cafb1a9bc82c394), // step 3
-            d(0x5f4f86c423eacb6d, 0x36f638c95956bed9, 0xf369946232b7ad29, 0x88837fa3e26acc8b, 0x1e76a8fd77a78ce6, 0x2110b96f05a1d101, 0x91fa50d58a0937e3), // step 4
-            d(0x5f4f86c423eacb6d, 0xb9d596f0364b44ff, 0x912ac47b1c6845b9, 0x657000d30ae1ee60, 0x7b3599bed896e48e, 0x32ce743547fc7678, 0x64725f10acf07565), // step 5
-            d(0x5f4f86c423eacb6d, 0x748adb767679397d, 0x21302a075c751abf, 0x9af8da11d77c050b, 0x955edd94e8407a04, 0xc08249800994695b, 0xb6bc3a7aaca2ef4d), // step 6
-            d(0x5f4f86c423eacb6d, 0x07ae6dbecae88dff, 0xccd6128e3dda8ab4, 0x9feae6cc42df8160, 0x283ee631b9e0d455, 0xb14cf39868be7fd8, 0xb8bc61733ff813de), // step 7
-            d(0x5f4f86c423eacb6d, 0x75774513cfece941, 0xd08dc643d870b18f, 0x96347a460fe092c3, 0x764884dcfe28d7c1, 0x281b4c46c70c4b3b, 0x58e505093bc67e15), // step 8
-            d(0x5f4f86c423eacb6d, 0xcc590648cbfb01d2, 0x7cd70a866b171083, 0xc0466705b04b82db, 0x4f97cd6eebe89288, 0xaed8ca6554c060eb, 0x385967daf893ce1e), // step 9
-            d(0xd70d5ee336c0e8ed, 0x7c4f10f82827372c, 0x9deee5056663401a, 0x5831e02d6199c8d2, 0xdee491f55fc27b5b, 0xb778162d4ff505e7, 0xf9fbf1eb2a73c11a), // step 10
+            d(0x8b918f90c740348d, 0x34c73e7268783922, 0xd65c7972db36b66e, 0x78038ef6794b04f7, 0xc887938f07232d1f, 0x061915a3379f068e, 0x6d1bec545f5f5d29), // step 1
+            d(0x8b918f90c740348d, 0x4d172d877aa40375, 0x4a0f2ee5528a28ac, 0xef6854e79de54b4f, 0x40a0ca03d2201f2a, 0xdd13f865aba25824, 0xb6502b07ee32a8f1), // step 2
+            d(0x8b918f90c740348d, 0x03ed5c439540c6b0, 0xf78e9724d1620487, 0x4c4f890d9638a81a, 0xef07a999fa7bc567, 0x59c5e9d21e571cad, 0x73e03958c53abdc4), // step 3
+            d(0x8b918f90c740348d, 0x1bb01c671c2caccb, 0x8060e17dd26dbac4, 0x7bc4d66f5160b5f3, 0x263e0b4bccd8d46f, 0x828ba512e0fe3d4b, 0xa91d7a1ec397bc44), // step 4
+            d(0x8b918f90c740348d, 0xfe10b3a3953d8358, 0x3f2a9d6dbd807434, 0x02c206bee6b1d98c, 0xd21f1575c0cbea8c, 0x1d75c0db1a60916b, 0x93e800eb0cc24702), // step 5
+            d(0x8b918f90c740348d, 0x7aefd77819791dbf, 0x117f8b7b865c8b0a, 0xdeb480be196d869b, 0x361191b34a72adc4, 0x67630185343a83ba, 0x6dce5a067f4a0216), // step 6
+            d(0x8b918f90c740348d, 0x55ba69d52c630546, 0x1f6affda5e0d220b, 0xfd10ec59a7152db7, 0x4585ca194039a981, 0x70cb148d1c7a929a, 0x793208e8e416b70b), // step 7
+            d(0x8b918f90c740348d, 0x13d67ec61ffdcdcd, 0x74132a4d94910680, 0xf33dc4cc1423ff98, 0xe020508516019806, 0x59ec1d7b0f2e8af6, 0xe2c8d94bb6da8e45), // step 8
+            d(0x8b918f90c740348d, 0x20d6deb9e26fac1e, 0xd91cd37bc463ebae, 0x6f239c25d35402d5, 0x8b900887d9b04e27, 0xda3e5f91300e64c2, 0x248b917cf6db329a), // step 9
+            d(0x8b918f90c740348d, 0x8f238d4af0eb63fd, 0x2a2e0aec31c15c16, 0x699fa80e5a370d4c, 0x282b58e69d7ff772, 0x1121b1dce1facada, 0x5f2d1ad46ba8fd5f), // step 10
         ],
         bands: &[
-            d(0xd70d5ee336c0e8ed, 0x7c4f10f82827372c, 0x9deee5056663401a, 0x5831e02d6199c8d2, 0xdee491f55fc27b5b, 0xb778162d4ff505e7, 0xf9fbf1eb2a73c11a), // step 10
-            d(0x74c4e647ac8015c9, 0xfeed049658e17d71, 0xcd6831f8308f0662, 0x10416fe827484384, 0xb1e1577b445a25fe, 0x2b939198905a3741, 0x9cca0892d9d73ce8), // step 20
+            d(0x8b918f90c740348d, 0x8f238d4af0eb63fd, 0x2a2e0aec31c15c16, 0x699fa80e5a370d4c, 0x282b58e69d7ff772, 0x1121b1dce1facada, 0x5f2d1ad46ba8fd5f), // step 10
+            d(0x74c4e647ac8015c9, 0x49caf270839fe037, 0x8a3b8391e1111025, 0xcf5d5196d72eeaf2, 0xfd779ccb289b4853, 0x0189a8bbd0aec1fc, 0x7db5a4ffd1715426), // step 20
         ],
-        combined: 0xfc5fd4d3ba9a1ca3,
-        gauge_max: &[0x44696f8c], // 933.743 Pa
+        combined: 0xf2ee81d6a8cf1be2,
+        gauge_max: &[0x43ebdb28], // 471.712 Pa
     },
 ];

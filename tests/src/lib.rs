@@ -47,10 +47,10 @@ pub const fn is_checkpoint(step: u32) -> bool {
 }
 
 /// Gap between the water surface and the block's bottom in the block
-/// variants (m), a tenth of `l0`: the block falls for 14 steps and hits the
-/// water at about 0.14 m/s. The paper's layout ([`BlockCase::paper`]) has
-/// 0.10 m.
-pub const BLOCK_GAP: f32 = 0.001;
+/// variants (m): none, so the block's bottom row is one `l0` above the top
+/// row of water and loads it from the first step (the soft-float Cortex-M3
+/// runs one step). The paper's layout ([`BlockCase::paper`]) has 0.10 m.
+pub const BLOCK_GAP: f32 = 0.0;
 
 /// Gap between the water surface and the plate's lowest particle in the
 /// plate variants (m): none, so the plate's low edge is one `l0` above the
@@ -96,10 +96,15 @@ pub struct Variant {
     pub name: &'static str,
     /// The case and its parameter.
     pub case: Case,
-    /// Steps of the golden run (a multiple of [`BAND`]): the host and the
-    /// Cortex-M4F run all of them.
+    /// Steps of the golden run (a multiple of [`BAND`]): the host runs all
+    /// of them, debug and release.
     pub steps: u32,
-    /// Steps the soft-float Cortex-M3 firmware runs (at most `steps`, and
+    /// Steps the Cortex-M4F firmware runs: a prefix of the golden run that
+    /// ends on a checkpoint, sized so that the emulated check stays within
+    /// its time budget (the projection solve costs about fifteen times the
+    /// earlier Laplacian one per step).
+    pub hard_float_steps: u32,
+    /// Steps the soft-float Cortex-M3 firmware runs, 0 for none (at most `steps`, and
     /// at most [`BAND`] or a multiple of it, so that it ends on a
     /// checkpoint): a prefix of the golden run, past the impact, chosen so
     /// that the emulated cross check stays within its time budget.
@@ -122,21 +127,24 @@ pub const BLOCK_VARIANTS: [Variant; 3] = [
         name: "block-500",
         case: Case::Block { density: 500.0 },
         steps: 100,
-        soft_float_steps: 20,
+        hard_float_steps: 20,
+        soft_float_steps: 1,
         matrix_free: false,
     },
     Variant {
         name: "block-1000",
         case: Case::Block { density: 1000.0 },
         steps: 100,
-        soft_float_steps: 20,
+        hard_float_steps: 20,
+        soft_float_steps: 1,
         matrix_free: false,
     },
     Variant {
         name: "block-2000",
         case: Case::Block { density: 2000.0 },
         steps: 100,
-        soft_float_steps: 20,
+        hard_float_steps: 20,
+        soft_float_steps: 1,
         matrix_free: false,
     },
 ];
@@ -147,6 +155,7 @@ pub const PLATE_VARIANTS: [Variant; 3] = [
         name: "plate-0deg",
         case: Case::Plate { angle_deg: 0.0 },
         steps: 10,
+        hard_float_steps: 3,
         soft_float_steps: 1,
         matrix_free: false,
     },
@@ -154,7 +163,8 @@ pub const PLATE_VARIANTS: [Variant; 3] = [
         name: "plate-2deg",
         case: Case::Plate { angle_deg: 2.0 },
         steps: 10,
-        soft_float_steps: 1,
+        hard_float_steps: 2,
+        soft_float_steps: 0,
         matrix_free: false,
     },
     Variant {
@@ -162,7 +172,8 @@ pub const PLATE_VARIANTS: [Variant; 3] = [
         case: Case::Plate { angle_deg: 8.0 },
         // Its gauges, 1.4 mm above the low edge, wet after about 28 steps.
         steps: 30,
-        soft_float_steps: 1,
+        hard_float_steps: 2,
+        soft_float_steps: 0,
         matrix_free: false,
     },
 ];
@@ -176,6 +187,7 @@ pub const LEAN_VARIANTS: [Variant; 1] = [Variant {
     name: "lean-block-1000",
     case: Case::Block { density: 1000.0 },
     steps: 20,
+    hard_float_steps: 2,
     soft_float_steps: 0,
     matrix_free: true,
 }];

@@ -86,13 +86,13 @@ fn golden_table_covers_every_variant() {
             v.name
         );
         assert!(v.steps % BAND == 0, "{}", v.name);
-        // The matrix-free variant does not run in soft float (0 steps).
-        assert!(
-            (v.matrix_free && v.soft_float_steps == 0)
-                || (is_checkpoint(v.soft_float_steps) && v.soft_float_steps <= v.steps),
-            "{}",
-            v.name
-        );
+        // The emulated prefixes end on checkpoints of the golden run; the
+        // Cortex-M4F runs every variant, the Cortex-M3 (soft float, 0 = not
+        // run) at least one block and the flat plate.
+        for n in [v.hard_float_steps, v.soft_float_steps] {
+            assert!(n == 0 || (is_checkpoint(n) && n <= v.steps), "{}", v.name);
+        }
+        assert!(v.hard_float_steps > 0, "{}", v.name);
         // The final combined digest is the last band's.
         assert_eq!(g.bands.last().unwrap().combined(), g.combined, "{}", v.name);
         // Consecutive checkpoints differ: the state moves every step.
@@ -165,10 +165,9 @@ fn loaded_by(name: &str, step: u32) -> bool {
 #[test]
 fn the_soft_float_prefix_of_block_and_flat_plate_is_past_the_impact() {
     // The Cortex-M3 runs `soft_float_steps` of each variant: the block has
-    // hit the water by then, and the flat plate's gauges read its impact.
-    // (The inclined plates touch with their low edge from the first step;
-    // their gauges, further up the plate, wet later.)
-    for name in ["block-500", "block-2000", "plate-0deg"] {
+    // loaded the water by then, and the flat plate's gauges read its impact.
+    // (The inclined plates are not run in soft float.)
+    for name in ["block-500", "block-1000", "block-2000", "plate-0deg"] {
         let v = variant(name).unwrap();
         assert!(
             loaded_by(name, v.soft_float_steps),

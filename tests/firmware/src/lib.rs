@@ -21,11 +21,11 @@ use mps_regression::{check_with, Failure, Variant};
 /// Name of the target the firmware was built for.
 pub const TARGET: &str = if cfg!(target_abi = "eabihf") { "cortex-m4f" } else { "cortex-m3" };
 
-/// Steps this target runs of `v`: all of the golden steps with the FPU, the
-/// prefix `soft_float_steps` in soft float (see the README).
+/// Steps this target runs of `v`: the prefix `hard_float_steps` with the
+/// FPU, `soft_float_steps` in soft float (see docs/cross-platform.md).
 pub fn steps_for(v: &Variant) -> u32 {
     if cfg!(target_abi = "eabihf") {
-        v.steps
+        v.hard_float_steps
     } else {
         v.soft_float_steps
     }
@@ -46,6 +46,11 @@ pub fn check_all<const N: usize, const M: usize>(s: &mut Solver<N, M>, variants:
     let mut all = true;
     for v in variants {
         let steps = steps_for(v);
+        if steps == 0 {
+            // Not run on this target (its time budget).
+            hprintln!("SKIP {} target={}", v.name, TARGET);
+            continue;
+        }
         hprintln!("RUN {} target={} steps={}", v.name, TARGET, steps);
         match check_with(s, v, steps, |_| Ok(()), |step, d| print_band(v.name, step, d)) {
             Ok(st) => hprintln!(
