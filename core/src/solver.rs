@@ -1221,6 +1221,31 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             self.a.set_diag(&self.work.r[..len]);
         }
         let p = &mut self.parts;
+        // The projection operator's particle data (used when `blend` is set).
+        let parts = ppe::ProjectionParts {
+            grid: &self.grid,
+            x: &p.x,
+            y: &p.y,
+            flags: &p.flags,
+            kind: &p.kind,
+            body: &p.body,
+            body_rho,
+            free,
+            rho: cfg.rho,
+            re: cfg.re_small * l0,
+            c0: operators::DIM / self.small.n0,
+            rows: len,
+        };
+        let (b, x, work) = (&self.b[..], &mut p.p[..], &mut self.work);
+        fn run<const N: usize, A: ppe::Operator>(
+            c: &Config,
+            op: &A,
+            b: &[f32],
+            x: &mut [f32],
+            w: &mut ppe::Work<N>,
+        ) -> ppe::SolveReport {
+            ppe::solve(c.solver, op, b, x, w, c.tolerance, c.max_iterations)
+        }
         if M == 0 {
             // Matrix-free mode: the operator is recomputed from positions.
             let op = ppe::MatrixFree {
@@ -1239,79 +1264,13 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 rows: len,
             };
             match blend {
-                None => ppe::solve(
-                    cfg.solver,
-                    &op,
-                    &self.b,
-                    &mut p.p,
-                    &mut self.work,
-                    cfg.tolerance,
-                    cfg.max_iterations,
-                ),
-                Some(blend) => {
-                    let parts = ppe::ProjectionParts {
-                        grid: &self.grid,
-                        x: &p.x,
-                        y: &p.y,
-                        flags: &p.flags,
-                        kind: &p.kind,
-                        body: &p.body,
-                        body_rho,
-                        free,
-                        rho: cfg.rho,
-                        re: cfg.re_small * l0,
-                        c0: operators::DIM / self.small.n0,
-                        rows: len,
-                    };
-                    let op = ppe::Projection::new(parts, &op, blend, comp);
-                    ppe::solve(
-                        cfg.solver,
-                        &op,
-                        &self.b,
-                        &mut p.p,
-                        &mut self.work,
-                        cfg.tolerance,
-                        cfg.max_iterations,
-                    )
-                }
+                None => run(&cfg, &op, b, x, work),
+                Some(blend) => run(&cfg, &ppe::Projection::new(parts, &op, blend, comp), b, x, work),
             }
         } else {
             match blend {
-                None => ppe::solve(
-                    cfg.solver,
-                    &self.a,
-                    &self.b,
-                    &mut p.p,
-                    &mut self.work,
-                    cfg.tolerance,
-                    cfg.max_iterations,
-                ),
-                Some(blend) => {
-                    let parts = ppe::ProjectionParts {
-                        grid: &self.grid,
-                        x: &p.x,
-                        y: &p.y,
-                        flags: &p.flags,
-                        kind: &p.kind,
-                        body: &p.body,
-                        body_rho,
-                        free,
-                        rho: cfg.rho,
-                        re: cfg.re_small * l0,
-                        c0: operators::DIM / self.small.n0,
-                        rows: len,
-                    };
-                    let op = ppe::Projection::new(parts, &self.a, blend, comp);
-                    ppe::solve(
-                        cfg.solver,
-                        &op,
-                        &self.b,
-                        &mut p.p,
-                        &mut self.work,
-                        cfg.tolerance,
-                        cfg.max_iterations,
-                    )
-                }
+                None => run(&cfg, &self.a, b, x, work),
+                Some(blend) => run(&cfg, &ppe::Projection::new(parts, &self.a, blend, comp), b, x, work),
             }
         }
     }
