@@ -380,7 +380,8 @@ impl Config {
                 return Err(bad("surface.threshold", "must be > 0 l0"));
             }
         }
-        if !(self.body_courant.is_finite() && self.body_courant >= 0.0 && self.body_courant <= 1.0) {
+        if !(self.body_courant.is_finite() && self.body_courant >= 0.0 && self.body_courant <= 1.0)
+        {
             return Err(bad("body_courant", "must be in [0, 1]"));
         }
         if !(self.density_time.is_finite() && self.density_time >= 0.0) {

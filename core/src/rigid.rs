@@ -164,7 +164,11 @@ impl Body {
             inertia += qx * qx + qy * qy;
             l += qx * (v[i] as f64 - ty) - qy * (u[i] as f64 - tx);
         }
-        let omega = if inertia > 0.0 { (l / inertia) as f32 } else { 0.0 };
+        let omega = if inertia > 0.0 {
+            (l / inertia) as f32
+        } else {
+            0.0
+        };
         let (tx, ty) = (tx as f32, ty as f32);
         let (gx, gy) = ((ox + gx) as f32, (oy + gy) as f32);
         self.cx = gx;

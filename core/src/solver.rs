@@ -23,8 +23,8 @@
 //! walls and forced bodies use the water's.
 
 use crate::config::{Config, GradientForm, SurfaceTest};
-use crate::energy::{self, Energy};
 use crate::digest::{FieldDigests, Fnv64};
+use crate::energy::{self, Energy};
 use crate::error::{Error, Field};
 use crate::gauge::{Gauge, GAUGE_PARTICLES, GAUGE_RADIUS};
 use crate::grid::{Grid, NO_CELL};
@@ -464,7 +464,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         }
         // The face: particles of the point's row (within l0/2 of local_y)
         // whose strip [qx - l0/2, qx + l0/2] overlaps [x - face/2, x + face/2].
-        let (mut face_particles, mut face_weights) = ([0u32; GAUGE_PARTICLES], [0.0f32; GAUGE_PARTICLES]);
+        let (mut face_particles, mut face_weights) =
+            ([0u32; GAUGE_PARTICLES], [0.0f32; GAUGE_PARTICLES]);
         let mut face_count = 0u8;
         if face > 0.0 {
             let (lo, hi) = (local_x - 0.5 * face, local_x + 0.5 * face);
@@ -1265,12 +1266,24 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             };
             match blend {
                 None => run(&cfg, &op, b, x, work),
-                Some(blend) => run(&cfg, &ppe::Projection::new(parts, &op, blend, comp), b, x, work),
+                Some(blend) => run(
+                    &cfg,
+                    &ppe::Projection::new(parts, &op, blend, comp),
+                    b,
+                    x,
+                    work,
+                ),
             }
         } else {
             match blend {
                 None => run(&cfg, &self.a, b, x, work),
-                Some(blend) => run(&cfg, &ppe::Projection::new(parts, &self.a, blend, comp), b, x, work),
+                Some(blend) => run(
+                    &cfg,
+                    &ppe::Projection::new(parts, &self.a, blend, comp),
+                    b,
+                    x,
+                    work,
+                ),
             }
         }
     }
@@ -1337,7 +1350,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             b.fy = force[k].1 as f32;
             if let crate::rigid::Motion::Forced { vx, vy } = b.spec.motion {
                 // The body pushes the fluid with -F while moving at (vx, vy).
-                self.work_done.forced -= dt as f64 * (vx as f64 * force[k].0 + vy as f64 * force[k].1);
+                self.work_done.forced -=
+                    dt as f64 * (vx as f64 * force[k].0 + vy as f64 * force[k].1);
             }
         }
         let m = self.particle_mass(cfg.rho);
@@ -1427,15 +1441,16 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 continue;
             }
             let (mut gx, mut gy) = (0.0f32, 0.0f32);
-            self.grid.for_each_neighbour(&p.x, &p.y, i, re, |j, dx, dy, r2| {
-                if p.flags[j] & ACTIVE == 0 {
-                    return;
-                }
-                let r2c = if r2 < r2min { r2min } else { r2 };
-                let f = re / (r2c * sqrtf(r2c));
-                gx += f * dx;
-                gy += f * dy;
-            });
+            self.grid
+                .for_each_neighbour(&p.x, &p.y, i, re, |j, dx, dy, r2| {
+                    if p.flags[j] & ACTIVE == 0 {
+                        return;
+                    }
+                    let r2c = if r2 < r2min { r2min } else { r2 };
+                    let f = re / (r2c * sqrtf(r2c));
+                    gx += f * dx;
+                    gy += f * dy;
+                });
             let (mut sx, mut sy) = (-k * gx, -k * gy);
             if self.work.d[i] != 0.0 {
                 let g2 = gx * gx + gy * gy;
@@ -1500,7 +1515,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                     let (qx, qy) = b.local(q, cfg.l0);
                     i2 += qx as f64 * qx as f64 + qy as f64 * qy as f64;
                 }
-                bk += 0.5 * mass * ke2(b.vx, b.vy) + 0.5 * mp * i2 * (b.omega as f64 * b.omega as f64);
+                bk += 0.5 * mass * ke2(b.vx, b.vy)
+                    + 0.5 * mp * i2 * (b.omega as f64 * b.omega as f64);
                 bu -= mass * (gx * b.cx as f64 + gy * b.cy as f64);
             }
         }

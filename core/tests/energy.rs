@@ -21,7 +21,10 @@ const ABS_TOL: f64 = 2.0e-3;
 /// Runs `steps` of `s` (or up to `t_end`) and returns (largest excess,
 /// its time, work of the forced bodies at the end, initial energy, largest
 /// fluid kinetic energy).
-fn budget<const N: usize, const M: usize>(s: &mut Solver<N, M>, t_end: f32) -> (f64, f32, f64, Energy, f64) {
+fn budget<const N: usize, const M: usize>(
+    s: &mut Solver<N, M>,
+    t_end: f32,
+) -> (f64, f32, f64, Energy, f64) {
     let e0 = s.energy();
     let (mut worst, mut t_worst, mut ke_max) = (f64::NEG_INFINITY, 0.0f32, 0.0f64);
     while s.time() < t_end {
@@ -69,7 +72,10 @@ fn plate_impact_creates_no_energy() {
         e0.total()
     );
     assert!(w > 0.0, "the plate did no work on the water: {w}");
-    assert!(worst <= tol, "the impact created {worst} J/m (tolerance {tol})");
+    assert!(
+        worst <= tol,
+        "the impact created {worst} J/m (tolerance {tol})"
+    );
 }
 
 #[test]
@@ -88,6 +94,12 @@ fn dam_break_creates_no_energy() {
         e0.total()
     );
     // The collapse turns a good part of the potential energy into motion.
-    assert!(ke > 0.05 * e0.fluid_potential, "the column did not collapse: kinetic energy {ke}");
-    assert!(worst <= tol, "the dam break created {worst} J/m (tolerance {tol})");
+    assert!(
+        ke > 0.05 * e0.fluid_potential,
+        "the column did not collapse: kinetic energy {ke}"
+    );
+    assert!(
+        worst <= tol,
+        "the dam break created {worst} J/m (tolerance {tol})"
+    );
 }

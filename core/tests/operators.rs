@@ -113,7 +113,11 @@ fn gradient_of_linear_and_laplacian_of_quadratic_fields() {
                     println!("re {re_l0}, {form:?}: grad = ({gx}, {gy})");
                     // The pairwise form adds 2 P_i sum e_ij w/r^2, zero on an
                     // exact lattice; the f32 positions leave ~1e-4 of it.
-                    let tol = if form == GradientForm::Pairwise { 1e-3 } else { 1e-4 };
+                    let tol = if form == GradientForm::Pairwise {
+                        1e-3
+                    } else {
+                        1e-4
+                    };
                     assert!(((gx - 2.0) / 2.0).abs() < tol, "grad x {gx}");
                     assert!(((gy + 5.0) / 5.0).abs() < tol, "grad y {gy}");
                 }

@@ -112,7 +112,11 @@ fn hydrostatic<const N: usize, const M: usize>(label: &'static str) {
         100.0 * v_late / sqrt_gh,
         100.0 * v_all / sqrt_gh
     );
-    assert!(err.abs() < 0.02, "bottom pressure off by {:.2} %", 100.0 * err);
+    assert!(
+        err.abs() < 0.02,
+        "bottom pressure off by {:.2} %",
+        100.0 * err
+    );
     assert!(rms_late < 0.02 * sqrt_gh, "rms speed {rms_late} m/s");
     assert!(v_late < 0.10 * sqrt_gh, "still water moves at {v_late} m/s");
 }
@@ -148,7 +152,10 @@ fn matrix_free_matches_assembled() {
         (dp, pmax)
     });
     println!("matrix-free vs assembled over 0.02 s: largest pressure difference {dp:.3e} Pa of {pmax:.1} Pa");
-    assert!(dp <= 1e-4 * pmax, "the two modes differ by {dp} Pa (largest pressure {pmax} Pa)");
+    assert!(
+        dp <= 1e-4 * pmax,
+        "the two modes differ by {dp} Pa (largest pressure {pmax} Pa)"
+    );
 }
 
 #[test]

@@ -134,11 +134,19 @@ fn still(kv: &[(String, String)]) {
     }
     if extra.iter().any(|(k, v)| k == "preset" && v == "printed") {
         let (l0, dt_max) = (c.config.l0, c.config.dt_max);
-        c.config = Config { l0, dt_max, ..Config::printed() };
+        c.config = Config {
+            l0,
+            dt_max,
+            ..Config::printed()
+        };
     }
     if extra.iter().any(|(k, v)| k == "preset" && v == "legacy") {
         let (l0, dt_max) = (c.config.l0, c.config.dt_max);
-        c.config = Config { l0, dt_max, ..Config::legacy() };
+        c.config = Config {
+            l0,
+            dt_max,
+            ..Config::legacy()
+        };
     }
     let end = get(&extra, "end").unwrap_or(3.0);
     let mut s: Box<S> = Box::new(S::new());
@@ -165,15 +173,38 @@ fn still(kv: &[(String, String)]) {
                 let p = s.particles();
                 let mut o = String::from("x,y,u,v,p,kind,surf\n");
                 for i in 0..s.len() {
-                    o += &format!("{},{},{},{},{},{},{}\n", p.x[i], p.y[i], p.u[i], p.v[i], p.p[i], p.kind[i] as u8, s.is_surface(i) as u8);
+                    o += &format!(
+                        "{},{},{},{},{},{},{}\n",
+                        p.x[i],
+                        p.y[i],
+                        p.u[i],
+                        p.v[i],
+                        p.p[i],
+                        p.kind[i] as u8,
+                        s.is_surface(i) as u8
+                    );
                 }
                 std::fs::write("/tmp/dump.csv", o).unwrap();
             }
         }
         if mx > vmax_all {
             let p = s.particles();
-            let k = (0..s.len()).filter(|&i| p.kind[i] == Kind::Fluid && s.is_active(i)).max_by(|&a, &b| (p.u[a].hypot(p.v[a])).partial_cmp(&p.u[b].hypot(p.v[b])).unwrap()).unwrap();
-            worst = format!("t={:.3} at ({:.3},{:.3}) surf={} v={:.3}", r.time, p.x[k], p.y[k], s.is_surface(k), mx);
+            let k = (0..s.len())
+                .filter(|&i| p.kind[i] == Kind::Fluid && s.is_active(i))
+                .max_by(|&a, &b| {
+                    (p.u[a].hypot(p.v[a]))
+                        .partial_cmp(&p.u[b].hypot(p.v[b]))
+                        .unwrap()
+                })
+                .unwrap();
+            worst = format!(
+                "t={:.3} at ({:.3},{:.3}) surf={} v={:.3}",
+                r.time,
+                p.x[k],
+                p.y[k],
+                s.is_surface(k),
+                mx
+            );
         }
         if let Some(every) = trace {
             if r.step % every as u32 == 0 {
@@ -185,7 +216,17 @@ fn still(kv: &[(String, String)]) {
                         pn += 1;
                     }
                 }
-                println!("  t={:.4} dt={:.2e} it={} surf={} rms={:.4} vmax={:.4} pbot={:.1} ke={:.4}", r.time, r.dt, r.iterations, r.surface, rms, mx, ps / pn.max(1) as f64, s.energy().fluid_kinetic);
+                println!(
+                    "  t={:.4} dt={:.2e} it={} surf={} rms={:.4} vmax={:.4} pbot={:.1} ke={:.4}",
+                    r.time,
+                    r.dt,
+                    r.iterations,
+                    r.surface,
+                    rms,
+                    mx,
+                    ps / pn.max(1) as f64,
+                    s.energy().fluid_kinetic
+                );
             }
         }
         vmax_all = vmax_all.max(mx);
@@ -227,7 +268,13 @@ fn still(kv: &[(String, String)]) {
         for (j, r) in rows.iter().enumerate() {
             if r.1 > 0 {
                 let head = (h / l0) - (j as f64 - 1.0);
-                println!("  row {:>3}: p={:8.1} ref={:8.1} ratio={:.4}", j as i64 - 1, r.0 / r.1 as f64, 1000.0 * g * head * l0, r.0 / r.1 as f64 / (1000.0 * g * head * l0));
+                println!(
+                    "  row {:>3}: p={:8.1} ref={:8.1} ratio={:.4}",
+                    j as i64 - 1,
+                    r.0 / r.1 as f64,
+                    1000.0 * g * head * l0,
+                    r.0 / r.1 as f64 / (1000.0 * g * head * l0)
+                );
             }
         }
     }
@@ -244,7 +291,8 @@ fn still(kv: &[(String, String)]) {
         e0.total()
     );
     let pm = pstep.iter().sum::<f64>() / pstep.len().max(1) as f64;
-    let psd = (pstep.iter().map(|v| (v - pm).powi(2)).sum::<f64>() / pstep.len().max(1) as f64).sqrt();
+    let psd =
+        (pstep.iter().map(|v| (v - pm).powi(2)).sum::<f64>() / pstep.len().max(1) as f64).sqrt();
     println!("  fastest: {worst}; bottom-row mean over the last second {pm:.1} Pa, its step-to-step sd {:.1}%", 100.0 * psd / pm);
 }
 
@@ -262,7 +310,14 @@ fn plate(angle: f32, kv: &[(String, String)]) {
 fn plate_n<const N: usize, const M: usize>(angle: f32, kv: &[(String, String)], refine: f64) {
     let mut c = PlateCase::paper(angle);
     if refine > 1.0 {
-        c = harness::converge::scale_plate(&c, &harness::converge::Variant { label: "r", factor: refine, courant_div: 1.0 });
+        c = harness::converge::scale_plate(
+            &c,
+            &harness::converge::Variant {
+                label: "r",
+                factor: refine,
+                courant_div: 1.0,
+            },
+        );
     }
     let mut extra = vec![];
     apply(&mut c.config, kv, &mut extra);
@@ -294,7 +349,16 @@ fn plate_n<const N: usize, const M: usize>(angle: f32, kv: &[(String, String)], 
                 let p = s.particles();
                 let mut o = String::from("x,y,u,v,p,kind,surf\n");
                 for i in 0..s.len() {
-                    o += &format!("{},{},{},{},{},{},{}\n", p.x[i], p.y[i], p.u[i], p.v[i], p.p[i], p.kind[i] as u8, s.is_surface(i) as u8);
+                    o += &format!(
+                        "{},{},{},{},{},{},{}\n",
+                        p.x[i],
+                        p.y[i],
+                        p.u[i],
+                        p.v[i],
+                        p.p[i],
+                        p.kind[i] as u8,
+                        s.is_surface(i) as u8
+                    );
                 }
                 std::fs::write("/tmp/dump.csv", o).unwrap();
             }
@@ -304,7 +368,13 @@ fn plate_n<const N: usize, const M: usize>(angle: f32, kv: &[(String, String)], 
         let gv = [g[0].value as f64, g[1].value as f64, g[2].value as f64];
         let b = s.bodies()[0];
         let en = s.energy();
-        hist.push((r.time as f64, r.dt as f64, gv, b.fy as f64, en.fluid_kinetic));
+        hist.push((
+            r.time as f64,
+            r.dt as f64,
+            gv,
+            b.fy as f64,
+            en.fluid_kinetic,
+        ));
         let (_, mx) = fluid_speeds(s);
         vmax = vmax.max(mx);
         kemax = kemax.max(en.fluid_kinetic);
@@ -381,7 +451,10 @@ fn plate_n<const N: usize, const M: usize>(angle: f32, kv: &[(String, String)], 
     }
     let (_, f1) = integ(0.001);
     let (i3, f3) = integ(0.003);
-    println!("  F impulse over 1/2/3 ms: {f1:.3}/{fimp:.3}/{f3:.3} N s/m; centre over 3 ms {:.2}", i3[1]);
+    println!(
+        "  F impulse over 1/2/3 ms: {f1:.3}/{fimp:.3}/{f3:.3} N s/m; centre over 3 ms {:.2}",
+        i3[1]
+    );
     let g = s.gauges();
     let q = 0.5 * 1000.0 * c.velocity as f64 * c.velocity as f64;
     println!(

@@ -242,9 +242,17 @@ mod tests {
                 "tank {k} b deep, {} b wide: Phi(0)/closed {centre:.4}, Phi(2b/3)/closed {off:.4}, total/closed {total:.4}",
                 2.0 * k
             );
-            errs.push((centre - 1.0).abs().max((off - 1.0).abs()).max((total - 1.0).abs()));
+            errs.push(
+                (centre - 1.0)
+                    .abs()
+                    .max((off - 1.0).abs())
+                    .max((total - 1.0).abs()),
+            );
         }
-        assert!(errs[2] < errs[0], "no convergence with the tank size: {errs:?}");
+        assert!(
+            errs[2] < errs[0],
+            "no convergence with the tank size: {errs:?}"
+        );
         assert!(errs[2] < 0.01, "off the closed form by {errs:?}");
     }
 
@@ -267,7 +275,10 @@ mod tests {
         assert!(ratio > 1.7 && ratio < 2.3, "convergence ratio {ratio}");
         let r = Reference::new(p, 30);
         let e = r.at(0.05);
-        println!("extrapolated: {e:.4} Pa s, total {:.4} N s/m", r.plate_total());
+        println!(
+            "extrapolated: {e:.4} Pa s, total {:.4} N s/m",
+            r.plate_total()
+        );
         assert!((e - (2.0 * c - b)).abs() < 1e-9);
     }
 }

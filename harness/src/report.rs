@@ -110,13 +110,15 @@ fn run_json(o: &Outcome) -> Value {
 }
 
 fn energy_json(e: &crate::sim::EnergySummary) -> Value {
-    let state = |x: &mps_core::Energy| json!({
-        "fluid_kinetic": x.fluid_kinetic, "fluid_potential": x.fluid_potential,
-        "bodies_kinetic": x.bodies_kinetic, "bodies_potential": x.bodies_potential,
-        "work_forced": x.work.forced, "work_gravity": x.work.gravity,
-        "work_pressure": x.work.pressure, "work_collision": x.work.collision,
-        "work_shifting": x.work.shifting,
-    });
+    let state = |x: &mps_core::Energy| {
+        json!({
+            "fluid_kinetic": x.fluid_kinetic, "fluid_potential": x.fluid_potential,
+            "bodies_kinetic": x.bodies_kinetic, "bodies_potential": x.bodies_potential,
+            "work_forced": x.work.forced, "work_gravity": x.work.gravity,
+            "work_pressure": x.work.pressure, "work_collision": x.work.collision,
+            "work_shifting": x.work.shifting,
+        })
+    };
     json!({
         "initial": state(&e.initial), "final": state(&e.last),
         "excess_max": e.excess_max, "excess_max_time_s": e.excess_t,
@@ -229,7 +231,15 @@ pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference) -> (String, Va
     let _ = writeln!(
         t,
         "  {:<6} {:>12} {:>12} {:>11} {:>9} {:>10} {:>19} {:>9} {:>11}",
-        "gauge", "x_plate (m)", "P_max (Pa)", "t_peak (s)", "Cp", "ref. Cp", "deviation", "raw Cp", "t_raw (s)"
+        "gauge",
+        "x_plate (m)",
+        "P_max (Pa)",
+        "t_peak (s)",
+        "Cp",
+        "ref. Cp",
+        "deviation",
+        "raw Cp",
+        "t_raw (s)"
     );
     let mut gj = Vec::new();
     for (k, g) in o.gauges.iter().enumerate() {
@@ -603,7 +613,14 @@ pub fn sweep_report(runs: &[(&Outcome, &PlateOutcome)], r: &Reference) -> (Strin
     }
     head.push_str(&format!(
         " {:>9} {:>10} {:>10} {:>11} {:>9} {:>9} {:>18} {:>10}",
-        "Cp (max)", "t_peak (s)", "Wagner Cp", "deviation", "u (m/s)", "v (m/s)", "Table 2 u, v", "raw Cp"
+        "Cp (max)",
+        "t_peak (s)",
+        "Wagner Cp",
+        "deviation",
+        "u (m/s)",
+        "v (m/s)",
+        "Table 2 u, v",
+        "raw Cp"
     ));
     let _ = writeln!(t, "{head}");
     let mut points = Vec::new();

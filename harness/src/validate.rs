@@ -842,12 +842,21 @@ fn impulse_section(
         }
         all_ok &= d.abs() <= IMPULSE_TOLERANCE;
         pts.push((x, gi[k]));
-        let _ = writeln!(table, "| gauge {k} (x = {x:+.3} m) | {:.2} Pa s | {r:.2} Pa s | {:+.1} % |", gi[k], 100.0 * d);
+        let _ = writeln!(
+            table,
+            "| gauge {k} (x = {x:+.3} m) | {:.2} Pa s | {r:.2} Pa s | {:+.1} % |",
+            gi[k],
+            100.0 * d
+        );
     }
     let fr = reference.plate_total();
     let fd = (fi - fr) / fr;
     all_ok &= fd.abs() <= IMPULSE_TOLERANCE;
-    let _ = writeln!(table, "| whole plate (force) | {fi:.3} N s/m | {fr:.3} N s/m | {:+.1} % |", 100.0 * fd);
+    let _ = writeln!(
+        table,
+        "| whole plate (force) | {fi:.3} N s/m | {fr:.3} N s/m | {:+.1} % |",
+        100.0 * fd
+    );
     let _ = writeln!(
         sum,
         "| plate 0 deg pressure impulse vs potential flow | centre {:+.1} %, plate {:+.1} % | within {:.0} % | {} |",
@@ -883,7 +892,9 @@ fn impulse_section(
         "| plate 0 deg energy created (E - E0 - W_plate) | largest {ex:+.4} J/m at {ext:.4} s (W_plate {w:.3} J/m) | <= 2 % of W_plate + 0.002 J/m | {} |",
         pf(e_ok)
     );
-    let xs: Vec<f64> = (0..=120).map(|i| -problem.b + 2.0 * problem.b * i as f64 / 120.0).collect();
+    let xs: Vec<f64> = (0..=120)
+        .map(|i| -problem.b + 2.0 * problem.b * i as f64 / 120.0)
+        .collect();
     put(
         "plate_0deg_impulse.svg",
         plot::xy_plot(
@@ -894,23 +905,37 @@ fn impulse_section(
                 (
                     "potential flow, this tank".to_string(),
                     Style::Line,
-                    xs.iter().map(|&x| (x, reference.at(problem.x_c + x))).collect(),
+                    xs.iter()
+                        .map(|&x| (x, reference.at(problem.x_c + x)))
+                        .collect(),
                 ),
                 (
                     "potential flow, half-space".to_string(),
                     Style::Dots,
                     xs.iter()
-                        .map(|&x| (x, crate::impulse::half_space(problem.rho, problem.u, problem.b, x)))
+                        .map(|&x| {
+                            (
+                                x,
+                                crate::impulse::half_space(problem.rho, problem.u, problem.b, x),
+                            )
+                        })
                         .collect(),
                 ),
-                ("MPS gauges, 2 ms from contact".to_string(), Style::Points, pts),
+                (
+                    "MPS gauges, 2 ms from contact".to_string(),
+                    Style::Points,
+                    pts,
+                ),
             ],
             true,
         )?,
     )?;
     let t: Vec<f64> = p0.history.iter().map(|h| h.time).collect();
     let series = |f: &dyn Fn(&mps_core::Energy) -> f64| -> Vec<(f64, f64)> {
-        t.iter().zip(&p0.history).map(|(t, h)| (*t, f(&h.energy))).collect()
+        t.iter()
+            .zip(&p0.history)
+            .map(|(t, h)| (*t, f(&h.energy)))
+            .collect()
     };
     put(
         "plate_0deg_energy.svg",
@@ -919,7 +944,11 @@ fn impulse_section(
             "time (s)",
             "energy (J/m)",
             &[
-                ("kinetic".to_string(), Style::Line, series(&|e| e.fluid_kinetic)),
+                (
+                    "kinetic".to_string(),
+                    Style::Line,
+                    series(&|e| e.fluid_kinetic),
+                ),
                 (
                     "kinetic + potential - start".to_string(),
                     Style::Line,

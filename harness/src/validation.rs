@@ -604,7 +604,10 @@ impl PlateRun {
         self.history
             .iter()
             .map(|h| (h.energy.excess_over(&e0), h.time))
-            .fold((f64::NEG_INFINITY, 0.0), |a, b| if b.0 > a.0 { b } else { a })
+            .fold(
+                (f64::NEG_INFINITY, 0.0),
+                |a, b| if b.0 > a.0 { b } else { a },
+            )
     }
     /// Time of the overall peak (s).
     pub fn t_peak(&self) -> f64 {
