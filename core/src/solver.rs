@@ -1193,24 +1193,31 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             crate::config::PpeOperator::Laplacian => None,
             crate::config::PpeOperator::Projection { blend } => Some(blend),
         };
+        // The projection operator's particle data, built where the borrows
+        // allow (before the diagonal is set, and again for the solve).
+        macro_rules! projection_parts {
+            ($p:expr) => {
+                ppe::ProjectionParts {
+                    grid: &self.grid,
+                    x: &$p.x,
+                    y: &$p.y,
+                    flags: &$p.flags,
+                    kind: &$p.kind,
+                    body: &$p.body,
+                    body_rho,
+                    free,
+                    rho: cfg.rho,
+                    re: cfg.re_small * l0,
+                    c0: operators::DIM / self.small.n0,
+                    rows: len,
+                }
+            };
+        }
         if let Some(blend) = blend {
             // The blended diagonal replaces the Laplacian's (the products
             // of the Laplacian read their own row data, not this diagonal).
             let p = &self.parts;
-            let parts = ppe::ProjectionParts {
-                grid: &self.grid,
-                x: &p.x,
-                y: &p.y,
-                flags: &p.flags,
-                kind: &p.kind,
-                body: &p.body,
-                body_rho,
-                free,
-                rho: cfg.rho,
-                re: cfg.re_small * l0,
-                c0: operators::DIM / self.small.n0,
-                rows: len,
-            };
+            let parts = projection_parts!(p);
             let lap_diag = ppe::Operator::diag(&self.a);
             for i in 0..len {
                 self.work.r[i] = if p.flags[i] & UNKNOWN != 0 {
@@ -1222,21 +1229,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             self.a.set_diag(&self.work.r[..len]);
         }
         let p = &mut self.parts;
-        // The projection operator's particle data (used when `blend` is set).
-        let parts = ppe::ProjectionParts {
-            grid: &self.grid,
-            x: &p.x,
-            y: &p.y,
-            flags: &p.flags,
-            kind: &p.kind,
-            body: &p.body,
-            body_rho,
-            free,
-            rho: cfg.rho,
-            re: cfg.re_small * l0,
-            c0: operators::DIM / self.small.n0,
-            rows: len,
-        };
+        let parts = projection_parts!(p);
         let (b, x, work) = (&self.b[..], &mut p.p[..], &mut self.work);
         fn run<const N: usize, A: ppe::Operator>(
             c: &Config,
