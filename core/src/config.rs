@@ -27,6 +27,11 @@ pub enum LinearSolverKind {
     Pcg,
     /// Conjugate gradients with a symmetric Gauss-Seidel preconditioner.
     PcgSgs,
+    /// Conjugate gradients with the two-level preconditioner of
+    /// [`crate::coarse`] (the diagonal plus a coarse correction on
+    /// aggregates of grid cells). Needs spare matrix slots: not available
+    /// in the matrix-free mode (`M = 0`).
+    PcgCoarse,
 }
 
 /// Which form of the pressure gradient (4) the correction (10) uses.

@@ -48,6 +48,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod cases;
+pub mod coarse;
 pub mod config;
 pub mod digest;
 pub mod energy;
@@ -83,9 +84,13 @@ pub const BLOCK_PARTICLES: usize = 3308;
 pub const PLATE_PARTICLES: usize = 11532;
 /// Matrix slots per particle budgeted for the paper's cases. At
 /// `re = 4.0 l0` a particle in a full lattice has 48 neighbours, and each
-/// row takes two more slots for its markers (see [`ppe::Csr`]); 56 leaves
-/// room for compression (the paper's cases use at most 43 per particle).
-pub const ENTRIES_PER_PARTICLE: usize = 56;
+/// row takes two more slots for its markers (see [`ppe::Csr`]); the paper's
+/// cases use at most 43 per particle. The projection operator keeps its
+/// small-radius coefficients in the slots left over (about 13 per particle,
+/// see [`ppe::ProjectionParts::fill_cache`]), so 64 leaves room for both and
+/// for compression; with fewer the solve evaluates them at every product
+/// instead (same results, about twice the time).
+pub const ENTRIES_PER_PARTICLE: usize = 72;
 
 /// Solver sized for the block drop (3308 particles).
 ///

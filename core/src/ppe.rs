@@ -72,15 +72,15 @@ pub struct Csr<const N: usize, const M: usize> {
 }
 
 /// The stored rows of a [`Csr`] in order: `(c_i, columns, weights)`.
-struct Rows<'a, const N: usize, const M: usize> {
-    a: &'a Csr<N, M>,
+struct Rows<'a> {
+    a: CsrRef<'a>,
     /// Next row.
     i: usize,
     /// Slot of its header.
     s: usize,
 }
 
-impl<'a, const N: usize, const M: usize> Iterator for Rows<'a, N, M> {
+impl<'a> Iterator for Rows<'a> {
     type Item = (f32, &'a [u16], &'a [f32]);
     #[inline(always)]
     fn next(&mut self) -> Option<Self::Item> {
@@ -89,7 +89,7 @@ impl<'a, const N: usize, const M: usize> Iterator for Rows<'a, N, M> {
             return None;
         }
         self.i += 1;
-        if M == 0 {
+        if !a.stored {
             // Only the diagonal is kept: `c_i = A_ii`, no entries.
             return Some((a.diag[self.i - 1], &[], &[]));
         }
@@ -101,6 +101,17 @@ impl<'a, const N: usize, const M: usize> Iterator for Rows<'a, N, M> {
             &a.val[s + 1..s + 1 + len],
         ))
     }
+}
+
+/// A [`Csr`]'s closed rows, borrowed apart from its spare slots (see
+/// [`Csr::split_spare`]); the same operator.
+#[derive(Clone, Copy)]
+pub struct CsrRef<'a> {
+    rows: usize,
+    stored: bool,
+    diag: &'a [f32],
+    col: &'a [u16],
+    val: &'a [f32],
 }
 
 impl<const N: usize, const M: usize> Csr<N, M> {
@@ -205,19 +216,58 @@ impl<const N: usize, const M: usize> Csr<N, M> {
         self.diag[..n].copy_from_slice(&d[..n]);
     }
 
-    /// The stored rows in order.
-    fn rows_iter(&self) -> Rows<'_, N, M> {
-        Rows {
-            a: self,
-            i: 0,
-            s: 0,
+    /// The closed rows as an operator.
+    pub fn view(&self) -> CsrRef<'_> {
+        let used = if M == 0 { 0 } else { self.used };
+        CsrRef {
+            rows: self.rows,
+            stored: M > 0,
+            diag: &self.diag[..self.rows],
+            col: &self.col[..used],
+            val: &self.val[..used],
         }
+    }
+
+    /// The closed rows as an operator, and the slots past them (free until
+    /// the next [`Csr::clear`]: scratch for the projection's coefficients,
+    /// [`ProjectionParts::fill_cache`], and the coarse level, [`crate::coarse`]).
+    pub fn split_spare(&mut self) -> (CsrRef<'_>, &mut [u16], &mut [f32]) {
+        let used = if M == 0 { 0 } else { self.used.min(M) };
+        let (col, col_spare) = self.col.split_at_mut(used);
+        let (val, val_spare) = self.val.split_at_mut(used);
+        (
+            CsrRef {
+                rows: self.rows,
+                stored: M > 0,
+                diag: &self.diag[..self.rows],
+                col,
+                val,
+            },
+            col_spare,
+            val_spare,
+        )
     }
 
     /// `c_i` of row `i` (`A_ii` itself when `M = 0`): a walk over the
     /// headers, for inspection, not for the solvers.
     pub fn rem(&self, i: usize) -> Option<f32> {
-        self.rows_iter().nth(i).map(|(c, _, _)| c)
+        self.view().rows_iter().nth(i).map(|(c, _, _)| c)
+    }
+
+    /// `y = A x`.
+    pub fn mul(&self, x: &[f32], y: &mut [f32]) {
+        self.view().mul(x, y)
+    }
+}
+
+impl<'a> CsrRef<'a> {
+    /// The stored rows in order.
+    fn rows_iter(&self) -> Rows<'a> {
+        Rows {
+            a: *self,
+            i: 0,
+            s: 0,
+        }
     }
 
     /// `y = A x`.
@@ -252,6 +302,24 @@ impl<const N: usize, const M: usize> Operator for Csr<N, M> {
         &self.diag[..self.rows]
     }
     fn apply(&self, x: &[f32], y: &mut [f32]) {
+        self.view().mul(x, y)
+    }
+    fn jacobi_sweep(&self, b: &[f32], x: &[f32], out: &mut [f32]) {
+        self.view().jacobi_sweep(b, x, out)
+    }
+    fn sgs(&self, r: &[f32], z: &mut [f32]) {
+        self.view().sgs(r, z)
+    }
+}
+
+impl Operator for CsrRef<'_> {
+    fn rows(&self) -> usize {
+        self.rows
+    }
+    fn diag(&self) -> &[f32] {
+        self.diag
+    }
+    fn apply(&self, x: &[f32], y: &mut [f32]) {
         self.mul(x, y)
     }
     fn jacobi_sweep(&self, b: &[f32], x: &[f32], out: &mut [f32]) {
@@ -276,12 +344,12 @@ impl<const N: usize, const M: usize> Operator for Csr<N, M> {
             z[i] = (r[i] + acc) / self.diag[i];
         }
         // Backward: (D - U) z = D t, walking the rows back by their trailers.
-        let mut e = self.used;
+        let mut e = self.col.len();
         let mut i = self.rows;
         while i > 0 {
             i -= 1;
             let mut acc = 0.0f32;
-            if M > 0 {
+            if self.stored {
                 let len = self.col[e - 1] as usize;
                 let s = e - 2 - len;
                 for (c, v) in self.col[s + 1..s + 1 + len]
@@ -460,6 +528,19 @@ pub struct ProjectionParts<'a, const N: usize> {
     pub c0: f32,
     /// Rows in use.
     pub rows: usize,
+    /// The coefficients of this step, if [`ProjectionParts::fill_cache`]
+    /// had room for them (the same numbers as the grid's, see there).
+    pub cache: Option<CoefficientCache<'a>>,
+}
+
+/// The scalars `(d/n0) w / r^2` of [`ProjectionParts`]'s coefficients, one
+/// row per particle in order: a header slot (column = the row's count),
+/// then `(k, c)` per neighbour in the grid's order. Kept in the slots the
+/// Laplacian leaves free ([`Csr::split_spare`]), so it costs no memory of its own.
+#[derive(Clone, Copy)]
+pub struct CoefficientCache<'a> {
+    col: &'a [u16],
+    c: &'a [f32],
 }
 
 impl<const N: usize> ProjectionParts<'_, N> {
@@ -482,36 +563,169 @@ impl<const N: usize> ProjectionParts<'_, N> {
         }
     }
 
+    /// Calls `f(k, c)` with the scalar `c = (d/n0) w / r^2` of every
+    /// neighbour `k` of `j` (active, not a dummy), in the grid's order.
+    #[inline(always)]
+    fn scalars(&self, j: usize, mut f: impl FnMut(usize, f32)) {
+        let re = self.re;
+        let r2min = (re * R_MIN_FRACTION) * (re * R_MIN_FRACTION);
+        let (flags, kind) = (self.flags, self.kind);
+        self.grid
+            .for_each_neighbour(self.x, self.y, j, re, |k, _, _, r2| {
+                if flags[k] & ACTIVE == 0 || kind[k] == Kind::Dummy {
+                    return;
+                }
+                let r2c = if r2 < r2min { r2min } else { r2 };
+                f(k, self.c0 * weight(sqrtf(r2), re) / r2c);
+            });
+    }
+
     /// Calls `f(k, cx, cy)` with `c_jk = (d/n0) w (r_k - r_j) / r^2` for
     /// every neighbour `k` of `j` (active, not a dummy), in the grid's order:
     /// the coefficients of the divergence and gradient models (4).
     #[inline(always)]
     fn coefficients(&self, j: usize, mut f: impl FnMut(usize, f32, f32)) {
-        let re = self.re;
-        let r2min = (re * R_MIN_FRACTION) * (re * R_MIN_FRACTION);
-        let (flags, kind) = (self.flags, self.kind);
-        self.grid
-            .for_each_neighbour(self.x, self.y, j, re, |k, dx, dy, r2| {
-                if flags[k] & ACTIVE == 0 || kind[k] == Kind::Dummy {
-                    return;
+        let (x, y) = (self.x, self.y);
+        let (xj, yj) = (x[j], y[j]);
+        // `r_k - r_j` as the grid computes it, so that the cached rows give
+        // the same bits.
+        self.scalars(j, |k, c| f(k, c * (x[k] - xj), c * (y[k] - yj)));
+    }
+
+    /// Whether row `j`'s coefficients are ever read: by the product (active
+    /// particles that the pressure moves) or by the diagonal (unknowns).
+    #[inline(always)]
+    fn needed(&self, j: usize) -> bool {
+        let f = self.flags[j];
+        (f & ACTIVE != 0 && self.moving(j)) || f & UNKNOWN != 0
+    }
+
+    /// Evaluates the coefficients of every needed row once into `col` and
+    /// `c` (see [`CoefficientCache`]; rows that are never read are left
+    /// empty). Returns the number of slots used, or `None` when they do not
+    /// fit: then the operator evaluates them from the grid at each product,
+    /// with the same result bit for bit.
+    pub fn fill_cache(&self, col: &mut [u16], c: &mut [f32]) -> Option<usize> {
+        let cap = col.len().min(c.len());
+        let mut s = 0usize;
+        for j in 0..self.rows {
+            if s >= cap {
+                return None;
+            }
+            let head = s;
+            s += 1;
+            if self.needed(j) {
+                let mut full = false;
+                self.scalars(j, |k, ck| {
+                    if s < cap {
+                        col[s] = k as u16;
+                        c[s] = ck;
+                        s += 1;
+                    } else {
+                        full = true;
+                    }
+                });
+                if full {
+                    return None;
                 }
-                let r2c = if r2 < r2min { r2min } else { r2 };
-                let c = self.c0 * weight(sqrtf(r2), re) / r2c;
-                f(k, c * dx, c * dy);
-            });
+            }
+            col[head] = (s - head - 1) as u16;
+        }
+        Some(s)
+    }
+
+    /// Attaches the rows filled by [`ProjectionParts::fill_cache`] (their
+    /// first `slots` slots).
+    pub fn with_cache<'b>(
+        self,
+        col: &'b [u16],
+        c: &'b [f32],
+        slots: usize,
+    ) -> ProjectionParts<'b, N>
+    where
+        Self: 'b,
+    {
+        let slots = slots.min(col.len()).min(c.len());
+        ProjectionParts {
+            cache: Some(CoefficientCache {
+                col: &col[..slots],
+                c: &c[..slots],
+            }),
+            ..self
+        }
+    }
+
+    /// Row `j` of the coefficients, as [`Self::coefficients`], read from
+    /// the cache at `*cursor` (and the cursor moved past it) when there is
+    /// one. Rows must be walked in order, each once per walk.
+    #[inline(always)]
+    fn row(&self, j: usize, cursor: &mut usize, mut f: impl FnMut(usize, f32, f32)) {
+        match self.cache {
+            Some(cache) => {
+                let Some(&n) = cache.col.get(*cursor) else {
+                    return;
+                };
+                let start = *cursor + 1;
+                let end = (start + n as usize).min(cache.col.len());
+                *cursor = end;
+                let (x, y) = (self.x, self.y);
+                let (xj, yj) = (x[j], y[j]);
+                for (&k, &c) in cache.col[start..end].iter().zip(&cache.c[start..end]) {
+                    let k = k as usize;
+                    f(k, c * (x[k] - xj), c * (y[k] - yj));
+                }
+            }
+            None => self.coefficients(j, f),
+        }
+    }
+
+    /// Moves `cursor` past row `j` without reading it.
+    #[inline(always)]
+    fn skip(&self, cursor: &mut usize) {
+        if let Some(cache) = self.cache {
+            if let Some(&n) = cache.col.get(*cursor) {
+                *cursor += 1 + n as usize;
+            }
+        }
     }
 
     /// `(D M^-1 D^T)_ii = [i moves] |B_i|^2 / rho_i + sum_j [j moves]
-    /// |c_ij|^2 / rho_j`, with `B_i = sum_j c_ij`.
+    /// |c_ij|^2 / rho_j`, with `B_i = sum_j c_ij` (from the grid).
     pub fn k_diag(&self, i: usize) -> f32 {
+        let mut cursor = 0;
+        self.k_diag_row(i, &mut cursor, false)
+    }
+
+    /// The diagonal of [`Self::k_diag`] for every row, into `out` (`1` off the unknowns):
+    /// `(1 - e) (K_ii + comp) + e lap_ii`.
+    pub fn blended_diag(&self, blend: f32, comp: f32, lap: &[f32], out: &mut [f32]) {
+        let mut cursor = 0;
+        let n = self.rows.min(out.len()).min(lap.len());
+        for i in 0..n {
+            out[i] = if self.flags[i] & UNKNOWN != 0 {
+                (1.0 - blend) * (self.k_diag_row(i, &mut cursor, true) + comp) + blend * lap[i]
+            } else {
+                self.skip(&mut cursor);
+                1.0
+            };
+        }
+    }
+
+    #[inline(always)]
+    fn k_diag_row(&self, i: usize, cursor: &mut usize, cached: bool) -> f32 {
         let (mut bx, mut by, mut s) = (0.0f32, 0.0f32, 0.0f32);
-        self.coefficients(i, |j, cx, cy| {
+        let mut add = |j: usize, cx: f32, cy: f32| {
             bx += cx;
             by += cy;
             if self.moving(j) {
                 s += (cx * cx + cy * cy) / self.rho_of(j);
             }
-        });
+        };
+        if cached {
+            self.row(i, cursor, &mut add);
+        } else {
+            self.coefficients(i, &mut add);
+        }
         if self.moving(i) {
             s += (bx * bx + by * by) / self.rho_of(i);
         }
@@ -566,6 +780,48 @@ impl<'a, const N: usize, L: Operator> Projection<'a, N, L> {
     }
 }
 
+impl<const N: usize, L: Operator> Projection<'_, N, L> {
+    /// The `K` part of the product from the cached rows: the same gather
+    /// and scatter, in the same order, as the grid-evaluated one.
+    fn apply_cached(&self, x: &[f32], y: &mut [f32]) {
+        let pp = &self.parts;
+        let k = 1.0 - self.blend;
+        let flags = pp.flags;
+        let unknown = |i: usize| flags[i] & UNKNOWN != 0;
+        let mut cursor = 0usize;
+        for j in 0..pp.rows {
+            if flags[j] & ACTIVE == 0 || !pp.moving(j) {
+                pp.skip(&mut cursor);
+                continue;
+            }
+            let start = cursor;
+            let xj = if unknown(j) { x[j] } else { 0.0 };
+            let (mut gx, mut gy, mut bx, mut by) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
+            pp.row(j, &mut cursor, |m, cx, cy| {
+                let xm = if unknown(m) { x[m] } else { 0.0 };
+                gx += cx * (xj + xm);
+                gy += cy * (xj + xm);
+                bx += cx;
+                by += cy;
+            });
+            let s = k / pp.rho_of(j);
+            let (gx, gy) = (s * gx, s * gy);
+            if gx == 0.0 && gy == 0.0 {
+                continue;
+            }
+            if unknown(j) {
+                y[j] += bx * gx + by * gy;
+            }
+            let mut again = start;
+            pp.row(j, &mut again, |i, cx, cy| {
+                if unknown(i) {
+                    y[i] += cx * gx + cy * gy;
+                }
+            });
+        }
+    }
+}
+
 impl<const N: usize, L: Operator> Operator for Projection<'_, N, L> {
     fn rows(&self) -> usize {
         self.parts.rows
@@ -589,6 +845,10 @@ impl<const N: usize, L: Operator> Operator for Projection<'_, N, L> {
             };
         }
         if k == 0.0 {
+            return;
+        }
+        if pp.cache.is_some() {
+            self.apply_cached(x, y);
             return;
         }
         for j in 0..n {
@@ -999,6 +1259,62 @@ impl LinearSolver for PcgSgs {
     }
 }
 
+/// Conjugate gradients with the preconditioner `pre(r, z)` (`z = M^-1 r`,
+/// `M` symmetric positive definite), e.g. [`crate::coarse::Coarse`].
+pub fn pcg_with<const N: usize, A: Operator>(
+    a: &A,
+    b: &[f32],
+    x: &mut [f32],
+    w: &mut Work<N>,
+    tolerance: f32,
+    max_iterations: u32,
+    mut pre: impl FnMut(&[f32], &mut [f32]),
+) -> SolveReport {
+    let n = a.rows();
+    let bnorm = match rhs_norm(&b[..n], &mut x[..n]) {
+        Ok(bnorm) => bnorm,
+        Err(zero) => return zero,
+    };
+    let Work { r, d, q } = w;
+    restarted(
+        a,
+        b,
+        x,
+        r,
+        bnorm,
+        tolerance,
+        max_iterations,
+        |x, r, res, it| {
+            // z lives in q between the preconditioner and the next product.
+            pre(&r[..n], &mut q[..n]);
+            d[..n].copy_from_slice(&q[..n]);
+            let mut rz = dot(&r[..n], &q[..n]);
+            let mut rnorm = res * bnorm;
+            while rnorm / bnorm > tolerance && *it < max_iterations {
+                a.apply(d, q);
+                let dq = dot(&d[..n], &q[..n]);
+                if !(dq > 0.0) {
+                    break;
+                }
+                let alpha = rz / dq;
+                for i in 0..n {
+                    x[i] += alpha * d[i];
+                    r[i] -= alpha * q[i];
+                }
+                rnorm = sqrtf(dot(&r[..n], &r[..n]));
+                pre(&r[..n], &mut q[..n]);
+                let rz_new = dot(&r[..n], &q[..n]);
+                let beta = rz_new / rz;
+                rz = rz_new;
+                for i in 0..n {
+                    d[i] = q[i] + beta * d[i];
+                }
+                *it += 1;
+            }
+        },
+    )
+}
+
 /// Runs the solver chosen by `kind`.
 pub fn solve<const N: usize, A: Operator>(
     kind: LinearSolverKind,
@@ -1013,5 +1329,8 @@ pub fn solve<const N: usize, A: Operator>(
         LinearSolverKind::Jacobi => Jacobi::solve(a, b, x, w, tolerance, max_iterations),
         LinearSolverKind::Pcg => Pcg::solve(a, b, x, w, tolerance, max_iterations),
         LinearSolverKind::PcgSgs => PcgSgs::solve(a, b, x, w, tolerance, max_iterations),
+        // The coarse level needs the particles and storage: the solver
+        // builds it (`Solver::solve_pressure`); here, the diagonal alone.
+        LinearSolverKind::PcgCoarse => Pcg::solve(a, b, x, w, tolerance, max_iterations),
     }
 }

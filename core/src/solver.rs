@@ -22,6 +22,7 @@
 //! For water alone this is exactly (9). A free body uses its own density;
 //! walls and forced bodies use the water's.
 
+use crate::coarse;
 use crate::config::{Config, GradientForm, SurfaceTest};
 use crate::digest::{FieldDigests, Fnv64};
 use crate::energy::{self, Energy};
@@ -83,6 +84,10 @@ pub struct StepReport {
     pub surface: u32,
     /// Fluid particles dropped so far for leaving the domain.
     pub out_of_domain: u32,
+    /// Whether the projection operator's coefficients fitted in the spare
+    /// matrix slots (evaluated once for the solve, not at every product;
+    /// the same result either way).
+    pub coefficients_cached: bool,
 }
 
 /// The MPS solver for up to `N` particles and `M` PPE matrix slots.
@@ -190,6 +195,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 entries: 0,
                 surface: 0,
                 out_of_domain: 0,
+                coefficients_cached: false,
             },
             work_done: energy::Work::ZERO,
         }
@@ -874,7 +880,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 self.parts.p[i] = 0.0;
             }
         }
-        let rep = self.solve_pressure(dt);
+        let (rep, cached) = self.solve_pressure(dt)?;
         if cfg.clamp_negative {
             for pi in self.parts.p[..len].iter_mut() {
                 if *pi < 0.0 {
@@ -942,6 +948,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             entries,
             surface,
             out_of_domain: self.out_count,
+            coefficients_cached: cached,
         };
         Ok(self.last)
     }
@@ -1178,7 +1185,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
 
     /// Solves the pressure equation with the configured operator (the
     /// Laplacian assembled or matrix-free, or the projection around it).
-    fn solve_pressure(&mut self, dt: f32) -> ppe::SolveReport {
+    fn solve_pressure(&mut self, dt: f32) -> Result<(ppe::SolveReport, bool), Error> {
         let cfg = self.cfg;
         let l0 = cfg.l0;
         let len = self.parts.len;
@@ -1210,37 +1217,67 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                     re: cfg.re_small * l0,
                     c0: operators::DIM / self.small.n0,
                     rows: len,
+                    cache: None,
                 }
             };
         }
+        // The projection's coefficients are evaluated once per solve into
+        // the matrix slots the Laplacian leaves free, when they fit (else
+        // at every product; the same bits either way).
+        let mut cached = None;
         if let Some(blend) = blend {
+            let p = &self.parts;
+            let (lap, col, val) = self.a.split_spare();
+            cached = projection_parts!(p).fill_cache(col, val);
             // The blended diagonal replaces the Laplacian's (the products
             // of the Laplacian read their own row data, not this diagonal).
-            let p = &self.parts;
-            let parts = projection_parts!(p);
-            let lap_diag = ppe::Operator::diag(&self.a);
-            for i in 0..len {
-                self.work.r[i] = if p.flags[i] & UNKNOWN != 0 {
-                    (1.0 - blend) * (parts.k_diag(i) + comp) + blend * lap_diag[i]
-                } else {
-                    1.0
-                };
+            let mut parts = projection_parts!(p);
+            if let Some(slots) = cached {
+                parts = parts.with_cache(col, val, slots);
             }
+            let lap_diag = ppe::Operator::diag(&lap);
+            parts.blended_diag(blend, comp, lap_diag, &mut self.work.r[..len]);
             self.a.set_diag(&self.work.r[..len]);
         }
         let p = &mut self.parts;
-        let parts = projection_parts!(p);
+        let (lap, col, val) = self.a.split_spare();
+        let slots = cached.unwrap_or(0);
+        let (cache_col, coarse_col) = col.split_at_mut(slots);
+        let (cache_val, coarse_val) = val.split_at_mut(slots);
+        let mut parts = projection_parts!(p);
+        if cached.is_some() {
+            parts = parts.with_cache(cache_col, cache_val, slots);
+        }
         let (b, x, work) = (&self.b[..], &mut p.p[..], &mut self.work);
+        let grid = &self.grid;
+        let flags = &p.flags[..];
+        #[allow(clippy::too_many_arguments)]
         fn run<const N: usize, A: ppe::Operator>(
             c: &Config,
             op: &A,
+            grid: &Grid<N>,
+            flags: &[u8],
+            spare: (&mut [u16], &mut [f32]),
             b: &[f32],
             x: &mut [f32],
             w: &mut ppe::Work<N>,
-        ) -> ppe::SolveReport {
-            ppe::solve(c.solver, op, b, x, w, c.tolerance, c.max_iterations)
+        ) -> Result<ppe::SolveReport, Error> {
+            let (tol, max) = (c.tolerance, c.max_iterations);
+            if c.solver != crate::config::LinearSolverKind::PcgCoarse {
+                return Ok(ppe::solve(c.solver, op, b, x, w, tol, max));
+            }
+            // The probing products use `d` and `q`, which the solve
+            // overwrites anyway.
+            let n = op.rows();
+            let (d, q) = (&mut w.d[..n], &mut w.q[..n]);
+            let mut coarse = coarse::Coarse::build(op, grid, flags, spare.0, spare.1, d, q)?;
+            let diag = op.diag();
+            Ok(ppe::pcg_with(op, b, x, w, tol, max, |r, z| {
+                coarse.apply(diag, r, z)
+            }))
         }
-        if M == 0 {
+        let spare = (coarse_col, coarse_val);
+        let report = if M == 0 {
             // Matrix-free mode: the operator is recomputed from positions.
             let op = ppe::MatrixFree {
                 grid: &self.grid,
@@ -1254,31 +1291,26 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 re: cfg.re_lap * l0,
                 coef: 2.0 * operators::DIM / (self.lap.lambda * l0 * l0 * self.lap.n0),
                 comp,
-                diag: ppe::Operator::diag(&self.a),
+                diag: ppe::Operator::diag(&lap),
                 rows: len,
             };
             match blend {
-                None => run(&cfg, &op, b, x, work),
-                Some(blend) => run(
-                    &cfg,
-                    &ppe::Projection::new(parts, &op, blend, comp),
-                    b,
-                    x,
-                    work,
-                ),
+                None => run(&cfg, &op, grid, flags, spare, b, x, work),
+                Some(blend) => {
+                    let op = ppe::Projection::new(parts, &op, blend, comp);
+                    run(&cfg, &op, grid, flags, spare, b, x, work)
+                }
             }
         } else {
             match blend {
-                None => run(&cfg, &self.a, b, x, work),
-                Some(blend) => run(
-                    &cfg,
-                    &ppe::Projection::new(parts, &self.a, blend, comp),
-                    b,
-                    x,
-                    work,
-                ),
+                None => run(&cfg, &lap, grid, flags, spare, b, x, work),
+                Some(blend) => {
+                    let op = ppe::Projection::new(parts, &lap, blend, comp);
+                    run(&cfg, &op, grid, flags, spare, b, x, work)
+                }
             }
-        }
+        }?;
+        Ok((report, cached.is_some()))
     }
 
     /// Correction (10)-(12) for fluid and free-body particles; the pressure

@@ -41,7 +41,7 @@ fn budget<const N: usize, const M: usize>(
     (worst, t_worst, w, e0, ke_max)
 }
 
-type Small = Solver<2600, { 2600 * 60 }>;
+type Small = Solver<2600, { 2600 * 64 }>;
 
 #[test]
 fn plate_impact_creates_no_energy() {

@@ -5,7 +5,7 @@ use common::big_stack;
 use mps_core::cases::{add_tank, build_block, BlockCase, Tank};
 use mps_core::{BodySpec, Config, Domain, Kind, Motion, Solver};
 
-type Small = Solver<1400, { 1400 * 56 }>;
+type Small = Solver<1400, { 1400 * 64 }>;
 
 /// 20 x 20 water (l0 = 1 cm) in a tank of 3 wall layers, optionally with a
 /// 4 x 4 body of `density` centred at mid-depth in place of fluid particles.
@@ -135,7 +135,7 @@ fn hydrostatic_pressure_and_quiescence() {
 #[test]
 fn matrix_free_matches_assembled() {
     let (dp, pmax) = big_stack(|| {
-        let mut a: Box<Solver<1400, { 1400 * 56 }>> = Box::new(Solver::new());
+        let mut a: Box<Small> = Box::new(Solver::new());
         let mut f: Box<Solver<1400, 0>> = Box::new(Solver::new());
         still_tank(&mut a, None);
         still_tank(&mut f, None);
@@ -156,6 +156,46 @@ fn matrix_free_matches_assembled() {
         dp <= 1e-4 * pmax,
         "the two modes differ by {dp} Pa (largest pressure {pmax} Pa)"
     );
+}
+
+/// The projection operator's coefficients, kept in the matrix's spare slots
+/// when they fit, give the same bits as evaluating them at every product:
+/// a light body rising through the tank, 150 steps, with and without room
+/// (30 000 slots hold the Laplacian's 25 000 of this tank, not the 8 500
+/// more of the coefficients).
+#[test]
+fn cached_projection_coefficients_change_no_bit() {
+    let (cached, uncached, steps) = big_stack(|| {
+        let mut a: Box<Small> = Box::new(Solver::new());
+        let mut b: Box<Solver<1400, 30_000>> = Box::new(Solver::new());
+        still_tank(&mut a, Some(500.0));
+        still_tank(&mut b, Some(500.0));
+        let (mut cached, mut uncached) = (true, true);
+        for step in 0..150 {
+            cached &= a.step().unwrap().coefficients_cached;
+            uncached &= !b.step().unwrap().coefficients_cached;
+            let (pa, pb) = (a.particles(), b.particles());
+            for i in 0..a.len() {
+                let same = [
+                    (pa.x[i], pb.x[i]),
+                    (pa.y[i], pb.y[i]),
+                    (pa.u[i], pb.u[i]),
+                    (pa.v[i], pb.v[i]),
+                    (pa.p[i], pb.p[i]),
+                ]
+                .iter()
+                .all(|(p, q)| p.to_bits() == q.to_bits());
+                assert!(same, "particle {i} differs after step {step}");
+            }
+        }
+        (cached, uncached, a.steps())
+    });
+    assert!(cached, "the 64-slot solver did not keep the coefficients");
+    assert!(
+        uncached,
+        "the 30 000-slot solver had room for them: the test compares nothing"
+    );
+    assert_eq!(steps, 150);
 }
 
 #[test]

@@ -519,6 +519,7 @@ fn bench(
     let kind = match solver {
         SolverArg::Pcg => LinearSolverKind::Pcg,
         SolverArg::PcgSgs => LinearSolverKind::PcgSgs,
+        SolverArg::PcgCoarse => LinearSolverKind::PcgCoarse,
         SolverArg::Jacobi => LinearSolverKind::Jacobi,
     };
     let cases: Vec<BenchCase> = if which.is_empty() {

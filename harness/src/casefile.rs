@@ -111,6 +111,9 @@ pub enum SolverName {
     /// Conjugate gradients with a symmetric Gauss-Seidel preconditioner.
     #[serde(rename = "pcg_sgs")]
     PcgSgs,
+    /// Conjugate gradients with the two-level (coarse-grid) preconditioner.
+    #[serde(rename = "pcg_coarse")]
+    PcgCoarse,
 }
 
 /// Gradient form names.
@@ -687,6 +690,7 @@ impl Numerics {
                 SolverName::Pcg => LinearSolverKind::Pcg,
                 SolverName::Jacobi => LinearSolverKind::Jacobi,
                 SolverName::PcgSgs => LinearSolverKind::PcgSgs,
+                SolverName::PcgCoarse => LinearSolverKind::PcgCoarse,
             },
             tolerance: self.tolerance,
             max_iterations: self.max_iterations,

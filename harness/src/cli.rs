@@ -117,6 +117,8 @@ pub enum SolverArg {
     Pcg,
     /// Symmetric Gauss-Seidel preconditioned conjugate gradients.
     PcgSgs,
+    /// Two-level (coarse-grid) preconditioned conjugate gradients.
+    PcgCoarse,
     /// Jacobi iteration.
     Jacobi,
 }

@@ -87,7 +87,7 @@ pub fn config_json(c: &Config) -> Value {
         "surface_threshold_l0": match c.surface { SurfaceTest::NumberDensity => None, SurfaceTest::Distribution { threshold } => Some(threshold) },
         "clamp_negative_pressure": c.clamp_negative,
         "linear_solver": match c.solver {
-            LinearSolverKind::Pcg => "pcg", LinearSolverKind::PcgSgs => "pcg_sgs", LinearSolverKind::Jacobi => "jacobi",
+            LinearSolverKind::Pcg => "pcg", LinearSolverKind::PcgSgs => "pcg_sgs", LinearSolverKind::PcgCoarse => "pcg_coarse", LinearSolverKind::Jacobi => "jacobi",
         },
         "tolerance": c.tolerance,
         "max_iterations": c.max_iterations, "require_convergence": c.require_convergence,
