@@ -18,7 +18,7 @@
 //! `x = -l0`, `x = W l0` and `y = -l0`. Particles are stored fluid first,
 //! then the tank (bottom rows, then side columns), then the body.
 
-use crate::config::{Config, Domain};
+use crate::config::{Config, Domain, LinearSolverKind};
 use crate::error::Error;
 use crate::particles::Kind;
 use crate::rigid::{BodySpec, Motion};
@@ -167,6 +167,7 @@ impl BlockCase {
         let config = Config {
             l0: 0.01,
             dt_max: 1.0e-3,
+            solver: LinearSolverKind::PcgCoarse,
             ..Config::default()
         };
         BlockCase {
@@ -320,6 +321,7 @@ impl PlateCase {
         let config = Config {
             l0: 0.001,
             dt_max: 5.0e-4,
+            solver: LinearSolverKind::PcgCoarse,
             ..Config::default()
         };
         PlateCase {
@@ -435,6 +437,7 @@ impl DamBreakCase {
             config: Config {
                 l0: 0.005,
                 dt_max: 1.0e-3,
+                solver: LinearSolverKind::PcgCoarse,
                 ..Config::default()
             },
             width: 20,
@@ -512,6 +515,7 @@ impl HydrostaticCase {
             config: Config {
                 l0: 0.01,
                 dt_max: 1.0e-3,
+                solver: LinearSolverKind::PcgCoarse,
                 ..Config::default()
             },
             width: 20,

@@ -33,6 +33,7 @@
 //! - [`operators`]: number density (5), gradient (4), Laplacian (6);
 //! - [`ppe`]: pressure Poisson equation (9) assembly and the Jacobi and
 //!   preconditioned-CG solvers;
+//! - [`coarse`]: the two-level (coarse-grid) preconditioner of the PPE;
 //! - [`rigid`]: rigid bodies (13)-(18);
 //! - [`gauge`]: pressure gauges on bodies;
 //! - [`solver`]: the world object that owns the semi-implicit step (8)-(12);

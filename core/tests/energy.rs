@@ -5,11 +5,12 @@
 //!
 //! The runs are the paper's plate case and the dam break scaled down (fewer,
 //! larger particles; every length in metres kept) so that the test stays
-//! short; the scheme is the default one of `Config::default()`.
+//! short; the scheme is the default one of `Config::default()`, with the
+//! two-level PPE preconditioner of the case files.
 mod common;
 use common::big_stack;
 use mps_core::cases::{build_dam_break, build_plate, DamBreakCase, PlateCase, Tank};
-use mps_core::{Energy, Solver};
+use mps_core::{Energy, LinearSolverKind, Solver};
 
 /// Tolerance on the energy created: this fraction of the work done by the
 /// forced bodies, plus `ABS_TOL` (J/m) for the f32 round-off of the sums.
@@ -41,7 +42,7 @@ fn budget<const N: usize, const M: usize>(
     (worst, t_worst, w, e0, ke_max)
 }
 
-type Small = Solver<2600, { 2600 * 64 }>;
+type Small = Solver<2600, { 2600 * mps_core::ENTRIES_PER_PARTICLE }>;
 
 #[test]
 fn plate_impact_creates_no_energy() {
@@ -61,6 +62,7 @@ fn plate_impact_creates_no_energy() {
         c.plate_nx = 24;
         c.plate_ny = 2;
         c.gap = 0.0;
+        c.config.solver = LinearSolverKind::PcgCoarse;
         let mut s: Box<Small> = Box::new(Small::new());
         build_plate(&mut s, &c).unwrap();
         // 8 ms: the impact and the start of the wetting of the whole plate.
@@ -81,7 +83,8 @@ fn plate_impact_creates_no_energy() {
 #[test]
 fn dam_break_creates_no_energy() {
     let (worst, t, w, e0, ke) = big_stack(|| {
-        let c = DamBreakCase::standard();
+        let mut c = DamBreakCase::standard();
+        c.config.solver = LinearSolverKind::PcgCoarse;
         let mut s: Box<Small> = Box::new(Small::new());
         build_dam_break(&mut s, &c).unwrap();
         // T = t sqrt(2 g / a) = 3: the front reaches the far wall about then.

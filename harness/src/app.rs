@@ -522,6 +522,11 @@ fn bench(
         SolverArg::PcgCoarse => LinearSolverKind::PcgCoarse,
         SolverArg::Jacobi => LinearSolverKind::Jacobi,
     };
+    if matrix_free && kind == LinearSolverKind::PcgCoarse {
+        return Err(HarnessError::input(
+            "bench: --matrix-free has no spare matrix slots for the coarse level of pcg-coarse: add --solver pcg",
+        ));
+    }
     let cases: Vec<BenchCase> = if which.is_empty() {
         vec![BenchCase::Block, BenchCase::Plate]
     } else {

@@ -40,7 +40,7 @@ pub struct Numerics {
     pub courant: f32,
     /// Largest time step (s).
     pub dt_max_s: f32,
-    /// `"pcg"`, `"pcg_sgs"` or `"jacobi"`.
+    /// `"pcg_coarse"`, `"pcg"`, `"pcg_sgs"` or `"jacobi"`.
     pub linear_solver: SolverName,
     /// Relative-residual tolerance of the PPE solve (dimensionless).
     pub tolerance: f32,

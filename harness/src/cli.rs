@@ -92,8 +92,9 @@ pub enum Command {
         /// Timed runs of each case (the median is reported).
         #[arg(long, default_value_t = 3)]
         runs: usize,
-        /// PPE solver.
-        #[arg(long, value_enum, default_value_t = SolverArg::Pcg)]
+        /// PPE solver (the case files' `pcg_coarse`; `--matrix-free` needs
+        /// another: the coarse level lives in spare matrix slots).
+        #[arg(long, value_enum, default_value_t = SolverArg::PcgCoarse)]
         solver: SolverArg,
         /// Use the matrix-free PPE (the small-RAM mode) instead of the assembled matrix.
         #[arg(long)]
@@ -113,11 +114,11 @@ pub enum BenchArg {
 /// `harness bench --solver`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum SolverArg {
-    /// Jacobi-preconditioned conjugate gradients (the default).
+    /// Jacobi-preconditioned conjugate gradients.
     Pcg,
     /// Symmetric Gauss-Seidel preconditioned conjugate gradients.
     PcgSgs,
-    /// Two-level (coarse-grid) preconditioned conjugate gradients.
+    /// Two-level (coarse-grid) preconditioned conjugate gradients (the default).
     PcgCoarse,
     /// Jacobi iteration.
     Jacobi,

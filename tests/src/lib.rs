@@ -32,7 +32,7 @@ pub mod golden;
 
 use mps_core::cases::{build_block, build_plate, BlockCase, PlateCase};
 use mps_core::digest::FieldDigests;
-use mps_core::{Error, Solver, MAX_GAUGES, PLATE_PARTICLES};
+use mps_core::{Error, LinearSolverKind, Solver, MAX_GAUGES, PLATE_PARTICLES};
 
 /// Steps per band: the digests are taken after steps `BAND`, `2 BAND`, ...
 /// and, within the first band, after every step (see [`is_checkpoint`]).
@@ -211,18 +211,22 @@ pub fn variant(name: &str) -> Option<&'static Variant> {
 }
 
 /// The block case of a variant: [`BlockCase::paper`] with the gap
-/// [`BLOCK_GAP`].
+/// [`BLOCK_GAP`] and the diagonal-preconditioned CG (the two-level
+/// preconditioner of the paper builders needs spare matrix slots that the
+/// plate firmware and the matrix-free variant do not have).
 pub fn block_case(density: f32) -> BlockCase {
     let mut c = BlockCase::paper(density);
     c.gap = BLOCK_GAP;
+    c.config.solver = LinearSolverKind::Pcg;
     c
 }
 
 /// The plate case of a variant: [`PlateCase::paper`] with the gap
-/// [`PLATE_GAP`].
+/// [`PLATE_GAP`] and the diagonal-preconditioned CG (see [`block_case`]).
 pub fn plate_case(angle_deg: f32) -> PlateCase {
     let mut c = PlateCase::paper(angle_deg);
     c.gap = PLATE_GAP;
+    c.config.solver = LinearSolverKind::Pcg;
     c
 }
 
