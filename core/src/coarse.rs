@@ -218,7 +218,7 @@ impl<'a> Coarse<'a> {
                 rc[j as usize] += r[i];
             }
         }
-        let (b, l) = (self.band, &*self.factor);
+        let (b, l) = (self.band, self.factor);
         let w = b + 1;
         // L y = rc, then L^T x = y, in place.
         for j in 0..self.nc {
