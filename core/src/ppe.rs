@@ -1213,49 +1213,7 @@ impl LinearSolver for PcgSgs {
         tolerance: f32,
         max_iterations: u32,
     ) -> SolveReport {
-        let n = a.rows();
-        let bnorm = match rhs_norm(&b[..n], &mut x[..n]) {
-            Ok(bnorm) => bnorm,
-            Err(zero) => return zero,
-        };
-        let Work { r, d, q } = w;
-        restarted(
-            a,
-            b,
-            x,
-            r,
-            bnorm,
-            tolerance,
-            max_iterations,
-            |x, r, res, it| {
-                // z lives in q between the preconditioner and the next product.
-                a.sgs(&r[..n], &mut q[..n]);
-                d[..n].copy_from_slice(&q[..n]);
-                let mut rz = dot(&r[..n], &q[..n]);
-                let mut rnorm = res * bnorm;
-                while rnorm / bnorm > tolerance && *it < max_iterations {
-                    a.apply(d, q);
-                    let dq = dot(&d[..n], &q[..n]);
-                    if !(dq > 0.0) {
-                        break;
-                    }
-                    let alpha = rz / dq;
-                    for i in 0..n {
-                        x[i] += alpha * d[i];
-                        r[i] -= alpha * q[i];
-                    }
-                    rnorm = sqrtf(dot(&r[..n], &r[..n]));
-                    a.sgs(&r[..n], &mut q[..n]);
-                    let rz_new = dot(&r[..n], &q[..n]);
-                    let beta = rz_new / rz;
-                    rz = rz_new;
-                    for i in 0..n {
-                        d[i] = q[i] + beta * d[i];
-                    }
-                    *it += 1;
-                }
-            },
-        )
+        pcg_with(a, b, x, w, tolerance, max_iterations, |r, z| a.sgs(r, z))
     }
 }
 
