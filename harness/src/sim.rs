@@ -157,16 +157,16 @@ pub struct EnergySummary {
 }
 
 /// The fluid particle nearest the plate's bottom centre, captured when the
-/// overall gauge maximum last rose.
+/// largest transducer reading last rose.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PeakCapture {
     /// Time (s).
     pub time: f32,
     /// Step.
     pub step: u32,
-    /// The gauge whose reading set the maximum.
+    /// The gauge whose transducer reading set the maximum.
     pub gauge: usize,
-    /// The maximum (Pa).
+    /// The largest transducer reading (Pa).
     pub pressure: f32,
     /// Index of the fluid particle.
     pub particle: usize,
@@ -445,7 +445,8 @@ fn body_extent<const N: usize, const M: usize>(s: &Solver<N, M>, body: usize) ->
 }
 
 /// Plate: records the fluid particle nearest the bottom centre whenever the
-/// overall gauge maximum rises.
+/// largest transducer reading (the reported Cp) rises: Table 2 gives the
+/// particle "when Cp indicates the maximum peak".
 struct PlateTracker {
     best: f32,
     peak: Option<PeakCapture>,
@@ -460,8 +461,8 @@ impl PlateTracker {
     ) {
         let (mut best, mut which) = (self.best, usize::MAX);
         for (k, g) in s.gauges().iter().enumerate() {
-            if g.max > best {
-                best = g.max;
+            if g.reading_max > best {
+                best = g.reading_max;
                 which = k;
             }
         }

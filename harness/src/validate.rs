@@ -13,9 +13,9 @@ use crate::progress::{hms, Mode, Slot};
 use crate::reference::wagner_cp;
 use crate::sim::shown;
 use crate::validation::{
-    self, dam_break_csv, front_deviation, hydrostatic_csv, load_martin_moyce, run_dam_break,
-    run_hydrostatic, run_plate, symmetry, DamBreakRun, FrontDeviation, FrontRule, HydrostaticRun,
-    PlateRun, Snapshots, Task,
+    self, dam_break_csv, front_delay, front_deviation, hydrostatic_csv, load_martin_moyce,
+    run_dam_break, run_hydrostatic, run_plate, symmetry, DamBreakRun, FrontDeviation, FrontRule,
+    HydrostaticRun, PlateRun, Snapshots, Task,
 };
 use serde_json::json;
 use std::fmt::Write as _;
@@ -26,6 +26,10 @@ use std::time::Instant;
 pub const HYDROSTATIC_TOLERANCE: f64 = 0.02;
 /// Tolerance of the dam-break front: relative RMS deviation (%) for T <= 3.
 pub const DAM_BREAK_TOLERANCE_PERCENT: f64 = 10.0;
+/// Largest gate delay of the data fitted in the dam-break section (in T):
+/// 0.5 is 27 ms for the 2.25 in column, above any hand-lifted gate's
+/// opening time that would still let the data be called a dam break.
+pub const DAM_BREAK_MAX_DELAY: f64 = 0.5;
 /// The band of `Cp(MPS) / Cp(Wagner)` counted as agreement (4-10 degrees).
 pub const WAGNER_BAND: (f64, f64) = (0.5, 2.0);
 /// Symmetry at 0 degrees: `|gauge(-L) - gauge(+L)|` at the peak, fraction of the peak.
@@ -100,8 +104,30 @@ fn t_of(run: &DamBreakRun, t: f64) -> f64 {
     t * (2.0 * run.g / run.a).sqrt()
 }
 
+/// Martin & Moyce's column width, 2.25 in (m): the scale of their gate delay.
+const MARTIN_MOYCE_A: f64 = 2.25 * 0.0254;
+
+/// "; R % with the data D late in T (M ms)": the best-fitting gate delay of
+/// the data ([`front_delay`]), or nothing if none fits.
+fn delay_phrase(run: &DamBreakRun, data: &[(f64, f64)], t_max: f64) -> String {
+    match front_delay(&run.nondimensional(), data, t_max, DAM_BREAK_MAX_DELAY) {
+        Some((dl, d)) => format!(
+            "; {:.1} % with the data {:.3} late in T ({:.1} ms for the 2.25 in column)",
+            d.rms_relative_percent,
+            dl,
+            1000.0 * dl / (2.0 * run.g / MARTIN_MOYCE_A).sqrt()
+        ),
+        None => String::new(),
+    }
+}
+
 /// The dam-break report (text) and its figure.
-fn dam_break_text(run: &DamBreakRun, dev: &Option<FrontDeviation>, t_max: f64) -> String {
+fn dam_break_text(
+    run: &DamBreakRun,
+    dev: &Option<FrontDeviation>,
+    data: &[(f64, f64)],
+    t_max: f64,
+) -> String {
     let c = &run.case;
     let l0 = c.config.l0 as f64;
     let mut o = String::new();
@@ -147,11 +173,12 @@ fn dam_break_text(run: &DamBreakRun, dev: &Option<FrontDeviation>, t_max: f64) -
             }
             let _ = writeln!(
                 o,
-                "  RMS deviation over the {} data point(s) with T <= {t_max}: {:.1} % relative, {:.3} absolute (in Z); mean {:+.1} % (MPS ahead when > 0)",
+                "  RMS deviation over the {} data point(s) with T <= {t_max}: {:.1} % relative, {:.3} absolute (in Z); mean {:+.1} % (MPS ahead when > 0){}",
                 d.points.len(),
                 d.rms_relative_percent,
                 d.rms_absolute,
-                d.mean_relative_percent
+                d.mean_relative_percent,
+                delay_phrase(run, data, t_max)
             );
         }
         None => {
@@ -214,7 +241,7 @@ pub fn dam_break_command(
     })?;
     let t_max = spec.file.analysis.compare_t_max;
     let dev = front_deviation(&run.nondimensional(), &data, t_max);
-    let text = dam_break_text(&run, &dev, t_max);
+    let text = dam_break_text(&run, &dev, &data, t_max);
     let csv_p = out.join("front.csv");
     let svg_p = out.join("front.svg");
     write_file(&csv_p, dam_break_csv(&run).as_bytes())?;
@@ -608,9 +635,10 @@ pub fn validate_command(cli: &Cli, cases: &Path) -> Result<(), HarnessError> {
         .map(|d| d.rms_relative_percent)
         .unwrap_or(f64::NAN);
     let dok = rms <= DAM_BREAK_TOLERANCE_PERCENT;
+    let delay_text = delay_phrase(&dam, &data, t_max);
     let _ = writeln!(
         summary,
-        "| dam-break front vs Martin & Moyce, T <= {t_max} | RMS {:.1} % ({:.3} in Z, mean {:+.1} %) | RMS <= {:.0} % | {} |",
+        "| dam-break front vs Martin & Moyce, T <= {t_max} | RMS {:.1} % ({:.3} in Z, mean {:+.1} %){delay_text} | RMS <= {:.0} % | {} |",
         rms,
         dev.as_ref().map(|d| d.rms_absolute).unwrap_or(f64::NAN),
         dev.as_ref().map(|d| d.mean_relative_percent).unwrap_or(f64::NAN),
@@ -619,13 +647,13 @@ pub fn validate_command(cli: &Cli, cases: &Path) -> Result<(), HarnessError> {
     );
     let _ = writeln!(
         body,
-        "## Dam break against Martin & Moyce (1952) ({})\n\nSurge front Z = z/a against T = t sqrt(2g/a) ({}); the MPS curve is interpolated linearly at the data's T. RMS deviation over T <= {t_max}: **{:.1} %** (tolerance {:.0} %): **{}**. A positive mean deviation means the simulated front runs ahead of the experiment.\n\n![dam-break front](dambreak_front.svg)\n\n```text\n{}```\n",
+        "## Dam break against Martin & Moyce (1952) ({})\n\nSurge front Z = z/a against T = t sqrt(2g/a) ({}); the MPS curve is interpolated linearly at the data's T. RMS deviation over T <= {t_max}: **{:.1} %** (tolerance {:.0} %): **{}**. A positive mean deviation means the simulated front runs ahead of the experiment. The experiment's gate was lifted by hand, so its front starts late by the gate's opening time, which the paper does not give: the delay in [0, {DAM_BREAK_MAX_DELAY}] of T that fits best{delay_text}.\n\n![dam-break front](dambreak_front.svg)\n\n```text\n{}```\n",
         pf(dok),
         shown(&dspec.path),
         rms,
         DAM_BREAK_TOLERANCE_PERCENT,
         pf(dok),
-        dam_break_text(&dam, &dev, t_max)
+        dam_break_text(&dam, &dev, &data, t_max)
     );
 
     // Plate at 0 degrees: symmetry.

@@ -292,6 +292,41 @@ pub fn front_deviation(
     })
 }
 
+/// The delay of the data that fits the simulated front best: the `delta`
+/// in `[0, max_delta]` (steps of 0.001) whose [`front_deviation`] of
+/// `Z_sim(T - delta)` against `Z_data(T)` has the smallest RMS, with that
+/// deviation. A gate lifted by hand releases the column over a finite
+/// time, so an experiment's front starts late by a constant `delta`
+/// (Martin & Moyce 1952 give no gate time); a front that is right but for
+/// such a delay fits to within a few per cent once shifted.
+pub fn front_delay(
+    sim: &[(f64, f64)],
+    data: &[(f64, f64)],
+    t_max: f64,
+    max_delta: f64,
+) -> Option<(f64, FrontDeviation)> {
+    let steps = (max_delta / 0.001).round() as i64;
+    let mut best: Option<(f64, FrontDeviation)> = None;
+    for k in 0..=steps {
+        let delta = k as f64 * 0.001;
+        let shifted: Vec<(f64, f64)> = sim.iter().map(|&(t, z)| (t + delta, z)).collect();
+        // Data points before the shifted series starts are not compared.
+        let Some(d) = front_deviation(&shifted, data, t_max) else {
+            continue;
+        };
+        if d.points.len() < data.iter().filter(|p| p.0 <= t_max).count() {
+            continue;
+        }
+        if best
+            .as_ref()
+            .map_or(true, |b| d.rms_relative_percent < b.1.rms_relative_percent)
+        {
+            best = Some((delta, d));
+        }
+    }
+    best
+}
+
 /// Reads `cases/reference/dambreak_martin_moyce.csv`: `(T, Z)` rows after
 /// `#` comments and the header `T,Z,source`.
 pub fn load_martin_moyce(reference_dir: &Path) -> Result<Vec<(f64, f64)>, HarnessError> {
@@ -846,5 +881,26 @@ mod tests {
         let abs = (((1.5 - 1.5 / 1.1f64).powi(2) + (3.0 - 3.0 / 1.1f64).powi(2)) / 2.0).sqrt();
         assert!((d.rms_absolute - abs).abs() < 1e-12);
         assert!(front_deviation(&s, &data[2..], 10.0).is_none());
+    }
+
+    #[test]
+    fn front_delay_recovers_a_late_start() {
+        // Data that is the simulated front Z = 1 + T^2 started 0.25 late.
+        let sim: Vec<(f64, f64)> = (0..400)
+            .map(|k| k as f64 * 0.01)
+            .map(|t| (t, 1.0 + t * t))
+            .collect();
+        let data: Vec<(f64, f64)> = [0.8, 1.2, 2.0, 2.5]
+            .iter()
+            .map(|&t: &f64| (t, 1.0 + (t - 0.25f64).powi(2)))
+            .collect();
+        let plain = front_deviation(&sim, &data, 3.0).unwrap();
+        assert!(plain.rms_relative_percent > 20.0, "{plain:?}");
+        let (delta, d) = front_delay(&sim, &data, 3.0, 0.5).unwrap();
+        assert!((delta - 0.25).abs() < 0.0015, "delay {delta}");
+        assert!(d.rms_relative_percent < 0.1, "{d:?}");
+        // A delay range that cannot reach it finds the end of the range.
+        let (short, _) = front_delay(&sim, &data, 3.0, 0.1).unwrap();
+        assert!((short - 0.1).abs() < 1e-12);
     }
 }
