@@ -58,6 +58,9 @@ pub struct Gauge {
     pub t_max: f32,
     /// Step of `max`.
     pub step_max: u32,
+    /// Face average after the last step, before the low-pass (Pa): lets a
+    /// caller apply another bandwidth to the same run.
+    pub face_value: f32,
     /// Transducer reading after the last step (Pa).
     pub reading: f32,
     /// Largest transducer reading so far (Pa).
@@ -84,6 +87,7 @@ impl Gauge {
         for k in 0..self.face_count as usize {
             f += self.face_weights[k] * p[self.face_particles[k] as usize];
         }
+        self.face_value = f;
         self.reading = if self.tau > 0.0 {
             let a = 1.0 - crate::math::expf(-dt / self.tau);
             self.reading + a * (f - self.reading)

@@ -530,6 +530,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             reading: 0.0,
             reading_max: 0.0,
             reading_t_max: 0.0,
+            face_value: 0.0,
         };
         let index = self.gauges.len();
         let _ = self.gauges.push(g);

@@ -172,7 +172,15 @@ pub struct Row {
     pub extra: f64,
     /// Resolution description.
     pub layout: String,
+    /// Plate only: the transducer Cp at each of [`TIME_CONSTANTS`], from
+    /// the same run (empty for the other studies).
+    pub by_tau: Vec<f64>,
 }
+
+/// Low-pass time constants (s) at which `converge plate` also reads the
+/// transducer, from the same runs: how the convergence of the reported Cp
+/// depends on the bandwidth the case file states.
+pub const TIME_CONSTANTS: [f64; 4] = [1.0e-4, 2.0e-4, 3.0e-4, 5.0e-4];
 
 impl Study {
     /// Name of the quantity.
@@ -267,7 +275,10 @@ impl Study {
                 let layout = self.layout(&v);
                 let need = self.need(&v);
                 let cost = need as f64 * v.factor * v.factor * v.courant_div;
-                let base = move |stats: &validation::RunStats, value: f64, extra: f64| Row {
+                let base = move |stats: &validation::RunStats,
+                                 value: f64,
+                                 extra: f64,
+                                 by_tau: Vec<f64>| Row {
                     variant: v,
                     l0: cfg.l0 as f64,
                     courant: cfg.courant as f64,
@@ -279,16 +290,23 @@ impl Study {
                     value,
                     extra,
                     layout: layout.clone(),
+                    by_tau,
                 };
                 let n2 = name.clone();
                 let run: validation::TaskFn<Row> = match self.clone() {
                     Study::Plate(c) => Box::new(move |slot: &Slot| {
                         let r = run_plate(scale_plate(&c, &v), end, &n2, slot)?;
-                        Ok(base(&r.stats, r.cp(), r.raw_cp()))
+                        let by_tau = TIME_CONSTANTS.iter().map(|&t| r.cp_with_tau(t)).collect();
+                        Ok(base(&r.stats, r.cp(), r.raw_cp(), by_tau))
                     }),
                     Study::Block(c, a) => Box::new(move |slot: &Slot| {
                         let r = run_block(scale_block(&c, &v), a, end, &n2, slot)?;
-                        Ok(base(&r.stats, r.impact_peak as f64, r.impact_time as f64))
+                        Ok(base(
+                            &r.stats,
+                            r.impact_peak as f64,
+                            r.impact_time as f64,
+                            vec![],
+                        ))
                     }),
                     Study::DamBreak(c, rule, t_max, data) => Box::new(move |slot: &Slot| {
                         let r = run_dam_break(scale_dam_break(&c, &v), rule, end, &n2, slot, None)?;
@@ -297,7 +315,7 @@ impl Study {
                         let rms = validation::front_deviation(&nd, &data, t_max)
                             .map(|d| d.rms_relative_percent)
                             .unwrap_or(f64::NAN);
-                        Ok(base(&r.stats, z2, rms))
+                        Ok(base(&r.stats, z2, rms, vec![]))
                     }),
                 };
                 Task {
@@ -403,6 +421,11 @@ pub fn table(title: &str, study: &Study, rows: &[Row], end: f64) -> (String, Str
         let _ = writeln!(t, "{line}");
         let _ = writeln!(md, "{}", mdl.trim_end_matches(';'));
     }
+    let by_tau = by_tau_table(rows);
+    if !by_tau.is_empty() {
+        let _ = write!(t, "{by_tau}");
+        let _ = write!(md, "\n```text\n{by_tau}```\n");
+    }
     let j = json!({
         "title": title,
         "end_time_s": end,
@@ -412,10 +435,51 @@ pub fn table(title: &str, study: &Study, rows: &[Row], end: f64) -> (String, Str
             "run": r.variant.label, "l0_m": r.l0, "courant": r.courant, "dt_max_s": r.dt_max, "layout": r.layout,
             "particles": r.particles, "solver": r.capacity, "steps": r.steps, "wall_s": r.wall,
             "value": r.value, "extra": r.extra,
+            "cp_by_time_constant": r.by_tau.iter().zip(TIME_CONSTANTS).map(|(cp, tau)| json!({"time_constant_s": tau, "cp": cp})).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
         "changes": changes,
     });
     (t, md, j)
+}
+
+/// The transducer Cp of every run at each of [`TIME_CONSTANTS`], with the
+/// change along each series (empty unless every row has them).
+fn by_tau_table(rows: &[Row]) -> String {
+    let mut o = String::new();
+    if rows.is_empty() || rows.iter().any(|r| r.by_tau.len() != TIME_CONSTANTS.len()) {
+        return o;
+    }
+    let _ = writeln!(
+        o,
+        "  transducer Cp had the low-pass time constant been (same runs):"
+    );
+    let _ = write!(o, "  {:<11}", "run");
+    for tau in TIME_CONSTANTS {
+        let _ = write!(o, " {:>10}", format!("{} ms", tau * 1e3));
+    }
+    let _ = writeln!(o);
+    for r in rows {
+        let _ = write!(o, "  {:<11}", r.variant.label);
+        for v in &r.by_tau {
+            let _ = write!(o, " {v:>10.2}");
+        }
+        let _ = writeln!(o);
+    }
+    for (name, idx) in SERIES {
+        for w in idx.windows(2) {
+            let (a, b) = (&rows[w[0]], &rows[w[1]]);
+            let _ = write!(
+                o,
+                "  {:<11}",
+                format!("{}->{}", a.variant.label, b.variant.label)
+            );
+            for k in 0..TIME_CONSTANTS.len() {
+                let _ = write!(o, " {:>+9.1}%", change_percent(a.by_tau[k], b.by_tau[k]));
+            }
+            let _ = writeln!(o, "  ({name})");
+        }
+    }
+    o
 }
 
 /// CSV of the table.

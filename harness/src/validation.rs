@@ -570,6 +570,8 @@ pub struct PlateSample {
     pub dt: f64,
     /// Point reading of each gauge (Pa).
     pub gauges: Vec<f64>,
+    /// Face average of each gauge's transducer, before its low-pass (Pa).
+    pub faces: Vec<f64>,
     /// Vertical pressure force of the water on the plate (N/m).
     pub force: f64,
     /// Energy state and work so far (J/m).
@@ -599,6 +601,26 @@ impl PlateRun {
     /// The overall Cp: the largest transducer reading over `0.5 rho U^2`.
     pub fn cp(&self) -> f64 {
         self.readings.iter().map(|g| g.0 as f64).fold(0.0, f64::max) / self.q
+    }
+    /// The largest transducer reading over `0.5 rho U^2` had the low-pass
+    /// time constant been `tau` (s) instead of the case's: the same face
+    /// averages, filtered as [`mps_core::Gauge::update`] does (in f64).
+    pub fn cp_with_tau(&self, tau: f64) -> f64 {
+        let ng = self.gauges.len();
+        let mut y = vec![0.0f64; ng];
+        let mut best = 0.0f64;
+        for h in self.history.iter().skip(1) {
+            let a = if tau > 0.0 {
+                1.0 - (-h.dt / tau).exp()
+            } else {
+                1.0
+            };
+            for (k, f) in h.faces.iter().enumerate().take(ng) {
+                y[k] += a * (f - y[k]);
+                best = best.max(y[k]);
+            }
+        }
+        best / self.q
     }
     /// The largest raw one-particle gauge peak over `0.5 rho U^2`.
     pub fn raw_cp(&self) -> f64 {
@@ -674,6 +696,7 @@ fn plate_on<const N: usize, const M: usize>(
         time,
         dt,
         gauges: s.gauges().iter().map(|g| g.value as f64).collect(),
+        faces: s.gauges().iter().map(|g| g.face_value as f64).collect(),
         force: s.bodies()[built.body].fy as f64,
         energy: s.energy(),
     };
@@ -881,6 +904,39 @@ mod tests {
         let abs = (((1.5 - 1.5 / 1.1f64).powi(2) + (3.0 - 3.0 / 1.1f64).powi(2)) / 2.0).sqrt();
         assert!((d.rms_absolute - abs).abs() < 1e-12);
         assert!(front_deviation(&s, &data[2..], 10.0).is_none());
+    }
+
+    /// The re-filtered transducer reading at the case's own time constant
+    /// is the reading the core reported, and no bandwidth reads more than
+    /// the unfiltered face average: a plate of the paper's size touching a
+    /// shallow pool, 3 ms.
+    #[test]
+    fn refiltered_transducer_matches_the_core() {
+        let mut c = PlateCase::paper(4.0);
+        c.fluid_nx = 80;
+        c.fluid_ny = 12;
+        c.tank.inner_width = 80;
+        c.tank.side_height = 20;
+        c.gap = 0.0005;
+        let r = std::thread::Builder::new()
+            .stack_size(crate::sim::SOLVER_STACK)
+            .spawn(move || {
+                let slot = crate::progress::Slot::new("refilter", 0.003);
+                run_plate(c, 0.003, "refilter", &slot).unwrap()
+            })
+            .unwrap()
+            .join()
+            .unwrap();
+        let (cp, again) = (r.cp(), r.cp_with_tau(c.sensor_tau as f64));
+        assert!(cp > 1.0, "the plate never loaded its gauges: Cp {cp}");
+        assert!(
+            (again - cp).abs() <= 1e-5 * cp,
+            "{again} against the core's {cp}"
+        );
+        let raw = r.cp_with_tau(0.0);
+        for tau in [5.0e-5, 2.0e-4, 5.0e-4] {
+            assert!(r.cp_with_tau(tau) <= raw * (1.0 + 1e-12), "tau {tau}");
+        }
     }
 
     #[test]
