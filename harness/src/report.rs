@@ -285,7 +285,7 @@ pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference) -> (String, Va
         Some(pk) => {
             let _ = writeln!(
                 t,
-                "  fluid particle nearest the bottom centre at the transducer peak: t = {:.5} s (step {}), particle {} at {:.2} mm from ({:.4}, {:.4}) m",
+                "  fluid particle nearest the bottom centre at the overall peak: t = {:.5} s (step {}), particle {} at {:.2} mm from ({:.4}, {:.4}) m",
                 pk.time,
                 pk.step,
                 pk.particle,

@@ -157,16 +157,16 @@ pub struct EnergySummary {
 }
 
 /// The fluid particle nearest the plate's bottom centre, captured when the
-/// largest transducer reading last rose.
+/// overall gauge maximum last rose.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PeakCapture {
     /// Time (s).
     pub time: f32,
     /// Step.
     pub step: u32,
-    /// The gauge whose transducer reading set the maximum.
+    /// The gauge whose reading set the maximum.
     pub gauge: usize,
-    /// The largest transducer reading (Pa).
+    /// The maximum (Pa).
     pub pressure: f32,
     /// Index of the fluid particle.
     pub particle: usize,
@@ -445,8 +445,11 @@ fn body_extent<const N: usize, const M: usize>(s: &Solver<N, M>, body: usize) ->
 }
 
 /// Plate: records the fluid particle nearest the bottom centre whenever the
-/// largest transducer reading (the reported Cp) rises: Table 2 gives the
-/// particle "when Cp indicates the maximum peak".
+/// overall raw gauge maximum rises. Table 2 gives the particle "when Cp
+/// indicates the maximum peak", the paper's Cp being a particle's pressure
+/// peak, so the raw peak (not the transducer's) sets the time: at contact a
+/// particle's velocity changes from step to step (0 deg: v = -1.22 m/s at
+/// the raw peak, +0.19 m/s one step later at the transducer peak).
 struct PlateTracker {
     best: f32,
     peak: Option<PeakCapture>,
@@ -461,8 +464,8 @@ impl PlateTracker {
     ) {
         let (mut best, mut which) = (self.best, usize::MAX);
         for (k, g) in s.gauges().iter().enumerate() {
-            if g.reading_max > best {
-                best = g.reading_max;
+            if g.max > best {
+                best = g.max;
                 which = k;
             }
         }
