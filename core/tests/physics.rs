@@ -2,7 +2,9 @@
 //! body in still water, and the paper's free-body outcomes.
 mod common;
 use common::big_stack;
-use mps_core::cases::{add_tank, build_block, BlockCase, Tank};
+use mps_core::cases::{
+    add_tank, add_triangular_pool, build_block, BlockCase, Tank, TriangularPool,
+};
 use mps_core::{BodySpec, Config, Domain, Kind, LinearSolverKind, Motion, Solver};
 
 type Small = Solver<1400, { 1400 * mps_core::ENTRIES_PER_PARTICLE }>;
@@ -68,15 +70,41 @@ fn still_tank_with<const N: usize, const M: usize>(
     cfg
 }
 
+/// Still water on a triangular lattice (`TriangularPool`: 20/19 particles
+/// in alternate rows, 21 rows, about 19 `l0` deep), the default scheme with
+/// the two-level solver, in the 3-layer tank of the same lattice.
+fn still_pool<const N: usize, const M: usize>(s: &mut Solver<N, M>) -> (Config, f32) {
+    let cfg = Config {
+        solver: LinearSolverKind::PcgCoarse,
+        l0: 0.01,
+        dt_max: 1.0e-3,
+        domain: Domain {
+            xmin: -0.055,
+            ymin: -0.035,
+            xmax: 0.27,
+            ymax: 0.40,
+        },
+        ..Config::default()
+    };
+    s.reset(cfg).unwrap();
+    let pool = TriangularPool {
+        columns: 20,
+        rows: 21,
+        wall_layers: 3,
+        side_rows: 32,
+    };
+    add_triangular_pool(s, &pool).unwrap();
+    (cfg, pool.head(cfg.l0))
+}
+
 fn hydrostatic<const N: usize, const M: usize>(label: &'static str) {
-    // Paper radii, no viscosity, the default scheme (see `still_tank`).
+    // Paper radii, no viscosity, the default scheme (see `still_pool`).
     let (p_mean, p_ref, v_late, v_all, rms_late, sqrt_gh) = big_stack(|| {
         let mut s: Box<Solver<N, M>> = Box::new(Solver::new());
-        let cfg = still_tank(&mut s, None);
+        // Depth of the bottom row: the surface is half a row above the top
+        // row.
+        let (cfg, h) = still_pool(&mut s);
         let g = -cfg.gy;
-        // Depth of the bottom row: 20 rows stand for 20 l0 of water, whose
-        // surface is half a spacing above the top row (y = 19 l0).
-        let h = 19.5 * cfg.l0;
         let (mut sum, mut cnt) = (0.0f64, 0u32);
         let (mut v_late, mut v_all, mut rms_late) = (0.0f32, 0.0f32, 0.0f32);
         while s.time() < 3.0 {
@@ -128,13 +156,10 @@ fn hydrostatic<const N: usize, const M: usize>(label: &'static str) {
         100.0 * err
     );
     assert!(rms_late < 0.02 * sqrt_gh, "rms speed {rms_late} m/s");
-    // Issue 9 asks for no particle above 10 % over the whole 3 s; the start
-    // (0.1-0.3 s: the square lattice rearranges once) reaches 14 % with
-    // either preconditioner and is not asserted. After it, the largest speed
-    // is a chaotic remainder of that transient: 8.0 % with the diagonal
-    // preconditioner, 10.7 % with the two-level one (the solves differ by
-    // their 1e-5 tolerance), so the bound here is 12 %.
-    assert!(v_late < 0.12 * sqrt_gh, "still water moves at {v_late} m/s");
+    // Issue 9: no particle faster than 10 % of sqrt(gh) over the 3 s. (From
+    // the square lattice the start reaches 14 %: it rearranges once.)
+    assert!(v_all < 0.10 * sqrt_gh, "still water moves at {v_all} m/s");
+    assert!(v_late <= v_all);
 }
 
 #[test]
