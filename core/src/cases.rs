@@ -176,7 +176,7 @@ impl TriangularPool {
     /// Fluid particles.
     pub fn fluid_count(&self) -> usize {
         let (c, r) = (self.columns as usize, self.rows as usize);
-        (r + 1) / 2 * c + r / 2 * c.saturating_sub(1)
+        r.div_ceil(2) * c + r / 2 * c.saturating_sub(1)
     }
     /// Fluid and wall particles.
     pub fn particle_count(&self) -> usize {
