@@ -7,7 +7,7 @@
 //! during SETTLE_S before the clock starts, fluid velocities are multiplied
 //! by exp(-dt/DAMP) each step (env `DAMP`, s; unset: set to 0). Env `HEX`
 //! (an x offset in l0) puts the fluid on a triangular lattice, `HEXWALL`
-//! the walls too (else the square tank). The figures of
+//! the walls too (else the square tank); `NOCLAMP` keeps negative pressures. The figures of
 //! docs/impact-physics.md ("Ways tried to start ...") come from it.
 use mps_core::cases::{add_tank, Tank};
 use mps_core::{Config, Domain, Kind, LinearSolverKind, Solver};
@@ -41,6 +41,9 @@ fn main() {
     }
     if shift > 0.0 {
         cfg.shifting = Some(mps_core::config::Shifting { coefficient: shift });
+    }
+    if std::env::var("NOCLAMP").is_ok() {
+        cfg.clamp_negative = false;
     }
     s.reset(cfg).unwrap();
     if std::env::var("HEX").is_ok() {
