@@ -448,7 +448,7 @@ fn body_extent<const N: usize, const M: usize>(s: &Solver<N, M>, body: usize) ->
 /// overall raw gauge maximum rises. Table 2 gives the particle "when Cp
 /// indicates the maximum peak", the paper's Cp being a particle's pressure
 /// peak, so the raw peak (not the transducer's) sets the time: at contact a
-/// particle's velocity changes from step to step (0 deg: v = -1.22 m/s at
+/// particle's velocity changes from step to step (0 deg: v = -0.75 m/s at
 /// the raw peak, +0.19 m/s one step later at the transducer peak).
 struct PlateTracker {
     best: f32,
