@@ -5,6 +5,7 @@
 //!
 //! `cargo run --release -p harness --example tri_plate -- ANGLE [COURANT_DIVISOR] [END_S] [square]`
 //! prints one summary line; the per-step gauges go to /tmp/tri_plate_A_D.csv.
+//! Env `NOCLAMP` keeps negative pressures.
 use mps_core::cases::{add_tank, add_triangular_pool, PlateCase, TriangularPool};
 use mps_core::{BodySpec, Domain, Kind, Motion, PlateSolver};
 use std::fmt::Write as _;
@@ -20,6 +21,10 @@ fn main() {
     cfg.courant /= div;
     cfg.body_courant /= div;
     cfg.dt_max /= div;
+    // Env `NOCLAMP`: keep negative pressures (the case files clamp them).
+    if std::env::var("NOCLAMP").is_ok() {
+        cfg.clamp_negative = false;
+    }
     let l0 = cfg.l0;
     let (dx, dy) = if square {
         (l0, l0)
