@@ -173,11 +173,6 @@ impl TriangularPool {
         let dx = l0 * crate::math::sqrtf(2.0 / crate::math::sqrtf(3.0));
         (dx, dx * crate::math::sqrtf(3.0) * 0.5)
     }
-    /// Fluid particles.
-    pub fn fluid_count(&self) -> usize {
-        let (c, r) = (self.columns as usize, self.rows as usize);
-        r.div_ceil(2) * c + r / 2 * c.saturating_sub(1)
-    }
     /// Fluid and wall particles.
     pub fn particle_count(&self) -> usize {
         let mut n = 0;

@@ -17,24 +17,30 @@ fn still_tank<const N: usize, const M: usize>(s: &mut Solver<N, M>, body: Option
     still_tank_with(s, body, LinearSolverKind::PcgCoarse)
 }
 
-/// [`still_tank`] with the PPE solved by `solver`.
-fn still_tank_with<const N: usize, const M: usize>(
-    s: &mut Solver<N, M>,
-    body: Option<f32>,
-    solver: LinearSolverKind,
-) -> Config {
-    let cfg = Config {
+/// The still-water tanks' configuration: the default scheme at `l0` = 1 cm,
+/// `dt_max` 1 ms, the domain reaching `xmax` (m).
+fn still_config(solver: LinearSolverKind, xmax: f32) -> Config {
+    Config {
         solver,
         l0: 0.01,
         dt_max: 1.0e-3,
         domain: Domain {
             xmin: -0.055,
             ymin: -0.035,
-            xmax: 0.245,
+            xmax,
             ymax: 0.40,
         },
         ..Config::default()
-    };
+    }
+}
+
+/// [`still_tank`] with the PPE solved by `solver`.
+fn still_tank_with<const N: usize, const M: usize>(
+    s: &mut Solver<N, M>,
+    body: Option<f32>,
+    solver: LinearSolverKind,
+) -> Config {
+    let cfg = still_config(solver, 0.245);
     s.reset(cfg).unwrap();
     let (bx0, bx1, by0, by1) = (8, 12, 8, 12);
     for j in 0..20 {
@@ -74,18 +80,7 @@ fn still_tank_with<const N: usize, const M: usize>(
 /// in alternate rows, 21 rows, about 19 `l0` deep), the default scheme with
 /// the two-level solver, in the 3-layer tank of the same lattice.
 fn still_pool<const N: usize, const M: usize>(s: &mut Solver<N, M>) -> (Config, f32) {
-    let cfg = Config {
-        solver: LinearSolverKind::PcgCoarse,
-        l0: 0.01,
-        dt_max: 1.0e-3,
-        domain: Domain {
-            xmin: -0.055,
-            ymin: -0.035,
-            xmax: 0.27,
-            ymax: 0.40,
-        },
-        ..Config::default()
-    };
+    let cfg = still_config(LinearSolverKind::PcgCoarse, 0.27);
     s.reset(cfg).unwrap();
     let pool = TriangularPool {
         columns: 20,

@@ -6,10 +6,10 @@
 //! `still_start [SHIFT END_S DENSITY_TIME_S DT_MAX_S BLEND SETTLE_S]`;
 //! during SETTLE_S before the clock starts, fluid velocities are multiplied
 //! by exp(-dt/DAMP) each step (env `DAMP`, s; unset: set to 0). Env `HEX`
-//! (an x offset in l0) puts the fluid on a triangular lattice, `HEXWALL`
-//! the walls too (else the square tank); `NOCLAMP` keeps negative pressures. The figures of
+//! (an x offset in l0) puts the fluid on a triangular lattice in the square
+//! tank, `HEXWALL` water and walls on the physics test's `TriangularPool`; `NOCLAMP` keeps negative pressures. The figures of
 //! docs/impact-physics.md ("Ways tried to start ...") come from it.
-use mps_core::cases::{add_tank, Tank};
+use mps_core::cases::{add_tank, add_triangular_pool, Tank, TriangularPool};
 use mps_core::{Config, Domain, Kind, LinearSolverKind, Solver};
 type Small = Solver<1400, { 1400 * mps_core::ENTRIES_PER_PARTICLE }>;
 fn main() {
@@ -46,34 +46,34 @@ fn main() {
         cfg.clamp_negative = false;
     }
     s.reset(cfg).unwrap();
-    if std::env::var("HEX").is_ok() {
-        // Triangular lattice with the square lattice's area per particle.
-        let dx = 0.01f32 * (2.0f32 / 3.0f32.sqrt()).sqrt();
-        let dy = dx * 3.0f32.sqrt() / 2.0;
-        let off: f32 = std::env::var("HEX").unwrap().parse().unwrap_or(0.0);
-        let hexwall = std::env::var("HEXWALL").is_ok();
-        for j in -3i32..32 {
-            for i in -3i32..21 {
-                let x = off * 0.01 + (i as f32 + 0.5 * (j.rem_euclid(2)) as f32) * dx;
-                let y = j as f32 * dy;
-                let fluid = (0..18).contains(&i) && (0..21).contains(&j);
-                let wall = !(0..18).contains(&i) || j < 0;
-                if fluid {
-                    s.add_particle(Kind::Fluid, x, y).unwrap();
-                } else if hexwall && wall {
-                    s.add_particle(Kind::Wall, x, y).unwrap();
+    if std::env::var("HEXWALL").is_ok() {
+        // Water and walls on one triangular lattice: the physics test's pool.
+        let pool = TriangularPool {
+            columns: 20,
+            rows: 21,
+            wall_layers: 3,
+            side_rows: 32,
+        };
+        add_triangular_pool(&mut *s, &pool).unwrap();
+    } else {
+        if let Ok(off) = std::env::var("HEX") {
+            // Triangular fluid (offset `off` l0) in the square tank.
+            let (dx, dy) = TriangularPool::spacing(0.01);
+            let off: f32 = off.parse().unwrap_or(0.0);
+            for j in 0..21 {
+                for i in 0..18 {
+                    let x = off * 0.01 + (i as f32 + 0.5 * (j % 2) as f32) * dx;
+                    s.add_particle(Kind::Fluid, x, j as f32 * dy).unwrap();
+                }
+            }
+        } else {
+            for j in 0..20 {
+                for i in 0..20 {
+                    s.add_particle(Kind::Fluid, i as f32 * 0.01, j as f32 * 0.01)
+                        .unwrap();
                 }
             }
         }
-    } else {
-        for j in 0..20 {
-            for i in 0..20 {
-                s.add_particle(Kind::Fluid, i as f32 * 0.01, j as f32 * 0.01)
-                    .unwrap();
-            }
-        }
-    }
-    if std::env::var("HEXWALL").is_err() {
         add_tank(
             &mut *s,
             &Tank {
@@ -87,26 +87,26 @@ fn main() {
     }
     let sgh = (9.81f32 * 0.195).sqrt();
     let relax: f32 = args.get(6).map(|s| s.parse().unwrap()).unwrap_or(0.0);
+    let damp: f32 = std::env::var("DAMP")
+        .ok()
+        .map(|v| v.parse().unwrap())
+        .unwrap_or(0.0);
+    // Still water keeps dt = dt_max.
+    let k = if damp > 0.0 {
+        (-cfg.dt_max / damp).exp()
+    } else {
+        0.0
+    };
     while s.time() < relax {
         s.step().unwrap();
         for i in 0..s.len() {
             if s.particles().kind[i] == Kind::Fluid {
-                let damp: f32 = std::env::var("DAMP")
-                    .ok()
-                    .map(|v| v.parse().unwrap())
-                    .unwrap_or(0.0);
-                let k = if damp > 0.0 {
-                    (-1.0e-3f32 / damp).exp()
-                } else {
-                    0.0
-                };
                 let (u, v) = (s.particles().u[i], s.particles().v[i]);
                 s.set_velocity(i, k * u, k * v).unwrap();
             }
         }
     }
-    let t0 = s.time();
-    let end = end + t0;
+    let end = end + s.time();
     let mut next = 0.0;
     let mut vall = 0.0f32;
     while s.time() < end {
@@ -139,6 +139,5 @@ fn main() {
             next += 0.02;
         }
     }
-    let _ = t0;
     println!("vmax all {:.2}%", 100.0 * vall / sgh);
 }

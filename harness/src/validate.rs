@@ -125,7 +125,7 @@ fn delay_phrase(run: &DamBreakRun, data: &[(f64, f64)], t_max: f64) -> String {
 fn dam_break_text(
     run: &DamBreakRun,
     dev: &Option<FrontDeviation>,
-    data: &[(f64, f64)],
+    delay: &str,
     t_max: f64,
 ) -> String {
     let c = &run.case;
@@ -178,7 +178,7 @@ fn dam_break_text(
                 d.rms_relative_percent,
                 d.rms_absolute,
                 d.mean_relative_percent,
-                delay_phrase(run, data, t_max)
+                delay
             );
         }
         None => {
@@ -241,7 +241,7 @@ pub fn dam_break_command(
     })?;
     let t_max = spec.file.analysis.compare_t_max;
     let dev = front_deviation(&run.nondimensional(), &data, t_max);
-    let text = dam_break_text(&run, &dev, &data, t_max);
+    let text = dam_break_text(&run, &dev, &delay_phrase(&run, &data, t_max), t_max);
     let csv_p = out.join("front.csv");
     let svg_p = out.join("front.svg");
     write_file(&csv_p, dam_break_csv(&run).as_bytes())?;
@@ -653,7 +653,7 @@ pub fn validate_command(cli: &Cli, cases: &Path) -> Result<(), HarnessError> {
         rms,
         DAM_BREAK_TOLERANCE_PERCENT,
         pf(dok),
-        dam_break_text(&dam, &dev, &data, t_max)
+        dam_break_text(&dam, &dev, &delay_text, t_max)
     );
 
     // Plate at 0 degrees: symmetry.

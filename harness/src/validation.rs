@@ -306,6 +306,7 @@ pub fn front_delay(
     max_delta: f64,
 ) -> Option<(f64, FrontDeviation)> {
     let steps = (max_delta / 0.001).round() as i64;
+    let compared = data.iter().filter(|p| p.0 <= t_max).count();
     let mut best: Option<(f64, FrontDeviation)> = None;
     for k in 0..=steps {
         let delta = k as f64 * 0.001;
@@ -314,12 +315,12 @@ pub fn front_delay(
         let Some(d) = front_deviation(&shifted, data, t_max) else {
             continue;
         };
-        if d.points.len() < data.iter().filter(|p| p.0 <= t_max).count() {
+        if d.points.len() < compared {
             continue;
         }
         if best
             .as_ref()
-            .map_or(true, |b| d.rms_relative_percent < b.1.rms_relative_percent)
+            .is_none_or(|b| d.rms_relative_percent < b.1.rms_relative_percent)
         {
             best = Some((delta, d));
         }
