@@ -15,6 +15,14 @@
 //! the faces, the plate's and the surface's conditions on the top faces),
 //! with conjugate gradients in f64. [`half_space`] is the closed form that
 //! the tests check the solver against.
+//!
+//! After the impact the plate keeps moving at `U`. In the same linear
+//! model with the plate sunk a depth `d` below the surface (its bottom at
+//! `-d`, its sides `dPhi/dn = 0`, the surface held at its level),
+//! `integral Phi dx` on the plate is `m_a(d) U`, the momentum the water has
+//! been given once the plate is at `d` (von Karman's added-mass argument:
+//! the post-impact force is `U^2 dm_a/dd`). [`ImpulseProblem::sunk`] sets
+//! `d`; a window of `t` after the contact compares with `d = U t`.
 
 /// The problem: a tank of `width` x `depth` (m) of water of density `rho`,
 /// a flat plate of half-width `b` centred at `x_c` (from the left wall)
@@ -33,6 +41,9 @@ pub struct ImpulseProblem {
     pub rho: f64,
     /// Plate speed (m/s).
     pub u: f64,
+    /// Depth of the plate's bottom below the surface (m): 0 at the contact,
+    /// `U t` a time `t` later (rounded to whole cells).
+    pub sunk: f64,
 }
 
 /// The solution on the grid.
@@ -46,7 +57,8 @@ pub struct ImpulseSolution {
     pub nx: usize,
     /// Cells down.
     pub ny: usize,
-    /// `Phi` on the top faces, one per column (Pa s).
+    /// `Phi` on the top faces (the plate's bottom in its columns), one per
+    /// column (Pa s).
     pub top: Vec<f64>,
     /// CG iterations taken.
     pub iterations: usize,
@@ -105,23 +117,33 @@ pub fn solve(problem: ImpulseProblem, per_b: usize) -> ImpulseSolution {
     let plate: Vec<bool> = (0..nx)
         .map(|i| on_plate(&problem, (i as f64 + 0.5) * h))
         .collect();
+    // Rows above the sunk plate's bottom are not water in its columns.
+    let k = ((problem.sunk.max(0.0) / h).round() as usize).min(ny - 1);
+    let top_of = |i: usize| if plate[i] { ny - k } else { ny };
+    let water = |i: usize, j: usize| j < top_of(i);
     let idx = |i: usize, j: usize| j * nx + i;
     // A Phi = b with A the five-point operator times h^2.
     let apply = |x: &[f64], y: &mut [f64]| {
         for j in 0..ny {
             for i in 0..nx {
+                if !water(i, j) {
+                    // Not water: an identity row, zero right side.
+                    y[idx(i, j)] = x[idx(i, j)];
+                    continue;
+                }
                 let c = x[idx(i, j)];
                 let mut s = 0.0;
-                if i > 0 {
+                // The sunk plate's sides are walls: no flux.
+                if i > 0 && water(i - 1, j) {
                     s += c - x[idx(i - 1, j)];
                 }
-                if i + 1 < nx {
+                if i + 1 < nx && water(i + 1, j) {
                     s += c - x[idx(i + 1, j)];
                 }
                 if j > 0 {
                     s += c - x[idx(i, j - 1)];
                 }
-                if j + 1 < ny {
+                if j + 1 < top_of(i) {
                     s += c - x[idx(i, j + 1)];
                 } else if !plate[i] {
                     // Phi = 0 on the surface face, half a cell away.
@@ -134,7 +156,7 @@ pub fn solve(problem: ImpulseProblem, per_b: usize) -> ImpulseSolution {
     let mut rhs = vec![0.0; n];
     for i in 0..nx {
         if plate[i] {
-            rhs[idx(i, ny - 1)] = problem.rho * problem.u * h;
+            rhs[idx(i, ny - k - 1)] = problem.rho * problem.u * h;
         }
     }
     let mut x = vec![0.0; n];
@@ -162,7 +184,7 @@ pub fn solve(problem: ImpulseProblem, per_b: usize) -> ImpulseSolution {
     }
     let top = (0..nx)
         .map(|i| {
-            let c = x[idx(i, ny - 1)];
+            let c = x[idx(i, top_of(i) - 1)];
             if plate[i] {
                 // The face value from the prescribed gradient.
                 c + 0.5 * h * problem.rho * problem.u
@@ -233,6 +255,7 @@ mod tests {
                 b,
                 rho,
                 u,
+                sunk: 0.0,
             };
             let r = Reference::new(p, 8);
             let centre = r.at(p.x_c) / half_space(rho, u, b, 0.0);
@@ -265,6 +288,7 @@ mod tests {
             b: 0.03,
             rho: 1000.0,
             u: 0.786,
+            sunk: 0.0,
         };
         let a = solve(p, 15).at(0.05);
         let b = solve(p, 30).at(0.05);
@@ -280,5 +304,45 @@ mod tests {
             r.plate_total()
         );
         assert!((e - (2.0 * c - b)).abs() < 1e-9);
+    }
+
+    /// The plate sunk below the surface has more water to push aside: its
+    /// `m_a U` grows with the depth, more slowly as it goes (the post-impact
+    /// force falls), and converges with the grid like the contact problem.
+    #[test]
+    fn sunk_plate_gains_added_mass() {
+        let base = ImpulseProblem {
+            width: 0.1,
+            depth: 0.1,
+            x_c: 0.05,
+            b: 0.03,
+            rho: 1000.0,
+            u: 0.786,
+            sunk: 0.0,
+        };
+        // Cells of 1/15, 1/30 and 1/60 of b: the plate's edges and the
+        // depths fall on cell faces.
+        let at = |d: f64| Reference::new(ImpulseProblem { sunk: d, ..base }, 30).plate_total();
+        let m: Vec<f64> = [0.0, 0.002, 0.004, 0.006].iter().map(|&d| at(d)).collect();
+        println!("paper tank, m_a U at 0 / 2 / 4 / 6 mm: {m:?} N s/m");
+        let steps: Vec<f64> = m.windows(2).map(|w| w[1] - w[0]).collect();
+        assert!(steps.iter().all(|&s| s > 0.0), "m_a U not rising: {m:?}");
+        assert!(steps[2] < steps[0], "post-impact force not falling: {m:?}");
+        let sunk = ImpulseProblem {
+            sunk: 0.004,
+            ..base
+        };
+        let (a, b, c) = (
+            solve(sunk, 15).plate_total(),
+            solve(sunk, 30).plate_total(),
+            solve(sunk, 60).plate_total(),
+        );
+        println!("sunk 4 mm, 15/30/60 cells per b: {a:.5} {b:.5} {c:.5} N s/m");
+        // The sunk plate's corners are re-entrant (water over 3/4 of a
+        // turn): about order 4/3 (ratio 2.5), where the contact problem's
+        // edge gives order 1 (ratio 2); Richardson at order 1 then
+        // overshoots by a third of the last change (0.2 % here).
+        let ratio = (b - a) / (c - b);
+        assert!(ratio > 1.7 && ratio < 3.0, "convergence ratio {ratio}");
     }
 }

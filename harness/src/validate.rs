@@ -852,12 +852,22 @@ fn impulse_section(
         b: 0.5 * c.plate_nx as f64 * l0,
         rho: c.config.rho as f64,
         u: c.velocity as f64,
+        sunk: 0.0,
     };
-    let reference = Reference::new(problem, 40);
+    // The contact problem, and the same model once the plate has moved on
+    // for the window (its momentum `m_a(U t) U`, the reference). 60 cells
+    // per half-width: 0.5 mm, on which the plate's edges and the tank's
+    // centre fall on cell faces.
+    let contact = Reference::new(problem, 60);
+    let sunk = ImpulseProblem {
+        sunk: problem.u * IMPULSE_WINDOW,
+        ..problem
+    };
+    let reference = Reference::new(sunk, 60);
     let (gi, fi) = p0.impulse(IMPULSE_WINDOW);
     let mut sum = String::new();
     let mut body = String::new();
-    let mut table = String::from("| where | MPS (2 ms window) | potential flow | deviation |\n| --- | ---: | ---: | ---: |\n");
+    let mut table = String::from("| where | MPS (2 ms window) | potential flow at the contact | potential flow over the window | deviation from the window value |\n| --- | ---: | ---: | ---: | ---: |\n");
     let mut all_ok = true;
     let mut centre = (f64::NAN, f64::NAN);
     let mut pts = Vec::new();
@@ -872,8 +882,9 @@ fn impulse_section(
         pts.push((x, gi[k]));
         let _ = writeln!(
             table,
-            "| gauge {k} (x = {x:+.3} m) | {:.2} Pa s | {r:.2} Pa s | {:+.1} % |",
+            "| gauge {k} (x = {x:+.3} m) | {:.2} Pa s | {:.2} Pa s | {r:.2} Pa s | {:+.1} % |",
             gi[k],
+            contact.at(problem.x_c + x),
             100.0 * d
         );
     }
@@ -882,7 +893,8 @@ fn impulse_section(
     all_ok &= fd.abs() <= IMPULSE_TOLERANCE;
     let _ = writeln!(
         table,
-        "| whole plate (force) | {fi:.3} N s/m | {fr:.3} N s/m | {:+.1} % |",
+        "| whole plate (force) | {fi:.3} N s/m | {:.3} N s/m | {fr:.3} N s/m | {:+.1} % |",
+        contact.plate_total(),
         100.0 * fd
     );
     let _ = writeln!(
@@ -931,10 +943,17 @@ fn impulse_section(
             "pressure impulse (Pa s)",
             &[
                 (
-                    "potential flow, this tank".to_string(),
+                    "potential flow, this tank, over the window".to_string(),
                     Style::Line,
                     xs.iter()
                         .map(|&x| (x, reference.at(problem.x_c + x)))
+                        .collect(),
+                ),
+                (
+                    "potential flow, this tank, at the contact".to_string(),
+                    Style::Line,
+                    xs.iter()
+                        .map(|&x| (x, contact.at(problem.x_c + x)))
                         .collect(),
                 ),
                 (
@@ -998,9 +1017,10 @@ fn impulse_section(
     )?;
     let _ = writeln!(
         body,
-        "## Plate at 0 degrees: pressure impulse, acoustic limit, energy ({})\n\nThe pressure impulse `integral p dt` over {} ms from the contact (the first step whose plate force exceeds 5 % of its largest) against potential flow for the same tank (Laplace's equation for the impulse, zero on the free surface, `rho U` on the wetted plate; `harness::impulse`, finite volumes extrapolated to zero cell size; the half-space closed form `rho U sqrt(b^2 - x^2)` for scale). Contact at {:.5} s. Tolerance {:.0} %.\n\n{table}\n![pressure impulse](plate_0deg_impulse.svg)\n\nRaw one-particle peak Cp {raw:.1} (transducer Cp {:.1}) against the acoustic limit {ACOUSTIC} = {cp_ac:.0}: **{}**. Energy: largest `E - E0 - W_plate` {ex:+.4} J/m at {ext:.4} s, with the plate's work {w:.3} J/m: **{}**.\n\n![energy budget](plate_0deg_energy.svg)\n",
+        "## Plate at 0 degrees: pressure impulse, acoustic limit, energy ({})\n\nThe pressure impulse `integral p dt` over {} ms from the contact (the first step whose plate force exceeds 5 % of its largest) against potential flow for the same tank (Laplace's equation for the impulse, zero on the free surface, `rho U` on the wetted plate; `harness::impulse`, finite volumes extrapolated to zero cell size; the half-space closed form `rho U sqrt(b^2 - x^2)` for scale). The plate moves on at `U` during the window: the reference is the same linear model with the plate sunk `U t` = {:.2} mm (rounded to whole cells; its momentum `m_a(U t) U`, von Karman's added-mass argument), the contact value beside it. Contact at {:.5} s. Tolerance {:.0} %.\n\n{table}\n![pressure impulse](plate_0deg_impulse.svg)\n\nRaw one-particle peak Cp {raw:.1} (transducer Cp {:.1}) against the acoustic limit {ACOUSTIC} = {cp_ac:.0}: **{}**. Energy: largest `E - E0 - W_plate` {ex:+.4} J/m at {ext:.4} s, with the plate's work {w:.3} J/m: **{}**.\n\n![energy budget](plate_0deg_energy.svg)\n",
         pf(all_ok),
         1000.0 * IMPULSE_WINDOW,
+        1000.0 * sunk.sunk,
         p0.contact_time(),
         100.0 * IMPULSE_TOLERANCE,
         p0.cp(),
