@@ -40,10 +40,16 @@ pub struct Tank {
 
 impl Tank {
     /// Particles the tank needs.
+    /// Particles the tank needs (`usize::MAX` when that overflows, which no
+    /// capacity holds).
     pub fn particle_count(&self) -> usize {
-        let l = (self.wall_layers + self.dummy_layers) as usize;
-        let w = self.inner_width as usize;
-        l * (w + 2 * l) + 2 * l * self.side_height as usize
+        let l = self.wall_layers as u64 + self.dummy_layers as u64;
+        let (w, h) = (self.inner_width as u64, self.side_height as u64);
+        let n = l
+            .checked_mul(w + 2 * l)
+            .and_then(|b| (2 * l).checked_mul(h).and_then(|s| b.checked_add(s)));
+        n.and_then(|n| usize::try_from(n).ok())
+            .unwrap_or(usize::MAX)
     }
 }
 
@@ -94,7 +100,7 @@ pub fn add_tank<const N: usize, const M: usize>(
             reason: "must be >= 1",
         });
     }
-    let need = s.len() + t.particle_count();
+    let need = s.len().saturating_add(t.particle_count());
     if need > N {
         return Err(Error::CapacityExceeded {
             what: "particles",
@@ -102,7 +108,7 @@ pub fn add_tank<const N: usize, const M: usize>(
         });
     }
     let l0 = s.config().l0;
-    let l = (t.wall_layers + t.dummy_layers) as i64;
+    let l = t.wall_layers as i64 + t.dummy_layers as i64;
     let w = t.inner_width as i64;
     let kind_of = |layer: i64| {
         if layer <= t.wall_layers as i64 {
@@ -173,11 +179,29 @@ impl TriangularPool {
         let dx = l0 * crate::math::sqrtf(2.0 / crate::math::sqrtf(3.0));
         (dx, dx * crate::math::sqrtf(3.0) * 0.5)
     }
-    /// Fluid and wall particles.
+    /// Fluid and wall particles (`usize::MAX` when that overflows): rows
+    /// below and beside the water are full (`n_j + 2 l`, `n_j = columns`
+    /// or `columns - 1` in odd rows), rows above it have the two walls.
     pub fn particle_count(&self) -> usize {
-        let mut n = 0;
-        self.for_each(1.0, |_, _, _| n += 1);
-        n
+        let l = self.wall_layers as u64;
+        let rows = self.rows.min(self.side_rows) as u64;
+        let full = l + rows;
+        // Odd rows among j = -l .. rows - 1: their parity is that of j.
+        let odd = |a: i64, b: i64| -> u64 {
+            let below = |x: i64| x.div_euclid(2);
+            (below(b) - below(a)) as u64
+        };
+        let odd_full = odd(-(l as i64), rows as i64);
+        let c = self.columns as u64;
+        let n = full
+            .checked_mul(c + 2 * l)
+            .and_then(|v| v.checked_sub(odd_full))
+            .and_then(|v| {
+                let above = (self.side_rows as u64).saturating_sub(rows);
+                (2 * l).checked_mul(above).and_then(|w| v.checked_add(w))
+            });
+        n.and_then(|n| usize::try_from(n).ok())
+            .unwrap_or(usize::MAX)
     }
     /// Depth of the bottom fluid row under the surface (m): the surface is
     /// half a row above the top row.
@@ -218,7 +242,7 @@ pub fn add_triangular_pool<const N: usize, const M: usize>(
             reason: "needs columns >= 2, rows >= 1, wall_layers >= 1 and side_rows >= rows",
         });
     }
-    if s.len() + p.particle_count() > N {
+    if s.len().saturating_add(p.particle_count()) > N {
         return Err(Error::CapacityExceeded {
             what: "particles",
             capacity: N,
@@ -303,7 +327,7 @@ pub struct Built {
 }
 
 fn tank_domain(l0: f32, t: &Tank, top: f32) -> Domain {
-    let l = (t.wall_layers + t.dummy_layers) as f32;
+    let l = t.wall_layers as f32 + t.dummy_layers as f32;
     // Half a spacing (and two spacings at the sides) beyond the outermost
     // layer, so no lattice particle sits on the domain edge.
     Domain {

@@ -246,6 +246,7 @@ impl<'a> Coarse<'a> {
     }
 
     /// Aggregates of the coarse level.
+    #[cfg_attr(not(feature = "internals"), allow(dead_code))]
     pub fn aggregates(&self) -> usize {
         self.nc
     }

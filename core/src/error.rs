@@ -70,6 +70,17 @@ pub enum Error {
     /// [`crate::Solver::step`] or a builder was called before
     /// [`crate::Solver::reset`] gave a configuration.
     NotConfigured,
+    /// The time step is too small for the clock: `time + dt == time` in
+    /// f32, so the simulated time would stop advancing (a tiny `dt_max`,
+    /// `courant` or a huge viscosity). Nothing was changed.
+    Stalled {
+        /// Step number.
+        step: u32,
+        /// Simulated time (s).
+        time: f32,
+        /// The step the scheme asked for (s).
+        dt: f32,
+    },
 }
 
 impl core::fmt::Display for Error {
@@ -89,6 +100,10 @@ impl core::fmt::Display for Error {
             Error::OutOfDomain { particle } => write!(f, "particle {particle} is outside the grid domain"),
             Error::UnknownBody { body } => write!(f, "unknown body {body}"),
             Error::NotConfigured => write!(f, "solver used before reset() gave it a configuration"),
+            Error::Stalled { step, time, dt } => write!(
+                f,
+                "the time step {dt:e} s no longer advances the time {time} s (step {step}): the clock has stalled"
+            ),
         }
     }
 }

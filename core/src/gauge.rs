@@ -72,7 +72,7 @@ pub struct Gauge {
 impl Gauge {
     /// Updates both readings from the particle pressures `p` after a step
     /// of `dt` ending at `time` (step `step`).
-    pub fn update(&mut self, p: &[f32], dt: f32, time: f32, step: u32) {
+    pub(crate) fn update(&mut self, p: &[f32], dt: f32, time: f32, step: u32) {
         let mut s = 0.0f32;
         for k in 0..self.count as usize {
             s += p[self.particles[k] as usize];

@@ -150,7 +150,8 @@ impl<const N: usize> Grid<N> {
         include: impl Fn(usize) -> bool,
         mut out: impl FnMut(usize),
     ) {
-        let len = len.min(N).min(MAX_PARTICLES);
+        // Short slices bin only what they hold (no panic on a bad length).
+        let len = len.min(N).min(MAX_PARTICLES).min(x.len()).min(y.len());
         let nc = self.ncells;
         for c in self.start[..nc].iter_mut() {
             *c = 0;
@@ -189,10 +190,11 @@ impl<const N: usize> Grid<N> {
         }
     }
 
-    /// Cell of particle `i` after the last [`Grid::bin`].
+    /// Cell of particle `i` after the last [`Grid::bin`] ([`NO_CELL`] for
+    /// an index past the capacity).
     #[inline(always)]
     pub fn cell_of(&self, i: usize) -> u32 {
-        self.cell[i] as u32
+        self.cell.get(i).map_or(NO_CELL, |&c| c as u32)
     }
 
     /// Reach in cells of a query of `radius` (1 or 2; radii above
@@ -213,7 +215,8 @@ impl<const N: usize> Grid<N> {
     pub fn runs(&self, cell: u32, reach: u32) -> ([(u32, u32); 5], usize) {
         let mut out = [(0u32, 0u32); 5];
         let mut k = 0;
-        if cell == NO_CELL {
+        // Not binned, not a cell of this grid, or the grid not configured.
+        if cell == NO_CELL || cell as usize >= self.ncells || self.nx == 0 {
             return (out, 0);
         }
         let reach = reach.clamp(1, MAX_REACH);
@@ -239,10 +242,13 @@ impl<const N: usize> Grid<N> {
         (out, k)
     }
 
-    /// Particle index at position `k` of the sorted order.
+    /// Particle index at position `k` of the sorted order (`usize::MAX`
+    /// past the capacity: no particle).
     #[inline(always)]
     pub fn sorted(&self, k: u32) -> usize {
-        self.sorted[k as usize] as usize
+        self.sorted
+            .get(k as usize)
+            .map_or(usize::MAX, |&i| i as usize)
     }
 
     /// Calls `f(j, dx, dy, r2)` for every binned particle `j != i` with

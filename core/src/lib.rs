@@ -49,21 +49,39 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod cases;
-pub mod coarse;
 pub mod config;
 pub mod digest;
 pub mod energy;
 pub mod error;
 pub mod gauge;
-pub mod grid;
 pub mod kernel;
 pub mod math;
-pub mod operators;
 pub mod particles;
-pub mod ppe;
 pub mod rigid;
 pub mod scalar;
 pub mod solver;
+
+// The numerical building blocks work on slices the solver sizes itself; a
+// check of every length and index on their hot paths would cost, so they
+// are crate-private. The `internals` feature makes them public for the
+// core's own tests and benchmarks, outside the no-panic promise of the
+// public API.
+#[cfg(feature = "internals")]
+pub mod coarse;
+#[cfg(not(feature = "internals"))]
+pub(crate) mod coarse;
+#[cfg(feature = "internals")]
+pub mod grid;
+#[cfg(not(feature = "internals"))]
+pub(crate) mod grid;
+#[cfg(feature = "internals")]
+pub mod operators;
+#[cfg(not(feature = "internals"))]
+pub(crate) mod operators;
+#[cfg(feature = "internals")]
+pub mod ppe;
+#[cfg(not(feature = "internals"))]
+pub(crate) mod ppe;
 
 pub use config::{Config, Domain, GradientForm, LinearSolverKind, Source, SurfaceTest};
 pub use energy::Energy;

@@ -65,10 +65,11 @@ impl<const N: usize> Particles<N> {
         }
     }
 
-    /// Whether particle `i` takes part in the computation.
+    /// Whether particle `i` takes part in the computation (`false` past
+    /// the capacity).
     #[inline(always)]
     pub fn active(&self, i: usize) -> bool {
-        self.flags[i] & ACTIVE != 0
+        self.flags.get(i).is_some_and(|f| f & ACTIVE != 0)
     }
 }
 

@@ -135,6 +135,7 @@ impl<const N: usize, const M: usize> Csr<N, M> {
     }
 
     /// Slots used so far: entries plus two per closed row.
+    #[cfg_attr(not(feature = "internals"), allow(dead_code))]
     pub fn slots(&self) -> usize {
         self.used
     }
@@ -250,11 +251,13 @@ impl<const N: usize, const M: usize> Csr<N, M> {
 
     /// `c_i` of row `i` (`A_ii` itself when `M = 0`): a walk over the
     /// headers, for inspection, not for the solvers.
+    #[cfg_attr(not(feature = "internals"), allow(dead_code))]
     pub fn rem(&self, i: usize) -> Option<f32> {
         self.view().rows_iter().nth(i).map(|(c, _, _)| c)
     }
 
     /// `y = A x`.
+    #[cfg_attr(not(feature = "internals"), allow(dead_code))]
     pub fn mul(&self, x: &[f32], y: &mut [f32]) {
         self.view().mul(x, y)
     }
@@ -691,6 +694,7 @@ impl<const N: usize> ProjectionParts<'_, N> {
 
     /// `(D M^-1 D^T)_ii = [i moves] |B_i|^2 / rho_i + sum_j [j moves]
     /// |c_ij|^2 / rho_j`, with `B_i = sum_j c_ij` (from the grid).
+    #[cfg_attr(not(feature = "internals"), allow(dead_code))]
     pub fn k_diag(&self, i: usize) -> f32 {
         let mut cursor = 0;
         self.k_diag_row(i, &mut cursor, false)

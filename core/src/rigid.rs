@@ -87,7 +87,8 @@ impl Body {
     /// (m): lattice offsets `((kx - (nx-1)/2) l0, (ky - (ny-1)/2) l0)`.
     #[inline]
     pub fn local(&self, k: usize, l0: f32) -> (f32, f32) {
-        let nx = self.spec.nx as usize;
+        // `nx = 0` (a spec never accepted by `add_body`): one column.
+        let nx = (self.spec.nx as usize).max(1);
         let kx = (k % nx) as f32;
         let ky = (k / nx) as f32;
         let hx = (self.spec.nx as f32 - 1.0) * 0.5;
@@ -109,8 +110,18 @@ impl Body {
         }
     }
 
-    /// Writes the particles' positions and velocities from the body state.
+    /// Whether `x, y, u, v` hold the body's particles.
+    fn fits(&self, x: &[f32], y: &[f32], u: &[f32], v: &[f32]) -> bool {
+        let end = self.start.saturating_add(self.count);
+        x.len().min(y.len()).min(u.len()).min(v.len()) >= end
+    }
+
+    /// Writes the particles' positions and velocities from the body state
+    /// (nothing when the slices do not hold the body's particles).
     pub fn place(&self, l0: f32, x: &mut [f32], y: &mut [f32], u: &mut [f32], v: &mut [f32]) {
+        if !self.fits(x, y, u, v) {
+            return;
+        }
         let c = crate::math::cosf(self.angle);
         let s = crate::math::sinf(self.angle);
         for k in 0..self.count {
@@ -127,6 +138,7 @@ impl Body {
 
     /// Makes a free body rigid again after a fluid step, eqs. (13)-(17), then
     /// rebuilds its particles (18). `dt` advances the angle by `omega dt`.
+    /// Nothing happens when the slices do not hold the body's particles.
     pub fn project(
         &mut self,
         l0: f32,
@@ -141,6 +153,9 @@ impl Body {
         // origin and moves as a whole, so f32 sums of absolute values
         // would round the lattice's symmetry away and turn that rounding
         // into spin (a free, neutral body has nothing to stop it).
+        if !self.fits(x, y, u, v) {
+            return;
+        }
         let n = self.count as f64;
         let r = self.start..self.start + self.count;
         let (ox, oy) = (self.cx as f64, self.cy as f64);
@@ -180,7 +195,8 @@ impl Body {
         self.place(l0, x, y, u, v);
     }
 
-    /// Advances a forced body by `dt` along its prescribed velocity.
+    /// Advances a forced body by `dt` along its prescribed velocity (its
+    /// particles are not written when the slices do not hold them).
     pub fn advance_forced(
         &mut self,
         l0: f32,

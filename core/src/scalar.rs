@@ -24,7 +24,8 @@ pub trait Scalar: Copy + PartialOrd {
     const ZERO: Self;
     /// 1.
     const ONE: Self;
-    /// Conversion from f32 (rounds; saturates for fixed point).
+    /// Conversion from f32 (rounds; saturates for fixed point, where NaN
+    /// gives 0).
     fn from_f32(v: f32) -> Self;
     /// Conversion to f32.
     fn to_f32(self) -> f32;
@@ -81,7 +82,12 @@ impl Scalar for Fix {
     const ZERO: Self = Fix::ZERO;
     const ONE: Self = Fix::ONE;
     fn from_f32(v: f32) -> Self {
-        Fix::saturating_from_num(v)
+        // `saturating_from_num` panics on NaN; a fixed-point value has none.
+        if v.is_nan() {
+            Fix::ZERO
+        } else {
+            Fix::saturating_from_num(v)
+        }
     }
     fn to_f32(self) -> f32 {
         self.to_num::<f32>()

@@ -308,8 +308,12 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     ) -> Result<usize, Error> {
         self.check_configured()?;
         let start = self.parts.len;
-        let total = nx as usize * ny as usize;
-        if start + total > N {
+        // In u64: `nx ny` overflows a 32-bit usize.
+        let total = nx as u64 * ny as u64;
+        if total == 0 {
+            return Ok(start);
+        }
+        if start as u64 + total > N as u64 {
             return Err(Error::CapacityExceeded {
                 what: "particles",
                 capacity: N,
@@ -611,10 +615,12 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         self.lap
     }
     /// The neighbour grid.
+    #[cfg(feature = "internals")]
     pub fn grid(&self) -> &Grid<N> {
         &self.grid
     }
     /// The PPE matrix of the last step.
+    #[cfg(feature = "internals")]
     pub fn matrix(&self) -> &Csr<N, M> {
         &self.a
     }
@@ -720,9 +726,21 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         self.step_observed(|_| {})
     }
 
+    /// [`Solver::step`] with the step at most `max_dt` (s), so that a run
+    /// can end exactly at its end time: `step_within(end - time)`. A
+    /// `max_dt` that is not a positive finite number leaves the step as
+    /// eq. (20) sets it.
+    pub fn step_within(&mut self, max_dt: f32) -> Result<StepReport, Error> {
+        self.step_impl(max_dt, |_| {})
+    }
+
     /// [`Solver::step`], calling `mark(phase)` as each phase ends (for
     /// timing by the caller; the core has no clock).
-    pub fn step_observed(&mut self, mut mark: impl FnMut(Phase)) -> Result<StepReport, Error> {
+    pub fn step_observed(&mut self, mark: impl FnMut(Phase)) -> Result<StepReport, Error> {
+        self.step_impl(f32::INFINITY, mark)
+    }
+
+    fn step_impl(&mut self, max_dt: f32, mut mark: impl FnMut(Phase)) -> Result<StepReport, Error> {
         self.check_configured()?;
         let cfg = self.cfg;
         let len = self.parts.len;
@@ -766,11 +784,22 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 dt = dv;
             }
         }
+        if max_dt.is_finite() && max_dt > 0.0 && max_dt < dt {
+            dt = max_dt;
+        }
         if !(dt.is_finite() && dt > 0.0) {
             return Err(Error::NonFinite {
                 step: self.steps,
                 particle: 0,
                 field: Field::Dt,
+            });
+        }
+        // A step the f32 clock cannot register would repeat for ever.
+        if self.time + dt == self.time {
+            return Err(Error::Stalled {
+                step: self.steps,
+                time: self.time,
+                dt,
             });
         }
 

@@ -356,3 +356,40 @@ fn matrix_rows_out_of_order_or_over_capacity_are_errors() {
     a.apply(&x, &mut y);
     assert_eq!(&y[..2], &[1.0 * 1.0 + 0.5 * (1.0 - 2.0), 2.0 * 2.0]);
 }
+
+/// A step the f32 clock cannot register is a typed error, not a loop that
+/// never ends; `step_within` caps the step so that a run ends on time.
+#[test]
+fn stalled_clock_and_capped_step() {
+    big_stack(|| {
+        // dt_max 1e-12 s once the clock reads 1e-4 s: 1e-4 + 1e-12 == 1e-4.
+        let mut s: Box<S> = Box::new(S::new());
+        s.reset(Config {
+            dt_max: 1.0e-4,
+            ..base()
+        })
+        .unwrap();
+        for k in 0..4 {
+            s.add_particle(Kind::Fluid, 0.01 * k as f32, 0.0).unwrap();
+        }
+        s.step().unwrap();
+        assert_eq!(s.time(), 1.0e-4);
+        let before = s.particles().y[0];
+        let e = s.step_within(1.0e-12).unwrap_err();
+        assert!(
+            matches!(e, Error::Stalled { step: 1, dt, .. } if dt == 1.0e-12),
+            "{e:?}"
+        );
+        assert_eq!(s.steps(), 1, "a stalled step changes nothing");
+        assert_eq!(s.particles().y[0], before);
+        // A cap above the scheme's step leaves it; one below sets it.
+        let r = s.step_within(1.0).unwrap();
+        assert_eq!(r.dt, 1.0e-4);
+        let r = s.step_within(2.5e-5).unwrap();
+        assert_eq!(r.dt, 2.5e-5);
+        // Not a positive finite cap: ignored.
+        for cap in [0.0, -1.0, f32::NAN, f32::INFINITY] {
+            assert_eq!(s.step_within(cap).unwrap().dt, 1.0e-4);
+        }
+    });
+}

@@ -186,8 +186,37 @@ fn create_dirs(root: &Option<PathBuf>, dirs: &[PathBuf]) -> Result<(), HarnessEr
     if let Some(r) = root {
         prepare_dir(r, "output directory")?;
     }
+    // A case's own folder is made when its run completes (it is written
+    // in a staging folder beside it); here its parent is made and probed,
+    // and the errors name the case's folder.
     for d in dirs {
-        prepare_dir(d, "output directory")?;
+        let parent = match d.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let named = |e: HarnessError| {
+            let reason = e
+                .message
+                .rsplit_once(": ")
+                .map(|x| x.1.to_string())
+                .unwrap_or_default();
+            let what = if e.message.contains("cannot write") {
+                "cannot write into the directory"
+            } else {
+                "cannot create the directory"
+            };
+            HarnessError::input(format!(
+                "output directory {}: {what}: {reason}",
+                d.display()
+            ))
+        };
+        prepare_dir(&parent, "output directory").map_err(named)?;
+        if d.exists() && !d.is_dir() {
+            return Err(HarnessError::input(format!(
+                "output directory {}: cannot create the directory: a file of that name exists",
+                d.display()
+            )));
+        }
     }
     Ok(())
 }
@@ -251,6 +280,7 @@ fn run_plates(
     }
     let mode = Mode::detect(cli.quiet);
     let results = sim::execute(jobs, threads(cli), mode);
+    let total = results.len();
     let (ok, failed) = summarise(results, |o| {
         report::as_plate(o).map(|p| report::plate_report(o, p, &reference))
     })?;
@@ -295,7 +325,7 @@ fn run_plates(
             );
         }
     }
-    finish(failed)
+    finish(failed, total)
 }
 
 fn run_blocks(
@@ -371,6 +401,7 @@ fn run_blocks_named(
         }
     }
     let results = sim::execute(jobs, threads(cli), Mode::detect(cli.quiet));
+    let total = results.len();
     let (ok, failed) = summarise(results, |o| {
         report::as_block(o).map(|b| report::block_report(o, b))
     })?;
@@ -401,42 +432,59 @@ fn run_blocks_named(
             say!("  outputs: {}, {}", shown(&svg_path), shown(&summary_path));
         }
     }
-    finish(failed)
+    finish(failed, total)
 }
 
-fn finish(failed: Vec<HarnessError>) -> Result<(), HarnessError> {
+/// The run's error: a single case's own (not printed before, see
+/// [`summarise`]); of several cases, a count (each was printed).
+fn finish(failed: Vec<HarnessError>, total: usize) -> Result<(), HarnessError> {
     match failed.len() {
         0 => Ok(()),
-        1 => Err(failed
+        1 if total == 1 => Err(failed
             .into_iter()
             .next()
             .unwrap_or_else(|| HarnessError::runtime("a case failed"))),
         n => Err(HarnessError::runtime(format!(
-            "{n} cases failed (see above)"
+            "{n} of {total} cases failed (see above)"
         ))),
     }
 }
 
 /// Splits finished runs into outcomes and errors. For each outcome that
-/// `report` describes, writes its `summary.json` and prints its text; each
-/// error is printed as it comes, so one failed case does not hide the others.
+/// `report` describes, writes its `summary.json` and prints its text; of
+/// several cases each error is printed as it comes, so one failed case does
+/// not hide the others (a single case's error is printed once, by `main`).
 fn summarise(
     results: Vec<Result<Outcome, HarnessError>>,
     report: impl Fn(&Outcome) -> Option<(String, serde_json::Value)>,
 ) -> Result<(Vec<Outcome>, Vec<HarnessError>), HarnessError> {
     let mut ok = Vec::new();
     let mut failed = Vec::new();
+    let several = results.len() > 1;
     for r in results {
         match r {
             Ok(o) => {
-                if let Some((text, summary)) = report(&o) {
-                    write_file(&o.out_dir.join("summary.json"), pretty(&summary).as_bytes())?;
+                let shown_text = match report(&o) {
+                    Some((text, summary)) => {
+                        write_file(&o.stage.join("summary.json"), pretty(&summary).as_bytes())?;
+                        Some(text)
+                    }
+                    None => None,
+                };
+                // The result is complete: it replaces the previous one.
+                crate::output::commit_staging(&o.stage, &o.out_dir)?;
+                if let Some(text) = shown_text {
                     say!("\n{}", text.trim_end());
                 }
                 ok.push(o);
             }
             Err(e) => {
-                eprintln!("harness: error: {e}");
+                if several {
+                    {
+                        use std::io::Write as _;
+                        let _ = writeln!(std::io::stderr(), "harness: error: {e}");
+                    }
+                }
                 failed.push(e);
             }
         }

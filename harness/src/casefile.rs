@@ -537,8 +537,9 @@ fn check_validation_case(
     let cap = crate::sizes::LARGEST;
     if need > cap as u64 {
         return Err(HarnessError::input(format!(
-            "{}: [{table}]/[tank]: {need} particles exceed the largest compiled capacity {cap} (harness::sizes)",
-            path.display()
+            "{}:{}: [{table}]/[tank]: {need} particles exceed the largest compiled capacity {cap} (harness::sizes)",
+            path.display(),
+            find_table_line(text, table).unwrap_or(1)
         )));
     }
     Ok(())
@@ -603,9 +604,20 @@ fn load_dam_break(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
             "must be finite and > 0",
         ));
     }
+    // The front is compared in Martin & Moyce's variables, T = t sqrt(2g/a)
+    // and Z = z/a: they need the column to fall down, along -y.
+    if !(file.physics.gravity_y_m_s2 < 0.0) {
+        return Err(key_error(
+            path,
+            &text,
+            "physics",
+            "gravity_y_m_s2",
+            "must be < 0 for the dam break (its front is compared in T = t sqrt(2g/a), with gravity along -y)",
+        ));
+    }
     let case = file.case();
     let (f, t) = dam_break_particles(&case);
-    check_validation_case(path, &text, &case.config, f + t, "column")?;
+    check_validation_case(path, &text, &case.config, f.saturating_add(t), "column")?;
     Ok(CaseSpec::DamBreak(DamBreakSpec {
         path: path.to_path_buf(),
         text,
@@ -655,7 +667,7 @@ fn load_hydrostatic(path: &Path, text: String) -> Result<CaseSpec, HarnessError>
     }
     let case = file.case();
     let (f, t) = hydrostatic_particles(&case);
-    check_validation_case(path, &text, &case.config, f + t, "water")?;
+    check_validation_case(path, &text, &case.config, f.saturating_add(t), "water")?;
     Ok(CaseSpec::Hydrostatic(HydrostaticSpec {
         path: path.to_path_buf(),
         text,
@@ -841,20 +853,50 @@ pub fn find_key_line(text: &str, table: &str, key: &str) -> Option<usize> {
     None
 }
 
-/// An error about `table.key` of the file at `path`, with its line when
-/// the key is in the file.
+/// The line (1-based) of the `[table]` header, if any.
+fn find_table_line(text: &str, table: &str) -> Option<usize> {
+    text.lines()
+        .position(|l| {
+            let t = l.split('#').next().unwrap_or("").trim();
+            t.starts_with('[')
+                && t.ends_with(']')
+                && t.trim_matches(|c| c == '[' || c == ']').trim() == table
+        })
+        .map(|k| k + 1)
+}
+
+/// An error about `table.key` of the file at `path`, with its line: the
+/// key's, or its table's when the key is not in the file.
 pub fn key_error(path: &Path, text: &str, table: &str, key: &str, reason: &str) -> HarnessError {
-    let loc = match find_key_line(text, table, key) {
-        Some(l) => format!("{}:{}", path.display(), l),
-        None => path.display().to_string(),
-    };
+    // The key's line; for a key not in the file, its table's header (or
+    // line 1 when the table is missing too).
+    let line = find_key_line(text, table, key)
+        .or_else(|| find_table_line(text, table))
+        .unwrap_or(1);
+    let loc = format!("{}:{}", path.display(), line);
     HarnessError::input(format!("{loc}: {table}.{key}: {reason}"))
 }
 
 /// Turns a TOML syntax error into `file:line:column: reason`, and a schema
 /// error (missing, unknown or mistyped key) into `file:line: table.key: reason`.
 fn toml_error(path: &Path, text: &str, e: &toml::de::Error, syntax: bool) -> HarnessError {
-    let msg = e.message().trim().replace('\n', " ");
+    let mut msg = e.message().trim().replace('\n', " ");
+    if msg.is_empty() {
+        // The parser gives no words for some characters (a control
+        // character in a comment, a lone carriage return): name them.
+        msg = match e
+            .span()
+            .and_then(|sp| text.get(sp.start..))
+            .and_then(|r| r.chars().next())
+        {
+            Some('\r') => "a carriage return must be followed by a line feed".to_string(),
+            Some(c) if c.is_control() => {
+                format!("control character U+{:04X} is not allowed", c as u32)
+            }
+            Some(c) => format!("unexpected character `{c}`"),
+            None => "unexpected end of the file".to_string(),
+        };
+    }
     let Some(span) = e.span() else {
         return HarnessError::input(format!("{}: {msg}", path.display()));
     };
@@ -894,10 +936,27 @@ fn toml_error(path: &Path, text: &str, e: &toml::de::Error, syntax: bool) -> Har
 
 /// Reads and parses a case file of either kind.
 pub fn load(path: &Path) -> Result<CaseSpec, HarnessError> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
+    let bytes = std::fs::read(path).map_err(|e| {
         HarnessError::input(format!(
             "{}: cannot read the case file: {e}",
             path.display()
+        ))
+    })?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let ok = e.utf8_error().valid_up_to();
+        let b = e.as_bytes();
+        let line = b[..ok].iter().filter(|&&c| c == b'\n').count() + 1;
+        let col = ok
+            - b[..ok]
+                .iter()
+                .rposition(|&c| c == b'\n')
+                .map(|i| i + 1)
+                .unwrap_or(0)
+            + 1;
+        HarnessError::input(format!(
+            "{}:{line}:{col}: not UTF-8 text (byte 0x{:02X}); a case file is TOML, which is UTF-8",
+            path.display(),
+            b[ok]
         ))
     })?;
     let table: toml::Table =
@@ -1059,8 +1118,9 @@ pub fn core_error(
             }
         }
         mps_core::Error::CapacityExceeded { what, capacity } => HarnessError::input(format!(
-            "{}: [tank]/[fluid]/[{body_table}]: the layout needs more {what} than the compiled capacity {capacity}",
-            path.display()
+            "{}:{}: [tank]/[fluid]/[{body_table}]: the layout needs more {what} than the compiled capacity {capacity}",
+            path.display(),
+            find_table_line(text, "tank").unwrap_or(1)
         )),
         other => HarnessError::input(format!("{}: cannot build the case: {other}", path.display())),
     }
@@ -1074,9 +1134,13 @@ pub fn needed_particles(
     body_nx: u16,
     body_ny: u16,
 ) -> (u64, u64, u64) {
+    // Saturating: u32 layouts overflow u64 products, and a saturated
+    // count is refused by every capacity.
     let l = tank.wall_layers as u64 + tank.dummy_layers as u64;
     let w = tank.inner_width as u64;
-    let tank_n = l * (w + 2 * l) + 2 * l * tank.side_height as u64;
+    let tank_n = l
+        .saturating_mul(w + 2 * l)
+        .saturating_add((2 * l).saturating_mul(tank.side_height as u64));
     (
         fluid_nx as u64 * fluid_ny as u64,
         tank_n,
@@ -1086,16 +1150,18 @@ pub fn needed_particles(
 
 fn capacity_check(
     path: &Path,
+    text: &str,
     body: &str,
     need: (u64, u64, u64),
     capacity: usize,
     alias: &str,
 ) -> Result<(), HarnessError> {
-    let total = need.0 + need.1 + need.2;
+    let total = need.0.saturating_add(need.1).saturating_add(need.2);
     if total > capacity as u64 {
         return Err(HarnessError::input(format!(
-            "{}: fluid.nx*fluid.ny + [tank] + {body}.nx*{body}.ny: {total} particles ({} fluid + {} wall/dummy + {} body) exceed the compiled capacity {capacity} of mps_core::{alias}",
+            "{}:{}: fluid.nx*fluid.ny + [tank] + {body}.nx*{body}.ny: {total} particles ({} fluid + {} wall/dummy + {} body) exceed the compiled capacity {capacity} of mps_core::{alias}",
             path.display(),
+            find_table_line(text, "fluid").unwrap_or(1),
             need.0,
             need.1,
             need.2
@@ -1144,6 +1210,7 @@ pub fn check_plate_case(
     );
     capacity_check(
         path,
+        text,
         "plate",
         need,
         mps_core::PLATE_PARTICLES,
@@ -1202,6 +1269,7 @@ pub fn check_block(
     );
     capacity_check(
         &spec.path,
+        &spec.text,
         "block",
         need,
         mps_core::BLOCK_PARTICLES,

@@ -187,7 +187,8 @@ pub fn parse_angle(s: &str) -> Result<f32, String> {
             "angle {v} deg is outside 0 to {MAX_ANGLE_DEG} degrees"
         ));
     }
-    Ok(v)
+    // `-0` is 0 (in the case name and everything written).
+    Ok(if v == 0.0 { 0.0 } else { v })
 }
 
 /// Parses a comma-separated list of angles and ranges `A..B` (inclusive, in
@@ -254,6 +255,8 @@ pub fn parse_seconds(s: &str) -> Result<f64, String> {
 
 /// Formats an angle for case names and tables: `2`, `2.5`.
 pub fn angle_label(deg: f32) -> String {
+    // `-0` is the angle 0 (`plate -0deg` runs `plate_0deg`).
+    let deg = if deg == 0.0 { 0.0 } else { deg };
     format!("{deg}")
 }
 

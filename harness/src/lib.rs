@@ -63,7 +63,11 @@ where
                     2
                 }
                 _ => {
-                    eprintln!(
+                    // `writeln!`, not `eprintln!`: a standard error that
+                    // cannot be written must not turn exit 2 into a panic.
+                    use std::io::Write as _;
+                    let _ = writeln!(
+                        std::io::stderr(),
                         "harness: error: {} (see `harness --help`)",
                         clap_one_line(&e)
                     );
@@ -75,7 +79,8 @@ where
     match app::run(&cli) {
         Ok(()) => 0,
         Err(e) => {
-            eprintln!("harness: error: {e}");
+            use std::io::Write as _;
+            let _ = writeln!(std::io::stderr(), "harness: error: {e}");
             e.exit_code()
         }
     }

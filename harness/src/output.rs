@@ -58,6 +58,71 @@ pub fn prepare_dir(dir: &Path, what: &str) -> Result<(), HarnessError> {
     Ok(())
 }
 
+/// The folder a run writes into before its result is complete:
+/// `NAME.partial` beside the result folder `NAME`. A run that fails or is
+/// interrupted leaves the previous `NAME` untouched (and at most this
+/// clearly named partial folder, which the next run replaces).
+pub fn staging_dir(dir: &Path) -> PathBuf {
+    let name = dir
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "run".into());
+    dir.with_file_name(format!("{name}.partial"))
+}
+
+/// Starts a run's staging folder for `dir`: removes a stale one and
+/// creates it empty.
+pub fn begin_staging(dir: &Path) -> Result<PathBuf, HarnessError> {
+    let stage = staging_dir(dir);
+    if stage.exists() {
+        fs::remove_dir_all(&stage).map_err(|e| {
+            HarnessError::runtime(format!("{}: cannot remove: {e}", stage.display()))
+        })?;
+    }
+    fs::create_dir_all(&stage)
+        .map_err(|e| HarnessError::runtime(format!("{}: cannot create: {e}", stage.display())))?;
+    Ok(stage)
+}
+
+/// Puts a complete run in place: the staging folder becomes `dir`; the
+/// previous `dir`, if any, is moved aside first and removed after, so that
+/// `dir` is always either the old result or the new one, whole.
+pub fn commit_staging(stage: &Path, dir: &Path) -> Result<(), HarnessError> {
+    let old = dir.with_file_name(format!(
+        "{}.old",
+        dir.file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "run".into())
+    ));
+    if old.exists() {
+        let _ = fs::remove_dir_all(&old);
+    }
+    let had = dir.exists();
+    if had {
+        fs::rename(dir, &old).map_err(|e| {
+            HarnessError::runtime(format!("{}: cannot move aside: {e}", dir.display()))
+        })?;
+    }
+    if let Err(e) = fs::rename(stage, dir) {
+        if had {
+            let _ = fs::rename(&old, dir);
+        }
+        return Err(HarnessError::runtime(format!(
+            "{}: cannot move into place: {e}",
+            stage.display()
+        )));
+    }
+    if had {
+        let _ = fs::remove_dir_all(&old);
+    }
+    Ok(())
+}
+
+/// Removes a failed run's staging folder (best effort).
+pub fn abandon_staging(stage: &Path) {
+    let _ = fs::remove_dir_all(stage);
+}
+
 /// Formats an f32 in its shortest round-trip form (deterministic).
 pub fn f(v: f32) -> String {
     format!("{v}")

@@ -64,6 +64,9 @@ pub fn run_tasks<T: Send + 'static>(
                             "{name}: the solver thread panicked"
                         )))
                     });
+                if r.is_err() {
+                    slot.fail();
+                }
                 slot.finish();
                 if let Ok(mut res) = res_w.lock() {
                     res[k] = Some(r);

@@ -1,10 +1,15 @@
 //! Progress display: on a terminal one line redrawn with `\r` (simulated
 //! time, steps/s, ETA); otherwise a plain line per case every 10 % of its
-//! simulated time; nothing when quiet. Written to standard error.
+//! simulated time and at least every [`LINE_EVERY`] of wall time (so that a
+//! slow run is seen to move); nothing when quiet. Written to standard error.
 
 use std::io::{IsTerminal, Write};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
+
+/// Off a terminal, the longest wall time between two lines of a running
+/// case.
+pub const LINE_EVERY: Duration = Duration::from_secs(10);
 
 /// How progress is shown.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -36,6 +41,7 @@ struct State {
     steps: u64,
     started: Option<Instant>,
     finished: Option<Instant>,
+    failed: bool,
 }
 
 /// Progress of one case, updated by its worker.
@@ -68,6 +74,12 @@ impl Slot {
         if let Ok(mut s) = self.state.lock() {
             s.time = time;
             s.steps = steps;
+        }
+    }
+    /// The worker failed (its error is reported by the caller).
+    pub fn fail(&self) {
+        if let Ok(mut s) = self.state.lock() {
+            s.failed = true;
         }
     }
     /// The worker is done (or failed).
@@ -178,6 +190,7 @@ pub fn watch(slots: &[Arc<Slot>], mode: Mode, finished: impl Fn() -> bool) {
     let t0 = Instant::now();
     let mut printed = vec![0u32; slots.len()];
     let mut done_printed = vec![false; slots.len()];
+    let mut last_line = vec![t0; slots.len()];
     let mut last_draw = Instant::now() - Duration::from_secs(1);
     let mut width = 0usize;
     let mut err = std::io::stderr();
@@ -207,23 +220,28 @@ pub fn watch(slots: &[Arc<Slot>], mode: Mode, finished: impl Fn() -> bool) {
                             });
                             let _ = writeln!(
                                 err,
-                                "{}: finished, t = {:.4} s, {} steps in {}",
+                                "{}: {}, t = {:.4} s, {} steps in {}",
                                 s.name,
+                                if st.failed { "failed" } else { "finished" },
                                 st.time,
                                 st.steps,
                                 hms(el.unwrap_or(0.0))
                             );
                             done_printed[k] = true;
                         }
-                    } else if st.started.is_some() && decile > printed[k] && decile < 10 {
-                        printed[k] = decile;
+                    } else if st.started.is_some()
+                        && ((decile > printed[k] && decile < 10)
+                            || now.duration_since(last_line[k]) >= LINE_EVERY)
+                    {
+                        printed[k] = printed[k].max(decile.min(9));
+                        last_line[k] = now;
                         let _ = writeln!(
                             err,
-                            "{}: t = {:.4}/{:.4} s ({}%), {} steps, {:.1} steps/s, ETA {}",
+                            "{}: t = {:.4}/{:.4} s ({:.0}%), {} steps, {:.1} steps/s, ETA {}",
                             s.name,
                             st.time,
                             s.end_time,
-                            decile * 10,
+                            100.0 * frac(&st, s.end_time),
                             st.steps,
                             rate(&st, now),
                             hms(eta(&st, s.end_time, now))

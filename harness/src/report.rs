@@ -105,6 +105,7 @@ fn run_json(o: &Outcome) -> Value {
         "end_time_s": o.end_time, "time_s": o.time, "steps": o.steps, "wall_seconds": o.wall_seconds,
         "unconverged_ppe_solves": o.unconverged, "max_ppe_iterations": o.max_iterations,
         "fluid_particles_out_of_domain": o.out_of_domain,
+        "fluid_lost_warning": o.fluid_lost,
         "energy_j_m": energy_json(&o.energy),
     })
 }
@@ -157,8 +158,9 @@ fn outputs_json(o: &Outcome) -> Value {
 
 fn run_line(o: &Outcome) -> String {
     format!(
-        "  simulated {:.4} s in {} steps ({:.1} s wall); PPE: {} unconverged solve(s), at most {} iterations; {} fluid particle(s) left the domain\n{}",
+        "  simulated {:.4} s in {} steps ({:.1} s wall); PPE: {} unconverged solve(s), at most {} iterations; {} fluid particle(s) left the domain{}\n{}",
         o.time, o.steps, o.wall_seconds, o.unconverged, o.max_iterations, o.out_of_domain,
+        if o.fluid_lost { " (warning: more than 5 % of the fluid)" } else { "" },
         energy_line(&o.energy)
     )
 }

@@ -290,8 +290,12 @@ pub struct Outcome {
     pub name: String,
     /// Case file.
     pub source: PathBuf,
-    /// Output folder.
+    /// Output folder (where the result is once committed).
     pub out_dir: PathBuf,
+    /// The staging folder the run wrote into
+    /// ([`crate::output::staging_dir`]); moved to `out_dir` by
+    /// [`crate::output::commit_staging`].
+    pub stage: PathBuf,
     /// Particle counts.
     pub counts: Counts,
     /// Steps taken.
@@ -308,6 +312,9 @@ pub struct Outcome {
     pub max_iterations: u32,
     /// Fluid particles that left the domain.
     pub out_of_domain: u32,
+    /// More than [`crate::validation::FLUID_LOST_WARNING`] of the fluid
+    /// left the domain.
+    pub fluid_lost: bool,
     /// Gauges.
     pub gauges: Vec<GaugeStat>,
     /// The energy budget.
@@ -608,29 +615,16 @@ fn simulate<const N: usize, const M: usize>(
     source: &Path,
     settings: RunSettings,
     out: &Path,
+    final_dir: &Path,
     built: Built,
     mut tracker: Tracker,
     slot: &Slot,
 ) -> Result<Outcome, HarnessError> {
+    // `out` is the run's fresh staging folder (no earlier snapshots to mix
+    // with); `final_dir` is where the result goes once it is complete.
     let vtk_dir = out.join("vtk");
     std::fs::create_dir_all(&vtk_dir)
         .map_err(|e| HarnessError::runtime(format!("{}: cannot create: {e}", vtk_dir.display())))?;
-    // Snapshots of an earlier run in this folder would mix with this one's.
-    if let Ok(rd) = std::fs::read_dir(&vtk_dir) {
-        let mut stale: Vec<PathBuf> = rd
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| {
-                p.file_name()
-                    .and_then(|n| n.to_str())
-                    .map(|n| n.starts_with("particles_") && n.ends_with(".vtu"))
-                    .unwrap_or(false)
-            })
-            .collect();
-        stale.sort();
-        for p in stale {
-            let _ = std::fs::remove_file(p);
-        }
-    }
     let ngauges = s.gauges().len();
     let mut rows = Vec::new();
     rows.push(row_of(
@@ -750,7 +744,8 @@ fn simulate<const N: usize, const M: usize>(
     Ok(Outcome {
         name: job_name.to_string(),
         source: source.to_path_buf(),
-        out_dir: out.to_path_buf(),
+        out_dir: final_dir.to_path_buf(),
+        stage: out.to_path_buf(),
         counts: built.counts,
         steps: s.steps(),
         time: s.time(),
@@ -759,12 +754,13 @@ fn simulate<const N: usize, const M: usize>(
         unconverged,
         max_iterations: max_it,
         out_of_domain: last.out_of_domain,
+        fluid_lost: stats.fluid_lost,
         gauges,
         energy,
         specific,
-        timeseries,
-        plot: plot_path,
-        pvd: out.join("particles.pvd"),
+        timeseries: final_dir.join("gauges.csv"),
+        plot: final_dir.join("pressure.svg"),
+        pvd: final_dir.join("particles.pvd"),
         snapshots: stats.snapshots,
     })
 }
@@ -779,6 +775,27 @@ pub fn run_job(job: Job, slot: &Slot) -> Result<Outcome, HarnessError> {
         built,
         prepared,
     } = job;
+    let stage = crate::output::begin_staging(&out_dir)?;
+    let r = run_prepared(
+        prepared, &name, &source, settings, &stage, &out_dir, built, slot,
+    );
+    if r.is_err() {
+        crate::output::abandon_staging(&stage);
+    }
+    r
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run_prepared(
+    prepared: Prepared,
+    name: &str,
+    source: &Path,
+    settings: RunSettings,
+    stage: &Path,
+    out_dir: &Path,
+    built: Built,
+    slot: &Slot,
+) -> Result<Outcome, HarnessError> {
     match prepared {
         Prepared::Plate { mut solver, case } => {
             let t = Tracker::Plate(
@@ -790,10 +807,11 @@ pub fn run_job(job: Job, slot: &Slot) -> Result<Outcome, HarnessError> {
             );
             simulate(
                 &mut solver,
-                &name,
-                &source,
+                name,
+                source,
                 settings,
-                &out_dir,
+                stage,
+                out_dir,
                 built,
                 t,
                 slot,
@@ -807,10 +825,11 @@ pub fn run_job(job: Job, slot: &Slot) -> Result<Outcome, HarnessError> {
             let t = Tracker::Block(BlockTracker::new(analysis, -case.config.l0), case);
             simulate(
                 &mut solver,
-                &name,
-                &source,
+                name,
+                source,
                 settings,
-                &out_dir,
+                stage,
+                out_dir,
                 built,
                 t,
                 slot,

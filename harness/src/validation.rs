@@ -19,6 +19,24 @@ use std::path::{Path, PathBuf};
 
 use std::time::Instant;
 
+/// The fraction of the fluid whose loss from the domain is warned about
+/// (all of it is an error).
+pub const FLUID_LOST_WARNING: f64 = 0.05;
+
+/// The most steps a run may take (the paper's cases take a few thousand):
+/// a step that would need more is an error, not a run that looks hung.
+pub const MAX_STEPS: u64 = 10_000_000;
+
+/// The distance from `x` to the next f32 above it.
+fn ulp(x: f32) -> f32 {
+    let a = x.abs();
+    if a.is_finite() {
+        f32::from_bits(a.to_bits() + 1) - a
+    } else {
+        0.0
+    }
+}
+
 /// What every run reports about itself.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunStats {
@@ -34,6 +52,9 @@ pub struct RunStats {
     pub max_iterations: u32,
     /// Fluid particles that left the domain.
     pub out_of_domain: u32,
+    /// More than [`FLUID_LOST_WARNING`] of the fluid left the domain (a
+    /// warning was printed; the summary carries the flag).
+    pub fluid_lost: bool,
     /// Particle counts.
     pub counts: Counts,
     /// The compiled capacity used (particles) and its alias.
@@ -90,10 +111,16 @@ pub(crate) fn step_loop<const N: usize, const M: usize>(
     snap(s, &mut entries)?;
     let mut next_k = 1usize;
     let (mut unconverged, mut max_it, mut last_snap) = (0u32, 0u32, 0u32);
+    let fluid0 = s.count(Kind::Fluid);
+    let mut warned = false;
+    // The run ends within a few f32 ulps of `end`: the last step is clipped
+    // to the time left, and a remainder the clock cannot register is none.
+    let close = 4.0 * ulp(end as f32) as f64;
     slot.start();
     let t0 = Instant::now();
-    while (s.time() as f64) < end {
-        let r = s.step().map_err(|e| {
+    while end - (s.time() as f64) > close {
+        let left = (end - s.time() as f64) as f32;
+        let r = s.step_within(left).map_err(|e| {
             HarnessError::runtime(format!(
                 "{name}: the solver failed at t = {} s: {e}",
                 s.time()
@@ -103,6 +130,34 @@ pub(crate) fn step_loop<const N: usize, const M: usize>(
             unconverged += 1;
         }
         max_it = max_it.max(r.iterations);
+        // At this step, the run would take more than MAX_STEPS: it would
+        // look hung. Said at once, with the inputs that set the step.
+        let need = s.steps() as f64 + (end - s.time() as f64).max(0.0) / r.dt as f64;
+        if need > MAX_STEPS as f64 {
+            return Err(HarnessError::runtime(format!(
+                "{name}: the time step {:.3e} s at t = {:.6e} s would take {need:.3e} steps to reach {end} s (limit {MAX_STEPS}); the step is set by dt_max_s, courant, body_courant and viscosity_m2_s (0.2 l0^2/nu)",
+                r.dt,
+                s.time()
+            )));
+        }
+        let lost = r.out_of_domain as usize;
+        if fluid0 > 0 && lost >= fluid0 {
+            return Err(HarnessError::runtime(format!(
+                "{name}: all {fluid0} fluid particles have left the domain by t = {} s (step {}); nothing is left to measure",
+                s.time(),
+                s.steps()
+            )));
+        }
+        if !warned && fluid0 > 0 && lost as f64 > FLUID_LOST_WARNING * fluid0 as f64 {
+            warned = true;
+            use std::io::Write as _;
+            let _ = writeln!(
+                std::io::stderr(),
+                "harness: warning: {name}: {lost} of {fluid0} fluid particles ({:.1} %) have left the domain by t = {} s",
+                100.0 * lost as f64 / fluid0 as f64,
+                s.time()
+            );
+        }
         each(s, r);
         let t = s.time() as f64;
         if let Some(sn) = snaps {
@@ -126,6 +181,8 @@ pub(crate) fn step_loop<const N: usize, const M: usize>(
         unconverged,
         max_iterations: max_it,
         out_of_domain: s.last_report().out_of_domain,
+        fluid_lost: fluid0 > 0
+            && s.last_report().out_of_domain as f64 > FLUID_LOST_WARNING * fluid0 as f64,
         counts: Counts::of(s),
         capacity: capacity_of::<N>(),
         snapshots: entries.len(),
@@ -176,7 +233,7 @@ impl DamBreakRun {
 /// Particles the dam break needs.
 pub fn dam_break_need(c: &DamBreakCase) -> u64 {
     let (f, t) = crate::casefile::dam_break_particles(c);
-    f + t
+    f.saturating_add(t)
 }
 
 fn front_of<const N: usize, const M: usize>(s: &Solver<N, M>, rule: FrontRule) -> f64 {
@@ -444,7 +501,7 @@ impl HydrostaticRun {
 /// Particles the still-water case needs.
 pub fn hydrostatic_need(c: &HydrostaticCase) -> u64 {
     let (f, t) = crate::casefile::hydrostatic_particles(c);
-    f + t
+    f.saturating_add(t)
 }
 
 fn hydrostatic_on<const N: usize, const M: usize>(
@@ -680,7 +737,7 @@ impl PlateRun {
 pub fn plate_need(c: &PlateCase) -> u64 {
     let (f, t, b) =
         crate::casefile::needed_particles(&c.tank, c.fluid_nx, c.fluid_ny, c.plate_nx, c.plate_ny);
-    f + t + b
+    f.saturating_add(t).saturating_add(b)
 }
 
 fn plate_on<const N: usize, const M: usize>(
@@ -844,7 +901,7 @@ pub struct BlockRun {
 pub fn block_need(c: &BlockCase) -> u64 {
     let (f, t, b) =
         crate::casefile::needed_particles(&c.tank, c.fluid_nx, c.fluid_ny, c.block_nx, c.block_ny);
-    f + t + b
+    f.saturating_add(t).saturating_add(b)
 }
 
 fn block_on<const N: usize, const M: usize>(
