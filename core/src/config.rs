@@ -28,7 +28,7 @@ pub enum LinearSolverKind {
     /// Conjugate gradients with a symmetric Gauss-Seidel preconditioner.
     PcgSgs,
     /// Conjugate gradients with the two-level preconditioner of
-    /// [`crate::coarse`] (the diagonal plus a coarse correction on
+    /// `mps_core::coarse` (the diagonal plus a coarse correction on
     /// aggregates of grid cells). Needs spare matrix slots: not available
     /// in the matrix-free mode (`M = 0`).
     PcgCoarse,
@@ -90,7 +90,7 @@ pub enum PpeOperator {
     /// divergence-free in the discrete sense used by the source; `L` fills
     /// in the pressure modes that `D^T` does not see (the checkerboard).
     /// For `blend <= 1/2` and the pairwise gradient the correction can only
-    /// remove kinetic energy (see [`crate::ppe::Projection`]).
+    /// remove kinetic energy (see `mps_core::ppe::Projection`).
     Projection {
         /// Weight of the Laplacian, in `[0, 1]`.
         blend: f32,
@@ -151,7 +151,7 @@ pub struct Shifting {
 /// place of the printed PPE (9): the pairwise-antisymmetric gradient, the
 /// divergence source with a relaxed density term and the blended discrete
 /// projection operator (see [`PpeOperator::Projection`] and
-/// [`crate::ppe::Projection`]). [`Config::printed`] is eq. (9)-(10) as the
+/// `mps_core::ppe::Projection`). [`Config::printed`] is eq. (9)-(10) as the
 /// paper prints them; [`Config::legacy`] the stabilised scheme of the
 /// project's first releases.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -8,9 +8,13 @@
 //!
 //! All storage is fixed at compile time by a const-generic capacity: a
 //! [`Solver<N, M>`] holds at most `N` particles and `M` pressure-matrix
-//! slots (a row of `k` off-diagonal entries takes `k + 2`, see
-//! [`ppe::Csr`]). Every fallible operation returns [`Error`]; the public API never
-//! panics on bad input.
+//! slots (a row of `k` off-diagonal entries takes `k + 2`, see `ppe::Csr`).
+//! Every fallible operation returns [`Error`]; the public API never panics
+//! on bad input (a seeded test, `core/tests/api_fuzz.rs`, calls it with
+//! random and extreme values in debug and release builds). The numerical
+//! building blocks (`grid`, `operators`, `ppe`, `coarse`) index the slices
+//! the solver gives them without checks; they are crate-private, public
+//! only with the `internals` feature (for the core's own tests).
 //!
 //! ```
 //! use mps_core::{Config, Kind, Solver};
@@ -25,15 +29,16 @@
 //! assert!(report.dt > 0.0);
 //! ```
 //!
-//! Module map (one module per physical concept):
+//! Module map (one module per physical concept; `grid`, `operators`, `ppe`
+//! and `coarse` behind `internals`):
 //! - [`kernel`]: weight function (3), lattice constants `n0` (5) and `lambda` (7);
 //! - [`scalar`]: the small numeric trait that lets the kernel and number
 //!   density run in fixed point;
-//! - [`grid`]: grid-bucket neighbour search;
-//! - [`operators`]: number density (5), gradient (4), Laplacian (6);
-//! - [`ppe`]: pressure Poisson equation (9) assembly and the Jacobi and
+//! - `grid`: grid-bucket neighbour search;
+//! - `operators`: number density (5), gradient (4), Laplacian (6);
+//! - `ppe`: pressure Poisson equation (9) assembly and the Jacobi and
 //!   preconditioned-CG solvers;
-//! - [`coarse`]: the two-level (coarse-grid) preconditioner of the PPE;
+//! - `coarse`: the two-level (coarse-grid) preconditioner of the PPE;
 //! - [`rigid`]: rigid bodies (13)-(18);
 //! - [`gauge`]: pressure gauges on bodies;
 //! - [`solver`]: the world object that owns the semi-implicit step (8)-(12);
@@ -103,10 +108,10 @@ pub const BLOCK_PARTICLES: usize = 3308;
 pub const PLATE_PARTICLES: usize = 11532;
 /// Matrix slots per particle budgeted for the paper's cases. At
 /// `re = 4.0 l0` a particle in a full lattice has 48 neighbours, and each
-/// row takes two more slots for its markers (see [`ppe::Csr`]); the paper's
+/// row takes two more slots for its markers (see `ppe::Csr`); the paper's
 /// cases use at most 43 per particle. The projection operator keeps its
 /// small-radius coefficients in the slots left over (about 13 per particle,
-/// see [`ppe::ProjectionParts::fill_cache`]), so 64 leaves room for both and
+/// see `ppe::ProjectionParts::fill_cache`), so 64 leaves room for both and
 /// for compression; with fewer the solve evaluates them at every product
 /// instead (same results, about twice the time).
 pub const ENTRIES_PER_PARTICLE: usize = 72;
@@ -114,7 +119,7 @@ pub const ENTRIES_PER_PARTICLE: usize = 72;
 /// Solver sized for the block drop (3308 particles).
 ///
 /// A matrix capacity `M = 0` selects the matrix-free PPE (see
-/// [`ppe::MatrixFree`]): [`BlockSolverLean`] and [`PlateSolverLean`].
+/// `ppe::MatrixFree`): [`BlockSolverLean`] and [`PlateSolverLean`].
 pub type BlockSolver = Solver<BLOCK_PARTICLES, { BLOCK_PARTICLES * ENTRIES_PER_PARTICLE }>;
 /// Solver sized for the plate entry (11532 particles).
 pub type PlateSolver = Solver<PLATE_PARTICLES, { PLATE_PARTICLES * ENTRIES_PER_PARTICLE }>;

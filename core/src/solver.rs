@@ -8,7 +8,7 @@
 //! 3. Optional collision model (pairs closer than `distance l0`).
 //! 4. Number density `n*` (5) at `r*`; free-surface particles `n* < beta n0`
 //!    (19) get the Dirichlet condition `P = 0`.
-//! 5. PPE (9) assembled and solved (see [`crate::ppe`]); negative pressures
+//! 5. PPE (9) assembled and solved (see `mps_core::ppe`); negative pressures
 //!    clamped to 0 when configured.
 //! 6. Correction (10) `u' = -(dt/rho_i) <grad P>_i`, then (11) and (12), for
 //!    fluid and free-body particles.
@@ -78,7 +78,7 @@ pub struct StepReport {
     /// PPE unknowns.
     pub unknowns: u32,
     /// Off-diagonal matrix entries used (the matrix takes two more slots
-    /// per row, see [`crate::ppe::Csr`]).
+    /// per row, see `mps_core::ppe::Csr`).
     pub entries: u32,
     /// Free-surface particles.
     pub surface: u32,
@@ -1111,7 +1111,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         any
     }
 
-    /// Assembles the PPE (see [`crate::ppe`]). Returns the off-diagonal
+    /// Assembles the PPE (see `mps_core::ppe`). Returns the off-diagonal
     /// entries used.
     fn assemble(&mut self, dt: f32) -> Result<u32, Error> {
         let cfg = self.cfg;

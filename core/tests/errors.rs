@@ -393,3 +393,81 @@ fn stalled_clock_and_capped_step() {
         }
     });
 }
+
+/// The panics the robustness issue (10) found, each now a value or a typed
+/// error: the grid of a solver never reset, indices past the capacity,
+/// short slices, a body with no columns, NaN in fixed point, and layouts
+/// whose counts overflow.
+#[test]
+fn former_panics_are_values_or_errors() {
+    use mps_core::cases::{add_tank, build_hydrostatic, HydrostaticCase, Tank};
+    use mps_core::grid::{Grid, NO_CELL};
+    use mps_core::kernel::weight;
+    use mps_core::particles::Particles;
+    use mps_core::rigid::Body;
+    use mps_core::scalar::{Fix, Scalar};
+    big_stack(|| {
+        // Grid never configured, and indices past its capacity.
+        let mut g: Box<Grid<16>> = Box::new(Grid::new());
+        assert_eq!(g.runs(0, 1).1, 0);
+        assert_eq!(g.cell_of(999), NO_CELL);
+        assert_eq!(g.sorted(999), usize::MAX);
+        g.configure(0.0, 0.0, 1.0, 1.0, 0.5).unwrap();
+        g.bin(&[0.1], &[0.1], 10, |_| true, |_| {});
+        assert_ne!(g.cell_of(0), NO_CELL);
+        assert_eq!(g.runs(1_000, 1).1, 0);
+        let p: Box<Particles<4>> = Box::new(Particles::new());
+        assert!(!p.active(999));
+        // A body with no columns.
+        let b = Body {
+            spec: BodySpec {
+                cx: 0.0,
+                cy: 0.0,
+                nx: 0,
+                ny: 3,
+                angle: 0.0,
+                motion: Motion::Free { density: 1.0 },
+            },
+            start: 0,
+            count: 3,
+            cx: 0.0,
+            cy: 0.0,
+            angle: 0.0,
+            vx: 0.0,
+            vy: 0.0,
+            omega: 0.0,
+            fx: 0.0,
+            fy: 0.0,
+        };
+        assert!(b.local(2, 0.01).1.is_finite());
+        let mut b2 = b;
+        let (mut x, mut y, mut u, mut v) = ([0.0f32; 1], [0.0f32; 1], [0.0f32; 1], [0.0f32; 1]);
+        b2.project(0.01, 1e-3, &mut x, &mut y, &mut u, &mut v);
+        // NaN in fixed point.
+        assert_eq!(<Fix as Scalar>::from_f32(f32::NAN), Fix::ZERO);
+        let _ = weight::<Fix>(Fix::from_f32(f32::NAN), Fix::from_f32(2.1));
+        // Counts that overflow: a capacity error, not a wrapped tank.
+        let mut s: Box<S> = Box::new(S::new());
+        s.reset(base()).unwrap();
+        let t = Tank {
+            inner_width: 10,
+            side_height: 10,
+            wall_layers: u32::MAX,
+            dummy_layers: u32::MAX,
+        };
+        assert!(matches!(
+            add_tank(&mut *s, &t),
+            Err(Error::CapacityExceeded { .. })
+        ));
+        assert_eq!(s.len(), 0);
+        let mut h = HydrostaticCase::standard();
+        h.wall_layers = u32::MAX;
+        h.dummy_layers = u32::MAX;
+        assert!(build_hydrostatic(&mut *s, &h).is_err());
+        s.reset(base()).unwrap();
+        assert!(matches!(
+            s.add_rect(Kind::Fluid, 0.0, 0.0, u32::MAX, u32::MAX),
+            Err(Error::CapacityExceeded { .. })
+        ));
+    });
+}

@@ -97,6 +97,14 @@ fn the_last_step_ends_at_the_end_time() {
 }
 
 #[test]
+fn a_tiny_dt_max_is_an_error_at_once() {
+    let dir = Scratch::new("rob-dtmax");
+    cases_with(dir.path(), "dambreak.toml", set("dt_max_s", "1.0e-12"));
+    let out = harness(dir.path(), &["dambreak", "--end-time", "0.01"]);
+    one_error(&out, 1, &["would take", "steps", "dt_max_s"]);
+}
+
+#[test]
 fn a_step_too_small_to_finish_is_an_error_at_once() {
     let dir = Scratch::new("rob-nu");
     cases_with(dir.path(), "plate.toml", set("viscosity_m2_s", "1.0e6"));

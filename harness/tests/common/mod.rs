@@ -91,3 +91,16 @@ pub fn copy_cases(dst: &Path) {
         std::fs::copy(src.join("reference").join(f), dst.join("reference").join(f)).unwrap();
     }
 }
+
+/// xorshift64* pseudo-random numbers (deterministic, seeded).
+pub struct Rng(pub u64);
+impl Rng {
+    pub fn next_u64(&mut self) -> u64 {
+        let mut x = self.0.max(1);
+        x ^= x >> 12;
+        x ^= x << 25;
+        x ^= x >> 27;
+        self.0 = x;
+        x.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    }
+}
