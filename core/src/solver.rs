@@ -127,6 +127,13 @@ impl<const N: usize, const M: usize> Default for Solver<N, M> {
 }
 
 impl<const N: usize, const M: usize> Solver<N, M> {
+    /// Checked when a capacity is instantiated (`Solver::<N, M>::new`): the
+    /// grid and the matrix columns index particles with `u16`.
+    const FITS_U16: () = assert!(
+        N <= crate::grid::MAX_PARTICLES,
+        "Solver<N, M>: N must be at most 65 535 (u16 particle indices)"
+    );
+
     /// An empty, unconfigured solver: `const` and all zero bits, so that a
     /// `static` of it lands in `.bss` and takes no flash for an initial image.
     /// The configuration here is a placeholder (every enum at its first
@@ -134,6 +141,9 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     /// before any use; until then the fallible calls return
     /// [`Error::NotConfigured`].
     pub const fn new() -> Self {
+        // A capacity the u16 indices cannot address fails to compile.
+        #[allow(clippy::let_unit_value)]
+        let () = Self::FITS_U16;
         Solver {
             cfg: Config {
                 l0: 0.0,

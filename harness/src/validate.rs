@@ -249,6 +249,7 @@ pub fn dam_break_command(
     let summary = json!({
         "case": name, "case_file": shown(&spec.path), "a_m": run.a, "l0_m": case.config.l0,
         "particles": run.stats.counts.total(), "steps": run.stats.steps, "time_s": run.stats.time, "wall_s": run.stats.wall_seconds,
+        "fluid_particles_out_of_domain": run.stats.out_of_domain, "fluid_lost_warning": run.stats.fluid_lost,
         "compare_t_max": t_max,
         "rms_relative_percent": dev.as_ref().map(|d| d.rms_relative_percent),
         "rms_absolute": dev.as_ref().map(|d| d.rms_absolute),

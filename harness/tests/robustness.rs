@@ -81,6 +81,28 @@ fn fluid_thrown_out_of_the_domain_is_a_run_time_error() {
 }
 
 #[test]
+fn losing_some_fluid_is_a_warning_and_a_flag() {
+    let dir = Scratch::new("rob-lost");
+    cases_with(dir.path(), "dambreak.toml", set("gravity_x_m_s2", "1000.0"));
+    let out = harness(
+        dir.path(),
+        &["dambreak", "--end-time", "0.05", "--out", "run"],
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("harness: warning: dambreak:")
+            && stderr(&out).contains("have left the domain"),
+        "{}",
+        stderr(&out)
+    );
+    let summary = std::fs::read_to_string(dir.path().join("run").join("summary.json")).unwrap();
+    assert!(
+        summary.contains("\"fluid_lost_warning\": true"),
+        "{summary}"
+    );
+}
+
+#[test]
 fn the_last_step_ends_at_the_end_time() {
     let dir = Scratch::new("rob-dt");
     cases_with(dir.path(), "dambreak.toml", set("dt_max_s", "1.0"));
