@@ -86,7 +86,7 @@ fn losing_some_fluid_is_a_warning_and_a_flag() {
     cases_with(dir.path(), "dambreak.toml", set("gravity_x_m_s2", "1000.0"));
     let out = harness(
         dir.path(),
-        &["dambreak", "--end-time", "0.025", "--out", "run"],
+        &["dambreak", "--end-time", "0.035", "--out", "run"],
     );
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     assert!(
