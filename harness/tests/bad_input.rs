@@ -249,7 +249,7 @@ fn particle_counts_above_the_compiled_capacity() {
         edited("plate.toml", replace_line("ny = 100 ", "ny = 120")),
         &["--cases", "cases", "plate", "2"],
         &[
-            "plate.toml:",
+            "plate.toml:86:",
             "fluid.nx*fluid.ny",
             "13532 particles",
             "compiled capacity 11532",
@@ -259,7 +259,7 @@ fn particle_counts_above_the_compiled_capacity() {
         edited("block.toml", replace_line("nx = 10 ", "nx = 20")),
         &["--cases", "cases", "block", "500"],
         &[
-            "block.toml:",
+            "block.toml:100:",
             "block.nx*block.ny",
             "3408 particles",
             "compiled capacity 3308",
