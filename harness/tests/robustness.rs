@@ -124,6 +124,11 @@ fn a_tiny_dt_max_is_an_error_at_once() {
     cases_with(dir.path(), "dambreak.toml", set("dt_max_s", "1.0e-12"));
     let out = harness(dir.path(), &["dambreak", "--end-time", "0.01"]);
     one_error(&out, 1, &["would take", "steps", "dt_max_s"]);
+    // A tiny Courant number: the step shrinks once the water moves.
+    let dir = Scratch::new("rob-courant");
+    cases_with(dir.path(), "dambreak.toml", set("courant", "1.0e-9"));
+    let out = harness(dir.path(), &["dambreak", "--end-time", "0.01"]);
+    one_error(&out, 1, &["would take", "steps", "courant"]);
 }
 
 #[test]
