@@ -2,7 +2,7 @@
 //! output directory is created, so that bad input leaves no files.
 
 use crate::casefile::{
-    self, check_block, check_plate_case, BlockSpec, CaseSpec, PlateSpec, RunSettings,
+    self, block_file, check_block, check_plate_case, plate_file, BlockSpec, CaseSpec, PlateSpec,
 };
 use crate::cli::{angle_label, density_label, Cli, Command, DensityArg, SweepCase};
 use crate::error::HarnessError;
@@ -10,7 +10,7 @@ use crate::output::{prepare_dir, write_file};
 use crate::plot;
 use crate::progress::Mode;
 use crate::reference::Reference;
-use crate::report;
+use crate::report::{self, pretty};
 use crate::sim::{self, counts_line, shown, Job, Outcome};
 use serde_json::json;
 use std::path::{Path, PathBuf};
@@ -124,41 +124,6 @@ fn stem(p: &Path) -> String {
         .unwrap_or_else(|| "case".into())
 }
 
-pub(crate) fn plate_file(path: &Path) -> Result<PlateSpec, HarnessError> {
-    match casefile::load_kind(path, "plate")? {
-        CaseSpec::Plate(s) => Ok(s),
-        _ => Err(HarnessError::input(format!(
-            "{}: case.kind: expected `plate`",
-            path.display()
-        ))),
-    }
-}
-
-pub(crate) fn block_file(path: &Path) -> Result<BlockSpec, HarnessError> {
-    match casefile::load_kind(path, "block")? {
-        CaseSpec::Block(s) => Ok(s),
-        _ => Err(HarnessError::input(format!(
-            "{}: case.kind: expected `block`",
-            path.display()
-        ))),
-    }
-}
-
-pub(crate) fn settings(cli: &Cli, s: RunSettings) -> RunSettings {
-    RunSettings {
-        end_time: cli.end_time.unwrap_or(s.end_time),
-        output_interval: cli.output_interval.unwrap_or(s.output_interval),
-    }
-}
-
-pub(crate) fn threads(cli: &Cli) -> usize {
-    cli.jobs.map(|n| n.get()).unwrap_or_else(|| {
-        std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1)
-    })
-}
-
 /// Output folders: a single case in `--out` or `out/<name>`; a group in
 /// `--out` or `out/<group>`, one sub-folder per case.
 fn out_dirs(
@@ -230,7 +195,7 @@ fn run_plates(
     group: Option<String>,
     from_cli: bool,
 ) -> Result<(), HarnessError> {
-    let settings = settings(cli, spec.settings);
+    let settings = cli.settings(spec.settings);
     let names: Vec<String> = angles
         .iter()
         .map(|a| format!("{prefix}_{}deg", angle_label(*a)))
@@ -279,7 +244,7 @@ fn run_plates(
         }
     }
     let mode = Mode::detect(cli.quiet);
-    let results = sim::execute(jobs, threads(cli), mode);
+    let results = sim::execute(jobs, cli.threads(), mode);
     let total = results.len();
     let (ok, failed) = summarise(results, |o| {
         report::as_plate(o).map(|p| report::plate_report(o, p, &reference))
@@ -357,7 +322,7 @@ fn run_blocks_named(
             ));
         }
     }
-    let settings = settings(cli, spec.settings);
+    let settings = cli.settings(spec.settings);
     let names: Vec<String> = densities
         .iter()
         .map(|d| format!("{prefix}_{}", density_label(*d)))
@@ -400,7 +365,7 @@ fn run_blocks_named(
             );
         }
     }
-    let results = sim::execute(jobs, threads(cli), Mode::detect(cli.quiet));
+    let results = sim::execute(jobs, cli.threads(), Mode::detect(cli.quiet));
     let total = results.len();
     let (ok, failed) = summarise(results, |o| {
         report::as_block(o).map(|b| report::block_report(o, b))
@@ -490,14 +455,6 @@ fn summarise(
         }
     }
     Ok((ok, failed))
-}
-
-pub(crate) fn pretty(v: &serde_json::Value) -> String {
-    let mut v = v.clone();
-    report::tidy(&mut v);
-    let mut s = serde_json::to_string_pretty(&v).unwrap_or_else(|_| "{}".into());
-    s.push('\n');
-    s
 }
 
 /// `harness list`: the case files, sorted by name.

@@ -14,6 +14,10 @@ use mps_core::{Config, LinearSolverKind};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
+/// Largest incident angle accepted (degrees), in case files and on the
+/// command line.
+pub const MAX_ANGLE_DEG: f32 = 45.0;
+
 /// `[case]`: what the file is.
 #[derive(Deserialize, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -1182,8 +1186,7 @@ pub fn check_plate_case(
     case.config
         .validate()
         .map_err(|e| core_error(path, text, "plate", &e, note))?;
-    if !(case.angle_deg.is_finite() && (0.0..=crate::cli::MAX_ANGLE_DEG).contains(&case.angle_deg))
-    {
+    if !(case.angle_deg.is_finite() && (0.0..=MAX_ANGLE_DEG).contains(&case.angle_deg)) {
         let e = mps_core::Error::InvalidParameter {
             name: "angle_deg",
             reason: "must be in [0, 45] degrees",
@@ -1221,7 +1224,7 @@ pub fn check_plate_case(
 fn check_plate(spec: &PlateSpec) -> Result<(), HarnessError> {
     check_plate_case(&spec.path, &spec.text, &spec.case, false)?;
     for (k, a) in spec.file.sweep.angles_deg.iter().enumerate() {
-        if !(a.is_finite() && (0.0..=crate::cli::MAX_ANGLE_DEG).contains(a)) {
+        if !(a.is_finite() && (0.0..=MAX_ANGLE_DEG).contains(a)) {
             return Err(key_error(
                 &spec.path,
                 &spec.text,
@@ -1292,4 +1295,26 @@ pub fn load_kind(path: &Path, kind: &str) -> Result<CaseSpec, HarnessError> {
         ));
     }
     Ok(spec)
+}
+
+/// Loads a case file that must be a plate case.
+pub fn plate_file(path: &Path) -> Result<PlateSpec, HarnessError> {
+    match load_kind(path, "plate")? {
+        CaseSpec::Plate(s) => Ok(s),
+        _ => Err(HarnessError::input(format!(
+            "{}: case.kind: expected `plate`",
+            path.display()
+        ))),
+    }
+}
+
+/// Loads a case file that must be a block case.
+pub fn block_file(path: &Path) -> Result<BlockSpec, HarnessError> {
+    match load_kind(path, "block")? {
+        CaseSpec::Block(s) => Ok(s),
+        _ => Err(HarnessError::input(format!(
+            "{}: case.kind: expected `block`",
+            path.display()
+        ))),
+    }
 }

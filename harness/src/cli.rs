@@ -4,6 +4,8 @@ use clap::{Parser, Subcommand, ValueEnum};
 use std::num::NonZeroUsize;
 use std::path::PathBuf;
 
+use crate::casefile::RunSettings;
+
 /// Runs the paper's two MPS cases (Lee et al. 2008) and compares them with
 /// the reference table in `cases/reference/`.
 #[derive(Parser, Debug, Clone)]
@@ -163,8 +165,7 @@ pub enum SweepCase {
 #[derive(Debug, Clone, PartialEq)]
 pub struct AngleList(pub Vec<f32>);
 
-/// Largest incident angle accepted (degrees).
-pub const MAX_ANGLE_DEG: f32 = 45.0;
+pub use crate::casefile::MAX_ANGLE_DEG;
 
 /// Parses an incident angle: `2deg`, `2`, `2.5deg`, `2.5°`, `2 deg`. It must
 /// be in [0, 45] degrees.
@@ -263,4 +264,24 @@ pub fn angle_label(deg: f32) -> String {
 /// Formats a density for case names: `500`, `750.5`.
 pub fn density_label(rho: f32) -> String {
     format!("{rho}")
+}
+
+impl Cli {
+    /// The case's run settings with the command line's `--end-time` and
+    /// `--output-interval` in force.
+    pub fn settings(&self, s: RunSettings) -> RunSettings {
+        RunSettings {
+            end_time: self.end_time.unwrap_or(s.end_time),
+            output_interval: self.output_interval.unwrap_or(s.output_interval),
+        }
+    }
+
+    /// Worker threads: `--jobs`, else the available parallelism.
+    pub fn threads(&self) -> usize {
+        self.jobs.map(|n| n.get()).unwrap_or_else(|| {
+            std::thread::available_parallelism()
+                .map(|n| n.get())
+                .unwrap_or(1)
+        })
+    }
 }

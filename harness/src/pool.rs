@@ -3,9 +3,11 @@
 
 use crate::error::HarnessError;
 use crate::progress::{self, Slot};
-use crate::sim::SOLVER_STACK;
 use std::collections::VecDeque;
 use std::sync::{Arc, Mutex};
+
+/// Stack of the threads that own a solver (the plate solver is ~4.7 MB).
+pub const SOLVER_STACK: usize = 256 << 20;
 
 /// The work of one task.
 pub type TaskFn<T> = Box<dyn FnOnce(&Slot) -> Result<T, HarnessError> + Send>;

@@ -789,3 +789,13 @@ pub fn as_block(o: &Outcome) -> Option<&BlockOutcome> {
         _ => None,
     }
 }
+
+/// A summary as pretty JSON (numbers tidied, see [`tidy`]), one trailing
+/// newline.
+pub fn pretty(v: &serde_json::Value) -> String {
+    let mut v = v.clone();
+    tidy(&mut v);
+    let mut s = serde_json::to_string_pretty(&v).unwrap_or_else(|_| "{}".into());
+    s.push('\n');
+    s
+}

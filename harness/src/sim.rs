@@ -6,16 +6,15 @@ use crate::casefile::{core_error, BlockAnalysis, RunSettings};
 use crate::error::HarnessError;
 use crate::output::{self, write_file};
 use crate::plot;
+pub use crate::pool::SOLVER_STACK;
 use crate::pool::{self, Task};
 use crate::progress::{self, Slot};
-use crate::vtk;
+pub use crate::tracker::WindowEnd;
+use crate::tracker::{body_extent, BlockTracker};
 use mps_core::cases::{build_block, build_plate, BlockCase, Built, Counts, PlateCase};
 use mps_core::{BlockSolver, Kind, PlateSolver, Solver, StepReport};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-
-/// Stack of the threads that own a solver (the plate solver is ~4.7 MB).
-pub const SOLVER_STACK: usize = 256 << 20;
 
 /// A built solver, ready to run.
 pub enum Prepared {
@@ -193,30 +192,6 @@ pub struct PlateOutcome {
     pub peak: Option<PeakCapture>,
     /// Lowest point of the plate at the end, y (m).
     pub final_low_y: f32,
-}
-
-/// Why the block's impact window closed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum WindowEnd {
-    /// The block stopped descending.
-    StoppedDescending,
-    /// The block came near the floor.
-    NearFloor,
-    /// The run ended first.
-    EndOfRun,
-}
-
-impl WindowEnd {
-    /// Words for reports.
-    pub fn describe(&self) -> &'static str {
-        match self {
-            WindowEnd::StoppedDescending => "the block stopped descending",
-            WindowEnd::NearFloor => {
-                "the block's bottom came within floor_clearance_l0 of the floor"
-            }
-            WindowEnd::EndOfRun => "the run ended",
-        }
-    }
 }
 
 /// Final state of the block.
@@ -439,18 +414,6 @@ fn csv(rows: &[Row], ngauges: usize) -> String {
     o
 }
 
-/// The body's lowest and highest particle, y (m).
-fn body_extent<const N: usize, const M: usize>(s: &Solver<N, M>, body: usize) -> (f32, f32) {
-    let b = s.bodies()[body];
-    let p = s.particles();
-    let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
-    for i in b.start..b.start + b.count {
-        lo = lo.min(p.y[i]);
-        hi = hi.max(p.y[i]);
-    }
-    (lo, hi)
-}
-
 /// Plate: records the fluid particle nearest the bottom centre whenever the
 /// overall raw gauge maximum rises. Table 2 gives the particle "when Cp
 /// indicates the maximum peak", the paper's Cp being a particle's pressure
@@ -515,71 +478,6 @@ impl PlateTracker {
     }
 }
 
-/// Block: the impact window and the lowest position (also used by the
-/// refined runs of `harness converge`).
-pub(crate) struct BlockTracker {
-    pub(crate) analysis: BlockAnalysis,
-    pub(crate) floor: f32,
-    pub(crate) open: bool,
-    pub(crate) descended: bool,
-    pub(crate) peak: f32,
-    pub(crate) peak_time: f32,
-    pub(crate) end_time: f32,
-    pub(crate) end: WindowEnd,
-    pub(crate) min_bottom: f32,
-}
-
-impl BlockTracker {
-    /// A tracker with its window open; `floor` is the innermost floor layer (m).
-    pub(crate) fn new(analysis: BlockAnalysis, floor: f32) -> BlockTracker {
-        BlockTracker {
-            analysis,
-            floor,
-            open: true,
-            descended: false,
-            peak: 0.0,
-            peak_time: 0.0,
-            end_time: 0.0,
-            end: WindowEnd::EndOfRun,
-            min_bottom: f32::INFINITY,
-        }
-    }
-
-    pub(crate) fn after_step<const N: usize, const M: usize>(
-        &mut self,
-        s: &Solver<N, M>,
-        built: &Built,
-    ) {
-        let (lo, _) = body_extent(s, built.body);
-        self.min_bottom = self.min_bottom.min(lo);
-        if !self.open {
-            return;
-        }
-        let g = s.gauges()[0].value;
-        if g > self.peak {
-            self.peak = g;
-            self.peak_time = s.time();
-        }
-        let b = s.bodies()[built.body];
-        if b.vy < 0.0 {
-            self.descended = true;
-        }
-        let l0 = s.config().l0;
-        let close = if lo - self.floor <= self.analysis.floor_clearance_l0 * l0 {
-            Some(WindowEnd::NearFloor)
-        } else if self.descended && b.vy >= 0.0 {
-            Some(WindowEnd::StoppedDescending)
-        } else {
-            None
-        };
-        if let Some(why) = close {
-            self.open = false;
-            self.end = why;
-            self.end_time = s.time();
-        }
-    }
-}
-
 enum Tracker {
     Plate(PlateTracker, PlateCase),
     Block(BlockTracker, BlockCase),
@@ -592,21 +490,6 @@ impl Tracker {
             Tracker::Block(t, _) => t.after_step(s, built),
         }
     }
-}
-
-/// Writes VTK snapshot `k` of `s` under `out` and rewrites the `.pvd` index.
-pub(crate) fn snapshot<const N: usize, const M: usize>(
-    s: &Solver<N, M>,
-    out: &Path,
-    k: usize,
-    entries: &mut Vec<(f64, String)>,
-) -> Result<(), HarnessError> {
-    let rel = format!("vtk/particles_{k:05}.vtu");
-    let (text, _) = vtk::vtu(s);
-    write_file(&out.join(&rel), text.as_bytes())?;
-    entries.push((s.time() as f64, rel));
-    // Rewritten after each snapshot, so that it always lists complete files.
-    write_file(&out.join("particles.pvd"), vtk::pvd(entries).as_bytes())
 }
 
 fn simulate<const N: usize, const M: usize>(
@@ -635,11 +518,11 @@ fn simulate<const N: usize, const M: usize>(
         },
         built.body,
     ));
-    let snaps = crate::validation::Snapshots {
+    let snaps = crate::run_loop::Snapshots {
         dir: out.to_path_buf(),
         interval: settings.output_interval,
     };
-    let stats = crate::validation::step_loop(
+    let stats = crate::run_loop::step_loop(
         s,
         job_name,
         settings.end_time,

@@ -2,8 +2,8 @@
 //! case files), `converge` and `validate` (one Markdown report with its SVG
 //! figures and a PASS/FAIL per comparison against a stated tolerance).
 
-use crate::app::{block_file, plate_file, pretty, settings, threads};
 use crate::casefile::{self, CaseSpec, DamBreakSpec, HydrostaticSpec};
+use crate::casefile::{block_file, plate_file};
 use crate::cli::{Cli, ConvergeCase};
 use crate::converge::{self, Study};
 use crate::error::HarnessError;
@@ -11,6 +11,7 @@ use crate::output::{prepare_dir, write_file};
 use crate::plot::{self, Style};
 use crate::progress::{hms, Mode, Slot};
 use crate::reference::wagner_cp;
+use crate::report::pretty;
 use crate::sim::shown;
 use crate::validation::{
     self, dam_break_csv, front_delay, front_deviation, hydrostatic_csv, load_martin_moyce,
@@ -219,7 +220,7 @@ pub fn dam_break_command(
     spec: &DamBreakSpec,
     name: &str,
 ) -> Result<(), HarnessError> {
-    let st = settings(cli, spec.settings);
+    let st = cli.settings(spec.settings);
     let data = load_martin_moyce(&cases.join("reference"))?;
     let out = cli
         .out
@@ -343,7 +344,7 @@ pub fn hydrostatic_command(
     spec: &HydrostaticSpec,
     name: &str,
 ) -> Result<(), HarnessError> {
-    let st = settings(cli, spec.settings);
+    let st = cli.settings(spec.settings);
     let from = spec.file.analysis.average_from_s;
     if from >= st.end_time {
         return Err(HarnessError::input(format!(
@@ -440,7 +441,7 @@ pub fn converge_command(
         ConvergeCase::Dambreak => {
             let spec = dam_break_file(&cases.join("dambreak.toml"))?;
             let data = load_martin_moyce(&cases.join("reference"))?;
-            let end = settings(cli, spec.settings).end_time;
+            let end = cli.settings(spec.settings).end_time;
             let t_max = spec.file.analysis.compare_t_max;
             (
                 Study::DamBreak(spec.case, rule_of(&spec), t_max, data),
@@ -461,7 +462,7 @@ pub fn converge_command(
     prepare_dir(&out, "output directory")?;
     say!(
         "harness: {title}: 5 runs, {} at a time; {note}",
-        threads(cli).min(5)
+        cli.threads().min(5)
     );
     for v in &converge::VARIANTS {
         let need = study.need(v);
@@ -475,7 +476,7 @@ pub fn converge_command(
     let t0 = Instant::now();
     let results = validation::run_tasks(
         study.tasks(&name, end),
-        threads(cli),
+        cli.threads(),
         Mode::detect(cli.quiet),
     );
     let mut rows = Vec::new();
@@ -497,7 +498,7 @@ pub fn converge_command(
     say!(
         "  total wall time {} with --jobs {}",
         hms(total),
-        threads(cli)
+        cli.threads()
     );
     say!(
         "  outputs: {}, {}, {}",
@@ -577,11 +578,11 @@ pub fn validate_command(cli: &Cli, cases: &Path) -> Result<(), HarnessError> {
         "harness: validate: hydrostatic ({hend} s), dam break ({dend} s), plate at 0 deg and {}..{} deg ({plate_end} s each); {} case(s) at a time -> {}",
         WAGNER_ANGLES[0],
         WAGNER_ANGLES[WAGNER_ANGLES.len() - 1],
-        threads(cli),
+        cli.threads(),
         shown(&out)
     );
     let t0 = Instant::now();
-    let results = validation::run_tasks(tasks, threads(cli), Mode::detect(cli.quiet));
+    let results = validation::run_tasks(tasks, cli.threads(), Mode::detect(cli.quiet));
     let total = t0.elapsed().as_secs_f64();
     let (mut hydro, mut dam, mut plates) = (None, None, Vec::new());
     for r in results {
@@ -812,7 +813,7 @@ pub fn validate_command(cli: &Cli, cases: &Path) -> Result<(), HarnessError> {
     };
     let head = format!(
         "# Validation report\n\nWritten by `harness validate` ({build} build, {} case(s) at a time): {} runs in {} wall time (the harness's clock).\n\n## Summary\n\n{summary}\n",
-        threads(cli),
+        cli.threads(),
         2 + plates.len(),
         hms(total)
     );
@@ -824,7 +825,7 @@ pub fn validate_command(cli: &Cli, cases: &Path) -> Result<(), HarnessError> {
     say!(
         "  total wall time {} ({build} build, --jobs {})",
         hms(total),
-        threads(cli)
+        cli.threads()
     );
     say!("  report: {}", shown(&report_p));
     Ok(())
