@@ -152,36 +152,9 @@ fn create_dirs(root: &Option<PathBuf>, dirs: &[PathBuf]) -> Result<(), HarnessEr
         prepare_dir(r, "output directory")?;
     }
     // A case's own folder is made when its run completes (it is written
-    // in a staging folder beside it); here its parent is made and probed,
-    // and the errors name the case's folder.
+    // in a staging folder beside it); here its parent is checked.
     for d in dirs {
-        let parent = match d.parent() {
-            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
-        let named = |e: HarnessError| {
-            let reason = e
-                .message
-                .rsplit_once(": ")
-                .map(|x| x.1.to_string())
-                .unwrap_or_default();
-            let what = if e.message.contains("cannot write") {
-                "cannot write into the directory"
-            } else {
-                "cannot create the directory"
-            };
-            HarnessError::input(format!(
-                "output directory {}: {what}: {reason}",
-                d.display()
-            ))
-        };
-        prepare_dir(&parent, "output directory").map_err(named)?;
-        if d.exists() && !d.is_dir() {
-            return Err(HarnessError::input(format!(
-                "output directory {}: cannot create the directory: a file of that name exists",
-                d.display()
-            )));
-        }
+        crate::output::prepare_parent(d)?;
     }
     Ok(())
 }

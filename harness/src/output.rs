@@ -118,6 +118,61 @@ pub fn commit_staging(stage: &Path, dir: &Path) -> Result<(), HarnessError> {
     Ok(())
 }
 
+/// Checks that a result folder `dir` can be made: creates and probes its
+/// parent, and refuses a file of that name. Errors are bad input naming
+/// `dir`. The folder itself is made when its run completes
+/// ([`commit_staging`]).
+pub fn prepare_parent(dir: &Path) -> Result<(), HarnessError> {
+    let parent = match dir.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let named = |e: HarnessError| {
+        let reason = e
+            .message
+            .rsplit_once(": ")
+            .map(|x| x.1.to_string())
+            .unwrap_or_default();
+        let what = if e.message.contains("cannot write") {
+            "cannot write into the directory"
+        } else {
+            "cannot create the directory"
+        };
+        HarnessError::input(format!(
+            "output directory {}: {what}: {reason}",
+            dir.display()
+        ))
+    };
+    prepare_dir(&parent, "output directory").map_err(named)?;
+    if dir.exists() && !dir.is_dir() {
+        return Err(HarnessError::input(format!(
+            "output directory {}: cannot create the directory: a file of that name exists",
+            dir.display()
+        )));
+    }
+    Ok(())
+}
+
+/// Runs `f` on a fresh staging folder for `dir` and, when it succeeds,
+/// moves the folder into place; on an error the staging folder is removed
+/// and `dir` is left as it was.
+pub fn staged<T>(
+    dir: &Path,
+    f: impl FnOnce(&Path) -> Result<T, HarnessError>,
+) -> Result<T, HarnessError> {
+    let stage = begin_staging(dir)?;
+    match f(&stage) {
+        Ok(v) => {
+            commit_staging(&stage, dir)?;
+            Ok(v)
+        }
+        Err(e) => {
+            abandon_staging(&stage);
+            Err(e)
+        }
+    }
+}
+
 /// Removes a failed run's staging folder (best effort).
 pub fn abandon_staging(stage: &Path) {
     let _ = fs::remove_dir_all(stage);

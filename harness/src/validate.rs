@@ -7,7 +7,7 @@ use crate::casefile::{block_file, plate_file};
 use crate::cli::{Cli, ConvergeCase};
 use crate::converge::{self, Study};
 use crate::error::HarnessError;
-use crate::output::{prepare_dir, write_file};
+use crate::output::{prepare_dir, prepare_parent, staged, write_file};
 use crate::plot::{self, Style};
 use crate::progress::{hms, Mode, Slot};
 use crate::reference::wagner_cp;
@@ -226,45 +226,49 @@ pub fn dam_break_command(
         .out
         .clone()
         .unwrap_or_else(|| Path::new("out").join(name));
-    prepare_dir(&out, "output directory")?;
+    prepare_parent(&out)?;
     let (case, rule, end) = (spec.case, rule_of(spec), st.end_time);
     say!(
         "harness: dam break from {} -> {}",
         shown(&spec.path),
         shown(&out)
     );
-    let snaps = Snapshots {
-        dir: out.clone(),
-        interval: st.output_interval,
-    };
-    let run = one(cli, name, end, move |slot, n| {
-        run_dam_break(case, rule, end, n, slot, Some(&snaps))
+    // Written in a staging folder, moved to `out` once complete.
+    let text = staged(&out, |dir| {
+        let snaps = Snapshots {
+            dir: dir.to_path_buf(),
+            interval: st.output_interval,
+        };
+        let run = one(cli, name, end, move |slot, n| {
+            run_dam_break(case, rule, end, n, slot, Some(&snaps))
+        })?;
+        let t_max = spec.file.analysis.compare_t_max;
+        let dev = front_deviation(&run.nondimensional(), &data, t_max);
+        let text = dam_break_text(&run, &dev, &delay_phrase(&run, &data, t_max), t_max);
+        write_file(&dir.join("front.csv"), dam_break_csv(&run).as_bytes())?;
+        write_file(
+            &dir.join("front.svg"),
+            dam_break_svg(&run, &data)?.as_bytes(),
+        )?;
+        let summary = json!({
+            "case": name, "case_file": shown(&spec.path), "a_m": run.a, "l0_m": case.config.l0,
+            "particles": run.stats.counts.total(), "steps": run.stats.steps, "time_s": run.stats.time, "wall_s": run.stats.wall_seconds,
+            "fluid_particles_out_of_domain": run.stats.out_of_domain, "fluid_lost_warning": run.stats.fluid_lost,
+            "compare_t_max": t_max,
+            "rms_relative_percent": dev.as_ref().map(|d| d.rms_relative_percent),
+            "rms_absolute": dev.as_ref().map(|d| d.rms_absolute),
+            "mean_relative_percent": dev.as_ref().map(|d| d.mean_relative_percent),
+            "points": dev.as_ref().map(|d| d.points.iter().map(|p| json!({"T": p.0, "Z_data": p.1, "Z_mps": p.2})).collect::<Vec<_>>()),
+        });
+        write_file(&dir.join("summary.json"), pretty(&summary).as_bytes())?;
+        Ok(text)
     })?;
-    let t_max = spec.file.analysis.compare_t_max;
-    let dev = front_deviation(&run.nondimensional(), &data, t_max);
-    let text = dam_break_text(&run, &dev, &delay_phrase(&run, &data, t_max), t_max);
-    let csv_p = out.join("front.csv");
-    let svg_p = out.join("front.svg");
-    write_file(&csv_p, dam_break_csv(&run).as_bytes())?;
-    write_file(&svg_p, dam_break_svg(&run, &data)?.as_bytes())?;
-    let summary = json!({
-        "case": name, "case_file": shown(&spec.path), "a_m": run.a, "l0_m": case.config.l0,
-        "particles": run.stats.counts.total(), "steps": run.stats.steps, "time_s": run.stats.time, "wall_s": run.stats.wall_seconds,
-        "fluid_particles_out_of_domain": run.stats.out_of_domain, "fluid_lost_warning": run.stats.fluid_lost,
-        "compare_t_max": t_max,
-        "rms_relative_percent": dev.as_ref().map(|d| d.rms_relative_percent),
-        "rms_absolute": dev.as_ref().map(|d| d.rms_absolute),
-        "mean_relative_percent": dev.as_ref().map(|d| d.mean_relative_percent),
-        "points": dev.as_ref().map(|d| d.points.iter().map(|p| json!({"T": p.0, "Z_data": p.1, "Z_mps": p.2})).collect::<Vec<_>>()),
-    });
-    let sum_p = out.join("summary.json");
-    write_file(&sum_p, pretty(&summary).as_bytes())?;
     say!("\n{}", text.trim_end());
     say!(
         "  outputs: {}, {}, {}, {}",
-        shown(&csv_p),
-        shown(&svg_p),
-        shown(&sum_p),
+        shown(&out.join("front.csv")),
+        shown(&out.join("front.svg")),
+        shown(&out.join("summary.json")),
         shown(&out.join("particles.pvd"))
     );
     Ok(())
@@ -357,35 +361,36 @@ pub fn hydrostatic_command(
         .out
         .clone()
         .unwrap_or_else(|| Path::new("out").join(name));
-    prepare_dir(&out, "output directory")?;
+    prepare_parent(&out)?;
     say!(
         "harness: still water from {} -> {}",
         shown(&spec.path),
         shown(&out)
     );
     let (case, end) = (spec.case, st.end_time);
-    let snaps = Snapshots {
-        dir: out.clone(),
-        interval: st.output_interval,
-    };
-    let run = one(cli, name, end, move |slot, n| {
-        run_hydrostatic(case, from, end, n, slot, Some(&snaps))
+    // Written in a staging folder, moved to `out` once complete.
+    let text = staged(&out, |dir| {
+        let snaps = Snapshots {
+            dir: dir.to_path_buf(),
+            interval: st.output_interval,
+        };
+        let run = one(cli, name, end, move |slot, n| {
+            run_hydrostatic(case, from, end, n, slot, Some(&snaps))
+        })?;
+        write_file(&dir.join("profile.csv"), hydrostatic_csv(&run).as_bytes())?;
+        write_file(&dir.join("profile.svg"), hydrostatic_svg(&run)?.as_bytes())?;
+        let summary = json!({"case": name, "case_file": shown(&spec.path), "bottom_error_percent": run.bottom_error().map(|e| 100.0 * e),
+            "speed_max_m_s": run.speed_max, "steps": run.stats.steps, "wall_s": run.stats.wall_seconds,
+            "rows": run.rows.iter().map(|r| json!({"row": r.row, "y_m": r.y, "head_m": r.head, "p_mean_pa": r.mean, "rho_g_head_pa": r.reference})).collect::<Vec<_>>()});
+        write_file(&dir.join("summary.json"), pretty(&summary).as_bytes())?;
+        Ok(hydrostatic_text(&run))
     })?;
-    let csv_p = out.join("profile.csv");
-    let svg_p = out.join("profile.svg");
-    write_file(&csv_p, hydrostatic_csv(&run).as_bytes())?;
-    write_file(&svg_p, hydrostatic_svg(&run)?.as_bytes())?;
-    let sum_p = out.join("summary.json");
-    let summary = json!({"case": name, "case_file": shown(&spec.path), "bottom_error_percent": run.bottom_error().map(|e| 100.0 * e),
-        "speed_max_m_s": run.speed_max, "steps": run.stats.steps, "wall_s": run.stats.wall_seconds,
-        "rows": run.rows.iter().map(|r| json!({"row": r.row, "y_m": r.y, "head_m": r.head, "p_mean_pa": r.mean, "rho_g_head_pa": r.reference})).collect::<Vec<_>>()});
-    write_file(&sum_p, pretty(&summary).as_bytes())?;
-    say!("\n{}", hydrostatic_text(&run).trim_end());
+    say!("\n{}", text.trim_end());
     say!(
         "  outputs: {}, {}, {}, {}",
-        shown(&csv_p),
-        shown(&svg_p),
-        shown(&sum_p),
+        shown(&out.join("profile.csv")),
+        shown(&out.join("profile.svg")),
+        shown(&out.join("summary.json")),
         shown(&out.join("particles.pvd"))
     );
     Ok(())

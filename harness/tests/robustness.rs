@@ -344,3 +344,36 @@ fn minus_zero_degrees_is_zero() {
     let so = stdout(&out);
     assert!(!so.contains("-0 deg") && !so.contains("plate_-0"), "{so}");
 }
+
+/// The dam break (and still water) write through a staging folder too.
+#[test]
+fn a_failed_dam_break_rerun_keeps_the_previous_result() {
+    let dir = Scratch::new("rob-dbrerun");
+    cases_with(dir.path(), "dambreak.toml", |t| t.to_string() + "\n");
+    let args = ["dambreak", "--end-time", "0.002", "--out", "run"];
+    let out = harness(dir.path(), &args);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let run = dir.path().join("run");
+    let files = |d: &Path| -> Vec<(String, Vec<u8>)> {
+        tree(d)
+            .into_iter()
+            .filter(|p| d.join(p).is_file())
+            .map(|p| {
+                let b = std::fs::read(d.join(&p)).unwrap();
+                (p, b)
+            })
+            .collect()
+    };
+    let before = files(&run);
+    assert!(before.iter().any(|(p, _)| p == "front.csv"));
+    let p = dir.path().join("cases").join("dambreak.toml");
+    let text = std::fs::read_to_string(&p).unwrap();
+    std::fs::write(&p, set("gravity_x_m_s2", "1.0e6")(&text)).unwrap();
+    let out = harness(
+        dir.path(),
+        &["dambreak", "--end-time", "0.05", "--out", "run"],
+    );
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert_eq!(files(&run), before, "the earlier result changed");
+    assert!(!dir.path().join("run.partial").exists());
+}
