@@ -31,6 +31,17 @@ pub fn run_tasks<T: Send + 'static>(
     threads: usize,
     mode: progress::Mode,
 ) -> Vec<Result<T, HarnessError>> {
+    run_tasks_with_stack(tasks, threads, SOLVER_STACK, mode)
+}
+
+/// [`run_tasks`] on workers with `stack` bytes of stack each (a solver by
+/// value needs [`SOLVER_STACK`]; a lighter task may take less).
+pub fn run_tasks_with_stack<T: Send + 'static>(
+    tasks: Vec<Task<T>>,
+    threads: usize,
+    stack: usize,
+    mode: progress::Mode,
+) -> Vec<Result<T, HarnessError>> {
     let n = tasks.len();
     let slots: Vec<Arc<Slot>> = tasks
         .iter()
@@ -53,7 +64,7 @@ pub fn run_tasks<T: Send + 'static>(
         let (queue, res_w, slots) = (queue.clone(), results.clone(), slots.clone());
         let h = std::thread::Builder::new()
             .name(format!("worker-{w}"))
-            .stack_size(SOLVER_STACK)
+            .stack_size(stack)
             .spawn(move || loop {
                 let next = queue.lock().ok().and_then(|mut q| q.pop_front());
                 let Some((k, task)) = next else { break };
