@@ -464,6 +464,13 @@ fn former_panics_are_values_or_errors() {
         h.wall_layers = u32::MAX;
         h.dummy_layers = u32::MAX;
         assert!(build_hydrostatic(&mut *s, &h).is_err());
+        let mut plate = mps_core::cases::PlateCase::paper(2.0);
+        plate.tank.wall_layers = u32::MAX;
+        assert!(mps_core::cases::build_plate(&mut *s, &plate).is_err());
+        let mut block = mps_core::cases::BlockCase::paper(1000.0);
+        block.tank.wall_layers = u32::MAX;
+        block.tank.dummy_layers = u32::MAX;
+        assert!(mps_core::cases::build_block(&mut *s, &block).is_err());
         s.reset(base()).unwrap();
         assert!(matches!(
             s.add_rect(Kind::Fluid, 0.0, 0.0, u32::MAX, u32::MAX),
