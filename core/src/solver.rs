@@ -752,16 +752,67 @@ impl<const N: usize, const M: usize> Solver<N, M> {
 
     fn step_impl(&mut self, max_dt: f32, mut mark: impl FnMut(Phase)) -> Result<StepReport, Error> {
         self.check_configured()?;
-        let cfg = self.cfg;
-        let len = self.parts.len;
-        let l0 = cfg.l0;
-
         // A non-finite state (e.g. set by the caller) is reported, not
         // silently dropped as out of the domain.
         self.check_finite()?;
+        let (dt, umax) = self.time_step(max_dt)?;
+        self.predict(dt)?;
+        mark(Phase::Explicit);
+        self.find_neighbours(dt)?;
+        mark(Phase::Neighbours);
+        let surface = self.density_and_surface();
+        mark(Phase::Density);
+        let entries = self.assemble(dt)?;
+        mark(Phase::Assembly);
+        let (unknowns, rep, cached) = self.solve_ppe(dt)?;
+        mark(Phase::Solve);
+        if !rep.converged && self.cfg.require_convergence {
+            return Err(Error::SolverNotConverged {
+                step: self.steps + 1,
+                iterations: rep.iterations,
+                residual: rep.residual,
+            });
+        }
+        // Correction (10)-(12), then particle shifting.
+        self.correct(dt);
+        if let Some(sh) = self.cfg.shifting {
+            self.shift(sh.coefficient)?;
+        }
+        self.restore_bodies(dt);
+        self.gravity_work(dt);
+        self.time += dt;
+        self.steps += 1;
+        // Gauges and checks.
+        for g in self.gauges.iter_mut() {
+            g.update(&self.parts.p, dt, self.time, self.steps);
+        }
+        self.check_finite()?;
+        mark(Phase::Rest);
+        self.last = StepReport {
+            step: self.steps,
+            time: self.time,
+            dt,
+            u_max: umax,
+            iterations: rep.iterations,
+            residual: rep.residual,
+            converged: rep.converged,
+            unknowns,
+            entries,
+            surface,
+            out_of_domain: self.out_count,
+            coefficients_cached: cached,
+        };
+        Ok(self.last)
+    }
 
-        // 1. Time step (20), from the speeds of the moving particles (the
-        // bodies' with their own Courant number when one is set).
+    /// Phase 1, the time step (20): `dt = min(dt_max, C l0 / u_max)` over
+    /// the moving particles, `C_b l0 / |u_body|` while a body is near the
+    /// water, the explicit viscosity's limit and the caller's `max_dt`.
+    /// Returns `dt` and `u_max`.
+    fn time_step(&self, max_dt: f32) -> Result<(f32, f32), Error> {
+        let cfg = self.cfg;
+        let len = self.parts.len;
+        let l0 = cfg.l0;
         let (mut umax, mut ubody) = (0.0f32, 0.0f32);
         for i in 0..len {
             let k = self.parts.kind[i];
@@ -813,7 +864,14 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             });
         }
 
-        // 2. Explicit part: viscosity and gravity give u*, then r* (8).
+        Ok((dt, umax))
+    }
+
+    /// Phase 2, the explicit part (8): viscosity and gravity give `u*`, then
+    /// `r* = r + dt u*`; forced bodies move at their prescribed velocity.
+    fn predict(&mut self, dt: f32) -> Result<(), Error> {
+        let cfg = self.cfg;
+        let len = self.parts.len;
         if cfg.nu > 0.0 {
             self.rebin()?;
             self.viscosity(dt);
@@ -840,18 +898,29 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 }
             }
         }
-        mark(Phase::Explicit);
+        Ok(())
+    }
 
-        // 3. Neighbours at r*, with the optional collision model.
+    /// Phase 3, the neighbours at `r*`, with the optional collision model.
+    fn find_neighbours(&mut self, dt: f32) -> Result<(), Error> {
+        let cfg = self.cfg;
+        let l0 = cfg.l0;
         self.rebin()?;
         if let Some(c) = cfg.collision {
             if self.collide(dt, c.distance * l0, c.restitution) {
                 self.rebin()?;
             }
         }
-        mark(Phase::Neighbours);
+        Ok(())
+    }
 
-        // 4. Number density n* (5) and free surface (19).
+    /// Phase 4, the number density `n*` (5), the divergence of `u*` for the
+    /// divergence and mixed sources, and the free surface (19). Returns the
+    /// number of surface particles.
+    fn density_and_surface(&mut self) -> u32 {
+        let cfg = self.cfg;
+        let len = self.parts.len;
+        let l0 = cfg.l0;
         let re_s = cfg.re_small * l0;
         let threshold = cfg.beta * self.small.n0;
         let mut surface = 0u32;
@@ -907,11 +976,16 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             }
             p.flags[i] = f;
         }
-        mark(Phase::Density);
+        surface
+    }
 
-        // 5. PPE (9).
-        let entries = self.assemble(dt)?;
-        mark(Phase::Assembly);
+    /// Phase 5, the PPE (9) after its assembly ([`Solver::assemble`]):
+    /// pressures of the non-unknowns set to 0, the solve, negative pressures
+    /// clamped when configured. Returns the unknowns, the solve's report and
+    /// whether the projection's coefficients were cached.
+    fn solve_ppe(&mut self, dt: f32) -> Result<(u32, ppe::SolveReport, bool), Error> {
+        let cfg = self.cfg;
+        let len = self.parts.len;
         let mut unknowns = 0u32;
         for i in 0..len {
             if self.parts.flags[i] & UNKNOWN != 0 {
@@ -928,22 +1002,13 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 }
             }
         }
-        mark(Phase::Solve);
-        if !rep.converged && cfg.require_convergence {
-            return Err(Error::SolverNotConverged {
-                step: self.steps + 1,
-                iterations: rep.iterations,
-                residual: rep.residual,
-            });
-        }
+        Ok((unknowns, rep, cached))
+    }
 
-        // 6. Correction (10)-(12), then particle shifting.
-        self.correct(dt);
-        if let Some(sh) = cfg.shifting {
-            self.shift(sh.coefficient)?;
-        }
-
-        // 7. Rigid bodies (13)-(18) and forced bodies.
+    /// Phase 7, the bodies: free ones made rigid again (13)-(18), forced
+    /// ones moved along their velocity.
+    fn restore_bodies(&mut self, dt: f32) {
+        let l0 = self.cfg.l0;
         for b in 0..self.bodies.len() {
             let p = &mut self.parts;
             let body = &mut self.bodies[b];
@@ -953,9 +1018,13 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 body.advance_forced(l0, dt, &mut p.x, &mut p.y, &mut p.u, &mut p.v);
             }
         }
+    }
 
-        // Work of gravity on the fluid, with the final velocities (see
-        // `energy`).
+    /// The work of gravity on the fluid over the step, with the final
+    /// velocities (see [`crate::energy`]).
+    fn gravity_work(&mut self, dt: f32) {
+        let cfg = self.cfg;
+        let len = self.parts.len;
         let m = self.particle_mass(cfg.rho);
         let mut wg = 0.0f64;
         for i in 0..len {
@@ -965,32 +1034,6 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             }
         }
         self.work_done.gravity += m * dt as f64 * wg;
-
-        self.time += dt;
-        self.steps += 1;
-
-        // 8. Gauges and checks.
-        for g in self.gauges.iter_mut() {
-            g.update(&self.parts.p, dt, self.time, self.steps);
-        }
-        self.check_finite()?;
-        mark(Phase::Rest);
-
-        self.last = StepReport {
-            step: self.steps,
-            time: self.time,
-            dt,
-            u_max: umax,
-            iterations: rep.iterations,
-            residual: rep.residual,
-            converged: rep.converged,
-            unknowns,
-            entries,
-            surface,
-            out_of_domain: self.out_count,
-            coefficients_cached: cached,
-        };
-        Ok(self.last)
     }
 
     fn check_finite(&self) -> Result<(), Error> {
