@@ -1,0 +1,125 @@
+//! Checks the cross-target logs against the golden table, independently of
+//! the firmware's own verdict: every digest a firmware printed must be the
+//! golden one, every checkpoint of the steps it was to run must be there,
+//! and each variant must have passed. Used by `scripts/cross-check.sh`.
+//!
+//! `cargo run --release -p mps-regression --example check_logs -- LOG_DIR`
+//! reads `LOG_DIR/{m4-block,m4-plate,m4-lean,m3-block,m3-plate}.log`;
+//! exit 0 when every variant checks, 1 otherwise.
+use mps_core::digest::FieldDigests;
+use mps_regression::{golden_at, golden_of, is_checkpoint, Variant, LEAN_VARIANTS, VARIANTS};
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::Path;
+
+/// The firmware jobs: log name, target, the prefix of their variants' names.
+const JOBS: [(&str, &str, &str); 5] = [
+    ("m4-block", "cortex-m4f", "block"),
+    ("m4-plate", "cortex-m4f", "plate"),
+    ("m4-lean", "cortex-m4f", "lean"),
+    ("m3-block", "cortex-m3", "block"),
+    ("m3-plate", "cortex-m3", "plate"),
+];
+
+/// `BAND <variant> <step> flags=.. x=.. ...` lines and `PASS <variant>` lines.
+fn read_log(text: &str) -> (BTreeMap<(String, u32), [u64; 7]>, BTreeSet<String>) {
+    let (mut got, mut passed) = (BTreeMap::new(), BTreeSet::new());
+    for line in text.lines() {
+        let f: Vec<&str> = line.split_whitespace().collect();
+        match f.first() {
+            Some(&"BAND") if f.len() == 10 => {
+                let (Ok(step), Some(vals)) = (
+                    f[2].parse::<u32>(),
+                    f[3..]
+                        .iter()
+                        .map(|kv| {
+                            kv.split_once('=')
+                                .and_then(|(_, v)| u64::from_str_radix(v, 16).ok())
+                        })
+                        .collect::<Option<Vec<u64>>>(),
+                ) else {
+                    continue;
+                };
+                let mut a = [0u64; 7];
+                a.copy_from_slice(&vals);
+                got.insert((f[1].to_string(), step), a);
+            }
+            Some(&"PASS") if f.len() > 1 => {
+                passed.insert(f[1].to_string());
+            }
+            _ => {}
+        }
+    }
+    (got, passed)
+}
+
+fn main() {
+    let dir = std::env::args().nth(1).unwrap_or_else(|| {
+        eprintln!("usage: check_logs LOG_DIR");
+        std::process::exit(2)
+    });
+    let variants: Vec<&Variant> = VARIANTS.iter().chain(LEAN_VARIANTS.iter()).collect();
+    let mut bad = false;
+    for (job, target, kind) in JOBS {
+        if !variants.iter().any(|v| v.name.starts_with(kind)) {
+            println!("FAIL checker: no {kind} variant for {job}");
+            bad = true;
+        }
+        let text = std::fs::read(Path::new(&dir).join(format!("{job}.log")))
+            .map(|b| String::from_utf8_lossy(&b).into_owned())
+            .unwrap_or_default();
+        let (got, passed) = read_log(&text);
+        for v in variants.iter().filter(|v| v.name.starts_with(kind)) {
+            let n = if target == "cortex-m4f" {
+                v.hard_float_steps
+            } else {
+                v.soft_float_steps
+            };
+            if n == 0 {
+                println!("skip {:11} {target:10} (not run on this target)", v.name);
+                continue;
+            }
+            let Some(g) = golden_of(v.name) else {
+                println!("FAIL {} {target}: no golden record", v.name);
+                bad = true;
+                continue;
+            };
+            let expect: Vec<u32> = (1..=n).filter(|&k| is_checkpoint(k)).collect();
+            let mut ok = true;
+            for &k in &expect {
+                let Some(want) = golden_at(g, k) else {
+                    println!("FAIL {} {target}: no golden digests for step {k}", v.name);
+                    ok = false;
+                    break;
+                };
+                let Some(have) = got.get(&(v.name.to_string(), k)) else {
+                    println!("FAIL {} {target}: no digests printed for step {k}", v.name);
+                    ok = false;
+                    break;
+                };
+                let w = want.as_array();
+                if let Some(i) = (0..7).find(|&i| w[i] != have[i]) {
+                    println!(
+                        "FAIL {} {target} band_end_step={k} field={}",
+                        v.name,
+                        FieldDigests::NAMES[i]
+                    );
+                    ok = false;
+                    break;
+                }
+            }
+            if ok && !passed.contains(v.name) {
+                println!("FAIL {} {target}: no PASS line", v.name);
+                ok = false;
+            }
+            if ok {
+                println!(
+                    "ok   {:11} {target:10} steps 1..{n}: {} checkpoints identical to the golden table",
+                    v.name,
+                    expect.len()
+                );
+            }
+            bad |= !ok;
+        }
+    }
+    std::process::exit(i32::from(bad));
+}
