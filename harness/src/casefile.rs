@@ -1138,13 +1138,9 @@ pub fn needed_particles(
     body_nx: u16,
     body_ny: u16,
 ) -> (u64, u64, u64) {
-    // Saturating: u32 layouts overflow u64 products, and a saturated
-    // count is refused by every capacity.
-    let l = tank.wall_layers as u64 + tank.dummy_layers as u64;
-    let w = tank.inner_width as u64;
-    let tank_n = l
-        .saturating_mul(w + 2 * l)
-        .saturating_add((2 * l).saturating_mul(tank.side_height as u64));
+    // The core's count (saturated when it overflows, which every capacity
+    // refuses).
+    let tank_n = tank.particle_count() as u64;
     (
         fluid_nx as u64 * fluid_ny as u64,
         tank_n,
