@@ -14,7 +14,7 @@
 #
 # Installs what is missing (Debian packages; needs root): rustc-web,
 # cargo-web, rust-web-src (Rust 1.96 with the standard library's sources, for
-# -Z build-std), rust-web-llvm (rust-lld), lld-22, qemu-system-arm, python3,
+# -Z build-std), rust-web-llvm (rust-lld), lld-22, qemu-system-arm,
 # and binutils for the size report when there is no llvm-size-22.
 #
 # Environment: CROSS_CHECK_JOB_TIMEOUT (s, per QEMU job, default 900),
@@ -30,6 +30,8 @@ T0=$(date +%s)
 say() { printf '[cross-check %4ds] %s\n' "$(($(date +%s) - T0))" "$*"; }
 
 # ---------------------------------------------------------------- toolchain
+# The host's toolchain (rustup's), for the log checker, before PATH changes.
+HOST_PATH=$PATH
 sysroot_has_src() {
     [ -x /usr/bin/rustc ] && [ -f "$(/usr/bin/rustc --print sysroot)/lib/rustlib/src/rust/library/core/Cargo.toml" ]
 }
@@ -40,7 +42,6 @@ sysroot_has_src || missing+=(rust-web-src)
 command -v lld-22 >/dev/null || missing+=(lld-22)
 command -v rust-lld >/dev/null || missing+=(rust-web-llvm) # rust-lld (recommended by rustc-web)
 command -v qemu-system-arm >/dev/null || missing+=(qemu-system-arm)
-command -v python3 >/dev/null || missing+=(python3)
 if ! command -v llvm-size-22 >/dev/null && ! command -v llvm-size >/dev/null && ! command -v size >/dev/null; then
     missing+=(binutils)
 fi
@@ -178,64 +179,10 @@ done
 
 # Independent of the firmware's own verdict: every digest it printed must be
 # the golden one, every checkpoint of the expected steps must be there, and
-# each variant must have passed.
-python3 - "$ROOT/tests/src/lib.rs" "$ROOT/tests/src/golden.rs" "$OUT" <<'EOF' || FAILED=1
-import re, sys, pathlib
-lib, golden, out = pathlib.Path(sys.argv[1]).read_text(), pathlib.Path(sys.argv[2]).read_text(), pathlib.Path(sys.argv[3])
-names = ["flags", "x", "y", "u", "v", "p", "bodies"]
-band = int(re.search(r"pub const BAND: u32 = (\d+);", lib).group(1))
-# Whitespace-agnostic: the sources may be formatted either way.
-variants = {}
-for block in re.split(r"\bVariant \{", lib)[1:]:
-    m = [re.search(p, block) for p in (r'name: "([^"]+)"', r"hard_float_steps: (\d+)", r"soft_float_steps: (\d+)")]
-    if all(m):
-        variants[m[0].group(1)] = (int(m[1].group(1)), int(m[2].group(1)))
-want = {}
-for block in golden.split("Golden {")[1:]:
-    name = re.search(r'variant: "([^"]+)"', block).group(1)
-    for m in re.finditer(r"d\(([^)]*)\), // step (\d+)", block):
-        want[(name, int(m.group(2)))] = [int(x, 16) for x in m.group(1).split(",") if x.strip()]
-if len(variants) < 2 or not want:
-    print(f"FAIL checker: read {len(variants)} variants and {len(want)} golden records; the sources changed shape")
-    sys.exit(1)
-jobs = {"m4-block": ("cortex-m4f", "block"), "m4-plate": ("cortex-m4f", "plate"),
-        "m4-lean": ("cortex-m4f", "lean"),
-        "m3-block": ("cortex-m3", "block"), "m3-plate": ("cortex-m3", "plate")}
-bad = 0
-for job, (target, kind) in jobs.items():
-    if not any(n.startswith(kind) for n in variants):
-        print(f"FAIL checker: no {kind} variant read for {job}"); bad = 1
-    log = (out / f"{job}.log").read_text(errors="replace") if (out / f"{job}.log").exists() else ""
-    got, passed = {}, set()
-    for line in log.splitlines():
-        f = line.split()
-        if f[:1] == ["BAND"]:
-            got[(f[1], int(f[2]))] = [int(kv.split("=")[1], 16) for kv in f[3:]]
-        elif f[:1] == ["PASS"]:
-            passed.add(f[1])
-    for name, (steps, soft) in variants.items():
-        if not name.startswith(kind):
-            continue
-        n = steps if target == "cortex-m4f" else soft
-        if n == 0:
-            print(f"skip {name:11} {target:10} (not run on this target)")
-            continue
-        expect = [k for k in range(1, n + 1) if k <= band or k % band == 0]
-        for k in expect:
-            if (name, k) not in want:
-                print(f"FAIL {name} {target}: no golden digests for step {k}"); bad = 1; break
-            if (name, k) not in got:
-                print(f"FAIL {name} {target}: no digests printed for step {k}"); bad = 1; break
-            diff = [names[i] for i in range(7) if got[(name, k)][i] != want[(name, k)][i]]
-            if diff:
-                print(f"FAIL {name} {target} band_end_step={k} field={diff[0]}"); bad = 1; break
-        else:
-            if name not in passed:
-                print(f"FAIL {name} {target}: no PASS line"); bad = 1
-            else:
-                print(f"ok   {name:11} {target:10} steps 1..{n}: {len(expect)} checkpoints identical to the golden table")
-sys.exit(bad)
-EOF
+# each variant must have passed (tests/examples/check_logs.rs reads the
+# golden table itself). Host build, in the workspace's own target folder.
+(cd "$ROOT" && env -u RUSTC_BOOTSTRAP PATH="$HOST_PATH" CARGO_TARGET_DIR="$ROOT/target" \
+    cargo run --quiet --release -p mps-regression --example check_logs -- "$OUT") || FAILED=1
 
 say "done in $(($(date +%s) - T0))s"
 if [ "$FAILED" != 0 ]; then
