@@ -216,12 +216,6 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     pub fn reset(&mut self, cfg: Config) -> Result<(), Error> {
         self.configured = false;
         cfg.validate()?;
-        if N > crate::grid::MAX_PARTICLES {
-            return Err(Error::CapacityExceeded {
-                what: "particles (u16 indices)",
-                capacity: crate::grid::MAX_PARTICLES,
-            });
-        }
         let small = Lattice::new(cfg.re_small).ok_or(Error::InvalidParameter {
             name: "re_small",
             reason: "must be in (1, 64] l0",

@@ -56,16 +56,8 @@ fn body() {
         run.cp(),
         run.raw_cp()
     );
-    // The paper's tank: 10 cm x 10 cm of water, b = 3 cm, centred.
-    let base = ImpulseProblem {
-        width: 0.1,
-        depth: 0.1,
-        x_c: 0.05,
-        b: 0.03,
-        rho: 1000.0,
-        u,
-        sunk: 0.0,
-    };
+    // The case's tank (the same water at every resolution).
+    let base = ImpulseProblem::for_plate(&case);
     let cell = 0.0005;
     let linear = |d: f64| {
         let lo = (d / cell).floor();

@@ -46,6 +46,25 @@ pub struct ImpulseProblem {
     pub sunk: f64,
 }
 
+impl ImpulseProblem {
+    /// The problem of a plate case: each particle stands for an `l0 x l0`
+    /// cell, so the water spans `inner_width l0` by `fluid_ny l0`, the plate
+    /// `plate_nx l0`, centred over the tank's centre line; at the contact.
+    pub fn for_plate(c: &mps_core::cases::PlateCase) -> ImpulseProblem {
+        let l0 = c.config.l0 as f64;
+        let width = c.tank.inner_width as f64 * l0;
+        ImpulseProblem {
+            width,
+            depth: c.fluid_ny as f64 * l0,
+            x_c: 0.5 * width,
+            b: 0.5 * c.plate_nx as f64 * l0,
+            rho: c.config.rho as f64,
+            u: c.velocity as f64,
+            sunk: 0.0,
+        }
+    }
+}
+
 /// The solution on the grid.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ImpulseSolution {
@@ -241,6 +260,19 @@ impl Reference {
 mod tests {
     use super::*;
 
+    /// The paper's tank in round numbers: 10 cm x 10 cm of water, b = 3 cm.
+    fn paper_tank() -> ImpulseProblem {
+        ImpulseProblem {
+            width: 0.1,
+            depth: 0.1,
+            x_c: 0.05,
+            b: 0.03,
+            rho: 1000.0,
+            u: 0.786,
+            sunk: 0.0,
+        }
+    }
+
     /// A plate on a tank much larger than itself approaches the half-space
     /// closed form; the paper's tank (10 cm x 10 cm, b = 3 cm) does not.
     #[test]
@@ -281,15 +313,7 @@ mod tests {
 
     #[test]
     fn converges_with_the_grid() {
-        let p = ImpulseProblem {
-            width: 0.1,
-            depth: 0.1,
-            x_c: 0.05,
-            b: 0.03,
-            rho: 1000.0,
-            u: 0.786,
-            sunk: 0.0,
-        };
+        let p = paper_tank();
         let a = solve(p, 15).at(0.05);
         let b = solve(p, 30).at(0.05);
         let c = solve(p, 60).at(0.05);
@@ -311,15 +335,7 @@ mod tests {
     /// force falls), and converges with the grid like the contact problem.
     #[test]
     fn sunk_plate_gains_added_mass() {
-        let base = ImpulseProblem {
-            width: 0.1,
-            depth: 0.1,
-            x_c: 0.05,
-            b: 0.03,
-            rho: 1000.0,
-            u: 0.786,
-            sunk: 0.0,
-        };
+        let base = paper_tank();
         // Cells of 1/15, 1/30 and 1/60 of b: the plate's edges and the
         // depths fall on cell faces.
         let at = |d: f64| Reference::new(ImpulseProblem { sunk: d, ..base }, 30).plate_total();

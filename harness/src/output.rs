@@ -41,17 +41,23 @@ pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), HarnessError> {
 /// Creates `dir` (and its parents) and checks that a file can be written
 /// in it (a probe file is written and removed). Errors are bad input.
 pub fn prepare_dir(dir: &Path, what: &str) -> Result<(), HarnessError> {
+    make_and_probe(dir, what, dir)
+}
+
+/// [`prepare_dir`] for `dir`, with errors naming `named` (the result
+/// folder whose parent `dir` is).
+fn make_and_probe(dir: &Path, what: &str, named: &Path) -> Result<(), HarnessError> {
     fs::create_dir_all(dir).map_err(|e| {
         HarnessError::input(format!(
             "{what} {}: cannot create the directory: {e}",
-            dir.display()
+            named.display()
         ))
     })?;
     let probe = dir.join(".harness-write-probe.tmp");
     fs::write(&probe, b"probe").map_err(|e| {
         HarnessError::input(format!(
             "{what} {}: cannot write into the directory: {e}",
-            dir.display()
+            named.display()
         ))
     })?;
     let _ = fs::remove_file(&probe);
@@ -127,23 +133,7 @@ pub fn prepare_parent(dir: &Path) -> Result<(), HarnessError> {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    let named = |e: HarnessError| {
-        let reason = e
-            .message
-            .rsplit_once(": ")
-            .map(|x| x.1.to_string())
-            .unwrap_or_default();
-        let what = if e.message.contains("cannot write") {
-            "cannot write into the directory"
-        } else {
-            "cannot create the directory"
-        };
-        HarnessError::input(format!(
-            "output directory {}: {what}: {reason}",
-            dir.display()
-        ))
-    };
-    prepare_dir(&parent, "output directory").map_err(named)?;
+    make_and_probe(&parent, "output directory", dir)?;
     if dir.exists() && !dir.is_dir() {
         return Err(HarnessError::input(format!(
             "output directory {}: cannot create the directory: a file of that name exists",

@@ -186,8 +186,7 @@ pub(crate) fn step_loop<const N: usize, const M: usize>(
         unconverged,
         max_iterations: max_it,
         out_of_domain: s.last_report().out_of_domain,
-        fluid_lost: fluid0 > 0
-            && s.last_report().out_of_domain as f64 > FLUID_LOST_WARNING * fluid0 as f64,
+        fluid_lost: warned,
         counts: Counts::of(s),
         capacity: capacity_of::<N>(),
         snapshots: entries.len(),

@@ -847,20 +847,7 @@ fn impulse_section(
 ) -> Result<(String, String), HarnessError> {
     use crate::impulse::{ImpulseProblem, Reference};
     let c = &p0.case;
-    let l0 = c.config.l0 as f64;
-    // Each particle stands for an l0 x l0 cell: the water spans
-    // [-l0/2, (nx - 1/2) l0] x [-l0/2, (ny - 1/2) l0]; the plate is centred
-    // over the tank's centre line.
-    let width = c.tank.inner_width as f64 * l0;
-    let problem = ImpulseProblem {
-        width,
-        depth: c.fluid_ny as f64 * l0,
-        x_c: 0.5 * width,
-        b: 0.5 * c.plate_nx as f64 * l0,
-        rho: c.config.rho as f64,
-        u: c.velocity as f64,
-        sunk: 0.0,
-    };
+    let problem = ImpulseProblem::for_plate(c);
     // The contact problem, and the same model once the plate has moved on
     // for the window (its momentum `m_a(U t) U`, the reference). 60 cells
     // per half-width: 0.5 mm, on which the plate's edges and the tank's

@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{cases_dir, stderr, tree, Rng, Scratch};
+use common::{cases_dir, copy_references, stderr, tree, Rng, Scratch};
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -137,11 +137,7 @@ fn mutated_case_files_fail_cleanly() {
             let (mutant, what) = mutate(&text, &mut r);
             let dir = Scratch::new("fuzz");
             // The reference tables, for the runs that get that far.
-            let refs = dir.path().join("cases").join("reference");
-            std::fs::create_dir_all(&refs).unwrap();
-            for e in std::fs::read_dir(src.join("reference")).unwrap().flatten() {
-                std::fs::copy(e.path(), refs.join(e.file_name())).unwrap();
-            }
+            copy_references(&dir.path().join("cases"));
             let file = format!("cases/{name}");
             std::fs::write(dir.path().join(&file), &mutant).unwrap();
             let before = tree(dir.path());

@@ -5,28 +5,31 @@
 
 mod common;
 
-use common::{cases_dir, harness, stderr, stdout, tree, Scratch};
+use common::{copy_all_cases, harness, stderr, stdout, tree, Scratch};
 use std::path::Path;
 
 /// Copies every case file and the reference data into `<dir>/cases`,
 /// with `edit` applied to `file`.
 fn cases_with(dir: &Path, file: &str, edit: impl Fn(&str) -> String) {
     let dst = dir.join("cases");
-    std::fs::create_dir_all(dst.join("reference")).unwrap();
-    let src = cases_dir();
-    for e in std::fs::read_dir(&src).unwrap().flatten() {
-        if e.path().is_file() {
-            std::fs::copy(e.path(), dst.join(e.file_name())).unwrap();
-        }
-    }
-    for e in std::fs::read_dir(src.join("reference")).unwrap().flatten() {
-        std::fs::copy(e.path(), dst.join("reference").join(e.file_name())).unwrap();
-    }
+    copy_all_cases(&dst);
     let p = dst.join(file);
     let text = std::fs::read_to_string(&p).unwrap();
     let new = edit(&text);
     assert_ne!(new, text, "the edit changed nothing");
     std::fs::write(&p, new).unwrap();
+}
+
+/// Every file below `d` with its bytes, by relative path.
+fn files_of(d: &Path) -> Vec<(String, Vec<u8>)> {
+    tree(d)
+        .into_iter()
+        .filter(|p| d.join(p).is_file())
+        .map(|p| {
+            let b = std::fs::read(d.join(&p)).unwrap();
+            (p, b)
+        })
+        .collect()
 }
 
 /// Replaces the line that starts with `key` by `key = value`.
@@ -166,17 +169,7 @@ fn a_failed_rerun_keeps_the_previous_result() {
     ];
     let out = harness(dir.path(), &args);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    let snapshot = |d: &Path| -> Vec<(String, Vec<u8>)> {
-        tree(d)
-            .into_iter()
-            .filter(|p| d.join(p).is_file())
-            .map(|p| {
-                let b = std::fs::read(d.join(&p)).unwrap();
-                (p, b)
-            })
-            .collect()
-    };
-    let before = snapshot(&dir.path().join("run"));
+    let before = files_of(&dir.path().join("run"));
     assert!(before.iter().any(|(p, _)| p.ends_with("summary.json")));
     // The same case with a viscosity that makes the step hopeless.
     let p = dir.path().join("cases").join("plate.toml");
@@ -185,7 +178,7 @@ fn a_failed_rerun_keeps_the_previous_result() {
     let out = harness(dir.path(), &args);
     assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
     assert_eq!(
-        snapshot(&dir.path().join("run")),
+        files_of(&dir.path().join("run")),
         before,
         "the earlier result changed"
     );
@@ -211,18 +204,8 @@ fn an_interrupted_rerun_keeps_the_previous_result() {
     ];
     let out = harness(dir.path(), &short);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    let snapshot = |d: &Path| -> Vec<(String, Vec<u8>)> {
-        tree(d)
-            .into_iter()
-            .filter(|p| d.join(p).is_file())
-            .map(|p| {
-                let b = std::fs::read(d.join(&p)).unwrap();
-                (p, b)
-            })
-            .collect()
-    };
     let run = dir.path().join("run");
-    let before = snapshot(&run);
+    let before = files_of(&run);
     let partial = dir.path().join("run.partial");
     for signal in ["-INT", "-KILL"] {
         let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_harness"))
@@ -253,7 +236,7 @@ fn an_interrupted_rerun_keeps_the_previous_result() {
         let st = child.wait().unwrap();
         assert!(!st.success(), "{signal}: the rerun was not interrupted");
         assert_eq!(
-            snapshot(&run),
+            files_of(&run),
             before,
             "{signal}: the earlier result changed"
         );
@@ -354,17 +337,7 @@ fn a_failed_dam_break_rerun_keeps_the_previous_result() {
     let out = harness(dir.path(), &args);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let run = dir.path().join("run");
-    let files = |d: &Path| -> Vec<(String, Vec<u8>)> {
-        tree(d)
-            .into_iter()
-            .filter(|p| d.join(p).is_file())
-            .map(|p| {
-                let b = std::fs::read(d.join(&p)).unwrap();
-                (p, b)
-            })
-            .collect()
-    };
-    let before = files(&run);
+    let before = files_of(&run);
     assert!(before.iter().any(|(p, _)| p == "front.csv"));
     let p = dir.path().join("cases").join("dambreak.toml");
     let text = std::fs::read_to_string(&p).unwrap();
@@ -374,6 +347,6 @@ fn a_failed_dam_break_rerun_keeps_the_previous_result() {
         &["dambreak", "--end-time", "0.05", "--out", "run"],
     );
     assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
-    assert_eq!(files(&run), before, "the earlier result changed");
+    assert_eq!(files_of(&run), before, "the earlier result changed");
     assert!(!dir.path().join("run.partial").exists());
 }

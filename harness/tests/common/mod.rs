@@ -92,6 +92,26 @@ pub fn copy_cases(dst: &Path) {
     }
 }
 
+/// Copies the repository's reference tables into `dst/reference`.
+pub fn copy_references(dst: &Path) {
+    let src = cases_dir().join("reference");
+    std::fs::create_dir_all(dst.join("reference")).unwrap();
+    for e in std::fs::read_dir(&src).unwrap().flatten() {
+        std::fs::copy(e.path(), dst.join("reference").join(e.file_name())).unwrap();
+    }
+}
+
+/// Copies every case file of the repository's `cases/`, and its reference
+/// tables, into `dst`.
+pub fn copy_all_cases(dst: &Path) {
+    copy_references(dst);
+    for e in std::fs::read_dir(cases_dir()).unwrap().flatten() {
+        if e.path().is_file() {
+            std::fs::copy(e.path(), dst.join(e.file_name())).unwrap();
+        }
+    }
+}
+
 /// xorshift64* pseudo-random numbers (deterministic, seeded).
 pub struct Rng(pub u64);
 impl Rng {
