@@ -19,7 +19,7 @@
 //! then the tank (bottom rows, then side columns), then the body.
 
 use crate::config::{Config, Domain, LinearSolverKind};
-use crate::error::Error;
+use crate::error::{Error, Param};
 use crate::particles::Kind;
 use crate::rigid::{BodySpec, Motion};
 use crate::solver::Solver;
@@ -90,13 +90,13 @@ pub fn add_tank<const N: usize, const M: usize>(
 ) -> Result<(), Error> {
     if t.wall_layers == 0 {
         return Err(Error::InvalidParameter {
-            name: "tank.wall_layers",
+            name: Param::TankWallLayers,
             reason: "must be >= 1",
         });
     }
     if t.inner_width == 0 {
         return Err(Error::InvalidParameter {
-            name: "tank.inner_width",
+            name: Param::TankInnerWidth,
             reason: "must be >= 1",
         });
     }
@@ -238,7 +238,7 @@ pub fn add_triangular_pool<const N: usize, const M: usize>(
 ) -> Result<(), Error> {
     if p.columns < 2 || p.rows == 0 || p.wall_layers == 0 || p.side_rows < p.rows {
         return Err(Error::InvalidParameter {
-            name: "triangular pool",
+            name: Param::TriangularPool,
             reason: "needs columns >= 2, rows >= 1, wall_layers >= 1 and side_rows >= rows",
         });
     }
@@ -343,19 +343,19 @@ fn tank_domain(l0: f32, t: &Tank, top: f32) -> Domain {
 fn check_layout(gap: f32, headroom: f32, fluid_nx: u32, tank: &Tank) -> Result<(), Error> {
     if !(gap.is_finite() && gap >= 0.0) {
         return Err(Error::InvalidParameter {
-            name: "gap",
+            name: Param::Gap,
             reason: "must be >= 0",
         });
     }
     if !(headroom.is_finite() && headroom >= 0.0) {
         return Err(Error::InvalidParameter {
-            name: "headroom",
+            name: Param::Headroom,
             reason: "must be >= 0",
         });
     }
     if fluid_nx > tank.inner_width {
         return Err(Error::InvalidParameter {
-            name: "fluid_nx",
+            name: Param::FluidNx,
             reason: "wider than the tank",
         });
     }
@@ -370,7 +370,7 @@ pub fn build_block<const N: usize, const M: usize>(
 ) -> Result<Built, Error> {
     if !(c.density.is_finite() && c.density > 0.0) {
         return Err(Error::InvalidParameter {
-            name: "density",
+            name: Param::Density,
             reason: "must be > 0",
         });
     }
@@ -484,13 +484,13 @@ pub fn build_plate<const N: usize, const M: usize>(
 ) -> Result<Built, Error> {
     if !(c.angle_deg.is_finite() && c.angle_deg >= 0.0 && c.angle_deg <= 45.0) {
         return Err(Error::InvalidParameter {
-            name: "angle_deg",
+            name: Param::AngleDeg,
             reason: "must be in [0, 45] degrees",
         });
     }
     if !(c.velocity.is_finite() && c.velocity > 0.0) {
         return Err(Error::InvalidParameter {
-            name: "velocity",
+            name: Param::Velocity,
             reason: "must be > 0",
         });
     }
@@ -596,13 +596,13 @@ pub fn build_dam_break<const N: usize, const M: usize>(
 ) -> Result<Counts, Error> {
     if c.width == 0 {
         return Err(Error::InvalidParameter {
-            name: "width",
+            name: Param::Width,
             reason: "must be >= 1",
         });
     }
     if c.tank_widths < 2 {
         return Err(Error::InvalidParameter {
-            name: "tank_widths",
+            name: Param::TankWidths,
             reason: "must be >= 2",
         });
     }
@@ -678,7 +678,7 @@ pub fn build_hydrostatic<const N: usize, const M: usize>(
 ) -> Result<Counts, Error> {
     if c.width == 0 || c.depth == 0 {
         return Err(Error::InvalidParameter {
-            name: "width",
+            name: Param::Width,
             reason: "width and depth must be >= 1",
         });
     }

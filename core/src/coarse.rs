@@ -24,7 +24,7 @@
 //! Storage: the slots the PPE matrix leaves free ([`crate::ppe::Csr::split_spare`]);
 //! a capacity error when they do not fit.
 
-use crate::error::Error;
+use crate::error::{Error, Param};
 use crate::grid::{Grid, NO_CELL};
 use crate::math::sqrtf;
 use crate::particles::{ACTIVE, UNKNOWN};
@@ -80,7 +80,7 @@ impl<'a> Coarse<'a> {
         let (nx, ny) = grid.dims();
         if nx == 0 || ny == 0 || flags.len() < n || v.len() < n || w.len() < n {
             return Err(Error::InvalidParameter {
-                name: "coarse level",
+                name: Param::CoarseLevel,
                 reason: "needs a configured grid and vectors of the operator's rows",
             });
         }
@@ -117,7 +117,7 @@ impl<'a> Coarse<'a> {
         }
         if nc == 0 {
             return Err(Error::InvalidParameter {
-                name: "coarse level",
+                name: Param::CoarseLevel,
                 reason: "no unknowns",
             });
         }
@@ -268,7 +268,7 @@ fn cholesky(f: &mut [f32], n: usize, band: usize) -> Result<(), Error> {
             if k == j {
                 if !(s > 0.0) {
                     return Err(Error::InvalidParameter {
-                        name: "coarse level",
+                        name: Param::CoarseLevel,
                         reason: "the coarse operator is not positive definite",
                     });
                 }

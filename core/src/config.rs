@@ -1,6 +1,6 @@
 //! Physical and numerical parameters of a run, with their validation.
 
-use crate::error::Error;
+use crate::error::{Error, Param};
 
 /// The rectangle covered by the neighbour grid, in metres. A fluid particle
 /// that leaves it is dropped from the computation and counted.
@@ -318,11 +318,11 @@ impl Config {
     }
 }
 
-fn bad(name: &'static str, reason: &'static str) -> Error {
+fn bad(name: Param, reason: &'static str) -> Error {
     Error::InvalidParameter { name, reason }
 }
 
-fn positive(v: f32, name: &'static str) -> Result<(), Error> {
+fn positive(v: f32, name: Param) -> Result<(), Error> {
     if !v.is_finite() {
         return Err(bad(name, "must be finite"));
     }
@@ -335,95 +335,95 @@ fn positive(v: f32, name: &'static str) -> Result<(), Error> {
 impl Config {
     /// Checks every field; the error names the first bad one.
     pub fn validate(&self) -> Result<(), Error> {
-        positive(self.l0, "l0")?;
+        positive(self.l0, Param::L0)?;
         if !(self.re_small.is_finite() && self.re_small > 1.0 && self.re_small <= 64.0) {
-            return Err(bad("re_small", "must be in (1, 64] l0"));
+            return Err(bad(Param::ReSmall, "must be in (1, 64] l0"));
         }
         if !(self.re_lap.is_finite() && self.re_lap > 1.0 && self.re_lap <= 64.0) {
-            return Err(bad("re_lap", "must be in (1, 64] l0"));
+            return Err(bad(Param::ReLap, "must be in (1, 64] l0"));
         }
         if !(self.beta > 0.0 && self.beta < 1.0) {
-            return Err(bad("beta", "must be in (0, 1)"));
+            return Err(bad(Param::Beta, "must be in (0, 1)"));
         }
-        positive(self.courant, "courant")?;
+        positive(self.courant, Param::Courant)?;
         if self.courant > 1.0 {
-            return Err(bad("courant", "must be <= 1"));
+            return Err(bad(Param::Courant, "must be <= 1"));
         }
-        positive(self.dt_max, "dt_max")?;
-        positive(self.rho, "rho")?;
+        positive(self.dt_max, Param::DtMax)?;
+        positive(self.rho, Param::Rho)?;
         if !self.gx.is_finite() {
-            return Err(bad("gx", "must be finite"));
+            return Err(bad(Param::Gx, "must be finite"));
         }
         if !self.gy.is_finite() {
-            return Err(bad("gy", "must be finite"));
+            return Err(bad(Param::Gy, "must be finite"));
         }
         if !(self.nu.is_finite() && self.nu >= 0.0) {
-            return Err(bad("nu", "must be finite and >= 0"));
+            return Err(bad(Param::Nu, "must be finite and >= 0"));
         }
         if !(self.tolerance.is_finite() && self.tolerance > 0.0 && self.tolerance < 1.0) {
-            return Err(bad("tolerance", "must be in (0, 1)"));
+            return Err(bad(Param::Tolerance, "must be in (0, 1)"));
         }
         if self.max_iterations == 0 {
-            return Err(bad("max_iterations", "must be >= 1"));
+            return Err(bad(Param::MaxIterations, "must be >= 1"));
         }
         if !(self.relaxation.is_finite() && self.relaxation > 0.0 && self.relaxation <= 1.0) {
-            return Err(bad("relaxation", "must be in (0, 1]"));
+            return Err(bad(Param::Relaxation, "must be in (0, 1]"));
         }
         if !(self.compressibility.is_finite() && self.compressibility >= 0.0) {
-            return Err(bad("compressibility", "must be finite and >= 0"));
+            return Err(bad(Param::Compressibility, "must be finite and >= 0"));
         }
         if let Some(c) = self.collision {
             if !(c.distance.is_finite() && c.distance > 0.0 && c.distance < 1.0) {
-                return Err(bad("collision.distance", "must be in (0, 1) l0"));
+                return Err(bad(Param::CollisionDistance, "must be in (0, 1) l0"));
             }
             if !(c.restitution >= 0.0 && c.restitution <= 1.0) {
-                return Err(bad("collision.restitution", "must be in [0, 1]"));
+                return Err(bad(Param::CollisionRestitution, "must be in [0, 1]"));
             }
         }
         if let SurfaceTest::Distribution { threshold } = self.surface {
             if !(threshold.is_finite() && threshold > 0.0) {
-                return Err(bad("surface.threshold", "must be > 0 l0"));
+                return Err(bad(Param::SurfaceThreshold, "must be > 0 l0"));
             }
         }
         if !(self.body_courant.is_finite() && self.body_courant >= 0.0 && self.body_courant <= 1.0)
         {
-            return Err(bad("body_courant", "must be in [0, 1]"));
+            return Err(bad(Param::BodyCourant, "must be in [0, 1]"));
         }
         if !(self.density_time.is_finite() && self.density_time >= 0.0) {
-            return Err(bad("density_time", "must be finite and >= 0"));
+            return Err(bad(Param::DensityTime, "must be finite and >= 0"));
         }
         if let Some(sh) = self.shifting {
             if !(sh.coefficient.is_finite() && sh.coefficient > 0.0 && sh.coefficient <= 0.5) {
-                return Err(bad("shifting.coefficient", "must be in (0, 0.5]"));
+                return Err(bad(Param::ShiftingCoefficient, "must be in (0, 0.5]"));
             }
         }
         if let PpeOperator::Projection { blend } = self.operator {
             if !(blend >= 0.0 && blend <= 1.0) {
-                return Err(bad("operator.blend", "must be in [0, 1]"));
+                return Err(bad(Param::OperatorBlend, "must be in [0, 1]"));
             }
             if self.solver == LinearSolverKind::PcgSgs {
                 return Err(bad(
-                    "solver",
+                    Param::Solver,
                     "the projection operator has no Gauss-Seidel sweep: use pcg or jacobi",
                 ));
             }
         }
         let d = &self.domain;
         for (v, name) in [
-            (d.xmin, "domain.xmin"),
-            (d.ymin, "domain.ymin"),
-            (d.xmax, "domain.xmax"),
-            (d.ymax, "domain.ymax"),
+            (d.xmin, Param::DomainXmin),
+            (d.ymin, Param::DomainYmin),
+            (d.xmax, Param::DomainXmax),
+            (d.ymax, Param::DomainYmax),
         ] {
             if !v.is_finite() {
                 return Err(bad(name, "must be finite"));
             }
         }
         if !(d.xmax > d.xmin) {
-            return Err(bad("domain.xmax", "must be > domain.xmin"));
+            return Err(bad(Param::DomainXmax, "must be > domain.xmin"));
         }
         if !(d.ymax > d.ymin) {
-            return Err(bad("domain.ymax", "must be > domain.ymin"));
+            return Err(bad(Param::DomainYmax, "must be > domain.ymin"));
         }
         Ok(())
     }

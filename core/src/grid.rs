@@ -10,7 +10,7 @@
 //! fixed, which keeps every sum deterministic. Indices are `u16`, so a grid
 //! holds at most 65 535 particles.
 
-use crate::error::Error;
+use crate::error::{Error, Param};
 
 /// Cell index of a particle that is not binned (inactive or out of domain).
 pub const NO_CELL: u32 = u16::MAX as u32;
@@ -73,7 +73,7 @@ impl<const N: usize> Grid<N> {
     ) -> Result<(), Error> {
         if !(h > 0.0 && h.is_finite()) {
             return Err(Error::InvalidParameter {
-                name: "cell size",
+                name: Param::CellSize,
                 reason: "must be > 0",
             });
         }

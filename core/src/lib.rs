@@ -90,7 +90,7 @@ pub(crate) mod ppe;
 
 pub use config::{Config, Domain, GradientForm, LinearSolverKind, Source, SurfaceTest};
 pub use energy::Energy;
-pub use error::{Error, Field};
+pub use error::{Error, Field, Param};
 pub use particles::Kind;
 pub use rigid::{BodySpec, Motion};
 pub use solver::{Phase, Solver, StepReport};

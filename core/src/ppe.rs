@@ -19,7 +19,7 @@
 //! and lets the f32 solve reach tighter residuals.
 
 use crate::config::LinearSolverKind;
-use crate::error::Error;
+use crate::error::{Error, Param};
 use crate::grid::Grid;
 use crate::kernel::{weight, R_MIN_FRACTION};
 use crate::math::sqrtf;
@@ -190,7 +190,7 @@ impl<const N: usize, const M: usize> Csr<N, M> {
     pub fn end_row(&mut self, i: usize, d: f32, c: f32) -> Result<(), Error> {
         if i != self.rows || i >= N {
             return Err(Error::InvalidParameter {
-                name: "row",
+                name: Param::Row,
                 reason: "rows must be closed in order 0, 1, ... within the capacity",
             });
         }

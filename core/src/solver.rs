@@ -26,7 +26,7 @@ use crate::coarse;
 use crate::config::{Config, GradientForm, SurfaceTest};
 use crate::digest::{FieldDigests, Fnv64};
 use crate::energy::{self, Energy};
-use crate::error::{Error, Field};
+use crate::error::{Error, Field, Param};
 use crate::gauge::{Gauge, GAUGE_PARTICLES, GAUGE_RADIUS};
 use crate::grid::{Grid, NO_CELL};
 use crate::kernel::{weight, Lattice};
@@ -217,11 +217,11 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         self.configured = false;
         cfg.validate()?;
         let small = Lattice::new(cfg.re_small).ok_or(Error::InvalidParameter {
-            name: "re_small",
+            name: Param::ReSmall,
             reason: "must be in (1, 64] l0",
         })?;
         let lap = Lattice::new(cfg.re_lap).ok_or(Error::InvalidParameter {
-            name: "re_lap",
+            name: Param::ReLap,
             reason: "must be in (1, 64] l0",
         })?;
         // Cells cover the small radius in one cell and the Laplacian radius in
@@ -274,7 +274,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         }
         if kind == Kind::Rigid {
             return Err(Error::InvalidParameter {
-                name: "kind",
+                name: Param::Kind,
                 reason: "rigid particles are added with add_body",
             });
         }
@@ -343,13 +343,13 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         }
         if spec.nx == 0 || spec.ny == 0 {
             return Err(Error::InvalidParameter {
-                name: "body size",
+                name: Param::BodySize,
                 reason: "nx and ny must be >= 1",
             });
         }
         if !(spec.cx.is_finite() && spec.cy.is_finite() && spec.angle.is_finite()) {
             return Err(Error::InvalidParameter {
-                name: "body position",
+                name: Param::BodyPosition,
                 reason: "must be finite",
             });
         }
@@ -357,7 +357,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             Motion::Free { density } => {
                 if !(density.is_finite() && density > 0.0) {
                     return Err(Error::InvalidParameter {
-                        name: "body density",
+                        name: Param::BodyDensity,
                         reason: "must be > 0",
                     });
                 }
@@ -365,7 +365,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             Motion::Forced { vx, vy } => {
                 if !(vx.is_finite() && vy.is_finite()) {
                     return Err(Error::InvalidParameter {
-                        name: "body velocity",
+                        name: Param::BodyVelocity,
                         reason: "must be finite",
                     });
                 }
@@ -441,19 +441,19 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         }
         if !(local_x.is_finite() && local_y.is_finite()) {
             return Err(Error::InvalidParameter {
-                name: "gauge position",
+                name: Param::GaugePosition,
                 reason: "must be finite",
             });
         }
         if !(face.is_finite() && face >= 0.0) {
             return Err(Error::InvalidParameter {
-                name: "gauge face",
+                name: Param::GaugeFace,
                 reason: "must be finite and >= 0",
             });
         }
         if !(tau.is_finite() && tau >= 0.0) {
             return Err(Error::InvalidParameter {
-                name: "gauge time constant",
+                name: Param::GaugeTimeConstant,
                 reason: "must be finite and >= 0",
             });
         }
@@ -472,7 +472,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         }
         if count == 0 {
             return Err(Error::InvalidParameter {
-                name: "gauge position",
+                name: Param::GaugePosition,
                 reason: "no body particle within 0.75 l0 of it",
             });
         }
@@ -505,7 +505,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             }
             if face_count == 0 {
                 return Err(Error::InvalidParameter {
-                    name: "gauge face",
+                    name: Param::GaugeFace,
                     reason: "covers no body particle of the gauge's row",
                 });
             }
@@ -633,7 +633,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     pub fn set_velocity(&mut self, i: usize, u: f32, v: f32) -> Result<(), Error> {
         if i >= self.parts.len {
             return Err(Error::InvalidParameter {
-                name: "particle",
+                name: Param::Particle,
                 reason: "index past the end",
             });
         }
@@ -647,7 +647,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     pub fn set_position(&mut self, i: usize, x: f32, y: f32) -> Result<(), Error> {
         if i >= self.parts.len {
             return Err(Error::InvalidParameter {
-                name: "particle",
+                name: Param::Particle,
                 reason: "index past the end",
             });
         }
@@ -1640,13 +1640,13 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         self.check_configured()?;
         if i >= self.parts.len || self.grid.cell_of(i) == NO_CELL {
             return Err(Error::InvalidParameter {
-                name: "particle",
+                name: Param::Particle,
                 reason: "past the end or not binned",
             });
         }
         if !(re_l0 > 0.0 && re_l0 * self.cfg.l0 <= 2.0 * self.grid.cell_size()) {
             return Err(Error::InvalidParameter {
-                name: "re",
+                name: Param::Re,
                 reason: "must be in (0, 2 cell sizes]",
             });
         }

@@ -2,7 +2,7 @@
 mod common;
 use common::big_stack;
 use mps_core::config::{Collision, PpeOperator, Shifting, SurfaceTest};
-use mps_core::{BodySpec, Config, Domain, Error, Field, Kind, Motion, Solver};
+use mps_core::{BodySpec, Config, Domain, Error, Field, Kind, Motion, Param, Solver};
 
 type S = Solver<256, 4096>;
 
@@ -21,7 +21,7 @@ fn base() -> Config {
 
 fn name_of(e: Error) -> &'static str {
     match e {
-        Error::InvalidParameter { name, .. } => name,
+        Error::InvalidParameter { name, .. } => name.as_str(),
         other => panic!("expected InvalidParameter, got {other:?}"),
     }
 }
@@ -187,7 +187,10 @@ fn domain_body_and_finite_errors() {
         );
         assert!(matches!(
             s.add_particle(Kind::Rigid, 0.0, 0.0),
-            Err(Error::InvalidParameter { name: "kind", .. })
+            Err(Error::InvalidParameter {
+                name: Param::Kind,
+                ..
+            })
         ));
         assert_eq!(
             s.add_gauge(3, 0.0, 0.0),
@@ -325,7 +328,7 @@ fn matrix_rows_out_of_order_or_over_capacity_are_errors() {
     assert_eq!(
         a.end_row(1, 1.0, 1.0),
         Err(Error::InvalidParameter {
-            name: "row",
+            name: Param::Row,
             reason: "rows must be closed in order 0, 1, ... within the capacity",
         })
     );
@@ -348,7 +351,10 @@ fn matrix_rows_out_of_order_or_over_capacity_are_errors() {
     b.end_row(0, 1.0, 1.0).unwrap();
     assert!(matches!(
         b.end_row(1, 1.0, 1.0),
-        Err(Error::InvalidParameter { name: "row", .. })
+        Err(Error::InvalidParameter {
+            name: Param::Row,
+            ..
+        })
     ));
     // What was built stays a valid operator: y = A x with A = [[1.5, -0.5], [0, 2]]
     // restricted to its closed rows (row 1 has no entries; c_1 = 2).

@@ -1,0 +1,218 @@
+//! Checks of a parsed case beyond its schema: ranges the core's
+//! validation does not know (the angle, the densities, the output times)
+//! and the particle capacity, each error pointing at the file's key.
+
+use super::messages::{core_error, key_error};
+use super::schema::*;
+use super::spans::Spans;
+use crate::error::HarnessError;
+use mps_core::cases::{BlockCase, DamBreakCase, HydrostaticCase, PlateCase, Tank};
+use mps_core::{Config, Param};
+use std::path::Path;
+
+/// Particles of a dam-break case: (fluid, tank).
+pub fn dam_break_particles(c: &DamBreakCase) -> (u64, u64) {
+    let (f, t, _) = needed_particles(&c.tank(), c.width, c.width.saturating_mul(2), 0, 0);
+    (f, t)
+}
+
+/// Particles of a still-water case: (fluid, tank).
+pub fn hydrostatic_particles(c: &HydrostaticCase) -> (u64, u64) {
+    let (f, t, _) = needed_particles(&c.tank(), c.width, c.depth, 0, 0);
+    (f, t)
+}
+
+pub(super) fn check_validation_case(
+    path: &Path,
+    text: &str,
+    cfg: &Config,
+    need: u64,
+    table: &'static str,
+) -> Result<(), HarnessError> {
+    cfg.validate()
+        .map_err(|e| core_error(path, text, table, &e, None))?;
+    let cap = crate::sizes::LARGEST;
+    if need > cap as u64 {
+        return Err(HarnessError::input(format!(
+            "{}:{}: [{table}]/[tank]: {need} particles exceed the largest compiled capacity {cap} (harness::sizes)",
+            path.display(),
+            Spans::of(text).table_line(table).unwrap_or(1)
+        )));
+    }
+    Ok(())
+}
+
+pub(super) fn settings(
+    path: &Path,
+    text: &str,
+    o: &OutputFile,
+) -> Result<RunSettings, HarnessError> {
+    if !(o.end_time_s.is_finite() && o.end_time_s > 0.0) {
+        return Err(key_error(
+            path,
+            text,
+            "output",
+            "end_time_s",
+            "must be finite and > 0",
+        ));
+    }
+    if !(o.output_interval_s.is_finite() && o.output_interval_s > 0.0) {
+        return Err(key_error(
+            path,
+            text,
+            "output",
+            "output_interval_s",
+            "must be finite and > 0",
+        ));
+    }
+    Ok(RunSettings {
+        end_time: o.end_time_s,
+        output_interval: o.output_interval_s,
+    })
+}
+
+/// Particles a layout needs: (fluid, wall + dummy, body).
+pub fn needed_particles(
+    tank: &Tank,
+    fluid_nx: u32,
+    fluid_ny: u32,
+    body_nx: u16,
+    body_ny: u16,
+) -> (u64, u64, u64) {
+    // The core's count (saturated when it overflows, which every capacity
+    // refuses).
+    let tank_n = tank.particle_count() as u64;
+    (
+        fluid_nx as u64 * fluid_ny as u64,
+        tank_n,
+        body_nx as u64 * body_ny as u64,
+    )
+}
+
+fn capacity_check(
+    path: &Path,
+    text: &str,
+    body: &str,
+    need: (u64, u64, u64),
+    capacity: usize,
+    alias: &str,
+) -> Result<(), HarnessError> {
+    let total = need.0.saturating_add(need.1).saturating_add(need.2);
+    if total > capacity as u64 {
+        return Err(HarnessError::input(format!(
+            "{}:{}: fluid.nx*fluid.ny + [tank] + {body}.nx*{body}.ny: {total} particles ({} fluid + {} wall/dummy + {} body) exceed the compiled capacity {capacity} of mps_core::{alias}",
+            path.display(),
+            Spans::of(text).table_line("fluid").unwrap_or(1),
+            need.0,
+            need.1,
+            need.2
+        )));
+    }
+    Ok(())
+}
+
+/// Checks a plate case before it is built: the core's `Config::validate`,
+/// the capacity, and the harness's own ranges.
+pub fn check_plate_case(
+    path: &Path,
+    text: &str,
+    case: &PlateCase,
+    angle_from_cli: bool,
+) -> Result<(), HarnessError> {
+    let note = angle_from_cli.then_some((Param::AngleDeg, "angle (command line)"));
+    case.config
+        .validate()
+        .map_err(|e| core_error(path, text, "plate", &e, note))?;
+    if !(case.angle_deg.is_finite() && (0.0..=MAX_ANGLE_DEG).contains(&case.angle_deg)) {
+        let e = mps_core::Error::InvalidParameter {
+            name: Param::AngleDeg,
+            reason: "must be in [0, 45] degrees",
+        };
+        return Err(core_error(path, text, "plate", &e, note));
+    }
+    for (k, g) in case.gauges.iter().enumerate() {
+        if !g.is_finite() {
+            return Err(key_error(
+                path,
+                text,
+                "plate",
+                "gauges_m",
+                &format!("gauge {k} is not finite"),
+            ));
+        }
+    }
+    let need = needed_particles(
+        &case.tank,
+        case.fluid_nx,
+        case.fluid_ny,
+        case.plate_nx,
+        case.plate_ny,
+    );
+    capacity_check(
+        path,
+        text,
+        "plate",
+        need,
+        mps_core::PLATE_PARTICLES,
+        "PlateSolver",
+    )
+}
+
+pub(super) fn check_plate(spec: &PlateSpec) -> Result<(), HarnessError> {
+    check_plate_case(&spec.path, &spec.text, &spec.case, false)?;
+    for (k, a) in spec.file.sweep.angles_deg.iter().enumerate() {
+        if !(a.is_finite() && (0.0..=MAX_ANGLE_DEG).contains(a)) {
+            return Err(key_error(
+                &spec.path,
+                &spec.text,
+                "sweep",
+                "angles_deg",
+                &format!("angle {k} ({a} deg) is outside 0 to 45 degrees"),
+            ));
+        }
+    }
+    if spec.file.sweep.angles_deg.is_empty() {
+        return Err(key_error(
+            &spec.path,
+            &spec.text,
+            "sweep",
+            "angles_deg",
+            "must list at least one angle",
+        ));
+    }
+    Ok(())
+}
+
+/// Checks a block case before it is built.
+pub fn check_block(
+    spec: &BlockSpec,
+    case: &BlockCase,
+    density_from_cli: bool,
+) -> Result<(), HarnessError> {
+    let note = density_from_cli.then_some((Param::Density, "density (command line)"));
+    case.config
+        .validate()
+        .map_err(|e| core_error(&spec.path, &spec.text, "block", &e, note))?;
+    if !(case.density.is_finite() && case.density > 0.0) {
+        let e = mps_core::Error::InvalidParameter {
+            name: Param::Density,
+            reason: "must be > 0 kg/m^3",
+        };
+        return Err(core_error(&spec.path, &spec.text, "block", &e, note));
+    }
+    let need = needed_particles(
+        &case.tank,
+        case.fluid_nx,
+        case.fluid_ny,
+        case.block_nx,
+        case.block_ny,
+    );
+    capacity_check(
+        &spec.path,
+        &spec.text,
+        "block",
+        need,
+        mps_core::BLOCK_PARTICLES,
+        "BlockSolver",
+    )
+}

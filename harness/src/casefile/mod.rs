@@ -1,0 +1,283 @@
+//! Case files (`cases/*.toml`): their schema, parsing with file/line/key
+//! error messages, and their translation into the core's
+//! [`BlockCase`] and [`PlateCase`].
+//!
+//! Every key is required (a missing key is an error, never a silent
+//! default) and unknown keys are rejected, so that a typo cannot go unseen.
+//! Keys carry their unit as a suffix (`_m`, `_s`, `_kg_m3`, `_l0` for
+//! multiples of the particle spacing, ...); dimensionless keys have none.
+
+mod checks;
+mod messages;
+mod schema;
+mod spans;
+
+pub use checks::*;
+pub use messages::{core_error, key_error};
+pub use schema::*;
+
+use crate::error::HarnessError;
+use checks::{check_plate, check_validation_case, settings};
+use messages::toml_error;
+use std::path::Path;
+
+fn load_dam_break(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
+    let file: DamBreakFile =
+        toml::from_str(&text).map_err(|e| toml_error(path, &text, &e, false))?;
+    let settings = settings(path, &text, &file.output)?;
+    let c = &file.column;
+    if c.width < 2 {
+        return Err(key_error(path, &text, "column", "width", "must be >= 2"));
+    }
+    if c.tank_widths < 2 {
+        return Err(key_error(
+            path,
+            &text,
+            "column",
+            "tank_widths",
+            "must be >= 2",
+        ));
+    }
+    if file.tank.wall_layers == 0 {
+        return Err(key_error(
+            path,
+            &text,
+            "tank",
+            "wall_layers",
+            "must be >= 1",
+        ));
+    }
+    let a = &file.analysis;
+    for (v, k) in [
+        (a.front_band_l0, "front_band_l0"),
+        (a.front_offset_l0, "front_offset_l0"),
+    ] {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(key_error(
+                path,
+                &text,
+                "analysis",
+                k,
+                "must be finite and >= 0",
+            ));
+        }
+    }
+    if !(a.front_band_l0 > 0.0) {
+        return Err(key_error(
+            path,
+            &text,
+            "analysis",
+            "front_band_l0",
+            "must be > 0",
+        ));
+    }
+    if !(a.compare_t_max.is_finite() && a.compare_t_max > 0.0) {
+        return Err(key_error(
+            path,
+            &text,
+            "analysis",
+            "compare_t_max",
+            "must be finite and > 0",
+        ));
+    }
+    // The front is compared in Martin & Moyce's variables, T = t sqrt(2g/a)
+    // and Z = z/a: they need the column to fall down, along -y.
+    if !(file.physics.gravity_y_m_s2 < 0.0) {
+        return Err(key_error(
+            path,
+            &text,
+            "physics",
+            "gravity_y_m_s2",
+            "must be < 0 for the dam break (its front is compared in T = t sqrt(2g/a), with gravity along -y)",
+        ));
+    }
+    let case = file.case();
+    let (f, t) = dam_break_particles(&case);
+    check_validation_case(path, &text, &case.config, f.saturating_add(t), "column")?;
+    Ok(CaseSpec::DamBreak(DamBreakSpec {
+        path: path.to_path_buf(),
+        text,
+        file,
+        case,
+        settings,
+    }))
+}
+
+fn load_hydrostatic(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
+    let file: HydrostaticFile =
+        toml::from_str(&text).map_err(|e| toml_error(path, &text, &e, false))?;
+    let settings = settings(path, &text, &file.output)?;
+    if file.water.width == 0 {
+        return Err(key_error(path, &text, "water", "width", "must be >= 1"));
+    }
+    if file.water.depth < 2 {
+        return Err(key_error(path, &text, "water", "depth", "must be >= 2"));
+    }
+    if file.tank.wall_layers == 0 {
+        return Err(key_error(
+            path,
+            &text,
+            "tank",
+            "wall_layers",
+            "must be >= 1",
+        ));
+    }
+    let a = file.analysis.average_from_s;
+    if !(a.is_finite() && a >= 0.0) {
+        return Err(key_error(
+            path,
+            &text,
+            "analysis",
+            "average_from_s",
+            "must be finite and >= 0",
+        ));
+    }
+    if a >= settings.end_time {
+        return Err(key_error(
+            path,
+            &text,
+            "analysis",
+            "average_from_s",
+            "must be before output.end_time_s",
+        ));
+    }
+    let case = file.case();
+    let (f, t) = hydrostatic_particles(&case);
+    check_validation_case(path, &text, &case.config, f.saturating_add(t), "water")?;
+    Ok(CaseSpec::Hydrostatic(HydrostaticSpec {
+        path: path.to_path_buf(),
+        text,
+        file,
+        case,
+        settings,
+    }))
+}
+
+/// Reads and parses a case file of either kind.
+pub fn load(path: &Path) -> Result<CaseSpec, HarnessError> {
+    let bytes = std::fs::read(path).map_err(|e| {
+        HarnessError::input(format!(
+            "{}: cannot read the case file: {e}",
+            path.display()
+        ))
+    })?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let ok = e.utf8_error().valid_up_to();
+        let b = e.as_bytes();
+        let line = b[..ok].iter().filter(|&&c| c == b'\n').count() + 1;
+        let col = ok
+            - b[..ok]
+                .iter()
+                .rposition(|&c| c == b'\n')
+                .map(|i| i + 1)
+                .unwrap_or(0)
+            + 1;
+        HarnessError::input(format!(
+            "{}:{line}:{col}: not UTF-8 text (byte 0x{:02X}); a case file is TOML, which is UTF-8",
+            path.display(),
+            b[ok]
+        ))
+    })?;
+    let table: toml::Table =
+        toml::from_str(&text).map_err(|e| toml_error(path, &text, &e, true))?;
+    let kind =
+        match table.get("case").and_then(|c| c.get("kind")) {
+            Some(toml::Value::String(k)) => k.clone(),
+            Some(_) => {
+                return Err(key_error(
+                    path,
+                    &text,
+                    "case",
+                    "kind",
+                    "must be a string (\"block\", \"plate\", \"dambreak\" or \"hydrostatic\")",
+                ))
+            }
+            None => return Err(key_error(
+                path,
+                &text,
+                "case",
+                "kind",
+                "missing: the case kind (\"block\", \"plate\", \"dambreak\" or \"hydrostatic\")",
+            )),
+        };
+    match kind.as_str() {
+        "plate" => {
+            let file: PlateFile = toml::from_str(&text).map_err(|e| toml_error(path, &text, &e, false))?;
+            let settings = settings(path, &text, &file.output)?;
+            let case = file.case_at(file.plate.angle_deg);
+            let spec = PlateSpec { path: path.to_path_buf(), text, file, case, settings };
+            check_plate(&spec)?;
+            Ok(CaseSpec::Plate(spec))
+        }
+        "block" => {
+            let file: BlockFile = toml::from_str(&text).map_err(|e| toml_error(path, &text, &e, false))?;
+            let settings = settings(path, &text, &file.output)?;
+            if file.block.densities_kg_m3.is_empty() {
+                return Err(key_error(path, &text, "block", "densities_kg_m3", "must list at least one density"));
+            }
+            let analysis = BlockAnalysis {
+                floor_clearance_l0: file.analysis.floor_clearance_l0,
+                bottom_contact_l0: file.analysis.bottom_contact_l0,
+            };
+            for (v, k) in [(analysis.floor_clearance_l0, "floor_clearance_l0"), (analysis.bottom_contact_l0, "bottom_contact_l0")] {
+                if !(v.is_finite() && v >= 0.0) {
+                    return Err(key_error(path, &text, "analysis", k, "must be finite and >= 0"));
+                }
+            }
+            let case = file.case_at(file.block.densities_kg_m3[0]);
+            let spec = BlockSpec { path: path.to_path_buf(), text, file, case, settings, analysis };
+            for &d in &spec.file.block.densities_kg_m3 {
+                check_block(&spec, &spec.file.case_at(d), false)?;
+            }
+            Ok(CaseSpec::Block(spec))
+        }
+        "dambreak" => load_dam_break(path, text),
+        "hydrostatic" => load_hydrostatic(path, text),
+        other => Err(key_error(
+            path,
+            &text,
+            "case",
+            "kind",
+            &format!("unknown case `{other}` (expected \"block\", \"plate\", \"dambreak\" or \"hydrostatic\")"),
+        )),
+    }
+}
+
+/// Loads a file that must be of `kind`.
+pub fn load_kind(path: &Path, kind: &str) -> Result<CaseSpec, HarnessError> {
+    let spec = load(path)?;
+    let got = spec.kind();
+    if got != kind {
+        let text = std::fs::read_to_string(path).unwrap_or_default();
+        return Err(key_error(
+            path,
+            &text,
+            "case",
+            "kind",
+            &format!("is `{got}`, expected `{kind}`"),
+        ));
+    }
+    Ok(spec)
+}
+
+/// Loads a case file that must be a plate case.
+pub fn plate_file(path: &Path) -> Result<PlateSpec, HarnessError> {
+    match load_kind(path, "plate")? {
+        CaseSpec::Plate(s) => Ok(s),
+        _ => Err(HarnessError::input(format!(
+            "{}: case.kind: expected `plate`",
+            path.display()
+        ))),
+    }
+}
+
+/// Loads a case file that must be a block case.
+pub fn block_file(path: &Path) -> Result<BlockSpec, HarnessError> {
+    match load_kind(path, "block")? {
+        CaseSpec::Block(s) => Ok(s),
+        _ => Err(HarnessError::input(format!(
+            "{}: case.kind: expected `block`",
+            path.display()
+        ))),
+    }
+}

@@ -1,0 +1,121 @@
+//! Lines of a case file's tables and keys, from the spans of the parsed
+//! document (`toml_edit`, the parser `toml` itself uses): messages point at
+//! the line a user must edit, whatever the layout of the file.
+
+use toml_edit::{ImDocument, Table};
+
+/// A parsed case file with the byte spans of its tables and keys.
+pub(crate) struct Spans<'a> {
+    text: &'a str,
+    doc: Option<ImDocument<&'a str>>,
+}
+
+impl<'a> Spans<'a> {
+    /// Parses `text` (a file that does not parse has no spans: every
+    /// lookup is `None`).
+    pub(crate) fn of(text: &'a str) -> Spans<'a> {
+        Spans {
+            text,
+            doc: ImDocument::parse(text).ok(),
+        }
+    }
+
+    fn table(&self, name: &str) -> Option<&Table> {
+        self.doc.as_ref()?.as_table().get(name)?.as_table()
+    }
+
+    /// 1-based line of byte `offset`.
+    pub(crate) fn line_of(&self, offset: usize) -> usize {
+        line_of(self.text, offset)
+    }
+
+    /// The line of `[table]`'s header.
+    pub(crate) fn table_line(&self, table: &str) -> Option<usize> {
+        let root = self.doc.as_ref()?.as_table();
+        let at = root
+            .key(table)
+            .and_then(|k| k.span())
+            .or_else(|| self.table(table)?.span())?;
+        Some(self.line_of(at.start))
+    }
+
+    /// The line of `key` inside `[table]`.
+    pub(crate) fn key_line(&self, table: &str, key: &str) -> Option<usize> {
+        let at = self.table(table)?.key(key)?.span()?;
+        Some(self.line_of(at.start))
+    }
+
+    /// The table and the key whose text holds byte `offset` (a key's text
+    /// runs from its name to the end of its value).
+    pub(crate) fn at(&self, offset: usize) -> (Option<String>, Option<String>) {
+        let Some(doc) = self.doc.as_ref() else {
+            return (None, None);
+        };
+        let root = doc.as_table();
+        for (name, item) in root.iter() {
+            let Some(t) = item.as_table() else { continue };
+            let head = root.key(name).and_then(|k| k.span());
+            let start = head.as_ref().map_or(usize::MAX, |h| h.start);
+            let end = t.span().map_or(0, |s| s.end);
+            let inside = |r: &Option<std::ops::Range<usize>>| {
+                r.as_ref().is_some_and(|r| r.contains(&offset))
+            };
+            if !(inside(&t.span()) || inside(&head) || (start..end).contains(&offset)) {
+                continue;
+            }
+            let key = t.iter().find_map(|(k, v)| {
+                let ks = t.key(k)?.span()?;
+                let ve = v.span().map_or(ks.end, |s| s.end);
+                (ks.start..ve.max(ks.end))
+                    .contains(&offset)
+                    .then(|| k.to_string())
+            });
+            return (Some(name.to_string()), key);
+        }
+        (None, None)
+    }
+}
+
+/// 1-based line of byte `offset` in `text`.
+pub(crate) fn line_of(text: &str, offset: usize) -> usize {
+    text[..offset.min(text.len())]
+        .bytes()
+        .filter(|b| *b == b'\n')
+        .count()
+        + 1
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TEXT: &str = "# a comment\n[case]\nkind = \"plate\"\n\n[numerics]\nl0_m = 0.01\n  beta = 0.97 # note\n[tank]\nwall_layers = 2\n";
+
+    #[test]
+    fn tables_and_keys_have_their_lines() {
+        let s = Spans::of(TEXT);
+        assert_eq!(s.table_line("case"), Some(2));
+        assert_eq!(s.table_line("numerics"), Some(5));
+        assert_eq!(s.key_line("numerics", "beta"), Some(7));
+        assert_eq!(s.key_line("tank", "wall_layers"), Some(9));
+        assert_eq!(s.key_line("tank", "beta"), None);
+        assert_eq!(s.table_line("physics"), None);
+    }
+
+    #[test]
+    fn an_offset_names_its_table_and_key() {
+        let s = Spans::of(TEXT);
+        let value = TEXT.find("0.97").unwrap();
+        assert_eq!(s.at(value), (Some("numerics".into()), Some("beta".into())));
+        let header = TEXT.find("[tank]").unwrap();
+        assert_eq!(s.at(header), (Some("tank".into()), None));
+        assert_eq!(s.at(0), (None, None));
+    }
+
+    #[test]
+    fn a_file_that_does_not_parse_has_no_spans() {
+        let s = Spans::of("[case\nkind = 1");
+        assert_eq!(s.table_line("case"), None);
+        assert_eq!(s.at(3), (None, None));
+    }
+}
