@@ -53,6 +53,37 @@ impl Tank {
     }
 }
 
+/// The particles a case's layout needs, known before it is built: what a
+/// front end checks against a capacity, and picks a capacity by. Each part
+/// saturates at `u64::MAX` (which no capacity holds) instead of wrapping.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Need {
+    /// Fluid particles.
+    pub fluid: u64,
+    /// Wall and dummy particles of the tank ([`Tank::particle_count`]).
+    pub tank: u64,
+    /// Rigid-body particles.
+    pub body: u64,
+}
+
+impl Need {
+    fn of(tank: &Tank, fluid: (u32, u32), body: (u16, u16)) -> Need {
+        Need {
+            fluid: fluid.0 as u64 * fluid.1 as u64,
+            tank: tank.particle_count() as u64,
+            body: body.0 as u64 * body.1 as u64,
+        }
+    }
+
+    /// All particles.
+    pub fn total(&self) -> u64 {
+        self.fluid
+            .saturating_add(self.tank)
+            .saturating_add(self.body)
+    }
+}
+
 /// Particle counts of a built case.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
@@ -287,6 +318,15 @@ pub struct BlockCase {
 }
 
 impl BlockCase {
+    /// The particles [`build_block`] adds.
+    pub fn need(&self) -> Need {
+        Need::of(
+            &self.tank,
+            (self.fluid_nx, self.fluid_ny),
+            (self.block_nx, self.block_ny),
+        )
+    }
+
     /// The paper's layout (see the module docs), `l0` = 1 cm, a 10 cm gap.
     pub fn paper(density: f32) -> BlockCase {
         let config = Config {
@@ -440,6 +480,15 @@ pub struct PlateCase {
 }
 
 impl PlateCase {
+    /// The particles [`build_plate`] adds.
+    pub fn need(&self) -> Need {
+        Need::of(
+            &self.tank,
+            (self.fluid_nx, self.fluid_ny),
+            (self.plate_nx, self.plate_ny),
+        )
+    }
+
     /// The paper's layout (see the module docs) at `angle_deg`: `l0` = 1 mm,
     /// U = 0.786 m/s, a 3 cm gap, gauges at the centre and +-L (L = 2 cm).
     pub fn paper(angle_deg: f32) -> PlateCase {
@@ -556,6 +605,15 @@ pub struct DamBreakCase {
 }
 
 impl DamBreakCase {
+    /// The particles [`build_dam_break`] adds (a `width` x `2 width` column).
+    pub fn need(&self) -> Need {
+        Need::of(
+            &self.tank(),
+            (self.width, self.width.saturating_mul(2)),
+            (0, 0),
+        )
+    }
+
     /// `a` = 0.1 m at `l0` = 5 mm (20 x 40 particles), tank 0.4 m long.
     pub fn standard() -> DamBreakCase {
         DamBreakCase {
@@ -633,6 +691,11 @@ pub struct HydrostaticCase {
 }
 
 impl HydrostaticCase {
+    /// The particles [`build_hydrostatic`] adds.
+    pub fn need(&self) -> Need {
+        Need::of(&self.tank(), (self.width, self.depth), (0, 0))
+    }
+
     /// 20 x 20 water at `l0` = 1 cm with the default scheme at the paper's
     /// radii, no viscosity, in a tank of 3 wall layers.
     pub fn standard() -> HydrostaticCase {

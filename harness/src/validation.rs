@@ -66,8 +66,7 @@ impl DamBreakRun {
 
 /// Particles the dam break needs.
 pub fn dam_break_need(c: &DamBreakCase) -> u64 {
-    let (f, t) = crate::casefile::dam_break_particles(c);
-    f.saturating_add(t)
+    c.need().total()
 }
 
 fn front_of<const N: usize, const M: usize>(s: &Solver<N, M>, rule: FrontRule) -> f64 {
@@ -334,8 +333,7 @@ impl HydrostaticRun {
 
 /// Particles the still-water case needs.
 pub fn hydrostatic_need(c: &HydrostaticCase) -> u64 {
-    let (f, t) = crate::casefile::hydrostatic_particles(c);
-    f.saturating_add(t)
+    c.need().total()
 }
 
 fn hydrostatic_on<const N: usize, const M: usize>(
@@ -569,9 +567,7 @@ impl PlateRun {
 
 /// Particles a plate case needs.
 pub fn plate_need(c: &PlateCase) -> u64 {
-    let (f, t, b) =
-        crate::casefile::needed_particles(&c.tank, c.fluid_nx, c.fluid_ny, c.plate_nx, c.plate_ny);
-    f.saturating_add(t).saturating_add(b)
+    c.need().total()
 }
 
 fn plate_on<const N: usize, const M: usize>(
@@ -733,9 +729,7 @@ pub struct BlockRun {
 
 /// Particles a block case needs.
 pub fn block_need(c: &BlockCase) -> u64 {
-    let (f, t, b) =
-        crate::casefile::needed_particles(&c.tank, c.fluid_nx, c.fluid_ny, c.block_nx, c.block_ny);
-    f.saturating_add(t).saturating_add(b)
+    c.need().total()
 }
 
 fn block_on<const N: usize, const M: usize>(

@@ -6,21 +6,9 @@ use super::messages::{core_error, key_error};
 use super::schema::*;
 use super::spans::Spans;
 use crate::error::HarnessError;
-use mps_core::cases::{BlockCase, DamBreakCase, HydrostaticCase, PlateCase, Tank};
+use mps_core::cases::{BlockCase, Need, PlateCase};
 use mps_core::{Config, Param};
 use std::path::Path;
-
-/// Particles of a dam-break case: (fluid, tank).
-pub fn dam_break_particles(c: &DamBreakCase) -> (u64, u64) {
-    let (f, t, _) = needed_particles(&c.tank(), c.width, c.width.saturating_mul(2), 0, 0);
-    (f, t)
-}
-
-/// Particles of a still-water case: (fluid, tank).
-pub fn hydrostatic_particles(c: &HydrostaticCase) -> (u64, u64) {
-    let (f, t, _) = needed_particles(&c.tank(), c.width, c.depth, 0, 0);
-    (f, t)
-}
 
 pub(super) fn check_validation_case(
     path: &Path,
@@ -71,41 +59,23 @@ pub(super) fn settings(
     })
 }
 
-/// Particles a layout needs: (fluid, wall + dummy, body).
-pub fn needed_particles(
-    tank: &Tank,
-    fluid_nx: u32,
-    fluid_ny: u32,
-    body_nx: u16,
-    body_ny: u16,
-) -> (u64, u64, u64) {
-    // The core's count (saturated when it overflows, which every capacity
-    // refuses).
-    let tank_n = tank.particle_count() as u64;
-    (
-        fluid_nx as u64 * fluid_ny as u64,
-        tank_n,
-        body_nx as u64 * body_ny as u64,
-    )
-}
-
 fn capacity_check(
     path: &Path,
     text: &str,
     body: &str,
-    need: (u64, u64, u64),
+    need: Need,
     capacity: usize,
     alias: &str,
 ) -> Result<(), HarnessError> {
-    let total = need.0.saturating_add(need.1).saturating_add(need.2);
+    let total = need.total();
     if total > capacity as u64 {
         return Err(HarnessError::input(format!(
             "{}:{}: fluid.nx*fluid.ny + [tank] + {body}.nx*{body}.ny: {total} particles ({} fluid + {} wall/dummy + {} body) exceed the compiled capacity {capacity} of mps_core::{alias}",
             path.display(),
             Spans::of(text).table_line("fluid").unwrap_or(1),
-            need.0,
-            need.1,
-            need.2
+            need.fluid,
+            need.tank,
+            need.body
         )));
     }
     Ok(())
@@ -141,13 +111,7 @@ pub fn check_plate_case(
             ));
         }
     }
-    let need = needed_particles(
-        &case.tank,
-        case.fluid_nx,
-        case.fluid_ny,
-        case.plate_nx,
-        case.plate_ny,
-    );
+    let need = case.need();
     capacity_check(
         path,
         text,
@@ -200,13 +164,7 @@ pub fn check_block(
         };
         return Err(core_error(&spec.path, &spec.text, "block", &e, note));
     }
-    let need = needed_particles(
-        &case.tank,
-        case.fluid_nx,
-        case.fluid_ny,
-        case.block_nx,
-        case.block_ny,
-    );
+    let need = case.need();
     capacity_check(
         &spec.path,
         &spec.text,

@@ -92,8 +92,7 @@ fn load_dam_break(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
         ));
     }
     let case = file.case();
-    let (f, t) = dam_break_particles(&case);
-    check_validation_case(path, &text, &case.config, f.saturating_add(t), "column")?;
+    check_validation_case(path, &text, &case.config, case.need().total(), "column")?;
     Ok(CaseSpec::DamBreak(DamBreakSpec {
         path: path.to_path_buf(),
         text,
@@ -142,8 +141,7 @@ fn load_hydrostatic(path: &Path, text: String) -> Result<CaseSpec, HarnessError>
         ));
     }
     let case = file.case();
-    let (f, t) = hydrostatic_particles(&case);
-    check_validation_case(path, &text, &case.config, f.saturating_add(t), "water")?;
+    check_validation_case(path, &text, &case.config, case.need().total(), "water")?;
     Ok(CaseSpec::Hydrostatic(HydrostaticSpec {
         path: path.to_path_buf(),
         text,
