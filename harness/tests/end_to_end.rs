@@ -1,59 +1,154 @@
 //! Short end-to-end runs of the built binary: the particle counts it prints,
-//! the files it writes, and the VTK output checked with Python's XML parser.
+//! the files it writes, and the VTK output checked with the tests' own XML
+//! reader (`vtk_xml`).
 
 mod common;
+mod vtk_xml;
 
 use common::{harness, stderr, stdout, tree, Scratch};
+use std::collections::BTreeMap;
 use std::path::Path;
-use std::process::Command;
 
-/// Parses the .pvd and every .vtu it lists with Python's xml.etree and
-/// returns, per snapshot, `(time, NumberOfPoints, NumberOfCells, per-array
-/// value counts, all cell types are 1, kinds seen)`; checks inside Python
-/// that every array has the length its point count implies.
-fn check_vtk(pvd: &Path) -> serde_json::Value {
-    let script = r#"
-import json, os, sys
-import xml.etree.ElementTree as ET
-pvd = sys.argv[1]
-root = ET.parse(pvd).getroot()
-assert root.tag == 'VTKFile' and root.get('type') == 'Collection', root.attrib
-out = []
-for ds in root.find('Collection').findall('DataSet'):
-    path = os.path.join(os.path.dirname(pvd), ds.get('file'))
-    vtu = ET.parse(path).getroot()
-    assert vtu.get('type') == 'UnstructuredGrid', vtu.attrib
-    piece = vtu.find('UnstructuredGrid').find('Piece')
-    n = int(piece.get('NumberOfPoints'))
-    nc = int(piece.get('NumberOfCells'))
-    arrays = {}
-    for a in piece.iter('DataArray'):
-        vals = a.text.split()
-        comps = int(a.get('NumberOfComponents', '1'))
-        arrays[a.get('Name')] = len(vals) // comps
-        assert len(vals) % comps == 0, a.get('Name')
-        if a.get('Name') == 'types':
-            assert set(vals) == {'1'}, 'not VTK_VERTEX'
-        if a.get('Name') == 'kind':
-            kinds = sorted(set(int(v) for v in vals))
-        if a.get('Name') == 'offsets':
-            assert [int(v) for v in vals] == list(range(1, nc + 1))
-        [float(v) for v in vals]
-    out.append({'time': float(ds.get('timestep')), 'points': n, 'cells': nc, 'arrays': arrays, 'kinds': kinds})
-print(json.dumps(out))
-"#;
-    let o = Command::new("python3")
-        .arg("-c")
-        .arg(script)
-        .arg(pvd)
-        .output()
-        .expect("python3 is needed to parse the VTK output");
+/// One snapshot of a `.pvd` collection, as [`check_vtk`] read it.
+#[derive(Debug, Clone, PartialEq)]
+struct Snapshot {
+    /// The DataSet's `timestep` (s).
+    time: f64,
+    /// The Piece's NumberOfPoints.
+    points: usize,
+    /// The Piece's NumberOfCells.
+    cells: usize,
+    /// Per DataArray `Name`: its value count over NumberOfComponents.
+    arrays: BTreeMap<String, usize>,
+    /// The distinct values of the `kind` array, sorted.
+    kinds: Vec<i64>,
+}
+
+/// Parses the .pvd and every .vtu it lists and returns one [`Snapshot`]
+/// each. Checks (panicking with the file and the reason): the .pvd's root is
+/// a VTKFile of type Collection; each .vtu is a VTKFile of type
+/// UnstructuredGrid; every DataArray's value count is a multiple of its
+/// NumberOfComponents (default 1) and every value is a number; `types` is
+/// all 1 (VTK_VERTEX); `offsets` is 1..=NumberOfCells; there is a `kind`
+/// array.
+fn check_vtk(pvd: &Path) -> Vec<Snapshot> {
+    let root = vtk_xml::parse_file(pvd);
+    let shown = pvd.display();
     assert!(
-        o.status.success(),
-        "python: {}",
-        String::from_utf8_lossy(&o.stderr)
+        root.name == "VTKFile" && root.attr("type") == Some("Collection"),
+        "{shown}: root <{}> {:?}, expected <VTKFile type=\"Collection\">",
+        root.name,
+        root.attrs
     );
-    serde_json::from_slice(&o.stdout).unwrap()
+    let collection = root
+        .child("Collection")
+        .unwrap_or_else(|| panic!("{shown}: no <Collection>"));
+    let base = pvd.parent().unwrap_or(Path::new("."));
+    let mut out = Vec::new();
+    for ds in collection.children_named("DataSet") {
+        let file = ds
+            .attr("file")
+            .unwrap_or_else(|| panic!("{shown}: a DataSet without `file`: {:?}", ds.attrs));
+        let path = base.join(file);
+        let at = path.display();
+        let vtu = vtk_xml::parse_file(&path);
+        assert_eq!(
+            vtu.attr("type"),
+            Some("UnstructuredGrid"),
+            "{at}: {:?}",
+            vtu.attrs
+        );
+        let piece = vtu
+            .child("UnstructuredGrid")
+            .and_then(|g| g.child("Piece"))
+            .unwrap_or_else(|| panic!("{at}: no <UnstructuredGrid><Piece>"));
+        let count = |key: &str| -> usize {
+            let v = piece
+                .attr(key)
+                .unwrap_or_else(|| panic!("{at}: Piece has no {key}"));
+            v.parse()
+                .unwrap_or_else(|_| panic!("{at}: Piece {key}=\"{v}\" is not a count"))
+        };
+        let (n, nc) = (count("NumberOfPoints"), count("NumberOfCells"));
+        let mut arrays = BTreeMap::new();
+        let mut kinds = None;
+        for a in piece.descendants("DataArray") {
+            let name = a
+                .attr("Name")
+                .unwrap_or_else(|| panic!("{at}: a DataArray without Name: {:?}", a.attrs));
+            let vals: Vec<&str> = a
+                .text
+                .as_deref()
+                .unwrap_or_else(|| panic!("{at}: DataArray {name} has no text"))
+                .split_whitespace()
+                .collect();
+            let comps_text = a.attr("NumberOfComponents").unwrap_or("1");
+            let comps: usize = comps_text
+                .parse()
+                .ok()
+                .filter(|&c| c > 0)
+                .unwrap_or_else(|| {
+                    panic!("{at}: DataArray {name}: NumberOfComponents=\"{comps_text}\"")
+                });
+            arrays.insert(name.to_string(), vals.len() / comps);
+            assert!(
+                vals.len() % comps == 0,
+                "{at}: DataArray {name}: {} values, not a multiple of {comps} components",
+                vals.len()
+            );
+            match name {
+                "types" => assert!(
+                    !vals.is_empty() && vals.iter().all(|v| *v == "1"),
+                    "{at}: types: not VTK_VERTEX"
+                ),
+                "kind" => {
+                    let mut k: Vec<i64> = vals
+                        .iter()
+                        .map(|v| {
+                            v.parse()
+                                .unwrap_or_else(|_| panic!("{at}: kind `{v}` is not an integer"))
+                        })
+                        .collect();
+                    k.sort_unstable();
+                    k.dedup();
+                    kinds = Some(k);
+                }
+                "offsets" => {
+                    let got: Vec<usize> = vals
+                        .iter()
+                        .map(|v| {
+                            v.parse()
+                                .unwrap_or_else(|_| panic!("{at}: offset `{v}` is not an integer"))
+                        })
+                        .collect();
+                    assert!(
+                        got.iter().copied().eq(1..=nc),
+                        "{at}: offsets are not 1..={nc}"
+                    );
+                }
+                _ => {}
+            }
+            for v in &vals {
+                assert!(
+                    v.parse::<f64>().is_ok(),
+                    "{at}: DataArray {name}: `{v}` is not a number"
+                );
+            }
+        }
+        let timestep = ds
+            .attr("timestep")
+            .unwrap_or_else(|| panic!("{shown}: DataSet {file} has no timestep"));
+        out.push(Snapshot {
+            time: timestep
+                .parse()
+                .unwrap_or_else(|_| panic!("{shown}: timestep `{timestep}` is not a number")),
+            points: n,
+            cells: nc,
+            arrays,
+            kinds: kinds.unwrap_or_else(|| panic!("{at}: no `kind` DataArray")),
+        });
+    }
+    out
 }
 
 #[test]
@@ -154,17 +249,16 @@ fn short_plate_run_writes_parseable_outputs() {
 
     // VTK: t = 0 and every 0.5 ms up to 2 ms, all particles, every array full.
     let snaps = check_vtk(&run.join("particles.pvd"));
-    let snaps = snaps.as_array().unwrap();
     assert!(snaps.len() >= 4 && snaps.len() <= 6, "{snaps:?}");
-    assert_eq!(snaps[0]["time"], 0.0);
+    assert_eq!(snaps[0].time, 0.0);
     let vtus = tree(&run.join("vtk"))
         .iter()
         .filter(|f| f.ends_with(".vtu"))
         .count();
     assert_eq!(vtus, snaps.len(), "every .vtu is in the .pvd");
-    for s in snaps {
-        assert_eq!(s["points"], 11532, "{s}");
-        assert_eq!(s["cells"], 11532, "{s}");
+    for s in &snaps {
+        assert_eq!(s.points, 11532, "{s:?}");
+        assert_eq!(s.cells, 11532, "{s:?}");
         for a in [
             "pressure",
             "velocity",
@@ -174,12 +268,12 @@ fn short_plate_run_writes_parseable_outputs() {
             "offsets",
             "types",
         ] {
-            assert_eq!(s["arrays"][a], 11532, "{a} in {s}");
+            assert_eq!(s.arrays.get(a), Some(&11532), "{a} in {s:?}");
         }
         // Fluid, wall and rigid; the tank has no dummy layers (kind 2).
-        assert_eq!(s["kinds"], serde_json::json!([0, 1, 3]));
+        assert_eq!(s.kinds, vec![0, 1, 3]);
     }
-    let times: Vec<f64> = snaps.iter().map(|s| s["time"].as_f64().unwrap()).collect();
+    let times: Vec<f64> = snaps.iter().map(|s| s.time).collect();
     assert!(times.windows(2).all(|w| w[1] > w[0]), "{times:?}");
 }
 
@@ -213,8 +307,8 @@ fn block_run_prints_the_counts_and_quiet_prints_no_progress() {
     }
     let snaps = check_vtk(&run.join("particles.pvd"));
     // The initial state and the final one (the interval is longer than the run).
-    assert_eq!(snaps.as_array().unwrap().len(), 2);
-    assert_eq!(snaps[0]["points"], 3308);
+    assert_eq!(snaps.len(), 2, "{snaps:?}");
+    assert_eq!(snaps[0].points, 3308);
 }
 
 #[test]
@@ -377,4 +471,58 @@ fn list_shows_both_cases() {
         "{so}"
     );
     assert!(tree(dir.path()).is_empty(), "list writes nothing");
+}
+
+/// A hand-written two-point collection in the harness's layout.
+fn tiny_collection(dir: &Path, types: &str, offsets: &str) -> std::path::PathBuf {
+    let vtu = format!(
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\">\n  <UnstructuredGrid>\n    <Piece NumberOfPoints=\"2\" NumberOfCells=\"2\">\n      <PointData>\n        <DataArray type=\"Float32\" Name=\"pressure\" format=\"ascii\">\n1.5\n-2e3\n        </DataArray>\n        <DataArray type=\"Int32\" Name=\"kind\" format=\"ascii\">\n3\n0\n        </DataArray>\n      </PointData>\n      <Points>\n        <DataArray type=\"Float32\" Name=\"position\" NumberOfComponents=\"3\" format=\"ascii\">\n0 1 0\n0.5 1 0\n        </DataArray>\n      </Points>\n      <Cells>\n        <DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n0 1\n        </DataArray>\n        <DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n{offsets}\n        </DataArray>\n        <DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n{types}\n        </DataArray>\n      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n"
+    );
+    std::fs::create_dir_all(dir.join("vtk")).unwrap();
+    std::fs::write(dir.join("vtk/s0.vtu"), vtu).unwrap();
+    let pvd = dir.join("p.pvd");
+    std::fs::write(
+        &pvd,
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\">\n  <Collection>\n    <DataSet timestep=\"0.25\" group=\"\" part=\"0\" file=\"vtk/s0.vtu\"/>\n  </Collection>\n</VTKFile>\n",
+    )
+    .unwrap();
+    pvd
+}
+
+#[test]
+fn check_vtk_reads_a_hand_written_collection() {
+    let dir = Scratch::new("vtk-ok");
+    let snaps = check_vtk(&tiny_collection(dir.path(), "1 1", "1 2"));
+    let arrays = [
+        ("connectivity", 2),
+        ("kind", 2),
+        ("offsets", 2),
+        ("position", 2),
+        ("pressure", 2),
+        ("types", 2),
+    ];
+    assert_eq!(
+        snaps,
+        vec![Snapshot {
+            time: 0.25,
+            points: 2,
+            cells: 2,
+            arrays: arrays.iter().map(|(k, v)| (k.to_string(), *v)).collect(),
+            kinds: vec![0, 3],
+        }]
+    );
+}
+
+#[test]
+#[should_panic(expected = "types: not VTK_VERTEX")]
+fn check_vtk_refuses_a_cell_that_is_no_vertex() {
+    let dir = Scratch::new("vtk-types");
+    check_vtk(&tiny_collection(dir.path(), "1 3", "1 2"));
+}
+
+#[test]
+#[should_panic(expected = "offsets are not 1..=2")]
+fn check_vtk_refuses_wrong_offsets() {
+    let dir = Scratch::new("vtk-offsets");
+    check_vtk(&tiny_collection(dir.path(), "1 1", "1 3"));
 }
