@@ -182,8 +182,8 @@ fn tokens(src: &str, what: &str) -> Vec<Token> {
     let mut pos = 0;
     while pos < src.len() {
         let rest = &src[pos..];
-        if rest.starts_with("<!--") {
-            let end = rest[4..]
+        if let Some(body) = rest.strip_prefix("<!--") {
+            let end = body
                 .find("-->")
                 .unwrap_or_else(|| fail(src, what, pos, "unclosed comment `<!--`"));
             pos += 4 + end + 3;
