@@ -4,7 +4,7 @@
 use crate::casefile::{
     self, block_file, check_block, check_plate_case, plate_file, BlockSpec, CaseSpec, PlateSpec,
 };
-use crate::cli::{angle_label, density_label, Cli, Command, DensityArg, SweepCase};
+use crate::cli::{angle_label, density_label, Cli, Command, DensityArg, Shard, SweepCase};
 use crate::error::HarnessError;
 use crate::output::{prepare_dir, write_file};
 use crate::plot;
@@ -12,6 +12,7 @@ use crate::progress::Mode;
 use crate::reference::Reference;
 use crate::report::{self, pretty};
 use crate::sim::{self, counts_line, shown, Job, Outcome};
+use crate::sweep::{SweepRow, ROW_FILE};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
@@ -28,7 +29,7 @@ pub fn run(cli: &Cli) -> Result<(), HarnessError> {
         } => bench(which, *runs, *solver, *matrix_free),
         Command::Plate { angle } => {
             let spec = plate_file(&cases.join("plate.toml"))?;
-            run_plates(cli, &cases, &spec, &[*angle], "plate", None, true)
+            run_plates(cli, &cases, &spec, &[*angle], "plate", None, true, None)
         }
         Command::Block { density } => {
             let spec = block_file(&cases.join("block.toml"))?;
@@ -43,7 +44,7 @@ pub fn run(cli: &Cli) -> Result<(), HarnessError> {
         Command::Run { case } => match casefile::load(case)? {
             CaseSpec::Plate(spec) => {
                 let a = spec.case.angle_deg;
-                run_plates(cli, &cases, &spec, &[a], &stem(case), None, false)
+                run_plates(cli, &cases, &spec, &[a], &stem(case), None, false, None)
             }
             CaseSpec::Block(spec) => {
                 let stem = stem(case);
@@ -72,9 +73,11 @@ pub fn run(cli: &Cli) -> Result<(), HarnessError> {
             density,
         } => crate::validate::converge_command(cli, &cases, *case, *angle, *density),
         Command::Validate => crate::validate::validate_command(cli, &cases),
+        Command::Collect { dirs } => crate::sweep::collect_command(cli, dirs),
         Command::Sweep {
             case: SweepCase::Plate,
             angles,
+            shard,
         } => {
             let spec = plate_file(&cases.join("plate.toml"))?;
             let list = match angles {
@@ -99,6 +102,7 @@ pub fn run(cli: &Cli) -> Result<(), HarnessError> {
                 "plate",
                 Some("sweep_plate".into()),
                 true,
+                *shard,
             )
         }
     }
@@ -159,6 +163,9 @@ fn create_dirs(root: &Option<PathBuf>, dirs: &[PathBuf]) -> Result<(), HarnessEr
     Ok(())
 }
 
+/// Runs the plate at `angles` (with a `shard`, only its slice of them).
+/// Every case folder gets its `sweep_row.json`; a group (a sweep) run
+/// whole also gets the sweep table in its folder, rendered from those rows.
 fn run_plates(
     cli: &Cli,
     cases: &Path,
@@ -167,23 +174,35 @@ fn run_plates(
     prefix: &str,
     group: Option<String>,
     from_cli: bool,
+    shard: Option<Shard>,
 ) -> Result<(), HarnessError> {
     let settings = cli.settings(spec.settings);
-    let names: Vec<String> = angles
-        .iter()
-        .map(|a| format!("{prefix}_{}deg", angle_label(*a)))
-        .collect();
-    // 1. Check every case and the reference table.
+    // 1. Check every case of the list (a shard too: every shard refuses
+    //    the same bad input).
     let mut cases_v = Vec::new();
     for a in angles {
         let case = spec.file.case_at(*a);
         check_plate_case(&spec.path, &spec.text, &case, from_cli)?;
         cases_v.push(case);
     }
-    // 2. Build every case, then read the reference table.
+    // A shard runs the angles at positions K, K+N, ... of the list.
+    let picked: Vec<usize> = (0..angles.len())
+        .filter(|&i| shard.is_none_or(|s| s.takes(i)))
+        .collect();
+    let run_angles: Vec<f32> = picked.iter().map(|&i| angles[i]).collect();
+    let names: Vec<String> = run_angles
+        .iter()
+        .map(|a| format!("{prefix}_{}deg", angle_label(*a)))
+        .collect();
+    // 2. Build every case to run, then read the reference table.
     let (root, dirs) = out_dirs(cli, &names, &group);
     let mut jobs: Vec<Job> = Vec::new();
-    for ((case, name), dir) in cases_v.into_iter().zip(&names).zip(&dirs) {
+    let run_cases = cases_v
+        .into_iter()
+        .enumerate()
+        .filter(|(i, _)| picked.contains(i))
+        .map(|(_, c)| c);
+    for ((case, name), dir) in run_cases.zip(&names).zip(&dirs) {
         jobs.push(sim::prepare_plate(
             name.clone(),
             &spec.path,
@@ -194,6 +213,13 @@ fn run_plates(
         )?);
     }
     let reference = Reference::load(&cases.join("reference"))?;
+    if let (Some(s), true) = (shard, jobs.is_empty()) {
+        say!(
+            "harness: shard {s} of a sweep of {} angle(s): no angle falls to this shard; nothing to run, nothing written",
+            angles.len()
+        );
+        return Ok(());
+    }
     // 3. Only now create the output folders.
     create_dirs(&root, &dirs)?;
     let first = &jobs[0];
@@ -205,6 +231,18 @@ fn run_plates(
         settings.end_time,
         settings.output_interval
     );
+    if let Some(s) = shard {
+        say!(
+            "  shard {s}: {} of the sweep's {} angles ({} deg)",
+            run_angles.len(),
+            angles.len(),
+            run_angles
+                .iter()
+                .map(|a| angle_label(*a))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
     say!("  {}", counts_line(&first.built.counts, "plate"));
     for j in &jobs {
         if let sim::Prepared::Plate { case, .. } = &j.prepared {
@@ -216,51 +254,44 @@ fn run_plates(
             );
         }
     }
+    let sweep_of = crate::sweep::sweep_of(
+        &spec.path,
+        &spec.text,
+        settings.end_time,
+        angles,
+        &reference,
+    );
+    let row_of =
+        |o: &Outcome| report::as_plate(o).map(|p| SweepRow::of(o, p, &reference, &sweep_of, shard));
     let mode = Mode::detect(cli.quiet);
     let results = sim::execute(jobs, cli.threads(), mode);
     let total = results.len();
     let (ok, failed) = summarise(results, |o| {
-        report::as_plate(o).map(|p| report::plate_report(o, p, &reference))
+        let p = report::as_plate(o)?;
+        let (text, summary) = report::plate_report(o, p, &reference);
+        let row = row_of(o)?;
+        Some((text, summary, vec![(ROW_FILE, row.to_json())]))
     })?;
     if let Some(root) = &root {
-        let runs: Vec<(&Outcome, &sim::PlateOutcome)> = ok
-            .iter()
-            .filter_map(|o| report::as_plate(o).map(|p| (o, p)))
-            .collect();
-        if !runs.is_empty() {
-            let (text, j) = report::sweep_report(&runs, &reference);
-            let csv_path = root.join("cp_vs_angle.csv");
-            write_file(&csv_path, report::sweep_csv(&runs, &reference).as_bytes())?;
-            let overall: Vec<(f64, f64)> = runs
-                .iter()
-                .map(|(o, p)| (p.case.angle_deg as f64, report::plate_cps(o, p).1))
-                .collect();
-            let ng = runs[0].0.gauges.len();
-            let per_gauge: Vec<(String, Vec<(f64, f64)>)> = (0..ng)
-                .map(|g| {
-                    let x = runs[0].0.gauges[g].local_x;
-                    (
-                        format!("MPS gauge {g} (x = {x:+.3} m)"),
-                        runs.iter()
-                            .map(|(o, p)| (p.case.angle_deg as f64, report::plate_cps(o, p).0[g]))
-                            .collect(),
-                    )
-                })
-                .collect();
-            let svg = plot::cp_vs_angle(&overall, &per_gauge, report::wagner)?;
-            let svg_path = root.join("cp_vs_angle.svg");
-            write_file(&svg_path, svg.as_bytes())?;
-            let summary_path = root.join("summary.json");
-            let summary = json!({"sweep": "plate", "case_file": shown(&spec.path), "result": j,
-                "outputs": {"cp_vs_angle_csv": shown(&csv_path), "cp_vs_angle_svg": shown(&svg_path)}});
-            write_file(&summary_path, pretty(&summary).as_bytes())?;
-            say!("\n{}", text.trim_end());
+        if let Some(s) = shard {
+            if !ok.is_empty() {
+                for p in crate::sweep::remove_stale_table(root)? {
+                    say!(
+                        "  removed {} of an earlier run: it no longer describes the folder's cases",
+                        shown(&p)
+                    );
+                }
+            }
             say!(
-                "  outputs: {}, {}, {}",
-                shown(&csv_path),
-                shown(&svg_path),
-                shown(&summary_path)
+                "\nshard {s}: no sweep table (it would be incomplete); once every shard has run: harness collect DIR... (the shards' --out folders)"
             );
+        } else {
+            let mut rows: Vec<SweepRow> = ok.iter().filter_map(row_of).collect();
+            crate::sweep::sort_rows(&mut rows);
+            if !rows.is_empty() {
+                let text = crate::sweep::write_table(root, root, &rows)?;
+                say!("\n{text}");
+            }
         }
     }
     finish(failed, total)
@@ -341,7 +372,10 @@ fn run_blocks_named(
     let results = sim::execute(jobs, cli.threads(), Mode::detect(cli.quiet));
     let total = results.len();
     let (ok, failed) = summarise(results, |o| {
-        report::as_block(o).map(|b| report::block_report(o, b))
+        report::as_block(o).map(|b| {
+            let (text, summary) = report::block_report(o, b);
+            (text, summary, Vec::new())
+        })
     })?;
     if let Some(root) = &root {
         let runs: Vec<(&Outcome, &sim::BlockOutcome)> = ok
@@ -389,12 +423,13 @@ fn finish(failed: Vec<HarnessError>, total: usize) -> Result<(), HarnessError> {
 }
 
 /// Splits finished runs into outcomes and errors. For each outcome that
-/// `report` describes, writes its `summary.json` and prints its text; of
+/// `report` describes, writes its `summary.json` and the extra files it
+/// gives (name, text) into the case folder, and prints its text; of
 /// several cases each error is printed as it comes, so one failed case does
 /// not hide the others (a single case's error is printed once, by `main`).
 fn summarise(
     results: Vec<Result<Outcome, HarnessError>>,
-    report: impl Fn(&Outcome) -> Option<(String, serde_json::Value)>,
+    report: impl Fn(&Outcome) -> Option<(String, serde_json::Value, Vec<(&'static str, String)>)>,
 ) -> Result<(Vec<Outcome>, Vec<HarnessError>), HarnessError> {
     let mut ok = Vec::new();
     let mut failed = Vec::new();
@@ -403,8 +438,11 @@ fn summarise(
         match r {
             Ok(o) => {
                 let shown_text = match report(&o) {
-                    Some((text, summary)) => {
+                    Some((text, summary, files)) => {
                         write_file(&o.stage.join("summary.json"), pretty(&summary).as_bytes())?;
+                        for (name, body) in files {
+                            write_file(&o.stage.join(name), body.as_bytes())?;
+                        }
                         Some(text)
                     }
                     None => None,

@@ -56,6 +56,11 @@ pub enum Command {
         case: PathBuf,
     },
     /// Runs a case over a range of parameters in parallel.
+    ///
+    /// Writes one sub-folder per case into `--out` (default out/sweep_plate),
+    /// each with its results and `sweep_row.json` (the case's row of the
+    /// sweep table), and, for the whole sweep, the table: cp_vs_angle.csv,
+    /// cp_vs_angle.svg and summary.json, rows sorted by angle.
     Sweep {
         /// The case to sweep.
         case: SweepCase,
@@ -63,6 +68,30 @@ pub enum Command {
         /// in 1-degree steps); default: sweep.angles_deg of cases/plate.toml.
         #[arg(long, value_parser = parse_angle_list, allow_hyphen_values = true)]
         angles: Option<AngleList>,
+        /// Run only shard K of N (1 <= K <= N): the angles at positions K,
+        /// K+N, K+2N, ... of the angle list, in the order given (round robin).
+        /// A shard writes its cases' folders but no sweep table (a table
+        /// left in --out by an earlier run is removed, it would no longer
+        /// describe the folder); `harness collect` makes the table of all
+        /// shards. A shard that gets no angle (N larger than the list) runs
+        /// nothing, writes nothing and succeeds.
+        #[arg(long, value_name = "K/N", value_parser = parse_shard)]
+        shard: Option<Shard>,
+    },
+    /// Makes the sweep table of the case folders of sweeps or sweep shards.
+    ///
+    /// Reads `sweep_row.json` of every case sub-folder of each DIR (the
+    /// `--out` folders of `harness sweep plate [--shard K/N]`), checks that
+    /// no angle comes twice, that the rows come from one case file and end
+    /// time, and that every angle of their sweeps is there, and writes the
+    /// table that one unsharded sweep of those angles writes (cp_vs_angle.csv,
+    /// cp_vs_angle.svg, summary.json; rows sorted by angle, wall times as each
+    /// case recorded them) into `--out` (default out/collect; it must not be
+    /// one of the DIRs, inside one, or hold one). Nothing is written on an error.
+    Collect {
+        /// Sweep output folders, each holding case sub-folders (e.g. out/shard1 out/shard2).
+        #[arg(value_name = "DIR", required = true, num_args = 1..)]
+        dirs: Vec<PathBuf>,
     },
     /// Lists the cases in the cases directory.
     List,
@@ -159,6 +188,51 @@ pub enum DensityArg {
 pub enum SweepCase {
     /// The plate over incident angles.
     Plate,
+}
+
+/// `--shard K/N`: slice `index` (1-based) of `count`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct Shard {
+    /// K, from 1 to `count`.
+    pub index: usize,
+    /// N, at least 1.
+    pub count: usize,
+}
+
+impl Shard {
+    /// Whether the angle at position `i` (0-based) of the list belongs to
+    /// this shard: position `i` goes to shard `(i mod N) + 1`.
+    pub fn takes(&self, i: usize) -> bool {
+        i % self.count + 1 == self.index
+    }
+}
+
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
+/// Parses `K/N` with 1 <= K <= N.
+pub fn parse_shard(s: &str) -> Result<Shard, String> {
+    let (k, n) = s
+        .split_once('/')
+        .ok_or_else(|| format!("`{s}` is not K/N (e.g. 2/4: the second of 4 shards)"))?;
+    let num = |t: &str, what: &str| -> Result<usize, String> {
+        t.trim()
+            .parse::<usize>()
+            .map_err(|_| format!("`{s}`: {what} `{}` is not a whole number", t.trim()))
+    };
+    let (index, count) = (num(k, "K")?, num(n, "N")?);
+    if count == 0 {
+        return Err(format!(
+            "`{s}`: N (the number of shards) must be at least 1"
+        ));
+    }
+    if index == 0 || index > count {
+        return Err(format!("`{s}`: K must be from 1 to N = {count}"));
+    }
+    Ok(Shard { index, count })
 }
 
 /// A list of angles (degrees), in the order given.

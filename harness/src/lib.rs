@@ -35,6 +35,7 @@ pub mod report;
 pub mod run_loop;
 pub mod sim;
 pub mod sizes;
+pub mod sweep;
 pub mod tracker;
 pub mod validate;
 pub mod validation;

@@ -4,6 +4,7 @@
 
 use crate::reference::{wagner_cp, Reference};
 use crate::sim::{shown, BlockOutcome, FinalState, Outcome, PlateOutcome, Specific};
+use crate::sweep::SweepRow;
 use mps_core::config::{GradientForm, PpeOperator, Source, SurfaceTest};
 use mps_core::{Config, LinearSolverKind};
 use serde_json::{json, Value};
@@ -183,11 +184,17 @@ fn outputs_line(o: &Outcome) -> String {
 /// case file, see [`mps_core::gauge`]); [`plate_raw_cps`] gives the raw
 /// one-particle peaks.
 pub fn plate_cps(o: &Outcome, p: &PlateOutcome) -> (Vec<f64>, f64, usize) {
-    let q = dynamic_pressure(p);
-    let cps: Vec<f64> = o.gauges.iter().map(|g| cp(g.reading_max, q)).collect();
+    let readings: Vec<f32> = o.gauges.iter().map(|g| g.reading_max).collect();
+    gauge_cps(&readings, dynamic_pressure(p))
+}
+
+/// Cp of each gauge's largest reading (Pa) at dynamic pressure `q`, the
+/// overall Cp and its gauge (the first of the largest readings).
+pub fn gauge_cps(reading_max: &[f32], q: f64) -> (Vec<f64>, f64, usize) {
+    let cps: Vec<f64> = reading_max.iter().map(|&r| cp(r, q)).collect();
     let mut best = 0usize;
-    for (k, g) in o.gauges.iter().enumerate() {
-        if g.reading_max > o.gauges[best].reading_max {
+    for (k, &r) in reading_max.iter().enumerate() {
+        if r > reading_max[best] {
             best = k;
         }
     }
@@ -597,18 +604,16 @@ pub fn trend(points: &[(f64, f64)]) -> Trend {
     }
 }
 
-/// The sweep's table, trend check and JSON.
-pub fn sweep_report(runs: &[(&Outcome, &PlateOutcome)], r: &Reference) -> (String, Value) {
+/// The sweep's table, trend check and JSON, from its rows (in the order
+/// given; the sweep and `collect` sort them by angle).
+pub fn sweep_report(runs: &[SweepRow]) -> (String, Value) {
     let mut t = String::new();
-    let q = runs
-        .first()
-        .map(|(_, p)| dynamic_pressure(p))
-        .unwrap_or(0.0);
+    let q = runs.first().map(|r| r.dynamic_pressure_pa).unwrap_or(0.0);
     let _ = writeln!(
         t,
         "plate sweep: Cp = P_max / (0.5 rho U^2) against incident angle (0.5 rho U^2 = {q:.3} Pa)"
     );
-    let ng = runs.first().map(|(o, _)| o.gauges.len()).unwrap_or(0);
+    let ng = runs.first().map(|r| r.gauges.len()).unwrap_or(0);
     let mut head = format!("  {:>11}", "alpha (deg)");
     for g in 0..ng {
         head.push_str(&format!(" {:>9}", format!("Cp g{g}")));
@@ -627,30 +632,34 @@ pub fn sweep_report(runs: &[(&Outcome, &PlateOutcome)], r: &Reference) -> (Strin
     let _ = writeln!(t, "{head}");
     let mut points = Vec::new();
     let mut rows = Vec::new();
-    for (o, p) in runs {
-        let (cps, cp_all, best) = plate_cps(o, p);
-        let a = p.case.angle_deg as f64;
-        let rc = r.cp_at(a);
-        let d = deviation_percent(cp_all, rc.cp);
-        let mut line = format!("  {:>11}", p.case.angle_deg);
+    for row in runs {
+        let (cps, cp_all, best) = row.cps();
+        let a = row.angle_deg as f64;
+        let ref_cp = row.reference_cp;
+        let d = deviation_percent(cp_all, ref_cp);
+        let mut line = format!("  {:>11}", row.angle_deg);
         for c in &cps {
             line.push_str(&format!(" {c:>9.3}"));
         }
-        let (u, v) = p
-            .peak
-            .map(|k| (format!("{:.4}", k.u), format!("{:.4}", k.v)))
+        let (u, v) = row
+            .peak_particle
+            .map(|k| (format!("{:.4}", k.u_m_s), format!("{:.4}", k.v_m_s)))
             .unwrap_or(("-".into(), "-".into()));
-        let t2 = r
-            .table2_at(a)
-            .map(|row| format!("{:.4}, {:.4}", row.u, row.v))
+        let t2 = row
+            .table2
+            .as_ref()
+            .map(|t2| format!("{:.4}, {:.4}", t2.u_m_s, t2.v_m_s))
             .unwrap_or_else(|| "-".into());
-        let raw_max = plate_raw_cps(o, p).into_iter().fold(0.0f64, f64::max);
+        let raw_max = row.raw_cps().into_iter().fold(0.0f64, f64::max);
         line.push_str(&format!(
             " {:>9.3} {:>10.5} {:>10} {:>11} {:>9} {:>9} {:>18} {:>10.1}",
             cp_all,
-            o.gauges.get(best).map(|g| g.reading_t_max).unwrap_or(0.0),
-            ref_cp_text(rc.cp),
-            dev_text(d, rc.cp),
+            row.gauges
+                .get(best)
+                .map(|g| g.reading_t_max_s)
+                .unwrap_or(0.0),
+            ref_cp_text(ref_cp),
+            dev_text(d, ref_cp),
             u,
             v,
             t2,
@@ -659,11 +668,11 @@ pub fn sweep_report(runs: &[(&Outcome, &PlateOutcome)], r: &Reference) -> (Strin
         let _ = writeln!(t, "{line}");
         points.push((a, cp_all));
         rows.push(json!({
-            "angle_deg": p.case.angle_deg, "case": o.name, "cp_gauges": cps, "cp": cp_all, "gauge": best,
-            "t_peak_s": o.gauges.get(best).map(|g| g.t_max), "wagner_cp": num(rc.cp),
-            "deviation_percent": d, "peak_particle_u_m_s": p.peak.map(|k| k.u), "peak_particle_v_m_s": p.peak.map(|k| k.v),
-            "table2": r.table2_at(a).map(|row| json!({"u_m_s": row.u, "v_m_s": row.v, "source": row.source})),
-            "wall_seconds": o.wall_seconds,
+            "angle_deg": row.angle_deg, "case": row.case, "cp_gauges": cps, "cp": cp_all, "gauge": best,
+            "t_peak_s": row.gauges.get(best).map(|g| g.raw_t_max_s), "wagner_cp": num(ref_cp),
+            "deviation_percent": d, "peak_particle_u_m_s": row.peak_particle.map(|k| k.u_m_s), "peak_particle_v_m_s": row.peak_particle.map(|k| k.v_m_s),
+            "table2": row.table2.as_ref().map(|t2| json!({"u_m_s": t2.u_m_s, "v_m_s": t2.v_m_s, "source": t2.source})),
+            "wall_seconds": row.wall_seconds,
         }));
     }
     let tr = trend(&points);
@@ -720,7 +729,11 @@ pub fn sweep_report(runs: &[(&Outcome, &PlateOutcome)], r: &Reference) -> (Strin
         yn(tr.zero_below_one),
         yn(tr.zero_below_two)
     );
-    for po in &r.plot_only {
+    let not_compared = runs
+        .first()
+        .map(|r| r.sweep.not_compared.as_slice())
+        .unwrap_or(&[]);
+    for po in not_compared {
         let _ = writeln!(t, "  not compared: {} ({})", po.source, po.note);
     }
     let j = json!({
@@ -735,30 +748,33 @@ pub fn sweep_report(runs: &[(&Outcome, &PlateOutcome)], r: &Reference) -> (Strin
     (t, j)
 }
 
-/// `(angle, Cp)` points of the sweep's CSV and plot.
-pub fn sweep_csv(runs: &[(&Outcome, &PlateOutcome)], r: &Reference) -> String {
-    let ng = runs.first().map(|(o, _)| o.gauges.len()).unwrap_or(0);
+/// `(angle, Cp)` points of the sweep's CSV and plot, from its rows.
+pub fn sweep_csv(runs: &[SweepRow]) -> String {
+    let ng = runs.first().map(|r| r.gauges.len()).unwrap_or(0);
     let mut o = String::from("angle_deg");
     for g in 0..ng {
         let _ = write!(o, ",cp_gauge{g}");
     }
     o.push_str(",cp_max,t_peak_s,peak_u_m_s,peak_v_m_s,wagner_cp,raw_cp_max\n");
-    for (out, p) in runs {
-        let (cps, cp_all, best) = plate_cps(out, p);
-        let _ = write!(o, "{}", p.case.angle_deg);
+    for row in runs {
+        let (cps, cp_all, best) = row.cps();
+        let _ = write!(o, "{}", row.angle_deg);
         for c in cps {
             let _ = write!(o, ",{c}");
         }
-        let (u, v) = p
-            .peak
-            .map(|k| (k.u.to_string(), k.v.to_string()))
+        let (u, v) = row
+            .peak_particle
+            .map(|k| (k.u_m_s.to_string(), k.v_m_s.to_string()))
             .unwrap_or_default();
-        let w = r.cp_at(p.case.angle_deg as f64).cp;
-        let raw_max = plate_raw_cps(out, p).into_iter().fold(0.0f64, f64::max);
+        let w = row.reference_cp;
+        let raw_max = row.raw_cps().into_iter().fold(0.0f64, f64::max);
         let _ = writeln!(
             o,
             ",{cp_all},{},{u},{v},{},{raw_max}",
-            out.gauges.get(best).map(|g| g.reading_t_max).unwrap_or(0.0),
+            row.gauges
+                .get(best)
+                .map(|g| g.reading_t_max_s)
+                .unwrap_or(0.0),
             if w.is_finite() {
                 w.to_string()
             } else {

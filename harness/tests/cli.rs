@@ -2,8 +2,8 @@
 
 use clap::Parser;
 use harness::cli::{
-    parse_angle, parse_angle_list, parse_density, parse_seconds, AngleList, Cli, Command,
-    DensityArg, SweepCase,
+    parse_angle, parse_angle_list, parse_density, parse_seconds, parse_shard, AngleList, Cli,
+    Command, DensityArg, Shard, SweepCase,
 };
 
 fn parse(args: &[&str]) -> Result<Cli, clap::Error> {
@@ -88,7 +88,8 @@ fn angle_lists_and_ranges() {
         cli.command,
         Command::Sweep {
             case: SweepCase::Plate,
-            angles: Some(AngleList(vec![0.0, 1.0, 2.0]))
+            angles: Some(AngleList(vec![0.0, 1.0, 2.0])),
+            shard: None,
         }
     );
     let cli = parse(&["sweep", "plate"]).unwrap();
@@ -96,10 +97,48 @@ fn angle_lists_and_ranges() {
         cli.command,
         Command::Sweep {
             case: SweepCase::Plate,
-            angles: None
+            angles: None,
+            shard: None,
         }
     );
     assert!(parse(&["sweep", "block"]).is_err());
+}
+
+#[test]
+fn shard_and_collect() {
+    let cli = parse(&["sweep", "plate", "--shard", "2/3", "--angles", "0,1"]).unwrap();
+    assert_eq!(
+        cli.command,
+        Command::Sweep {
+            case: SweepCase::Plate,
+            angles: Some(AngleList(vec![0.0, 1.0])),
+            shard: Some(Shard { index: 2, count: 3 }),
+        }
+    );
+    assert_eq!(parse_shard(" 1 / 1 "), Ok(Shard { index: 1, count: 1 }));
+    for (s, why) in [
+        ("0/2", "K must be from 1 to N = 2"),
+        ("3/2", "K must be from 1 to N = 2"),
+        ("1/0", "N (the number of shards) must be at least 1"),
+        ("abc", "is not K/N"),
+        ("-1/2", "K `-1` is not a whole number"),
+        ("1/2/3", "N `2/3` is not a whole number"),
+    ] {
+        let e = parse_shard(s).unwrap_err();
+        assert!(e.contains(why), "{s}: {e}");
+    }
+    // Round robin: positions 0, 3, 6 to shard 1 of 3; 1, 4 to shard 2.
+    let s = Shard { index: 2, count: 3 };
+    let taken: Vec<usize> = (0..7).filter(|&i| s.takes(i)).collect();
+    assert_eq!(taken, vec![1, 4]);
+    let cli = parse(&["collect", "a", "b", "--out", "c"]).unwrap();
+    assert_eq!(
+        cli.command,
+        Command::Collect {
+            dirs: vec!["a".into(), "b".into()]
+        }
+    );
+    assert!(parse(&["collect"]).is_err(), "collect needs a folder");
 }
 
 #[test]
