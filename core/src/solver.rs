@@ -744,6 +744,16 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         self.step_impl(f32::INFINITY, mark)
     }
 
+    /// [`Solver::step_within`] and [`Solver::step_observed`] at once: a step of
+    /// at most `max_dt` (s), calling `mark(phase)` as each phase ends.
+    pub fn step_within_observed(
+        &mut self,
+        max_dt: f32,
+        mark: impl FnMut(Phase),
+    ) -> Result<StepReport, Error> {
+        self.step_impl(max_dt, mark)
+    }
+
     fn step_impl(&mut self, max_dt: f32, mut mark: impl FnMut(Phase)) -> Result<StepReport, Error> {
         self.check_configured()?;
         // A non-finite state (e.g. set by the caller) is reported, not

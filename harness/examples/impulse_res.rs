@@ -7,17 +7,17 @@
 //! numbers divided by COURANT_DIV, and prints the cumulative impulse on the
 //! plate and at the centre gauge over windows in ms and in units of `l0 / U`,
 //! against the linear potential-flow model with the plate sunk `U t`
-//! (`harness::impulse`, interpolated between depths of whole 0.5 mm cells).
-use harness::converge::{scale_plate, Variant};
-use harness::impulse::{ImpulseProblem, Reference};
-use harness::progress::Slot;
-use harness::validation::run_plate;
+//! (`harness::analysis::impulse`, interpolated between depths of whole 0.5 mm cells).
+use harness::analysis::converge::{scale_plate, Variant};
+use harness::analysis::impulse::{ImpulseProblem, Reference};
+use harness::output::progress::Slot;
+use harness::run::validation::run_plate;
 use mps_core::cases::PlateCase;
 
 fn main() {
     // The solver's arrays live on the stack of a large thread.
     std::thread::Builder::new()
-        .stack_size(harness::sim::SOLVER_STACK)
+        .stack_size(harness::run::job::SOLVER_STACK)
         .spawn(body)
         .expect("thread")
         .join()

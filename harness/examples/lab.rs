@@ -310,9 +310,9 @@ fn plate(angle: f32, kv: &[(String, String)]) {
 fn plate_n<const N: usize, const M: usize>(angle: f32, kv: &[(String, String)], refine: f64) {
     let mut c = PlateCase::paper(angle);
     if refine > 1.0 {
-        c = harness::converge::scale_plate(
+        c = harness::analysis::converge::scale_plate(
             &c,
-            &harness::converge::Variant {
+            &harness::analysis::converge::Variant {
                 label: "r",
                 factor: refine,
                 courant_div: 1.0,

@@ -5,6 +5,18 @@
 //! parallel across cases, each single-threaded and deterministic) and
 //! compares the results with the reference table in `cases/reference/`.
 //! See `harness --help` and the README's "The harness" section.
+//!
+//! The layers, each folder using only those below it:
+//!
+//! | layer | what it holds |
+//! |---|---|
+//! | [`commands`] | one function per subcommand, thin: check every input, build every case, then create outputs |
+//! | [`report`] | end-of-run tables and JSON summaries, the sweep table |
+//! | [`analysis`] | Cp, references, the dam-break front, impulse, convergence studies, the sweep rows |
+//! | [`run`] | the one time loop, trackers, runs with and without outputs, the worker pool, bench runs |
+//! | [`cli`] | the command line (clap) |
+//! | [`casefile`] | case files: schema, checks, messages with lines from spans |
+//! | [`output`], [`sizes`], [`error`] | files written atomically, VTK, SVG plots, progress; compiled capacities; the error type |
 
 // `!(x > 0.0)` is meant: it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -19,93 +31,14 @@ macro_rules! say {
     }};
 }
 
-pub mod app;
-pub mod bench;
+pub mod analysis;
 pub mod casefile;
 pub mod cli;
-pub mod converge;
+pub mod commands;
 pub mod error;
-pub mod impulse;
 pub mod output;
-pub mod plot;
-pub mod pool;
-pub mod progress;
-pub mod reference;
 pub mod report;
-pub mod run_loop;
-pub mod sim;
+pub mod run;
 pub mod sizes;
-pub mod sweep;
-pub mod tracker;
-pub mod validate;
-pub mod validation;
-pub mod vtk;
 
 pub use error::HarnessError;
-
-/// Parses the process's arguments, runs, and returns the exit code: 0 on
-/// success, 2 for bad input (command line, case file, output directory),
-/// 1 when a run fails. Errors are printed as one line on standard error.
-pub fn main_with_args<I, T>(args: I) -> i32
-where
-    I: IntoIterator<Item = T>,
-    T: Into<std::ffi::OsString> + Clone,
-{
-    use clap::error::ErrorKind;
-    use clap::Parser;
-    let cli = match cli::Cli::try_parse_from(args) {
-        Ok(c) => c,
-        Err(e) => {
-            return match e.kind() {
-                ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
-                    let _ = e.print();
-                    0
-                }
-                ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
-                    let _ = e.print();
-                    2
-                }
-                _ => {
-                    // `writeln!`, not `eprintln!`: a standard error that
-                    // cannot be written must not turn exit 2 into a panic.
-                    use std::io::Write as _;
-                    let _ = writeln!(
-                        std::io::stderr(),
-                        "harness: error: {} (see `harness --help`)",
-                        clap_one_line(&e)
-                    );
-                    2
-                }
-            };
-        }
-    };
-    match app::run(&cli) {
-        Ok(()) => 0,
-        Err(e) => {
-            use std::io::Write as _;
-            let _ = writeln!(std::io::stderr(), "harness: error: {e}");
-            e.exit_code()
-        }
-    }
-}
-
-/// The first line of a clap error, without its `error: ` prefix.
-fn clap_one_line(e: &clap::Error) -> String {
-    let s = e.render().to_string();
-    let parts: Vec<&str> = s
-        .lines()
-        .map(str::trim)
-        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
-        .filter(|l| !l.is_empty())
-        .collect();
-    let joined = parts.join("; ");
-    let joined = joined
-        .strip_prefix("error: ")
-        .unwrap_or(&joined)
-        .to_string();
-    if joined.is_empty() {
-        "invalid command line".to_string()
-    } else {
-        joined
-    }
-}

@@ -1,5 +1,5 @@
 //! `harness`: see the library docs and `harness --help`.
 
 fn main() {
-    std::process::exit(harness::main_with_args(std::env::args_os()));
+    std::process::exit(harness::commands::main_with_args(std::env::args_os()));
 }

@@ -4,7 +4,7 @@
 
 use harness::casefile::RunSettings;
 use harness::report::{linear_fit, trend};
-use harness::sim::{prepare_block, prepare_plate};
+use harness::run::job::{prepare_block, prepare_plate};
 use mps_core::cases::{BlockCase, Counts, PlateCase};
 
 const S: RunSettings = RunSettings {

@@ -3,7 +3,7 @@
 
 mod common;
 
-use harness::reference::{split_csv, wagner_cp, Reference};
+use harness::analysis::reference::{split_csv, wagner_cp, Reference};
 
 fn reference() -> Reference {
     Reference::load(&common::cases_dir().join("reference")).unwrap()

@@ -88,7 +88,8 @@ fn hydrostatic_file_equals_the_standard_case() {
 
 #[test]
 fn martin_moyce_data_load() {
-    let d = harness::validation::load_martin_moyce(&common::cases_dir().join("reference")).unwrap();
+    let d = harness::analysis::dam_break::load_martin_moyce(&common::cases_dir().join("reference"))
+        .unwrap();
     assert_eq!(d.len(), 15);
     assert_eq!(d[0], (0.832, 1.217));
     assert_eq!(d[14], (9.237, 13.970));

@@ -1,6 +1,6 @@
 //! Case files (`cases/*.toml`): their schema, parsing with file/line/key
 //! error messages, and their translation into the core's
-//! [`BlockCase`] and [`PlateCase`].
+//! [`mps_core::cases::BlockCase`] and [`mps_core::cases::PlateCase`].
 //!
 //! Every key is required (a missing key is an error, never a silent
 //! default) and unknown keys are rejected, so that a typo cannot go unseen.

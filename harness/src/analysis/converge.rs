@@ -14,9 +14,9 @@
 
 use crate::casefile::BlockAnalysis;
 use crate::error::HarnessError;
-use crate::progress::{hms, Slot};
+use crate::output::progress::{hms, Slot};
+use crate::run::validation::{self, run_block, run_dam_break, run_plate, FrontRule, Task};
 use crate::sizes;
-use crate::validation::{self, run_block, run_dam_break, run_plate, FrontRule, Task};
 use mps_core::cases::{BlockCase, DamBreakCase, PlateCase, Tank};
 use mps_core::Config;
 use serde_json::{json, Value};
@@ -311,8 +311,9 @@ impl Study {
                     Study::DamBreak(c, rule, t_max, data) => Box::new(move |slot: &Slot| {
                         let r = run_dam_break(scale_dam_break(&c, &v), rule, end, &n2, slot, None)?;
                         let nd = r.nondimensional();
-                        let z2 = validation::interpolate(&nd, 2.0).unwrap_or(f64::NAN);
-                        let rms = validation::front_deviation(&nd, &data, t_max)
+                        let z2 =
+                            crate::analysis::dam_break::interpolate(&nd, 2.0).unwrap_or(f64::NAN);
+                        let rms = crate::analysis::dam_break::front_deviation(&nd, &data, t_max)
                             .map(|d| d.rms_relative_percent)
                             .unwrap_or(f64::NAN);
                         Ok(base(&r.stats, z2, rms, vec![]))

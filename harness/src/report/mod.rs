@@ -2,9 +2,11 @@
 //! JSON summaries, the trend check of the sweep and the density fit of the
 //! block drops.
 
-use crate::reference::{wagner_cp, Reference};
-use crate::sim::{shown, BlockOutcome, FinalState, Outcome, PlateOutcome, Specific};
-use crate::sweep::SweepRow;
+pub mod sweep_table;
+
+use crate::analysis::cp::{deviation_percent, dynamic_pressure, plate_cps, plate_raw_cps};
+use crate::analysis::reference::{wagner_cp, Reference};
+use crate::run::job::{shown, BlockOutcome, FinalState, Outcome, PlateOutcome, Specific};
 use mps_core::config::{GradientForm, PpeOperator, Source, SurfaceTest};
 use mps_core::{Config, LinearSolverKind};
 use serde_json::{json, Value};
@@ -45,23 +47,7 @@ pub fn tidy(v: &mut Value) {
     }
 }
 
-/// The dynamic pressure `0.5 rho U^2` of a plate case (Pa).
-pub fn dynamic_pressure(p: &PlateOutcome) -> f64 {
-    0.5 * p.case.config.rho as f64 * (p.case.velocity as f64).powi(2)
-}
-
-/// `Cp = P_max / (0.5 rho U^2)`.
-pub fn cp(p_max: f32, q: f64) -> f64 {
-    p_max as f64 / q
-}
-
-/// Relative deviation in percent, or `None` when the reference is not a
-/// finite non-zero number.
-pub fn deviation_percent(value: f64, reference: f64) -> Option<f64> {
-    (reference.is_finite() && reference != 0.0).then(|| 100.0 * (value - reference) / reference)
-}
-
-fn dev_text(d: Option<f64>, reference: f64) -> String {
+pub(crate) fn dev_text(d: Option<f64>, reference: f64) -> String {
     match d {
         Some(d) => format!("{d:+.1}%"),
         None if reference.is_infinite() => "n/a (ref. infinite)".into(),
@@ -69,7 +55,7 @@ fn dev_text(d: Option<f64>, reference: f64) -> String {
     }
 }
 
-fn ref_cp_text(v: f64) -> String {
+pub(crate) fn ref_cp_text(v: f64) -> String {
     if v.is_infinite() {
         "inf".into()
     } else {
@@ -111,7 +97,7 @@ fn run_json(o: &Outcome) -> Value {
     })
 }
 
-fn energy_json(e: &crate::sim::EnergySummary) -> Value {
+fn energy_json(e: &crate::run::job::EnergySummary) -> Value {
     let state = |x: &mps_core::Energy| {
         json!({
             "fluid_kinetic": x.fluid_kinetic, "fluid_potential": x.fluid_potential,
@@ -130,7 +116,7 @@ fn energy_json(e: &crate::sim::EnergySummary) -> Value {
 
 /// One line of the energy budget: what the forced bodies put in, what the
 /// fluid and bodies hold, and the largest excess (energy the scheme created).
-pub fn energy_line(e: &crate::sim::EnergySummary) -> String {
+pub fn energy_line(e: &crate::run::job::EnergySummary) -> String {
     let (i, l) = (&e.initial, &e.last);
     format!(
         "  energy (J/m): start {:.4}, end {:.4} (fluid kinetic {:.4}), work of forced bodies {:+.4}, pressure correction {:+.4}; largest excess over start + work {:+.4} at t = {:.4} s",
@@ -176,36 +162,6 @@ fn outputs_line(o: &Outcome) -> String {
         o.snapshots,
         shown(&o.out_dir.join("vtk"))
     )
-}
-
-/// Cp of each gauge and the overall Cp of a plate run.
-///
-/// Cp is the transducer reading's peak (the face and time constant of the
-/// case file, see [`mps_core::gauge`]); [`plate_raw_cps`] gives the raw
-/// one-particle peaks.
-pub fn plate_cps(o: &Outcome, p: &PlateOutcome) -> (Vec<f64>, f64, usize) {
-    let readings: Vec<f32> = o.gauges.iter().map(|g| g.reading_max).collect();
-    gauge_cps(&readings, dynamic_pressure(p))
-}
-
-/// Cp of each gauge's largest reading (Pa) at dynamic pressure `q`, the
-/// overall Cp and its gauge (the first of the largest readings).
-pub fn gauge_cps(reading_max: &[f32], q: f64) -> (Vec<f64>, f64, usize) {
-    let cps: Vec<f64> = reading_max.iter().map(|&r| cp(r, q)).collect();
-    let mut best = 0usize;
-    for (k, &r) in reading_max.iter().enumerate() {
-        if r > reading_max[best] {
-            best = k;
-        }
-    }
-    (cps.clone(), cps.get(best).copied().unwrap_or(0.0), best)
-}
-
-/// Cp of each gauge's raw point peak (the largest one-step pressure of the
-/// particles at the gauge), printed beside the transducer Cp.
-pub fn plate_raw_cps(o: &Outcome, p: &PlateOutcome) -> Vec<f64> {
-    let q = dynamic_pressure(p);
-    o.gauges.iter().map(|g| cp(g.max, q)).collect()
 }
 
 /// The printed report and the JSON summary of a plate run.
@@ -602,187 +558,6 @@ pub fn trend(points: &[(f64, f64)]) -> Trend {
         zero_below_one: c0.zip(c1).map(|(a, b)| a < b),
         zero_below_two: c0.zip(c2).map(|(a, b)| a < b),
     }
-}
-
-/// The sweep's table, trend check and JSON, from its rows (in the order
-/// given; the sweep and `collect` sort them by angle).
-pub fn sweep_report(runs: &[SweepRow]) -> (String, Value) {
-    let mut t = String::new();
-    let q = runs.first().map(|r| r.dynamic_pressure_pa).unwrap_or(0.0);
-    let _ = writeln!(
-        t,
-        "plate sweep: Cp = P_max / (0.5 rho U^2) against incident angle (0.5 rho U^2 = {q:.3} Pa)"
-    );
-    let ng = runs.first().map(|r| r.gauges.len()).unwrap_or(0);
-    let mut head = format!("  {:>11}", "alpha (deg)");
-    for g in 0..ng {
-        head.push_str(&format!(" {:>9}", format!("Cp g{g}")));
-    }
-    head.push_str(&format!(
-        " {:>9} {:>10} {:>10} {:>11} {:>9} {:>9} {:>18} {:>10}",
-        "Cp (max)",
-        "t_peak (s)",
-        "Wagner Cp",
-        "deviation",
-        "u (m/s)",
-        "v (m/s)",
-        "Table 2 u, v",
-        "raw Cp"
-    ));
-    let _ = writeln!(t, "{head}");
-    let mut points = Vec::new();
-    let mut rows = Vec::new();
-    for row in runs {
-        let (cps, cp_all, best) = row.cps();
-        let a = row.angle_deg as f64;
-        let ref_cp = row.reference_cp;
-        let d = deviation_percent(cp_all, ref_cp);
-        let mut line = format!("  {:>11}", row.angle_deg);
-        for c in &cps {
-            line.push_str(&format!(" {c:>9.3}"));
-        }
-        let (u, v) = row
-            .peak_particle
-            .map(|k| (format!("{:.4}", k.u_m_s), format!("{:.4}", k.v_m_s)))
-            .unwrap_or(("-".into(), "-".into()));
-        let t2 = row
-            .table2
-            .as_ref()
-            .map(|t2| format!("{:.4}, {:.4}", t2.u_m_s, t2.v_m_s))
-            .unwrap_or_else(|| "-".into());
-        let raw_max = row.raw_cps().into_iter().fold(0.0f64, f64::max);
-        line.push_str(&format!(
-            " {:>9.3} {:>10.5} {:>10} {:>11} {:>9} {:>9} {:>18} {:>10.1}",
-            cp_all,
-            row.gauges
-                .get(best)
-                .map(|g| g.reading_t_max_s)
-                .unwrap_or(0.0),
-            ref_cp_text(ref_cp),
-            dev_text(d, ref_cp),
-            u,
-            v,
-            t2,
-            raw_max
-        ));
-        let _ = writeln!(t, "{line}");
-        points.push((a, cp_all));
-        rows.push(json!({
-            "angle_deg": row.angle_deg, "case": row.case, "cp_gauges": cps, "cp": cp_all, "gauge": best,
-            "t_peak_s": row.gauges.get(best).map(|g| g.raw_t_max_s), "wagner_cp": num(ref_cp),
-            "deviation_percent": d, "peak_particle_u_m_s": row.peak_particle.map(|k| k.u_m_s), "peak_particle_v_m_s": row.peak_particle.map(|k| k.v_m_s),
-            "table2": row.table2.as_ref().map(|t2| json!({"u_m_s": t2.u_m_s, "v_m_s": t2.v_m_s, "source": t2.source})),
-            "wall_seconds": row.wall_seconds,
-        }));
-    }
-    let tr = trend(&points);
-    let _ = writeln!(t, "  trend check (paper fig. 11: Cp falls as alpha grows from 1-2 degrees; Cp(0) below Cp(1) and Cp(2)):");
-    match tr.from_angle {
-        Some(f) if tr.pairs > 0 => {
-            if tr.rises.is_empty() {
-                let _ = writeln!(
-                    t,
-                    "    Cp falls at every step from {f} deg (the larger of Cp(1), Cp(2)) up: HOLDS ({} pairs)",
-                    tr.pairs
-                );
-            } else {
-                let list: Vec<String> = tr
-                    .rises
-                    .iter()
-                    .map(|(a, b, ca, cb)| format!("{a}->{b} deg: {ca:.3} -> {cb:.3}"))
-                    .collect();
-                let _ = writeln!(
-                    t,
-                    "    Cp falls at every step from {f} deg up: DOES NOT HOLD at {} of {} steps ({})",
-                    tr.rises.len(),
-                    tr.pairs,
-                    list.join("; ")
-                );
-            }
-            if let Some(s) = tr.slope {
-                let _ = writeln!(
-                    t,
-                    "    least-squares slope of Cp from {f} deg up: {s:+.4} per degree ({})",
-                    if s < 0.0 {
-                        "falls on the whole"
-                    } else {
-                        "does not fall on the whole"
-                    }
-                );
-            }
-        }
-        _ => {
-            let _ = writeln!(
-                t,
-                "    not enough angles of 1 degree or more to check the fall"
-            );
-        }
-    }
-    let yn = |b: Option<bool>| match b {
-        Some(true) => "yes",
-        Some(false) => "NO",
-        None => "not run",
-    };
-    let _ = writeln!(
-        t,
-        "    Cp(0) < Cp(1): {}; Cp(0) < Cp(2): {}",
-        yn(tr.zero_below_one),
-        yn(tr.zero_below_two)
-    );
-    let not_compared = runs
-        .first()
-        .map(|r| r.sweep.not_compared.as_slice())
-        .unwrap_or(&[]);
-    for po in not_compared {
-        let _ = writeln!(t, "  not compared: {} ({})", po.source, po.note);
-    }
-    let j = json!({
-        "dynamic_pressure_pa": q,
-        "rows": rows,
-        "trend": {
-            "from_angle_deg": tr.from_angle, "pairs": tr.pairs, "holds": tr.pairs > 0 && tr.rises.is_empty(),
-            "rises": tr.rises.iter().map(|(a, b, ca, cb)| json!({"from_deg": a, "to_deg": b, "cp_from": ca, "cp_to": cb})).collect::<Vec<_>>(),
-            "slope_per_deg": tr.slope, "cp0_below_cp1": tr.zero_below_one, "cp0_below_cp2": tr.zero_below_two,
-        },
-    });
-    (t, j)
-}
-
-/// `(angle, Cp)` points of the sweep's CSV and plot, from its rows.
-pub fn sweep_csv(runs: &[SweepRow]) -> String {
-    let ng = runs.first().map(|r| r.gauges.len()).unwrap_or(0);
-    let mut o = String::from("angle_deg");
-    for g in 0..ng {
-        let _ = write!(o, ",cp_gauge{g}");
-    }
-    o.push_str(",cp_max,t_peak_s,peak_u_m_s,peak_v_m_s,wagner_cp,raw_cp_max\n");
-    for row in runs {
-        let (cps, cp_all, best) = row.cps();
-        let _ = write!(o, "{}", row.angle_deg);
-        for c in cps {
-            let _ = write!(o, ",{c}");
-        }
-        let (u, v) = row
-            .peak_particle
-            .map(|k| (k.u_m_s.to_string(), k.v_m_s.to_string()))
-            .unwrap_or_default();
-        let w = row.reference_cp;
-        let raw_max = row.raw_cps().into_iter().fold(0.0f64, f64::max);
-        let _ = writeln!(
-            o,
-            ",{cp_all},{},{u},{v},{},{raw_max}",
-            row.gauges
-                .get(best)
-                .map(|g| g.reading_t_max_s)
-                .unwrap_or(0.0),
-            if w.is_finite() {
-                w.to_string()
-            } else {
-                "inf".into()
-            }
-        );
-    }
-    o
 }
 
 /// Wagner's Cp, for the sweep plot.

@@ -2,21 +2,21 @@
 //! case files), `converge` and `validate` (one Markdown report with its SVG
 //! figures and a PASS/FAIL per comparison against a stated tolerance).
 
+use crate::analysis::converge::{self, Study};
+use crate::analysis::dam_break::{front_delay, front_deviation, load_martin_moyce, FrontDeviation};
+use crate::analysis::reference::wagner_cp;
 use crate::casefile::{self, CaseSpec, DamBreakSpec, HydrostaticSpec};
 use crate::casefile::{block_file, plate_file};
 use crate::cli::{Cli, ConvergeCase};
-use crate::converge::{self, Study};
 use crate::error::HarnessError;
+use crate::output::plot::{self, Style};
+use crate::output::progress::{hms, Mode, Slot};
 use crate::output::{prepare_dir, prepare_parent, staged, write_file};
-use crate::plot::{self, Style};
-use crate::progress::{hms, Mode, Slot};
-use crate::reference::wagner_cp;
 use crate::report::pretty;
-use crate::sim::shown;
-use crate::validation::{
-    self, dam_break_csv, front_delay, front_deviation, hydrostatic_csv, load_martin_moyce,
-    run_dam_break, run_hydrostatic, run_plate, symmetry, DamBreakRun, FrontDeviation, FrontRule,
-    HydrostaticRun, PlateRun, Snapshots, Task,
+use crate::run::job::shown;
+use crate::run::validation::{
+    self, dam_break_csv, hydrostatic_csv, run_dam_break, run_hydrostatic, run_plate, symmetry,
+    DamBreakRun, FrontRule, HydrostaticRun, PlateRun, Snapshots, Task,
 };
 use serde_json::json;
 use std::fmt::Write as _;
@@ -154,7 +154,7 @@ fn dam_break_text(
     let nd = run.nondimensional();
     let mut zs = String::new();
     for t in [1.0, 2.0, 2.5, 3.0] {
-        if let Some(z) = validation::interpolate(&nd, t) {
+        if let Some(z) = crate::analysis::dam_break::interpolate(&nd, t) {
             let _ = write!(zs, " Z({t}) = {z:.3};");
         }
     }
@@ -837,7 +837,7 @@ pub fn validate_command(cli: &Cli, cases: &Path) -> Result<(), HarnessError> {
 }
 
 /// The 0-degree impact against the pressure impulse of potential flow
-/// ([`crate::impulse`]) for the same tank, the acoustic limit of the
+/// ([`crate::analysis::impulse`]) for the same tank, the acoustic limit of the
 /// solver's own compressibility, and the energy budget: summary rows and a
 /// report section; writes `plate_0deg_impulse.svg` and
 /// `plate_0deg_energy.svg`.
@@ -845,7 +845,7 @@ fn impulse_section(
     p0: &PlateRun,
     put: &dyn Fn(&str, String) -> Result<(), HarnessError>,
 ) -> Result<(String, String), HarnessError> {
-    use crate::impulse::{ImpulseProblem, Reference};
+    use crate::analysis::impulse::{ImpulseProblem, Reference};
     let c = &p0.case;
     let problem = ImpulseProblem::for_plate(c);
     // The contact problem, and the same model once the plate has moved on
@@ -957,7 +957,12 @@ fn impulse_section(
                         .map(|&x| {
                             (
                                 x,
-                                crate::impulse::half_space(problem.rho, problem.u, problem.b, x),
+                                crate::analysis::impulse::half_space(
+                                    problem.rho,
+                                    problem.u,
+                                    problem.b,
+                                    x,
+                                ),
                             )
                         })
                         .collect(),
@@ -1011,7 +1016,7 @@ fn impulse_section(
     )?;
     let _ = writeln!(
         body,
-        "## Plate at 0 degrees: pressure impulse, acoustic limit, energy ({})\n\nThe pressure impulse `integral p dt` over {} ms from the contact (the first step whose plate force exceeds 5 % of its largest) against potential flow for the same tank (Laplace's equation for the impulse, zero on the free surface, `rho U` on the wetted plate; `harness::impulse`, finite volumes extrapolated to zero cell size; the half-space closed form `rho U sqrt(b^2 - x^2)` for scale). The plate moves on at `U` during the window: the reference is the same linear model with the plate sunk `U t` = {:.2} mm (rounded to whole cells; its momentum `m_a(U t) U`, von Karman's added-mass argument), the contact value beside it. Contact at {:.5} s. Tolerance {:.0} %.\n\n{table}\n![pressure impulse](plate_0deg_impulse.svg)\n\nRaw one-particle peak Cp {raw:.1} (transducer Cp {:.1}) against the acoustic limit {ACOUSTIC} = {cp_ac:.0}: **{}**. Energy: largest `E - E0 - W_plate` {ex:+.4} J/m at {ext:.4} s, with the plate's work {w:.3} J/m: **{}**.\n\n![energy budget](plate_0deg_energy.svg)\n",
+        "## Plate at 0 degrees: pressure impulse, acoustic limit, energy ({})\n\nThe pressure impulse `integral p dt` over {} ms from the contact (the first step whose plate force exceeds 5 % of its largest) against potential flow for the same tank (Laplace's equation for the impulse, zero on the free surface, `rho U` on the wetted plate; `harness::analysis::impulse`, finite volumes extrapolated to zero cell size; the half-space closed form `rho U sqrt(b^2 - x^2)` for scale). The plate moves on at `U` during the window: the reference is the same linear model with the plate sunk `U t` = {:.2} mm (rounded to whole cells; its momentum `m_a(U t) U`, von Karman's added-mass argument), the contact value beside it. Contact at {:.5} s. Tolerance {:.0} %.\n\n{table}\n![pressure impulse](plate_0deg_impulse.svg)\n\nRaw one-particle peak Cp {raw:.1} (transducer Cp {:.1}) against the acoustic limit {ACOUSTIC} = {cp_ac:.0}: **{}**. Energy: largest `E - E0 - W_plate` {ex:+.4} J/m at {ext:.4} s, with the plate's work {w:.3} J/m: **{}**.\n\n![energy budget](plate_0deg_energy.svg)\n",
         pf(all_ok),
         1000.0 * IMPULSE_WINDOW,
         1000.0 * sunk.sunk,

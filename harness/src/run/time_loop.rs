@@ -1,15 +1,15 @@
 //! The harness's one time loop: steps a solver to an end time (the last
 //! step clipped to it), with the run-time checks every run shares (fluid
 //! lost from the domain, a step too small to finish) and the VTK snapshots.
-//! `harness run/plate/block` ([`crate::sim`]) and the validation runs
-//! ([`crate::validation`]) both step through [`step_loop`].
+//! `harness run/plate/block` ([`crate::run::job`]) and the validation runs
+//! ([`crate::run::validation`]) both step through `step_loop`.
 
 use crate::error::HarnessError;
+use crate::output::progress::Slot;
+use crate::output::vtk;
 use crate::output::write_file;
-use crate::progress::Slot;
-use crate::vtk;
 use mps_core::cases::Counts;
-use mps_core::{Kind, Solver, StepReport};
+use mps_core::{Kind, Phase, Solver, StepReport};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -99,6 +99,20 @@ pub(crate) fn step_loop<const N: usize, const M: usize>(
     end: f64,
     slot: &Slot,
     snaps: Option<&Snapshots>,
+    each: impl FnMut(&Solver<N, M>, StepReport),
+) -> Result<RunStats, HarnessError> {
+    step_loop_observed(s, name, end, slot, snaps, |_| {}, each)
+}
+
+/// [`step_loop`], calling `mark(phase)` as each phase of a step ends
+/// ([`Solver::step_within_observed`]): the bench times the phases with it.
+pub(crate) fn step_loop_observed<const N: usize, const M: usize>(
+    s: &mut Solver<N, M>,
+    name: &str,
+    end: f64,
+    slot: &Slot,
+    snaps: Option<&Snapshots>,
+    mut mark: impl FnMut(Phase),
     mut each: impl FnMut(&Solver<N, M>, StepReport),
 ) -> Result<RunStats, HarnessError> {
     let mut entries: Vec<(f64, String)> = Vec::new();
@@ -125,7 +139,7 @@ pub(crate) fn step_loop<const N: usize, const M: usize>(
     let t0 = Instant::now();
     while end - (s.time() as f64) > close {
         let left = (end - s.time() as f64) as f32;
-        let r = s.step_within(left).map_err(|e| {
+        let r = s.step_within_observed(left, &mut mark).map_err(|e| {
             HarnessError::runtime(format!(
                 "{name}: the solver failed at t = {} s: {e}",
                 s.time()

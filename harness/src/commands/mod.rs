@@ -1,18 +1,23 @@
 //! The subcommands: every input is checked and every case built before any
 //! output directory is created, so that bad input leaves no files.
 
+pub mod collect;
+mod entry;
+pub use entry::main_with_args;
+pub mod validate;
+
+use crate::analysis::reference::Reference;
+use crate::analysis::sweep::{SweepRow, ROW_FILE};
 use crate::casefile::{
     self, block_file, check_block, check_plate_case, plate_file, BlockSpec, CaseSpec, PlateSpec,
 };
 use crate::cli::{angle_label, density_label, Cli, Command, DensityArg, Shard, SweepCase};
 use crate::error::HarnessError;
+use crate::output::plot;
+use crate::output::progress::Mode;
 use crate::output::{prepare_dir, write_file};
-use crate::plot;
-use crate::progress::Mode;
-use crate::reference::Reference;
 use crate::report::{self, pretty};
-use crate::sim::{self, counts_line, shown, Job, Outcome};
-use crate::sweep::{SweepRow, ROW_FILE};
+use crate::run::job::{self, counts_line, shown, Job, Outcome};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
@@ -53,27 +58,28 @@ pub fn run(cli: &Cli) -> Result<(), HarnessError> {
                 run_blocks_named(cli, &spec, &ds, false, group, &stem)
             }
             CaseSpec::DamBreak(spec) => {
-                crate::validate::dam_break_command(cli, &cases, &spec, &stem(case))
+                crate::commands::validate::dam_break_command(cli, &cases, &spec, &stem(case))
             }
             CaseSpec::Hydrostatic(spec) => {
-                crate::validate::hydrostatic_command(cli, &spec, &stem(case))
+                crate::commands::validate::hydrostatic_command(cli, &spec, &stem(case))
             }
         },
         Command::Dambreak => {
-            let spec = crate::validate::dam_break_file(&cases.join("dambreak.toml"))?;
-            crate::validate::dam_break_command(cli, &cases, &spec, "dambreak")
+            let spec = crate::commands::validate::dam_break_file(&cases.join("dambreak.toml"))?;
+            crate::commands::validate::dam_break_command(cli, &cases, &spec, "dambreak")
         }
         Command::Hydrostatic => {
-            let spec = crate::validate::hydrostatic_file(&cases.join("hydrostatic.toml"))?;
-            crate::validate::hydrostatic_command(cli, &spec, "hydrostatic")
+            let spec =
+                crate::commands::validate::hydrostatic_file(&cases.join("hydrostatic.toml"))?;
+            crate::commands::validate::hydrostatic_command(cli, &spec, "hydrostatic")
         }
         Command::Converge {
             case,
             angle,
             density,
-        } => crate::validate::converge_command(cli, &cases, *case, *angle, *density),
-        Command::Validate => crate::validate::validate_command(cli, &cases),
-        Command::Collect { dirs } => crate::sweep::collect_command(cli, dirs),
+        } => crate::commands::validate::converge_command(cli, &cases, *case, *angle, *density),
+        Command::Validate => crate::commands::validate::validate_command(cli, &cases),
+        Command::Collect { dirs } => crate::commands::collect::collect_command(cli, dirs),
         Command::Sweep {
             case: SweepCase::Plate,
             angles,
@@ -203,7 +209,7 @@ fn run_plates(
         .filter(|(i, _)| picked.contains(i))
         .map(|(_, c)| c);
     for ((case, name), dir) in run_cases.zip(&names).zip(&dirs) {
-        jobs.push(sim::prepare_plate(
+        jobs.push(job::prepare_plate(
             name.clone(),
             &spec.path,
             &spec.text,
@@ -245,7 +251,7 @@ fn run_plates(
     }
     say!("  {}", counts_line(&first.built.counts, "plate"));
     for j in &jobs {
-        if let sim::Prepared::Plate { case, .. } = &j.prepared {
+        if let job::Prepared::Plate { case, .. } = &j.prepared {
             say!(
                 "  {}: alpha = {} deg -> {}",
                 j.name,
@@ -254,7 +260,7 @@ fn run_plates(
             );
         }
     }
-    let sweep_of = crate::sweep::sweep_of(
+    let sweep_of = crate::analysis::sweep::sweep_of(
         &spec.path,
         &spec.text,
         settings.end_time,
@@ -264,7 +270,7 @@ fn run_plates(
     let row_of =
         |o: &Outcome| report::as_plate(o).map(|p| SweepRow::of(o, p, &reference, &sweep_of, shard));
     let mode = Mode::detect(cli.quiet);
-    let results = sim::execute(jobs, cli.threads(), mode);
+    let results = job::execute(jobs, cli.threads(), mode);
     let total = results.len();
     let (ok, failed) = summarise(results, |o| {
         let p = report::as_plate(o)?;
@@ -275,7 +281,7 @@ fn run_plates(
     if let Some(root) = &root {
         if let Some(s) = shard {
             if !ok.is_empty() {
-                for p in crate::sweep::remove_stale_table(root)? {
+                for p in crate::report::sweep_table::remove_stale_table(root)? {
                     say!(
                         "  removed {} of an earlier run: it no longer describes the folder's cases",
                         shown(&p)
@@ -287,9 +293,9 @@ fn run_plates(
             );
         } else {
             let mut rows: Vec<SweepRow> = ok.iter().filter_map(row_of).collect();
-            crate::sweep::sort_rows(&mut rows);
+            crate::analysis::sweep::sort_rows(&mut rows);
             if !rows.is_empty() {
-                let text = crate::sweep::write_table(root, root, &rows)?;
+                let text = crate::report::sweep_table::write_table(root, root, &rows)?;
                 say!("\n{text}");
             }
         }
@@ -340,7 +346,7 @@ fn run_blocks_named(
     let (root, dirs) = out_dirs(cli, &names, &group);
     let mut jobs = Vec::new();
     for ((case, name), dir) in cases_v.into_iter().zip(&names).zip(&dirs) {
-        jobs.push(sim::prepare_block(
+        jobs.push(job::prepare_block(
             name.clone(),
             &spec.path,
             &spec.text,
@@ -360,7 +366,7 @@ fn run_blocks_named(
     );
     say!("  {}", counts_line(&jobs[0].built.counts, "rigid"));
     for j in &jobs {
-        if let sim::Prepared::Block { case, .. } = &j.prepared {
+        if let job::Prepared::Block { case, .. } = &j.prepared {
             say!(
                 "  {}: density {} kg/m^3 -> {}",
                 j.name,
@@ -369,7 +375,7 @@ fn run_blocks_named(
             );
         }
     }
-    let results = sim::execute(jobs, cli.threads(), Mode::detect(cli.quiet));
+    let results = job::execute(jobs, cli.threads(), Mode::detect(cli.quiet));
     let total = results.len();
     let (ok, failed) = summarise(results, |o| {
         report::as_block(o).map(|b| {
@@ -378,7 +384,7 @@ fn run_blocks_named(
         })
     })?;
     if let Some(root) = &root {
-        let runs: Vec<(&Outcome, &sim::BlockOutcome)> = ok
+        let runs: Vec<(&Outcome, &job::BlockOutcome)> = ok
             .iter()
             .filter_map(|o| report::as_block(o).map(|b| (o, b)))
             .collect();
@@ -526,8 +532,8 @@ fn bench(
     solver: crate::cli::SolverArg,
     matrix_free: bool,
 ) -> Result<(), HarnessError> {
-    use crate::bench::{report, run_once, BenchCase};
     use crate::cli::{BenchArg, SolverArg};
+    use crate::run::bench::{report, run_once, BenchCase};
     use mps_core::{LinearSolverKind, BLOCK_PARTICLES, ENTRIES_PER_PARTICLE, PLATE_PARTICLES};
     if runs == 0 {
         return Err(HarnessError::input("bench: --runs must be >= 1"));
@@ -572,7 +578,7 @@ fn bench(
     for case in cases {
         let mut stats = Vec::new();
         for _ in 0..runs {
-            let r = sim::on_big_stack("bench", move || {
+            let r = job::on_big_stack("bench", move || {
                 const BM: usize = BLOCK_PARTICLES * ENTRIES_PER_PARTICLE;
                 const PM: usize = PLATE_PARTICLES * ENTRIES_PER_PARTICLE;
                 match (case, matrix_free) {
@@ -582,7 +588,7 @@ fn bench(
                     (BenchCase::Plate, true) => run_once::<PLATE_PARTICLES, 0>(case, kind),
                 }
             })?;
-            stats.push(r.map_err(|e| HarnessError::runtime(format!("bench: {e}")))?);
+            stats.push(r?);
         }
         print!("{}", report(case, &label, &stats));
     }

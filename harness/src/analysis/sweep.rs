@@ -5,22 +5,17 @@
 //! peaks, the peak particle's velocity, the reference values it was
 //! compared with, the wall time) and which sweep it belongs to. The table
 //! (`cp_vs_angle.csv`, `cp_vs_angle.svg`, `summary.json`) is rendered from
-//! rows only ([`write_table`]), by `harness sweep plate` from the rows of
+//! rows only ([`crate::report::sweep_table::write_table`]), by `harness sweep plate` from the rows of
 //! the cases it ran and by `harness collect` from the rows it reads, so
 //! the two cannot differ. Floats are written so that they read back bit
 //! for bit (`f32` values widened to `f64`, serde_json's `float_roundtrip`;
 //! infinities as `"inf"`).
 
-use crate::cli::{angle_label, Cli, Shard};
-use crate::error::HarnessError;
-use crate::output::{prepare_parent, staged, write_file};
-use crate::plot;
-use crate::reference::Reference;
-use crate::report::{self, pretty};
-use crate::sim::{shown, Outcome, PlateOutcome};
+use crate::analysis::reference::Reference;
+use crate::cli::Shard;
+use crate::run::job::{shown, Outcome, PlateOutcome};
 use serde::{Deserialize, Serialize};
-use serde_json::json;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// The row file of a case folder.
 pub const ROW_FILE: &str = "sweep_row.json";
@@ -144,7 +139,7 @@ impl SweepRow {
             angle_deg: p.case.angle_deg,
             sweep: sweep.clone(),
             shard,
-            dynamic_pressure_pa: report::dynamic_pressure(p),
+            dynamic_pressure_pa: crate::analysis::cp::dynamic_pressure(p),
             gauges: o
                 .gauges
                 .iter()
@@ -170,17 +165,17 @@ impl SweepRow {
         }
     }
 
-    /// Cp of each gauge, the overall Cp and its gauge ([`report::gauge_cps`]).
+    /// Cp of each gauge, the overall Cp and its gauge ([`crate::analysis::cp::gauge_cps`]).
     pub fn cps(&self) -> (Vec<f64>, f64, usize) {
         let readings: Vec<f32> = self.gauges.iter().map(|g| g.reading_max_pa).collect();
-        report::gauge_cps(&readings, self.dynamic_pressure_pa)
+        crate::analysis::cp::gauge_cps(&readings, self.dynamic_pressure_pa)
     }
 
     /// Cp of each gauge's raw peak.
     pub fn raw_cps(&self) -> Vec<f64> {
         self.gauges
             .iter()
-            .map(|g| report::cp(g.raw_max_pa, self.dynamic_pressure_pa))
+            .map(|g| crate::analysis::cp::cp(g.raw_max_pa, self.dynamic_pressure_pa))
             .collect()
     }
 
@@ -242,285 +237,6 @@ pub fn fnv1a64(bytes: &[u8]) -> u64 {
 /// Sorts rows by angle, the table's order.
 pub fn sort_rows(rows: &mut [SweepRow]) {
     rows.sort_by(|a, b| a.angle_deg.total_cmp(&b.angle_deg));
-}
-
-/// Writes the sweep table of `rows` (sorted, not empty, all with the same
-/// gauges) into `dir`, naming the files as in `shown_dir` (where `dir`
-/// ends up: [`write_table`] may write into a staging folder). Returns the
-/// text to print: the table and the list of outputs.
-pub fn write_table(
-    dir: &Path,
-    shown_dir: &Path,
-    rows: &[SweepRow],
-) -> Result<String, HarnessError> {
-    let first = rows
-        .first()
-        .ok_or_else(|| HarnessError::runtime("the sweep table needs at least one row"))?;
-    let [csv_name, svg_name, summary_name] = TABLE_FILES;
-    let (text, j) = report::sweep_report(rows);
-    write_file(&dir.join(csv_name), report::sweep_csv(rows).as_bytes())?;
-    let overall: Vec<(f64, f64)> = rows
-        .iter()
-        .map(|r| (r.angle_deg as f64, r.cps().1))
-        .collect();
-    let per_gauge: Vec<(String, Vec<(f64, f64)>)> = first
-        .gauges
-        .iter()
-        .enumerate()
-        .map(|(g, gauge)| {
-            let x = gauge.local_x_m;
-            (
-                format!("MPS gauge {g} (x = {x:+.3} m)"),
-                rows.iter()
-                    .map(|r| (r.angle_deg as f64, r.cps().0[g]))
-                    .collect(),
-            )
-        })
-        .collect();
-    let svg = plot::cp_vs_angle(&overall, &per_gauge, report::wagner)?;
-    write_file(&dir.join(svg_name), svg.as_bytes())?;
-    let (csv_path, svg_path, summary_path) = (
-        shown_dir.join(csv_name),
-        shown_dir.join(svg_name),
-        shown_dir.join(summary_name),
-    );
-    let summary = json!({"sweep": "plate", "case_file": first.sweep.case_file, "result": j,
-        "outputs": {"cp_vs_angle_csv": shown(&csv_path), "cp_vs_angle_svg": shown(&svg_path)}});
-    write_file(&dir.join(summary_name), pretty(&summary).as_bytes())?;
-    Ok(format!(
-        "{}\n  outputs: {}, {}, {}",
-        text.trim_end(),
-        shown(&csv_path),
-        shown(&svg_path),
-        shown(&summary_path)
-    ))
-}
-
-/// Removes a whole-sweep table that an earlier run left in `root` (a
-/// shard's folder: the table no longer describes its cases). Returns the
-/// files removed. `summary.json` goes only when it is a sweep's.
-pub fn remove_stale_table(root: &Path) -> Result<Vec<PathBuf>, HarnessError> {
-    let mut removed = Vec::new();
-    for name in TABLE_FILES {
-        let p = root.join(name);
-        if !p.is_file() {
-            continue;
-        }
-        if name == "summary.json" {
-            let is_sweep = std::fs::read_to_string(&p)
-                .ok()
-                .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-                .is_some_and(|v| v.get("sweep").is_some());
-            if !is_sweep {
-                continue;
-            }
-        }
-        std::fs::remove_file(&p).map_err(|e| {
-            HarnessError::runtime(format!(
-                "{}: cannot remove the earlier sweep table: {e}",
-                p.display()
-            ))
-        })?;
-        removed.push(p);
-    }
-    Ok(removed)
-}
-
-/// The case folders of a sweep folder: its sub-folders but hidden ones and
-/// staging leftovers (`NAME.partial`, `NAME.old`), sorted.
-fn case_folders(dir: &Path) -> Result<Vec<PathBuf>, HarnessError> {
-    let rd = std::fs::read_dir(dir).map_err(|e| {
-        HarnessError::input(format!("collect: {}: cannot read: {e}", dir.display()))
-    })?;
-    let mut subs: Vec<PathBuf> = rd
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.is_dir())
-        .filter(|p| {
-            let n = p
-                .file_name()
-                .map(|n| n.to_string_lossy().into_owned())
-                .unwrap_or_default();
-            !n.starts_with('.') && !n.ends_with(".partial") && !n.ends_with(".old")
-        })
-        .collect();
-    subs.sort();
-    Ok(subs)
-}
-
-/// `p` made absolute with its symbolic links resolved, as far as it exists
-/// (the rest appended as given).
-fn resolved(p: &Path) -> PathBuf {
-    let mut rest = Vec::new();
-    let mut cur = p.to_path_buf();
-    loop {
-        if let Ok(c) = cur.canonicalize() {
-            return rest.iter().rev().fold(c, |acc: PathBuf, n| acc.join(n));
-        }
-        match (cur.parent(), cur.file_name()) {
-            (Some(parent), Some(name)) => {
-                rest.push(name.to_os_string());
-                cur = if parent.as_os_str().is_empty() {
-                    PathBuf::from(".")
-                } else {
-                    parent.to_path_buf()
-                };
-            }
-            _ => return p.to_path_buf(),
-        }
-    }
-}
-
-/// `harness collect DIR...`.
-pub fn collect_command(cli: &Cli, dirs: &[PathBuf]) -> Result<(), HarnessError> {
-    let out = cli
-        .out
-        .clone()
-        .unwrap_or_else(|| Path::new("out").join("collect"));
-    // 1. The folders exist and none overlaps the output folder.
-    let out_abs = resolved(&out);
-    for d in dirs {
-        if !d.exists() {
-            return Err(HarnessError::input(format!(
-                "collect: {}: no such directory",
-                d.display()
-            )));
-        }
-        if !d.is_dir() {
-            return Err(HarnessError::input(format!(
-                "collect: {}: not a directory",
-                d.display()
-            )));
-        }
-        let d_abs = resolved(d);
-        if d_abs.starts_with(&out_abs) || out_abs.starts_with(&d_abs) {
-            return Err(HarnessError::input(format!(
-                "collect: --out {}: overlaps the input folder {} (collect replaces its output folder whole); choose another --out",
-                out.display(),
-                d.display()
-            )));
-        }
-        if d.join(ROW_FILE).is_file() {
-            return Err(HarnessError::input(format!(
-                "collect: {}: is a case folder (it holds {ROW_FILE}); give the sweep folder that holds the case folders",
-                d.display()
-            )));
-        }
-    }
-    // 2. Every case folder's row.
-    let mut rows: Vec<(SweepRow, PathBuf)> = Vec::new();
-    for d in dirs {
-        let subs = case_folders(d)?;
-        if subs.is_empty() {
-            return Err(HarnessError::input(format!(
-                "collect: {}: holds no case folder (a sweep's --out folder has one sub-folder per case, each with {ROW_FILE})",
-                d.display()
-            )));
-        }
-        for s in subs {
-            let f = s.join(ROW_FILE);
-            let text = match std::fs::read_to_string(&f) {
-                Ok(t) => t,
-                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-                    return Err(HarnessError::input(format!(
-                        "collect: {}: missing: {} is not the case folder of a plate run (or was written by a harness without row files; run the case again)",
-                        f.display(),
-                        s.display()
-                    )))
-                }
-                Err(e) => {
-                    return Err(HarnessError::input(format!(
-                        "collect: {}: cannot read: {e}",
-                        f.display()
-                    )))
-                }
-            };
-            let row = SweepRow::from_json(&text).map_err(|e| {
-                HarnessError::input(format!("collect: {}: malformed row file: {e}", f.display()))
-            })?;
-            rows.push((row, f));
-        }
-    }
-    // 3. No angle twice; one sweep setup; every angle of the sweeps there.
-    for (k, (r, f)) in rows.iter().enumerate() {
-        if let Some((_, g)) = rows[..k]
-            .iter()
-            .find(|(q, _)| (q.angle_deg - r.angle_deg).abs() < 1e-6)
-        {
-            return Err(HarnessError::input(format!(
-                "collect: angle {} deg is given twice: {} and {}",
-                angle_label(r.angle_deg),
-                g.display(),
-                f.display()
-            )));
-        }
-    }
-    let (first, first_file) = &rows[0];
-    for (r, f) in &rows[1..] {
-        let differs = |what: &str, a: String, b: String| {
-            HarnessError::input(format!(
-                "collect: {}: not from the same sweep setup as {}: {what} differs ({b} against {a})",
-                f.display(),
-                first_file.display()
-            ))
-        };
-        let (s0, s) = (&first.sweep, &r.sweep);
-        if s.case_file_fnv1a64 != s0.case_file_fnv1a64 {
-            return Err(differs(
-                "the case file",
-                format!("{} with FNV-1a {}", s0.case_file, s0.case_file_fnv1a64),
-                format!("{} with FNV-1a {}", s.case_file, s.case_file_fnv1a64),
-            ));
-        }
-        if s.end_time_s.to_bits() != s0.end_time_s.to_bits() {
-            return Err(differs(
-                "the end time",
-                format!("{} s", s0.end_time_s),
-                format!("{} s", s.end_time_s),
-            ));
-        }
-        if s.not_compared != s0.not_compared {
-            return Err(differs(
-                "the reference table's plot-only sources",
-                format!("{:?}", s0.not_compared),
-                format!("{:?}", s.not_compared),
-            ));
-        }
-        if r.gauges.len() != first.gauges.len() {
-            return Err(differs(
-                "the number of gauges",
-                first.gauges.len().to_string(),
-                r.gauges.len().to_string(),
-            ));
-        }
-    }
-    for (r, f) in &rows {
-        for (i, a) in r.sweep.angles_deg.iter().enumerate() {
-            if !rows.iter().any(|(q, _)| (q.angle_deg - a).abs() < 1e-6) {
-                let which = match r.shard {
-                    Some(s) => format!("shard {}/{} of that sweep", i % s.count + 1, s.count),
-                    None => "that sweep's folder".into(),
-                };
-                return Err(HarnessError::input(format!(
-                    "collect: angle {} deg of the sweep of {} ({} angles) is in none of the folders; collect {which} too",
-                    angle_label(*a),
-                    f.display(),
-                    r.sweep.angles_deg.len()
-                )));
-            }
-        }
-    }
-    let mut rows: Vec<SweepRow> = rows.into_iter().map(|(r, _)| r).collect();
-    sort_rows(&mut rows);
-    // 4. Write the table, whole or not at all.
-    prepare_parent(&out)?;
-    let text = staged(&out, |stage| write_table(stage, &out, &rows))?;
-    say!(
-        "harness: collected {} case(s) from {}",
-        rows.len(),
-        dirs.iter().map(|d| shown(d)).collect::<Vec<_>>().join(", ")
-    );
-    say!("\n{text}");
-    Ok(())
 }
 
 /// (De)serialises an `f64` as a JSON number, or `"inf"`, `"-inf"`,

@@ -4,13 +4,13 @@
 
 use crate::casefile::{core_error, BlockAnalysis, RunSettings};
 use crate::error::HarnessError;
+use crate::output::plot;
+use crate::output::progress::{self, Slot};
 use crate::output::{self, write_file};
-use crate::plot;
-pub use crate::pool::SOLVER_STACK;
-use crate::pool::{self, Task};
-use crate::progress::{self, Slot};
-pub use crate::tracker::WindowEnd;
-use crate::tracker::{body_extent, BlockTracker};
+pub use crate::run::pool::SOLVER_STACK;
+use crate::run::pool::{self, Task};
+pub use crate::run::tracker::WindowEnd;
+use crate::run::tracker::{body_extent, BlockTracker};
 use mps_core::cases::{build_block, build_plate, BlockCase, Built, Counts, PlateCase};
 use mps_core::{BlockSolver, Kind, PlateSolver, Solver, StepReport};
 use std::fmt::Write as _;
@@ -287,7 +287,7 @@ pub struct Outcome {
     pub max_iterations: u32,
     /// Fluid particles that left the domain.
     pub out_of_domain: u32,
-    /// More than [`crate::validation::FLUID_LOST_WARNING`] of the fluid
+    /// More than [`crate::run::validation::FLUID_LOST_WARNING`] of the fluid
     /// left the domain.
     pub fluid_lost: bool,
     /// Gauges.
@@ -518,11 +518,11 @@ fn simulate<const N: usize, const M: usize>(
         },
         built.body,
     ));
-    let snaps = crate::run_loop::Snapshots {
+    let snaps = crate::run::time_loop::Snapshots {
         dir: out.to_path_buf(),
         interval: settings.output_interval,
     };
-    let stats = crate::run_loop::step_loop(
+    let stats = crate::run::time_loop::step_loop(
         s,
         job_name,
         settings.end_time,

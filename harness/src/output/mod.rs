@@ -1,6 +1,13 @@
 //! Output files: every file is written to a temporary name in its directory
 //! and renamed into place, so an interrupted run never leaves a
 //! half-written file under a final name.
+//!
+//! The formats: [`vtk`] (ParaView), [`plot`] (SVG), and the [`progress`]
+//! display. The reports are rendered in [`crate::report`].
+
+pub mod plot;
+pub mod progress;
+pub mod vtk;
 
 use crate::error::HarnessError;
 use std::fs;

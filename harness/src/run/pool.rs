@@ -2,7 +2,7 @@
 //! here, across cases; each case runs single-threaded and deterministic.
 
 use crate::error::HarnessError;
-use crate::progress::{self, Slot};
+use crate::output::progress::{self, Slot};
 use std::collections::VecDeque;
 use std::sync::{Arc, Mutex};
 

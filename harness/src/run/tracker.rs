@@ -1,6 +1,6 @@
 //! The block's impact window and lowest position, tracked after every step:
-//! shared by `harness block` ([`crate::sim`]) and the refined runs of
-//! `harness converge` and `harness validate` ([`crate::validation`]).
+//! shared by `harness block` ([`crate::run::job`]) and the refined runs of
+//! `harness converge` and `harness validate` ([`crate::run::validation`]).
 
 use crate::casefile::BlockAnalysis;
 use mps_core::cases::Built;

@@ -1,8 +1,11 @@
 //! `harness bench`: wall time and phase split of the block drop (1000 kg/m^3)
 //! and the plate at 2 degrees over fixed simulated intervals that include the
-//! impact, on one thread. Uses only the core's public API, so the same code
-//! measures any version of the core.
+//! impact, on one thread, through the harness's one time loop
+//! ([`crate::run::time_loop`]) with the core's phase marks.
 
+use crate::error::HarnessError;
+use crate::output::progress::Slot;
+use crate::run::time_loop::step_loop_observed;
 use mps_core::cases::{build_block, build_plate, BlockCase, PlateCase};
 use mps_core::{LinearSolverKind, Phase, Solver};
 use std::time::Instant;
@@ -70,35 +73,41 @@ pub struct RunStats {
 fn time_loop<const N: usize, const M: usize>(
     s: &mut Solver<N, M>,
     t_end: f32,
-) -> Result<RunStats, mps_core::Error> {
-    let mut phases = [0f64; 6];
-    let (mut steps, mut it_sum, mut it_max, mut worst, mut unconv) = (0u64, 0u64, 0u32, 0f32, 0u32);
-    let t0 = Instant::now();
-    while s.time() < t_end {
-        let mut last = Instant::now();
-        let r = s.step_observed(|ph| {
+) -> Result<RunStats, HarnessError> {
+    // The harness's one time loop; the phase marks split each step's wall
+    // time, and `each` (called after a step) restarts the clock so that the
+    // loop's own bookkeeping is in no phase.
+    let phases = std::cell::RefCell::new([0f64; 6]);
+    let last = std::cell::Cell::new(Instant::now());
+    let (mut it_sum, mut it_max, mut worst) = (0u64, 0u32, 0f32);
+    let slot = Slot::new("bench", t_end as f64);
+    let stats = step_loop_observed(
+        s,
+        "bench",
+        t_end as f64,
+        &slot,
+        None,
+        |ph| {
             let now = Instant::now();
-            phases[phase_index(ph)] += (now - last).as_secs_f64();
-            last = now;
-        })?;
-        steps += 1;
-        it_sum += r.iterations as u64;
-        it_max = it_max.max(r.iterations);
-        worst = worst.max(r.residual);
-        if !r.converged {
-            unconv += 1;
-        }
-    }
-    let wall = t0.elapsed().as_secs_f64();
+            phases.borrow_mut()[phase_index(ph)] += (now - last.get()).as_secs_f64();
+            last.set(now);
+        },
+        |_, r| {
+            it_sum += r.iterations as u64;
+            it_max = it_max.max(r.iterations);
+            worst = worst.max(r.residual);
+            last.set(Instant::now());
+        },
+    )?;
     let peak = s.gauges().iter().map(|g| g.max).fold(0.0f32, f32::max);
     Ok(RunStats {
-        wall,
-        phases,
-        steps,
+        wall: stats.wall_seconds,
+        phases: phases.into_inner(),
+        steps: stats.steps as u64,
         particles: s.len(),
         iterations: (it_sum, it_max),
         worst_residual: worst,
-        unconverged: unconv,
+        unconverged: stats.unconverged,
         peak,
         tolerance: s.config().tolerance,
     })
@@ -108,19 +117,19 @@ fn time_loop<const N: usize, const M: usize>(
 pub fn run_once<const N: usize, const M: usize>(
     case: BenchCase,
     solver: LinearSolverKind,
-) -> Result<RunStats, mps_core::Error> {
+) -> Result<RunStats, HarnessError> {
     let mut s: Box<Solver<N, M>> = Box::new(Solver::new());
     match case {
         BenchCase::Block => {
             let mut c = BlockCase::paper(1000.0);
             c.config.solver = solver;
-            build_block(&mut s, &c)?;
+            build_block(&mut s, &c).map_err(|e| HarnessError::runtime(format!("bench: {e}")))?;
             time_loop(&mut s, BLOCK_INTERVAL)
         }
         BenchCase::Plate => {
             let mut c = PlateCase::paper(2.0);
             c.config.solver = solver;
-            build_plate(&mut s, &c)?;
+            build_plate(&mut s, &c).map_err(|e| HarnessError::runtime(format!("bench: {e}")))?;
             time_loop(&mut s, PLATE_INTERVAL)
         }
     }

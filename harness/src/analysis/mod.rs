@@ -1,0 +1,10 @@
+//! What is computed from runs: the reference values (Wagner's Cp, the
+//! paper's Table 2, Martin & Moyce's front), the plate's force impulse in
+//! linear potential flow, the convergence studies, and the sweep's rows.
+
+pub mod converge;
+pub mod cp;
+pub mod dam_break;
+pub mod impulse;
+pub mod reference;
+pub mod sweep;

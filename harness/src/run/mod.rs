@@ -1,0 +1,12 @@
+//! Running cases: the solver at the capacity a case needs ([`crate::sizes`]), the
+//! one time loop ([`time_loop`]), what is tracked during a run
+//! ([`tracker`]), the runs with their outputs ([`job`]) and without
+//! ([`validation`]), the worker pool ([`pool`]) and the timing runs
+//! ([`mod@bench`]).
+
+pub mod bench;
+pub mod job;
+pub mod pool;
+pub mod time_loop;
+pub mod tracker;
+pub mod validation;
