@@ -28,23 +28,3 @@ pub const SIZES: [(usize, &str); 4] = [
 pub fn fitting(need: u64) -> Option<(usize, &'static str)> {
     SIZES.iter().copied().find(|(n, _)| need <= *n as u64)
 }
-
-/// Calls the generic function `$f::<N, M>($args)` with the smallest
-/// compiled capacity that holds `$need` particles (the caller checks that
-/// one exists; larger needs fall to the largest, whose builder then reports
-/// the capacity error).
-#[macro_export]
-macro_rules! with_capacity {
-    ($need:expr, $f:ident ( $($arg:expr),* $(,)? )) => {{
-        let need: u64 = $need;
-        if need <= mps_core::BLOCK_PARTICLES as u64 {
-            $f::<{ mps_core::BLOCK_PARTICLES }, { mps_core::BLOCK_PARTICLES * mps_core::ENTRIES_PER_PARTICLE }>($($arg),*)
-        } else if need <= mps_core::PLATE_PARTICLES as u64 {
-            $f::<{ mps_core::PLATE_PARTICLES }, { mps_core::PLATE_PARTICLES * mps_core::ENTRIES_PER_PARTICLE }>($($arg),*)
-        } else if need <= 24_000 {
-            $f::<24_000, { 24_000 * mps_core::ENTRIES_PER_PARTICLE }>($($arg),*)
-        } else {
-            $f::<48_000, { 48_000 * mps_core::ENTRIES_PER_PARTICLE }>($($arg),*)
-        }
-    }};
-}

@@ -202,9 +202,9 @@ impl Study {
     /// Particles of a variant.
     pub fn need(&self, v: &Variant) -> u64 {
         match self {
-            Study::Plate(c) => validation::plate_need(&scale_plate(c, v)),
-            Study::Block(c, _) => validation::block_need(&scale_block(c, v)),
-            Study::DamBreak(c, ..) => validation::dam_break_need(&scale_dam_break(c, v)),
+            Study::Plate(c) => scale_plate(c, v).need().total(),
+            Study::Block(c, _) => scale_block(c, v).need().total(),
+            Study::DamBreak(c, ..) => scale_dam_break(c, v).need().total(),
         }
     }
     /// The layout of a variant in words.
@@ -522,10 +522,10 @@ mod tests {
         assert_eq!(s.gap, c.gap);
         assert!((s.config.l0 - 0.0005).abs() < 1e-9);
         assert!((s.config.dt_max - 2.5e-4).abs() < 1e-9);
-        assert_eq!(validation::plate_need(&s), 43_632);
+        assert_eq!(s.need().total(), 43_632);
         let s = scale_plate(&c, &VARIANTS[1]);
         assert_eq!((s.fluid_nx, s.plate_nx, s.plate_ny), (141, 85, 7));
-        assert_eq!(validation::plate_need(&s), 22_200);
+        assert_eq!(s.need().total(), 22_200);
         let s = scale_plate(&c, &VARIANTS[4]);
         assert_eq!(s.fluid_nx, 100);
         assert!((s.config.courant - 0.05).abs() < 1e-7);
@@ -533,6 +533,6 @@ mod tests {
         assert_eq!(d.width, 28);
         assert!((d.a() - 0.1).abs() < 1e-6);
         let b = scale_block(&BlockCase::paper(2000.0), &VARIANTS[2]);
-        assert_eq!(validation::block_need(&b), 11_798);
+        assert_eq!(b.need().total(), 11_798);
     }
 }

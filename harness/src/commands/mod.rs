@@ -251,7 +251,7 @@ fn run_plates(
     }
     say!("  {}", counts_line(&first.built.counts, "plate"));
     for j in &jobs {
-        if let job::Prepared::Plate { case, .. } = &j.prepared {
+        if let job::JobCase::Plate(case) = &j.case {
             say!(
                 "  {}: alpha = {} deg -> {}",
                 j.name,
@@ -366,7 +366,7 @@ fn run_blocks_named(
     );
     say!("  {}", counts_line(&jobs[0].built.counts, "rigid"));
     for j in &jobs {
-        if let job::Prepared::Block { case, .. } = &j.prepared {
+        if let job::JobCase::Block(case, _) = &j.case {
             say!(
                 "  {}: density {} kg/m^3 -> {}",
                 j.name,

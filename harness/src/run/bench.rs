@@ -1,13 +1,15 @@
 //! `harness bench`: wall time and phase split of the block drop (1000 kg/m^3)
 //! and the plate at 2 degrees over fixed simulated intervals that include the
-//! impact, on one thread, through the harness's one time loop
-//! ([`crate::run::time_loop`]) with the core's phase marks.
+//! impact, on one thread, through the one run pipeline
+//! ([`crate::run::pipeline`]) with the core's phase marks.
 
 use crate::error::HarnessError;
 use crate::output::progress::Slot;
-use crate::run::time_loop::step_loop_observed;
-use mps_core::cases::{build_block, build_plate, BlockCase, PlateCase};
-use mps_core::{LinearSolverKind, Phase, Solver};
+use crate::run::pipeline::{prepare_on, Layout, Probe};
+use mps_core::cases::{BlockCase, Built, PlateCase};
+use mps_core::{LinearSolverKind, Phase, Solver, StepReport};
+use std::cell::{Cell, RefCell};
+use std::rc::Rc;
 use std::time::Instant;
 
 /// Which case a bench row measures.
@@ -70,47 +72,73 @@ pub struct RunStats {
     pub tolerance: f32,
 }
 
+/// The bench's probe: PPE iterations and residuals; the phase marks go to
+/// the clock shared with the time loop's `mark`.
+struct BenchProbe {
+    last: Rc<Cell<Instant>>,
+    phases: Rc<RefCell<[f64; 6]>>,
+    it_sum: u64,
+    it_max: u32,
+    worst: f32,
+}
+
+impl Probe for BenchProbe {
+    type Output = RunStats;
+    fn after_step<const N: usize, const M: usize>(
+        &mut self,
+        _: &Solver<N, M>,
+        _: &Built,
+        r: StepReport,
+    ) {
+        self.it_sum += r.iterations as u64;
+        self.it_max = self.it_max.max(r.iterations);
+        self.worst = self.worst.max(r.residual);
+        // The loop's own bookkeeping between steps is in no phase.
+        self.last.set(Instant::now());
+    }
+    fn finish<const N: usize, const M: usize>(
+        self,
+        s: &Solver<N, M>,
+        _: &Built,
+        stats: crate::run::time_loop::RunStats,
+    ) -> Result<RunStats, HarnessError> {
+        let peak = s.gauges().iter().map(|g| g.max).fold(0.0f32, f32::max);
+        Ok(RunStats {
+            wall: stats.wall_seconds,
+            phases: *self.phases.borrow(),
+            steps: stats.steps as u64,
+            particles: s.len(),
+            iterations: (self.it_sum, self.it_max),
+            worst_residual: self.worst,
+            unconverged: stats.unconverged,
+            peak,
+            tolerance: s.config().tolerance,
+        })
+    }
+}
+
 fn time_loop<const N: usize, const M: usize>(
-    s: &mut Solver<N, M>,
+    case: &impl Layout,
     t_end: f32,
 ) -> Result<RunStats, HarnessError> {
-    // The harness's one time loop; the phase marks split each step's wall
-    // time, and `each` (called after a step) restarts the clock so that the
-    // loop's own bookkeeping is in no phase.
-    let phases = std::cell::RefCell::new([0f64; 6]);
-    let last = std::cell::Cell::new(Instant::now());
-    let (mut it_sum, mut it_max, mut worst) = (0u64, 0u32, 0f32);
+    let ready = prepare_on::<BenchProbe, N, M>(case)
+        .map_err(|e| HarnessError::runtime(format!("bench: {e}")))?;
+    let last = Rc::new(Cell::new(Instant::now()));
+    let phases = Rc::new(RefCell::new([0f64; 6]));
+    let probe = BenchProbe {
+        last: last.clone(),
+        phases: phases.clone(),
+        it_sum: 0,
+        it_max: 0,
+        worst: 0.0,
+    };
     let slot = Slot::new("bench", t_end as f64);
-    let stats = step_loop_observed(
-        s,
-        "bench",
-        t_end as f64,
-        &slot,
-        None,
-        |ph| {
-            let now = Instant::now();
-            phases.borrow_mut()[phase_index(ph)] += (now - last.get()).as_secs_f64();
-            last.set(now);
-        },
-        |_, r| {
-            it_sum += r.iterations as u64;
-            it_max = it_max.max(r.iterations);
-            worst = worst.max(r.residual);
-            last.set(Instant::now());
-        },
-    )?;
-    let peak = s.gauges().iter().map(|g| g.max).fold(0.0f32, f32::max);
-    Ok(RunStats {
-        wall: stats.wall_seconds,
-        phases: phases.into_inner(),
-        steps: stats.steps as u64,
-        particles: s.len(),
-        iterations: (it_sum, it_max),
-        worst_residual: worst,
-        unconverged: stats.unconverged,
-        peak,
-        tolerance: s.config().tolerance,
-    })
+    let mut mark = |ph: Phase| {
+        let now = Instant::now();
+        phases.borrow_mut()[phase_index(ph)] += (now - last.get()).as_secs_f64();
+        last.set(now);
+    };
+    ready.run_marked(probe, "bench", t_end as f64, &slot, &mut mark)
 }
 
 /// Runs one case once with the given solver choice.
@@ -118,19 +146,16 @@ pub fn run_once<const N: usize, const M: usize>(
     case: BenchCase,
     solver: LinearSolverKind,
 ) -> Result<RunStats, HarnessError> {
-    let mut s: Box<Solver<N, M>> = Box::new(Solver::new());
     match case {
         BenchCase::Block => {
             let mut c = BlockCase::paper(1000.0);
             c.config.solver = solver;
-            build_block(&mut s, &c).map_err(|e| HarnessError::runtime(format!("bench: {e}")))?;
-            time_loop(&mut s, BLOCK_INTERVAL)
+            time_loop::<N, M>(&c, BLOCK_INTERVAL)
         }
         BenchCase::Plate => {
             let mut c = PlateCase::paper(2.0);
             c.config.solver = solver;
-            build_plate(&mut s, &c).map_err(|e| HarnessError::runtime(format!("bench: {e}")))?;
-            time_loop(&mut s, PLATE_INTERVAL)
+            time_loop::<N, M>(&c, PLATE_INTERVAL)
         }
     }
 }

@@ -7,33 +7,24 @@ use crate::error::HarnessError;
 use crate::output::plot;
 use crate::output::progress::{self, Slot};
 use crate::output::{self, write_file};
+use crate::run::pipeline::{prepare, Probe, Ready};
 pub use crate::run::pool::SOLVER_STACK;
 use crate::run::pool::{self, Task};
+use crate::run::time_loop::{RunStats, Snapshots};
 pub use crate::run::tracker::WindowEnd;
 use crate::run::tracker::{body_extent, BlockTracker};
-use mps_core::cases::{build_block, build_plate, BlockCase, Built, Counts, PlateCase};
-use mps_core::{BlockSolver, Kind, PlateSolver, Solver, StepReport};
+use mps_core::cases::{BlockCase, Built, Counts, PlateCase};
+use mps_core::{Kind, Solver, StepReport};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-/// A built solver, ready to run.
-pub enum Prepared {
+/// The case of a job.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum JobCase {
     /// The plate entry.
-    Plate {
-        /// The solver, built.
-        solver: Box<PlateSolver>,
-        /// Its case.
-        case: PlateCase,
-    },
-    /// The block drop.
-    Block {
-        /// The solver, built.
-        solver: Box<BlockSolver>,
-        /// Its case.
-        case: BlockCase,
-        /// Analysis thresholds.
-        analysis: BlockAnalysis,
-    },
+    Plate(PlateCase),
+    /// The block drop, with its analysis thresholds.
+    Block(BlockCase, BlockAnalysis),
 }
 
 /// One case to run.
@@ -48,8 +39,10 @@ pub struct Job {
     pub out_dir: PathBuf,
     /// The builder's result.
     pub built: Built,
-    /// The solver.
-    pub prepared: Prepared,
+    /// The case.
+    pub case: JobCase,
+    /// The built solver ([`crate::run::pipeline`]).
+    pub ready: Box<dyn Ready<JobProbe>>,
 }
 
 /// Runs `f` on a thread with [`SOLVER_STACK`] and returns its result.
@@ -66,6 +59,37 @@ pub fn on_big_stack<T: Send + 'static>(
         .map_err(|_| HarnessError::runtime(format!("{name}: the solver thread panicked")))
 }
 
+/// Builds a job's case (on a large-stack thread). Errors name the file's keys.
+fn prepare_job(
+    name: String,
+    source: &Path,
+    text: &str,
+    case: JobCase,
+    settings: RunSettings,
+    out_dir: PathBuf,
+) -> Result<Job, HarnessError> {
+    let (res, table) = match case {
+        JobCase::Plate(c) => (
+            on_big_stack(&name, move || prepare::<JobProbe>(&c))?,
+            "plate",
+        ),
+        JobCase::Block(c, _) => (
+            on_big_stack(&name, move || prepare::<JobProbe>(&c))?,
+            "block",
+        ),
+    };
+    let ready = res.map_err(|e| core_error(source, text, table, &e, None))?;
+    Ok(Job {
+        name,
+        source: source.to_path_buf(),
+        settings,
+        out_dir,
+        built: *ready.built(),
+        case,
+        ready,
+    })
+}
+
 /// Builds a plate case (on a large-stack thread). Errors name the file's keys.
 pub fn prepare_plate(
     name: String,
@@ -75,19 +99,7 @@ pub fn prepare_plate(
     settings: RunSettings,
     out_dir: PathBuf,
 ) -> Result<Job, HarnessError> {
-    let res = on_big_stack(&name, move || {
-        let mut s: Box<PlateSolver> = Box::new(PlateSolver::new());
-        build_plate(&mut s, &case).map(|b| (s, b))
-    })?;
-    let (solver, built) = res.map_err(|e| core_error(source, text, "plate", &e, None))?;
-    Ok(Job {
-        name,
-        source: source.to_path_buf(),
-        settings,
-        out_dir,
-        built,
-        prepared: Prepared::Plate { solver, case },
-    })
+    prepare_job(name, source, text, JobCase::Plate(case), settings, out_dir)
 }
 
 /// Builds a block case (on a large-stack thread).
@@ -100,23 +112,14 @@ pub fn prepare_block(
     settings: RunSettings,
     out_dir: PathBuf,
 ) -> Result<Job, HarnessError> {
-    let res = on_big_stack(&name, move || {
-        let mut s: Box<BlockSolver> = Box::new(BlockSolver::new());
-        build_block(&mut s, &case).map(|b| (s, b))
-    })?;
-    let (solver, built) = res.map_err(|e| core_error(source, text, "block", &e, None))?;
-    Ok(Job {
+    prepare_job(
         name,
-        source: source.to_path_buf(),
+        source,
+        text,
+        JobCase::Block(case, analysis),
         settings,
         out_dir,
-        built,
-        prepared: Prepared::Block {
-            solver,
-            case,
-            analysis,
-        },
-    })
+    )
 }
 
 /// Reading of one gauge at the end of a run.
@@ -492,160 +495,172 @@ impl Tracker {
     }
 }
 
-fn simulate<const N: usize, const M: usize>(
-    s: &mut Solver<N, M>,
-    job_name: &str,
-    source: &Path,
+/// The probe of `harness plate/block/run/sweep`: the time series (one row
+/// per step, written to `gauges.csv`), the case's tracker, and at the end
+/// the CSV, the pressure plot and the [`Outcome`].
+pub struct JobProbe {
+    name: String,
+    source: PathBuf,
     settings: RunSettings,
-    out: &Path,
-    final_dir: &Path,
-    built: Built,
-    mut tracker: Tracker,
-    slot: &Slot,
-) -> Result<Outcome, HarnessError> {
-    // `out` is the run's fresh staging folder (no earlier snapshots to mix
-    // with); `final_dir` is where the result goes once it is complete.
-    let vtk_dir = out.join("vtk");
-    std::fs::create_dir_all(&vtk_dir)
-        .map_err(|e| HarnessError::runtime(format!("{}: cannot create: {e}", vtk_dir.display())))?;
-    let ngauges = s.gauges().len();
-    let mut rows = Vec::new();
-    rows.push(row_of(
-        s,
-        StepReport {
+    /// The staging folder the run writes into.
+    out: PathBuf,
+    /// Where the result goes once complete.
+    final_dir: PathBuf,
+    tracker: Tracker,
+    rows: Vec<Row>,
+}
+
+impl Probe for JobProbe {
+    type Output = Outcome;
+    fn start<const N: usize, const M: usize>(&mut self, s: &Solver<N, M>, built: &Built) {
+        let r = StepReport {
             converged: true,
             ..StepReport::default()
-        },
-        built.body,
-    ));
-    let snaps = crate::run::time_loop::Snapshots {
-        dir: out.to_path_buf(),
-        interval: settings.output_interval,
-    };
-    let stats = crate::run::time_loop::step_loop(
-        s,
-        job_name,
-        settings.end_time,
-        slot,
-        Some(&snaps),
-        |s, r| {
-            tracker.after_step(s, &built);
-            rows.push(row_of(s, r, built.body));
-        },
-    )?;
-    let (wall, unconverged, max_it) = (stats.wall_seconds, stats.unconverged, stats.max_iterations);
+        };
+        self.rows.push(row_of(s, r, built.body));
+    }
+    fn after_step<const N: usize, const M: usize>(
+        &mut self,
+        s: &Solver<N, M>,
+        built: &Built,
+        r: StepReport,
+    ) {
+        self.tracker.after_step(s, built);
+        self.rows.push(row_of(s, r, built.body));
+    }
+    fn finish<const N: usize, const M: usize>(
+        self,
+        s: &Solver<N, M>,
+        built: &Built,
+        stats: RunStats,
+    ) -> Result<Outcome, HarnessError> {
+        let JobProbe {
+            name,
+            source,
+            settings,
+            out,
+            final_dir,
+            tracker,
+            rows,
+        } = self;
+        let (job_name, out, final_dir, built) =
+            (name.as_str(), out.as_path(), final_dir.as_path(), *built);
+        let ngauges = s.gauges().len();
+        let (wall, unconverged, max_it) =
+            (stats.wall_seconds, stats.unconverged, stats.max_iterations);
 
-    let timeseries = out.join("gauges.csv");
-    write_file(&timeseries, csv(&rows, ngauges).as_bytes())?;
-    let times: Vec<f64> = rows.iter().map(|r| r.r.time as f64).collect();
-    let gauges: Vec<GaugeStat> = s
-        .gauges()
-        .iter()
-        .map(|g| GaugeStat {
-            local_x: g.local_x,
-            local_y: g.local_y,
-            max: g.max,
-            t_max: g.t_max,
-            step_max: g.step_max,
-            face: g.face,
-            tau: g.tau,
-            reading_max: g.reading_max,
-            reading_t_max: g.reading_t_max,
-        })
-        .collect();
-    let energy = energy_summary(&rows);
-    let series: Vec<(String, Vec<f64>)> = (0..ngauges)
-        .map(|k| {
-            let label = match &tracker {
-                Tracker::Plate(..) => format!("gauge {k} (x = {:+.3} m)", gauges[k].local_x),
-                Tracker::Block(..) => format!("gauge {k} (bottom centre)"),
-            };
-            (label, rows.iter().map(|r| r.gauges[k] as f64).collect())
-        })
-        .collect();
-    let title = match &tracker {
-        Tracker::Plate(_, c) => format!(
-            "{job_name}: plate bottom pressure, alpha = {} deg, U = {} m/s",
-            c.angle_deg, c.velocity
-        ),
-        Tracker::Block(_, c) => format!(
-            "{job_name}: block bottom-centre pressure, {} kg/m^3",
-            c.density
-        ),
-    };
-    let plot_path = out.join("pressure.svg");
-    write_file(
-        &plot_path,
-        plot::pressure_history(&title, &times, &series)?.as_bytes(),
-    )?;
+        let timeseries = out.join("gauges.csv");
+        write_file(&timeseries, csv(&rows, ngauges).as_bytes())?;
+        let times: Vec<f64> = rows.iter().map(|r| r.r.time as f64).collect();
+        let gauges: Vec<GaugeStat> = s
+            .gauges()
+            .iter()
+            .map(|g| GaugeStat {
+                local_x: g.local_x,
+                local_y: g.local_y,
+                max: g.max,
+                t_max: g.t_max,
+                step_max: g.step_max,
+                face: g.face,
+                tau: g.tau,
+                reading_max: g.reading_max,
+                reading_t_max: g.reading_t_max,
+            })
+            .collect();
+        let energy = energy_summary(&rows);
+        let series: Vec<(String, Vec<f64>)> = (0..ngauges)
+            .map(|k| {
+                let label = match &tracker {
+                    Tracker::Plate(..) => format!("gauge {k} (x = {:+.3} m)", gauges[k].local_x),
+                    Tracker::Block(..) => format!("gauge {k} (bottom centre)"),
+                };
+                (label, rows.iter().map(|r| r.gauges[k] as f64).collect())
+            })
+            .collect();
+        let title = match &tracker {
+            Tracker::Plate(_, c) => format!(
+                "{job_name}: plate bottom pressure, alpha = {} deg, U = {} m/s",
+                c.angle_deg, c.velocity
+            ),
+            Tracker::Block(_, c) => format!(
+                "{job_name}: block bottom-centre pressure, {} kg/m^3",
+                c.density
+            ),
+        };
+        let plot_path = out.join("pressure.svg");
+        write_file(
+            &plot_path,
+            plot::pressure_history(&title, &times, &series)?.as_bytes(),
+        )?;
 
-    let last = s.last_report();
-    let specific = match tracker {
-        Tracker::Plate(t, case) => {
-            let (lo, _) = body_extent(s, built.body);
-            Specific::Plate(PlateOutcome {
-                case,
-                peak: t.peak,
-                final_low_y: lo,
-            })
-        }
-        Tracker::Block(t, case) => {
-            let l0 = case.config.l0;
-            let still = (case.fluid_ny as f32 - 0.5) * l0;
-            let (lo, hi) = body_extent(s, built.body);
-            let b = s.bodies()[built.body];
-            let state = if lo - t.floor <= t.analysis.bottom_contact_l0 * l0 {
-                FinalState::HitsBottom
-            } else if hi > still {
-                FinalState::Floats
-            } else {
-                FinalState::Hangs
-            };
-            let (end_time, end) = if t.open {
-                (s.time(), WindowEnd::EndOfRun)
-            } else {
-                (t.end_time, t.end)
-            };
-            Specific::Block(BlockOutcome {
-                case,
-                analysis: t.analysis,
-                impact_peak: t.peak,
-                impact_time: t.peak_time,
-                window_end_time: end_time,
-                window_end: end,
-                still_water: still,
-                floor: t.floor,
-                final_bottom: lo,
-                final_top: hi,
-                final_centre: (b.cx, b.cy),
-                final_velocity: (b.vx, b.vy),
-                min_bottom: t.min_bottom,
-                state,
-            })
-        }
-    };
-    Ok(Outcome {
-        name: job_name.to_string(),
-        source: source.to_path_buf(),
-        out_dir: final_dir.to_path_buf(),
-        stage: out.to_path_buf(),
-        counts: built.counts,
-        steps: s.steps(),
-        time: s.time(),
-        end_time: settings.end_time,
-        wall_seconds: wall,
-        unconverged,
-        max_iterations: max_it,
-        out_of_domain: last.out_of_domain,
-        fluid_lost: stats.fluid_lost,
-        gauges,
-        energy,
-        specific,
-        timeseries: final_dir.join("gauges.csv"),
-        plot: final_dir.join("pressure.svg"),
-        pvd: final_dir.join("particles.pvd"),
-        snapshots: stats.snapshots,
-    })
+        let last = s.last_report();
+        let specific = match tracker {
+            Tracker::Plate(t, case) => {
+                let (lo, _) = body_extent(s, built.body);
+                Specific::Plate(PlateOutcome {
+                    case,
+                    peak: t.peak,
+                    final_low_y: lo,
+                })
+            }
+            Tracker::Block(t, case) => {
+                let l0 = case.config.l0;
+                let still = (case.fluid_ny as f32 - 0.5) * l0;
+                let (lo, hi) = body_extent(s, built.body);
+                let b = s.bodies()[built.body];
+                let state = if lo - t.floor <= t.analysis.bottom_contact_l0 * l0 {
+                    FinalState::HitsBottom
+                } else if hi > still {
+                    FinalState::Floats
+                } else {
+                    FinalState::Hangs
+                };
+                let (end_time, end) = if t.open {
+                    (s.time(), WindowEnd::EndOfRun)
+                } else {
+                    (t.end_time, t.end)
+                };
+                Specific::Block(BlockOutcome {
+                    case,
+                    analysis: t.analysis,
+                    impact_peak: t.peak,
+                    impact_time: t.peak_time,
+                    window_end_time: end_time,
+                    window_end: end,
+                    still_water: still,
+                    floor: t.floor,
+                    final_bottom: lo,
+                    final_top: hi,
+                    final_centre: (b.cx, b.cy),
+                    final_velocity: (b.vx, b.vy),
+                    min_bottom: t.min_bottom,
+                    state,
+                })
+            }
+        };
+        Ok(Outcome {
+            name: job_name.to_string(),
+            source: source.to_path_buf(),
+            out_dir: final_dir.to_path_buf(),
+            stage: out.to_path_buf(),
+            counts: built.counts,
+            steps: s.steps(),
+            time: s.time(),
+            end_time: settings.end_time,
+            wall_seconds: wall,
+            unconverged,
+            max_iterations: max_it,
+            out_of_domain: last.out_of_domain,
+            fluid_lost: stats.fluid_lost,
+            gauges,
+            energy,
+            specific,
+            timeseries: final_dir.join("gauges.csv"),
+            plot: final_dir.join("pressure.svg"),
+            pvd: final_dir.join("particles.pvd"),
+            snapshots: stats.snapshots,
+        })
+    }
 }
 
 /// Runs one job on the current thread (which must have a large stack).
@@ -655,70 +670,39 @@ pub fn run_job(job: Job, slot: &Slot) -> Result<Outcome, HarnessError> {
         source,
         settings,
         out_dir,
-        built,
-        prepared,
+        case,
+        ready,
+        ..
     } = job;
     let stage = crate::output::begin_staging(&out_dir)?;
-    let r = run_prepared(
-        prepared, &name, &source, settings, &stage, &out_dir, built, slot,
-    );
+    let tracker = match case {
+        JobCase::Plate(c) => Tracker::Plate(
+            PlateTracker {
+                best: 0.0,
+                peak: None,
+            },
+            c,
+        ),
+        JobCase::Block(c, analysis) => Tracker::Block(BlockTracker::new(analysis, -c.config.l0), c),
+    };
+    let snaps = Snapshots {
+        dir: stage.clone(),
+        interval: settings.output_interval,
+    };
+    let probe = JobProbe {
+        name: name.clone(),
+        source,
+        settings,
+        out: stage.clone(),
+        final_dir: out_dir,
+        tracker,
+        rows: Vec::new(),
+    };
+    let r = ready.run(probe, &name, settings.end_time, slot, Some(&snaps));
     if r.is_err() {
         crate::output::abandon_staging(&stage);
     }
     r
-}
-
-#[allow(clippy::too_many_arguments)]
-fn run_prepared(
-    prepared: Prepared,
-    name: &str,
-    source: &Path,
-    settings: RunSettings,
-    stage: &Path,
-    out_dir: &Path,
-    built: Built,
-    slot: &Slot,
-) -> Result<Outcome, HarnessError> {
-    match prepared {
-        Prepared::Plate { mut solver, case } => {
-            let t = Tracker::Plate(
-                PlateTracker {
-                    best: 0.0,
-                    peak: None,
-                },
-                case,
-            );
-            simulate(
-                &mut solver,
-                name,
-                source,
-                settings,
-                stage,
-                out_dir,
-                built,
-                t,
-                slot,
-            )
-        }
-        Prepared::Block {
-            mut solver,
-            case,
-            analysis,
-        } => {
-            let t = Tracker::Block(BlockTracker::new(analysis, -case.config.l0), case);
-            simulate(
-                &mut solver,
-                name,
-                source,
-                settings,
-                stage,
-                out_dir,
-                built,
-                t,
-                slot,
-            )
-        }
-    }
 }
 
 /// Runs `jobs` on up to `threads` large-stack worker threads, showing

@@ -6,6 +6,7 @@
 
 pub mod bench;
 pub mod job;
+pub mod pipeline;
 pub mod pool;
 pub mod time_loop;
 pub mod tracker;

@@ -1,8 +1,7 @@
 //! The harness's one time loop: steps a solver to an end time (the last
 //! step clipped to it), with the run-time checks every run shares (fluid
 //! lost from the domain, a step too small to finish) and the VTK snapshots.
-//! `harness run/plate/block` ([`crate::run::job`]) and the validation runs
-//! ([`crate::run::validation`]) both step through `step_loop`.
+//! Every run steps through `step_loop`, by way of [`crate::run::pipeline`].
 
 use crate::error::HarnessError;
 use crate::output::progress::Slot;
@@ -89,24 +88,13 @@ fn capacity_of<const N: usize>() -> (usize, &'static str) {
         .unwrap_or((N, "Solver"))
 }
 
-/// Steps `s` to `end` (s), calling `each` with the solver and the step's
-/// report after every step; writes VTK snapshots when asked (one at the
-/// start, one per `interval`, one at the end). The one time loop of the
-/// harness: `harness run/plate/block` and the validation runs share it.
+/// Steps `s` to `end` (s), calling `mark(phase)` as each phase of a step
+/// ends ([`Solver::step_within_observed`]; the bench times the phases with
+/// it) and `each` with the solver and the step's report after every step;
+/// writes VTK snapshots when asked (one at the start, one per `interval`,
+/// one at the end). The one time loop of the harness: every run steps
+/// through it ([`crate::run::pipeline`]).
 pub(crate) fn step_loop<const N: usize, const M: usize>(
-    s: &mut Solver<N, M>,
-    name: &str,
-    end: f64,
-    slot: &Slot,
-    snaps: Option<&Snapshots>,
-    each: impl FnMut(&Solver<N, M>, StepReport),
-) -> Result<RunStats, HarnessError> {
-    step_loop_observed(s, name, end, slot, snaps, |_| {}, each)
-}
-
-/// [`step_loop`], calling `mark(phase)` as each phase of a step ends
-/// ([`Solver::step_within_observed`]): the bench times the phases with it.
-pub(crate) fn step_loop_observed<const N: usize, const M: usize>(
     s: &mut Solver<N, M>,
     name: &str,
     end: f64,

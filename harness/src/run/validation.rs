@@ -8,19 +8,11 @@
 use crate::casefile::BlockAnalysis;
 use crate::error::HarnessError;
 use crate::output::progress::Slot;
-use crate::run::time_loop::step_loop;
+use crate::run::pipeline::{run_case, Probe};
 pub use crate::run::time_loop::{RunStats, Snapshots, FLUID_LOST_WARNING, MAX_STEPS};
 use crate::run::tracker::{BlockTracker, WindowEnd};
-use crate::with_capacity;
-use mps_core::cases::{
-    build_block, build_dam_break, build_hydrostatic, build_plate, BlockCase, DamBreakCase,
-    HydrostaticCase, PlateCase,
-};
-use mps_core::{Kind, Solver};
-
-fn runtime(name: &str, e: mps_core::Error) -> HarnessError {
-    HarnessError::runtime(format!("{name}: {e}"))
-}
+use mps_core::cases::{BlockCase, Built, DamBreakCase, HydrostaticCase, PlateCase};
+use mps_core::{Kind, Solver, StepReport};
 
 // ---------------------------------------------------------------- dam break
 
@@ -63,11 +55,6 @@ impl DamBreakRun {
     }
 }
 
-/// Particles the dam break needs.
-pub fn dam_break_need(c: &DamBreakCase) -> u64 {
-    c.need().total()
-}
-
 fn front_of<const N: usize, const M: usize>(s: &Solver<N, M>, rule: FrontRule) -> f64 {
     let l0 = s.config().l0;
     let top = -l0 + rule.band_l0 * l0;
@@ -85,28 +72,42 @@ fn front_of<const N: usize, const M: usize>(s: &Solver<N, M>, rule: FrontRule) -
     }
 }
 
-fn dam_break_on<const N: usize, const M: usize>(
+/// The dam break's probe: the front after every step.
+struct DamBreakProbe {
     case: DamBreakCase,
     rule: FrontRule,
-    end: f64,
-    name: &str,
-    slot: &Slot,
-    snaps: Option<&Snapshots>,
-) -> Result<DamBreakRun, HarnessError> {
-    let mut s: Box<Solver<N, M>> = Box::new(Solver::new());
-    build_dam_break(&mut s, &case).map_err(|e| runtime(name, e))?;
-    let mut front = vec![(0.0, front_of(&s, rule))];
-    let stats = step_loop(&mut s, name, end, slot, snaps, |s, _| {
-        front.push((s.time() as f64, front_of(s, rule)))
-    })?;
-    Ok(DamBreakRun {
-        case,
-        rule,
-        a: case.a() as f64,
-        g: (-case.config.gy) as f64,
-        front,
-        stats,
-    })
+    front: Vec<(f64, f64)>,
+}
+
+impl Probe for DamBreakProbe {
+    type Output = DamBreakRun;
+    fn start<const N: usize, const M: usize>(&mut self, s: &Solver<N, M>, _: &Built) {
+        self.front.push((0.0, front_of(s, self.rule)));
+    }
+    fn after_step<const N: usize, const M: usize>(
+        &mut self,
+        s: &Solver<N, M>,
+        _: &Built,
+        _: StepReport,
+    ) {
+        self.front.push((s.time() as f64, front_of(s, self.rule)));
+    }
+    fn finish<const N: usize, const M: usize>(
+        self,
+        _: &Solver<N, M>,
+        _: &Built,
+        stats: RunStats,
+    ) -> Result<DamBreakRun, HarnessError> {
+        let case = self.case;
+        Ok(DamBreakRun {
+            case,
+            rule: self.rule,
+            a: case.a() as f64,
+            g: (-case.config.gy) as f64,
+            front: self.front,
+            stats,
+        })
+    }
 }
 
 /// Runs a dam break (on the current thread, which needs a large stack).
@@ -118,10 +119,12 @@ pub fn run_dam_break(
     slot: &Slot,
     snaps: Option<&Snapshots>,
 ) -> Result<DamBreakRun, HarnessError> {
-    with_capacity!(
-        dam_break_need(&case),
-        dam_break_on(case, rule, end, name, slot, snaps)
-    )
+    let probe = DamBreakProbe {
+        case,
+        rule,
+        front: Vec::new(),
+    };
+    run_case(&case, probe, name, end, slot, snaps)
 }
 
 /// CSV of a dam-break run: `t_s,z_m,T,Z` per step.
@@ -178,30 +181,27 @@ impl HydrostaticRun {
     }
 }
 
-/// Particles the still-water case needs.
-pub fn hydrostatic_need(c: &HydrostaticCase) -> u64 {
-    c.need().total()
-}
-
-fn hydrostatic_on<const N: usize, const M: usize>(
+/// Still water's probe: the mean pressure per row from `average_from` on.
+struct HydrostaticProbe {
     case: HydrostaticCase,
     average_from: f64,
-    end: f64,
-    name: &str,
-    slot: &Slot,
-    snaps: Option<&Snapshots>,
-) -> Result<HydrostaticRun, HarnessError> {
-    let mut s: Box<Solver<N, M>> = Box::new(Solver::new());
-    build_hydrostatic(&mut s, &case).map_err(|e| runtime(name, e))?;
-    let depth = case.depth as usize;
-    let mut sum = vec![0.0f64; depth];
-    let mut cnt = vec![0u64; depth];
-    let mut speed = 0.0f64;
-    let l0 = case.config.l0;
-    let stats = step_loop(&mut s, name, end, slot, snaps, |s, _| {
-        if (s.time() as f64) < average_from {
+    sum: Vec<f64>,
+    cnt: Vec<u64>,
+    speed: f64,
+}
+
+impl Probe for HydrostaticProbe {
+    type Output = HydrostaticRun;
+    fn after_step<const N: usize, const M: usize>(
+        &mut self,
+        s: &Solver<N, M>,
+        _: &Built,
+        _: StepReport,
+    ) {
+        if (s.time() as f64) < self.average_from {
             return;
         }
+        let (depth, l0) = (self.case.depth as usize, self.case.config.l0);
         let p = s.particles();
         for i in 0..s.len() {
             if p.kind[i] != Kind::Fluid || !s.is_active(i) {
@@ -209,37 +209,49 @@ fn hydrostatic_on<const N: usize, const M: usize>(
             }
             let j = (p.y[i] / l0 + 0.5).floor();
             if j >= 0.0 && (j as usize) < depth {
-                sum[j as usize] += p.p[i] as f64;
-                cnt[j as usize] += 1;
+                self.sum[j as usize] += p.p[i] as f64;
+                self.cnt[j as usize] += 1;
             }
-            speed = speed.max(((p.u[i] * p.u[i] + p.v[i] * p.v[i]) as f64).sqrt());
+            self.speed = self
+                .speed
+                .max(((p.u[i] * p.u[i] + p.v[i] * p.v[i]) as f64).sqrt());
         }
-    })?;
-    let rho_g = case.config.rho as f64 * (-case.config.gy) as f64;
-    let rows = (0..depth)
-        .map(|j| {
-            let head = case.head(j as u32) as f64;
-            RowPressure {
-                row: j as u32,
-                y: j as f64 * l0 as f64,
-                head,
-                mean: if cnt[j] > 0 {
-                    sum[j] / cnt[j] as f64
-                } else {
-                    f64::NAN
-                },
-                reference: rho_g * head,
-                samples: cnt[j],
-            }
+    }
+    fn finish<const N: usize, const M: usize>(
+        self,
+        _: &Solver<N, M>,
+        _: &Built,
+        stats: RunStats,
+    ) -> Result<HydrostaticRun, HarnessError> {
+        let case = self.case;
+        let l0 = case.config.l0;
+        let rho_g = case.config.rho as f64 * (-case.config.gy) as f64;
+        let (sum, cnt) = (&self.sum, &self.cnt);
+        let rows = (0..case.depth as usize)
+            .map(|j| {
+                let head = case.head(j as u32) as f64;
+                RowPressure {
+                    row: j as u32,
+                    y: j as f64 * l0 as f64,
+                    head,
+                    mean: if cnt[j] > 0 {
+                        sum[j] / cnt[j] as f64
+                    } else {
+                        f64::NAN
+                    },
+                    reference: rho_g * head,
+                    samples: cnt[j],
+                }
+            })
+            .collect();
+        Ok(HydrostaticRun {
+            case,
+            average_from: self.average_from,
+            rows,
+            speed_max: self.speed,
+            stats,
         })
-        .collect();
-    Ok(HydrostaticRun {
-        case,
-        average_from,
-        rows,
-        speed_max: speed,
-        stats,
-    })
+    }
 }
 
 /// Runs the still-water case (on a large-stack thread).
@@ -251,10 +263,15 @@ pub fn run_hydrostatic(
     slot: &Slot,
     snaps: Option<&Snapshots>,
 ) -> Result<HydrostaticRun, HarnessError> {
-    with_capacity!(
-        hydrostatic_need(&case),
-        hydrostatic_on(case, average_from, end, name, slot, snaps)
-    )
+    let depth = case.depth as usize;
+    let probe = HydrostaticProbe {
+        case,
+        average_from,
+        sum: vec![0.0; depth],
+        cnt: vec![0; depth],
+        speed: 0.0,
+    };
+    run_case(&case, probe, name, end, slot, snaps)
 }
 
 /// CSV of the pressure profile.
@@ -412,36 +429,50 @@ impl PlateRun {
     }
 }
 
-/// Particles a plate case needs.
-pub fn plate_need(c: &PlateCase) -> u64 {
-    c.need().total()
+/// The plate's probe: the history of gauges, force and energy, and the
+/// body's pressures when the overall gauge maximum last rose.
+struct PlateProbe {
+    case: PlateCase,
+    best: f32,
+    peak: Option<PlatePeak>,
+    history: Vec<PlateSample>,
 }
 
-fn plate_on<const N: usize, const M: usize>(
-    case: PlateCase,
-    end: f64,
-    name: &str,
-    slot: &Slot,
-) -> Result<PlateRun, HarnessError> {
-    let mut s: Box<Solver<N, M>> = Box::new(Solver::new());
-    let built = build_plate(&mut s, &case).map_err(|e| runtime(name, e))?;
-    let mut best = 0.0f32;
-    let mut peak: Option<PlatePeak> = None;
-    let sample = |s: &Solver<N, M>, time: f64, dt: f64| PlateSample {
-        time,
-        dt,
-        gauges: s.gauges().iter().map(|g| g.value as f64).collect(),
-        faces: s.gauges().iter().map(|g| g.face_value as f64).collect(),
-        force: s.bodies()[built.body].fy as f64,
-        energy: s.energy(),
-    };
-    let mut history = vec![sample(&s, 0.0, 0.0)];
-    let stats = step_loop(&mut s, name, end, slot, None, |s, r| {
-        history.push(sample(s, r.time as f64, r.dt as f64));
+impl PlateProbe {
+    fn sample<const N: usize, const M: usize>(
+        s: &Solver<N, M>,
+        built: &Built,
+        time: f64,
+        dt: f64,
+    ) -> PlateSample {
+        PlateSample {
+            time,
+            dt,
+            gauges: s.gauges().iter().map(|g| g.value as f64).collect(),
+            faces: s.gauges().iter().map(|g| g.face_value as f64).collect(),
+            force: s.bodies()[built.body].fy as f64,
+            energy: s.energy(),
+        }
+    }
+}
+
+impl Probe for PlateProbe {
+    type Output = PlateRun;
+    fn start<const N: usize, const M: usize>(&mut self, s: &Solver<N, M>, built: &Built) {
+        self.history.push(Self::sample(s, built, 0.0, 0.0));
+    }
+    fn after_step<const N: usize, const M: usize>(
+        &mut self,
+        s: &Solver<N, M>,
+        built: &Built,
+        r: StepReport,
+    ) {
+        self.history
+            .push(Self::sample(s, built, r.time as f64, r.dt as f64));
         let mut which = usize::MAX;
         for (k, g) in s.gauges().iter().enumerate() {
-            if g.max > best {
-                best = g.max;
+            if g.max > self.best {
+                self.best = g.max;
                 which = k;
             }
         }
@@ -450,37 +481,45 @@ fn plate_on<const N: usize, const M: usize>(
         }
         let b = s.bodies()[built.body];
         let p = s.particles();
-        peak = Some(PlatePeak {
+        self.peak = Some(PlatePeak {
             time: s.time(),
             step: s.steps(),
             gauge: which,
-            pressure: best,
+            pressure: self.best,
             gauge_values: s.gauges().iter().map(|g| g.value).collect(),
             body: p.p[b.start..b.start + b.count].to_vec(),
             nx: b.spec.nx as usize,
             ny: b.spec.ny as usize,
         });
-    })?;
-    let gauges = s
-        .gauges()
-        .iter()
-        .map(|g| (g.local_x, g.max, g.t_max))
-        .collect();
-    let readings = s
-        .gauges()
-        .iter()
-        .map(|g| (g.reading_max, g.reading_t_max))
-        .collect();
-    let q = 0.5 * case.config.rho as f64 * (case.velocity as f64).powi(2);
-    Ok(PlateRun {
-        case,
-        q,
-        gauges,
-        readings,
-        peak,
-        history,
-        stats,
-    })
+    }
+    fn finish<const N: usize, const M: usize>(
+        self,
+        s: &Solver<N, M>,
+        _: &Built,
+        stats: RunStats,
+    ) -> Result<PlateRun, HarnessError> {
+        let gauges = s
+            .gauges()
+            .iter()
+            .map(|g| (g.local_x, g.max, g.t_max))
+            .collect();
+        let readings = s
+            .gauges()
+            .iter()
+            .map(|g| (g.reading_max, g.reading_t_max))
+            .collect();
+        let case = self.case;
+        let q = 0.5 * case.config.rho as f64 * (case.velocity as f64).powi(2);
+        Ok(PlateRun {
+            case,
+            q,
+            gauges,
+            readings,
+            peak: self.peak,
+            history: self.history,
+            stats,
+        })
+    }
 }
 
 /// Runs a plate case (large-stack thread), without VTK output.
@@ -490,7 +529,13 @@ pub fn run_plate(
     name: &str,
     slot: &Slot,
 ) -> Result<PlateRun, HarnessError> {
-    with_capacity!(plate_need(&case), plate_on(case, end, name, slot))
+    let probe = PlateProbe {
+        case,
+        best: 0.0,
+        peak: None,
+        history: Vec::new(),
+    };
+    run_case(&case, probe, name, end, slot, None)
 }
 
 /// Left-right mirror asymmetry of the plate at its peak.
@@ -574,32 +619,38 @@ pub struct BlockRun {
     pub stats: RunStats,
 }
 
-/// Particles a block case needs.
-pub fn block_need(c: &BlockCase) -> u64 {
-    c.need().total()
+/// The block's probe: [`BlockTracker`]'s impact window.
+struct BlockProbe {
+    case: BlockCase,
+    tracker: BlockTracker,
 }
 
-fn block_on<const N: usize, const M: usize>(
-    case: BlockCase,
-    analysis: BlockAnalysis,
-    end: f64,
-    name: &str,
-    slot: &Slot,
-) -> Result<BlockRun, HarnessError> {
-    let mut s: Box<Solver<N, M>> = Box::new(Solver::new());
-    let built = build_block(&mut s, &case).map_err(|e| runtime(name, e))?;
-    let mut t = BlockTracker::new(analysis, -case.config.l0);
-    let stats = step_loop(&mut s, name, end, slot, None, |s, _| {
-        t.after_step(s, &built)
-    })?;
-    let window_end = if t.open { WindowEnd::EndOfRun } else { t.end };
-    Ok(BlockRun {
-        case,
-        impact_peak: t.peak,
-        impact_time: t.peak_time,
-        window_end,
-        stats,
-    })
+impl Probe for BlockProbe {
+    type Output = BlockRun;
+    fn after_step<const N: usize, const M: usize>(
+        &mut self,
+        s: &Solver<N, M>,
+        built: &Built,
+        _: StepReport,
+    ) {
+        self.tracker.after_step(s, built)
+    }
+    fn finish<const N: usize, const M: usize>(
+        self,
+        _: &Solver<N, M>,
+        _: &Built,
+        stats: RunStats,
+    ) -> Result<BlockRun, HarnessError> {
+        let t = self.tracker;
+        let window_end = if t.open { WindowEnd::EndOfRun } else { t.end };
+        Ok(BlockRun {
+            case: self.case,
+            impact_peak: t.peak,
+            impact_time: t.peak_time,
+            window_end,
+            stats,
+        })
+    }
 }
 
 /// Runs a block case (large-stack thread), without VTK output.
@@ -610,7 +661,11 @@ pub fn run_block(
     name: &str,
     slot: &Slot,
 ) -> Result<BlockRun, HarnessError> {
-    with_capacity!(block_need(&case), block_on(case, analysis, end, name, slot))
+    let probe = BlockProbe {
+        case,
+        tracker: BlockTracker::new(analysis, -case.config.l0),
+    };
+    run_case(&case, probe, name, end, slot, None)
 }
 
 // Parallel runs live in `crate::run::pool`; re-exported for the callers of this module.
