@@ -17,6 +17,17 @@ pub enum Kind {
     Rigid = 3,
 }
 
+impl Kind {
+    /// Whether a particle of this kind is a neighbour in the pressure terms:
+    /// the PPE's Laplacian (6)(9), the pressure gradient (4), the velocity
+    /// divergence and particle shifting. Every kind is but the dummy, which is
+    /// counted in the number density (5) only. The one home of that rule.
+    #[inline(always)]
+    pub const fn in_pressure_terms(self) -> bool {
+        !matches!(self, Kind::Dummy)
+    }
+}
+
 /// Bit of [`Particles::flags`]: the particle takes part in the computation.
 pub const ACTIVE: u8 = 1;
 /// Bit of [`Particles::flags`]: free-surface particle, eq. (19).

@@ -26,6 +26,43 @@ use crate::math::sqrtf;
 use crate::particles::{Kind, ACTIVE, UNKNOWN};
 use crate::MAX_BODIES;
 
+/// The density each particle carries in the PPE (9) and the correction
+/// (10): the water's for fluid, wall and dummy particles, its body's
+/// ([`crate::rigid::Body::density`]) for a rigid one. The one home of that
+/// rule: the assembly, the matrix-free and projection operators and the
+/// collision model read it here.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Densities {
+    /// Water density (kg/m^3).
+    pub rho: f32,
+    /// Density of each body (kg/m^3).
+    pub body: [f32; MAX_BODIES],
+}
+
+impl Densities {
+    /// The density of a particle of `kind` and body index `body`.
+    #[inline(always)]
+    pub fn of(&self, kind: Kind, body: u8) -> f32 {
+        if kind == Kind::Rigid {
+            self.body[body as usize]
+        } else {
+            self.rho
+        }
+    }
+}
+
+/// The coefficient of pair `(i, j)` at squared distance `r2` in the
+/// Laplacian of the PPE, eq. (9) with (6): `a_ij = (2d / (lambda n0))
+/// w(r_ij) * 2 / (rho_i + rho_j)`, `coef` = `2d / (lambda n0)` and `re` the
+/// Laplacian radius. The one home of the pair stencil: the assembled matrix
+/// ([`crate::Solver`]'s assembly) and [`MatrixFree`] both call it, so they
+/// give the same bits.
+#[inline(always)]
+pub fn pair_coefficient(coef: f32, r2: f32, re: f32, rho_i: f32, rho_j: f32) -> f32 {
+    let w = weight(sqrtf(r2), re);
+    coef * w * 2.0 / (rho_i + rho_j)
+}
+
 /// A linear operator `A` of the PPE, as the solvers see it. Rows are
 /// visited in order (the assembled matrix is stored row after row).
 pub trait Operator {
@@ -388,10 +425,8 @@ pub struct MatrixFree<'a, const N: usize> {
     pub kind: &'a [Kind],
     /// Body index of rigid particles.
     pub body: &'a [u8],
-    /// PPE density of each body (kg/m^3).
-    pub body_rho: [f32; MAX_BODIES],
-    /// Water density (kg/m^3).
-    pub rho: f32,
+    /// The density of each particle in the PPE.
+    pub densities: Densities,
     /// Laplacian radius (m).
     pub re: f32,
     /// `2d/(lambda n0)` (1/m^2).
@@ -407,11 +442,7 @@ pub struct MatrixFree<'a, const N: usize> {
 impl<const N: usize> MatrixFree<'_, N> {
     #[inline(always)]
     fn rho_of(&self, j: usize) -> f32 {
-        if self.kind[j] == Kind::Rigid {
-            self.body_rho[self.body[j] as usize]
-        } else {
-            self.rho
-        }
+        self.densities.of(self.kind[j], self.body[j])
     }
 
     /// Calls `f(j, a_ij)` for every PPE neighbour `j` of row `i`.
@@ -421,11 +452,13 @@ impl<const N: usize> MatrixFree<'_, N> {
         let (x, y, flags, kind) = (self.x, self.y, self.flags, self.kind);
         self.grid
             .for_each_neighbour(x, y, i, self.re, |j, _, _, r2| {
-                if flags[j] & ACTIVE == 0 || kind[j] == Kind::Dummy {
+                if flags[j] & ACTIVE == 0 || !kind[j].in_pressure_terms() {
                     return;
                 }
-                let w = weight(sqrtf(r2), self.re);
-                f(j, self.coef * w * 2.0 / (rho_i + self.rho_of(j)));
+                f(
+                    j,
+                    pair_coefficient(self.coef, r2, self.re, rho_i, self.rho_of(j)),
+                );
             });
     }
 }
@@ -519,12 +552,10 @@ pub struct ProjectionParts<'a, const N: usize> {
     pub kind: &'a [Kind],
     /// Body index of rigid particles.
     pub body: &'a [u8],
-    /// Density of each body (kg/m^3).
-    pub body_rho: [f32; MAX_BODIES],
+    /// The density of each particle in the PPE.
+    pub densities: Densities,
     /// Whether each body is free (moved by the pressure).
     pub free: [bool; MAX_BODIES],
-    /// Water density (kg/m^3).
-    pub rho: f32,
     /// Small radius (m).
     pub re: f32,
     /// `d / n0` of the small radius.
@@ -559,11 +590,7 @@ impl<const N: usize> ProjectionParts<'_, N> {
 
     #[inline(always)]
     fn rho_of(&self, j: usize) -> f32 {
-        if self.kind[j] == Kind::Rigid {
-            self.body_rho[self.body[j] as usize]
-        } else {
-            self.rho
-        }
+        self.densities.of(self.kind[j], self.body[j])
     }
 
     /// Calls `f(k, c)` with the scalar `c = (d/n0) w / r^2` of every
@@ -575,7 +602,7 @@ impl<const N: usize> ProjectionParts<'_, N> {
         let (flags, kind) = (self.flags, self.kind);
         self.grid
             .for_each_neighbour(self.x, self.y, j, re, |k, _, _, r2| {
-                if flags[k] & ACTIVE == 0 || kind[k] == Kind::Dummy {
+                if flags[k] & ACTIVE == 0 || !kind[k].in_pressure_terms() {
                     return;
                 }
                 let r2c = if r2 < r2min { r2min } else { r2 };

@@ -29,7 +29,7 @@ use crate::energy::{self, Energy};
 use crate::error::{Error, Field, Param};
 use crate::gauge::{Gauge, GAUGE_PARTICLES, GAUGE_RADIUS};
 use crate::grid::{Grid, NO_CELL};
-use crate::kernel::{weight, Lattice};
+use crate::kernel::Lattice;
 use crate::math::{maxf, sqrtf};
 use crate::operators;
 use crate::particles::{Kind, Particles, ACTIVE, SURFACE, UNKNOWN};
@@ -656,12 +656,15 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         Ok(())
     }
 
-    /// Density of particle `i` in the PPE and the correction.
-    #[inline(always)]
-    fn density_of(&self, i: usize) -> f32 {
-        match self.parts.kind[i] {
-            Kind::Rigid => self.bodies[self.parts.body[i] as usize].density(self.cfg.rho),
-            _ => self.cfg.rho,
+    /// The densities of the PPE and the correction ([`ppe::Densities`]).
+    fn densities(&self) -> ppe::Densities {
+        let mut body = [self.cfg.rho; MAX_BODIES];
+        for (k, b) in self.bodies.iter().enumerate() {
+            body[k] = b.density(self.cfg.rho);
+        }
+        ppe::Densities {
+            rho: self.cfg.rho,
+            body,
         }
     }
 
@@ -952,7 +955,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                     i,
                     re_s,
                     self.small.n0,
-                    |j| p.flags[j] & ACTIVE != 0 && (mixed || p.kind[j] != Kind::Dummy),
+                    |j| p.flags[j] & ACTIVE != 0 && (mixed || p.kind[j].in_pressure_terms()),
                 )
             } else {
                 0.0
@@ -1075,7 +1078,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         let n0 = self.small.n0;
         let len = self.parts.len;
         let include =
-            |j: usize| self.parts.flags[j] & ACTIVE != 0 && self.parts.kind[j] != Kind::Dummy;
+            |j: usize| self.parts.flags[j] & ACTIVE != 0 && self.parts.kind[j].in_pressure_terms();
         for i in 0..len {
             let p = &self.parts;
             if !(p.active(i) && p.kind[i] == Kind::Fluid) {
@@ -1103,6 +1106,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     fn collide(&mut self, dt: f32, dist: f32, e: f32) -> bool {
         let len = self.parts.len;
         let mut any = false;
+        let d = self.densities();
         for i in 0..len {
             let p = &self.parts;
             self.work.r[i] = p.u[i];
@@ -1110,7 +1114,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             if !p.active(i) || !self.moves_freely(i) {
                 continue;
             }
-            let mi = self.density_of(i);
+            let mi = d.of(p.kind[i], p.body[i]);
             let (ui, vi) = (p.u[i], p.v[i]);
             let (mut nu, mut nv) = (ui, vi);
             let this = &*self;
@@ -1131,7 +1135,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                     let vn = (ui - p.u[j]) * ex + (vi - p.v[j]) * ey;
                     if vn > 0.0 {
                         let share = if this.moves_freely(j) {
-                            let mj = this.density_of(j);
+                            let mj = d.of(p.kind[j], p.body[j]);
                             mj / (mi + mj)
                         } else {
                             1.0
@@ -1190,8 +1194,9 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         };
         self.a.clear(len);
         // Densities into scratch, to keep the pair loop cheap.
+        let d = self.densities();
         for i in 0..len {
-            self.work.d[i] = self.density_of(i);
+            self.work.d[i] = d.of(self.parts.kind[i], self.parts.body[i]);
         }
         for i in 0..len {
             let p = &self.parts;
@@ -1213,7 +1218,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                         continue;
                     }
                     let fj = p.flags[j];
-                    if fj & ACTIVE == 0 || p.kind[j] == Kind::Dummy {
+                    if fj & ACTIVE == 0 || !p.kind[j].in_pressure_terms() {
                         continue;
                     }
                     let dx = p.x[j] - xi;
@@ -1222,8 +1227,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                     if !(r2 < r2max) {
                         continue;
                     }
-                    let w = weight(sqrtf(r2), re);
-                    let a = coef * w * 2.0 / (rho_i + self.work.d[j]);
+                    let a = ppe::pair_coefficient(coef, r2, re, rho_i, self.work.d[j]);
                     sum += a;
                     if fj & UNKNOWN == 0 {
                         dirichlet += a;
@@ -1277,10 +1281,9 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         let l0 = cfg.l0;
         let len = self.parts.len;
         let comp = cfg.compressibility / (dt * dt);
-        let mut body_rho = [cfg.rho; MAX_BODIES];
+        let densities = self.densities();
         let mut free = [false; MAX_BODIES];
         for (k, b) in self.bodies.iter().enumerate() {
-            body_rho[k] = b.density(cfg.rho);
             free[k] = b.is_free();
         }
         let blend = match cfg.operator {
@@ -1298,9 +1301,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                     flags: &$p.flags,
                     kind: &$p.kind,
                     body: &$p.body,
-                    body_rho,
+                    densities,
                     free,
-                    rho: cfg.rho,
                     re: cfg.re_small * l0,
                     c0: operators::DIM / self.small.n0,
                     rows: len,
@@ -1373,8 +1375,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 flags: &p.flags,
                 kind: &p.kind,
                 body: &p.body,
-                body_rho,
-                rho: cfg.rho,
+                densities,
                 re: cfg.re_lap * l0,
                 coef: 2.0 * operators::DIM / (self.lap.lambda * l0 * l0 * self.lap.n0),
                 comp,
@@ -1415,7 +1416,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 let p = &self.parts;
                 self.work.d[i] = if p.active(i) {
                     operators::neighbour_min(&self.grid, &p.x, &p.y, &p.p, i, re, |j| {
-                        p.flags[j] & ACTIVE != 0 && p.kind[j] != Kind::Dummy
+                        p.flags[j] & ACTIVE != 0 && p.kind[j].in_pressure_terms()
                     })
                 } else {
                     p.p[i]
@@ -1425,6 +1426,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         // Pressure force on each body: -V sum grad P over its particles.
         let mut force = [(0.0f64, 0.0f64); MAX_BODIES];
         let vol = l0 * l0;
+        let d = self.densities();
         for i in 0..len {
             self.work.r[i] = 0.0;
             self.work.q[i] = 0.0;
@@ -1444,7 +1446,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 re,
                 n0,
                 form,
-                |j| p.flags[j] & ACTIVE != 0 && p.kind[j] != Kind::Dummy,
+                |j| p.flags[j] & ACTIVE != 0 && p.kind[j].in_pressure_terms(),
             );
             if rigid {
                 let f = &mut force[p.body[i] as usize];
@@ -1452,7 +1454,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 f.1 -= (vol * gy) as f64;
             }
             if free {
-                let k = -dt / self.density_of(i);
+                let k = -dt / d.of(p.kind[i], p.body[i]);
                 self.work.r[i] = k * gx;
                 self.work.q[i] = k * gy;
             }
