@@ -39,6 +39,11 @@ impl Mode {
 struct State {
     time: f64,
     steps: u64,
+    /// Two anchors `(wall instant, simulated time, steps)` of the recent
+    /// window: the rate and the ETA are measured from the older one, which
+    /// moves up every [`WINDOW`], so they follow the step rate of the last
+    /// 10 to 20 s (after an impact it drops several-fold).
+    anchors: [Option<(Instant, f64, u64)>; 2],
     started: Option<Instant>,
     finished: Option<Instant>,
     failed: bool,
@@ -66,7 +71,9 @@ impl Slot {
     /// The worker starts.
     pub fn start(&self) {
         if let Ok(mut s) = self.state.lock() {
-            s.started = Some(Instant::now());
+            let now = Instant::now();
+            s.started = Some(now);
+            s.anchors = [Some((now, 0.0, 0)), Some((now, 0.0, 0))];
         }
     }
     /// After a step.
@@ -74,6 +81,12 @@ impl Slot {
         if let Ok(mut s) = self.state.lock() {
             s.time = time;
             s.steps = steps;
+            let now = Instant::now();
+            if let Some((t1, ..)) = s.anchors[1] {
+                if now.duration_since(t1) >= WINDOW {
+                    s.anchors = [s.anchors[1], Some((now, time, steps))];
+                }
+            }
         }
     }
     /// The worker failed (its error is reported by the caller).
@@ -112,27 +125,47 @@ fn frac(st: &State, end: f64) -> f64 {
     (st.time / end).clamp(0.0, 1.0)
 }
 
+/// How far back the recent rate reaches (between one and two of these).
+const WINDOW: std::time::Duration = std::time::Duration::from_secs(10);
+
+/// Steps per second over the recent window (the whole run once finished).
 fn rate(st: &State, now: Instant) -> f64 {
-    match st.started {
-        Some(t0) => {
-            let el = st.finished.unwrap_or(now).duration_since(t0).as_secs_f64();
-            if el > 0.0 {
-                st.steps as f64 / el
-            } else {
-                0.0
-            }
-        }
-        None => 0.0,
+    let (from, steps0) = match (st.finished, st.started, st.anchors[0]) {
+        (Some(_), Some(t0), _) => (t0, 0),
+        (None, _, Some((t, _, n))) => (t, n),
+        _ => return 0.0,
+    };
+    let el = st
+        .finished
+        .unwrap_or(now)
+        .duration_since(from)
+        .as_secs_f64();
+    if el > 0.0 {
+        (st.steps - steps0.min(st.steps)) as f64 / el
+    } else {
+        0.0
     }
 }
 
+/// Wall time left (s): the simulated time left at the recent rate of
+/// simulated time per wall second (the step rate times the recent step).
 fn eta(st: &State, end: f64, now: Instant) -> f64 {
-    match st.started {
-        Some(t0) if st.time > 0.0 => {
-            let el = now.duration_since(t0).as_secs_f64();
-            el * (end - st.time).max(0.0) / st.time
-        }
-        _ => f64::NAN,
+    match st.anchors[0] {
+        Some((t, sim0, _)) => eta_from(
+            now.duration_since(t).as_secs_f64(),
+            st.time - sim0,
+            end - st.time,
+        ),
+        None => f64::NAN,
+    }
+}
+
+/// `left` simulated seconds at `done_sim` simulated seconds per `wall` s.
+fn eta_from(wall: f64, done_sim: f64, left: f64) -> f64 {
+    if done_sim > 0.0 && wall > 0.0 {
+        wall * left.max(0.0) / done_sim
+    } else {
+        f64::NAN
     }
 }
 
@@ -259,5 +292,40 @@ pub fn watch(slots: &[Arc<Slot>], mode: Mode, finished: impl Fn() -> bool) {
         // Clear the line, so that the report starts at column 0.
         let _ = write!(err, "\r{}\r", " ".repeat(width));
         let _ = err.flush();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::time::Duration;
+
+    /// After an impact the run slows down: the ETA follows the rate of the
+    /// last window, not the average since the start.
+    #[test]
+    fn the_eta_follows_the_recent_rate() {
+        let now = Instant::now();
+        let ago = |s: u64| now.checked_sub(Duration::from_secs(s)).unwrap();
+        let st = State {
+            time: 0.11,
+            steps: 1500,
+            // 0.10 s simulated in the first 85 s, then 0.01 s in the last 15 s.
+            anchors: [Some((ago(15), 0.10, 1000)), Some((ago(5), 0.105, 1300))],
+            started: Some(ago(100)),
+            ..State::default()
+        };
+        let e = eta(&st, 0.15, now);
+        assert!((e - 60.0).abs() < 0.5, "ETA {e} s (recent rate: 60 s)");
+        // The average since the start would say 36 s.
+        assert!((eta_from(100.0, 0.11, 0.04) - 36.36).abs() < 0.01);
+        let r = rate(&st, now);
+        assert!((r - 500.0 / 15.0).abs() < 0.1, "rate {r}");
+        // Finished: the whole run's rate.
+        let done = State {
+            finished: Some(now),
+            ..st
+        };
+        assert!((rate(&done, now) - 15.0).abs() < 0.01);
+        assert!(eta_from(0.0, 0.0, 1.0).is_nan());
     }
 }
