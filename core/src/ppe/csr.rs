@@ -1,0 +1,336 @@
+//! The PPE matrix in compressed rows ([`Csr`]): assembled once per step,
+//! read by the product and by the Gauss-Seidel sweep.
+
+use super::*;
+
+/// Sparse matrix in compressed-row form with a separate diagonal, for up to
+/// `N` rows and `M` entry slots. Column indices are `u16`, which limits `N`
+/// to 65 536.
+///
+/// Rows are stored one after the other in the slots, each as a header
+/// (column = the row's entry count, value = [`Csr::rem`]'s `c_i`), its
+/// off-diagonal entries, and a trailer (column = the entry count again) that
+/// lets the backward sweep walk the rows in reverse. So a matrix needs
+/// `entries + 2 rows` slots, and the per-row bookkeeping costs nothing when
+/// `M = 0` (the matrix-free mode keeps only the diagonal).
+pub struct Csr<const N: usize, const M: usize> {
+    /// Rows closed so far (see [`Csr::end_row`]).
+    rows: usize,
+    /// Slots in use (entries, headers and trailers).
+    used: usize,
+    /// Slot of the header of the row being built; the row has taken it once
+    /// `used > head`.
+    head: usize,
+    /// Diagonal `A_ii`.
+    diag: [f32; N],
+    /// Column of each entry (entry count in headers and trailers).
+    col: [u16; M],
+    /// Weight `a_ij > 0` of each entry (`A_ij = -a_ij`); `c_i` in headers.
+    val: [f32; M],
+}
+
+/// The stored rows of a [`Csr`] in order: `(c_i, columns, weights)`.
+struct Rows<'a> {
+    a: CsrRef<'a>,
+    /// Next row.
+    i: usize,
+    /// Slot of its header.
+    s: usize,
+}
+
+impl<'a> Iterator for Rows<'a> {
+    type Item = (f32, &'a [u16], &'a [f32]);
+    #[inline(always)]
+    fn next(&mut self) -> Option<Self::Item> {
+        let a = self.a;
+        if self.i >= a.rows {
+            return None;
+        }
+        self.i += 1;
+        if !a.stored {
+            // Only the diagonal is kept: `c_i = A_ii`, no entries.
+            return Some((a.diag[self.i - 1], &[], &[]));
+        }
+        let (s, len) = (self.s, a.col[self.s] as usize);
+        self.s += len + 2;
+        Some((
+            a.val[s],
+            &a.col[s + 1..s + 1 + len],
+            &a.val[s + 1..s + 1 + len],
+        ))
+    }
+}
+
+/// A [`Csr`]'s closed rows, borrowed apart from its spare slots (see
+/// [`Csr::split_spare`]); the same operator.
+#[derive(Clone, Copy)]
+pub struct CsrRef<'a> {
+    rows: usize,
+    stored: bool,
+    diag: &'a [f32],
+    col: &'a [u16],
+    val: &'a [f32],
+}
+
+impl<const N: usize, const M: usize> Csr<N, M> {
+    /// Empty matrix (all zero bits).
+    pub const fn new() -> Self {
+        Csr {
+            rows: 0,
+            used: 0,
+            head: 0,
+            diag: [0.0; N],
+            col: [0; M],
+            val: [0.0; M],
+        }
+    }
+
+    /// Starts an empty matrix; rows are then built in order `0, 1, ...`.
+    pub fn clear(&mut self, _rows: usize) {
+        self.rows = 0;
+        self.used = 0;
+        self.head = 0;
+    }
+
+    /// Slots used so far: entries plus two per closed row.
+    #[cfg_attr(not(feature = "internals"), allow(dead_code))]
+    pub fn slots(&self) -> usize {
+        self.used
+    }
+
+    /// Off-diagonal entries of the closed rows (the slots less their two
+    /// markers each).
+    pub fn entries(&self) -> usize {
+        if M == 0 {
+            return 0;
+        }
+        let open = usize::from(self.used > self.head);
+        self.used - open - 2 * self.rows
+    }
+
+    /// Takes the next slot, or says the capacity is exhausted.
+    #[inline(always)]
+    fn take(&mut self) -> Result<usize, Error> {
+        if self.used >= M {
+            return Err(Error::CapacityExceeded {
+                what: "matrix entries",
+                capacity: M,
+            });
+        }
+        self.used += 1;
+        Ok(self.used - 1)
+    }
+
+    /// Reserves the header of the row being built, once.
+    #[inline(always)]
+    fn open_row(&mut self) -> Result<(), Error> {
+        if self.used == self.head {
+            self.take()?;
+        }
+        Ok(())
+    }
+
+    /// Appends an off-diagonal entry `A_ij = -a` to the row being built.
+    #[inline(always)]
+    pub fn push(&mut self, col: usize, a: f32) -> Result<(), Error> {
+        self.open_row()?;
+        let k = self.take()?;
+        self.col[k] = col as u16;
+        self.val[k] = a;
+        Ok(())
+    }
+
+    /// Closes row `i` (which must be the next row, `i == rows`) with
+    /// diagonal `d` and unbalanced part `c = A_ii - sum_(unknown j) a_ij`.
+    /// With `M = 0` only the diagonal is kept. On an error the row stays
+    /// open and is not counted.
+    #[inline(always)]
+    pub fn end_row(&mut self, i: usize, d: f32, c: f32) -> Result<(), Error> {
+        if i != self.rows || i >= N {
+            return Err(Error::InvalidParameter {
+                name: Param::Row,
+                reason: "rows must be closed in order 0, 1, ... within the capacity",
+            });
+        }
+        if M > 0 {
+            self.open_row()?;
+            let len = (self.used - self.head - 1) as u16;
+            let t = self.take()?;
+            self.col[self.head] = len;
+            self.val[self.head] = c;
+            // The trailer's value is not read.
+            self.col[t] = len;
+            self.head = self.used;
+        }
+        self.diag[i] = d;
+        self.rows += 1;
+        Ok(())
+    }
+
+    /// Replaces the diagonal `A_ii` of the closed rows (the preconditioner
+    /// of a composite operator built around this one, see [`Projection`]).
+    /// The product reads its own row data, not this diagonal, when `M > 0`.
+    pub fn set_diag(&mut self, d: &[f32]) {
+        let n = d.len().min(self.rows);
+        self.diag[..n].copy_from_slice(&d[..n]);
+    }
+
+    /// The closed rows as an operator.
+    pub fn view(&self) -> CsrRef<'_> {
+        let used = if M == 0 { 0 } else { self.used };
+        CsrRef {
+            rows: self.rows,
+            stored: M > 0,
+            diag: &self.diag[..self.rows],
+            col: &self.col[..used],
+            val: &self.val[..used],
+        }
+    }
+
+    /// The closed rows as an operator, and the slots past them (free until
+    /// the next [`Csr::clear`]: scratch for the projection's coefficients,
+    /// [`ProjectionParts::fill_cache`], and the coarse level, [`crate::coarse`]).
+    pub fn split_spare(&mut self) -> (CsrRef<'_>, &mut [u16], &mut [f32]) {
+        let used = if M == 0 { 0 } else { self.used.min(M) };
+        let (col, col_spare) = self.col.split_at_mut(used);
+        let (val, val_spare) = self.val.split_at_mut(used);
+        (
+            CsrRef {
+                rows: self.rows,
+                stored: M > 0,
+                diag: &self.diag[..self.rows],
+                col,
+                val,
+            },
+            col_spare,
+            val_spare,
+        )
+    }
+
+    /// `c_i` of row `i` (`A_ii` itself when `M = 0`): a walk over the
+    /// headers, for inspection, not for the solvers.
+    #[cfg_attr(not(feature = "internals"), allow(dead_code))]
+    pub fn rem(&self, i: usize) -> Option<f32> {
+        self.view().rows_iter().nth(i).map(|(c, _, _)| c)
+    }
+
+    /// `y = A x`.
+    #[cfg_attr(not(feature = "internals"), allow(dead_code))]
+    pub fn mul(&self, x: &[f32], y: &mut [f32]) {
+        self.view().mul(x, y)
+    }
+}
+
+impl<'a> CsrRef<'a> {
+    /// The stored rows in order.
+    fn rows_iter(&self) -> Rows<'a> {
+        Rows {
+            a: *self,
+            i: 0,
+            s: 0,
+        }
+    }
+
+    /// `y = A x`.
+    pub fn mul(&self, x: &[f32], y: &mut [f32]) {
+        for (i, (rem, cols, vals)) in self.rows_iter().enumerate() {
+            let xi = x[i];
+            // Four partial sums in a fixed order: the adds of one row do not
+            // wait on each other (a single running sum is latency-bound).
+            let (mut a0, mut a1, mut a2, mut a3) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
+            let mut k = 0;
+            while k + 4 <= cols.len() {
+                a0 += vals[k] * (xi - x[cols[k] as usize]);
+                a1 += vals[k + 1] * (xi - x[cols[k + 1] as usize]);
+                a2 += vals[k + 2] * (xi - x[cols[k + 2] as usize]);
+                a3 += vals[k + 3] * (xi - x[cols[k + 3] as usize]);
+                k += 4;
+            }
+            while k < cols.len() {
+                a0 += vals[k] * (xi - x[cols[k] as usize]);
+                k += 1;
+            }
+            y[i] = rem * xi + ((a0 + a1) + (a2 + a3));
+        }
+    }
+}
+
+impl<const N: usize, const M: usize> Operator for Csr<N, M> {
+    fn rows(&self) -> usize {
+        self.rows
+    }
+    fn diag(&self) -> &[f32] {
+        &self.diag[..self.rows]
+    }
+    fn apply(&self, x: &[f32], y: &mut [f32]) {
+        self.view().mul(x, y)
+    }
+    fn jacobi_sweep(&self, b: &[f32], x: &[f32], out: &mut [f32]) {
+        self.view().jacobi_sweep(b, x, out)
+    }
+    fn sgs(&self, r: &[f32], z: &mut [f32]) {
+        self.view().sgs(r, z)
+    }
+}
+
+impl Operator for CsrRef<'_> {
+    fn rows(&self) -> usize {
+        self.rows
+    }
+    fn diag(&self) -> &[f32] {
+        self.diag
+    }
+    fn apply(&self, x: &[f32], y: &mut [f32]) {
+        self.mul(x, y)
+    }
+    fn jacobi_sweep(&self, b: &[f32], x: &[f32], out: &mut [f32]) {
+        for (i, (_, cols, vals)) in self.rows_iter().enumerate() {
+            let mut acc = 0.0f32;
+            for (c, v) in cols.iter().zip(vals) {
+                acc += v * x[*c as usize];
+            }
+            out[i] = (b[i] + acc) / self.diag[i];
+        }
+    }
+    fn sgs(&self, r: &[f32], z: &mut [f32]) {
+        // Forward: (D - L) t = r.
+        for (i, (_, cols, vals)) in self.rows_iter().enumerate() {
+            let mut acc = 0.0f32;
+            for (c, v) in cols.iter().zip(vals) {
+                let c = *c as usize;
+                if c < i {
+                    acc += v * z[c];
+                }
+            }
+            z[i] = (r[i] + acc) / self.diag[i];
+        }
+        // Backward: (D - U) z = D t, walking the rows back by their trailers.
+        let mut e = self.col.len();
+        let mut i = self.rows;
+        while i > 0 {
+            i -= 1;
+            let mut acc = 0.0f32;
+            if self.stored {
+                let len = self.col[e - 1] as usize;
+                let s = e - 2 - len;
+                for (c, v) in self.col[s + 1..s + 1 + len]
+                    .iter()
+                    .zip(&self.val[s + 1..s + 1 + len])
+                {
+                    let c = *c as usize;
+                    if c > i {
+                        acc += v * z[c];
+                    }
+                }
+                e = s;
+            }
+            z[i] += acc / self.diag[i];
+        }
+    }
+}
+
+impl<const N: usize, const M: usize> Default for Csr<N, M> {
+    fn default() -> Self {
+        Self::new()
+    }
+}

@@ -1,0 +1,125 @@
+//! The pressure Poisson equation (9) as a sparse linear system, and the
+//! f32 solvers behind one interface ([`LinearSolver`]): [`Jacobi`], [`Pcg`]
+//! (conjugate gradients with a diagonal preconditioner) and [`PcgSgs`]
+//! (with a symmetric Gauss-Seidel preconditioner).
+//!
+//! The system is `A P = b` with, for each unknown particle `i`,
+//! `A_ii = sum_j a_ij + alpha/dt^2`, `A_ij = -a_ij` (for unknown `j`),
+//! `b_i = gamma/dt^2 (n*_i - n0)/n0` and
+//! `a_ij = 2d/(lambda n0) w(r_ij) / rho_ij`, i.e. eq. (9) divided by the
+//! density so that bodies of another density enter through the pair density
+//! `rho_ij = (rho_i + rho_j)/2` (see the solver docs). `A` is symmetric and
+//! diagonally dominant. Rows of particles that are not unknowns hold `1` on
+//! the diagonal and `b = 0`.
+//!
+//! The product is evaluated as `(A x)_i = c_i x_i + sum_j a_ij (x_i - x_j)`,
+//! with `c_i = A_ii - sum_(unknown j) a_ij` (the compressibility and the
+//! Dirichlet neighbours): for a smooth pressure field the differences are
+//! small and exact, which avoids the cancellation of `A_ii x_i - sum a_ij x_j`
+//! and lets the f32 solve reach tighter residuals.
+//!
+//! Here: the pair stencil ([`pair_coefficient`]) and the densities
+//! ([`Densities`]) of eq. (9), the [`Operator`] interface and the solvers'
+//! scratch ([`Work`]). The operators are in `csr` (assembled matrix),
+//! `matrix_free` and `projection`; the solvers in `solvers`.
+
+use crate::config::LinearSolverKind;
+use crate::error::{Error, Param};
+use crate::grid::Grid;
+use crate::kernel::{weight, R_MIN_FRACTION};
+use crate::math::sqrtf;
+use crate::particles::{Kind, ACTIVE, UNKNOWN};
+use crate::MAX_BODIES;
+
+/// The density each particle carries in the PPE (9) and the correction
+/// (10): the water's for fluid, wall and dummy particles, its body's
+/// ([`crate::rigid::Body::density`]) for a rigid one. The one home of that
+/// rule: the assembly, the matrix-free and projection operators and the
+/// collision model read it here.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Densities {
+    /// Water density (kg/m^3).
+    pub rho: f32,
+    /// Density of each body (kg/m^3).
+    pub body: [f32; MAX_BODIES],
+}
+
+impl Densities {
+    /// The density of a particle of `kind` and body index `body`.
+    #[inline(always)]
+    pub fn of(&self, kind: Kind, body: u8) -> f32 {
+        if kind == Kind::Rigid {
+            self.body[body as usize]
+        } else {
+            self.rho
+        }
+    }
+}
+
+/// The coefficient of pair `(i, j)` at squared distance `r2` in the
+/// Laplacian of the PPE, eq. (9) with (6): `a_ij = (2d / (lambda n0))
+/// w(r_ij) * 2 / (rho_i + rho_j)`, `coef` = `2d / (lambda n0)` and `re` the
+/// Laplacian radius. The one home of the pair stencil: the assembled matrix
+/// ([`crate::Solver`]'s assembly) and [`MatrixFree`] both call it, so they
+/// give the same bits.
+#[inline(always)]
+pub fn pair_coefficient(coef: f32, r2: f32, re: f32, rho_i: f32, rho_j: f32) -> f32 {
+    let w = weight(sqrtf(r2), re);
+    coef * w * 2.0 / (rho_i + rho_j)
+}
+
+/// A linear operator `A` of the PPE, as the solvers see it. Rows are
+/// visited in order (the assembled matrix is stored row after row).
+pub trait Operator {
+    /// Rows in use.
+    fn rows(&self) -> usize;
+    /// The diagonal `A_ii` (the preconditioner).
+    fn diag(&self) -> &[f32];
+    /// `y = A x`.
+    fn apply(&self, x: &[f32], y: &mut [f32]);
+    /// One Jacobi sweep: `out_i = (b_i + sum_j a_ij x_j) / A_ii` for every
+    /// row (`A_ij = -a_ij`).
+    fn jacobi_sweep(&self, b: &[f32], x: &[f32], out: &mut [f32]);
+    /// The symmetric Gauss-Seidel preconditioner `z = M^-1 r`,
+    /// `M = (D - L) D^-1 (D - U)`: a forward sweep
+    /// `z_i = (r_i + sum_(j<i) a_ij z_j) / A_ii`, then a backward one
+    /// `z_i += (sum_(j>i) a_ij z_j) / A_ii`.
+    fn sgs(&self, r: &[f32], z: &mut [f32]);
+}
+
+/// Work vectors of the solvers (also used as scratch by the step).
+pub struct Work<const N: usize> {
+    /// Residual.
+    pub r: [f32; N],
+    /// Search direction.
+    pub d: [f32; N],
+    /// `A d` / Jacobi's next iterate.
+    pub q: [f32; N],
+}
+
+impl<const N: usize> Work<N> {
+    /// Zeroed vectors.
+    pub const fn new() -> Self {
+        Work {
+            r: [0.0; N],
+            d: [0.0; N],
+            q: [0.0; N],
+        }
+    }
+}
+
+impl<const N: usize> Default for Work<N> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+mod csr;
+mod matrix_free;
+mod projection;
+mod solvers;
+
+pub use csr::*;
+pub use matrix_free::*;
+pub use projection::*;
+pub use solvers::*;

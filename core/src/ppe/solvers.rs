@@ -1,0 +1,344 @@
+//! The f32 solvers of the PPE behind one interface ([`LinearSolver`]).
+
+use super::*;
+
+/// Dot product in a fixed order: four interleaved partial sums, combined as
+/// `(s0 + s1) + (s2 + s3)`. Deterministic, and more accurate in f32 than one
+/// running sum.
+#[inline]
+pub fn dot(a: &[f32], b: &[f32]) -> f32 {
+    let n = a.len().min(b.len());
+    let (mut s0, mut s1, mut s2, mut s3) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
+    let mut k = 0;
+    while k + 4 <= n {
+        s0 += a[k] * b[k];
+        s1 += a[k + 1] * b[k + 1];
+        s2 += a[k + 2] * b[k + 2];
+        s3 += a[k + 3] * b[k + 3];
+        k += 4;
+    }
+    while k < n {
+        s0 += a[k] * b[k];
+        k += 1;
+    }
+    (s0 + s1) + (s2 + s3)
+}
+
+/// `(sum r_i^2 / d_i, sum r_i^2)` in the fixed order of [`dot`]: the
+/// preconditioned and the plain residual norms of PCG in one pass.
+#[inline]
+pub fn dot_precond(r: &[f32], d: &[f32]) -> (f32, f32) {
+    let n = r.len().min(d.len());
+    let (mut s0, mut s1, mut s2, mut s3) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
+    let (mut t0, mut t1, mut t2, mut t3) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
+    let mut k = 0;
+    while k + 4 <= n {
+        let (a, b, c, e) = (
+            r[k] * r[k],
+            r[k + 1] * r[k + 1],
+            r[k + 2] * r[k + 2],
+            r[k + 3] * r[k + 3],
+        );
+        s0 += a / d[k];
+        s1 += b / d[k + 1];
+        s2 += c / d[k + 2];
+        s3 += e / d[k + 3];
+        t0 += a;
+        t1 += b;
+        t2 += c;
+        t3 += e;
+        k += 4;
+    }
+    while k < n {
+        let a = r[k] * r[k];
+        s0 += a / d[k];
+        t0 += a;
+        k += 1;
+    }
+    ((s0 + s1) + (s2 + s3), (t0 + t1) + (t2 + t3))
+}
+
+/// Outcome of one linear solve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct SolveReport {
+    /// Iterations taken.
+    pub iterations: u32,
+    /// True relative residual `||b - A x|| / ||b||` at the end (0 when b = 0).
+    pub residual: f32,
+    /// Whether `residual <= tolerance`.
+    pub converged: bool,
+}
+
+/// A solver of `A x = b` for the PPE matrix. `x` holds the initial guess
+/// (warm start) on entry and the solution on exit.
+pub trait LinearSolver {
+    /// Solves rows `0..a.rows()`.
+    fn solve<const N: usize, A: Operator>(
+        a: &A,
+        b: &[f32],
+        x: &mut [f32],
+        w: &mut Work<N>,
+        tolerance: f32,
+        max_iterations: u32,
+    ) -> SolveReport;
+}
+
+fn true_residual<A: Operator>(a: &A, b: &[f32], x: &[f32], r: &mut [f32]) -> f32 {
+    let n = a.rows();
+    a.apply(x, r);
+    for i in 0..n {
+        r[i] = b[i] - r[i];
+    }
+    crate::math::sqrtf(dot(&r[..n], &r[..n]))
+}
+
+/// `|b|`, or, for `b = 0`, the exact solution `x = 0` as a finished report.
+fn rhs_norm(b: &[f32], x: &mut [f32]) -> Result<f32, SolveReport> {
+    let bnorm = sqrtf(dot(b, b));
+    if bnorm == 0.0 {
+        x.iter_mut().for_each(|v| *v = 0.0);
+        return Err(SolveReport {
+            iterations: 0,
+            residual: 0.0,
+            converged: true,
+        });
+    }
+    Ok(bnorm)
+}
+
+/// The restart loop of both CG variants. In f32 the recurrence's residual
+/// drifts from the true one; when the recurrence claims convergence but the
+/// true residual does not, CG is restarted from the true residual (at most
+/// `RESTARTS` times, and only while that still halves it). `cycle(x, r,
+/// res, it)` runs one CG cycle from the true residual `r` (relative norm
+/// `res`), counting its iterations in `it`. The report carries the true
+/// residual, not the recurrence's.
+#[allow(clippy::too_many_arguments)]
+fn restarted<A: Operator>(
+    a: &A,
+    b: &[f32],
+    x: &mut [f32],
+    r: &mut [f32],
+    bnorm: f32,
+    tolerance: f32,
+    max_iterations: u32,
+    mut cycle: impl FnMut(&mut [f32], &mut [f32], f32, &mut u32),
+) -> SolveReport {
+    const RESTARTS: u32 = 4;
+    let mut it = 0;
+    let mut res = true_residual(a, b, x, r) / bnorm;
+    let mut restarts = 0;
+    while res > tolerance && it < max_iterations {
+        cycle(x, r, res, &mut it);
+        let new_res = true_residual(a, b, x, r) / bnorm;
+        let gained = new_res < 0.5 * res;
+        res = new_res;
+        restarts += 1;
+        if restarts > RESTARTS || !gained {
+            break;
+        }
+    }
+    SolveReport {
+        iterations: it,
+        residual: res,
+        converged: res <= tolerance,
+    }
+}
+
+/// Jacobi iteration: `x_i <- (b_i - sum_j A_ij x_j) / A_ii`.
+pub struct Jacobi;
+
+impl LinearSolver for Jacobi {
+    fn solve<const N: usize, A: Operator>(
+        a: &A,
+        b: &[f32],
+        x: &mut [f32],
+        w: &mut Work<N>,
+        tolerance: f32,
+        max_iterations: u32,
+    ) -> SolveReport {
+        let n = a.rows();
+        let bnorm = match rhs_norm(&b[..n], &mut x[..n]) {
+            Ok(bnorm) => bnorm,
+            Err(zero) => return zero,
+        };
+        let mut it = 0;
+        // Check the residual every few sweeps only: it costs a sweep itself.
+        const CHECK: u32 = 8;
+        let mut res = true_residual(a, b, x, &mut w.r) / bnorm;
+        while res > tolerance && it < max_iterations {
+            a.jacobi_sweep(b, x, &mut w.q);
+            x[..n].copy_from_slice(&w.q[..n]);
+            it += 1;
+            if it % CHECK == 0 || it == max_iterations {
+                let new_res = true_residual(a, b, x, &mut w.r) / bnorm;
+                // Stagnation at the f32 limit: further sweeps gain nothing.
+                let stalled = !(new_res < res);
+                res = new_res;
+                if stalled {
+                    break;
+                }
+            }
+        }
+        SolveReport {
+            iterations: it,
+            residual: res,
+            converged: res <= tolerance,
+        }
+    }
+}
+
+/// Conjugate gradients with the Jacobi (diagonal) preconditioner.
+pub struct Pcg;
+
+impl LinearSolver for Pcg {
+    fn solve<const N: usize, A: Operator>(
+        a: &A,
+        b: &[f32],
+        x: &mut [f32],
+        w: &mut Work<N>,
+        tolerance: f32,
+        max_iterations: u32,
+    ) -> SolveReport {
+        let n = a.rows();
+        let bnorm = match rhs_norm(&b[..n], &mut x[..n]) {
+            Ok(bnorm) => bnorm,
+            Err(zero) => return zero,
+        };
+        let diag = a.diag();
+        let Work { r, d, q } = w;
+        // The preconditioned residual `z = r / diag` is never stored: it is
+        // formed where it is used.
+        restarted(
+            a,
+            b,
+            x,
+            r,
+            bnorm,
+            tolerance,
+            max_iterations,
+            |x, r, _, it| {
+                let (mut rz, rr) = dot_precond(&r[..n], diag);
+                let mut rnorm = sqrtf(rr);
+                for i in 0..n {
+                    d[i] = r[i] / diag[i];
+                }
+                while rnorm / bnorm > tolerance && *it < max_iterations {
+                    a.apply(d, q);
+                    let dq = dot(&d[..n], &q[..n]);
+                    if !(dq > 0.0) {
+                        break; // breakdown (exact solution or loss of precision)
+                    }
+                    let alpha = rz / dq;
+                    for i in 0..n {
+                        x[i] += alpha * d[i];
+                        r[i] -= alpha * q[i];
+                    }
+                    let (rz_new, rr) = dot_precond(&r[..n], diag);
+                    let beta = rz_new / rz;
+                    rz = rz_new;
+                    for i in 0..n {
+                        d[i] = r[i] / diag[i] + beta * d[i];
+                    }
+                    rnorm = sqrtf(rr);
+                    *it += 1;
+                }
+            },
+        )
+    }
+}
+
+/// Conjugate gradients with the symmetric Gauss-Seidel preconditioner
+/// `M = (D - L) D^-1 (D - U)` (`A = D - L - U`): a forward and a backward
+/// sweep over `A` per iteration, no storage beyond [`Work`].
+pub struct PcgSgs;
+
+impl LinearSolver for PcgSgs {
+    fn solve<const N: usize, A: Operator>(
+        a: &A,
+        b: &[f32],
+        x: &mut [f32],
+        w: &mut Work<N>,
+        tolerance: f32,
+        max_iterations: u32,
+    ) -> SolveReport {
+        pcg_with(a, b, x, w, tolerance, max_iterations, |r, z| a.sgs(r, z))
+    }
+}
+
+/// Conjugate gradients with the preconditioner `pre(r, z)` (`z = M^-1 r`,
+/// `M` symmetric positive definite), e.g. [`crate::coarse::Coarse`].
+pub fn pcg_with<const N: usize, A: Operator>(
+    a: &A,
+    b: &[f32],
+    x: &mut [f32],
+    w: &mut Work<N>,
+    tolerance: f32,
+    max_iterations: u32,
+    mut pre: impl FnMut(&[f32], &mut [f32]),
+) -> SolveReport {
+    let n = a.rows();
+    let bnorm = match rhs_norm(&b[..n], &mut x[..n]) {
+        Ok(bnorm) => bnorm,
+        Err(zero) => return zero,
+    };
+    let Work { r, d, q } = w;
+    restarted(
+        a,
+        b,
+        x,
+        r,
+        bnorm,
+        tolerance,
+        max_iterations,
+        |x, r, res, it| {
+            // z lives in q between the preconditioner and the next product.
+            pre(&r[..n], &mut q[..n]);
+            d[..n].copy_from_slice(&q[..n]);
+            let mut rz = dot(&r[..n], &q[..n]);
+            let mut rnorm = res * bnorm;
+            while rnorm / bnorm > tolerance && *it < max_iterations {
+                a.apply(d, q);
+                let dq = dot(&d[..n], &q[..n]);
+                if !(dq > 0.0) {
+                    break;
+                }
+                let alpha = rz / dq;
+                for i in 0..n {
+                    x[i] += alpha * d[i];
+                    r[i] -= alpha * q[i];
+                }
+                rnorm = sqrtf(dot(&r[..n], &r[..n]));
+                pre(&r[..n], &mut q[..n]);
+                let rz_new = dot(&r[..n], &q[..n]);
+                let beta = rz_new / rz;
+                rz = rz_new;
+                for i in 0..n {
+                    d[i] = q[i] + beta * d[i];
+                }
+                *it += 1;
+            }
+        },
+    )
+}
+
+/// Runs the solver chosen by `kind`.
+pub fn solve<const N: usize, A: Operator>(
+    kind: LinearSolverKind,
+    a: &A,
+    b: &[f32],
+    x: &mut [f32],
+    w: &mut Work<N>,
+    tolerance: f32,
+    max_iterations: u32,
+) -> SolveReport {
+    match kind {
+        LinearSolverKind::Jacobi => Jacobi::solve(a, b, x, w, tolerance, max_iterations),
+        LinearSolverKind::Pcg => Pcg::solve(a, b, x, w, tolerance, max_iterations),
+        LinearSolverKind::PcgSgs => PcgSgs::solve(a, b, x, w, tolerance, max_iterations),
+        // The coarse level needs the particles and storage: the solver
+        // builds it (`Solver::solve_pressure`); here, the diagonal alone.
+        LinearSolverKind::PcgCoarse => Pcg::solve(a, b, x, w, tolerance, max_iterations),
+    }
+}
