@@ -394,12 +394,10 @@ fn run_blocks_named(
                 .iter()
                 .map(|(_, b)| (b.case.density as f64, b.impact_peak as f64))
                 .collect();
-            let fit = j.get("fit").and_then(|f| {
-                Some((
-                    f.get("intercept_pa")?.as_f64()?,
-                    f.get("slope_pa_per_kg_m3")?.as_f64()?,
-                ))
-            });
+            // The report's fit, computed from the same points (not read back
+            // from its JSON).
+            let (xs, ys): (Vec<f64>, Vec<f64>) = pts.iter().copied().unzip();
+            let fit = report::linear_fit(&xs, &ys).map(|(a, b, _)| (a, b));
             let svg_path = root.join("peak_vs_density.svg");
             write_file(&svg_path, plot::peak_vs_density(&pts, fit)?.as_bytes())?;
             let summary_path = root.join("summary.json");

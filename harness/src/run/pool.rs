@@ -35,7 +35,9 @@ pub fn run_tasks<T: Send + 'static>(
 }
 
 /// [`run_tasks`] on workers with `stack` bytes of stack each (a solver by
-/// value needs [`SOLVER_STACK`]; a lighter task may take less).
+/// value needs [`SOLVER_STACK`]; a lighter task may take less). Scoped
+/// threads: every worker is joined before this returns, and each returns
+/// its own results, so nothing but the queue is shared.
 pub fn run_tasks_with_stack<T: Send + 'static>(
     tasks: Vec<Task<T>>,
     threads: usize,
@@ -54,63 +56,103 @@ pub fn run_tasks_with_stack<T: Send + 'static>(
             .partial_cmp(&a.1.cost)
             .unwrap_or(std::cmp::Ordering::Equal)
     });
-    let queue: Arc<Mutex<VecDeque<(usize, Task<T>)>>> =
-        Arc::new(Mutex::new(order.into_iter().collect()));
-    let results: Arc<Mutex<Vec<Option<Result<T, HarnessError>>>>> =
-        Arc::new(Mutex::new((0..n).map(|_| None).collect()));
+    let queue = Mutex::new(order.into_iter().collect::<VecDeque<_>>());
     let workers = threads.clamp(1, n.max(1));
-    let mut handles = Vec::new();
-    for w in 0..workers {
-        let (queue, res_w, slots) = (queue.clone(), results.clone(), slots.clone());
-        let h = std::thread::Builder::new()
-            .name(format!("worker-{w}"))
-            .stack_size(stack)
-            .spawn(move || loop {
-                let next = queue.lock().ok().and_then(|mut q| q.pop_front());
-                let Some((k, task)) = next else { break };
-                let name = task.name.clone();
-                let slot = slots[k].clone();
-                let run = task.run;
-                let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(&slot)))
-                    .unwrap_or_else(|_| {
-                        Err(HarnessError::runtime(format!(
-                            "{name}: the solver thread panicked"
-                        )))
-                    });
-                if r.is_err() {
-                    slot.fail();
-                }
-                slot.finish();
-                if let Ok(mut res) = res_w.lock() {
-                    res[k] = Some(r);
-                }
-            });
-        match h {
-            Ok(h) => handles.push(h),
-            Err(e) => {
-                if let Ok(mut res) = results.lock() {
-                    for r in res.iter_mut().filter(|r| r.is_none()) {
-                        *r = Some(Err(HarnessError::runtime(format!(
-                            "cannot start a worker thread: {e}"
-                        ))));
+    let mut res: Vec<Option<Result<T, HarnessError>>> = (0..n).map(|_| None).collect();
+    std::thread::scope(|scope| {
+        let (queue, slots) = (&queue, &slots);
+        let mut handles = Vec::new();
+        let mut refused = None;
+        for w in 0..workers {
+            let h = std::thread::Builder::new()
+                .name(format!("worker-{w}"))
+                .stack_size(stack)
+                .spawn_scoped(scope, move || {
+                    let mut done = Vec::new();
+                    loop {
+                        let next = queue.lock().ok().and_then(|mut q| q.pop_front());
+                        let Some((k, task)) = next else { break };
+                        done.push((k, run_one(task, &slots[k])));
                     }
+                    done
+                });
+            match h {
+                Ok(h) => handles.push(h),
+                Err(e) => refused = Some(format!("cannot start a worker thread: {e}")),
+            }
+        }
+        progress::watch(slots, mode, || handles.iter().all(|h| h.is_finished()));
+        for h in handles {
+            // A worker's panics are caught per task (`run_one`).
+            if let Ok(done) = h.join() {
+                for (k, r) in done {
+                    res[k] = Some(r);
                 }
             }
         }
-    }
-    progress::watch(&slots, mode, || handles.iter().all(|h| h.is_finished()));
-    for h in handles {
-        let _ = h.join();
-    }
-    let mut res = results
-        .lock()
-        .map(|mut r| std::mem::take(&mut *r))
-        .unwrap_or_default();
-    res.resize_with(n, || None);
+        if let Some(why) = refused {
+            for r in res.iter_mut().filter(|r| r.is_none()) {
+                *r = Some(Err(HarnessError::runtime(why.clone())));
+            }
+        }
+    });
     res.into_iter()
         .enumerate()
         .map(|(k, r)| {
             r.unwrap_or_else(|| Err(HarnessError::runtime(format!("task {k} did not run"))))
         })
         .collect()
+}
+
+/// Runs one task; a panic is the task's error, not the worker's end.
+fn run_one<T>(task: Task<T>, slot: &Slot) -> Result<T, HarnessError> {
+    let name = task.name.clone();
+    let run = task.run;
+    let r =
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(slot))).unwrap_or_else(|_| {
+            Err(HarnessError::runtime(format!(
+                "{name}: the solver thread panicked"
+            )))
+        });
+    if r.is_err() {
+        slot.fail();
+    }
+    slot.finish();
+    r
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn task(name: &str, cost: f64, run: TaskFn<u32>) -> Task<u32> {
+        Task {
+            name: name.into(),
+            end_time: 1.0,
+            cost,
+            run,
+        }
+    }
+
+    /// Results come back in the tasks' order whatever order they ran in;
+    /// a panicking task is that task's error and the others still run.
+    #[test]
+    fn results_keep_their_order_and_a_panic_is_one_error() {
+        let mut tasks = Vec::new();
+        for k in 0..6u32 {
+            tasks.push(task(
+                &format!("t{k}"),
+                k as f64,
+                Box::new(move |_| Ok(10 * k)),
+            ));
+        }
+        tasks.push(task("boom", 100.0, Box::new(|_| panic!("a solver bug"))));
+        let r = run_tasks_with_stack(tasks, 3, 1 << 20, progress::Mode::Quiet);
+        assert_eq!(r.len(), 7);
+        for (k, v) in r.iter().take(6).enumerate() {
+            assert_eq!(v.as_ref().ok(), Some(&(10 * k as u32)));
+        }
+        let e = r[6].as_ref().unwrap_err().to_string();
+        assert!(e.contains("boom: the solver thread panicked"), "{e}");
+    }
 }
