@@ -117,7 +117,7 @@ pub enum Command {
     /// (0-0.06 s) on one thread: median/min/max wall time, steps, PPE
     /// iterations and the split of a step (use a release build).
     Bench {
-        /// Cases to time (default: both).
+        /// Cases to time (default: all).
         #[arg(value_enum, value_name = "CASE")]
         which: Vec<BenchArg>,
         /// Timed runs of each case (the median is reported).
@@ -140,6 +140,8 @@ pub enum BenchArg {
     Block,
     /// Plate at 2 degrees.
     Plate,
+    /// Dam break at l0 = 5 mm, a 52-particle column (6830 particles), radii 2.1/3.1 l0, dt 1 ms: the peer comparison.
+    Dambreak,
 }
 
 /// `harness bench --solver`.

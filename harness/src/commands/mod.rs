@@ -548,16 +548,14 @@ fn bench(
         ));
     }
     let cases: Vec<BenchCase> = if which.is_empty() {
-        vec![BenchCase::Block, BenchCase::Plate]
+        vec![BenchCase::Block, BenchCase::Plate, BenchCase::DamBreak]
     } else {
         which
             .iter()
-            .map(|w| {
-                if *w == BenchArg::Block {
-                    BenchCase::Block
-                } else {
-                    BenchCase::Plate
-                }
+            .map(|w| match w {
+                BenchArg::Block => BenchCase::Block,
+                BenchArg::Plate => BenchCase::Plate,
+                BenchArg::Dambreak => BenchCase::DamBreak,
             })
             .collect()
     };
@@ -584,6 +582,9 @@ fn bench(
                     (BenchCase::Block, true) => run_once::<BLOCK_PARTICLES, 0>(case, kind),
                     (BenchCase::Plate, false) => run_once::<PLATE_PARTICLES, PM>(case, kind),
                     (BenchCase::Plate, true) => run_once::<PLATE_PARTICLES, 0>(case, kind),
+                    // 6830 particles: the plate's capacity.
+                    (BenchCase::DamBreak, false) => run_once::<PLATE_PARTICLES, PM>(case, kind),
+                    (BenchCase::DamBreak, true) => run_once::<PLATE_PARTICLES, 0>(case, kind),
                 }
             })?;
             stats.push(r?);

@@ -6,7 +6,7 @@
 use crate::error::HarnessError;
 use crate::output::progress::Slot;
 use crate::run::pipeline::{prepare_on, Layout, Probe};
-use mps_core::cases::{BlockCase, Built, PlateCase};
+use mps_core::cases::{BlockCase, Built, DamBreakCase, PlateCase};
 use mps_core::{LinearSolverKind, Phase, Solver, StepReport};
 use std::cell::{Cell, RefCell};
 use std::rc::Rc;
@@ -19,6 +19,9 @@ pub enum BenchCase {
     Block,
     /// Plate at 2 degrees, 0 to [`PLATE_INTERVAL`] s.
     Plate,
+    /// The peer-comparison dam break ([`dam_break_case`]), 0 to
+    /// [`DAM_BREAK_INTERVAL`] s.
+    DamBreak,
 }
 
 /// Simulated interval of the block bench (s): the block meets the water at
@@ -27,6 +30,24 @@ pub const BLOCK_INTERVAL: f32 = 0.25;
 /// Simulated interval of the plate bench (s): first contact at about
 /// 0.038 s, the Cp peaks by 0.052 s.
 pub const PLATE_INTERVAL: f32 = 0.06;
+/// Simulated interval of the dam-break bench (s).
+pub const DAM_BREAK_INTERVAL: f32 = 0.2;
+
+/// The dam break of the comparison with MPS-Basic (C++/Eigen): `l0` = 5 mm,
+/// a column 52 particles wide and 104 high in a tank four columns long
+/// (6830 particles with 3 wall layers), the radii 2.1 `l0` (number density,
+/// gradient) and 3.1 `l0` (Laplacian), and a step of 1 ms (`dt_max`; the
+/// Courant limit at 1.0 stays above it while the surge is below 5 m/s).
+pub fn dam_break_case() -> DamBreakCase {
+    let mut c = DamBreakCase::standard();
+    c.width = 52;
+    c.config.l0 = 0.005;
+    c.config.re_small = 2.1;
+    c.config.re_lap = 3.1;
+    c.config.dt_max = 1.0e-3;
+    c.config.courant = 1.0;
+    c
+}
 
 /// Phase names, in the order of [`Phase`].
 pub const PHASES: [&str; 6] = [
@@ -157,6 +178,11 @@ pub fn run_once<const N: usize, const M: usize>(
             c.config.solver = solver;
             time_loop::<N, M>(&c, PLATE_INTERVAL)
         }
+        BenchCase::DamBreak => {
+            let mut c = dam_break_case();
+            c.config.solver = solver;
+            time_loop::<N, M>(&c, DAM_BREAK_INTERVAL)
+        }
     }
 }
 
@@ -180,6 +206,7 @@ pub fn report(case: BenchCase, label: &str, runs: &[RunStats]) -> String {
     let (name, interval) = match case {
         BenchCase::Block => ("block 1000 kg/m^3", BLOCK_INTERVAL),
         BenchCase::Plate => ("plate 2 deg", PLATE_INTERVAL),
+        BenchCase::DamBreak => ("dam break l0 = 5 mm, 52 x 104, dt 1 ms", DAM_BREAK_INTERVAL),
     };
     let _ = writeln!(
         o,
@@ -218,6 +245,9 @@ pub fn report(case: BenchCase, label: &str, runs: &[RunStats]) -> String {
         );
     }
     let _ = writeln!(o);
-    let _ = writeln!(o, "  largest gauge maximum {:.1} Pa", r.peak);
+    if case != BenchCase::DamBreak {
+        // A check that runs agree (the dam break has no gauge).
+        let _ = writeln!(o, "  largest gauge maximum {:.1} Pa", r.peak);
+    }
     o
 }
