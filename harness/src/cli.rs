@@ -113,9 +113,10 @@ pub enum Command {
     },
     /// Runs every validation case and writes out/validate/report.md.
     Validate,
-    /// Times the block drop (1000 kg/m^3, 0-0.25 s) and the plate at 2 deg
-    /// (0-0.06 s) on one thread: median/min/max wall time, steps, PPE
-    /// iterations and the split of a step (use a release build).
+    /// Times the block drop (1000 kg/m^3, 0-0.25 s), the plate at 2 deg
+    /// (0-0.06 s) and the peer-comparison dam break (0-0.2 s) on one thread:
+    /// median/min/max wall time, steps, PPE iterations and the split of a
+    /// step (use a release build).
     Bench {
         /// Cases to time (default: all).
         #[arg(value_enum, value_name = "CASE")]
