@@ -18,226 +18,145 @@ pub enum Field {
     Dt,
 }
 
-/// The parameter an [`Error::InvalidParameter`] names: a field of
-/// [`crate::Config`] or of a case builder. A typed name, so that a front end
-/// maps each to its own input (a key of a case file) with an exhaustive
-/// `match` instead of comparing strings.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-#[cfg_attr(feature = "defmt", derive(defmt::Format))]
-pub enum Param {
-    /// The particle spacing (`l0`).
-    L0,
-    /// The small influence radius (eq. 5, 8, 19) (`re_small`).
-    ReSmall,
-    /// The Laplacian's influence radius (eq. 9) (`re_lap`).
-    ReLap,
-    /// The free-surface threshold on the number density (eq. 19) (`beta`).
-    Beta,
-    /// The Courant number (eq. 20) (`courant`).
-    Courant,
-    /// The largest time step (`dt_max`).
-    DtMax,
-    /// The water density (`rho`).
-    Rho,
-    /// Gravity, x (`gx`).
-    Gx,
-    /// Gravity, y (`gy`).
-    Gy,
-    /// The kinematic viscosity (`nu`).
-    Nu,
-    /// The PPE solver's relative tolerance (`tolerance`).
-    Tolerance,
-    /// The PPE solver's iteration limit (`max_iterations`).
-    MaxIterations,
-    /// The source term's relaxation (eq. 9) (`relaxation`).
-    Relaxation,
-    /// The artificial compressibility of the PPE (`compressibility`).
-    Compressibility,
-    /// The collision model's distance (`collision.distance`).
-    CollisionDistance,
-    /// The collision model's restitution (`collision.restitution`).
-    CollisionRestitution,
-    /// The distribution surface test's threshold (`surface.threshold`).
-    SurfaceThreshold,
-    /// The body's Courant limit (`body_courant`).
-    BodyCourant,
-    /// The density source's time scale (`density_time`).
-    DensityTime,
-    /// The particle shifting coefficient (`shifting.coefficient`).
-    ShiftingCoefficient,
-    /// The projection operator's blend (`operator.blend`).
-    OperatorBlend,
-    /// The PPE solver kind (`solver`).
-    Solver,
-    /// The grid domain, left (`domain.xmin`).
-    DomainXmin,
-    /// The grid domain, bottom (`domain.ymin`).
-    DomainYmin,
-    /// The grid domain, right (`domain.xmax`).
-    DomainXmax,
-    /// The grid domain, top (`domain.ymax`).
-    DomainYmax,
-    /// The plate's incident angle (`angle_deg`).
-    AngleDeg,
-    /// A rigid body's density (`body density`).
-    BodyDensity,
-    /// A rigid body's position (`body position`).
-    BodyPosition,
-    /// A rigid body's particle counts (`body size`).
-    BodySize,
-    /// A rigid body's velocity (`body velocity`).
-    BodyVelocity,
-    /// The neighbour grid's cell size (`cell size`).
-    CellSize,
-    /// A coarse level of the PPE preconditioner (`coarse level`).
-    CoarseLevel,
-    /// The block's density (`density`).
-    Density,
-    /// The fluid's columns (`fluid_nx`).
-    FluidNx,
-    /// The gap between body and water (`gap`).
-    Gap,
-    /// The room above the body (`headroom`).
-    Headroom,
-    /// A gauge's sensing face (`gauge face`).
-    GaugeFace,
-    /// A gauge's position (`gauge position`).
-    GaugePosition,
-    /// A gauge's time constant (`gauge time constant`).
-    GaugeTimeConstant,
-    /// A particle's kind (`kind`).
-    Kind,
-    /// A particle's state (`particle`).
-    Particle,
-    /// An influence radius (`re`).
-    Re,
-    /// A PPE matrix row (`row`).
-    Row,
-    /// The tank's inner width (`tank.inner_width`).
-    TankInnerWidth,
-    /// The tank's wall layers (`tank.wall_layers`).
-    TankWallLayers,
-    /// The tank's widths (`tank_widths`).
-    TankWidths,
-    /// The triangular pool's layout (`triangular pool`).
-    TriangularPool,
-    /// The plate's entry velocity (`velocity`).
-    Velocity,
-    /// The water column's width (dam break, still water) (`width`).
-    Width,
+/// Declares [`Param`] with its list [`Param::ALL`] and names
+/// [`Param::as_str`] from one table, so that they cannot disagree.
+macro_rules! params {
+    ($($(#[$doc:meta])* $variant:ident => $name:literal,)*) => {
+        /// The parameter an [`Error::InvalidParameter`] names: a field of
+        /// [`crate::Config`] or of a case builder. A typed name, so that a front end
+        /// maps each to its own input (a key of a case file) with an exhaustive
+        /// `match` instead of comparing strings.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        #[cfg_attr(feature = "defmt", derive(defmt::Format))]
+        pub enum Param {
+            $($(#[$doc])* $variant,)*
+        }
+
+        impl Param {
+            /// Every parameter, in declaration order.
+            pub const ALL: &[Param] = &[$(Param::$variant,)*];
+
+            /// The parameter's name as in [`crate::Config`] or the builder (the
+            /// text of [`Error`]'s `Display`).
+            pub const fn as_str(self) -> &'static str {
+                match self {
+                    $(Param::$variant => $name,)*
+                }
+            }
+
+            /// Whether the parameter is a side of the grid domain (derived by the
+            /// builders from the tank, not set directly).
+            pub const fn is_domain(self) -> bool {
+                matches!(
+                    self,
+                    Param::DomainXmin | Param::DomainYmin | Param::DomainXmax | Param::DomainYmax
+                )
+            }
+        }
+    };
 }
 
-impl Param {
-    /// Every parameter, in declaration order.
-    pub const ALL: [Param; 50] = [
-        Param::L0,
-        Param::ReSmall,
-        Param::ReLap,
-        Param::Beta,
-        Param::Courant,
-        Param::DtMax,
-        Param::Rho,
-        Param::Gx,
-        Param::Gy,
-        Param::Nu,
-        Param::Tolerance,
-        Param::MaxIterations,
-        Param::Relaxation,
-        Param::Compressibility,
-        Param::CollisionDistance,
-        Param::CollisionRestitution,
-        Param::SurfaceThreshold,
-        Param::BodyCourant,
-        Param::DensityTime,
-        Param::ShiftingCoefficient,
-        Param::OperatorBlend,
-        Param::Solver,
-        Param::DomainXmin,
-        Param::DomainYmin,
-        Param::DomainXmax,
-        Param::DomainYmax,
-        Param::AngleDeg,
-        Param::BodyDensity,
-        Param::BodyPosition,
-        Param::BodySize,
-        Param::BodyVelocity,
-        Param::CellSize,
-        Param::CoarseLevel,
-        Param::Density,
-        Param::FluidNx,
-        Param::Gap,
-        Param::Headroom,
-        Param::GaugeFace,
-        Param::GaugePosition,
-        Param::GaugeTimeConstant,
-        Param::Kind,
-        Param::Particle,
-        Param::Re,
-        Param::Row,
-        Param::TankInnerWidth,
-        Param::TankWallLayers,
-        Param::TankWidths,
-        Param::TriangularPool,
-        Param::Velocity,
-        Param::Width,
-    ];
-
-    /// The parameter's name as in [`crate::Config`] or the builder (the
-    /// text of [`Error`]'s `Display`).
-    pub const fn as_str(self) -> &'static str {
-        match self {
-            Param::L0 => "l0",
-            Param::ReSmall => "re_small",
-            Param::ReLap => "re_lap",
-            Param::Beta => "beta",
-            Param::Courant => "courant",
-            Param::DtMax => "dt_max",
-            Param::Rho => "rho",
-            Param::Gx => "gx",
-            Param::Gy => "gy",
-            Param::Nu => "nu",
-            Param::Tolerance => "tolerance",
-            Param::MaxIterations => "max_iterations",
-            Param::Relaxation => "relaxation",
-            Param::Compressibility => "compressibility",
-            Param::CollisionDistance => "collision.distance",
-            Param::CollisionRestitution => "collision.restitution",
-            Param::SurfaceThreshold => "surface.threshold",
-            Param::BodyCourant => "body_courant",
-            Param::DensityTime => "density_time",
-            Param::ShiftingCoefficient => "shifting.coefficient",
-            Param::OperatorBlend => "operator.blend",
-            Param::Solver => "solver",
-            Param::DomainXmin => "domain.xmin",
-            Param::DomainYmin => "domain.ymin",
-            Param::DomainXmax => "domain.xmax",
-            Param::DomainYmax => "domain.ymax",
-            Param::AngleDeg => "angle_deg",
-            Param::BodyDensity => "body density",
-            Param::BodyPosition => "body position",
-            Param::BodySize => "body size",
-            Param::BodyVelocity => "body velocity",
-            Param::CellSize => "cell size",
-            Param::CoarseLevel => "coarse level",
-            Param::Density => "density",
-            Param::FluidNx => "fluid_nx",
-            Param::Gap => "gap",
-            Param::Headroom => "headroom",
-            Param::GaugeFace => "gauge face",
-            Param::GaugePosition => "gauge position",
-            Param::GaugeTimeConstant => "gauge time constant",
-            Param::Kind => "kind",
-            Param::Particle => "particle",
-            Param::Re => "re",
-            Param::Row => "row",
-            Param::TankInnerWidth => "tank.inner_width",
-            Param::TankWallLayers => "tank.wall_layers",
-            Param::TankWidths => "tank_widths",
-            Param::TriangularPool => "triangular pool",
-            Param::Velocity => "velocity",
-            Param::Width => "width",
-        }
-    }
+params! {
+    /// The particle spacing (`l0`).
+    L0 => "l0",
+    /// The small influence radius (eq. 5, 8, 19) (`re_small`).
+    ReSmall => "re_small",
+    /// The Laplacian's influence radius (eq. 9) (`re_lap`).
+    ReLap => "re_lap",
+    /// The free-surface threshold on the number density (eq. 19) (`beta`).
+    Beta => "beta",
+    /// The Courant number (eq. 20) (`courant`).
+    Courant => "courant",
+    /// The largest time step (`dt_max`).
+    DtMax => "dt_max",
+    /// The water density (`rho`).
+    Rho => "rho",
+    /// Gravity, x (`gx`).
+    Gx => "gx",
+    /// Gravity, y (`gy`).
+    Gy => "gy",
+    /// The kinematic viscosity (`nu`).
+    Nu => "nu",
+    /// The PPE solver's relative tolerance (`tolerance`).
+    Tolerance => "tolerance",
+    /// The PPE solver's iteration limit (`max_iterations`).
+    MaxIterations => "max_iterations",
+    /// The source term's relaxation (eq. 9) (`relaxation`).
+    Relaxation => "relaxation",
+    /// The artificial compressibility of the PPE (`compressibility`).
+    Compressibility => "compressibility",
+    /// The collision model's distance (`collision.distance`).
+    CollisionDistance => "collision.distance",
+    /// The collision model's restitution (`collision.restitution`).
+    CollisionRestitution => "collision.restitution",
+    /// The distribution surface test's threshold (`surface.threshold`).
+    SurfaceThreshold => "surface.threshold",
+    /// The body's Courant limit (`body_courant`).
+    BodyCourant => "body_courant",
+    /// The density source's time scale (`density_time`).
+    DensityTime => "density_time",
+    /// The particle shifting coefficient (`shifting.coefficient`).
+    ShiftingCoefficient => "shifting.coefficient",
+    /// The projection operator's blend (`operator.blend`).
+    OperatorBlend => "operator.blend",
+    /// The PPE solver kind (`solver`).
+    Solver => "solver",
+    /// The grid domain, left (`domain.xmin`).
+    DomainXmin => "domain.xmin",
+    /// The grid domain, bottom (`domain.ymin`).
+    DomainYmin => "domain.ymin",
+    /// The grid domain, right (`domain.xmax`).
+    DomainXmax => "domain.xmax",
+    /// The grid domain, top (`domain.ymax`).
+    DomainYmax => "domain.ymax",
+    /// The plate's incident angle (`angle_deg`).
+    AngleDeg => "angle_deg",
+    /// A rigid body's density (`body density`).
+    BodyDensity => "body density",
+    /// A rigid body's position (`body position`).
+    BodyPosition => "body position",
+    /// A rigid body's particle counts (`body size`).
+    BodySize => "body size",
+    /// A rigid body's velocity (`body velocity`).
+    BodyVelocity => "body velocity",
+    /// The neighbour grid's cell size (`cell size`).
+    CellSize => "cell size",
+    /// A coarse level of the PPE preconditioner (`coarse level`).
+    CoarseLevel => "coarse level",
+    /// The block's density (`density`).
+    Density => "density",
+    /// The fluid's columns (`fluid_nx`).
+    FluidNx => "fluid_nx",
+    /// The gap between body and water (`gap`).
+    Gap => "gap",
+    /// The room above the body (`headroom`).
+    Headroom => "headroom",
+    /// A gauge's sensing face (`gauge face`).
+    GaugeFace => "gauge face",
+    /// A gauge's position (`gauge position`).
+    GaugePosition => "gauge position",
+    /// A gauge's time constant (`gauge time constant`).
+    GaugeTimeConstant => "gauge time constant",
+    /// A particle's kind (`kind`).
+    Kind => "kind",
+    /// A particle's state (`particle`).
+    Particle => "particle",
+    /// An influence radius (`re`).
+    Re => "re",
+    /// A PPE matrix row (`row`).
+    Row => "row",
+    /// The tank's inner width (`tank.inner_width`).
+    TankInnerWidth => "tank.inner_width",
+    /// The tank's wall layers (`tank.wall_layers`).
+    TankWallLayers => "tank.wall_layers",
+    /// The tank's widths (`tank_widths`).
+    TankWidths => "tank_widths",
+    /// The triangular pool's layout (`triangular pool`).
+    TriangularPool => "triangular pool",
+    /// The plate's entry velocity (`velocity`).
+    Velocity => "velocity",
+    /// The water column's width (dam break, still water) (`width`).
+    Width => "width",
 }
 
 impl core::fmt::Display for Param {

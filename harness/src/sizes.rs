@@ -6,12 +6,15 @@
 
 use mps_core::{Solver, BLOCK_PARTICLES, ENTRIES_PER_PARTICLE, PLATE_PARTICLES};
 
+/// The capacity of [`Solver24k`] (particles).
+pub const MIDDLE: usize = 24_000;
+
 /// 24 000 particles (assembled PPE matrix): the plate at `l0/sqrt(2)`
 /// (22 200 particles), the block at `l0/2` (11 798).
-pub type Solver24k = Solver<24_000, { 24_000 * ENTRIES_PER_PARTICLE }>;
+pub type Solver24k = Solver<MIDDLE, { MIDDLE * ENTRIES_PER_PARTICLE }>;
 /// 48 000 particles (assembled PPE matrix, about 19 MB): the plate at `l0/2`
 /// (43 632 particles).
-pub type Solver48k = Solver<48_000, { 48_000 * ENTRIES_PER_PARTICLE }>;
+pub type Solver48k = Solver<LARGEST, { LARGEST * ENTRIES_PER_PARTICLE }>;
 
 /// The largest compiled capacity (particles).
 pub const LARGEST: usize = 48_000;
@@ -20,7 +23,7 @@ pub const LARGEST: usize = 48_000;
 pub const SIZES: [(usize, &str); 4] = [
     (BLOCK_PARTICLES, "BlockSolver"),
     (PLATE_PARTICLES, "PlateSolver"),
-    (24_000, "Solver24k"),
+    (MIDDLE, "Solver24k"),
     (LARGEST, "Solver48k"),
 ];
 

@@ -158,14 +158,10 @@ pub fn core_error(
                     return HarnessError::input(format!("{what}: {reason} (file {})", path.display()));
                 }
             }
-            let domain = matches!(
-                name,
-                Param::DomainXmin | Param::DomainYmin | Param::DomainXmax | Param::DomainYmax
-            );
             let Some((t, k)) = core_key(name, body_table) else {
                 return HarnessError::input(format!("{}: `{name}`: {reason}", path.display()));
             };
-            if domain {
+            if name.is_domain() {
                 key_error(path, text, t, k, &format!("the tank and body give an invalid grid domain (`{name}` {reason})"))
             } else {
                 key_error(path, text, t, k, reason)
@@ -191,7 +187,7 @@ mod tests {
     fn every_core_parameter_maps_to_a_real_key() {
         let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../cases"));
         let mut unmapped = Vec::new();
-        for p in Param::ALL {
+        for &p in Param::ALL {
             // Each kind of file with the table of its body or water.
             let mut seen = None;
             for (file, body) in [

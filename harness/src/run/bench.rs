@@ -8,8 +8,7 @@ use crate::output::progress::Slot;
 use crate::run::pipeline::{prepare_on, Layout, Probe};
 use mps_core::cases::{BlockCase, Built, DamBreakCase, PlateCase};
 use mps_core::{LinearSolverKind, Phase, Solver, StepReport};
-use std::cell::{Cell, RefCell};
-use std::rc::Rc;
+use std::cell::Cell;
 use std::time::Instant;
 
 /// Which case a bench row measures.
@@ -95,15 +94,14 @@ pub struct RunStats {
 
 /// The bench's probe: PPE iterations and residuals; the phase marks go to
 /// the clock shared with the time loop's `mark`.
-struct BenchProbe {
-    last: Rc<Cell<Instant>>,
-    phases: Rc<RefCell<[f64; 6]>>,
+struct BenchProbe<'a> {
+    last: &'a Cell<Instant>,
     it_sum: u64,
     it_max: u32,
     worst: f32,
 }
 
-impl Probe for BenchProbe {
+impl Probe for BenchProbe<'_> {
     type Output = RunStats;
     fn after_step<const N: usize, const M: usize>(
         &mut self,
@@ -126,7 +124,8 @@ impl Probe for BenchProbe {
         let peak = s.gauges().iter().map(|g| g.max).fold(0.0f32, f32::max);
         Ok(RunStats {
             wall: stats.wall_seconds,
-            phases: *self.phases.borrow(),
+            // Filled in by `time_loop`, whose `mark` times them.
+            phases: [0.0; 6],
             steps: stats.steps as u64,
             particles: s.len(),
             iterations: (self.it_sum, self.it_max),
@@ -144,11 +143,10 @@ fn time_loop<const N: usize, const M: usize>(
 ) -> Result<RunStats, HarnessError> {
     let ready = prepare_on::<BenchProbe, N, M>(case)
         .map_err(|e| HarnessError::runtime(format!("bench: {e}")))?;
-    let last = Rc::new(Cell::new(Instant::now()));
-    let phases = Rc::new(RefCell::new([0f64; 6]));
+    let last = Cell::new(Instant::now());
+    let mut phases = [0f64; 6];
     let probe = BenchProbe {
-        last: last.clone(),
-        phases: phases.clone(),
+        last: &last,
         it_sum: 0,
         it_max: 0,
         worst: 0.0,
@@ -156,10 +154,12 @@ fn time_loop<const N: usize, const M: usize>(
     let slot = Slot::new("bench", t_end as f64);
     let mut mark = |ph: Phase| {
         let now = Instant::now();
-        phases.borrow_mut()[phase_index(ph)] += (now - last.get()).as_secs_f64();
+        phases[phase_index(ph)] += (now - last.get()).as_secs_f64();
         last.set(now);
     };
-    ready.run_marked(probe, "bench", t_end as f64, &slot, &mut mark)
+    let mut stats = ready.run_marked(probe, "bench", t_end as f64, &slot, &mut mark)?;
+    stats.phases = phases;
+    Ok(stats)
 }
 
 /// Runs one case once with the given solver choice.

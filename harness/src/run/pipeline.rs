@@ -12,6 +12,7 @@
 use crate::error::HarnessError;
 use crate::output::progress::Slot;
 use crate::run::time_loop::{step_loop, RunStats, Snapshots};
+use crate::sizes::{LARGEST, MIDDLE};
 use mps_core::cases::{
     build_block, build_dam_break, build_hydrostatic, build_plate, BlockCase, Built, DamBreakCase,
     HydrostaticCase, PlateCase,
@@ -29,30 +30,6 @@ pub trait Layout {
     ) -> Result<Built, mps_core::Error>;
 }
 
-impl Layout for PlateCase {
-    fn need(&self) -> u64 {
-        PlateCase::need(self).total()
-    }
-    fn build<const N: usize, const M: usize>(
-        &self,
-        s: &mut Solver<N, M>,
-    ) -> Result<Built, mps_core::Error> {
-        build_plate(s, self)
-    }
-}
-
-impl Layout for BlockCase {
-    fn need(&self) -> u64 {
-        BlockCase::need(self).total()
-    }
-    fn build<const N: usize, const M: usize>(
-        &self,
-        s: &mut Solver<N, M>,
-    ) -> Result<Built, mps_core::Error> {
-        build_block(s, self)
-    }
-}
-
 /// A case without a body: [`Built::body`] is `usize::MAX`.
 fn no_body(counts: mps_core::cases::Counts) -> Built {
     Built {
@@ -62,29 +39,28 @@ fn no_body(counts: mps_core::cases::Counts) -> Built {
     }
 }
 
-impl Layout for DamBreakCase {
-    fn need(&self) -> u64 {
-        DamBreakCase::need(self).total()
-    }
-    fn build<const N: usize, const M: usize>(
-        &self,
-        s: &mut Solver<N, M>,
-    ) -> Result<Built, mps_core::Error> {
-        build_dam_break(s, self).map(no_body)
-    }
+/// `Layout` of a core case: its `need()` and its builder, whose result
+/// `$to_built` makes a [`Built`].
+macro_rules! layout {
+    ($case:ty, $build:ident, $to_built:expr) => {
+        impl Layout for $case {
+            fn need(&self) -> u64 {
+                <$case>::need(self).total()
+            }
+            fn build<const N: usize, const M: usize>(
+                &self,
+                s: &mut Solver<N, M>,
+            ) -> Result<Built, mps_core::Error> {
+                $build(s, self).map($to_built)
+            }
+        }
+    };
 }
 
-impl Layout for HydrostaticCase {
-    fn need(&self) -> u64 {
-        HydrostaticCase::need(self).total()
-    }
-    fn build<const N: usize, const M: usize>(
-        &self,
-        s: &mut Solver<N, M>,
-    ) -> Result<Built, mps_core::Error> {
-        build_hydrostatic(s, self).map(no_body)
-    }
-}
+layout!(PlateCase, build_plate, |b| b);
+layout!(BlockCase, build_block, |b| b);
+layout!(DamBreakCase, build_dam_break, no_body);
+layout!(HydrostaticCase, build_hydrostatic, no_body);
 
 /// What watches a run: called at the start, after every step, and at the
 /// end, where it makes the run's result.
@@ -207,10 +183,10 @@ pub fn prepare<P: Probe>(case: &impl Layout) -> Result<Box<dyn Ready<P>>, mps_co
         prepare_on::<P, B, { B * E }>(case)
     } else if need <= P_ as u64 {
         prepare_on::<P, P_, { P_ * E }>(case)
-    } else if need <= 24_000 {
-        prepare_on::<P, 24_000, { 24_000 * E }>(case)
+    } else if need <= MIDDLE as u64 {
+        prepare_on::<P, MIDDLE, { MIDDLE * E }>(case)
     } else {
-        prepare_on::<P, { crate::sizes::LARGEST }, { crate::sizes::LARGEST * E }>(case)
+        prepare_on::<P, LARGEST, { LARGEST * E }>(case)
     }
 }
 
