@@ -158,9 +158,25 @@ impl<'a> Coarse<'a> {
         let (factor, rest) = val.split_at_mut(nc * (band + 1));
         let rc = &mut rest[..nc];
         factor.iter_mut().for_each(|f| *f = 0.0);
+        // The operator's own entries when it lists them (one pass, no
+        // products); else probing.
+        let mut in_band = true;
+        let listed = a.coarse_entries(agg, &mut |i, j, v| {
+            if j <= i {
+                if i - j <= band && i < nc {
+                    factor[i * (band + 1) + band - (i - j)] += v;
+                } else {
+                    in_band = false;
+                }
+            }
+        });
+        let probe = !(listed && in_band);
+        if probe {
+            factor.iter_mut().for_each(|f| *f = 0.0);
+        }
         // Probing: A applied to the indicator of each aggregate class.
         let w_of = |ax: u32, ay: u32| map[(ay * nax + ax) as usize];
-        for (px, py) in (0..9u32).map(|k| (k % 3, k / 3)) {
+        for (px, py) in (0..9u32).map(|k| (k % 3, k / 3)).filter(|_| probe) {
             for i in 0..n {
                 v[i] = 0.0;
                 let c = grid.cell_of(i);
@@ -279,4 +295,153 @@ fn cholesky(f: &mut [f32], n: usize, band: usize) -> Result<(), Error> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::particles::Kind;
+    use crate::ppe::{Csr, Densities, Operator, Projection, ProjectionParts, Work};
+
+    /// The operator with its entry list hidden: the coarse level probes it.
+    struct Probed<'a, A: Operator>(&'a A);
+
+    impl<A: Operator> Operator for Probed<'_, A> {
+        fn rows(&self) -> usize {
+            self.0.rows()
+        }
+        fn diag(&self) -> &[f32] {
+            self.0.diag()
+        }
+        fn apply(&self, x: &[f32], y: &mut [f32]) {
+            self.0.apply(x, y)
+        }
+        fn jacobi_sweep(&self, b: &[f32], x: &[f32], out: &mut [f32]) {
+            self.0.jacobi_sweep(b, x, out)
+        }
+        fn sgs(&self, r: &[f32], z: &mut [f32]) {
+            self.0.sgs(r, z)
+        }
+    }
+
+    const N: usize = 200;
+    const M: usize = N * 96;
+
+    /// A jittered 12 x 12 water lattice on a wall row, its top row on the
+    /// free surface, with the Laplacian (at 3.1 l0) assembled as the
+    /// solver does and the projection operator around it (blend 0.5).
+    /// Checks that the coarse operator from the listed entries preconditions
+    /// as the probed one does, to f32 rounding.
+    #[test]
+    fn listed_coarse_entries_equal_probing() {
+        let l0 = 0.01f32;
+        let (re_s, re_l) = (2.1 * l0, 3.1 * l0);
+        let (mut x, mut y) = ([0.0f32; N], [0.0f32; N]);
+        let (mut flags, mut kind) = ([0u8; N], [Kind::Fluid; N]);
+        let mut n = 0;
+        let mut seed = 12345u32;
+        let mut jitter = || {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            ((seed >> 8) as f32 / (1u32 << 24) as f32 - 0.5) * 0.2 * l0
+        };
+        for j in 0..13 {
+            for i in 0..12 {
+                x[n] = (i as f32 + 0.5) * l0 + if j > 0 { jitter() } else { 0.0 };
+                y[n] = j as f32 * l0 + if j > 0 { jitter() } else { 0.0 };
+                kind[n] = if j == 0 { Kind::Wall } else { Kind::Fluid };
+                flags[n] = ACTIVE | if j == 12 { 0 } else { UNKNOWN };
+                n += 1;
+            }
+        }
+        let mut grid: Grid<N> = Grid::new();
+        grid.configure(-0.03, -0.03, 0.15, 0.15, re_s).unwrap();
+        grid.bin(&x, &y, n, |i| flags[i] & ACTIVE != 0, |_| {});
+        let densities = Densities {
+            rho: 1000.0,
+            body: [1000.0; crate::MAX_BODIES],
+        };
+        let (coef, comp) = (3.0e4f32, 2.0f32);
+        let mut a: Csr<N, M> = Csr::new();
+        a.clear(n);
+        for i in 0..n {
+            if flags[i] & UNKNOWN == 0 {
+                a.end_row(i, 1.0, 1.0).unwrap();
+                continue;
+            }
+            let (mut sum, mut dir) = (0.0f32, 0.0f32);
+            let mut entries = [(0usize, 0.0f32); 64];
+            let mut ne = 0;
+            grid.for_each_neighbour(&x, &y, i, re_l, |j, _, _, r2| {
+                let c = crate::ppe::pair_coefficient(coef, r2, re_l, 1000.0, 1000.0);
+                sum += c;
+                if flags[j] & UNKNOWN == 0 {
+                    dir += c;
+                } else {
+                    entries[ne] = (j, c);
+                    ne += 1;
+                }
+            });
+            for &(j, c) in &entries[..ne] {
+                a.push(j, c).unwrap();
+            }
+            a.end_row(i, sum + comp, dir + comp).unwrap();
+        }
+        let parts = || ProjectionParts {
+            grid: &grid,
+            x: &x,
+            y: &y,
+            flags: &flags,
+            kind: &kind,
+            body: &[0u8; N],
+            densities,
+            free: [false; crate::MAX_BODIES],
+            re: re_s,
+            c0: 2.0 / 6.0,
+            rows: n,
+            cache: None,
+        };
+        let (lap, col, val) = a.split_spare();
+        let slots = parts().fill_cache(col, val).expect("room for the cache");
+        let (cache_col, coarse_col) = col.split_at_mut(slots);
+        let (cache_val, coarse_val) = val.split_at_mut(slots);
+        let op = Projection::new(
+            parts().with_cache(cache_col, cache_val, slots),
+            &lap,
+            0.5,
+            comp,
+        );
+        let mut w: Work<N> = Work::new();
+        // A smooth residual plus a rough one: both parts of A_c matter.
+        let r: [f32; N] = core::array::from_fn(|i| {
+            if i < n {
+                1.0 + 0.3 * ((i * 7) % 11) as f32
+            } else {
+                0.0
+            }
+        });
+        let (mut z1, mut z2) = ([0.0f32; N], [0.0f32; N]);
+        {
+            let (c1, v1) = (&mut coarse_col[..], &mut coarse_val[..]);
+            let mut listed = Coarse::build(&op, &grid, &flags, c1, v1, &mut w.d, &mut w.q).unwrap();
+            listed.apply(op.diag(), &r[..n], &mut z1[..n]);
+        }
+        {
+            let probed = Probed(&op);
+            let mut probing = Coarse::build(
+                &probed, &grid, &flags, coarse_col, coarse_val, &mut w.d, &mut w.q,
+            )
+            .unwrap();
+            probing.apply(op.diag(), &r[..n], &mut z2[..n]);
+        }
+        // The coarse corrections alone (the diagonal part is the same).
+        let d = op.diag();
+        let cc = |z: &[f32], i: usize| z[i] - r[i] / d[i];
+        let scale = (0..n).fold(0.0f32, |m, i| m.max(cc(&z2, i).abs()));
+        let diff = (0..n).fold(0.0f32, |m, i| m.max((cc(&z1, i) - cc(&z2, i)).abs()));
+        assert!(scale > 0.0);
+        assert!(
+            diff <= 1e-4 * scale,
+            "listed and probed coarse levels differ by {diff} of {scale}"
+        );
+    }
 }

@@ -110,11 +110,13 @@ pub const PLATE_PARTICLES: usize = 11532;
 /// `re = 4.0 l0` a particle in a full lattice has 48 neighbours, and each
 /// row takes two more slots for its markers (see `ppe::Csr`); the paper's
 /// cases use at most 43 per particle. The projection operator keeps its
-/// small-radius coefficients in the slots left over (about 13 per particle,
-/// see `ppe::ProjectionParts::fill_cache`), so 64 leaves room for both and
-/// for compression; with fewer the solve evaluates them at every product
-/// instead (same results, about twice the time).
-pub const ENTRIES_PER_PARTICLE: usize = 72;
+/// small-radius coefficients in the slots left over (two per pair and five
+/// per row: about 30 per particle, see `ppe::ProjectionParts::fill_cache`),
+/// and the coarse pressure level takes a few more, so 96 leaves room for
+/// all of them and for compression; with fewer the solve evaluates the
+/// coefficients at every product instead (same results, a few times the
+/// time).
+pub const ENTRIES_PER_PARTICLE: usize = 96;
 
 /// Solver sized for the block drop (3308 particles).
 ///

@@ -226,7 +226,10 @@ fn cached_projection_coefficients_change_no_bit() {
         }
         (cached, uncached, a.steps())
     });
-    assert!(cached, "the 72-slot solver did not keep the coefficients");
+    assert!(
+        cached,
+        "the solver with ENTRIES_PER_PARTICLE slots did not keep the coefficients"
+    );
     assert!(
         uncached,
         "the 30 000-slot solver had room for them: the test compares nothing"

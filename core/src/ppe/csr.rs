@@ -271,6 +271,42 @@ impl<const N: usize, const M: usize> Operator for Csr<N, M> {
     fn sgs(&self, r: &[f32], z: &mut [f32]) {
         self.view().sgs(r, z)
     }
+    fn coarse_entries(&self, agg: &[u16], add: &mut dyn FnMut(usize, usize, f32)) -> bool {
+        self.view().galerkin(agg, add)
+    }
+}
+
+impl CsrRef<'_> {
+    /// [`Operator::coarse_entries`] of the stored rows: row `i` is
+    /// `c_i x_i + sum_j a_ij (x_i - x_j)`, so a pair inside one aggregate
+    /// adds exactly nothing (summing `+a` and `-a` instead would lose the
+    /// small coarse entries to the cancellation of large ones in f32).
+    fn galerkin(&self, agg: &[u16], add: &mut dyn FnMut(usize, usize, f32)) -> bool {
+        if !self.stored {
+            return false;
+        }
+        for (i, (rem, cols, vals)) in self.rows_iter().enumerate() {
+            let Some(&ai) = agg.get(i) else {
+                break;
+            };
+            if ai == u16::MAX {
+                continue;
+            }
+            let ai = ai as usize;
+            add(ai, ai, rem);
+            for (&j, &a) in cols.iter().zip(vals) {
+                match agg.get(j as usize) {
+                    Some(&aj) if aj as usize == ai => {}
+                    Some(&aj) if aj != u16::MAX => {
+                        add(ai, ai, a);
+                        add(ai, aj as usize, -a);
+                    }
+                    _ => add(ai, ai, a),
+                }
+            }
+        }
+        true
+    }
 }
 
 impl Operator for CsrRef<'_> {
@@ -326,6 +362,9 @@ impl Operator for CsrRef<'_> {
             }
             z[i] += acc / self.diag[i];
         }
+    }
+    fn coarse_entries(&self, agg: &[u16], add: &mut dyn FnMut(usize, usize, f32)) -> bool {
+        self.galerkin(agg, add)
     }
 }
 

@@ -85,6 +85,16 @@ pub trait Operator {
     /// `z_i = (r_i + sum_(j<i) a_ij z_j) / A_ii`, then a backward one
     /// `z_i += (sum_(j>i) a_ij z_j) / A_ii`.
     fn sgs(&self, r: &[f32], z: &mut [f32]);
+    /// The Galerkin coarse operator `P^T A P` of the piecewise-constant
+    /// prolongation from aggregates to rows (`agg[i]` the aggregate of row
+    /// `i`, [`u16::MAX`] for a row outside the coarse level), entry by
+    /// entry: `add(I, J, v)` adds `v` to `(P^T A P)_IJ`, both triangles.
+    /// Returns `false` when the operator cannot list its entries (then the
+    /// coarse level probes it with products instead, [`crate::coarse`]).
+    fn coarse_entries(&self, agg: &[u16], add: &mut dyn FnMut(usize, usize, f32)) -> bool {
+        let _ = (agg, add);
+        false
+    }
 }
 
 /// Work vectors of the solvers (also used as scratch by the step).

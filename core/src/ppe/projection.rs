@@ -2,6 +2,7 @@
 //! pressure gradient (4), built from the particle pairs.
 
 use super::*;
+use core::cell::Cell;
 
 /// What the projection operator needs of the particles: the neighbour
 /// rule, the kernel and the densities of the divergence `D` and the
@@ -34,15 +35,30 @@ pub struct ProjectionParts<'a, const N: usize> {
     pub cache: Option<CoefficientCache<'a>>,
 }
 
-/// The scalars `(d/n0) w / r^2` of [`ProjectionParts`]'s coefficients, one
-/// row per particle in order: a header slot (column = the row's count),
-/// then `(k, c)` per neighbour in the grid's order. Kept in the slots the
-/// Laplacian leaves free ([`Csr::split_spare`]), so it costs no memory of its own.
+/// The coefficients `c_jk = (d/n0) w (r_k - r_j) / r^2` of
+/// [`ProjectionParts`], evaluated once per solve, and the product's scratch.
+///
+/// One row per particle in order, each `2 + 2 n` slots: a header
+/// `[n | B_x] [b | B_y]` (`b` the neighbours with an index below `j`) (`B_j = sum_k c_jk`, summed in the grid's order),
+/// then per neighbour, in the grid's order, `[k | c_x] [q | c_y]`, where the
+/// `q` of the `r`-th pair names the pair that is `r`-th by neighbour index
+/// (the order in which the scatter of the product reaches a row, so that
+/// the product can gather it instead, with the same bits). Rows that are
+/// never read have `n = 0`. After the rows, three scratch vectors of
+/// `rows` values ([`SCRATCH_PER_ROW`]): the unknowns' part of the product's
+/// argument and the two components of `g_j = G_j x / rho_j`. Kept in the
+/// slots the Laplacian leaves free ([`Csr::split_spare`]), so it costs no
+/// memory of its own.
 #[derive(Clone, Copy)]
 pub struct CoefficientCache<'a> {
     col: &'a [u16],
     c: &'a [f32],
+    scratch: &'a [Cell<f32>],
 }
+
+/// Scratch values per row that [`ProjectionParts::fill_cache`] reserves
+/// after the rows (see [`CoefficientCache`]).
+pub const SCRATCH_PER_ROW: usize = 3;
 
 impl<const N: usize> ProjectionParts<'_, N> {
     /// Whether particle `j` is moved by the pressure (fluid, free bodies).
@@ -99,25 +115,35 @@ impl<const N: usize> ProjectionParts<'_, N> {
 
     /// Evaluates the coefficients of every needed row once into `col` and
     /// `c` (see [`CoefficientCache`]; rows that are never read are left
-    /// empty). Returns the number of slots used, or `None` when they do not
-    /// fit: then the operator evaluates them from the grid at each product,
-    /// with the same result bit for bit.
+    /// empty) and reserves the product's scratch after them. Returns the
+    /// number of `c` slots used (rows and scratch), or `None` when they do
+    /// not fit: then the operator evaluates the coefficients from the grid
+    /// at each product, with the same result bit for bit.
     pub fn fill_cache(&self, col: &mut [u16], c: &mut [f32]) -> Option<usize> {
         let cap = col.len().min(c.len());
+        let (x, y) = (self.x, self.y);
         let mut s = 0usize;
         for j in 0..self.rows {
-            if s >= cap {
+            if s + 2 > cap {
                 return None;
             }
             let head = s;
-            s += 1;
+            s += 2;
+            let (mut bx, mut by) = (0.0f32, 0.0f32);
             if self.needed(j) {
+                let (xj, yj) = (x[j], y[j]);
                 let mut full = false;
+                // `r_k - r_j` as the grid computes it: the same bits as
+                // [`Self::coefficients`].
                 self.scalars(j, |k, ck| {
-                    if s < cap {
+                    if s + 2 <= cap {
+                        let (cx, cy) = (ck * (x[k] - xj), ck * (y[k] - yj));
+                        bx += cx;
+                        by += cy;
                         col[s] = k as u16;
-                        c[s] = ck;
-                        s += 1;
+                        c[s] = cx;
+                        c[s + 1] = cy;
+                        s += 2;
                     } else {
                         full = true;
                     }
@@ -126,27 +152,63 @@ impl<const N: usize> ProjectionParts<'_, N> {
                     return None;
                 }
             }
-            col[head] = (s - head - 1) as u16;
+            let n = (s - head - 2) / 2;
+            col[head] = n as u16;
+            c[head] = bx;
+            col[head + 1] = 0;
+            c[head + 1] = by;
+            // The pairs by neighbour index (insertion sort: a row has about
+            // a dozen, already nearly in order).
+            let pairs = head + 2;
+            for r in 0..n {
+                col[pairs + 2 * r + 1] = r as u16;
+            }
+            for r in 1..n {
+                let q = col[pairs + 2 * r + 1];
+                let key = col[pairs + 2 * q as usize];
+                let mut t = r;
+                while t > 0 {
+                    let prev = col[pairs + 2 * (t - 1) + 1];
+                    if col[pairs + 2 * prev as usize] <= key {
+                        break;
+                    }
+                    col[pairs + 2 * t + 1] = prev;
+                    t -= 1;
+                }
+                col[pairs + 2 * t + 1] = q;
+            }
+            // How many neighbours have a smaller index than j.
+            col[head + 1] = (0..n)
+                .filter(|&r| (col[pairs + 2 * r] as usize) < j)
+                .count() as u16;
         }
-        Some(s)
+        let total = s + SCRATCH_PER_ROW * self.rows;
+        if total > c.len() {
+            return None;
+        }
+        Some(total)
     }
 
-    /// Attaches the rows filled by [`ProjectionParts::fill_cache`] (their
-    /// first `slots` slots).
+    /// Attaches the rows and scratch filled by
+    /// [`ProjectionParts::fill_cache`] (its `slots`).
     pub fn with_cache<'b>(
         self,
         col: &'b [u16],
-        c: &'b [f32],
+        c: &'b mut [f32],
         slots: usize,
     ) -> ProjectionParts<'b, N>
     where
         Self: 'b,
     {
-        let slots = slots.min(col.len()).min(c.len());
+        let slots = slots.min(c.len());
+        let scratch_len = (SCRATCH_PER_ROW * self.rows).min(slots);
+        let (rows, scratch) = c[..slots].split_at_mut(slots - scratch_len);
+        let row_slots = rows.len().min(col.len());
         ProjectionParts {
             cache: Some(CoefficientCache {
-                col: &col[..slots],
-                c: &c[..slots],
+                col: &col[..row_slots],
+                c: &rows[..row_slots],
+                scratch: Cell::from_mut(scratch).as_slice_of_cells(),
             }),
             ..self
         }
@@ -162,14 +224,12 @@ impl<const N: usize> ProjectionParts<'_, N> {
                 let Some(&n) = cache.col.get(*cursor) else {
                     return;
                 };
-                let start = *cursor + 1;
-                let end = (start + n as usize).min(cache.col.len());
+                let start = *cursor + 2;
+                let end = (start + 2 * n as usize).min(cache.col.len());
                 *cursor = end;
-                let (x, y) = (self.x, self.y);
-                let (xj, yj) = (x[j], y[j]);
-                for (&k, &c) in cache.col[start..end].iter().zip(&cache.c[start..end]) {
-                    let k = k as usize;
-                    f(k, c * (x[k] - xj), c * (y[k] - yj));
+                let (col, c) = (&cache.col[start..end], &cache.c[start..end]);
+                for (k, cc) in col.chunks_exact(2).zip(c.chunks_exact(2)) {
+                    f(k[0] as usize, cc[0], cc[1]);
                 }
             }
             None => self.coefficients(j, f),
@@ -181,7 +241,7 @@ impl<const N: usize> ProjectionParts<'_, N> {
     fn skip(&self, cursor: &mut usize) {
         if let Some(cache) = self.cache {
             if let Some(&n) = cache.col.get(*cursor) {
-                *cursor += 1 + n as usize;
+                *cursor += 2 + 2 * n as usize;
             }
         }
     }
@@ -279,43 +339,90 @@ impl<'a, const N: usize, L: Operator> Projection<'a, N, L> {
 }
 
 impl<const N: usize, L: Operator> Projection<'_, N, L> {
-    /// The `K` part of the product from the cached rows: the same gather
-    /// and scatter, in the same order, as the grid-evaluated one.
-    fn apply_cached(&self, x: &[f32], y: &mut [f32]) {
+    /// The `K` part of the product from the cached rows, as two gathers
+    /// with the same bits as the grid-evaluated gather and scatter below:
+    /// first `g_j = (1 - e) G_j x / rho_j` of every moving `j` into the
+    /// scratch, then each unknown row `i` adds `B_i . g_i` and
+    /// `c_ji . g_j = -c_ij . g_j` of its neighbours in ascending `j`, which
+    /// is the order in which the scatter reaches it (the pair scalars are
+    /// symmetric and `r_i - r_j = -(r_j - r_i)` exactly, so `c_ji = -c_ij`
+    /// bit for bit). A `g_j` of zero adds nothing, as in the scatter.
+    fn apply_cached(&self, cache: CoefficientCache<'_>, x: &[f32], y: &mut [f32]) {
         let pp = &self.parts;
         let k = 1.0 - self.blend;
         let flags = pp.flags;
-        let unknown = |i: usize| flags[i] & UNKNOWN != 0;
-        let mut cursor = 0usize;
-        for j in 0..pp.rows {
-            if flags[j] & ACTIVE == 0 || !pp.moving(j) {
-                pp.skip(&mut cursor);
-                continue;
-            }
-            let start = cursor;
-            let xj = if unknown(j) { x[j] } else { 0.0 };
-            let (mut gx, mut gy, mut bx, mut by) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
-            pp.row(j, &mut cursor, |m, cx, cy| {
-                let xm = if unknown(m) { x[m] } else { 0.0 };
-                gx += cx * (xj + xm);
-                gy += cy * (xj + xm);
-                bx += cx;
-                by += cy;
-            });
-            let s = k / pp.rho_of(j);
-            let (gx, gy) = (s * gx, s * gy);
-            if gx == 0.0 && gy == 0.0 {
-                continue;
-            }
-            if unknown(j) {
-                y[j] += bx * gx + by * gy;
-            }
-            let mut again = start;
-            pp.row(j, &mut again, |i, cx, cy| {
-                if unknown(i) {
-                    y[i] += cx * gx + cy * gy;
+        let n = pp.rows.min(x.len()).min(y.len());
+        if cache.scratch.len() < SCRATCH_PER_ROW * n {
+            return;
+        }
+        let (xm, g) = cache.scratch.split_at(n);
+        let (gxs, gys) = g.split_at(n);
+        for i in 0..n {
+            xm[i].set(if flags[i] & UNKNOWN != 0 { x[i] } else { 0.0 });
+        }
+        let (col, c) = (cache.col, cache.c);
+        let mut s = 0usize;
+        for j in 0..n {
+            let Some(&len) = col.get(s) else {
+                return;
+            };
+            let start = s + 2;
+            let end = (start + 2 * len as usize).min(col.len());
+            s = end;
+            let (mut gx, mut gy) = (0.0f32, 0.0f32);
+            if flags[j] & ACTIVE != 0 && pp.moving(j) {
+                let xj = xm[j].get();
+                for (kk, cc) in col[start..end]
+                    .chunks_exact(2)
+                    .zip(c[start..end].chunks_exact(2))
+                {
+                    let xs = xj + xm[kk[0] as usize].get();
+                    gx += cc[0] * xs;
+                    gy += cc[1] * xs;
                 }
-            });
+                let sc = k / pp.rho_of(j);
+                gx *= sc;
+                gy *= sc;
+            }
+            gxs[j].set(gx);
+            gys[j].set(gy);
+        }
+        let mut s = 0usize;
+        for i in 0..n {
+            let Some(&len) = col.get(s) else {
+                return;
+            };
+            let head = s;
+            let start = s + 2;
+            let end = (start + 2 * len as usize).min(col.len());
+            s = end;
+            if flags[i] & UNKNOWN == 0 {
+                continue;
+            }
+            let (gxi, gyi) = (gxs[i].get(), gys[i].get());
+            let mut acc = y[i];
+            let pairs = (&col[start..end], &c[start..end]);
+            let m = (end - start) / 2;
+            // The pairs below i (by index), i's own term, the pairs above.
+            let below = (col[head + 1] as usize).min(m);
+            let mut gather = |acc: &mut f32, r: usize| {
+                let q = pairs.0[2 * r + 1] as usize;
+                let j = pairs.0[2 * q] as usize;
+                let (gx, gy) = (gxs[j].get(), gys[j].get());
+                if gx != 0.0 || gy != 0.0 {
+                    *acc -= pairs.1[2 * q] * gx + pairs.1[2 * q + 1] * gy;
+                }
+            };
+            for r in 0..below {
+                gather(&mut acc, r);
+            }
+            if gxi != 0.0 || gyi != 0.0 {
+                acc += c[head] * gxi + c[head + 1] * gyi;
+            }
+            for r in below..m {
+                gather(&mut acc, r);
+            }
+            y[i] = acc;
         }
     }
 }
@@ -345,8 +452,8 @@ impl<const N: usize, L: Operator> Operator for Projection<'_, N, L> {
         if k == 0.0 {
             return;
         }
-        if pp.cache.is_some() {
-            self.apply_cached(x, y);
+        if let Some(cache) = pp.cache {
+            self.apply_cached(cache, x, y);
             return;
         }
         for j in 0..n {
@@ -406,6 +513,92 @@ impl<const N: usize, L: Operator> Operator for Projection<'_, N, L> {
         for i in 0..self.parts.rows {
             out[i] = x[i] + (b[i] - out[i]) / d[i];
         }
+    }
+    /// `e P^T A_L P`, the compressibility `(1 - e) alpha/dt^2` of each
+    /// unknown, and `P^T K P = sum_j s_j (P^T d_j)(P^T d_j)^T` over the
+    /// moving `j`, `d_j` the column of `D` at `j` (`-B_j` at `j`, `c_kj =
+    /// -c_jk` at its neighbours, both on the unknowns) and `s_j = (1 - e) /
+    /// rho_j`; it needs the cached coefficients.
+    fn coarse_entries(&self, agg: &[u16], add: &mut dyn FnMut(usize, usize, f32)) -> bool {
+        let pp = &self.parts;
+        let Some(cache) = pp.cache else {
+            return false;
+        };
+        let (e, k) = (self.blend, 1.0 - self.blend);
+        let n = pp.rows.min(agg.len());
+        if !self
+            .lap
+            .coarse_entries(agg, &mut |i, j, v| add(i, j, e * v))
+        {
+            return false;
+        }
+        let flags = pp.flags;
+        let coarse = |i: usize| flags[i] & UNKNOWN != 0 && agg[i] != u16::MAX;
+        for i in 0..n {
+            if coarse(i) {
+                let a = agg[i] as usize;
+                add(a, a, k * self.comp);
+            }
+        }
+        if k == 0.0 {
+            return true;
+        }
+        // The aggregates that d_j touches, with its summed components.
+        const MOST: usize = 16;
+        let (col, c) = (cache.col, cache.c);
+        let mut s = 0usize;
+        for j in 0..n {
+            let Some(&len) = col.get(s) else {
+                return false;
+            };
+            let head = s;
+            let start = s + 2;
+            let end = (start + 2 * len as usize).min(col.len());
+            s = end;
+            if flags[j] & ACTIVE == 0 || !pp.moving(j) {
+                continue;
+            }
+            let mut touched = [(0usize, 0.0f32, 0.0f32); MOST];
+            let mut nt = 0usize;
+            let mut put = |a: usize, dx: f32, dy: f32| -> bool {
+                for t in touched[..nt].iter_mut() {
+                    if t.0 == a {
+                        t.1 += dx;
+                        t.2 += dy;
+                        return true;
+                    }
+                }
+                if nt == MOST {
+                    return false;
+                }
+                touched[nt] = (a, dx, dy);
+                nt += 1;
+                true
+            };
+            let mut fits = true;
+            if coarse(j) {
+                fits &= put(agg[j] as usize, -c[head], -c[head + 1]);
+            }
+            for (kk, cc) in col[start..end]
+                .chunks_exact(2)
+                .zip(c[start..end].chunks_exact(2))
+            {
+                let m = kk[0] as usize;
+                if coarse(m) {
+                    fits &= put(agg[m] as usize, -cc[0], -cc[1]);
+                }
+            }
+            if !fits {
+                return false;
+            }
+            let sj = k / pp.rho_of(j);
+            for &(a, ax, ay) in &touched[..nt] {
+                for &(b, bx, by) in &touched[..nt] {
+                    add(a, b, sj * (ax * bx + ay * by));
+                }
+            }
+        }
+        true
     }
     /// No sweep of this operator is available: the diagonal instead (the
     /// configuration rejects the SGS-preconditioned CG with it).
