@@ -11,15 +11,18 @@
 //! needs about `1/h` iterations on the pressure's smooth modes; the coarse
 //! term removes most of them.
 //!
-//! `A_c` is built from products of the operator itself (whatever it is:
-//! the assembled Laplacian, the matrix-free one, the projection operator)
-//! by probing: an aggregate couples only to the aggregates around it (the
-//! operators reach at most two cells, one aggregate), so nine products with
-//! the indicator vectors of the nine aggregate classes `(ax mod 3, ay mod 3)`
-//! give every entry. It is factored by a banded Cholesky factorisation in
-//! f64 (aggregates numbered row by row, so the band is about one aggregate
-//! row wide). Everything runs in a fixed order: the same bits on every
-//! target.
+//! `A_c` is summed from the operator's own entries when it can list them
+//! ([`crate::ppe::Operator::coarse_entries`]: the assembled Laplacian, and
+//! the projection operator with its cached coefficients), in one pass and
+//! no products. Otherwise (the matrix-free operator, an uncached
+//! projection) it is built by probing: an aggregate couples only to the
+//! aggregates around it (the operators reach at most two cells, one
+//! aggregate), so nine products with the indicator vectors of the nine
+//! aggregate classes `(ax mod 3, ay mod 3)` give every entry. Both give the
+//! same matrix to f32 rounding (unit test below). It is factored by a
+//! banded Cholesky factorisation in f64 (aggregates numbered row by row, so
+//! the band is about one aggregate row wide). Everything runs in a fixed
+//! order: the same bits on every target.
 //!
 //! Storage: the slots the PPE matrix leaves free ([`crate::ppe::Csr::split_spare`]);
 //! a capacity error when they do not fit.
@@ -401,14 +404,16 @@ mod tests {
             cache: None,
         };
         let (lap, col, val) = a.split_spare();
-        let slots = parts().fill_cache(col, val).expect("room for the cache");
-        let (cache_col, coarse_col) = col.split_at_mut(slots);
-        let (cache_val, coarse_val) = val.split_at_mut(slots);
+        let fill = parts().fill_cache(col, val).expect("room for the cache");
+        let (cache_col, coarse_col) = col.split_at_mut(fill.slots);
+        let (cache_val, coarse_val) = val.split_at_mut(fill.slots);
+        let (cache_val, scratch) = cache_val.split_at_mut(fill.row_slots);
         let op = Projection::new(
-            parts().with_cache(cache_col, cache_val, slots),
+            parts().with_cache(cache_col, cache_val, fill),
             &lap,
             0.5,
             comp,
+            scratch,
         );
         let mut w: Work<N> = Work::new();
         // A smooth residual plus a rough one: both parts of A_c matter.

@@ -45,6 +45,60 @@
 //! - [`cases`]: builders for the paper's two cases;
 //! - [`energy`]: the energy budget (state energies and work terms);
 //! - [`digest`]: a 64-bit state digest for regression tests.
+//!
+//! # Formulation choices (stated plainly)
+//!
+//! The default scheme (`Config::default()`, every case file) keeps the paper's
+//! radii (2.1 / 4.0 `l0`), kernel (3), prediction (8) and rigid bodies
+//! (13)-(18), and replaces its pressure step (4), (9), (10), which creates
+//! energy at an impact (see `docs/impact-physics.md` for the diagnosis and the
+//! ablation):
+//!
+//! - **Gradient: pairwise-antisymmetric**, `(d/n0) sum (P_i + P_j) r_ij w/r^2`
+//!   (`GradientForm::Pairwise`): the pair forces cancel (momentum, angular
+//!   momentum), and the gradient is minus the adjoint of the divergence below.
+//!   Koshizuka & Oka's stabilised form and the printed (4) are options. The
+//!   CMPS form of Khayyer & Gotoh (2008) was measured and not adopted: as
+//!   published it gives no gradient for a linear field on a lattice.
+//! - **Source: velocity divergence with a relaxed density term**
+//!   (`Source::Divergence`, after Tanaka & Masunaga 2010 and Kondo & Koshizuka
+//!   2011): the projection makes `<div u^{n+1}> = (n* - n0)/(kappa n0 T)`,
+//!   `kappa` the number density's response to a strain on the initial lattice
+//!   (1.417 at 2.1 `l0`), `T = 0.01 s` the relaxation time of density errors.
+//! - **Operator: blended discrete projection** (`PpeOperator::Projection`):
+//!   `(1 - e) D M^-1 D^T + e L`, `D` the divergence, `M` the densities, `L` the
+//!   Laplacian (6) at 4.0 `l0`, `e = 0.5`. For `e <= 1/2` a correction can only
+//!   remove kinetic energy, for any particle arrangement (proof in
+//!   `mps_core::ppe::Projection`); `L` holds the checkerboard modes that `D^T`
+//!   does not see (`e = 0` blows up).
+//! - **Walls**: every tank layer is a wall particle and a PPE unknown (no
+//!   dummies), never a free-surface particle. Free bodies and forced plates
+//!   enter the divergence with their own velocity.
+//! - **Start lattice**: the case files keep the paper's square lattice, which
+//!   rearranges once (still water: 14 % of `sqrt(gh)`); `cases::TriangularPool`
+//!   is the stable one (8.1 %, the still-water test; plate: `docs/impact-physics.md`).
+//! - **Time step**: (20) with `C = 0.2`, and `C_b = 0.05` on the bodies' own
+//!   speed while a body is within the Laplacian radius of the water: the
+//!   contact is resolved over ~20 steps per spacing.
+//! - **No collision model** and no viscosity are needed (both remain options).
+//!   Compressibility `alpha = 4.5e-10 1/Pa` as a rate; negative pressures clamped.
+//! - **Loads**: the reported Cp is a transducer reading, the pressure averaged
+//!   over a 5 mm face and low-passed with 0.1 ms (case-file keys
+//!   `sensor_face_m`, `sensor_time_constant_s`); the raw one-particle peak is
+//!   printed beside it.
+//! - **The paper's formulation as printed** is `Config::printed()` (gradient
+//!   (4), source (9) with relaxation 1, no compressibility, Laplacian operator).
+//!   At the paper's radii still water blows up (1e9 m/s within 0.1 s): relaxation
+//!   1 times `kappa` = 1.417 exceeds the 4/3 that the density-only source
+//!   tolerates. `Config::legacy()`, this project's earlier stabilised scheme,
+//!   runs but creates energy at impact (Cp 9619 at 0 deg).
+//! - **Solver**: f32 CG to a relative residual of 1e-5; the case files use the
+//!   two-level preconditioner `pcg_coarse` (diagonal + a Galerkin coarse level
+//!   on 2 x 2-cell aggregates, `mps_core::coarse`, its entries summed from
+//!   the operator's own: 16.5 iterations a step on the plate instead of
+//!   about 130); `Config::default()` keeps the diagonal one,
+//!   which also runs matrix-free. Measurements: `docs/performance.md`.
+//!   **Energy budget**: `Solver::energy` (f64 sums), written by the harness.
 #![no_std]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
@@ -52,6 +106,10 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 // Index loops are deliberate: they fix the summation order.
 #![allow(clippy::needless_range_loop)]
+
+// The `parallel` feature's second thread (see `par`).
+#[cfg(feature = "parallel")]
+extern crate std;
 
 pub mod cases;
 pub mod config;
@@ -84,6 +142,10 @@ pub mod operators;
 #[cfg(not(feature = "internals"))]
 pub(crate) mod operators;
 #[cfg(feature = "internals")]
+pub mod par;
+#[cfg(not(feature = "internals"))]
+pub(crate) mod par;
+#[cfg(feature = "internals")]
 pub mod ppe;
 #[cfg(not(feature = "internals"))]
 pub(crate) mod ppe;
@@ -94,6 +156,10 @@ pub use error::{Error, Field, Param};
 pub use particles::Kind;
 pub use rigid::{BodySpec, Motion};
 pub use solver::{Phase, Solver, StepReport};
+
+/// Whether this build splits the PPE products over two threads (the
+/// `parallel` feature, std only; the same results bit for bit).
+pub const PARALLEL: bool = cfg!(feature = "parallel");
 
 /// Largest number of rigid bodies a solver holds.
 pub const MAX_BODIES: usize = 4;

@@ -32,6 +32,46 @@ pub fn number_density<const N: usize>(
     n
 }
 
+/// [`number_density`] (5) over the neighbours of `include_n`, and the
+/// velocity divergence with the gradient model (4), `d/n0 sum (u_j - u_i).
+/// (r_j - r_i) w / r^2`, over those of `include_d` (the divergence and
+/// mixed PPE sources, after Tanaka & Masunaga 2010), in one pass over the
+/// grid: one kernel evaluation per pair serves both sums, each summed in
+/// the grid's order.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn density_and_divergence<const N: usize>(
+    grid: &Grid<N>,
+    x: &[f32],
+    y: &[f32],
+    u: &[f32],
+    v: &[f32],
+    i: usize,
+    re: f32,
+    n0: f32,
+    include_n: impl Fn(usize) -> bool,
+    include_d: impl Fn(usize) -> bool,
+) -> (f32, f32) {
+    let r2min = (re * R_MIN_FRACTION) * (re * R_MIN_FRACTION);
+    let (ui, vi) = (u[i], v[i]);
+    let (mut n, mut s) = (0.0f32, 0.0f32);
+    grid.for_each_neighbour(x, y, i, re, |j, dx, dy, r2| {
+        let (in_n, in_d) = (include_n(j), include_d(j));
+        if !(in_n || in_d) {
+            return;
+        }
+        let w = weight(sqrtf(r2), re);
+        if in_n {
+            n += w;
+        }
+        if in_d {
+            let r2c = if r2 < r2min { r2min } else { r2 };
+            s += ((u[j] - ui) * dx + (v[j] - vi) * dy) * w / r2c;
+        }
+    });
+    (n, DIM / n0 * s)
+}
+
 /// Number density of particle `i`, eq. (5), evaluated in any [`Scalar`]
 /// (e.g. fixed point): offsets are converted to units of `l0` first, so the
 /// kernel sees values of order 1. Same neighbours, same order as
@@ -149,32 +189,4 @@ pub fn laplacian<const N: usize>(
         }
     });
     2.0 * DIM / (lambda * n0) * s
-}
-
-/// Velocity divergence of particle `i` with the gradient model (4):
-/// `d/n0 sum (u_j - u_i).(r_j - r_i) w / r^2`. Used by the mixed PPE source
-/// (Tanaka & Masunaga 2010), not by the paper's printed method.
-#[allow(clippy::too_many_arguments)]
-#[inline]
-pub fn divergence<const N: usize>(
-    grid: &Grid<N>,
-    x: &[f32],
-    y: &[f32],
-    u: &[f32],
-    v: &[f32],
-    i: usize,
-    re: f32,
-    n0: f32,
-    include: impl Fn(usize) -> bool,
-) -> f32 {
-    let r2min = (re * R_MIN_FRACTION) * (re * R_MIN_FRACTION);
-    let (ui, vi) = (u[i], v[i]);
-    let mut s = 0.0f32;
-    grid.for_each_neighbour(x, y, i, re, |j, dx, dy, r2| {
-        if include(j) {
-            let r2c = if r2 < r2min { r2min } else { r2 };
-            s += ((u[j] - ui) * dx + (v[j] - vi) * dy) * weight(sqrtf(r2), re) / r2c;
-        }
-    });
-    DIM / n0 * s
 }

@@ -938,15 +938,13 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             if !p.active(i) {
                 continue;
             }
-            let n = operators::number_density(&self.grid, &p.x, &p.y, i, re_s, |j| {
-                p.flags[j] & ACTIVE != 0
-            });
+            let active = |j: usize| p.flags[j] & ACTIVE != 0;
             // The divergence of u* for the mixed and divergence sources, kept
             // in `work.q`. The divergence source uses the gradient's
             // neighbours (no dummies), so that its `D` is the adjoint of the
-            // pairwise gradient (see `ppe::Projection`).
-            self.work.q[i] = if (mixed || divergence) && p.kind[i] != Kind::Dummy {
-                operators::divergence(
+            // pairwise gradient (see `ppe::Projection`). One pass gives both.
+            let (n, div) = if (mixed || divergence) && p.kind[i] != Kind::Dummy {
+                operators::density_and_divergence(
                     &self.grid,
                     &p.x,
                     &p.y,
@@ -955,11 +953,14 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                     i,
                     re_s,
                     self.small.n0,
-                    |j| p.flags[j] & ACTIVE != 0 && (mixed || p.kind[j].in_pressure_terms()),
+                    active,
+                    |j| active(j) && (mixed || p.kind[j].in_pressure_terms()),
                 )
             } else {
-                0.0
+                let n = operators::number_density(&self.grid, &p.x, &p.y, i, re_s, active);
+                (n, 0.0)
             };
+            self.work.q[i] = div;
             let on_surface = n < threshold
                 && (cfg.wall_surface || p.kind[i] != Kind::Wall)
                 && match cfg.surface {
@@ -1321,8 +1322,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             // The blended diagonal replaces the Laplacian's (the products
             // of the Laplacian read their own row data, not this diagonal).
             let mut parts = projection_parts!(p);
-            if let Some(slots) = cached {
-                parts = parts.with_cache(col, val, slots);
+            if let Some(fill) = cached {
+                parts = parts.with_cache(col, val, fill);
             }
             let lap_diag = ppe::Operator::diag(&lap);
             parts.blended_diag(blend, comp, lap_diag, &mut self.work.r[..len]);
@@ -1330,12 +1331,13 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         }
         let p = &mut self.parts;
         let (lap, col, val) = self.a.split_spare();
-        let slots = cached.unwrap_or(0);
+        let (slots, row_slots) = cached.map_or((0, 0), |f| (f.slots, f.row_slots));
         let (cache_col, coarse_col) = col.split_at_mut(slots);
         let (cache_val, coarse_val) = val.split_at_mut(slots);
+        let (cache_val, scratch) = cache_val.split_at_mut(row_slots);
         let mut parts = projection_parts!(p);
-        if cached.is_some() {
-            parts = parts.with_cache(cache_col, cache_val, slots);
+        if let Some(fill) = cached {
+            parts = parts.with_cache(cache_col, cache_val, fill);
         }
         let (b, x, work) = (&self.b[..], &mut p.p[..], &mut self.work);
         let grid = &self.grid;
@@ -1385,7 +1387,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             match blend {
                 None => run(&cfg, &op, grid, flags, spare, b, x, work),
                 Some(blend) => {
-                    let op = ppe::Projection::new(parts, &op, blend, comp);
+                    let op = ppe::Projection::new(parts, &op, blend, comp, scratch);
                     run(&cfg, &op, grid, flags, spare, b, x, work)
                 }
             }
@@ -1393,7 +1395,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             match blend {
                 None => run(&cfg, &lap, grid, flags, spare, b, x, work),
                 Some(blend) => {
-                    let op = ppe::Projection::new(parts, &lap, blend, comp);
+                    let op = ppe::Projection::new(parts, &lap, blend, comp, scratch);
                     run(&cfg, &op, grid, flags, spare, b, x, work)
                 }
             }

@@ -21,6 +21,10 @@ pub struct Csr<const N: usize, const M: usize> {
     /// Slot of the header of the row being built; the row has taken it once
     /// `used > head`.
     head: usize,
+    /// Rows announced by [`Csr::clear`], and the slot where row
+    /// `par::cut(expect)` starts (where a product's second half begins).
+    expect: usize,
+    cut_slot: usize,
     /// Diagonal `A_ii`.
     diag: [f32; N],
     /// Column of each entry (entry count in headers and trailers).
@@ -67,6 +71,8 @@ impl<'a> Iterator for Rows<'a> {
 pub struct CsrRef<'a> {
     rows: usize,
     stored: bool,
+    /// Slot of the header of row `par::cut(rows)`.
+    cut_slot: usize,
     diag: &'a [f32],
     col: &'a [u16],
     val: &'a [f32],
@@ -79,17 +85,39 @@ impl<const N: usize, const M: usize> Csr<N, M> {
             rows: 0,
             used: 0,
             head: 0,
+            expect: 0,
+            cut_slot: 0,
             diag: [0.0; N],
             col: [0; M],
             val: [0.0; M],
         }
     }
 
-    /// Starts an empty matrix; rows are then built in order `0, 1, ...`.
-    pub fn clear(&mut self, _rows: usize) {
+    /// Starts an empty matrix of `rows` rows; they are then built in order
+    /// `0, 1, ...`.
+    pub fn clear(&mut self, rows: usize) {
         self.rows = 0;
         self.used = 0;
         self.head = 0;
+        self.expect = rows;
+        self.cut_slot = 0;
+    }
+
+    /// The slot of row `par::cut(rows)`: recorded during the assembly when
+    /// the rows are those announced, else found by walking the headers.
+    fn cut_slot(&self) -> usize {
+        let cut = crate::par::cut(self.rows);
+        if M == 0 || cut == 0 {
+            return 0;
+        }
+        if self.rows == self.expect {
+            return self.cut_slot;
+        }
+        let mut s = 0usize;
+        for _ in 0..cut {
+            s += self.col[s] as usize + 2;
+        }
+        s
     }
 
     /// Slots used so far: entries plus two per closed row.
@@ -164,6 +192,9 @@ impl<const N: usize, const M: usize> Csr<N, M> {
         }
         self.diag[i] = d;
         self.rows += 1;
+        if self.rows == crate::par::cut(self.expect) {
+            self.cut_slot = self.used;
+        }
         Ok(())
     }
 
@@ -181,6 +212,7 @@ impl<const N: usize, const M: usize> Csr<N, M> {
         CsrRef {
             rows: self.rows,
             stored: M > 0,
+            cut_slot: self.cut_slot(),
             diag: &self.diag[..self.rows],
             col: &self.col[..used],
             val: &self.val[..used],
@@ -192,12 +224,14 @@ impl<const N: usize, const M: usize> Csr<N, M> {
     /// [`ProjectionParts::fill_cache`], and the coarse level, [`crate::coarse`]).
     pub fn split_spare(&mut self) -> (CsrRef<'_>, &mut [u16], &mut [f32]) {
         let used = if M == 0 { 0 } else { self.used.min(M) };
+        let cut_slot = self.cut_slot();
         let (col, col_spare) = self.col.split_at_mut(used);
         let (val, val_spare) = self.val.split_at_mut(used);
         (
             CsrRef {
                 rows: self.rows,
                 stored: M > 0,
+                cut_slot,
                 diag: &self.diag[..self.rows],
                 col,
                 val,
@@ -231,10 +265,27 @@ impl<'a> CsrRef<'a> {
         }
     }
 
-    /// `y = A x`.
+    /// `y = A x`, its two halves of rows on two threads with the
+    /// `parallel` feature (the same bits, see [`crate::par`]).
     pub fn mul(&self, x: &[f32], y: &mut [f32]) {
-        for (i, (rem, cols, vals)) in self.rows_iter().enumerate() {
-            let xi = x[i];
+        let n = self.rows.min(y.len());
+        crate::par::halves(&mut y[..n], |rows, out| {
+            let s = if rows.start == 0 { 0 } else { self.cut_slot };
+            self.mul_rows(x, out, rows.start, s);
+        });
+    }
+
+    /// Rows `first ..` of `y = A x` into `out` (one per row), the first
+    /// row's header at slot `slot`.
+    #[inline]
+    fn mul_rows(&self, x: &[f32], out: &mut [f32], first: usize, slot: usize) {
+        let rows = Rows {
+            a: *self,
+            i: first,
+            s: slot,
+        };
+        for (o, ((rem, cols, vals), yi)) in rows.zip(out.iter_mut()).enumerate() {
+            let xi = x[first + o];
             // Four partial sums in a fixed order: the adds of one row do not
             // wait on each other (a single running sum is latency-bound).
             let (mut a0, mut a1, mut a2, mut a3) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
@@ -250,7 +301,7 @@ impl<'a> CsrRef<'a> {
                 a0 += vals[k] * (xi - x[cols[k] as usize]);
                 k += 1;
             }
-            y[i] = rem * xi + ((a0 + a1) + (a2 + a3));
+            *yi = rem * xi + ((a0 + a1) + (a2 + a3));
         }
     }
 }
@@ -293,16 +344,31 @@ impl CsrRef<'_> {
                 continue;
             }
             let ai = ai as usize;
-            add(ai, ai, rem);
+            // The row's couplings summed per aggregate first (a row reaches
+            // at most nine), then handed on: one call per aggregate.
+            let mut diag = rem;
+            let mut off = [(0u16, 0.0f32); 9];
+            let mut no = 0usize;
             for (&j, &a) in cols.iter().zip(vals) {
                 match agg.get(j as usize) {
                     Some(&aj) if aj as usize == ai => {}
                     Some(&aj) if aj != u16::MAX => {
-                        add(ai, ai, a);
-                        add(ai, aj as usize, -a);
+                        diag += a;
+                        match off[..no].iter_mut().find(|o| o.0 == aj) {
+                            Some(o) => o.1 -= a,
+                            None if no < 9 => {
+                                off[no] = (aj, -a);
+                                no += 1;
+                            }
+                            None => add(ai, aj as usize, -a),
+                        }
                     }
-                    _ => add(ai, ai, a),
+                    _ => diag += a,
                 }
+            }
+            add(ai, ai, diag);
+            for &(aj, v) in &off[..no] {
+                add(ai, aj as usize, v);
             }
         }
         true

@@ -2,7 +2,7 @@
 //! pressure gradient (4), built from the particle pairs.
 
 use super::*;
-use core::cell::Cell;
+use core::cell::RefCell;
 
 /// What the projection operator needs of the particles: the neighbour
 /// rule, the kernel and the densities of the divergence `D` and the
@@ -36,24 +36,39 @@ pub struct ProjectionParts<'a, const N: usize> {
 }
 
 /// The coefficients `c_jk = (d/n0) w (r_k - r_j) / r^2` of
-/// [`ProjectionParts`], evaluated once per solve, and the product's scratch.
+/// [`ProjectionParts`], evaluated once per solve.
 ///
 /// One row per particle in order, each `2 + 2 n` slots: a header
-/// `[n | B_x] [b | B_y]` (`b` the neighbours with an index below `j`) (`B_j = sum_k c_jk`, summed in the grid's order),
-/// then per neighbour, in the grid's order, `[k | c_x] [q | c_y]`, where the
-/// `q` of the `r`-th pair names the pair that is `r`-th by neighbour index
-/// (the order in which the scatter of the product reaches a row, so that
-/// the product can gather it instead, with the same bits). Rows that are
-/// never read have `n = 0`. After the rows, three scratch vectors of
-/// `rows` values ([`SCRATCH_PER_ROW`]): the unknowns' part of the product's
-/// argument and the two components of `g_j = G_j x / rho_j`. Kept in the
-/// slots the Laplacian leaves free ([`Csr::split_spare`]), so it costs no
-/// memory of its own.
+/// `[n | B_x] [b | B_y]`, with `B_j = sum_k c_jk` summed in the grid's
+/// order and `b` the neighbours with an index below `j`; then per
+/// neighbour, in the grid's order, `[k | c_x] [q | c_y]`, where the `q` of
+/// the `r`-th pair names the pair that is `r`-th by neighbour index (the
+/// order in which the scatter of the product reaches a row, so that the
+/// product can gather it instead, with the same bits). Rows that are never
+/// read have `n = 0`. After the rows, [`ProjectionParts::fill_cache`]
+/// reserves the product's scratch, [`SCRATCH_PER_ROW`] values per row (the
+/// unknowns' part of the argument and the two components of
+/// `g_j = G_j x / rho_j`, handed to [`Projection::new`]). Kept in the slots
+/// the Laplacian leaves free ([`Csr::split_spare`]), so it costs no memory
+/// of its own.
 #[derive(Clone, Copy)]
 pub struct CoefficientCache<'a> {
     col: &'a [u16],
     c: &'a [f32],
-    scratch: &'a [Cell<f32>],
+    /// Slot of row `par::cut(rows)` (where a product's second half starts).
+    cut_slot: usize,
+}
+
+/// Where [`ProjectionParts::fill_cache`] put the rows: the first
+/// `row_slots` slots, then the scratch up to `slots`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CacheFill {
+    /// Slots of the rows.
+    pub row_slots: usize,
+    /// Slots of the rows and the scratch.
+    pub slots: usize,
+    /// Slot of row `par::cut(rows)`.
+    pub cut_slot: usize,
 }
 
 /// Scratch values per row that [`ProjectionParts::fill_cache`] reserves
@@ -115,15 +130,20 @@ impl<const N: usize> ProjectionParts<'_, N> {
 
     /// Evaluates the coefficients of every needed row once into `col` and
     /// `c` (see [`CoefficientCache`]; rows that are never read are left
-    /// empty) and reserves the product's scratch after them. Returns the
-    /// number of `c` slots used (rows and scratch), or `None` when they do
-    /// not fit: then the operator evaluates the coefficients from the grid
-    /// at each product, with the same result bit for bit.
-    pub fn fill_cache(&self, col: &mut [u16], c: &mut [f32]) -> Option<usize> {
+    /// empty) and reserves the product's scratch after them. Returns where
+    /// they are, or `None` when they do not fit: then the operator
+    /// evaluates the coefficients from the grid at each product, with the
+    /// same result bit for bit.
+    pub fn fill_cache(&self, col: &mut [u16], c: &mut [f32]) -> Option<CacheFill> {
         let cap = col.len().min(c.len());
         let (x, y) = (self.x, self.y);
         let mut s = 0usize;
+        let cut = crate::par::cut(self.rows);
+        let mut cut_slot = 0usize;
         for j in 0..self.rows {
+            if j == cut {
+                cut_slot = s;
+            }
             if s + 2 > cap {
                 return None;
             }
@@ -158,57 +178,87 @@ impl<const N: usize> ProjectionParts<'_, N> {
             col[head + 1] = 0;
             c[head + 1] = by;
             // The pairs by neighbour index (insertion sort: a row has about
-            // a dozen, already nearly in order).
+            // a dozen, already nearly in order), on a local copy of the keys.
             let pairs = head + 2;
-            for r in 0..n {
-                col[pairs + 2 * r + 1] = r as u16;
+            const LOCAL: usize = 64;
+            let (mut keys, mut perm) = ([0u16; LOCAL], [0u16; LOCAL]);
+            let local = n <= LOCAL;
+            if local {
+                for r in 0..n {
+                    keys[r] = col[pairs + 2 * r];
+                }
             }
-            for r in 1..n {
-                let q = col[pairs + 2 * r + 1];
-                let key = col[pairs + 2 * q as usize];
+            let key = |r: usize, col: &[u16]| -> u16 {
+                if local {
+                    keys[r]
+                } else {
+                    col[pairs + 2 * r]
+                }
+            };
+            let mut below = 0usize;
+            for r in 0..n {
+                let kr = key(r, col);
+                below += usize::from((kr as usize) < j);
                 let mut t = r;
                 while t > 0 {
-                    let prev = col[pairs + 2 * (t - 1) + 1];
-                    if col[pairs + 2 * prev as usize] <= key {
+                    let prev = if local {
+                        perm[t - 1]
+                    } else {
+                        col[pairs + 2 * (t - 1) + 1]
+                    };
+                    if key(prev as usize, col) <= kr {
                         break;
                     }
-                    col[pairs + 2 * t + 1] = prev;
+                    if local {
+                        perm[t] = prev;
+                    } else {
+                        col[pairs + 2 * t + 1] = prev;
+                    }
                     t -= 1;
                 }
-                col[pairs + 2 * t + 1] = q;
+                if local {
+                    perm[t] = r as u16;
+                } else {
+                    col[pairs + 2 * t + 1] = r as u16;
+                }
+            }
+            if local {
+                for r in 0..n {
+                    col[pairs + 2 * r + 1] = perm[r];
+                }
             }
             // How many neighbours have a smaller index than j.
-            col[head + 1] = (0..n)
-                .filter(|&r| (col[pairs + 2 * r] as usize) < j)
-                .count() as u16;
+            col[head + 1] = below as u16;
         }
         let total = s + SCRATCH_PER_ROW * self.rows;
         if total > c.len() {
             return None;
         }
-        Some(total)
+        Some(CacheFill {
+            row_slots: s,
+            slots: total,
+            cut_slot,
+        })
     }
 
-    /// Attaches the rows and scratch filled by
-    /// [`ProjectionParts::fill_cache`] (its `slots`).
+    /// Attaches the rows filled by [`ProjectionParts::fill_cache`] (`c`
+    /// from its first slot; the scratch after the rows goes to
+    /// [`Projection::new`]).
     pub fn with_cache<'b>(
         self,
         col: &'b [u16],
-        c: &'b mut [f32],
-        slots: usize,
+        c: &'b [f32],
+        fill: CacheFill,
     ) -> ProjectionParts<'b, N>
     where
         Self: 'b,
     {
-        let slots = slots.min(c.len());
-        let scratch_len = (SCRATCH_PER_ROW * self.rows).min(slots);
-        let (rows, scratch) = c[..slots].split_at_mut(slots - scratch_len);
-        let row_slots = rows.len().min(col.len());
+        let row_slots = fill.row_slots.min(col.len()).min(c.len());
         ProjectionParts {
             cache: Some(CoefficientCache {
                 col: &col[..row_slots],
-                c: &rows[..row_slots],
-                scratch: Cell::from_mut(scratch).as_slice_of_cells(),
+                c: &c[..row_slots],
+                cut_slot: fill.cut_slot.min(row_slots),
             }),
             ..self
         }
@@ -323,17 +373,29 @@ pub struct Projection<'a, const N: usize, L: Operator> {
     lap: &'a L,
     blend: f32,
     comp: f32,
+    /// The cached product's scratch ([`SCRATCH_PER_ROW`] per row): the
+    /// unknowns' part of the argument and the two components of `g`.
+    scratch: RefCell<&'a mut [f32]>,
 }
 
 impl<'a, const N: usize, L: Operator> Projection<'a, N, L> {
     /// The operator around the Laplacian `lap` (whose diagonal must hold
-    /// the blended diagonal, see [`Csr::set_diag`]); `comp = alpha/dt^2`.
-    pub fn new(parts: ProjectionParts<'a, N>, lap: &'a L, blend: f32, comp: f32) -> Self {
+    /// the blended diagonal, see [`Csr::set_diag`]); `comp = alpha/dt^2`;
+    /// `scratch` the slots after the cached rows (see [`CacheFill`]; a
+    /// cached product needs [`SCRATCH_PER_ROW`] per row).
+    pub fn new(
+        parts: ProjectionParts<'a, N>,
+        lap: &'a L,
+        blend: f32,
+        comp: f32,
+        scratch: &'a mut [f32],
+    ) -> Self {
         Projection {
             parts,
             lap,
             blend,
             comp,
+            scratch: RefCell::new(scratch),
         }
     }
 }
@@ -351,79 +413,90 @@ impl<const N: usize, L: Operator> Projection<'_, N, L> {
         let pp = &self.parts;
         let k = 1.0 - self.blend;
         let flags = pp.flags;
-        let n = pp.rows.min(x.len()).min(y.len());
-        if cache.scratch.len() < SCRATCH_PER_ROW * n {
+        let n = pp.rows;
+        let Ok(mut scratch) = self.scratch.try_borrow_mut() else {
+            return;
+        };
+        if scratch.len() < SCRATCH_PER_ROW * n || x.len() < n || y.len() < n {
             return;
         }
-        let (xm, g) = cache.scratch.split_at(n);
-        let (gxs, gys) = g.split_at(n);
+        let (xm, g) = scratch.split_at_mut(n);
+        let (gxs, gys) = g.split_at_mut(n);
         for i in 0..n {
-            xm[i].set(if flags[i] & UNKNOWN != 0 { x[i] } else { 0.0 });
+            xm[i] = if flags[i] & UNKNOWN != 0 { x[i] } else { 0.0 };
         }
+        let xm = &*xm;
         let (col, c) = (cache.col, cache.c);
-        let mut s = 0usize;
-        for j in 0..n {
-            let Some(&len) = col.get(s) else {
-                return;
-            };
-            let start = s + 2;
-            let end = (start + 2 * len as usize).min(col.len());
-            s = end;
-            let (mut gx, mut gy) = (0.0f32, 0.0f32);
-            if flags[j] & ACTIVE != 0 && pp.moving(j) {
-                let xj = xm[j].get();
-                for (kk, cc) in col[start..end]
-                    .chunks_exact(2)
-                    .zip(c[start..end].chunks_exact(2))
-                {
-                    let xs = xj + xm[kk[0] as usize].get();
-                    gx += cc[0] * xs;
-                    gy += cc[1] * xs;
+        // Row `rows.start`'s slot: 0 or the recorded cut.
+        let first = |start: usize| if start == 0 { 0 } else { cache.cut_slot };
+        crate::par::halves2(gxs, &mut gys[..n], |rows, gx_out, gy_out| {
+            let mut s = first(rows.start);
+            for (o, j) in rows.enumerate() {
+                let Some(&len) = col.get(s) else {
+                    return;
+                };
+                let start = s + 2;
+                let end = (start + 2 * len as usize).min(col.len());
+                s = end;
+                let (mut gx, mut gy) = (0.0f32, 0.0f32);
+                if flags[j] & ACTIVE != 0 && pp.moving(j) {
+                    let xj = xm[j];
+                    for (kk, cc) in col[start..end]
+                        .chunks_exact(2)
+                        .zip(c[start..end].chunks_exact(2))
+                    {
+                        let xs = xj + xm[kk[0] as usize];
+                        gx += cc[0] * xs;
+                        gy += cc[1] * xs;
+                    }
+                    let sc = k / pp.rho_of(j);
+                    gx *= sc;
+                    gy *= sc;
                 }
-                let sc = k / pp.rho_of(j);
-                gx *= sc;
-                gy *= sc;
+                gx_out[o] = gx;
+                gy_out[o] = gy;
             }
-            gxs[j].set(gx);
-            gys[j].set(gy);
-        }
-        let mut s = 0usize;
-        for i in 0..n {
-            let Some(&len) = col.get(s) else {
-                return;
-            };
-            let head = s;
-            let start = s + 2;
-            let end = (start + 2 * len as usize).min(col.len());
-            s = end;
-            if flags[i] & UNKNOWN == 0 {
-                continue;
-            }
-            let (gxi, gyi) = (gxs[i].get(), gys[i].get());
-            let mut acc = y[i];
-            let pairs = (&col[start..end], &c[start..end]);
-            let m = (end - start) / 2;
-            // The pairs below i (by index), i's own term, the pairs above.
-            let below = (col[head + 1] as usize).min(m);
-            let mut gather = |acc: &mut f32, r: usize| {
-                let q = pairs.0[2 * r + 1] as usize;
-                let j = pairs.0[2 * q] as usize;
-                let (gx, gy) = (gxs[j].get(), gys[j].get());
-                if gx != 0.0 || gy != 0.0 {
-                    *acc -= pairs.1[2 * q] * gx + pairs.1[2 * q + 1] * gy;
+        });
+        let (gxs, gys) = (&*gxs, &*gys);
+        crate::par::halves(&mut y[..n], |rows, out| {
+            let mut s = first(rows.start);
+            for (o, i) in rows.enumerate() {
+                let Some(&len) = col.get(s) else {
+                    return;
+                };
+                let head = s;
+                let start = s + 2;
+                let end = (start + 2 * len as usize).min(col.len());
+                s = end;
+                if flags[i] & UNKNOWN == 0 {
+                    continue;
                 }
-            };
-            for r in 0..below {
-                gather(&mut acc, r);
+                let (gxi, gyi) = (gxs[i], gys[i]);
+                let mut acc = out[o];
+                let pairs = (&col[start..end], &c[start..end]);
+                let m = (end - start) / 2;
+                // The pairs below i (by index), i's own term, the pairs above.
+                let below = (col[head + 1] as usize).min(m);
+                let gather = |acc: &mut f32, r: usize| {
+                    let q = pairs.0[2 * r + 1] as usize;
+                    let j = pairs.0[2 * q] as usize;
+                    let (gx, gy) = (gxs[j], gys[j]);
+                    if gx != 0.0 || gy != 0.0 {
+                        *acc -= pairs.1[2 * q] * gx + pairs.1[2 * q + 1] * gy;
+                    }
+                };
+                for r in 0..below {
+                    gather(&mut acc, r);
+                }
+                if gxi != 0.0 || gyi != 0.0 {
+                    acc += c[head] * gxi + c[head + 1] * gyi;
+                }
+                for r in below..m {
+                    gather(&mut acc, r);
+                }
+                out[o] = acc;
             }
-            if gxi != 0.0 || gyi != 0.0 {
-                acc += c[head] * gxi + c[head + 1] * gyi;
-            }
-            for r in below..m {
-                gather(&mut acc, r);
-            }
-            y[i] = acc;
-        }
+        });
     }
 }
 

@@ -90,6 +90,9 @@ pub struct RunStats {
     pub peak: f32,
     /// The PPE tolerance used.
     pub tolerance: f32,
+    /// Sum over the steps of the Laplacian's stored entries and of the
+    /// PPE's unknowns (the bytes one product streams, see [`report`]).
+    pub matrix: (u64, u64),
 }
 
 /// The bench's probe: PPE iterations and residuals; the phase marks go to
@@ -99,6 +102,8 @@ struct BenchProbe<'a> {
     it_sum: u64,
     it_max: u32,
     worst: f32,
+    entries: u64,
+    unknowns: u64,
 }
 
 impl Probe for BenchProbe<'_> {
@@ -112,6 +117,8 @@ impl Probe for BenchProbe<'_> {
         self.it_sum += r.iterations as u64;
         self.it_max = self.it_max.max(r.iterations);
         self.worst = self.worst.max(r.residual);
+        self.entries += r.entries as u64;
+        self.unknowns += r.unknowns as u64;
         // The loop's own bookkeeping between steps is in no phase.
         self.last.set(Instant::now());
     }
@@ -133,6 +140,7 @@ impl Probe for BenchProbe<'_> {
             unconverged: stats.unconverged,
             peak,
             tolerance: s.config().tolerance,
+            matrix: (self.entries, self.unknowns),
         })
     }
 }
@@ -150,6 +158,8 @@ fn time_loop<const N: usize, const M: usize>(
         it_sum: 0,
         it_max: 0,
         worst: 0.0,
+        entries: 0,
+        unknowns: 0,
     };
     let slot = Slot::new("bench", t_end as f64);
     let mut mark = |ph: Phase| {
@@ -210,9 +220,14 @@ pub fn report(case: BenchCase, label: &str, runs: &[RunStats]) -> String {
     };
     let _ = writeln!(
         o,
-        "bench {name} [{label}]: 0 to {interval} s simulated, {} particles, {} run(s), one thread",
+        "bench {name} [{label}]: 0 to {interval} s simulated, {} particles, {} run(s), {}",
         r.particles,
-        runs.len()
+        runs.len(),
+        if mps_core::PARALLEL {
+            "products on two threads (feature parallel)"
+        } else {
+            "one thread"
+        }
     );
     let _ = writeln!(
         o,
@@ -233,6 +248,18 @@ pub fn report(case: BenchCase, label: &str, runs: &[RunStats]) -> String {
         r.worst_residual,
         r.tolerance,
         r.unconverged
+    );
+    // One Laplacian product streams a u16 column and an f32 weight per
+    // entry, and two markers (6 B each) per row, and reads and writes the
+    // vectors (8 B per row); the gathers of x are mostly cache hits.
+    let (entries, rows) = (r.matrix.0 as f64 / r.steps as f64, r.particles as f64);
+    let _ = writeln!(
+        o,
+        "  matrix         {:.0} Laplacian entries/step ({:.1} per unknown, {:.0} unknowns): {:.2} MB per product",
+        entries,
+        entries / (r.matrix.1 as f64 / r.steps as f64).max(1.0),
+        r.matrix.1 as f64 / r.steps as f64,
+        (6.0 * entries + 20.0 * rows) / 1e6
     );
     let total: f64 = r.phases.iter().sum();
     let _ = write!(o, "  split (ms/step)");
