@@ -71,6 +71,15 @@ pub struct CacheFill {
     pub cut_slot: usize,
 }
 
+/// The slots of the cached row whose header is at slot `s`: `(head,
+/// pairs)` with the pairs `start..end`, or `None` past the cache.
+#[inline(always)]
+fn row_span(col: &[u16], s: usize) -> Option<(usize, usize, usize)> {
+    let &n = col.get(s)?;
+    let start = s + 2;
+    Some((s, start, (start + 2 * n as usize).min(col.len())))
+}
+
 /// Scratch values per row that [`ProjectionParts::fill_cache`] reserves
 /// after the rows (see [`CoefficientCache`]).
 pub const SCRATCH_PER_ROW: usize = 3;
@@ -177,55 +186,29 @@ impl<const N: usize> ProjectionParts<'_, N> {
             c[head] = bx;
             col[head + 1] = 0;
             c[head + 1] = by;
-            // The pairs by neighbour index (insertion sort: a row has about
-            // a dozen, already nearly in order), on a local copy of the keys.
+            // The pairs by neighbour index (insertion sort on a local copy of
+            // the keys: a row has about a dozen, already nearly in order). A
+            // row beyond the buffer leaves the cache off (same bits).
             let pairs = head + 2;
             const LOCAL: usize = 64;
-            let (mut keys, mut perm) = ([0u16; LOCAL], [0u16; LOCAL]);
-            let local = n <= LOCAL;
-            if local {
-                for r in 0..n {
-                    keys[r] = col[pairs + 2 * r];
-                }
+            if n > LOCAL {
+                return None;
             }
-            let key = |r: usize, col: &[u16]| -> u16 {
-                if local {
-                    keys[r]
-                } else {
-                    col[pairs + 2 * r]
-                }
-            };
+            let (mut keys, mut perm) = ([0u16; LOCAL], [0u16; LOCAL]);
             let mut below = 0usize;
             for r in 0..n {
-                let kr = key(r, col);
+                let kr = col[pairs + 2 * r];
+                keys[r] = kr;
                 below += usize::from((kr as usize) < j);
                 let mut t = r;
-                while t > 0 {
-                    let prev = if local {
-                        perm[t - 1]
-                    } else {
-                        col[pairs + 2 * (t - 1) + 1]
-                    };
-                    if key(prev as usize, col) <= kr {
-                        break;
-                    }
-                    if local {
-                        perm[t] = prev;
-                    } else {
-                        col[pairs + 2 * t + 1] = prev;
-                    }
+                while t > 0 && keys[perm[t - 1] as usize] > kr {
+                    perm[t] = perm[t - 1];
                     t -= 1;
                 }
-                if local {
-                    perm[t] = r as u16;
-                } else {
-                    col[pairs + 2 * t + 1] = r as u16;
-                }
+                perm[t] = r as u16;
             }
-            if local {
-                for r in 0..n {
-                    col[pairs + 2 * r + 1] = perm[r];
-                }
+            for r in 0..n {
+                col[pairs + 2 * r + 1] = perm[r];
             }
             // How many neighbours have a smaller index than j.
             col[head + 1] = below as u16;
@@ -271,11 +254,9 @@ impl<const N: usize> ProjectionParts<'_, N> {
     fn row(&self, j: usize, cursor: &mut usize, mut f: impl FnMut(usize, f32, f32)) {
         match self.cache {
             Some(cache) => {
-                let Some(&n) = cache.col.get(*cursor) else {
+                let Some((_, start, end)) = row_span(cache.col, *cursor) else {
                     return;
                 };
-                let start = *cursor + 2;
-                let end = (start + 2 * n as usize).min(cache.col.len());
                 *cursor = end;
                 let (col, c) = (&cache.col[start..end], &cache.c[start..end]);
                 for (k, cc) in col.chunks_exact(2).zip(c.chunks_exact(2)) {
@@ -290,8 +271,8 @@ impl<const N: usize> ProjectionParts<'_, N> {
     #[inline(always)]
     fn skip(&self, cursor: &mut usize) {
         if let Some(cache) = self.cache {
-            if let Some(&n) = cache.col.get(*cursor) {
-                *cursor += 2 + 2 * n as usize;
+            if let Some((_, _, end)) = row_span(cache.col, *cursor) {
+                *cursor = end;
             }
         }
     }
@@ -432,11 +413,9 @@ impl<const N: usize, L: Operator> Projection<'_, N, L> {
         crate::par::halves2(gxs, &mut gys[..n], |rows, gx_out, gy_out| {
             let mut s = first(rows.start);
             for (o, j) in rows.enumerate() {
-                let Some(&len) = col.get(s) else {
+                let Some((_, start, end)) = row_span(col, s) else {
                     return;
                 };
-                let start = s + 2;
-                let end = (start + 2 * len as usize).min(col.len());
                 s = end;
                 let (mut gx, mut gy) = (0.0f32, 0.0f32);
                 if flags[j] & ACTIVE != 0 && pp.moving(j) {
@@ -461,12 +440,9 @@ impl<const N: usize, L: Operator> Projection<'_, N, L> {
         crate::par::halves(&mut y[..n], |rows, out| {
             let mut s = first(rows.start);
             for (o, i) in rows.enumerate() {
-                let Some(&len) = col.get(s) else {
+                let Some((head, start, end)) = row_span(col, s) else {
                     return;
                 };
-                let head = s;
-                let start = s + 2;
-                let end = (start + 2 * len as usize).min(col.len());
                 s = end;
                 if flags[i] & UNKNOWN == 0 {
                     continue;
@@ -621,12 +597,9 @@ impl<const N: usize, L: Operator> Operator for Projection<'_, N, L> {
         let (col, c) = (cache.col, cache.c);
         let mut s = 0usize;
         for j in 0..n {
-            let Some(&len) = col.get(s) else {
+            let Some((head, start, end)) = row_span(col, s) else {
                 return false;
             };
-            let head = s;
-            let start = s + 2;
-            let end = (start + 2 * len as usize).min(col.len());
             s = end;
             if flags[j] & ACTIVE == 0 || !pp.moving(j) {
                 continue;
