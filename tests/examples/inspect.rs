@@ -4,7 +4,7 @@
 //! and to pick the step counts of the variants.
 //!
 //! `cargo run --release -p mps-regression --example inspect -- plate-2deg [steps]`
-use mps_core::{BlockSolver, PlateSolver, Solver};
+use mps_core::{BlockSolver, BlockSolverLean, PlateSolver, PlateSolverLean, Solver};
 use mps_regression::{build, variant, Variant};
 use std::time::Instant;
 
@@ -48,12 +48,11 @@ fn main() {
     let steps = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(v.steps);
     std::thread::Builder::new()
         .stack_size(256 << 20)
-        .spawn(move || {
-            if v.is_block() {
-                go(&mut Box::new(BlockSolver::new()), v, steps)
-            } else {
-                go(&mut Box::new(PlateSolver::new()), v, steps)
-            }
+        .spawn(move || match (v.is_block(), v.matrix_free) {
+            (true, true) => go(&mut Box::new(BlockSolverLean::new()), v, steps),
+            (false, true) => go(&mut Box::new(PlateSolverLean::new()), v, steps),
+            (true, false) => go(&mut Box::new(BlockSolver::new()), v, steps),
+            (false, false) => go(&mut Box::new(PlateSolver::new()), v, steps),
         })
         .unwrap()
         .join()

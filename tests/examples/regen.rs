@@ -13,7 +13,7 @@
 //! it onto `src/golden.rs` directly: the shell would empty the file before
 //! the crate is compiled). Run statistics go to standard error.
 use mps_core::digest::FieldDigests;
-use mps_core::{BlockSolver, BlockSolverLean, PlateSolver, Solver};
+use mps_core::{BlockSolver, BlockSolverLean, PlateSolver, PlateSolverLean, Solver};
 use mps_regression::{run, Variant, BAND, LEAN_VARIANTS, PLATE_ENTRIES_PER_PARTICLE, VARIANTS};
 use std::fmt::Write as _;
 
@@ -76,14 +76,11 @@ fn record_variant(v: &'static Variant) -> Record {
     // The solvers are megabytes large: build them on a thread with a big stack.
     std::thread::Builder::new()
         .stack_size(256 << 20)
-        .spawn(move || {
-            if v.matrix_free {
-                record(&mut Box::new(BlockSolverLean::new()), v)
-            } else if v.is_block() {
-                record(&mut Box::new(BlockSolver::new()), v)
-            } else {
-                record(&mut Box::new(PlateSolver::new()), v)
-            }
+        .spawn(move || match (v.is_block(), v.matrix_free) {
+            (true, true) => record(&mut Box::new(BlockSolverLean::new()), v),
+            (false, true) => record(&mut Box::new(PlateSolverLean::new()), v),
+            (true, false) => record(&mut Box::new(BlockSolver::new()), v),
+            (false, false) => record(&mut Box::new(PlateSolver::new()), v),
         })
         .expect("spawn")
         .join()

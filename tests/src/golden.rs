@@ -195,4 +195,26 @@ pub static GOLDEN: &[Golden] = &[
         combined: 0xf2ee81d6a8cf1be2,
         gauge_max: &[0x43ebdb28], // 471.712 Pa
     },
+    Golden {
+        variant: "lean-plate-2deg",
+        // 11532 particles; simulated 0.000636 s; max PPE matrix entries 0 (0.0 per particle); max PPE iterations 138; unconverged steps 0
+        steps: 10,
+        first_band: &[
+            d(0xf44cacbc27d0f37d, 0x73b9b2c94206bf15, 0xdbb1e2b21cf045c9, 0x5e0b018b1a85b8de, 0xcf3c3e1954aef015, 0x36542995950ffced, 0xa7cd408d98fcc7e1), // step 1
+            d(0x76b8b7d7277a15ad, 0xd13ed860291fcd92, 0xd313d39dd3a41bfe, 0x22bbfac7d8fb485b, 0x9f0bdeeffd86ddb0, 0xbd148b8c3f04838a, 0x4c882fb9161e5de0), // step 2
+            d(0x3663d913a5a47ef1, 0xdf9a64397a79b1b4, 0x711a1b4f2c899ec7, 0xa41a211b23d5290b, 0xf9a6e62272e9bf3c, 0xe41614c408d3a6b8, 0x8ec9975cdf29065a), // step 3
+            d(0x307e4386a59abfe7, 0x5be4b322d8ae5fd0, 0x459ba740663d35d2, 0xfb7cff7a6c2d38ee, 0xc58f866f8d22b56f, 0xfe0e57333582f7f9, 0xeeddddca6f6d2099), // step 4
+            d(0x06199f1bffb8ca37, 0xae3b76dd80c74adc, 0xf14e53ea541445c5, 0x6eca5038e5ebcdfb, 0x7ba3c8aa2e427dd4, 0x19a9a6e1e28be328, 0xad0118ae38bd5cca), // step 5
+            d(0xc460b63a722697ed, 0x69eab9a072bb3271, 0x8b77f562d65909f3, 0x67c15b358ae8e67a, 0x7fa85244b5bdbec2, 0x10193c90d1e1ef17, 0x7fb5a0d4b00a0a6a), // step 6
+            d(0xb05bb1c17ff92d5d, 0xd38c0e708dd9dbd2, 0xc6e5e8354100b2c6, 0x9a1e1798c201f6e6, 0xd3077c019bbe0f56, 0x30148d82ba69db6c, 0xfabe3a090f8fa681), // step 7
+            d(0x7807406eb3c1201d, 0x33401e5145188315, 0x3e5919c7ab96784f, 0x2422c5e5c7433db2, 0x74f1f98eceda9abb, 0xd7d82cf85ad881d1, 0x2d9b2a52719011fd), // step 8
+            d(0x3ebc2b37ba1d2505, 0xeb88dc6991649c5d, 0x7133e230ac55faef, 0x1584e7b896081985, 0xc5c809c9d070c80d, 0x45493a3d5d8678db, 0x2775f09141d38c50), // step 9
+            d(0xd77a794cf630faf7, 0x00bad247b85f0381, 0x870768e3d3e5c22c, 0x35435f4633b2dbdc, 0x732bdbb570d04ce7, 0x3ca2f345f6273fa9, 0xc026247459d24199), // step 10
+        ],
+        bands: &[
+            d(0xd77a794cf630faf7, 0x00bad247b85f0381, 0x870768e3d3e5c22c, 0x35435f4633b2dbdc, 0x732bdbb570d04ce7, 0x3ca2f345f6273fa9, 0xc026247459d24199), // step 10
+        ],
+        combined: 0x752031787319d077,
+        gauge_max: &[0x00000000, 0x00000000, 0x46dd8206], // 0.000, 0.000, 28353.012 Pa
+    },
 ];

@@ -178,12 +178,12 @@ pub const PLATE_VARIANTS: [Variant; 3] = [
     },
 ];
 
-/// The matrix-free variant: the block at 1000 kg/m^3 in
+/// The matrix-free block: the block at 1000 kg/m^3 in
 /// [`mps_core::BlockSolverLean`], the mode that fits a 192 KiB part. Its
 /// firmware (`block_lean`) is linked into 192 KiB of RAM and runs on the
 /// Cortex-M4F only: matrix-free products are about 18 times the work, too
 /// slow for the soft-float emulation (`soft_float_steps` is 0).
-pub const LEAN_VARIANTS: [Variant; 1] = [Variant {
+pub const LEAN_BLOCK_VARIANTS: [Variant; 1] = [Variant {
     name: "lean-block-1000",
     case: Case::Block { density: 1000.0 },
     steps: 20,
@@ -191,6 +191,21 @@ pub const LEAN_VARIANTS: [Variant; 1] = [Variant {
     soft_float_steps: 0,
     matrix_free: true,
 }];
+
+/// The matrix-free plate: the 2 deg plate in [`mps_core::PlateSolverLean`],
+/// the mode that fits a 1 MiB part. Its firmware (`plate_lean`) is linked
+/// into 1 MiB of RAM and runs on the Cortex-M4F only.
+pub const LEAN_PLATE_VARIANTS: [Variant; 1] = [Variant {
+    name: "lean-plate-2deg",
+    case: Case::Plate { angle_deg: 2.0 },
+    steps: 10,
+    hard_float_steps: 2,
+    soft_float_steps: 0,
+    matrix_free: true,
+}];
+
+/// Every matrix-free variant, block first.
+pub const LEAN_VARIANTS: [Variant; 2] = [LEAN_BLOCK_VARIANTS[0], LEAN_PLATE_VARIANTS[0]];
 
 /// Every variant with an assembled matrix, block first.
 pub const VARIANTS: [Variant; 6] = [

@@ -3,7 +3,7 @@
 //! one-ulp change of the input is caught and reported with its band and
 //! field.
 use mps_core::digest::FieldDigests;
-use mps_core::{BlockSolver, BlockSolverLean, Kind, Solver};
+use mps_core::{BlockSolver, BlockSolverLean, Kind, PlateSolverLean, Solver};
 use mps_regression::{
     check, check_with, compare_band, first_difference, golden_at, golden_of, is_checkpoint, run,
     variant, Failure, Mismatch, PlateRegressionSolver, Variant, BAND, LEAN_VARIANTS, VARIANTS,
@@ -23,8 +23,10 @@ fn big_stack<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> T {
 fn check_variant(name: &'static str) {
     let v = *variant(name).unwrap();
     let r = big_stack(move || {
-        if v.matrix_free {
+        if v.matrix_free && v.is_block() {
             check(&mut Box::new(BlockSolverLean::new()), &v, v.steps)
+        } else if v.matrix_free {
+            check(&mut Box::new(PlateSolverLean::new()), &v, v.steps)
         } else if v.is_block() {
             check(&mut Box::new(BlockSolver::new()), &v, v.steps)
         } else {
@@ -70,6 +72,11 @@ fn plate_8deg_matches_golden() {
 #[test]
 fn lean_block_1000_matches_golden() {
     check_variant("lean-block-1000");
+}
+
+#[test]
+fn lean_plate_2deg_matches_golden() {
+    check_variant("lean-plate-2deg");
 }
 
 #[test]

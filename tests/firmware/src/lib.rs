@@ -19,7 +19,11 @@ use mps_core::Solver;
 use mps_regression::{check_with, Failure, Variant};
 
 /// Name of the target the firmware was built for.
-pub const TARGET: &str = if cfg!(target_abi = "eabihf") { "cortex-m4f" } else { "cortex-m3" };
+pub const TARGET: &str = if cfg!(target_abi = "eabihf") {
+    "cortex-m4f"
+} else {
+    "cortex-m3"
+};
 
 /// Steps this target runs of `v`: the prefix `hard_float_steps` with the
 /// FPU, `soft_float_steps` in soft float (see docs/cross-platform.md).
@@ -36,13 +40,36 @@ fn print_band(name: &str, step: u32, d: &FieldDigests) {
     let n = FieldDigests::NAMES;
     hprintln!(
         "BAND {} {} {}={:016x} {}={:016x} {}={:016x} {}={:016x} {}={:016x} {}={:016x} {}={:016x}",
-        name, step, n[0], a[0], n[1], a[1], n[2], a[2], n[3], a[3], n[4], a[4], n[5], a[5], n[6], a[6]
+        name,
+        step,
+        n[0],
+        a[0],
+        n[1],
+        a[1],
+        n[2],
+        a[2],
+        n[3],
+        a[3],
+        n[4],
+        a[4],
+        n[5],
+        a[5],
+        n[6],
+        a[6]
     );
 }
 
 /// Checks each of `variants` in `s`; returns whether all passed.
-pub fn check_all<const N: usize, const M: usize>(s: &mut Solver<N, M>, variants: &[Variant]) -> bool {
-    hprintln!("START target={} particles<={} matrix_entries<={}", TARGET, N, M);
+pub fn check_all<const N: usize, const M: usize>(
+    s: &mut Solver<N, M>,
+    variants: &[Variant],
+) -> bool {
+    hprintln!(
+        "START target={} particles<={} matrix_entries<={}",
+        TARGET,
+        N,
+        M
+    );
     let mut all = true;
     for v in variants {
         let steps = steps_for(v);
@@ -116,14 +143,23 @@ pub fn stack_report() {
     while a < top && unsafe { core::ptr::read_volatile(a as *const u32) } == PAINT {
         a += 4;
     }
-    hprintln!("STACK used={} bytes, never reached={} bytes (stack region {} bytes)", top - a, a - start, top - start);
+    hprintln!(
+        "STACK used={} bytes, never reached={} bytes (stack region {} bytes)",
+        top - a,
+        a - start,
+        top - start
+    );
 }
 
 /// Prints the result line and exits QEMU with the pass/fail status.
 pub fn finish(pass: bool) -> ! {
     hprintln!("RESULT {}", if pass { "PASS" } else { "FAIL" });
     loop {
-        debug::exit(if pass { debug::EXIT_SUCCESS } else { debug::EXIT_FAILURE });
+        debug::exit(if pass {
+            debug::EXIT_SUCCESS
+        } else {
+            debug::EXIT_FAILURE
+        });
     }
 }
 

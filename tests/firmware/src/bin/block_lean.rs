@@ -7,4 +7,7 @@
 
 use panic_semihosting as _;
 
-mps_firmware::firmware_main!(mps_core::BlockSolverLean, mps_regression::LEAN_VARIANTS);
+mps_firmware::firmware_main!(
+    mps_core::BlockSolverLean,
+    mps_regression::LEAN_BLOCK_VARIANTS
+);
