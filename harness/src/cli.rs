@@ -93,6 +93,15 @@ pub enum Command {
         #[arg(value_name = "DIR", required = true, num_args = 1..)]
         dirs: Vec<PathBuf>,
     },
+    /// Writes DIR/view.html: one self-contained page (no network) that plays
+    /// the run's snapshots (colour by pressure, speed or kind), with its
+    /// gauge history and key numbers. DIR is a run's output folder (e.g.
+    /// out/plate_2deg).
+    View {
+        /// The run's output folder (holding particles.pvd).
+        #[arg(value_name = "DIR")]
+        dir: PathBuf,
+    },
     /// Lists the cases in the cases directory.
     List,
     /// Dam break (cases/dambreak.toml) against Martin & Moyce (1952).

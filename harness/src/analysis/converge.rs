@@ -309,7 +309,15 @@ impl Study {
                         ))
                     }),
                     Study::DamBreak(c, rule, t_max, data) => Box::new(move |slot: &Slot| {
-                        let r = run_dam_break(scale_dam_break(&c, &v), rule, end, &n2, slot, None)?;
+                        let r = run_dam_break(
+                            scale_dam_break(&c, &v),
+                            rule,
+                            end,
+                            &n2,
+                            slot,
+                            None,
+                            Default::default(),
+                        )?;
                         let nd = r.nondimensional();
                         let z2 =
                             crate::analysis::dam_break::interpolate(&nd, 2.0).unwrap_or(f64::NAN);

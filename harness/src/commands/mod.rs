@@ -5,6 +5,7 @@ pub mod collect;
 mod entry;
 pub use entry::main_with_args;
 pub mod validate;
+pub mod view;
 
 use crate::analysis::reference::Reference;
 use crate::analysis::sweep::{SweepRow, ROW_FILE};
@@ -80,6 +81,7 @@ pub fn run(cli: &Cli) -> Result<(), HarnessError> {
         } => crate::commands::validate::converge_command(cli, &cases, *case, *angle, *density),
         Command::Validate => crate::commands::validate::validate_command(cli, &cases),
         Command::Collect { dirs } => crate::commands::collect::collect_command(cli, dirs),
+        Command::View { dir } => crate::commands::view::view_command(dir),
         Command::Sweep {
             case: SweepCase::Plate,
             angles,

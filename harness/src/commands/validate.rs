@@ -11,6 +11,7 @@ use crate::cli::{Cli, ConvergeCase};
 use crate::error::HarnessError;
 use crate::output::plot::{self, Style};
 use crate::output::progress::{hms, Mode, Slot};
+use crate::output::snapshot::{panel_svg, FrameLog, Shown};
 use crate::output::{prepare_dir, prepare_parent, staged, write_file};
 use crate::report::pretty;
 use crate::run::job::shown;
@@ -239,9 +240,21 @@ pub fn dam_break_command(
             dir: dir.to_path_buf(),
             interval: st.output_interval,
         };
+        // Frames at the times of (up to) six of the Martin & Moyce points
+        // within the run, for the snapshot panel.
+        let k = (2.0 * (-case.config.gy) as f64 / case.a() as f64).sqrt();
+        let times: Vec<f64> = data.iter().map(|p| p.0 / k).filter(|&t| t <= end).collect();
+        let picked: Vec<f64> = (0..DAM_PANEL.min(times.len()))
+            .map(|j| times[j * (times.len() - 1) / (DAM_PANEL.min(times.len()) - 1).max(1)])
+            .collect();
+        let frames = FrameLog::new(0.0, picked.clone());
         let run = one(cli, name, end, move |slot, n| {
-            run_dam_break(case, rule, end, n, slot, Some(&snaps))
+            run_dam_break(case, rule, end, n, slot, Some(&snaps), frames)
         })?;
+        let fig = dam_break_figure(name, &run, k, &picked)?;
+        std::fs::create_dir_all(dir.join("snapshots"))
+            .map_err(|e| HarnessError::runtime(format!("{}: cannot create: {e}", dir.display())))?;
+        write_file(&dir.join("snapshots").join("front.svg"), fig.as_bytes())?;
         let t_max = spec.file.analysis.compare_t_max;
         let dev = front_deviation(&run.nondimensional(), &data, t_max);
         let text = dam_break_text(&run, &dev, &delay_phrase(&run, &data, t_max), t_max);
@@ -271,7 +284,52 @@ pub fn dam_break_command(
         shown(&out.join("summary.json")),
         shown(&out.join("particles.pvd"))
     );
+    say!(
+        "  figure: {}; `harness view {}` writes a viewer",
+        shown(&out.join("snapshots").join("front.svg")),
+        shown(&out)
+    );
     Ok(())
+}
+
+/// Instants of the dam break's snapshot panel.
+const DAM_PANEL: usize = 6;
+
+/// The dam break's panel: the recorded frames, each captioned with the
+/// Martin & Moyce point nearest it in nondimensional time `T = t sqrt(2g/a)`
+/// (`k = sqrt(2g/a)`; the frame is the first step at or after it).
+fn dam_break_figure(
+    name: &str,
+    run: &DamBreakRun,
+    k: f64,
+    points: &[f64],
+) -> Result<String, HarnessError> {
+    let fs = &run.frames.frames;
+    let shown: Vec<Shown> = fs
+        .iter()
+        .map(|f| {
+            let t = f.time as f64;
+            let near = points
+                .iter()
+                .copied()
+                .min_by(|a, b| (a - t).abs().total_cmp(&(b - t).abs()))
+                .unwrap_or(t);
+            Shown {
+                frame: f,
+                caption: format!(
+                    "Martin & Moyce point at T = {:.3}; this step T = {:.3}",
+                    near * k,
+                    t * k
+                ),
+            }
+        })
+        .collect();
+    let top = fs.iter().map(|f| f.p_max()).fold(0.0f32, f32::max);
+    Ok(panel_svg(
+        &format!("{name}: the collapsing column at the times of the Martin & Moyce data"),
+        &shown,
+        top,
+    ))
 }
 
 fn hydrostatic_text(run: &HydrostaticRun) -> String {
@@ -565,7 +623,7 @@ pub fn validate_command(cli: &Cli, cases: &Path) -> Result<(), HarnessError> {
         end_time: dend,
         cost: 1.0,
         run: Box::new(move |s: &Slot| {
-            run_dam_break(dc, drule, dend, "dambreak", s, None).map(Piece::Dam)
+            run_dam_break(dc, drule, dend, "dambreak", s, None, Default::default()).map(Piece::Dam)
         }),
     });
     for a in &angles {

@@ -7,6 +7,7 @@
 
 pub mod plot;
 pub mod progress;
+pub mod snapshot;
 pub mod vtk;
 
 use crate::error::HarnessError;

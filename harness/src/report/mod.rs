@@ -140,6 +140,7 @@ fn outputs_json(o: &Outcome) -> Value {
         "timeseries_csv": shown(&o.timeseries), "pressure_plot_svg": shown(&o.plot),
         "vtk_collection_pvd": shown(&o.pvd), "vtk_snapshots": o.snapshots,
         "summary_json": shown(&o.out_dir.join("summary.json")),
+        "snapshot_figures": o.figures.iter().map(|f| shown(f)).collect::<Vec<_>>(),
     })
 }
 
@@ -153,14 +154,17 @@ fn run_line(o: &Outcome) -> String {
 }
 
 fn outputs_line(o: &Outcome) -> String {
+    let figs: Vec<String> = o.figures.iter().map(|f| shown(f)).collect();
     format!(
-        "  outputs: {}, {}, {}, {} ({} VTK snapshots in {})",
+        "  outputs: {}, {}, {}, {} ({} VTK snapshots in {}); figures: {}; `harness view {}` writes a viewer",
         shown(&o.timeseries),
         shown(&o.out_dir.join("summary.json")),
         shown(&o.plot),
         shown(&o.pvd),
         o.snapshots,
-        shown(&o.out_dir.join("vtk"))
+        shown(&o.out_dir.join("vtk")),
+        if figs.is_empty() { "none".to_string() } else { figs.join(", ") },
+        shown(&o.out_dir)
     )
 }
 

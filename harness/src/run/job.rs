@@ -6,6 +6,7 @@ use crate::casefile::{core_error, BlockAnalysis, RunSettings};
 use crate::error::HarnessError;
 use crate::output::plot;
 use crate::output::progress::{self, Slot};
+use crate::output::snapshot::{self, Frame, FrameLog, Shown};
 use crate::output::{self, write_file};
 use crate::run::pipeline::{prepare, Probe, Ready};
 pub use crate::run::pool::SOLVER_STACK;
@@ -307,7 +308,16 @@ pub struct Outcome {
     pub pvd: PathBuf,
     /// Snapshots written.
     pub snapshots: usize,
+    /// The snapshot figures written (`snapshots/*.svg`, `*.png`).
+    pub figures: Vec<PathBuf>,
 }
+
+/// Frames of the plate's impact panel: one per millisecond (s).
+pub const IMPACT_FRAME_INTERVAL: f64 = 1.0e-3;
+/// Instants of the plate's impact panel, relative to the peak (s).
+pub const IMPACT_PANEL: [f64; 4] = [-2.0e-3, 0.0, 2.0e-3, 5.0e-3];
+/// Instants of the block's panel, from release to the end.
+pub const BLOCK_PANEL: usize = 6;
 
 /// One row of the time series.
 struct Row {
@@ -508,6 +518,146 @@ pub struct JobProbe {
     final_dir: PathBuf,
     tracker: Tracker,
     rows: Vec<Row>,
+    /// Frames for the snapshot figures.
+    frames: FrameLog,
+    /// The frame at the largest transducer reading so far (plate), with it.
+    peak: Option<(f32, Frame)>,
+}
+
+impl JobProbe {
+    /// Keeps a frame whenever the largest transducer reading of any gauge
+    /// rises: the instant of the overall peak Cp.
+    fn watch_peak<const N: usize, const M: usize>(&mut self, s: &Solver<N, M>) {
+        let top = s
+            .gauges()
+            .iter()
+            .map(|g| g.reading_max)
+            .fold(0.0f32, f32::max);
+        if top > 0.0 && self.peak.as_ref().is_none_or(|(p, _)| top > *p) {
+            self.peak = Some((top, Frame::of(s)));
+        }
+    }
+}
+
+/// Writes the run's snapshot figures into `out/snapshots/`; returns their
+/// final paths (under `final_dir`).
+fn write_figures(
+    job: &str,
+    tracker: &Tracker,
+    frames: &FrameLog,
+    peak: Option<&(f32, Frame)>,
+    rho: f32,
+    out: &Path,
+    final_dir: &Path,
+) -> Result<Vec<PathBuf>, HarnessError> {
+    let dir = out.join("snapshots");
+    std::fs::create_dir_all(&dir)
+        .map_err(|e| HarnessError::runtime(format!("{}: cannot create: {e}", dir.display())))?;
+    let top = |fs: &[&Frame]| fs.iter().map(|f| f.p_max()).fold(0.0f32, f32::max);
+    let mut files: Vec<(&str, Vec<u8>)> = Vec::new();
+    match tracker {
+        Tracker::Plate(_, c) => {
+            let q = 0.5 * rho * c.velocity * c.velocity;
+            let (caption, peak_frame) = match peak {
+                Some((p, f)) => (
+                    format!(
+                        "overall peak transducer reading {:.1} kPa, Cp = {:.2}",
+                        p / 1000.0,
+                        p / q
+                    ),
+                    Some(f),
+                ),
+                None => (
+                    "no pressure on the gauges yet: the last instant".to_string(),
+                    None,
+                ),
+            };
+            let Some(pf) = peak_frame.or(frames.frames.last()) else {
+                return Ok(Vec::new());
+            };
+            let p_top = top(&[pf]);
+            let title = format!(
+                "{job}: the plate at {} deg entering at {} m/s, fluid pressure at the peak",
+                c.angle_deg, c.velocity
+            );
+            let one = [Shown {
+                frame: pf,
+                caption: caption.clone(),
+            }];
+            files.push((
+                "peak.svg",
+                snapshot::panel_svg(&title, &one, p_top).into_bytes(),
+            ));
+            files.push((
+                "peak.png",
+                snapshot::frame_png(pf, p_top, 800).map_err(|e| {
+                    HarnessError::runtime(format!("{job}: cannot encode peak.png: {e}"))
+                })?,
+            ));
+            // The impact panel: instants around the peak (the peak frame
+            // itself at 0), or spread over the run without one.
+            let picked: Vec<(&Frame, String)> = match peak {
+                Some((_, f)) => IMPACT_PANEL
+                    .iter()
+                    .filter_map(|&d| {
+                        let fr = if d == 0.0 {
+                            Some(f)
+                        } else {
+                            frames.nearest(f.time as f64 + d)
+                        }?;
+                        Some((fr, format!("peak {:+.0} ms", d * 1000.0)))
+                    })
+                    .collect(),
+                None => frames
+                    .spread(IMPACT_PANEL.len())
+                    .into_iter()
+                    .map(|f| (f, "no peak yet".to_string()))
+                    .collect(),
+            };
+            let shown: Vec<Shown> = picked
+                .iter()
+                .map(|(f, c)| Shown {
+                    frame: f,
+                    caption: c.clone(),
+                })
+                .collect();
+            let fs: Vec<&Frame> = picked.iter().map(|(f, _)| *f).collect();
+            let title = format!("{job}: around the impact, fluid pressure on one scale");
+            files.push((
+                "impact.svg",
+                snapshot::panel_svg(&title, &shown, top(&fs)).into_bytes(),
+            ));
+        }
+        Tracker::Block(_, c) => {
+            let fs = frames.spread(BLOCK_PANEL);
+            let shown: Vec<Shown> = fs
+                .iter()
+                .enumerate()
+                .map(|(k, f)| Shown {
+                    frame: f,
+                    caption: if k == 0 {
+                        "release".into()
+                    } else {
+                        format!("instant {k}")
+                    },
+                })
+                .collect();
+            let title = format!(
+                "{job}: the {} kg/m^3 block from release to the end of the run",
+                c.density
+            );
+            files.push((
+                "drop.svg",
+                snapshot::panel_svg(&title, &shown, top(&fs)).into_bytes(),
+            ));
+        }
+    }
+    let mut paths = Vec::new();
+    for (name, bytes) in files {
+        write_file(&dir.join(name), &bytes)?;
+        paths.push(final_dir.join("snapshots").join(name));
+    }
+    Ok(paths)
 }
 
 impl Probe for JobProbe {
@@ -518,6 +668,7 @@ impl Probe for JobProbe {
             ..StepReport::default()
         };
         self.rows.push(row_of(s, r, built.body));
+        self.frames.record(s);
     }
     fn after_step<const N: usize, const M: usize>(
         &mut self,
@@ -527,6 +678,10 @@ impl Probe for JobProbe {
     ) {
         self.tracker.after_step(s, built);
         self.rows.push(row_of(s, r, built.body));
+        self.frames.record(s);
+        if matches!(self.tracker, Tracker::Plate(..)) {
+            self.watch_peak(s);
+        }
     }
     fn finish<const N: usize, const M: usize>(
         self,
@@ -542,6 +697,8 @@ impl Probe for JobProbe {
             final_dir,
             tracker,
             rows,
+            frames,
+            peak,
         } = self;
         let (job_name, out, final_dir, built) =
             (name.as_str(), out.as_path(), final_dir.as_path(), *built);
@@ -591,6 +748,16 @@ impl Probe for JobProbe {
         write_file(
             &plot_path,
             plot::pressure_history(&title, &times, &series)?.as_bytes(),
+        )?;
+
+        let figures = write_figures(
+            job_name,
+            &tracker,
+            &frames,
+            peak.as_ref(),
+            s.config().rho,
+            out,
+            final_dir,
         )?;
 
         let last = s.last_report();
@@ -659,6 +826,7 @@ impl Probe for JobProbe {
             plot: final_dir.join("pressure.svg"),
             pvd: final_dir.join("particles.pvd"),
             snapshots: stats.snapshots,
+            figures,
         })
     }
 }
@@ -689,7 +857,13 @@ pub fn run_job(job: Job, slot: &Slot) -> Result<Outcome, HarnessError> {
         dir: stage.clone(),
         interval: settings.output_interval,
     };
+    let frames = match case {
+        JobCase::Plate(_) => FrameLog::new(IMPACT_FRAME_INTERVAL, Vec::new()),
+        JobCase::Block(..) => FrameLog::new(settings.output_interval, Vec::new()),
+    };
     let probe = JobProbe {
+        frames,
+        peak: None,
         name: name.clone(),
         source,
         settings,

@@ -8,6 +8,7 @@
 use crate::casefile::BlockAnalysis;
 use crate::error::HarnessError;
 use crate::output::progress::Slot;
+use crate::output::snapshot::FrameLog;
 use crate::run::pipeline::{run_case, Probe};
 pub use crate::run::time_loop::{RunStats, Snapshots, FLUID_LOST_WARNING, MAX_STEPS};
 use crate::run::tracker::{BlockTracker, WindowEnd};
@@ -41,6 +42,8 @@ pub struct DamBreakRun {
     pub front: Vec<(f64, f64)>,
     /// Run statistics.
     pub stats: RunStats,
+    /// The frames taken for the snapshot panel.
+    pub frames: FrameLog,
 }
 
 impl DamBreakRun {
@@ -72,17 +75,19 @@ fn front_of<const N: usize, const M: usize>(s: &Solver<N, M>, rule: FrontRule) -
     }
 }
 
-/// The dam break's probe: the front after every step.
+/// The dam break's probe: the front after every step, and the frames.
 struct DamBreakProbe {
     case: DamBreakCase,
     rule: FrontRule,
     front: Vec<(f64, f64)>,
+    frames: FrameLog,
 }
 
 impl Probe for DamBreakProbe {
     type Output = DamBreakRun;
     fn start<const N: usize, const M: usize>(&mut self, s: &Solver<N, M>, _: &Built) {
         self.front.push((0.0, front_of(s, self.rule)));
+        self.frames.record(s);
     }
     fn after_step<const N: usize, const M: usize>(
         &mut self,
@@ -91,6 +96,7 @@ impl Probe for DamBreakProbe {
         _: StepReport,
     ) {
         self.front.push((s.time() as f64, front_of(s, self.rule)));
+        self.frames.record(s);
     }
     fn finish<const N: usize, const M: usize>(
         self,
@@ -106,11 +112,13 @@ impl Probe for DamBreakProbe {
             g: (-case.config.gy) as f64,
             front: self.front,
             stats,
+            frames: self.frames,
         })
     }
 }
 
-/// Runs a dam break (on the current thread, which needs a large stack).
+/// Runs a dam break (on the current thread, which needs a large stack),
+/// keeping the frames `frames` asks for.
 pub fn run_dam_break(
     case: DamBreakCase,
     rule: FrontRule,
@@ -118,11 +126,13 @@ pub fn run_dam_break(
     name: &str,
     slot: &Slot,
     snaps: Option<&Snapshots>,
+    frames: FrameLog,
 ) -> Result<DamBreakRun, HarnessError> {
     let probe = DamBreakProbe {
         case,
         rule,
         front: Vec::new(),
+        frames,
     };
     run_case(&case, probe, name, end, slot, snaps)
 }

@@ -1,0 +1,505 @@
+//! `harness view DIR`: one self-contained `DIR/view.html` (no network, no
+//! external script) that plays a run's snapshots on a canvas.
+//!
+//! The snapshots are read back from the run's own VTK files
+//! (`particles.pvd`, `vtk/*.vtu`, ASCII as [`crate::output::vtk`] writes
+//! them), the history from `gauges.csv` (plate, block: the transducer
+//! readings) or `front.csv` (dam break: the front), the key numbers from
+//! `summary.json`. The particles are embedded quantised, in base64: per
+//! frame `n` (u32), then `x`, `y` (u16 over the run's bounding box), `p`
+//! (u16 over the run's pressure range), `u`, `v` (i16 over the largest
+//! speed) and `kind` (u8), little-endian. A frame is about 11 bytes a
+//! particle, 15 with base64.
+
+use crate::error::HarnessError;
+use crate::output::write_file;
+use crate::run::job::shown;
+use serde_json::{json, Value};
+use std::path::{Path, PathBuf};
+
+/// The page; `__META__` and `__DATA__` are replaced.
+const PAGE: &str = include_str!("view.html");
+
+/// One snapshot read back from its `.vtu`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VtuFrame {
+    /// Time (s), from the `.pvd`.
+    pub time: f64,
+    /// Positions (m).
+    pub x: Vec<f32>,
+    /// Positions (m).
+    pub y: Vec<f32>,
+    /// Velocities (m/s).
+    pub u: Vec<f32>,
+    /// Velocities (m/s).
+    pub v: Vec<f32>,
+    /// Pressures (Pa).
+    pub p: Vec<f32>,
+    /// Kinds (0 fluid, 1 wall, 2 dummy, 3 rigid).
+    pub kind: Vec<u8>,
+}
+
+fn bad(path: &Path, why: impl std::fmt::Display) -> HarnessError {
+    HarnessError::input(format!("{}: {why}", shown(path)))
+}
+
+fn read(path: &Path) -> Result<String, HarnessError> {
+    std::fs::read_to_string(path).map_err(|e| bad(path, format!("cannot read: {e}")))
+}
+
+/// The value of attribute `name` in an XML start tag's text.
+fn attr<'a>(tag: &'a str, name: &str) -> Option<&'a str> {
+    let key = format!(" {name}=\"");
+    let a = tag.find(&key)? + key.len();
+    let b = tag[a..].find('"')? + a;
+    Some(&tag[a..b])
+}
+
+/// `(time, file)` of each `<DataSet>` of a `.pvd`, in its order.
+pub fn read_pvd(path: &Path) -> Result<Vec<(f64, PathBuf)>, HarnessError> {
+    let text = read(path)?;
+    let base = path.parent().unwrap_or(Path::new("."));
+    let mut out = Vec::new();
+    for (k, line) in text.lines().enumerate() {
+        let l = line.trim();
+        if !l.starts_with("<DataSet") {
+            continue;
+        }
+        let t = attr(l, "timestep")
+            .and_then(|t| t.parse::<f64>().ok())
+            .ok_or_else(|| {
+                bad(
+                    path,
+                    format!("line {}: DataSet without a numeric timestep", k + 1),
+                )
+            })?;
+        let f = attr(l, "file")
+            .ok_or_else(|| bad(path, format!("line {}: DataSet without a file", k + 1)))?;
+        out.push((
+            t,
+            base.join(f.replace("&quot;", "\"").replace("&amp;", "&")),
+        ));
+    }
+    if out.is_empty() {
+        return Err(bad(path, "no snapshot listed (no <DataSet> line)"));
+    }
+    Ok(out)
+}
+
+/// The numbers of the `<DataArray ... Name="name">` of a `.vtu`.
+fn array(text: &str, name: &str, path: &Path) -> Result<Vec<f32>, HarnessError> {
+    let key = format!("Name=\"{name}\"");
+    let start = text
+        .find(&key)
+        .ok_or_else(|| bad(path, format!("no DataArray named {name}")))?;
+    let open = text[start..]
+        .find('>')
+        .map(|k| start + k + 1)
+        .ok_or_else(|| bad(path, format!("DataArray {name}: unclosed tag")))?;
+    let close = text[open..]
+        .find("</DataArray>")
+        .map(|k| open + k)
+        .ok_or_else(|| bad(path, format!("DataArray {name}: no </DataArray>")))?;
+    text[open..close]
+        .split_ascii_whitespace()
+        .map(|w| {
+            w.parse::<f32>()
+                .map_err(|_| bad(path, format!("DataArray {name}: {w:?} is not a number")))
+        })
+        .collect()
+}
+
+/// Reads one snapshot written by [`crate::output::vtk::vtu`].
+pub fn read_vtu(path: &Path, time: f64) -> Result<VtuFrame, HarnessError> {
+    let text = read(path)?;
+    let p = array(&text, "pressure", path)?;
+    let vel = array(&text, "velocity", path)?;
+    let kind = array(&text, "kind", path)?;
+    let pos = array(&text, "position", path)?;
+    let n = p.len();
+    if vel.len() != 3 * n || kind.len() != n || pos.len() != 3 * n {
+        return Err(bad(
+            path,
+            format!(
+                "array lengths disagree: {n} pressures, {} velocity and {} position components, {} kinds",
+                vel.len(),
+                pos.len(),
+                kind.len()
+            ),
+        ));
+    }
+    Ok(VtuFrame {
+        time,
+        x: pos.iter().step_by(3).copied().collect(),
+        y: pos.iter().skip(1).step_by(3).copied().collect(),
+        u: vel.iter().step_by(3).copied().collect(),
+        v: vel.iter().skip(1).step_by(3).copied().collect(),
+        p,
+        kind: kind.iter().map(|&k| k as u8).collect(),
+    })
+}
+
+/// Standard base64 (RFC 4648, with padding).
+pub fn base64(bytes: &[u8]) -> String {
+    const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut o = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for c in bytes.chunks(3) {
+        let b = [c[0], *c.get(1).unwrap_or(&0), *c.get(2).unwrap_or(&0)];
+        let n = (b[0] as u32) << 16 | (b[1] as u32) << 8 | b[2] as u32;
+        for k in 0..4 {
+            if k <= c.len() {
+                o.push(A[(n >> (18 - 6 * k) & 63) as usize] as char);
+            } else {
+                o.push('=');
+            }
+        }
+    }
+    o
+}
+
+/// The quantised particle data of `frames` and the scales to undo it.
+fn pack(frames: &[VtuFrame]) -> (Vec<u8>, Value) {
+    let (mut x0, mut y0, mut x1, mut y1) = (f32::MAX, f32::MAX, f32::MIN, f32::MIN);
+    let (mut p0, mut p1, mut vm) = (0.0f32, 0.0f32, 0.0f32);
+    for f in frames {
+        for i in 0..f.p.len() {
+            x0 = x0.min(f.x[i]);
+            x1 = x1.max(f.x[i]);
+            y0 = y0.min(f.y[i]);
+            y1 = y1.max(f.y[i]);
+            if f.p[i].is_finite() {
+                p0 = p0.min(f.p[i]);
+                p1 = p1.max(f.p[i]);
+            }
+            if f.kind[i] == 0 {
+                vm = vm.max(f.u[i].hypot(f.v[i]));
+            }
+        }
+    }
+    if !(x1 > x0) {
+        (x0, x1) = (0.0, 1.0);
+    }
+    if !(y1 > y0) {
+        (y0, y1) = (0.0, 1.0);
+    }
+    if !(p1 > p0) {
+        p1 = p0 + 1.0;
+    }
+    let vm = if vm > 0.0 { vm } else { 1.0 };
+    let q16 = |v: f32, lo: f32, hi: f32| {
+        (((v - lo) / (hi - lo)).clamp(0.0, 1.0) * 65535.0).round() as u16
+    };
+    let qs = |v: f32| ((v / vm).clamp(-1.0, 1.0) * 32767.0).round() as i16;
+    let mut b = Vec::new();
+    for f in frames {
+        let n = f.p.len();
+        b.extend_from_slice(&(n as u32).to_le_bytes());
+        for &x in &f.x {
+            b.extend_from_slice(&q16(x, x0, x1).to_le_bytes());
+        }
+        for &y in &f.y {
+            b.extend_from_slice(&q16(y, y0, y1).to_le_bytes());
+        }
+        for &p in &f.p {
+            let p = if p.is_finite() { p } else { 0.0 };
+            b.extend_from_slice(&q16(p, p0, p1).to_le_bytes());
+        }
+        for &u in &f.u {
+            b.extend_from_slice(&qs(u).to_le_bytes());
+        }
+        for &v in &f.v {
+            b.extend_from_slice(&qs(v).to_le_bytes());
+        }
+        b.extend_from_slice(&f.kind);
+    }
+    let scales = json!({"x0": x0, "x1": x1, "y0": y0, "y1": y1, "p0": p0, "p1": p1, "vmax": vm});
+    (b, scales)
+}
+
+/// The history drawn under the particles: `(label, unit, times, series)`.
+fn history(dir: &Path) -> Result<Value, HarnessError> {
+    let (path, kind) = if dir.join("gauges.csv").is_file() {
+        (dir.join("gauges.csv"), "gauges")
+    } else if dir.join("front.csv").is_file() {
+        (dir.join("front.csv"), "front")
+    } else {
+        return Ok(Value::Null);
+    };
+    let text = read(&path)?;
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let col = |name: &str| head.iter().position(|h| *h == name);
+    let t_col = col("time_s")
+        .or_else(|| col("t_s"))
+        .ok_or_else(|| bad(&path, "no time_s (or t_s) column"))?;
+    // The transducer readings when there are any, else the raw gauges;
+    // the front for the dam break.
+    let mut cols: Vec<(String, usize)> = Vec::new();
+    if kind == "front" {
+        if let Some(c) = col("z_m") {
+            cols.push(("front z (m)".into(), c));
+        }
+    } else {
+        for g in 0.. {
+            match col(&format!("gauge{g}_sensor_pa")).or_else(|| col(&format!("gauge{g}_pa"))) {
+                Some(c) => cols.push((format!("gauge {g} (Pa)"), c)),
+                None => break,
+            }
+        }
+    }
+    let mut t = Vec::new();
+    let mut series: Vec<Vec<f64>> = vec![Vec::new(); cols.len()];
+    for (k, line) in lines.enumerate() {
+        let f: Vec<&str> = line.split(',').collect();
+        let num = |c: usize| -> Result<f64, HarnessError> {
+            f.get(c).and_then(|v| v.parse::<f64>().ok()).ok_or_else(|| {
+                bad(
+                    &path,
+                    format!("line {}: column {} is not a number", k + 2, c + 1),
+                )
+            })
+        };
+        t.push(num(t_col)?);
+        for (s, (_, c)) in series.iter_mut().zip(&cols) {
+            // NaN (the dam break's front before it exists) becomes null.
+            s.push(num(*c)?);
+        }
+    }
+    Ok(json!({
+        "source": shown(&path),
+        "labels": cols.iter().map(|c| c.0.clone()).collect::<Vec<_>>(),
+        "t": t,
+        "series": series.iter().map(|s| s.iter().map(|v| if v.is_finite() { json!(v) } else { Value::Null }).collect::<Vec<_>>()).collect::<Vec<_>>(),
+    }))
+}
+
+/// The key numbers of `summary.json`, as `(label, value)` lines.
+fn key_numbers(dir: &Path) -> Result<Vec<(String, String)>, HarnessError> {
+    let path = dir.join("summary.json");
+    if !path.is_file() {
+        return Ok(Vec::new());
+    }
+    let v: Value =
+        serde_json::from_str(&read(&path)?).map_err(|e| bad(&path, format!("not JSON: {e}")))?;
+    let mut out = Vec::new();
+    let mut put = |k: &str, v: String| out.push((k.to_string(), v));
+    let num = |v: &Value| match (v.as_u64(), v.as_f64()) {
+        (Some(n), _) => n.to_string(),
+        (None, Some(x)) => format!("{x:.4}"),
+        _ => v
+            .as_str()
+            .map(str::to_string)
+            .unwrap_or_else(|| v.to_string()),
+    };
+    if let Some(c) = v.get("case") {
+        put("case", c.as_str().unwrap_or("").to_string());
+    }
+    if let Some(gs) = v.get("gauges").and_then(Value::as_array) {
+        for g in gs {
+            let k = g.get("index").map(num).unwrap_or_default();
+            put(
+                &format!("gauge {k} Cp"),
+                format!(
+                    "{} (reference {}, deviation {} %; P_max {} Pa at t = {} s)",
+                    g.get("cp").map(num).unwrap_or_default(),
+                    g.get("reference_cp").map(num).unwrap_or_default(),
+                    g.get("deviation_percent").map(num).unwrap_or_default(),
+                    g.get("p_max_pa").map(num).unwrap_or_default(),
+                    g.get("t_max_s").map(num).unwrap_or_default()
+                ),
+            );
+        }
+    }
+    if let Some(o) = v.get("overall") {
+        put(
+            "overall Cp",
+            format!(
+                "{} at gauge {}",
+                o.get("cp").map(num).unwrap_or_default(),
+                o.get("gauge").map(num).unwrap_or_default()
+            ),
+        );
+    }
+    if let Some(pk) = v.get("peak_particle").filter(|p| !p.is_null()) {
+        let r = pk.get("reference").cloned().unwrap_or(Value::Null);
+        put(
+            "Table 2 (fluid velocity at the peak)",
+            format!(
+                "MPS u = {}, v = {} m/s; reference u = {}, v = {} m/s ({})",
+                pk.get("u_m_s").map(num).unwrap_or_default(),
+                pk.get("v_m_s").map(num).unwrap_or_default(),
+                r.get("u_m_s").map(num).unwrap_or_else(|| "-".into()),
+                r.get("v_m_s").map(num).unwrap_or_else(|| "-".into()),
+                r.get("source")
+                    .and_then(Value::as_str)
+                    .unwrap_or("no Table 2 row for this angle")
+            ),
+        );
+    }
+    for (key, label) in [
+        ("impact_peak_pa", "impact peak (Pa)"),
+        (
+            "rms_relative_percent",
+            "front: rms deviation from Martin & Moyce (%)",
+        ),
+        ("particles", "particles"),
+        ("steps", "steps"),
+    ] {
+        if let Some(x) = v.get(key).filter(|x| !x.is_null()) {
+            put(label, num(x));
+        }
+    }
+    if let Some(r) = v.get("run") {
+        for (key, label) in [
+            ("steps", "steps"),
+            ("time_s", "simulated time (s)"),
+            ("wall_seconds", "wall time (s)"),
+        ] {
+            if let Some(x) = r.get(key) {
+                put(label, num(x));
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Writes `dir/view.html`; returns its path and size in bytes.
+pub fn write_view(dir: &Path) -> Result<(PathBuf, usize), HarnessError> {
+    if !dir.is_dir() {
+        return Err(bad(dir, "not a run folder (no such directory)"));
+    }
+    let pvd = dir.join("particles.pvd");
+    if !pvd.is_file() {
+        return Err(bad(
+            &pvd,
+            "missing: not the output folder of a run (harness plate, block, dambreak, run)",
+        ));
+    }
+    let entries = read_pvd(&pvd)?;
+    let frames: Vec<VtuFrame> = entries
+        .iter()
+        .map(|(t, f)| read_vtu(f, *t))
+        .collect::<Result<_, _>>()?;
+    let (bytes, scales) = pack(&frames);
+    let title = dir
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "run".into());
+    let meta = json!({
+        "title": title,
+        "l0": spacing(dir, &frames),
+        "times": frames.iter().map(|f| f.time).collect::<Vec<_>>(),
+        "counts": frames.iter().map(|f| f.p.len()).collect::<Vec<_>>(),
+        "scales": scales,
+        "history": history(dir)?,
+        "numbers": key_numbers(dir)?,
+    });
+    // `</` inside the JSON would close the script element.
+    let meta_text = serde_json::to_string(&meta)
+        .map_err(|e| HarnessError::runtime(format!("view: cannot encode: {e}")))?
+        .replace("</", "<\\/");
+    let html = PAGE
+        .replace("__TITLE__", &html_escape(&title))
+        .replacen("__META__", &meta_text, 1)
+        .replacen("__DATA__", &base64(&bytes), 1);
+    let out = dir.join("view.html");
+    write_file(&out, html.as_bytes())?;
+    Ok((out, html.len()))
+}
+
+/// The particle spacing (m): `l0_m` of `summary.json` (its `config`, or
+/// top level), else the median distance between consecutive particles of
+/// the first snapshot (the builders lay lattices in index order).
+fn spacing(dir: &Path, frames: &[VtuFrame]) -> f64 {
+    if let Some(v) = std::fs::read_to_string(dir.join("summary.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<Value>(&t).ok())
+    {
+        let l0 = v
+            .get("config")
+            .and_then(|c| c.get("l0_m"))
+            .or_else(|| v.get("l0_m"))
+            .and_then(Value::as_f64);
+        if let Some(l0) = l0.filter(|l| *l > 0.0) {
+            return l0;
+        }
+    }
+    let Some(f) = frames.first() else { return 0.01 };
+    let mut d: Vec<f32> = (1..f.x.len())
+        .map(|i| (f.x[i] - f.x[i - 1]).hypot(f.y[i] - f.y[i - 1]))
+        .filter(|d| *d > 0.0)
+        .collect();
+    if d.is_empty() {
+        return 0.01;
+    }
+    d.sort_by(f32::total_cmp);
+    d[d.len() / 2] as f64
+}
+
+fn html_escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// `harness view DIR`.
+pub fn view_command(dir: &Path) -> Result<(), HarnessError> {
+    let (path, size) = write_view(dir)?;
+    say!(
+        "harness: wrote {} ({:.2} MB, self-contained: open it in a browser)",
+        shown(&path),
+        size as f64 / 1e6
+    );
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn base64_matches_rfc_4648_vectors() {
+        for (i, o) in [
+            ("", ""),
+            ("f", "Zg=="),
+            ("fo", "Zm8="),
+            ("foo", "Zm9v"),
+            ("foob", "Zm9vYg=="),
+            ("fooba", "Zm9vYmE="),
+            ("foobar", "Zm9vYmFy"),
+        ] {
+            assert_eq!(base64(i.as_bytes()), o);
+        }
+    }
+
+    #[test]
+    fn a_written_vtu_reads_back() {
+        let dir = std::env::temp_dir().join(format!("mps-view-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let text = "<VTKFile><UnstructuredGrid><Piece NumberOfPoints=\"2\" NumberOfCells=\"2\">\
+            <PointData><DataArray type=\"Float32\" Name=\"pressure\" format=\"ascii\">\n1.5\n-2\n</DataArray>\
+            <DataArray type=\"Float32\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">\n0.1 0.2 0\n0.3 0.4 0\n</DataArray>\
+            <DataArray type=\"Int32\" Name=\"kind\" format=\"ascii\">\n0\n3\n</DataArray></PointData>\
+            <Points><DataArray type=\"Float32\" Name=\"position\" NumberOfComponents=\"3\" format=\"ascii\">\n1 2 0\n3 4 0\n</DataArray></Points>\
+            </Piece></UnstructuredGrid></VTKFile>";
+        let p = dir.join("a.vtu");
+        std::fs::write(&p, text).unwrap();
+        let f = read_vtu(&p, 0.5).unwrap();
+        assert_eq!(
+            (f.x, f.y, f.u, f.v),
+            (
+                vec![1.0, 3.0],
+                vec![2.0, 4.0],
+                vec![0.1, 0.3],
+                vec![0.2, 0.4]
+            )
+        );
+        assert_eq!((f.p, f.kind), (vec![1.5, -2.0], vec![0, 3]));
+        // A short array is refused with the file's name.
+        std::fs::write(&p, text.replace("\n0\n3\n", "\n0\n")).unwrap();
+        let e = read_vtu(&p, 0.5).unwrap_err().to_string();
+        assert!(e.contains("a.vtu") && e.contains("disagree"), "{e}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

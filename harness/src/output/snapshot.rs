@@ -1,0 +1,601 @@
+//! Snapshot figures of the particles (the paper's figs. 6-7 for the block,
+//! 12-13 for the plate): SVG panels written by every run, and a small PNG
+//! of one instant for pages that want a picture.
+//!
+//! A [`Frame`] is a copy of the active particles at one instant (positions,
+//! velocities, pressures, kinds), with the bodies' outlines and the gauge
+//! positions. [`panel_svg`] draws frames one under the other, fluid
+//! coloured by pressure on one scale with a colour bar, walls grey, bodies
+//! dark, velocity arrows on a subsample of the fluid and the gauges marked.
+//! Every active particle is one `<circle>` (and nothing else is), so a
+//! figure can be checked against the particle count.
+
+use mps_core::{Kind, Solver};
+use std::fmt::Write as _;
+
+/// The active particles of one instant, with what the figures draw.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frame {
+    /// Simulated time (s).
+    pub time: f32,
+    /// Step count.
+    pub step: u32,
+    /// Particle spacing (m).
+    pub l0: f32,
+    /// Positions (m).
+    pub x: Vec<f32>,
+    /// Positions (m).
+    pub y: Vec<f32>,
+    /// Velocities (m/s).
+    pub u: Vec<f32>,
+    /// Velocities (m/s).
+    pub v: Vec<f32>,
+    /// Pressures (Pa).
+    pub p: Vec<f32>,
+    /// [`Kind`] as its number (0 fluid, 1 wall, 2 dummy, 3 rigid).
+    pub kind: Vec<u8>,
+    /// Each body's outline (corners, counter-clockwise, m).
+    pub bodies: Vec<[(f32, f32); 4]>,
+    /// Each gauge's position (m).
+    pub gauges: Vec<(f32, f32)>,
+}
+
+impl Frame {
+    /// The solver's state now.
+    pub fn of<const N: usize, const M: usize>(s: &Solver<N, M>) -> Frame {
+        let pa = s.particles();
+        let l0 = s.config().l0;
+        let idx: Vec<usize> = (0..s.len()).filter(|&i| s.is_active(i)).collect();
+        let pick = |a: &[f32]| idx.iter().map(|&i| a[i]).collect::<Vec<f32>>();
+        let bodies = s
+            .bodies()
+            .iter()
+            .map(|b| {
+                // Half a spacing beyond the outermost particle centres.
+                let hx = (b.spec.nx as f32 - 1.0) * 0.5 * l0 + 0.5 * l0;
+                let hy = (b.spec.ny as f32 - 1.0) * 0.5 * l0 + 0.5 * l0;
+                let (sa, ca) = (b.angle.sin(), b.angle.cos());
+                let at = |lx: f32, ly: f32| (b.cx + ca * lx - sa * ly, b.cy + sa * lx + ca * ly);
+                [at(-hx, -hy), at(hx, -hy), at(hx, hy), at(-hx, hy)]
+            })
+            .collect();
+        let gauges = s
+            .gauges()
+            .iter()
+            .filter_map(|g| {
+                let b = s.bodies().get(g.body)?;
+                let (sa, ca) = (b.angle.sin(), b.angle.cos());
+                Some((
+                    b.cx + ca * g.local_x - sa * g.local_y,
+                    b.cy + sa * g.local_x + ca * g.local_y,
+                ))
+            })
+            .collect();
+        Frame {
+            time: s.time(),
+            step: s.steps(),
+            l0,
+            x: pick(&pa.x[..]),
+            y: pick(&pa.y[..]),
+            u: pick(&pa.u[..]),
+            v: pick(&pa.v[..]),
+            p: pick(&pa.p[..]),
+            kind: idx.iter().map(|&i| pa.kind[i] as u8).collect(),
+            bodies,
+            gauges,
+        }
+    }
+
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// Whether it holds no particle.
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// Largest fluid pressure (Pa; 0 when none is positive).
+    pub fn p_max(&self) -> f32 {
+        self.fluid().map(|i| self.p[i]).fold(0.0, f32::max)
+    }
+
+    /// Largest fluid speed (m/s).
+    pub fn speed_max(&self) -> f32 {
+        self.fluid()
+            .map(|i| self.u[i].hypot(self.v[i]))
+            .fold(0.0, f32::max)
+    }
+
+    fn fluid(&self) -> impl Iterator<Item = usize> + '_ {
+        (0..self.len()).filter(|&i| self.kind[i] == Kind::Fluid as u8)
+    }
+
+    /// `(xmin, ymin, xmax, ymax)` of the particles (m).
+    pub fn bounds(&self) -> (f32, f32, f32, f32) {
+        let mut b = (
+            f32::INFINITY,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NEG_INFINITY,
+        );
+        for i in 0..self.len() {
+            b = (
+                b.0.min(self.x[i]),
+                b.1.min(self.y[i]),
+                b.2.max(self.x[i]),
+                b.3.max(self.y[i]),
+            );
+        }
+        b
+    }
+}
+
+/// Frames of a run: one every `every` seconds of simulated time (the first
+/// at the start), and one at the first step at or after each of `at`.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct FrameLog {
+    every: f64,
+    next: f64,
+    at: Vec<f64>,
+    /// The frames, in time order.
+    pub frames: Vec<Frame>,
+}
+
+impl FrameLog {
+    /// A log taking a frame every `every` s (none if `every <= 0`) and at
+    /// the times `at` (s).
+    pub fn new(every: f64, mut at: Vec<f64>) -> FrameLog {
+        at.sort_by(f64::total_cmp);
+        FrameLog {
+            every,
+            next: 0.0,
+            at,
+            frames: Vec::new(),
+        }
+    }
+
+    /// Records a frame of `s` if its time has reached the next mark.
+    pub fn record<const N: usize, const M: usize>(&mut self, s: &Solver<N, M>) {
+        let t = s.time() as f64;
+        // Half a microsecond of slack: the clock is f32.
+        let reached = |mark: f64| t + 5e-7 >= mark;
+        let mut take = false;
+        if self.every > 0.0 && reached(self.next) {
+            take = true;
+            while reached(self.next) {
+                self.next += self.every;
+            }
+        }
+        while self.at.first().is_some_and(|&m| reached(m)) {
+            self.at.remove(0);
+            take = true;
+        }
+        if take {
+            self.frames.push(Frame::of(s));
+        }
+    }
+
+    /// The recorded frame nearest to `t` (s).
+    pub fn nearest(&self, t: f64) -> Option<&Frame> {
+        self.frames.iter().min_by(|a, b| {
+            ((a.time as f64) - t)
+                .abs()
+                .total_cmp(&((b.time as f64) - t).abs())
+        })
+    }
+
+    /// `n` frames evenly spread over the recorded ones (first and last
+    /// included).
+    pub fn spread(&self, n: usize) -> Vec<&Frame> {
+        let m = self.frames.len();
+        if m == 0 || n == 0 {
+            return Vec::new();
+        }
+        if m <= n {
+            return self.frames.iter().collect();
+        }
+        let mut idx: Vec<usize> = (0..n).map(|k| k * (m - 1) / (n - 1).max(1)).collect();
+        idx.dedup();
+        idx.into_iter().map(|k| &self.frames[k]).collect()
+    }
+}
+
+/// Colours of the pressure scale, low to high (a perceptual blue-green-
+/// yellow-red map, 12 steps).
+pub const PALETTE: [(u8, u8, u8); 12] = [
+    (48, 18, 59),
+    (65, 69, 171),
+    (70, 117, 237),
+    (57, 162, 252),
+    (27, 207, 212),
+    (36, 236, 166),
+    (97, 252, 108),
+    (164, 252, 59),
+    (209, 232, 52),
+    (243, 198, 58),
+    (254, 155, 45),
+    (217, 56, 6),
+];
+/// Wall and dummy particles.
+pub const WALL: (u8, u8, u8) = (176, 176, 176);
+/// Body particles.
+pub const BODY: (u8, u8, u8) = (64, 64, 64);
+
+/// The palette step of pressure `p` on the scale `[0, p_top]`.
+pub fn step_of(p: f32, p_top: f32) -> usize {
+    if !(p_top > 0.0) || !(p > 0.0) {
+        return 0;
+    }
+    let k = (p / p_top * PALETTE.len() as f32) as usize;
+    k.min(PALETTE.len() - 1)
+}
+
+fn hex((r, g, b): (u8, u8, u8)) -> String {
+    format!("#{r:02x}{g:02x}{b:02x}")
+}
+
+/// One drawn instant of a panel: the frame and its caption.
+pub struct Shown<'a> {
+    /// The frame.
+    pub frame: &'a Frame,
+    /// Its caption (the time is added).
+    pub caption: String,
+}
+
+/// Width of a panel's drawing (px).
+const WIDTH: f32 = 960.0;
+/// Margin around the drawing (px).
+const MARGIN: f32 = 24.0;
+
+/// The SVG of `shown` one under the other, under `title`: particles
+/// coloured by pressure on `[0, p_top]` Pa (fluid; walls grey, bodies
+/// dark), velocity arrows on a subsample of the fluid (the longest
+/// `4 l0`), the bodies' outlines, the gauges, and a colour bar.
+pub fn panel_svg(title: &str, shown: &[Shown<'_>], p_top: f32) -> String {
+    // One box for every panel: the union of the frames' particles.
+    let (mut x0, mut y0, mut x1, mut y1) = (
+        f32::INFINITY,
+        f32::INFINITY,
+        f32::NEG_INFINITY,
+        f32::NEG_INFINITY,
+    );
+    let mut l0 = 0.01f32;
+    let mut v_top = 0.0f32;
+    for s in shown {
+        let b = s.frame.bounds();
+        x0 = x0.min(b.0);
+        y0 = y0.min(b.1);
+        x1 = x1.max(b.2);
+        y1 = y1.max(b.3);
+        l0 = s.frame.l0;
+        v_top = v_top.max(s.frame.speed_max());
+    }
+    if !(x1 > x0) {
+        (x0, y0, x1, y1) = (0.0, 0.0, 1.0, 1.0);
+    }
+    let pad = 2.0 * l0;
+    let (x0, y0, x1, y1) = (x0 - pad, y0 - pad, x1 + pad, y1 + pad);
+    let k = WIDTH / (x1 - x0);
+    let ph = (y1 - y0) * k;
+    let head = 40.0;
+    let cap = 22.0;
+    let bar_h = 56.0;
+    let total_h = head + shown.len() as f32 * (ph + cap + MARGIN) + bar_h;
+    let total_w = WIDTH + 2.0 * MARGIN;
+    let r = (0.5 * l0 * k).max(0.6);
+    let mut o = String::with_capacity(64 * 12_000 * shown.len().max(1));
+    let _ = writeln!(
+        o,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{total_w:.0}" height="{total_h:.0}" viewBox="0 0 {total_w:.0} {total_h:.0}" font-family="sans-serif" font-size="14">"#
+    );
+    o.push_str("<style>");
+    for (i, c) in PALETTE.iter().enumerate() {
+        let _ = write!(o, ".c{i}{{fill:{}}}", hex(*c));
+    }
+    let _ = write!(o, ".w{{fill:{}}}.b{{fill:{}}}", hex(WALL), hex(BODY));
+    o.push_str(".a{stroke:#000;stroke-width:0.8;fill:none}.o{stroke:#000;stroke-width:1.5;fill:none}</style>\n");
+    o.push_str(r##"<rect width="100%" height="100%" fill="#fff"/>"##);
+    o.push('\n');
+    let _ = writeln!(
+        o,
+        r#"<text x="{MARGIN}" y="26" font-size="17">{}</text>"#,
+        esc(title)
+    );
+    let arrow_len = 4.0 * l0;
+    for (n, s) in shown.iter().enumerate() {
+        let f = s.frame;
+        let top = head + n as f32 * (ph + cap + MARGIN);
+        let px = |x: f32| MARGIN + (x - x0) * k;
+        let py = |y: f32| top + cap + (y1 - y) * k;
+        let _ = writeln!(
+            o,
+            r#"<text x="{MARGIN}" y="{:.1}">{} (t = {:.4} s, step {})</text>"#,
+            top + 16.0,
+            esc(&s.caption),
+            f.time,
+            f.step
+        );
+        let _ = writeln!(
+            o,
+            r#"<g class="particles" data-time="{}" data-particles="{}">"#,
+            f.time,
+            f.len()
+        );
+        for i in 0..f.len() {
+            let class = match f.kind[i] {
+                0 => format!("c{}", step_of(f.p[i], p_top)),
+                3 => "b".to_string(),
+                _ => "w".to_string(),
+            };
+            let _ = writeln!(
+                o,
+                r#"<circle cx="{:.1}" cy="{:.1}" r="{r:.2}" class="{class}"/>"#,
+                px(f.x[i]),
+                py(f.y[i])
+            );
+        }
+        o.push_str("</g>\n<g class=\"bodies\">\n");
+        for b in &f.bodies {
+            let pts: Vec<String> = b
+                .iter()
+                .map(|&(x, y)| format!("{:.1},{:.1}", px(x), py(y)))
+                .collect();
+            let _ = writeln!(o, r#"<polygon class="o" points="{}"/>"#, pts.join(" "));
+        }
+        o.push_str("</g>\n<g class=\"arrows\">\n");
+        if v_top > 0.0 {
+            // One arrow per square of 5 l0: the first fluid particle (by
+            // index) in it, if it moves faster than 5 % of the fastest.
+            let cell = 5.0 * l0;
+            let mut seen = std::collections::BTreeSet::new();
+            for i in 0..f.len() {
+                if f.kind[i] != 0 {
+                    continue;
+                }
+                let key = (
+                    ((f.x[i] - x0) / cell).floor() as i64,
+                    ((f.y[i] - y0) / cell).floor() as i64,
+                );
+                if !seen.insert(key) {
+                    continue;
+                }
+                let sp = f.u[i].hypot(f.v[i]);
+                if sp < 0.05 * v_top {
+                    continue;
+                }
+                let s_ = arrow_len / v_top;
+                let (ax, ay) = (px(f.x[i]), py(f.y[i]));
+                let (bx, by) = (px(f.x[i] + f.u[i] * s_), py(f.y[i] + f.v[i] * s_));
+                // Arrow head: two strokes of 3 px at +-25 degrees.
+                let (dx, dy) = (bx - ax, by - ay);
+                let len = dx.hypot(dy).max(1e-6);
+                let (ux, uy) = (dx / len, dy / len);
+                let hl = 3.0f32.min(0.5 * len);
+                let (c, sn) = (0.906f32, 0.423f32);
+                let h1 = (bx - hl * (c * ux - sn * uy), by - hl * (sn * ux + c * uy));
+                let h2 = (bx - hl * (c * ux + sn * uy), by - hl * (-sn * ux + c * uy));
+                let _ = writeln!(
+                    o,
+                    r#"<path class="a" d="M{ax:.1} {ay:.1}L{bx:.1} {by:.1}M{:.1} {:.1}L{bx:.1} {by:.1}L{:.1} {:.1}"/>"#,
+                    h1.0, h1.1, h2.0, h2.1
+                );
+            }
+        }
+        o.push_str("</g>\n<g class=\"gauges\">\n");
+        for (g, &(gx, gy)) in f.gauges.iter().enumerate() {
+            let (cx, cy) = (px(gx), py(gy));
+            let _ = writeln!(
+                o,
+                r##"<path d="M{:.1} {:.1}l-5 9h10z" fill="#e00" stroke="#000" stroke-width="0.6"/><text x="{:.1}" y="{:.1}" font-size="11" fill="#e00">G{g}</text>"##,
+                cx,
+                cy,
+                cx + 6.0,
+                cy + 18.0
+            );
+        }
+        o.push_str("</g>\n");
+    }
+    // Colour bar, with the arrow scale beside it.
+    let by = total_h - bar_h + 8.0;
+    let bw = 360.0 / PALETTE.len() as f32;
+    o.push_str("<g class=\"colour-bar\">\n");
+    for (i, c) in PALETTE.iter().enumerate() {
+        let _ = writeln!(
+            o,
+            r#"<rect x="{:.1}" y="{by:.1}" width="{:.1}" height="14" fill="{}"/>"#,
+            MARGIN + i as f32 * bw,
+            bw + 0.2,
+            hex(*c)
+        );
+    }
+    for (t, frac) in [(0.0f32, 0.0f32), (0.5, 0.5), (1.0, 1.0)] {
+        let _ = writeln!(
+            o,
+            r#"<text x="{:.1}" y="{:.1}" font-size="12" text-anchor="middle">{:.1}</text>"#,
+            MARGIN + frac * 360.0,
+            by + 30.0,
+            t * p_top / 1000.0
+        );
+    }
+    let _ = writeln!(
+        o,
+        r#"<text x="{:.1}" y="{:.1}" font-size="12">fluid pressure (kPa); walls grey, bodies dark; arrows: {:.2} m/s per {:.0} mm; red triangles: gauges</text>"#,
+        MARGIN + 380.0,
+        by + 12.0,
+        v_top,
+        arrow_len * 1000.0
+    );
+    o.push_str("</g>\n</svg>\n");
+    o
+}
+
+/// Escapes `&`, `<` and `>` for SVG text.
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+/// A PNG of one frame, `width` px wide: particles as discs coloured as in
+/// [`panel_svg`], the bodies' outlines and the gauges in black, and the
+/// colour bar along the bottom (no text: the caption goes beside it).
+pub fn frame_png(f: &Frame, p_top: f32, width: u32) -> Result<Vec<u8>, String> {
+    let (x0, y0, x1, y1) = f.bounds();
+    let pad = 2.0 * f.l0;
+    let (x0, y0, x1, y1) = (x0 - pad, y0 - pad, x1 + pad, y1 + pad);
+    let k = width as f32 / (x1 - x0);
+    let plot_h = ((y1 - y0) * k).ceil() as u32;
+    let bar = 14u32;
+    let (w, h) = (width, plot_h + bar + 6);
+    let mut img = vec![255u8; (w * h * 3) as usize];
+    let put = |img: &mut Vec<u8>, px: i64, py: i64, c: (u8, u8, u8)| {
+        if px >= 0 && py >= 0 && (px as u32) < w && (py as u32) < h {
+            let o = ((py as u32 * w + px as u32) * 3) as usize;
+            img[o] = c.0;
+            img[o + 1] = c.1;
+            img[o + 2] = c.2;
+        }
+    };
+    let r = (0.5 * f.l0 * k).max(0.7);
+    for i in 0..f.len() {
+        let c = match f.kind[i] {
+            0 => PALETTE[step_of(f.p[i], p_top)],
+            3 => BODY,
+            _ => WALL,
+        };
+        let (cx, cy) = ((f.x[i] - x0) * k, (y1 - f.y[i]) * k);
+        let (lo_x, hi_x) = ((cx - r).floor() as i64, (cx + r).ceil() as i64);
+        let (lo_y, hi_y) = ((cy - r).floor() as i64, (cy + r).ceil() as i64);
+        for py in lo_y..=hi_y {
+            for px in lo_x..=hi_x {
+                let (dx, dy) = (px as f32 + 0.5 - cx, py as f32 + 0.5 - cy);
+                if dx * dx + dy * dy <= r * r {
+                    put(&mut img, px, py, c);
+                }
+            }
+        }
+    }
+    let line = |img: &mut Vec<u8>, a: (f32, f32), b: (f32, f32)| {
+        let n = ((b.0 - a.0).abs().max((b.1 - a.1).abs()).ceil() as i64).max(1);
+        for s in 0..=n {
+            let t = s as f32 / n as f32;
+            let (px, py) = (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1));
+            put(img, px as i64, py as i64, (0, 0, 0));
+        }
+    };
+    let to_px = |(x, y): (f32, f32)| ((x - x0) * k, (y1 - y) * k);
+    for b in &f.bodies {
+        for e in 0..4 {
+            line(&mut img, to_px(b[e]), to_px(b[(e + 1) % 4]));
+        }
+    }
+    for &g in &f.gauges {
+        let (gx, gy) = to_px(g);
+        for dy in -2..=2 {
+            for dx in -2..=2 {
+                put(&mut img, gx as i64 + dx, gy as i64 + dy, (224, 0, 0));
+            }
+        }
+    }
+    for px in 0..w {
+        let c = PALETTE[(px as usize * PALETTE.len() / w as usize).min(PALETTE.len() - 1)];
+        for py in plot_h + 6..h {
+            put(&mut img, px as i64, py as i64, c);
+        }
+    }
+    let mut out = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut out, w, h);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        let mut wr = enc.write_header().map_err(|e| e.to_string())?;
+        wr.write_image_data(&img).map_err(|e| e.to_string())?;
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn frame() -> Frame {
+        Frame {
+            time: 0.5,
+            step: 10,
+            l0: 0.01,
+            x: vec![0.0, 0.01, 0.02, 0.0],
+            y: vec![0.0, 0.0, 0.0, -0.01],
+            u: vec![0.0, 1.0, 0.0, 0.0],
+            v: vec![0.0, 0.0, 0.5, 0.0],
+            p: vec![0.0, 500.0, 1000.0, 0.0],
+            kind: vec![0, 0, 3, 1],
+            bodies: vec![[(0.0, 0.0), (0.1, 0.0), (0.1, 0.1), (0.0, 0.1)]],
+            gauges: vec![(0.02, 0.0)],
+        }
+    }
+
+    #[test]
+    fn one_circle_per_particle_and_the_classes_by_kind_and_pressure() {
+        let f = frame();
+        let svg = panel_svg(
+            "t",
+            &[
+                Shown {
+                    frame: &f,
+                    caption: "a".into(),
+                },
+                Shown {
+                    frame: &f,
+                    caption: "b".into(),
+                },
+            ],
+            1000.0,
+        );
+        assert_eq!(svg.matches("<circle").count(), 2 * f.len());
+        // Fluid at 0 Pa: step 0; at 500 of 1000 Pa: step 6; the body and the wall.
+        assert!(svg.contains(r#"class="c0"/>"#));
+        assert!(svg.contains(r#"class="c6"/>"#));
+        assert!(svg.contains(r#"class="b"/>"#) && svg.contains(r#"class="w"/>"#));
+        assert_eq!(svg.matches("data-particles=\"4\"").count(), 2);
+    }
+
+    #[test]
+    fn pressure_steps_clip_to_the_scale() {
+        assert_eq!(step_of(-5.0, 100.0), 0);
+        assert_eq!(step_of(f32::NAN, 100.0), 0);
+        assert_eq!(step_of(100.0, 100.0), PALETTE.len() - 1);
+        assert_eq!(step_of(1e9, 100.0), PALETTE.len() - 1);
+        assert_eq!(step_of(50.0, 0.0), 0);
+    }
+
+    #[test]
+    fn the_png_decodes_with_its_size_and_the_colour_bar() {
+        let f = frame();
+        let png = frame_png(&f, 1000.0, 200).unwrap();
+        let dec = png::Decoder::new(std::io::Cursor::new(png));
+        let mut r = dec.read_info().unwrap();
+        let mut buf = vec![0; r.output_buffer_size().unwrap()];
+        let info = r.next_frame(&mut buf).unwrap();
+        assert_eq!(info.width, 200);
+        // The bottom-left pixel is the palette's lowest colour.
+        let o = ((info.height - 1) * info.width * 3) as usize;
+        assert_eq!((buf[o], buf[o + 1], buf[o + 2]), PALETTE[0]);
+    }
+
+    #[test]
+    fn the_log_takes_frames_at_its_interval_and_times() {
+        let mut log = FrameLog::new(0.0, vec![]);
+        assert!(log.spread(3).is_empty());
+        log.frames = (0..10)
+            .map(|k| Frame {
+                time: k as f32,
+                ..frame()
+            })
+            .collect();
+        let s: Vec<f32> = log.spread(4).iter().map(|f| f.time).collect();
+        assert_eq!(s, vec![0.0, 3.0, 6.0, 9.0]);
+        assert_eq!(log.nearest(4.4).unwrap().time, 4.0);
+    }
+}
