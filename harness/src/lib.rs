@@ -16,7 +16,7 @@
 //! | [`run`] | the one time loop, trackers, runs with and without outputs, the worker pool, bench runs |
 //! | [`cli`] | the command line (clap) |
 //! | [`casefile`] | case files: schema, checks, messages with lines from spans |
-//! | [`output`], [`sizes`], [`error`] | files written atomically, VTK, SVG plots, progress; compiled capacities; the error type |
+//! | [`output`], [`sizes`], [`error`] | files written atomically, VTK, SVG plots, snapshot figures (SVG, PNG), progress; compiled capacities; the error type |
 
 // `!(x > 0.0)` is meant: it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]

@@ -410,13 +410,17 @@ pub fn panel_svg(title: &str, shown: &[Shown<'_>], p_top: f32) -> String {
             hex(*c)
         );
     }
+    // The top colour also holds what exceeds the scale (one-particle
+    // spikes above a transducer's reading): say so at its tick.
+    let over = shown.iter().any(|s| s.frame.p_max() > p_top);
     for (t, frac) in [(0.0f32, 0.0f32), (0.5, 0.5), (1.0, 1.0)] {
         let _ = writeln!(
             o,
-            r#"<text x="{:.1}" y="{:.1}" font-size="12" text-anchor="middle">{:.1}</text>"#,
+            r#"<text x="{:.1}" y="{:.1}" font-size="12" text-anchor="middle">{:.1}{}</text>"#,
             MARGIN + frac * 360.0,
             by + 30.0,
-            t * p_top / 1000.0
+            t * p_top / 1000.0,
+            if over && t == 1.0 { " and above" } else { "" }
         );
     }
     let _ = writeln!(

@@ -575,7 +575,12 @@ fn write_figures(
             let Some(pf) = peak_frame.or(frames.frames.last()) else {
                 return Ok(Vec::new());
             };
-            let p_top = top(&[pf]);
+            // The scale's top: the peak transducer reading (what Cp is
+            // made of); the one-particle spikes above it take the top colour.
+            let p_top = match peak {
+                Some((p, _)) => *p,
+                None => top(&[pf]),
+            };
             let title = format!(
                 "{job}: the plate at {} deg entering at {} m/s, fluid pressure at the peak",
                 c.angle_deg, c.velocity
@@ -623,9 +628,10 @@ fn write_figures(
                 .collect();
             let fs: Vec<&Frame> = picked.iter().map(|(f, _)| *f).collect();
             let title = format!("{job}: around the impact, fluid pressure on one scale");
+            let scale = peak.map(|(p, _)| *p).unwrap_or_else(|| top(&fs));
             files.push((
                 "impact.svg",
-                snapshot::panel_svg(&title, &shown, top(&fs)).into_bytes(),
+                snapshot::panel_svg(&title, &shown, scale).into_bytes(),
             ));
         }
         Tracker::Block(_, c) => {
