@@ -6,8 +6,9 @@
 # (thumbv7em-none-eabihf) and the soft-float Cortex-M3 (thumbv7m-none-eabi);
 # for the Cortex-M4F also the matrix-free `block_lean` linked into 192 KiB of
 # RAM and `plate_lean` linked into 1 MiB; and the minimal application
-# `block_app` (tests/firmware/examples, profile `app`: opt-level "s") for both
-# targets, linked into 192 KiB. Prints each firmware's flash and static RAM
+# `block_app` (tests/firmware/examples, profile `app`: opt-level "s") for the
+# Cortex-M4F (and the Cortex-M3 with CROSS_CHECK_M3_APP=1), linked into
+# 192 KiB. Prints each firmware's flash and static RAM
 # and writes the footprint table (flash, RAM with the measured stack, the
 # largest symbols) to target/cross-check/footprint.md; runs the firmwares
 # under QEMU (mps2-an386 / mps2-an385), two at a time, each under a time
@@ -25,7 +26,8 @@
 # and binutils for the size report when there is no llvm-size-22.
 #
 # Environment: CROSS_CHECK_JOB_TIMEOUT (s, per QEMU job, default 900),
-# CROSS_CHECK_JOBS (parallel QEMU jobs, default 2).
+# CROSS_CHECK_JOBS (parallel QEMU jobs, default 2), CROSS_CHECK_M3_APP (1:
+# also build the application for the Cortex-M3, for its size).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
@@ -150,14 +152,20 @@ say "building block_lean for $M4 into 192 KiB of RAM (feature ram192k)"
 # The matrix-free plate, linked into 1 MiB of RAM (an STM32H7-class part).
 say "building plate_lean for $M4 into 1 MiB of RAM (feature ram1m)"
 (cd "$FW" && $CARGO build --quiet -Z build-std=core --release --target "$M4" --bin plate_lean --features ram1m)
-# The minimal application, size-optimised (profile `app`), into 192 KiB.
-for target in "$M4" "$M3"; do
+# The minimal application, size-optimised (profile `app`), into 192 KiB;
+# for the Cortex-M3 too with CROSS_CHECK_M3_APP=1 (its size only: it is not
+# run, and its build of `core` at opt-level "s" takes minutes, so CI leaves
+# it out; docs/footprint.md quotes it from such a run).
+APP_TARGETS="$M4"
+[ "${CROSS_CHECK_M3_APP:-0}" = 1 ] && APP_TARGETS="$M4 $M3"
+for target in $APP_TARGETS; do
     say "building the application block_app for $target (profile app, ram192k)"
     (cd "$FW" && $CARGO build --quiet -Z build-std=core --profile app --target "$target" --example block_app --features ram192k)
 done
 
 # ------------------------------------------------------------- size report
-FIRMWARES="block/$M4 plate/$M4 block_lean/$M4 plate_lean/$M4 block_app/$M4 block/$M3 plate/$M3 block_app/$M3"
+FIRMWARES="block/$M4 plate/$M4 block_lean/$M4 plate_lean/$M4 block_app/$M4 block/$M3 plate/$M3"
+[ "${CROSS_CHECK_M3_APP:-0}" = 1 ] && FIRMWARES="$FIRMWARES block_app/$M3"
 size_report() {
     printf '\n%-30s %10s %10s %10s %10s %10s %12s %12s\n' firmware .vector .text .rodata .data .bss "flash (B)" "RAM (B)"
     for fwt in $FIRMWARES; do
@@ -224,7 +232,9 @@ footprint() {
         fi
         echo "| $fw | $target | $flash | $ram | $stack | $used | $(region_of "$fw") |"
     done < <(grep -E '^(block|plate|block_lean|plate_lean|block_app)/' "$OUT/sizes.txt")
-    for fwt in "block_app/$M4" "block_app/$M3" "plate_lean/$M4"; do
+    local listed="block_app/$M4 plate_lean/$M4"
+    [ "${CROSS_CHECK_M3_APP:-0}" = 1 ] && listed="block_app/$M4 block_app/$M3 plate_lean/$M4"
+    for fwt in $listed; do
         echo
         local cpu=Cortex-M4F
         [ "${fwt#*/}" = "$M3" ] && cpu=Cortex-M3

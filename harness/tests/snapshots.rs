@@ -313,6 +313,16 @@ fn the_viewer_renders_in_headless_chromium() {
     let t = nums(&data_attr(&dom, "<canvas id=\"view\"", "transform"));
     let rect = nums(&data_attr(&dom, "<canvas id=\"view\"", "rect"));
 
+    // It plays: started from the first snapshot, the timer has moved it on
+    // (virtual time: the budget runs the 250 ms timer many times).
+    let play = format!("file://{}#frame=0&play=1", out.join("view.html").display());
+    let o = headless(&profile, &["--dump-dom", &play]);
+    let dom2 = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert_eq!(data_attr(&dom2, "<body", "errors"), "0");
+    let played: u32 = data_attr(&dom2, "<body", "played").parse().unwrap();
+    assert!(played >= 2, "played {played} frames");
+    assert!(dom2.contains(">pause</button>"), "the play button does not read pause");
+
     // The screenshot.
     let shot = dir.path().join("shot.png");
     let o = headless(
