@@ -321,7 +321,10 @@ fn the_viewer_renders_in_headless_chromium() {
     assert_eq!(data_attr(&dom2, "<body", "errors"), "0");
     let played: u32 = data_attr(&dom2, "<body", "played").parse().unwrap();
     assert!(played >= 2, "played {played} frames");
-    assert!(dom2.contains(">pause</button>"), "the play button does not read pause");
+    assert!(
+        dom2.contains(">pause</button>"),
+        "the play button does not read pause"
+    );
 
     // The screenshot.
     let shot = dir.path().join("shot.png");
