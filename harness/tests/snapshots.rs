@@ -6,25 +6,17 @@
 //! where the particles are.
 mod common;
 
-use common::{harness, stderr, stdout, Scratch};
+use common::harness_ok as run;
+use common::{harness, stderr, Scratch};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
-/// A copy of `cases/` whose plate starts touching the water (gap 0), so
-/// that a run of a few milliseconds has its impact.
+/// The repository's plate case (`common::copy_cases`) with the plate
+/// touching the water (gap 0), so that a run of a few milliseconds has its
+/// impact.
 fn touching_cases(dir: &Path) -> PathBuf {
     let to = dir.join("cases");
-    std::fs::create_dir_all(to.join("reference")).unwrap();
-    let from = common::cases_dir();
-    for e in std::fs::read_dir(&from).unwrap().flatten() {
-        let p = e.path();
-        if p.is_file() {
-            std::fs::copy(&p, to.join(e.file_name())).unwrap();
-        }
-    }
-    for e in std::fs::read_dir(from.join("reference")).unwrap().flatten() {
-        std::fs::copy(e.path(), to.join("reference").join(e.file_name())).unwrap();
-    }
+    common::copy_cases(&to);
     let plate = to.join("plate.toml");
     let text = std::fs::read_to_string(&plate).unwrap();
     let line = text
@@ -34,18 +26,6 @@ fn touching_cases(dir: &Path) -> PathBuf {
         .to_string();
     std::fs::write(&plate, text.replace(&line, "gap_m = 0.0")).unwrap();
     to
-}
-
-fn run(dir: &Path, args: &[&str]) -> String {
-    let o = harness(dir, args);
-    let so = stdout(&o);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{args:?}\nstdout: {so}\nstderr: {}",
-        stderr(&o)
-    );
-    so
 }
 
 /// The `(data-particles, circles)` of each particle group of an SVG.

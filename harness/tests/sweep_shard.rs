@@ -4,6 +4,7 @@
 
 mod common;
 
+use common::harness_ok as ok;
 use common::{copy_cases, harness, stderr, stdout, tree, Scratch};
 use serde_json::Value;
 use std::path::Path;
@@ -19,19 +20,6 @@ fn near_plate_cases(dir: &Path) {
     let text = std::fs::read_to_string(&p).unwrap();
     assert!(text.contains("\ngap_m = 0.03 "), "plate.toml's gap line");
     std::fs::write(&p, text.replace("\ngap_m = 0.03 ", "\ngap_m = 0.001")).unwrap();
-}
-
-/// Runs the harness in `dir` and asserts exit 0.
-fn ok(dir: &Path, args: &[&str]) -> String {
-    let out = harness(dir, args);
-    let so = stdout(&out);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{args:?}\nstdout: {so}\nstderr: {}",
-        stderr(&out)
-    );
-    so
 }
 
 /// Runs the harness in `dir`, asserts exit 2 with every one of `wants` in

@@ -53,6 +53,19 @@ pub fn harness(cwd: &Path, args: &[&str]) -> Output {
         .expect("run the harness binary")
 }
 
+/// Runs the harness in `cwd`, asserts exit 0 and returns its stdout.
+pub fn harness_ok(cwd: &Path, args: &[&str]) -> String {
+    let out = harness(cwd, args);
+    let so = stdout(&out);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{args:?}\nstdout: {so}\nstderr: {}",
+        stderr(&out)
+    );
+    so
+}
+
 /// Every file and folder below `dir`, relative and sorted.
 pub fn tree(dir: &Path) -> Vec<String> {
     fn walk(base: &Path, d: &Path, out: &mut Vec<String>) {
