@@ -17,7 +17,7 @@ use crate::error::HarnessError;
 use crate::output::progress::{hms, Slot};
 use crate::run::validation::{self, run_block, run_dam_break, run_plate, FrontRule, Task};
 use crate::sizes;
-use mps_core::cases::{BlockCase, DamBreakCase, PlateCase, Tank};
+use mps_core::cases::{BlockCase, DamBreakCase, PlateCase, Tank, WedgeCase};
 use mps_core::Config;
 use serde_json::{json, Value};
 use std::fmt::Write as _;
@@ -97,6 +97,23 @@ pub fn scale_plate(c: &PlateCase, v: &Variant) -> PlateCase {
     );
     o.plate_nx = count16(c.plate_nx, v.factor);
     o.plate_ny = count16(c.plate_ny, v.factor);
+    o
+}
+
+/// The wedge case at a variant: the tank and the water scaled as the
+/// plate's, the wedge kept `half_width` (m) wide (its faces' particles from
+/// the new spacing).
+pub fn scale_wedge(c: &WedgeCase, v: &Variant, half_width: f32) -> WedgeCase {
+    let mut o = *c;
+    scale_layout(
+        &mut o.config,
+        &mut o.tank,
+        &mut o.fluid_nx,
+        &mut o.fluid_ny,
+        v,
+    );
+    o.face_particles =
+        crate::casefile::WedgeFile::face_particles(half_width, o.config.l0, o.deadrise_deg);
     o
 }
 

@@ -370,14 +370,8 @@ impl WedgeFile {
     /// The core's case at `deadrise_deg`: the face particles from the
     /// half-width (the outer row's last cell reaches it).
     pub fn case_at(&self, deadrise_deg: f32) -> WedgeCase {
-        let l0 = self.numerics.l0_m;
-        let b = deadrise_deg.to_radians();
-        let n = (self.wedge.half_width_m - 0.5 * l0 * b.sin()) / (l0 * b.cos());
-        let face_particles = if n.is_finite() && (0.5..65_535.0).contains(&n) {
-            n.round() as u16
-        } else {
-            0
-        };
+        let face_particles =
+            Self::face_particles(self.wedge.half_width_m, self.numerics.l0_m, deadrise_deg);
         WedgeCase {
             config: self.numerics.config(&self.physics),
             tank: self.tank.tank(),
@@ -389,6 +383,19 @@ impl WedgeFile {
             velocity: self.wedge.velocity_m_s,
             gap: self.wedge.gap_m,
             headroom: self.wedge.headroom_m,
+        }
+    }
+
+    /// Particles along each face for a wedge `half_width` (m) wide at the
+    /// chines at spacing `l0` (the outer row's last cell reaches it; 0 when
+    /// none fits).
+    pub fn face_particles(half_width: f32, l0: f32, deadrise_deg: f32) -> u16 {
+        let b = deadrise_deg.to_radians();
+        let n = (half_width - 0.5 * l0 * b.sin()) / (l0 * b.cos());
+        if n.is_finite() && (0.5..65_535.0).contains(&n) {
+            n.round() as u16
+        } else {
+            0
         }
     }
 

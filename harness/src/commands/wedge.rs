@@ -3,6 +3,7 @@
 //! [`crate::analysis::wedge`], its files and figures; and the wedge's
 //! section of `harness validate`.
 
+use crate::analysis::converge::{scale_wedge, Variant};
 use crate::analysis::wedge::{
     self, exact_peak_cp, force_series, instants, mlm_force_coefficient, Instant, Wagner,
     EXACT_SOURCE,
@@ -40,7 +41,16 @@ pub fn checked_case(
     from_cli: bool,
     name: &str,
 ) -> Result<WedgeCase, HarnessError> {
-    let case = spec.file.case_at(deadrise);
+    checked(spec, spec.file.case_at(deadrise), from_cli, name)
+}
+
+/// [`checked_case`] of a given case of `spec`'s file.
+pub fn checked(
+    spec: &WedgeSpec,
+    case: WedgeCase,
+    from_cli: bool,
+    name: &str,
+) -> Result<WedgeCase, HarnessError> {
     check_wedge_case(spec, &case, from_cli)?;
     build_check(case, name)?.map_err(|e| core_error(&spec.path, &spec.text, "wedge", &e, None))?;
     Ok(case)
@@ -589,62 +599,32 @@ pub fn validate_section(
     Ok((sum, body))
 }
 
-/// A run of the wedge's convergence study: `l0` times `factor` (the tank,
-/// the water and the wedge keep their size in metres), the Courant numbers
-/// and `dt_max` divided by `courant_div`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct WedgeVariant {
-    /// Label in the table.
-    pub label: &'static str,
-    /// Factor on `l0`.
-    pub factor: f64,
-    /// Divisor of the time-step limits.
-    pub courant_div: f64,
-}
-
-/// The study: three resolutions, coarser than the case file's (which is
-/// the finest this machine holds, see `cases/wedge.toml`), and the case
-/// file's resolution at half the step.
-pub const WEDGE_VARIANTS: [WedgeVariant; 4] = [
-    WedgeVariant {
+/// The study ([`crate::analysis::converge::Variant`]: `factor` refines
+/// `l0`): three resolutions, coarser than the case file's (which is the
+/// finest this machine holds, see `cases/wedge.toml`), and the case file's
+/// resolution at half the step.
+pub const WEDGE_VARIANTS: [Variant; 4] = [
+    Variant {
         label: "2 l0",
-        factor: 2.0,
+        factor: 0.5,
         courant_div: 1.0,
     },
-    WedgeVariant {
+    Variant {
         label: "sqrt2 l0",
-        factor: std::f64::consts::SQRT_2,
+        factor: std::f64::consts::FRAC_1_SQRT_2,
         courant_div: 1.0,
     },
-    WedgeVariant {
+    Variant {
         label: "l0",
         factor: 1.0,
         courant_div: 1.0,
     },
-    WedgeVariant {
+    Variant {
         label: "l0, C/2",
         factor: 1.0,
         courant_div: 2.0,
     },
 ];
-
-/// The case file `file` at variant `v`: every count in `l0` scaled by
-/// `1 / factor` (rounded), the spacing by `factor`, the step limits by
-/// `1 / courant_div`.
-pub fn scaled_file(file: &WedgeFile, v: &WedgeVariant) -> WedgeFile {
-    let mut f = file.clone();
-    let k = v.factor;
-    let sc = |n: u32| ((n as f64 / k).round() as u32).max(1);
-    f.numerics.l0_m = (file.numerics.l0_m as f64 * k) as f32;
-    f.tank.inner_width_l0 = sc(file.tank.inner_width_l0);
-    f.tank.side_height_l0 = sc(file.tank.side_height_l0);
-    f.fluid.nx = sc(file.fluid.nx);
-    f.fluid.ny = sc(file.fluid.ny);
-    f.numerics.courant = (file.numerics.courant as f64 / v.courant_div) as f32;
-    f.numerics.body_courant = (file.numerics.body_courant as f64 / v.courant_div) as f32;
-    f.numerics.dt_max_s = (file.numerics.dt_max_s as f64 / v.courant_div) as f32;
-    f
-}
 
 /// `harness converge wedge [--angle A]`: the four runs of
 /// [`WEDGE_VARIANTS`], their peak Cp, its position and the force coefficient
@@ -655,22 +635,17 @@ pub fn converge_wedge(cli: &Cli, cases: &Path, deadrise: Option<f32>) -> Result<
     let spec = crate::casefile::wedge_file(&cases.join("wedge.toml"))?;
     let d = deadrise.unwrap_or(spec.file.wedge.deadrise_deg);
     let label = crate::cli::angle_label(d);
-    let mut tasks: Vec<Task<(WedgeVariant, f64, usize, WedgeRun)>> = Vec::new();
+    let mut tasks: Vec<Task<(Variant, f64, usize, WedgeRun)>> = Vec::new();
     let mut lines = Vec::new();
+    let file = &spec.file;
     for v in WEDGE_VARIANTS {
-        let file = scaled_file(&spec.file, &v);
-        let sub = WedgeSpec {
-            file: file.clone(),
-            case: file.case_at(d),
-            settings: file.settings(&file.case_at(d)),
-            ..spec.clone()
-        };
+        let case = scale_wedge(&file.case_at(d), &v, file.wedge.half_width_m);
         let name = format!(
             "wedge_{label}deg_{}",
             v.label.replace(' ', "").replace(',', "_").replace('/', "")
         );
-        let case = checked_case(&sub, d, deadrise.is_some(), &name)?;
-        let end = cli.end_time.unwrap_or(sub.settings.end_time);
+        let case = checked(&spec, case, deadrise.is_some(), &name)?;
+        let end = cli.end_time.unwrap_or(file.settings(&case).end_time);
         lines.push(format!(
             "  {:<9} l0 = {:.4} mm, fluid {} x {}, tank {} wide, C = {}, C_b = {}: {} particles",
             v.label,
@@ -682,11 +657,11 @@ pub fn converge_wedge(cli: &Cli, cases: &Path, deadrise: Option<f32>) -> Result<
             case.config.body_courant,
             case.need().total()
         ));
-        let inst = instants_of(&file, &case);
+        let inst = instants_of(file, &case);
         let a = file.analysis.average_fraction;
         let contact = WedgeFile::contact_time(&case);
         let n2 = name.clone();
-        let cost = case.need().total() as f64 * v.courant_div / v.factor;
+        let cost = case.need().total() as f64 * v.courant_div * v.factor;
         let l0 = case.config.l0 as f64;
         let np = case.need().total() as usize;
         tasks.push(Task {

@@ -121,6 +121,14 @@ pub fn pressure_history(
     })
 }
 
+/// The points a logarithmic Cp axis can draw (finite, positive).
+fn drawable(pts: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    pts.iter()
+        .copied()
+        .filter(|p| p.1 > 0.0 && p.1.is_finite())
+        .collect()
+}
+
 /// Cp against the incident angle: the MPS points (overall and per gauge),
 /// the like-for-like reference of each gauge (a line in the gauge's
 /// colour) and, for scale, Wagner's point peak of a symmetric wedge, on a
@@ -182,11 +190,7 @@ pub fn cp_vs_angle(
             });
         for (k, (label, pts)) in references.iter().enumerate() {
             let c = colour(k + 1);
-            let pts: Vec<(f64, f64)> = pts
-                .iter()
-                .copied()
-                .filter(|p| p.1 > 0.0 && p.1.is_finite())
-                .collect();
+            let pts = drawable(pts);
             chart
                 .draw_series(LineSeries::new(pts, c.stroke_width(2)))
                 .map_err(err)?
@@ -197,11 +201,7 @@ pub fn cp_vs_angle(
         }
         for (k, (label, pts)) in per_gauge.iter().enumerate() {
             let c = colour(k + 1);
-            let pts: Vec<(f64, f64)> = pts
-                .iter()
-                .copied()
-                .filter(|p| p.1 > 0.0 && p.1.is_finite())
-                .collect();
+            let pts = drawable(pts);
             chart
                 .draw_series(pts.iter().map(|&p| Circle::new(p, 3, c.filled())))
                 .map_err(err)?
@@ -209,11 +209,7 @@ pub fn cp_vs_angle(
                 .legend(move |(x, y)| Circle::new((x + 10, y), 3, c.filled()));
         }
         let c = colour(0);
-        let pts: Vec<(f64, f64)> = overall
-            .iter()
-            .copied()
-            .filter(|p| p.1 > 0.0 && p.1.is_finite())
-            .collect();
+        let pts = drawable(overall);
         chart
             .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))
             .map_err(err)?;
