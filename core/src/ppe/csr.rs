@@ -286,24 +286,31 @@ impl<'a> CsrRef<'a> {
         };
         for (o, ((rem, cols, vals), yi)) in rows.zip(out.iter_mut()).enumerate() {
             let xi = x[first + o];
-            // Four partial sums in a fixed order: the adds of one row do not
-            // wait on each other (a single running sum is latency-bound).
-            let (mut a0, mut a1, mut a2, mut a3) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
-            let mut k = 0;
-            while k + 4 <= cols.len() {
-                a0 += vals[k] * (xi - x[cols[k] as usize]);
-                a1 += vals[k + 1] * (xi - x[cols[k + 1] as usize]);
-                a2 += vals[k + 2] * (xi - x[cols[k + 2] as usize]);
-                a3 += vals[k + 3] * (xi - x[cols[k + 3] as usize]);
-                k += 4;
-            }
-            while k < cols.len() {
-                a0 += vals[k] * (xi - x[cols[k] as usize]);
-                k += 1;
-            }
-            *yi = rem * xi + ((a0 + a1) + (a2 + a3));
+            *yi = rem * xi + row_sum(x, xi, cols, vals, [0.0; 4]);
         }
     }
+}
+
+/// One row's off-diagonal sum `sum_j a_ij (x_i - x_j)` in its fixed order,
+/// from partial sums `a`: entry `k` of the row's full groups of four goes to
+/// `a[k % 4]`, the last `len % 4` entries to `a[0]`, and the sum is `(a0 +
+/// a1) + (a2 + a3)`. Four partial sums, so that the adds of one row do not
+/// wait on each other (one running sum is bound by the add's latency); the
+/// groups as `chunks_exact` let the compiler drop the per-entry bounds
+/// checks of `cols` and `vals` (1.5-2x on the plate's product, same bits).
+#[inline(always)]
+fn row_sum(x: &[f32], xi: f32, cols: &[u16], vals: &[f32], mut a: [f32; 4]) -> f32 {
+    let (c4, v4) = (cols.chunks_exact(4), vals.chunks_exact(4));
+    let (ct, vt) = (c4.remainder(), v4.remainder());
+    for (c, v) in c4.zip(v4) {
+        for l in 0..4 {
+            a[l] += v[l] * (xi - x[c[l] as usize]);
+        }
+    }
+    for (c, v) in ct.iter().zip(vt) {
+        a[0] += v * (xi - x[*c as usize]);
+    }
+    (a[0] + a[1]) + (a[2] + a[3])
 }
 
 impl<const N: usize, const M: usize> Operator for Csr<N, M> {
