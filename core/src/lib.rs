@@ -105,7 +105,9 @@
 //!   which also runs matrix-free. Measurements: `docs/performance.md`.
 //!   **Energy budget**: `Solver::energy` (f64 sums), written by the harness.
 #![no_std]
-#![forbid(unsafe_code)]
+// Unsafe code is refused everywhere but in `par::pool` (the `parallel`
+// feature's persistent worker, std only), where it is allowed and argued.
+#![deny(unsafe_code)]
 #![warn(missing_docs)]
 // `!(a < b)` is used on purpose: it is also true for NaN, which must be rejected.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]

@@ -7,6 +7,11 @@
 //! one (the regression's golden digests are checked with the feature on).
 //! Without the feature, or below [`MIN_ROWS`] rows, the loop runs whole on
 //! the caller's thread.
+//!
+//! The second thread is one persistent worker per process ([`pool`]),
+//! started at the first product: handing it a half costs an atomic store
+//! and a short spin, not a thread's start (some 20-50 us, which a product
+//! of 0.2-0.5 ms could not pay back).
 
 use core::ops::Range;
 
@@ -36,10 +41,7 @@ where
         let m = cut(n);
         let (a, b) = out.split_at_mut(m);
         let f = &f;
-        std::thread::scope(|s| {
-            s.spawn(move || f(m..n, b));
-            f(0..m, a);
-        });
+        pool::join(move || f(0..m, a), move || f(m..n, b));
         return;
     }
     // One call over all rows: the loop the compiler sees is the serial one.
@@ -60,11 +62,149 @@ where
         let (a1, b1) = out1[..n].split_at_mut(m);
         let (a2, b2) = out2[..n].split_at_mut(m);
         let f = &f;
-        std::thread::scope(|s| {
-            s.spawn(move || f(m..n, b1, b2));
-            f(0..m, a1, a2);
-        });
+        pool::join(move || f(0..m, a1, a2), move || f(m..n, b1, b2));
         return;
     }
     f(0..n, &mut out1[..n], &mut out2[..n]);
+}
+
+#[cfg(feature = "parallel")]
+#[allow(unsafe_code)]
+pub mod pool {
+    //! One persistent worker thread that runs the second half of each
+    //! product ([`join`]).
+    //!
+    //! The worker waits for a job by spinning on an epoch counter (a
+    //! product follows the last within microseconds during a solve), then
+    //! sleeps on a condition variable after [`SPIN`] idle rounds (between
+    //! steps, while the harness writes its outputs). The job is a borrowed
+    //! closure whose lifetime is erased to hand it over; [`join`] does not
+    //! return, nor unwind, before the worker has finished it, which is what
+    //! makes that sound.
+
+    use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
+    use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+    use std::sync::{Condvar, Mutex, OnceLock};
+
+    /// Idle rounds of the worker's spin before it sleeps.
+    const SPIN: u32 = 1 << 16;
+
+    /// A job: a borrowed `FnMut() + Send`, its lifetime erased.
+    #[derive(Clone, Copy)]
+    struct Job(*mut (dyn FnMut() + Send + 'static));
+    // SAFETY: the closure is `Send`; `join` keeps it alive and untouched
+    // until the worker is done with it, so the worker's access is exclusive.
+    unsafe impl Send for Job {}
+
+    struct Pool {
+        /// Held by the [`join`] that uses the worker: a second caller (two
+        /// cases run on two threads of the harness) runs its halves itself.
+        busy: Mutex<()>,
+        /// The job of the current epoch.
+        job: Mutex<Option<Job>>,
+        /// Bumped for each job; the worker runs it once.
+        posted: AtomicU64,
+        /// The last epoch the worker finished.
+        done: AtomicU64,
+        /// Whether the job of `done` panicked.
+        panicked: AtomicBool,
+        /// The worker sleeps here when idle.
+        wake: Condvar,
+        sleeping: Mutex<bool>,
+    }
+
+    fn pool() -> &'static Pool {
+        static POOL: OnceLock<&'static Pool> = OnceLock::new();
+        POOL.get_or_init(|| {
+            let p: &'static Pool = std::boxed::Box::leak(std::boxed::Box::new(Pool {
+                busy: Mutex::new(()),
+                job: Mutex::new(None),
+                posted: AtomicU64::new(0),
+                done: AtomicU64::new(0),
+                panicked: AtomicBool::new(false),
+                wake: Condvar::new(),
+                sleeping: Mutex::new(false),
+            }));
+            std::thread::Builder::new()
+                .name("mps-par".into())
+                .spawn(move || worker(p))
+                .expect("the parallel feature's worker thread starts");
+            p
+        })
+    }
+
+    fn worker(p: &'static Pool) {
+        let mut seen = 0u64;
+        loop {
+            let mut idle = 0u32;
+            while p.posted.load(Ordering::Acquire) == seen {
+                idle += 1;
+                if idle < SPIN {
+                    core::hint::spin_loop();
+                    continue;
+                }
+                let mut sleeping = p.sleeping.lock().unwrap_or_else(|e| e.into_inner());
+                *sleeping = true;
+                while p.posted.load(Ordering::Acquire) == seen {
+                    sleeping = p.wake.wait(sleeping).unwrap_or_else(|e| e.into_inner());
+                }
+                *sleeping = false;
+                idle = 0;
+            }
+            seen = p.posted.load(Ordering::Acquire);
+            let job = *p.job.lock().unwrap_or_else(|e| e.into_inner());
+            let mut failed = false;
+            if let Some(Job(f)) = job {
+                // SAFETY: `join` keeps the closure alive, and leaves it to
+                // this thread alone, until `done` reaches this epoch.
+                let f = unsafe { &mut *f };
+                failed = catch_unwind(AssertUnwindSafe(f)).is_err();
+            }
+            p.panicked.store(failed, Ordering::Relaxed);
+            p.done.store(seen, Ordering::Release);
+        }
+    }
+
+    /// Runs `a` on the calling thread and `b` on the worker, and returns
+    /// when both are done (a panic in either is resumed here, after both).
+    /// Products are not nested; while one caller has the worker, another
+    /// runs both halves itself (the same bits).
+    pub fn join(a: impl FnOnce(), b: impl FnOnce() + Send) {
+        let p = pool();
+        let Ok(_busy) = p.busy.try_lock() else {
+            // The worker serves another caller: the same halves, in turn.
+            a();
+            b();
+            return;
+        };
+        let mut b = Some(b);
+        let mut call = move || {
+            if let Some(b) = b.take() {
+                b()
+            }
+        };
+        let call: &mut (dyn FnMut() + Send) = &mut call;
+        // SAFETY: only the lifetime is erased; the wait below does not let
+        // this frame end (nor touch `call`) before the worker is done.
+        let job = Job(unsafe {
+            core::mem::transmute::<&mut (dyn FnMut() + Send), &'static mut (dyn FnMut() + Send)>(
+                call,
+            )
+        });
+        *p.job.lock().unwrap_or_else(|e| e.into_inner()) = Some(job);
+        let epoch = p.posted.fetch_add(1, Ordering::AcqRel) + 1;
+        if *p.sleeping.lock().unwrap_or_else(|e| e.into_inner()) {
+            p.wake.notify_one();
+        }
+        let mine = catch_unwind(AssertUnwindSafe(a));
+        while p.done.load(Ordering::Acquire) != epoch {
+            core::hint::spin_loop();
+        }
+        if let Err(e) = mine {
+            resume_unwind(e);
+        }
+        if p.panicked.load(Ordering::Relaxed) {
+            panic!("a product's second half panicked on the parallel feature's worker");
+        }
+    }
 }

@@ -86,8 +86,13 @@ pub struct StepReport {
     pub out_of_domain: u32,
     /// Whether the projection operator's coefficients fitted in the spare
     /// matrix slots (evaluated once for the solve, not at every product;
-    /// the same result either way).
+    /// the same operator either way, but without them the coarse level of
+    /// `pcg_coarse` is built by probing, which rounds differently).
     pub coefficients_cached: bool,
+    /// Products with the PPE operator in this step's solve (the iterations,
+    /// the true residuals of the restarts and the coarse level's probes):
+    /// what the bench divides the solve's time by.
+    pub products: u32,
 }
 
 /// The MPS solver for up to `N` particles and `M` PPE matrix slots.
@@ -206,6 +211,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 surface: 0,
                 out_of_domain: 0,
                 coefficients_cached: false,
+                products: 0,
             },
             work_done: energy::Work::ZERO,
         }
@@ -787,7 +793,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         mark(Phase::Density);
         let entries = self.assemble(dt)?;
         mark(Phase::Assembly);
-        let (unknowns, rep, cached) = self.solve_ppe(dt)?;
+        let (unknowns, rep, cached, products) = self.solve_ppe(dt)?;
         mark(Phase::Solve);
         if !rep.converged && self.cfg.require_convergence {
             return Err(Error::SolverNotConverged {
@@ -824,6 +830,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             surface,
             out_of_domain: self.out_count,
             coefficients_cached: cached,
+            products,
         };
         Ok(self.last)
     }
@@ -1007,7 +1014,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     /// pressures of the non-unknowns set to 0, the solve, negative pressures
     /// clamped when configured. Returns the unknowns, the solve's report and
     /// whether the projection's coefficients were cached.
-    fn solve_ppe(&mut self, dt: f32) -> Result<(u32, ppe::SolveReport, bool), Error> {
+    fn solve_ppe(&mut self, dt: f32) -> Result<(u32, ppe::SolveReport, bool, u32), Error> {
         let cfg = self.cfg;
         let len = self.parts.len;
         let mut unknowns = 0u32;
@@ -1018,7 +1025,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 self.parts.p[i] = 0.0;
             }
         }
-        let (rep, cached) = self.solve_pressure(dt)?;
+        let (rep, cached, products) = self.solve_pressure(dt)?;
         if cfg.clamp_negative {
             for pi in self.parts.p[..len].iter_mut() {
                 if *pi < 0.0 {
@@ -1026,7 +1033,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 }
             }
         }
-        Ok((unknowns, rep, cached))
+        Ok((unknowns, rep, cached, products))
     }
 
     /// Phase 7, the bodies: free ones made rigid again (13)-(18), forced
@@ -1293,7 +1300,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
 
     /// Solves the pressure equation with the configured operator (the
     /// Laplacian assembled or matrix-free, or the projection around it).
-    fn solve_pressure(&mut self, dt: f32) -> Result<(ppe::SolveReport, bool), Error> {
+    fn solve_pressure(&mut self, dt: f32) -> Result<(ppe::SolveReport, bool, u32), Error> {
         let cfg = self.cfg;
         let l0 = cfg.l0;
         let len = self.parts.len;
@@ -1368,10 +1375,13 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             b: &[f32],
             x: &mut [f32],
             w: &mut ppe::Work<N>,
-        ) -> Result<ppe::SolveReport, Error> {
+        ) -> Result<(ppe::SolveReport, u32), Error> {
             let (tol, max) = (c.tolerance, c.max_iterations);
+            use ppe::Operator;
+            let op = &ppe::Counted::new(op);
             if c.solver != crate::config::LinearSolverKind::PcgCoarse {
-                return Ok(ppe::solve(c.solver, op, b, x, w, tol, max));
+                let r = ppe::solve(c.solver, op, b, x, w, tol, max);
+                return Ok((r, op.count()));
             }
             // The probing products use `d` and `q`, which the solve
             // overwrites anyway.
@@ -1379,9 +1389,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             let (d, q) = (&mut w.d[..n], &mut w.q[..n]);
             let mut coarse = coarse::Coarse::build(op, grid, flags, spare.0, spare.1, d, q)?;
             let diag = op.diag();
-            Ok(ppe::pcg_with(op, b, x, w, tol, max, |r, z| {
-                coarse.apply(diag, r, z)
-            }))
+            let r = ppe::pcg_with(op, b, x, w, tol, max, |r, z| coarse.apply(diag, r, z));
+            Ok((r, op.count()))
         }
         let spare = (coarse_col, coarse_val);
         let report = if M == 0 {
@@ -1416,7 +1425,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 }
             }
         }?;
-        Ok((report, cached.is_some()))
+        Ok((report.0, cached.is_some(), report.1))
     }
 
     /// Correction (10)-(12) for fluid and free-body particles; the pressure

@@ -97,6 +97,55 @@ pub trait Operator {
     }
 }
 
+/// An operator that counts its products ([`Operator::apply`] and
+/// [`Operator::jacobi_sweep`]), for the step's report.
+pub struct Counted<'a, A: Operator> {
+    op: &'a A,
+    count: core::cell::Cell<u32>,
+}
+
+impl<'a, A: Operator> Counted<'a, A> {
+    /// `op`, counting from zero.
+    pub fn new(op: &'a A) -> Self {
+        Counted {
+            op,
+            count: core::cell::Cell::new(0),
+        }
+    }
+
+    /// Products so far.
+    pub fn count(&self) -> u32 {
+        self.count.get()
+    }
+
+    fn tick(&self) {
+        self.count.set(self.count.get().saturating_add(1));
+    }
+}
+
+impl<A: Operator> Operator for Counted<'_, A> {
+    fn rows(&self) -> usize {
+        self.op.rows()
+    }
+    fn diag(&self) -> &[f32] {
+        self.op.diag()
+    }
+    fn apply(&self, x: &[f32], y: &mut [f32]) {
+        self.tick();
+        self.op.apply(x, y)
+    }
+    fn jacobi_sweep(&self, b: &[f32], x: &[f32], out: &mut [f32]) {
+        self.tick();
+        self.op.jacobi_sweep(b, x, out)
+    }
+    fn sgs(&self, r: &[f32], z: &mut [f32]) {
+        self.op.sgs(r, z)
+    }
+    fn coarse_entries(&self, agg: &[u16], add: &mut dyn FnMut(usize, usize, f32)) -> bool {
+        self.op.coarse_entries(agg, add)
+    }
+}
+
 /// Work vectors of the solvers (also used as scratch by the step).
 pub struct Work<const N: usize> {
     /// Residual.

@@ -675,5 +675,9 @@ fn bench(
         }
         print!("{}", report(case, &label, &stats));
     }
+    println!(
+        "machine (this run, one thread): streaming a 3.4 MB matrix (u16 column + f32 weight) {:.2} ns per entry",
+        crate::run::bench::streaming_rate()
+    );
     Ok(())
 }

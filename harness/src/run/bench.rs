@@ -93,6 +93,11 @@ pub struct RunStats {
     /// Sum over the steps of the Laplacian's stored entries and of the
     /// PPE's unknowns (the bytes one product streams, see [`report`]).
     pub matrix: (u64, u64),
+    /// Sum over the steps of the Laplacian's stored entries times the
+    /// step's operator products (what the solve streams).
+    pub entry_products: u64,
+    /// Sum over the steps of the operator products.
+    pub products: u64,
 }
 
 /// The bench's probe: PPE iterations and residuals; the phase marks go to
@@ -104,6 +109,8 @@ struct BenchProbe<'a> {
     worst: f32,
     entries: u64,
     unknowns: u64,
+    entry_products: u64,
+    products: u64,
 }
 
 impl Probe for BenchProbe<'_> {
@@ -119,6 +126,8 @@ impl Probe for BenchProbe<'_> {
         self.worst = self.worst.max(r.residual);
         self.entries += r.entries as u64;
         self.unknowns += r.unknowns as u64;
+        self.entry_products += r.entries as u64 * r.products as u64;
+        self.products += r.products as u64;
         // The loop's own bookkeeping between steps is in no phase.
         self.last.set(Instant::now());
     }
@@ -141,6 +150,8 @@ impl Probe for BenchProbe<'_> {
             peak,
             tolerance: s.config().tolerance,
             matrix: (self.entries, self.unknowns),
+            entry_products: self.entry_products,
+            products: self.products,
         })
     }
 }
@@ -160,6 +171,8 @@ fn time_loop<const N: usize, const M: usize>(
         worst: 0.0,
         entries: 0,
         unknowns: 0,
+        entry_products: 0,
+        products: 0,
     };
     let slot = Slot::new("bench", t_end as f64);
     let mut mark = |ph: Phase| {
@@ -272,9 +285,54 @@ pub fn report(case: BenchCase, label: &str, runs: &[RunStats]) -> String {
         );
     }
     let _ = writeln!(o);
+    // Rates per unit of work, to read against the machine's own (below).
+    let steps = r.steps.max(1) as f64;
+    let ns = |phase: usize, per: f64| 1e9 * r.phases[phase] / per.max(1.0);
+    let _ = writeln!(
+        o,
+        "  rates          solve {:.2} ns per Laplacian entry and product ({:.1} products/step, {:.0} us each; the projection's two gathers included)  assembly {:.2} ns per stored entry  density+surface {:.0} ns per particle",
+        ns(4, r.entry_products as f64),
+        r.products as f64 / steps,
+        1e6 * r.phases[4] / (r.products as f64).max(1.0),
+        ns(3, r.matrix.0 as f64),
+        ns(2, steps * r.particles as f64)
+    );
     if case != BenchCase::DamBreak {
         // A check that runs agree (the dam break has no gauge).
         let _ = writeln!(o, "  largest gauge maximum {:.1} Pa", r.peak);
     }
     o
+}
+
+/// The machine's streaming rate on the shape of the plate's Laplacian
+/// product (11 532 rows x 47 entries, a u16 column and an f32 weight each:
+/// a 3.4 MB matrix, in this machine's L3), in ns per entry, best of 20: a
+/// plain loop that reads each entry once (four running sums, no indexing,
+/// nothing a product could skip). A product cannot stream its matrix
+/// faster; its own rate read against this one says how far it is from the
+/// machine's limit.
+pub fn streaming_rate() -> f64 {
+    const ENTRIES: usize = 11_532 * 47;
+    let mut seed = 12_345u32;
+    let mut next = move || {
+        seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+        seed >> 8
+    };
+    let col: Vec<u16> = (0..ENTRIES).map(|_| (next() % 11_532) as u16).collect();
+    let w: Vec<f32> = (0..ENTRIES)
+        .map(|_| (next() % 1000) as f32 * 1e-3)
+        .collect();
+    let mut best = f64::MAX;
+    for _ in 0..20 {
+        let t = Instant::now();
+        let mut a = [0.0f32; 4];
+        for (c, v) in col.chunks_exact(4).zip(w.chunks_exact(4)) {
+            for l in 0..4 {
+                a[l] += v[l] + c[l] as f32;
+            }
+        }
+        std::hint::black_box((a[0] + a[1]) + (a[2] + a[3]));
+        best = best.min(t.elapsed().as_secs_f64());
+    }
+    1e9 * best / ENTRIES as f64
 }
