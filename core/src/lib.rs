@@ -187,8 +187,9 @@ pub const PLATE_PARTICLES: usize = 11532;
 /// per row: about 30 per particle, see `ppe::ProjectionParts::fill_cache`),
 /// and the coarse pressure level takes a few more, so 96 leaves room for
 /// all of them and for compression; with fewer the solve evaluates the
-/// coefficients at every product instead (same results, a few times the
-/// time).
+/// coefficients at every product instead (the same operator, a few times
+/// the time; the coarse level of `pcg_coarse` is then probed, which rounds
+/// differently, so the results move by rounding).
 pub const ENTRIES_PER_PARTICLE: usize = 96;
 
 /// Solver sized for the block drop (3308 particles).
