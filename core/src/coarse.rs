@@ -225,8 +225,9 @@ impl<'a> Coarse<'a> {
         })
     }
 
-    /// `z = r / diag + P A_c^-1 P^T r`.
-    pub fn apply(&mut self, diag: &[f32], r: &[f32], z: &mut [f32]) {
+    /// `z = r / diag + P A_c^-1 P^T r`, and `r . z` in the order of
+    /// [`crate::ppe::dot`] (taken in the prolongation's pass).
+    pub fn apply(&mut self, diag: &[f32], r: &[f32], z: &mut [f32]) -> f32 {
         let n = self.agg.len().min(r.len()).min(z.len()).min(diag.len());
         let rc = &mut *self.rc;
         rc.iter_mut().for_each(|v| *v = 0.0);
@@ -256,12 +257,15 @@ impl<'a> Coarse<'a> {
                 rc[k] -= l[j * w + b - (j - k)] * s;
             }
         }
+        let mut rz = crate::ppe::OrderedDot::new(n);
         for i in 0..n {
             let j = self.agg[i];
             if j != NONE {
                 z[i] += rc[j as usize];
             }
+            rz.add(i, r[i] * z[i]);
         }
+        rz.sum()
     }
 
     /// Aggregates of the coarse level.
@@ -428,7 +432,7 @@ mod tests {
         {
             let (c1, v1) = (&mut coarse_col[..], &mut coarse_val[..]);
             let mut listed = Coarse::build(&op, &grid, &flags, c1, v1, &mut w.d, &mut w.q).unwrap();
-            listed.apply(op.diag(), &r[..n], &mut z1[..n]);
+            let _ = listed.apply(op.diag(), &r[..n], &mut z1[..n]);
         }
         {
             let probed = Probed(&op);
@@ -436,7 +440,7 @@ mod tests {
                 &probed, &grid, &flags, coarse_col, coarse_val, &mut w.d, &mut w.q,
             )
             .unwrap();
-            probing.apply(op.diag(), &r[..n], &mut z2[..n]);
+            let _ = probing.apply(op.diag(), &r[..n], &mut z2[..n]);
         }
         // The coarse corrections alone (the diagonal part is the same).
         let d = op.diag();

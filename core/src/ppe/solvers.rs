@@ -58,6 +58,54 @@ pub fn dot_precond(r: &[f32], d: &[f32]) -> (f32, f32) {
     ((s0 + s1) + (s2 + s3), (t0 + t1) + (t2 + t3))
 }
 
+/// A running dot product in the order of [`dot`]: entry `k` of each full
+/// group of four into sum `k mod 4`, the last `n mod 4` into the first,
+/// `(s0 + s1) + (s2 + s3)` at the end. It lets a pass that computes a
+/// vector take its dot product on the way, with [`dot`]'s bits.
+pub struct OrderedDot {
+    s: [f32; 4],
+    /// Entries before the tail (`n - n mod 4`).
+    full: usize,
+}
+
+impl OrderedDot {
+    /// A dot product of `n` entries, to be fed in index order.
+    #[inline(always)]
+    pub fn new(n: usize) -> Self {
+        OrderedDot {
+            s: [0.0; 4],
+            full: n - n % 4,
+        }
+    }
+
+    /// Adds the product `p` of entry `k` (called for `k = 0, 1, ...`).
+    #[inline(always)]
+    pub fn add(&mut self, k: usize, p: f32) {
+        let lane = if k < self.full { k % 4 } else { 0 };
+        self.s[lane] += p;
+    }
+
+    /// The sum.
+    #[inline(always)]
+    pub fn sum(&self) -> f32 {
+        (self.s[0] + self.s[1]) + (self.s[2] + self.s[3])
+    }
+}
+
+/// `x += alpha d`, `r -= alpha q`, and `r . r` in one pass (the bits of
+/// the two updates followed by [`dot`]).
+#[inline]
+fn update_and_norm(x: &mut [f32], r: &mut [f32], d: &[f32], q: &[f32], alpha: f32) -> f32 {
+    let n = x.len().min(r.len()).min(d.len()).min(q.len());
+    let mut rr = OrderedDot::new(n);
+    for k in 0..n {
+        x[k] += alpha * d[k];
+        r[k] -= alpha * q[k];
+        rr.add(k, r[k] * r[k]);
+    }
+    rr.sum()
+}
+
 /// Outcome of one linear solve.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
@@ -189,7 +237,10 @@ impl LinearSolver for Jacobi {
     }
 }
 
-/// Conjugate gradients with the Jacobi (diagonal) preconditioner.
+/// Conjugate gradients with the Jacobi (diagonal) preconditioner. Passes
+/// over the unknowns per iteration besides the product: `d . q`; `x` and
+/// `r` updated with both norms of [`dot_precond`] on the way; `d = r / diag
+/// + beta d`: three (four before the norms were taken on the way).
 pub struct Pcg;
 
 impl LinearSolver for Pcg {
@@ -231,11 +282,16 @@ impl LinearSolver for Pcg {
                         break; // breakdown (exact solution or loss of precision)
                     }
                     let alpha = rz / dq;
+                    // The updates with `dot_precond` on the way (its bits).
+                    let (mut s, mut t) = (OrderedDot::new(n), OrderedDot::new(n));
                     for i in 0..n {
                         x[i] += alpha * d[i];
                         r[i] -= alpha * q[i];
+                        let a = r[i] * r[i];
+                        s.add(i, a / diag[i]);
+                        t.add(i, a);
                     }
-                    let (rz_new, rr) = dot_precond(&r[..n], diag);
+                    let (rz_new, rr) = (s.sum(), t.sum());
                     let beta = rz_new / rz;
                     rz = rz_new;
                     for i in 0..n {
@@ -263,12 +319,21 @@ impl LinearSolver for PcgSgs {
         tolerance: f32,
         max_iterations: u32,
     ) -> SolveReport {
-        pcg_with(a, b, x, w, tolerance, max_iterations, |r, z| a.sgs(r, z))
+        pcg_with(a, b, x, w, tolerance, max_iterations, |r, z| {
+            a.sgs(r, z);
+            dot(r, z)
+        })
     }
 }
 
 /// Conjugate gradients with the preconditioner `pre(r, z)` (`z = M^-1 r`,
-/// `M` symmetric positive definite), e.g. [`crate::coarse::Coarse`].
+/// `M` symmetric positive definite, e.g. [`crate::coarse::Coarse`]), which
+/// returns `r . z` in the order of [`dot`] (taken in its own last pass).
+///
+/// Passes over the unknowns per iteration besides the product: `d . q`; `x`
+/// and `r` updated with `r . r` on the way; the preconditioner's (two for
+/// the coarse level, `r . z` in the second); `d = z + beta d`: five (seven
+/// before `r . r` and `r . z` were taken on the way, the same bits).
 pub fn pcg_with<const N: usize, A: Operator>(
     a: &A,
     b: &[f32],
@@ -276,7 +341,7 @@ pub fn pcg_with<const N: usize, A: Operator>(
     w: &mut Work<N>,
     tolerance: f32,
     max_iterations: u32,
-    mut pre: impl FnMut(&[f32], &mut [f32]),
+    mut pre: impl FnMut(&[f32], &mut [f32]) -> f32,
 ) -> SolveReport {
     let n = a.rows();
     let bnorm = match rhs_norm(&b[..n], &mut x[..n]) {
@@ -294,9 +359,8 @@ pub fn pcg_with<const N: usize, A: Operator>(
         max_iterations,
         |x, r, res, it| {
             // z lives in q between the preconditioner and the next product.
-            pre(&r[..n], &mut q[..n]);
+            let mut rz = pre(&r[..n], &mut q[..n]);
             d[..n].copy_from_slice(&q[..n]);
-            let mut rz = dot(&r[..n], &q[..n]);
             let mut rnorm = res * bnorm;
             while rnorm / bnorm > tolerance && *it < max_iterations {
                 a.apply(d, q);
@@ -305,13 +369,14 @@ pub fn pcg_with<const N: usize, A: Operator>(
                     break;
                 }
                 let alpha = rz / dq;
-                for i in 0..n {
-                    x[i] += alpha * d[i];
-                    r[i] -= alpha * q[i];
-                }
-                rnorm = sqrtf(dot(&r[..n], &r[..n]));
-                pre(&r[..n], &mut q[..n]);
-                let rz_new = dot(&r[..n], &q[..n]);
+                rnorm = sqrtf(update_and_norm(
+                    &mut x[..n],
+                    &mut r[..n],
+                    &d[..n],
+                    &q[..n],
+                    alpha,
+                ));
+                let rz_new = pre(&r[..n], &mut q[..n]);
                 let beta = rz_new / rz;
                 rz = rz_new;
                 for i in 0..n {
