@@ -1,7 +1,7 @@
 //! Times the phases of the plate case's first steps (2 deg), best of
 //! several repeats: `cargo run --release -p mps-core --example steps`.
 use mps_core::cases::{build_plate, PlateCase};
-use mps_core::{Phase, PlateSolver};
+use mps_core::PlateSolver;
 use std::time::Instant;
 
 fn main() {
@@ -20,14 +20,7 @@ fn main() {
                     let t0 = last;
                     s.step_observed(|p| {
                         let now = Instant::now();
-                        let k = match p {
-                            Phase::Explicit => 0,
-                            Phase::Neighbours => 1,
-                            Phase::Density => 2,
-                            Phase::Assembly => 3,
-                            Phase::Solve => 4,
-                            Phase::Rest => 5,
-                        };
+                        let k = p.index();
                         t[k] += (now - last).as_secs_f64();
                         last = now;
                     })

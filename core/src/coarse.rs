@@ -226,7 +226,7 @@ impl<'a> Coarse<'a> {
     }
 
     /// `z = r / diag + P A_c^-1 P^T r`, and `r . z` in the order of
-    /// [`crate::ppe::dot`] (taken in the prolongation's pass).
+    /// [`crate::ppe::dot`] (taken in the prolongation's pass, [`crate::ppe::ordered_sums`]).
     pub fn apply(&mut self, diag: &[f32], r: &[f32], z: &mut [f32]) -> f32 {
         let n = self.agg.len().min(r.len()).min(z.len()).min(diag.len());
         let rc = &mut *self.rc;
@@ -257,15 +257,14 @@ impl<'a> Coarse<'a> {
                 rc[k] -= l[j * w + b - (j - k)] * s;
             }
         }
-        let mut rz = crate::ppe::OrderedDot::new(n);
-        for i in 0..n {
-            let j = self.agg[i];
+        let agg = self.agg;
+        crate::ppe::ordered_sums(n, |i| {
+            let j = agg[i];
             if j != NONE {
                 z[i] += rc[j as usize];
             }
-            rz.add(i, r[i] * z[i]);
-        }
-        rz.sum()
+            [r[i] * z[i]]
+        })[0]
     }
 
     /// Aggregates of the coarse level.

@@ -57,6 +57,23 @@ pub enum Phase {
     Rest,
 }
 
+impl Phase {
+    /// The phases in the order of a step.
+    pub const ALL: [Phase; 6] = [
+        Phase::Explicit,
+        Phase::Neighbours,
+        Phase::Density,
+        Phase::Assembly,
+        Phase::Solve,
+        Phase::Rest,
+    ];
+
+    /// This phase's place in [`Phase::ALL`] (for per-phase tables).
+    pub const fn index(self) -> usize {
+        self as usize
+    }
+}
+
 /// What one step did.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
@@ -1012,8 +1029,9 @@ impl<const N: usize, const M: usize> Solver<N, M> {
 
     /// Phase 5, the PPE (9) after its assembly ([`Solver::assemble`]):
     /// pressures of the non-unknowns set to 0, the solve, negative pressures
-    /// clamped when configured. Returns the unknowns, the solve's report and
-    /// whether the projection's coefficients were cached.
+    /// clamped when configured. Returns the unknowns, the solve's report,
+    /// whether the projection's coefficients were cached and the operator
+    /// products taken.
     fn solve_ppe(&mut self, dt: f32) -> Result<(u32, ppe::SolveReport, bool, u32), Error> {
         let cfg = self.cfg;
         let len = self.parts.len;

@@ -286,20 +286,21 @@ impl<'a> CsrRef<'a> {
         };
         for (o, ((rem, cols, vals), yi)) in rows.zip(out.iter_mut()).enumerate() {
             let xi = x[first + o];
-            *yi = rem * xi + row_sum(x, xi, cols, vals, [0.0; 4]);
+            *yi = rem * xi + row_sum(x, xi, cols, vals);
         }
     }
 }
 
-/// One row's off-diagonal sum `sum_j a_ij (x_i - x_j)` in its fixed order,
-/// from partial sums `a`: entry `k` of the row's full groups of four goes to
-/// `a[k % 4]`, the last `len % 4` entries to `a[0]`, and the sum is `(a0 +
+/// One row's off-diagonal sum `sum_j a_ij (x_i - x_j)` in its fixed order
+/// (that of [`super::ordered_sums`]): entry `k` of the row's full groups of
+/// four goes to partial sum `a[k % 4]`, the last `len % 4` entries to `a[0]`, and the sum is `(a0 +
 /// a1) + (a2 + a3)`. Four partial sums, so that the adds of one row do not
 /// wait on each other (one running sum is bound by the add's latency); the
 /// groups as `chunks_exact` let the compiler drop the per-entry bounds
 /// checks of `cols` and `vals` (1.5-2x on the plate's product, same bits).
 #[inline(always)]
-fn row_sum(x: &[f32], xi: f32, cols: &[u16], vals: &[f32], mut a: [f32; 4]) -> f32 {
+fn row_sum(x: &[f32], xi: f32, cols: &[u16], vals: &[f32]) -> f32 {
+    let mut a = [0.0f32; 4];
     let (c4, v4) = (cols.chunks_exact(4), vals.chunks_exact(4));
     let (ct, vt) = (c4.remainder(), v4.remainder());
     for (c, v) in c4.zip(v4) {

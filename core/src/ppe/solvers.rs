@@ -2,26 +2,43 @@
 
 use super::*;
 
-/// Dot product in a fixed order: four interleaved partial sums, combined as
-/// `(s0 + s1) + (s2 + s3)`. Deterministic, and more accurate in f32 than one
-/// running sum.
-#[inline]
-pub fn dot(a: &[f32], b: &[f32]) -> f32 {
-    let n = a.len().min(b.len());
-    let (mut s0, mut s1, mut s2, mut s3) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
+/// `S` sums of `term(k)` over `k = 0 .. n` in the fixed order of every
+/// dot product of the solvers: entry `k` of each full group of four into
+/// partial sum `k mod 4`, the last `n mod 4` entries into the first, then
+/// `(s0 + s1) + (s2 + s3)`. `term` is called once for each `k`, in
+/// increasing order, so a pass that computes a vector can take its dot
+/// products on the way with the bits of [`dot`] after it.
+#[inline(always)]
+pub fn ordered_sums<const S: usize>(n: usize, mut term: impl FnMut(usize) -> [f32; S]) -> [f32; S] {
+    let mut acc = [[0.0f32; S]; 4];
+    let full = n - n % 4;
     let mut k = 0;
-    while k + 4 <= n {
-        s0 += a[k] * b[k];
-        s1 += a[k + 1] * b[k + 1];
-        s2 += a[k + 2] * b[k + 2];
-        s3 += a[k + 3] * b[k + 3];
+    while k < full {
+        for (l, a) in acc.iter_mut().enumerate() {
+            let t = term(k + l);
+            for s in 0..S {
+                a[s] += t[s];
+            }
+        }
         k += 4;
     }
     while k < n {
-        s0 += a[k] * b[k];
+        let t = term(k);
+        for s in 0..S {
+            acc[0][s] += t[s];
+        }
         k += 1;
     }
-    (s0 + s1) + (s2 + s3)
+    core::array::from_fn(|s| (acc[0][s] + acc[1][s]) + (acc[2][s] + acc[3][s]))
+}
+
+/// Dot product in a fixed order ([`ordered_sums`]): four interleaved
+/// partial sums, combined as `(s0 + s1) + (s2 + s3)`. Deterministic, and
+/// more accurate in f32 than one running sum.
+#[inline]
+pub fn dot(a: &[f32], b: &[f32]) -> f32 {
+    let n = a.len().min(b.len());
+    ordered_sums(n, |k| [a[k] * b[k]])[0]
 }
 
 /// `(sum r_i^2 / d_i, sum r_i^2)` in the fixed order of [`dot`]: the
@@ -29,67 +46,11 @@ pub fn dot(a: &[f32], b: &[f32]) -> f32 {
 #[inline]
 pub fn dot_precond(r: &[f32], d: &[f32]) -> (f32, f32) {
     let n = r.len().min(d.len());
-    let (mut s0, mut s1, mut s2, mut s3) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
-    let (mut t0, mut t1, mut t2, mut t3) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
-    let mut k = 0;
-    while k + 4 <= n {
-        let (a, b, c, e) = (
-            r[k] * r[k],
-            r[k + 1] * r[k + 1],
-            r[k + 2] * r[k + 2],
-            r[k + 3] * r[k + 3],
-        );
-        s0 += a / d[k];
-        s1 += b / d[k + 1];
-        s2 += c / d[k + 2];
-        s3 += e / d[k + 3];
-        t0 += a;
-        t1 += b;
-        t2 += c;
-        t3 += e;
-        k += 4;
-    }
-    while k < n {
+    let [s, t] = ordered_sums(n, |k| {
         let a = r[k] * r[k];
-        s0 += a / d[k];
-        t0 += a;
-        k += 1;
-    }
-    ((s0 + s1) + (s2 + s3), (t0 + t1) + (t2 + t3))
-}
-
-/// A running dot product in the order of [`dot`]: entry `k` of each full
-/// group of four into sum `k mod 4`, the last `n mod 4` into the first,
-/// `(s0 + s1) + (s2 + s3)` at the end. It lets a pass that computes a
-/// vector take its dot product on the way, with [`dot`]'s bits.
-pub struct OrderedDot {
-    s: [f32; 4],
-    /// Entries before the tail (`n - n mod 4`).
-    full: usize,
-}
-
-impl OrderedDot {
-    /// A dot product of `n` entries, to be fed in index order.
-    #[inline(always)]
-    pub fn new(n: usize) -> Self {
-        OrderedDot {
-            s: [0.0; 4],
-            full: n - n % 4,
-        }
-    }
-
-    /// Adds the product `p` of entry `k` (called for `k = 0, 1, ...`).
-    #[inline(always)]
-    pub fn add(&mut self, k: usize, p: f32) {
-        let lane = if k < self.full { k % 4 } else { 0 };
-        self.s[lane] += p;
-    }
-
-    /// The sum.
-    #[inline(always)]
-    pub fn sum(&self) -> f32 {
-        (self.s[0] + self.s[1]) + (self.s[2] + self.s[3])
-    }
+        [a / d[k], a]
+    });
+    (s, t)
 }
 
 /// `x += alpha d`, `r -= alpha q`, and `r . r` in one pass (the bits of
@@ -97,13 +58,11 @@ impl OrderedDot {
 #[inline]
 fn update_and_norm(x: &mut [f32], r: &mut [f32], d: &[f32], q: &[f32], alpha: f32) -> f32 {
     let n = x.len().min(r.len()).min(d.len()).min(q.len());
-    let mut rr = OrderedDot::new(n);
-    for k in 0..n {
+    ordered_sums(n, |k| {
         x[k] += alpha * d[k];
         r[k] -= alpha * q[k];
-        rr.add(k, r[k] * r[k]);
-    }
-    rr.sum()
+        [r[k] * r[k]]
+    })[0]
 }
 
 /// Outcome of one linear solve.
@@ -283,15 +242,12 @@ impl LinearSolver for Pcg {
                     }
                     let alpha = rz / dq;
                     // The updates with `dot_precond` on the way (its bits).
-                    let (mut s, mut t) = (OrderedDot::new(n), OrderedDot::new(n));
-                    for i in 0..n {
+                    let [rz_new, rr] = ordered_sums(n, |i| {
                         x[i] += alpha * d[i];
                         r[i] -= alpha * q[i];
                         let a = r[i] * r[i];
-                        s.add(i, a / diag[i]);
-                        t.add(i, a);
-                    }
-                    let (rz_new, rr) = (s.sum(), t.sum());
+                        [a / diag[i], a]
+                    });
                     let beta = rz_new / rz;
                     rz = rz_new;
                     for i in 0..n {

@@ -58,17 +58,6 @@ pub const PHASES: [&str; 6] = [
     "rest",
 ];
 
-fn phase_index(p: Phase) -> usize {
-    match p {
-        Phase::Explicit => 0,
-        Phase::Neighbours => 1,
-        Phase::Density => 2,
-        Phase::Assembly => 3,
-        Phase::Solve => 4,
-        Phase::Rest => 5,
-    }
-}
-
 /// One timed run.
 #[derive(Clone, Debug)]
 pub struct RunStats {
@@ -177,7 +166,7 @@ fn time_loop<const N: usize, const M: usize>(
     let slot = Slot::new("bench", t_end as f64);
     let mut mark = |ph: Phase| {
         let now = Instant::now();
-        phases[phase_index(ph)] += (now - last.get()).as_secs_f64();
+        phases[ph.index()] += (now - last.get()).as_secs_f64();
         last.set(now);
     };
     let mut stats = ready.run_marked(probe, "bench", t_end as f64, &slot, &mut mark)?;
