@@ -62,17 +62,19 @@ fn main() {
             let mut col = vec![0u16; 80 * n];
             let mut val = vec![0.0f32; 80 * n];
             let fill = parts().fill_cache(&mut col, &mut val).expect("cache fits");
-            let (cval, scratch) = val.split_at_mut(fill.row_slots);
             let lap = a.view();
-            let op = Projection::new(parts().with_cache(&col, cval, fill), &lap, 0.5, 1.0, scratch);
-            let t2 = best(100, || op.apply(&x, &mut y));
+            let t2 = {
+                let (cval, scratch) = val.split_at_mut(fill.row_slots);
+                let op =
+                    Projection::new(parts().with_cache(&col, cval, fill), &lap, 0.5, 1.0, scratch);
+                best(100, || op.apply(&x, &mut y))
+            };
             let sum: f64 = y.iter().map(|v| *v as f64).sum();
             println!(
                 "projection product (with the Laplacian's): {:.3} ms, K part {:.3} ms (check {sum:e})",
                 t2 * 1e3,
                 (t2 - t) * 1e3
             );
-            drop(op);
             let t3 = best(20, || {
                 let _ = parts().fill_cache(&mut col, &mut val);
             });
