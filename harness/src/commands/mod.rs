@@ -1,8 +1,10 @@
 //! The subcommands: every input is checked and every case built before any
 //! output directory is created, so that bad input leaves no files.
 
+mod bench;
 pub mod collect;
 mod entry;
+mod list;
 pub use entry::main_with_args;
 pub mod validate;
 pub mod view;
@@ -66,13 +68,13 @@ pub fn run(cli: &Cli) -> Result<(), HarnessError> {
     check_globals(cli)?;
     let cases = cases_dir(cli);
     match &cli.command {
-        Command::List => list(&cases),
+        Command::List => list::list(&cases),
         Command::Bench {
             which,
             runs,
             solver,
             matrix_free,
-        } => bench(which, *runs, *solver, *matrix_free),
+        } => bench::bench(which, *runs, *solver, *matrix_free),
         Command::Plate { angle } => {
             let spec = plate_file(&cases.join("plate.toml"))?;
             run_plates(cli, &cases, &spec, &[*angle], "plate", None, true, None)
@@ -541,143 +543,4 @@ fn summarise(
         }
     }
     Ok((ok, failed))
-}
-
-/// `harness list`: the case files, sorted by name.
-fn list(cases: &Path) -> Result<(), HarnessError> {
-    let rd = std::fs::read_dir(cases).map_err(|e| {
-        HarnessError::input(format!(
-            "{}: cannot read the cases directory: {e}",
-            cases.display()
-        ))
-    })?;
-    let mut files: Vec<PathBuf> = rd
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().map(|x| x == "toml").unwrap_or(false))
-        .collect();
-    files.sort();
-    if files.is_empty() {
-        return Err(HarnessError::input(format!(
-            "{}: no case files (*.toml) in the cases directory",
-            cases.display()
-        )));
-    }
-    say!("cases in {}:", shown(cases));
-    for f in &files {
-        match casefile::load(f) {
-            Ok(CaseSpec::Plate(s)) => say!(
-                "  {:<8} plate  {} (run: harness plate <angle>, harness sweep plate; end time {} s)",
-                stem(f),
-                s.file.case.description,
-                s.settings.end_time
-            ),
-            Ok(CaseSpec::Block(s)) => say!(
-                "  {:<8} block  {} (run: harness block <density|all>; densities {:?} kg/m^3; end time {} s)",
-                stem(f),
-                s.file.case.description,
-                s.file.block.densities_kg_m3,
-                s.settings.end_time
-            ),
-            Ok(CaseSpec::DamBreak(s)) => say!(
-                "  {:<8} dambreak  {} (run: harness dambreak; end time {} s)",
-                stem(f),
-                s.file.case.description,
-                s.settings.end_time
-            ),
-            Ok(CaseSpec::Hydrostatic(s)) => say!(
-                "  {:<8} hydrostatic  {} (run: harness hydrostatic; end time {} s)",
-                stem(f),
-                s.file.case.description,
-                s.settings.end_time
-            ),
-            Ok(CaseSpec::Wedge(s)) => say!(
-                "  {:<8} wedge  {} (run: harness wedge <deadrise>; file's {} deg, end time {:.5} s)",
-                stem(f),
-                s.file.case.description,
-                s.file.wedge.deadrise_deg,
-                s.settings.end_time
-            ),
-            Err(e) => say!("  {:<8} (invalid: {e})", stem(f)),
-        }
-    }
-    let r = cases.join("reference");
-    if r.is_dir() {
-        say!("reference table: {}", shown(&r));
-    }
-    Ok(())
-}
-
-/// `harness bench`.
-fn bench(
-    which: &[crate::cli::BenchArg],
-    runs: usize,
-    solver: crate::cli::SolverArg,
-    matrix_free: bool,
-) -> Result<(), HarnessError> {
-    use crate::cli::{BenchArg, SolverArg};
-    use crate::run::bench::{report, run_once, BenchCase};
-    use mps_core::{LinearSolverKind, BLOCK_PARTICLES, ENTRIES_PER_PARTICLE, PLATE_PARTICLES};
-    if runs == 0 {
-        return Err(HarnessError::input("bench: --runs must be >= 1"));
-    }
-    let kind = match solver {
-        SolverArg::Pcg => LinearSolverKind::Pcg,
-        SolverArg::PcgSgs => LinearSolverKind::PcgSgs,
-        SolverArg::PcgCoarse => LinearSolverKind::PcgCoarse,
-        SolverArg::Jacobi => LinearSolverKind::Jacobi,
-    };
-    if matrix_free && kind == LinearSolverKind::PcgCoarse {
-        return Err(HarnessError::input(
-            "bench: --matrix-free has no spare matrix slots for the coarse level of pcg-coarse: add --solver pcg",
-        ));
-    }
-    let cases: Vec<BenchCase> = if which.is_empty() {
-        vec![BenchCase::Block, BenchCase::Plate, BenchCase::DamBreak]
-    } else {
-        which
-            .iter()
-            .map(|w| match w {
-                BenchArg::Block => BenchCase::Block,
-                BenchArg::Plate => BenchCase::Plate,
-                BenchArg::Dambreak => BenchCase::DamBreak,
-            })
-            .collect()
-    };
-    if cfg!(debug_assertions) {
-        println!("note: this is a debug build; benchmark figures are meant for `cargo run --release -p harness -- bench`");
-    }
-    let label = format!(
-        "{:?}{}",
-        kind,
-        if matrix_free {
-            ", matrix-free"
-        } else {
-            ", assembled matrix"
-        }
-    );
-    for case in cases {
-        let mut stats = Vec::new();
-        for _ in 0..runs {
-            let r = job::on_big_stack("bench", move || {
-                const BM: usize = BLOCK_PARTICLES * ENTRIES_PER_PARTICLE;
-                const PM: usize = PLATE_PARTICLES * ENTRIES_PER_PARTICLE;
-                match (case, matrix_free) {
-                    (BenchCase::Block, false) => run_once::<BLOCK_PARTICLES, BM>(case, kind),
-                    (BenchCase::Block, true) => run_once::<BLOCK_PARTICLES, 0>(case, kind),
-                    (BenchCase::Plate, false) => run_once::<PLATE_PARTICLES, PM>(case, kind),
-                    (BenchCase::Plate, true) => run_once::<PLATE_PARTICLES, 0>(case, kind),
-                    // 6830 particles: the plate's capacity.
-                    (BenchCase::DamBreak, false) => run_once::<PLATE_PARTICLES, PM>(case, kind),
-                    (BenchCase::DamBreak, true) => run_once::<PLATE_PARTICLES, 0>(case, kind),
-                }
-            })?;
-            stats.push(r?);
-        }
-        print!("{}", report(case, &label, &stats));
-    }
-    println!(
-        "machine (this run, one thread): streaming a 3.4 MB matrix (u16 column + f32 weight) {:.2} ns per entry",
-        crate::run::bench::streaming_rate()
-    );
-    Ok(())
 }
