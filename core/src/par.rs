@@ -1,15 +1,21 @@
-//! The optional second thread of the PPE products (feature `parallel`,
+//! The optional second thread of the step's row loops (feature `parallel`,
 //! which needs `std`; off by default and on every embedded target).
 //!
-//! A product's row loop is cut at a fixed row, `n / 2`, and the two halves
-//! run on two threads; each row is computed by the same code, in the same
-//! order, whichever thread runs it, so the result is bit for bit the serial
-//! one (the regression's golden digests are checked with the feature on).
-//! Without the feature, or below [`MIN_ROWS`] rows, the loop runs whole on
+//! A loop over particles or matrix rows is cut at a fixed row, `n / 2`, and
+//! the two halves run on two threads; each row is computed by the same
+//! code, in the same order, whichever thread runs it, so the result is bit
+//! for bit the serial one (the regression's golden digests are checked with
+//! the feature on). So run: the PPE products (the Laplacian, the
+//! projection's two gathers), the number density and surface test, the
+//! assembly and the projection's coefficient cache (whose variable-length
+//! rows are built in two runs of slots and joined, see `Csr::build`), and
+//! the pressure gradient of the correction. Sums across rows (dot products,
+//! the body forces, the coarse level) stay on one thread, in their order.
+//! Without the feature, or below [`MIN_ROWS`] rows, each loop runs whole on
 //! the caller's thread.
 //!
 //! The second thread is one persistent worker per process ([`pool`]),
-//! started at the first product: handing it a half costs an atomic store
+//! started at the first split loop: handing it a half costs an atomic store
 //! and a short spin, not a thread's start (some 20-50 us, which a product
 //! of 0.2-0.5 ms could not pay back).
 
@@ -17,7 +23,6 @@ use core::ops::Range;
 
 /// Fewest rows for which a second thread is started: below, starting it
 /// costs more than half the loop.
-#[cfg_attr(not(feature = "parallel"), allow(dead_code))]
 pub const MIN_ROWS: usize = 2048;
 
 /// The row at which `0..n` is cut.
@@ -26,46 +31,113 @@ pub fn cut(n: usize) -> usize {
     n / 2
 }
 
-/// Runs `f(rows, out)` on `out`'s two halves, rows `0..cut` and `cut..n`
-/// (`n = out.len()`), each half getting its own part of `out`, on two
-/// threads; serially, `f(0..n, out)` once.
+/// Whether loops over `n` rows are cut in two: the feature is on and `n`
+/// reaches [`MIN_ROWS`].
 #[inline]
-pub fn halves<T, F>(out: &mut [T], f: F)
+pub const fn splits(n: usize) -> bool {
+    cfg!(feature = "parallel") && n >= MIN_ROWS
+}
+
+/// Per-row outputs that [`halves`] cuts at one row: a slice, or a tuple of
+/// slices cut at the same row.
+pub trait Outputs: Sized + Send {
+    /// Rows of the shortest output.
+    fn rows(&self) -> usize;
+    /// Rows `0..m` and `m..`.
+    fn cut_at(self, m: usize) -> (Self, Self);
+    /// Rows `0..n` only.
+    fn first(self, n: usize) -> Self {
+        self.cut_at(n).0
+    }
+}
+
+impl<T: Send> Outputs for &mut [T] {
+    #[inline]
+    fn rows(&self) -> usize {
+        self.len()
+    }
+    #[inline]
+    fn cut_at(self, m: usize) -> (Self, Self) {
+        self.split_at_mut(m)
+    }
+}
+
+impl<A: Outputs, B: Outputs> Outputs for (A, B) {
+    #[inline]
+    fn rows(&self) -> usize {
+        self.0.rows().min(self.1.rows())
+    }
+    #[inline]
+    fn cut_at(self, m: usize) -> (Self, Self) {
+        let (a0, a1) = self.0.cut_at(m);
+        let (b0, b1) = self.1.cut_at(m);
+        ((a0, b0), (a1, b1))
+    }
+}
+
+impl<A: Outputs, B: Outputs, C: Outputs> Outputs for (A, B, C) {
+    #[inline]
+    fn rows(&self) -> usize {
+        self.0.rows().min(self.1.rows()).min(self.2.rows())
+    }
+    #[inline]
+    fn cut_at(self, m: usize) -> (Self, Self) {
+        let (a0, a1) = self.0.cut_at(m);
+        let (b0, b1) = self.1.cut_at(m);
+        let (c0, c1) = self.2.cut_at(m);
+        ((a0, b0, c0), (a1, b1, c1))
+    }
+}
+
+/// Runs `f(rows, out)` on the two halves of `out` (a slice or a tuple of
+/// slices, see [`Outputs`]), rows `0..cut` and `cut..n` with `n` the
+/// shortest output's length, each half getting its own part of every
+/// output, on two threads; serially, `f(0..n, out)` once.
+#[inline]
+pub fn halves<O, F>(out: O, f: F)
 where
-    T: Send,
-    F: Fn(Range<usize>, &mut [T]) + Sync,
+    O: Outputs,
+    F: Fn(Range<usize>, O) + Sync,
 {
-    let n = out.len();
-    #[cfg(feature = "parallel")]
-    if n >= MIN_ROWS {
+    let n = out.rows();
+    let out = out.first(n);
+    if splits(n) {
         let m = cut(n);
-        let (a, b) = out.split_at_mut(m);
+        let (a, b) = out.cut_at(m);
         let f = &f;
-        pool::join(move || f(0..m, a), move || f(m..n, b));
+        both(move || f(0..m, a), move || f(m..n, b));
         return;
     }
     // One call over all rows: the loop the compiler sees is the serial one.
     f(0..n, out);
 }
 
-/// [`halves`] over two outputs of the same length, cut at the same row.
+/// Runs `a` on the calling thread and `b` on the worker with the feature
+/// (else `a` then `b`), and returns both results.
 #[inline]
-pub fn halves2<T, F>(out1: &mut [T], out2: &mut [T], f: F)
+pub fn both<RA, RB, A, B>(a: A, b: B) -> (RA, RB)
 where
-    T: Send,
-    F: Fn(Range<usize>, &mut [T], &mut [T]) + Sync,
+    A: FnOnce() -> RA,
+    B: FnOnce() -> RB + Send,
+    RB: Send,
 {
-    let n = out1.len().min(out2.len());
     #[cfg(feature = "parallel")]
-    if n >= MIN_ROWS {
-        let m = cut(n);
-        let (a1, b1) = out1[..n].split_at_mut(m);
-        let (a2, b2) = out2[..n].split_at_mut(m);
-        let f = &f;
-        pool::join(move || f(0..m, a1, a2), move || f(m..n, b1, b2));
-        return;
+    {
+        let mut rb = None;
+        let slot = &mut rb;
+        let mut ra = None;
+        pool::join(|| ra = Some(a()), move || *slot = Some(b()));
+        // `join` returns only once both have run (a panic is resumed there).
+        match (ra, rb) {
+            (Some(ra), Some(rb)) => (ra, rb),
+            _ => unreachable!("pool::join ran both halves"),
+        }
     }
-    f(0..n, &mut out1[..n], &mut out2[..n]);
+    #[cfg(not(feature = "parallel"))]
+    {
+        let ra = a();
+        (ra, b())
+    }
 }
 
 #[cfg(feature = "parallel")]
@@ -204,7 +276,7 @@ pub mod pool {
             resume_unwind(e);
         }
         if p.panicked.load(Ordering::Relaxed) {
-            panic!("a product's second half panicked on the parallel feature's worker");
+            panic!("a split loop's second half panicked on the parallel feature's worker");
         }
     }
 }

@@ -709,11 +709,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
 
     #[inline(always)]
     fn moves_freely(&self, i: usize) -> bool {
-        match self.parts.kind[i] {
-            Kind::Fluid => true,
-            Kind::Rigid => self.bodies[self.parts.body[i] as usize].is_free(),
-            _ => false,
-        }
+        moves_freely(&self.parts, &self.bodies, i)
     }
 
     /// Bins all active particles. Fluid particles outside the domain are
@@ -970,52 +966,79 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         let l0 = cfg.l0;
         let re_s = cfg.re_small * l0;
         let threshold = cfg.beta * self.small.n0;
-        let mut surface = 0u32;
         let mixed = cfg.source == crate::config::Source::Mixed;
         let divergence = cfg.source == crate::config::Source::Divergence;
+        // Each particle's number density, divergence and surface test, into
+        // `n`, `work.q` (div u*, for the assembly) and `work.r` (1 on the
+        // surface): independent per particle, so the halves of the particles
+        // may run on two threads (see `par`); the flags follow in order.
+        let parts = &mut self.parts;
+        let (grid, small) = (&self.grid, &self.small);
+        let Particles {
+            x,
+            y,
+            u,
+            v,
+            n: nd,
+            kind,
+            flags,
+            ..
+        } = parts;
+        let (x, y, u, v, kind, flags) = (&x[..], &y[..], &u[..], &v[..], &kind[..], &flags[..]);
+        let outputs = (
+            &mut nd[..len],
+            &mut self.work.q[..len],
+            &mut self.work.r[..len],
+        );
+        crate::par::halves(outputs, |rows, (n_out, q_out, s_out)| {
+            let active = |j: usize| flags[j] & ACTIVE != 0;
+            for (o, i) in rows.enumerate() {
+                if !active(i) {
+                    // Left as they were (the serial loop's behaviour).
+                    continue;
+                }
+                // The divergence of u* for the mixed and divergence sources.
+                // The divergence source uses the gradient's neighbours (no
+                // dummies), so that its `D` is the adjoint of the pairwise
+                // gradient (see `ppe::Projection`). One pass gives both.
+                let (n, div) = if (mixed || divergence) && kind[i] != Kind::Dummy {
+                    operators::density_and_divergence(
+                        grid,
+                        x,
+                        y,
+                        u,
+                        v,
+                        i,
+                        re_s,
+                        small.n0,
+                        active,
+                        |j| active(j) && (mixed || kind[j].in_pressure_terms()),
+                    )
+                } else {
+                    (operators::number_density(grid, x, y, i, re_s, active), 0.0)
+                };
+                let on_surface = n < threshold
+                    && (cfg.wall_surface || kind[i] != Kind::Wall)
+                    && match cfg.surface {
+                        SurfaceTest::NumberDensity => true,
+                        SurfaceTest::Distribution { threshold } => {
+                            one_sided(grid, x, y, i, re_s, threshold * l0, active)
+                        }
+                    };
+                n_out[o] = n;
+                q_out[o] = div;
+                s_out[o] = if on_surface { 1.0 } else { 0.0 };
+            }
+        });
+        let p = &mut self.parts;
+        let mut surface = 0u32;
         for i in 0..len {
-            let p = &self.parts;
             if !p.active(i) {
                 continue;
             }
-            let active = |j: usize| p.flags[j] & ACTIVE != 0;
-            // The divergence of u* for the mixed and divergence sources, kept
-            // in `work.q`. The divergence source uses the gradient's
-            // neighbours (no dummies), so that its `D` is the adjoint of the
-            // pairwise gradient (see `ppe::Projection`). One pass gives both.
-            let (n, div) = if (mixed || divergence) && p.kind[i] != Kind::Dummy {
-                operators::density_and_divergence(
-                    &self.grid,
-                    &p.x,
-                    &p.y,
-                    &p.u,
-                    &p.v,
-                    i,
-                    re_s,
-                    self.small.n0,
-                    active,
-                    |j| active(j) && (mixed || p.kind[j].in_pressure_terms()),
-                )
-            } else {
-                let n = operators::number_density(&self.grid, &p.x, &p.y, i, re_s, active);
-                (n, 0.0)
-            };
-            self.work.q[i] = div;
-            let on_surface = n < threshold
-                && (cfg.wall_surface || p.kind[i] != Kind::Wall)
-                && match cfg.surface {
-                    SurfaceTest::NumberDensity => true,
-                    SurfaceTest::Distribution { threshold } => {
-                        one_sided(&self.grid, &p.x, &p.y, i, re_s, threshold * l0, |j| {
-                            p.flags[j] & ACTIVE != 0
-                        })
-                    }
-                };
-            let p = &mut self.parts;
-            p.n[i] = n;
             let mut f = p.flags[i] & !(SURFACE | UNKNOWN);
             if p.kind[i] != Kind::Dummy {
-                if on_surface {
+                if self.work.r[i] != 0.0 {
                     f |= SURFACE;
                     surface += 1;
                 } else {
@@ -1234,79 +1257,86 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         } else {
             cfg.relaxation * inv_dt2 / self.small.strain
         };
-        self.a.clear(len);
         // Densities into scratch, to keep the pair loop cheap.
         let d = self.densities();
         for i in 0..len {
             self.work.d[i] = d.of(self.parts.kind[i], self.parts.body[i]);
         }
-        for i in 0..len {
-            let p = &self.parts;
-            if p.flags[i] & UNKNOWN == 0 {
-                self.b[i] = 0.0;
-                self.a.end_row(i, 1.0, 1.0)?;
-                continue;
-            }
-            let rho_i = self.work.d[i];
-            let mut sum = 0.0f32;
-            let mut dirichlet = 0.0f32;
-            let (runs, nr) = self.grid.runs(self.grid.cell_of(i), self.grid.reach(re));
-            let (xi, yi) = (p.x[i], p.y[i]);
-            let r2max = re * re;
-            for &(s, e) in &runs[..nr] {
-                for k in s..e {
-                    let j = self.grid.sorted(k);
-                    if j == i {
-                        continue;
-                    }
-                    let fj = p.flags[j];
-                    if fj & ACTIVE == 0 || !p.kind[j].in_pressure_terms() {
-                        continue;
-                    }
-                    let dx = p.x[j] - xi;
-                    let dy = p.y[j] - yi;
-                    let r2 = dx * dx + dy * dy;
-                    if !(r2 < r2max) {
-                        continue;
-                    }
-                    let a = ppe::pair_coefficient(coef, r2, re, rho_i, self.work.d[j]);
-                    sum += a;
-                    if fj & UNKNOWN == 0 {
-                        dirichlet += a;
-                    } else if store {
-                        self.a.push(j, a)?;
+        let (p, grid, bodies) = (&self.parts, &self.grid, &self.bodies);
+        let (rho, div_u) = (&self.work.d, &self.work.q);
+        // Rows are independent: `Csr::build` may build its halves on two
+        // threads (the same slots, see there).
+        self.a.build(len, &mut self.b[..len], |rows, a, b_out| {
+            for (o, i) in rows.enumerate() {
+                if p.flags[i] & UNKNOWN == 0 {
+                    b_out[o] = 0.0;
+                    a.end_row(i, 1.0, 1.0)?;
+                    continue;
+                }
+                let rho_i = rho[i];
+                let mut sum = 0.0f32;
+                let mut dirichlet = 0.0f32;
+                let (runs, nr) = grid.runs(grid.cell_of(i), grid.reach(re));
+                let (xi, yi) = (p.x[i], p.y[i]);
+                let r2max = re * re;
+                for &(s, e) in &runs[..nr] {
+                    for k in s..e {
+                        let j = grid.sorted(k);
+                        if j == i {
+                            continue;
+                        }
+                        let fj = p.flags[j];
+                        if fj & ACTIVE == 0 || !p.kind[j].in_pressure_terms() {
+                            continue;
+                        }
+                        let dx = p.x[j] - xi;
+                        let dy = p.y[j] - yi;
+                        let r2 = dx * dx + dy * dy;
+                        if !(r2 < r2max) {
+                            continue;
+                        }
+                        let a_ij = ppe::pair_coefficient(coef, r2, re, rho_i, rho[j]);
+                        sum += a_ij;
+                        if fj & UNKNOWN == 0 {
+                            dirichlet += a_ij;
+                        } else if store {
+                            a.push(j, a_ij)?;
+                        }
                     }
                 }
-            }
-            let diag = sum + comp;
-            self.b[i] = if divergence {
-                // The density term corrects the positions of the particles
-                // that the pressure moves; a wall or a forced body does not
-                // move, and its own number density says nothing of the fluid.
-                let e = if self.moves_freely(i) {
-                    (p.n[i] - n0s) / n0s
+                let diag = sum + comp;
+                let mut bi = if divergence {
+                    // The density term corrects the positions of the
+                    // particles that the pressure moves; a wall or a forced
+                    // body does not move, and its own number density says
+                    // nothing of the fluid.
+                    let e = if moves_freely(p, bodies, i) {
+                        (p.n[i] - n0s) / n0s
+                    } else {
+                        0.0
+                    };
+                    src_div * e - div_u[i] / dt + comp * p.p[i]
                 } else {
-                    0.0
+                    src * (p.n[i] - n0s) / n0s
                 };
-                src_div * e - self.work.q[i] / dt + comp * p.p[i]
-            } else {
-                src * (p.n[i] - n0s) / n0s
-            };
-            if mixed {
-                // -(1/dt) div u*, in the density-divided form of (9), and the
-                // compressibility as a rate: alpha (P - P^n)/dt^2 (P^n is
-                // still in `p` here).
-                self.b[i] -= self.work.q[i] / dt;
-                self.b[i] += comp * p.p[i];
+                if mixed {
+                    // -(1/dt) div u*, in the density-divided form of (9),
+                    // and the compressibility as a rate: alpha (P - P^n)/dt^2
+                    // (P^n is still in `p` here).
+                    bi -= div_u[i] / dt;
+                    bi += comp * p.p[i];
+                }
+                if diag > 0.0 {
+                    b_out[o] = bi;
+                    a.end_row(i, diag, dirichlet + comp)?;
+                } else {
+                    // Isolated with no compressibility: behave as Dirichlet.
+                    b_out[o] = 0.0;
+                    a.end_row(i, 1.0, 1.0)?;
+                }
             }
-            if diag > 0.0 {
-                self.a.end_row(i, diag, dirichlet + comp)?;
-            } else {
-                // Isolated with no compressibility: behave as Dirichlet.
-                self.b[i] = 0.0;
-                self.a.end_row(i, 1.0, 1.0)?;
-            }
-        }
+            Ok(())
+        })?;
         Ok(self.a.entries() as u32)
     }
 
@@ -1455,24 +1485,44 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         let n0 = self.small.n0;
         let form = cfg.gradient;
         let len = self.parts.len;
+        let (p, grid, bodies) = (&self.parts, &self.grid, &self.bodies);
+        let in_terms = |j: usize| p.flags[j] & ACTIVE != 0 && p.kind[j].in_pressure_terms();
         if form == GradientForm::Stabilised {
             // P^ of every particle, into scratch (`d` is free here).
-            for i in 0..len {
-                let p = &self.parts;
-                self.work.d[i] = if p.active(i) {
-                    operators::neighbour_min(&self.grid, &p.x, &p.y, &p.p, i, re, |j| {
-                        p.flags[j] & ACTIVE != 0 && p.kind[j].in_pressure_terms()
-                    })
-                } else {
-                    p.p[i]
-                };
-            }
+            crate::par::halves(&mut self.work.d[..len], |rows, out| {
+                for (o, i) in rows.enumerate() {
+                    out[o] = if p.active(i) {
+                        operators::neighbour_min(grid, &p.x, &p.y, &p.p, i, re, in_terms)
+                    } else {
+                        p.p[i]
+                    };
+                }
+            });
         }
-        // Pressure force on each body: -V sum grad P over its particles.
+        // The pressure gradient of each active rigid or free particle, into
+        // `work.r` and `work.q` (0 elsewhere): independent per particle, so
+        // the halves may run on two threads (see `par`).
+        let pmin = &self.work.d;
+        let grads = (&mut self.work.r[..len], &mut self.work.q[..len]);
+        crate::par::halves(grads, |rows, (gx_out, gy_out)| {
+            for (o, i) in rows.enumerate() {
+                let moved = p.kind[i] == Kind::Rigid || moves_freely(p, bodies, i);
+                let (gx, gy) = if p.active(i) && moved {
+                    operators::gradient(grid, &p.x, &p.y, &p.p, pmin, i, re, n0, form, in_terms)
+                } else {
+                    (0.0, 0.0)
+                };
+                gx_out[o] = gx;
+                gy_out[o] = gy;
+            }
+        });
+        // Pressure force on each body: -V sum grad P over its particles, in
+        // particle order; the velocity change -dt grad P / rho of the free.
         let mut force = [(0.0f64, 0.0f64); MAX_BODIES];
         let vol = l0 * l0;
         let d = self.densities();
         for i in 0..len {
+            let (gx, gy) = (self.work.r[i], self.work.q[i]);
             self.work.r[i] = 0.0;
             self.work.q[i] = 0.0;
             let p = &self.parts;
@@ -1481,18 +1531,6 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             if !p.active(i) || !(free || rigid) {
                 continue;
             }
-            let (gx, gy) = operators::gradient(
-                &self.grid,
-                &p.x,
-                &p.y,
-                &p.p,
-                &self.work.d,
-                i,
-                re,
-                n0,
-                form,
-                |j| p.flags[j] & ACTIVE != 0 && p.kind[j].in_pressure_terms(),
-            );
             if rigid {
                 let f = &mut force[p.body[i] as usize];
                 f.0 -= (vol * gx) as f64;
@@ -1777,6 +1815,16 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     /// One 64-bit digest of the whole state.
     pub fn digest(&self) -> u64 {
         self.field_digests().combined()
+    }
+}
+
+/// Whether particle `i` is moved by the pressure: fluid, or a free body's.
+#[inline(always)]
+fn moves_freely<const N: usize>(p: &Particles<N>, bodies: &[Body], i: usize) -> bool {
+    match p.kind[i] {
+        Kind::Fluid => true,
+        Kind::Rigid => bodies[p.body[i] as usize].is_free(),
+        _ => false,
     }
 }
 

@@ -424,3 +424,100 @@ fn rigid_restoration_keeps_pair_distances() {
         assert!((v[i] - (b.vy + b.omega * qx)).abs() < 1e-4);
     }
 }
+
+/// `Csr::build` (which, with the `parallel` feature, builds the two halves
+/// of the rows on two threads and moves the second half down) gives the
+/// slots that `push`/`end_row` in order give: the same product bit for bit,
+/// the same diagonal, and the same capacity error; also when the first half
+/// overflows its half of the slots and the rows are built again in one pass.
+#[test]
+fn csr_build_in_halves_matches_rows_in_order() {
+    use mps_core::ppe::{Csr, Operator};
+    const R: usize = 3000;
+    // Dense first half (6 entries a row), sparse second (1): 16 500 slots,
+    // 12 000 of them in the first half.
+    let entries = |i: usize| if i < R / 2 { 6 } else { 1 };
+    let entry = |i: usize, k: usize| {
+        (
+            (i * 7 + k * 13) % R,
+            0.5 + (i % 11) as f32 + k as f32 * 0.25,
+        )
+    };
+    fn check<const M: usize>(
+        entries: &(dyn Fn(usize) -> usize + Sync),
+        entry: &(dyn Fn(usize, usize) -> (usize, f32) + Sync),
+    ) -> Result<[u32; 4], mps_core::Error> {
+        let mut a: Box<Csr<R, M>> = Box::new(Csr::new());
+        a.clear(R);
+        let mut b_ref = [0.0f32; R];
+        let mut ordered = Ok(());
+        for i in 0..R {
+            for k in 0..entries(i) {
+                let (j, v) = entry(i, k);
+                if let Err(e) = a.push(j, v) {
+                    ordered = Err(e);
+                }
+            }
+            if ordered.is_ok() {
+                ordered = a.end_row(i, 10.0 + i as f32, 0.5);
+            }
+            b_ref[i] = i as f32 * 0.1;
+            if ordered.is_err() {
+                break;
+            }
+        }
+        let x: Vec<f32> = (0..R).map(|i| ((i * 37) % 101) as f32 * 0.01).collect();
+        let mut y_ref = vec![0.0f32; R];
+        if ordered.is_ok() {
+            a.apply(&x, &mut y_ref);
+        }
+        let diag_ref: Vec<f32> = a.diag().to_vec();
+        let mut b = Box::new(Csr::<R, M>::new());
+        let mut b_out = [0.0f32; R];
+        let built = b.build(R, &mut b_out, |rows, w, out| {
+            for (o, i) in rows.enumerate() {
+                for k in 0..entries(i) {
+                    let (j, v) = entry(i, k);
+                    w.push(j, v)?;
+                }
+                w.end_row(i, 10.0 + i as f32, 0.5)?;
+                out[o] = i as f32 * 0.1;
+            }
+            Ok(())
+        });
+        assert_eq!(ordered, built, "M = {M}: the same outcome");
+        built?;
+        let mut y = vec![0.0f32; R];
+        b.apply(&x, &mut y);
+        let bits = |v: &[f32]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&y), bits(&y_ref), "M = {M}: the same product");
+        assert_eq!(
+            bits(b.diag()),
+            bits(&diag_ref),
+            "M = {M}: the same diagonal"
+        );
+        assert_eq!(
+            bits(&b_out),
+            bits(&b_ref),
+            "M = {M}: the same right-hand side"
+        );
+        assert_eq!(b.entries(), a.entries());
+        Ok([
+            y[0].to_bits(),
+            y[R - 1].to_bits(),
+            b.entries() as u32,
+            b.slots() as u32,
+        ])
+    }
+    // Room for both halves in their halves of the slots.
+    let roomy = check::<40_000>(&entries, &entry).unwrap();
+    // The first half (12 000 slots) overflows 10 000: built again in one pass.
+    let tight = check::<20_000>(&entries, &entry).unwrap();
+    assert_eq!(roomy, tight);
+    assert_eq!(tight[3], 16_500);
+    // Too few slots for the whole matrix: the ordered build's error.
+    assert!(matches!(
+        check::<16_000>(&entries, &entry),
+        Err(mps_core::Error::CapacityExceeded { .. })
+    ));
+}

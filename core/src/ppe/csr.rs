@@ -2,6 +2,7 @@
 //! read by the product and by the Gauss-Seidel sweep.
 
 use super::*;
+use core::ops::Range;
 
 /// Sparse matrix in compressed-row form with a separate diagonal, for up to
 /// `N` rows and `M` entry slots. Column indices are `u16`, which limits `N`
@@ -31,6 +32,126 @@ pub struct Csr<const N: usize, const M: usize> {
     col: [u16; M],
     /// Weight `a_ij > 0` of each entry (`A_ij = -a_ij`); `c_i` in headers.
     val: [f32; M],
+}
+
+/// Where a [`RowWriter`] stands.
+#[derive(Clone, Copy)]
+struct RowState {
+    /// The next row to close.
+    rows: usize,
+    /// Slots in use, from the writer's first slot.
+    used: usize,
+    /// Slot of the header of the row being built.
+    head: usize,
+    /// The row whose header slot is recorded in `cut_slot`.
+    cut_row: usize,
+    cut_slot: usize,
+}
+
+impl RowState {
+    /// Whether the rows up to `end` are closed and no row is open.
+    fn closed(&self, end: usize) -> bool {
+        self.rows == end && self.used == self.head
+    }
+}
+
+/// Builds consecutive rows of a [`Csr`] into a run of its slots (see
+/// [`Csr::build`]).
+pub struct RowWriter<'a> {
+    at: RowState,
+    /// The row of `diag[0]`.
+    first: usize,
+    /// Whether entries are kept (`M > 0`).
+    stored: bool,
+    /// The matrix's slots, for the error.
+    capacity: usize,
+    col: &'a mut [u16],
+    val: &'a mut [f32],
+    diag: &'a mut [f32],
+}
+
+impl<'a> RowWriter<'a> {
+    /// A writer of the rows from `at.rows` into these slots and diagonals.
+    fn part(
+        at: RowState,
+        col: &'a mut [u16],
+        val: &'a mut [f32],
+        diag: &'a mut [f32],
+        capacity: usize,
+    ) -> Self {
+        RowWriter {
+            first: at.rows,
+            at,
+            stored: capacity > 0,
+            capacity,
+            col,
+            val,
+            diag,
+        }
+    }
+
+    /// Takes the next slot, or says the capacity is exhausted.
+    #[inline(always)]
+    fn take(&mut self) -> Result<usize, Error> {
+        if self.at.used >= self.col.len().min(self.val.len()) {
+            return Err(Error::CapacityExceeded {
+                what: "matrix entries",
+                capacity: self.capacity,
+            });
+        }
+        self.at.used += 1;
+        Ok(self.at.used - 1)
+    }
+
+    /// Reserves the header of the row being built, once.
+    #[inline(always)]
+    fn open_row(&mut self) -> Result<(), Error> {
+        if self.at.used == self.at.head {
+            self.take()?;
+        }
+        Ok(())
+    }
+
+    /// Appends an off-diagonal entry `A_ij = -a` to the row being built.
+    #[inline(always)]
+    pub fn push(&mut self, col: usize, a: f32) -> Result<(), Error> {
+        self.open_row()?;
+        let k = self.take()?;
+        self.col[k] = col as u16;
+        self.val[k] = a;
+        Ok(())
+    }
+
+    /// Closes row `i` (which must be the next row) with diagonal `d` and
+    /// unbalanced part `c = A_ii - sum_(unknown j) a_ij`. With `M = 0` only
+    /// the diagonal is kept. On an error the row stays open and is not
+    /// counted.
+    #[inline(always)]
+    pub fn end_row(&mut self, i: usize, d: f32, c: f32) -> Result<(), Error> {
+        if i != self.at.rows || i - self.first >= self.diag.len() {
+            return Err(Error::InvalidParameter {
+                name: Param::Row,
+                reason: "rows must be closed in order 0, 1, ... within the capacity",
+            });
+        }
+        if self.stored {
+            self.open_row()?;
+            let head = self.at.head;
+            let len = (self.at.used - head - 1) as u16;
+            let t = self.take()?;
+            self.col[head] = len;
+            self.val[head] = c;
+            // The trailer's value is not read.
+            self.col[t] = len;
+            self.at.head = self.at.used;
+        }
+        self.diag[i - self.first] = d;
+        self.at.rows += 1;
+        if self.at.rows == self.at.cut_row {
+            self.at.cut_slot = self.at.used;
+        }
+        Ok(())
+    }
 }
 
 /// The stored rows of a [`Csr`] in order: `(c_i, columns, weights)`.
@@ -136,66 +257,114 @@ impl<const N: usize, const M: usize> Csr<N, M> {
         self.used - open - 2 * self.rows
     }
 
-    /// Takes the next slot, or says the capacity is exhausted.
+    /// A writer that goes on from this matrix's state, over all its slots.
     #[inline(always)]
-    fn take(&mut self) -> Result<usize, Error> {
-        if self.used >= M {
-            return Err(Error::CapacityExceeded {
-                what: "matrix entries",
-                capacity: M,
-            });
+    fn writer(&mut self) -> RowWriter<'_> {
+        RowWriter {
+            at: RowState {
+                rows: self.rows,
+                used: self.used,
+                head: self.head,
+                cut_row: crate::par::cut(self.expect),
+                cut_slot: self.cut_slot,
+            },
+            first: 0,
+            stored: M > 0,
+            capacity: M,
+            col: &mut self.col,
+            val: &mut self.val,
+            diag: &mut self.diag,
         }
-        self.used += 1;
-        Ok(self.used - 1)
     }
 
-    /// Reserves the header of the row being built, once.
+    /// Keeps a writer's state (see [`Csr::writer`]).
     #[inline(always)]
-    fn open_row(&mut self) -> Result<(), Error> {
-        if self.used == self.head {
-            self.take()?;
-        }
-        Ok(())
+    fn keep(&mut self, at: RowState) {
+        self.rows = at.rows;
+        self.used = at.used;
+        self.head = at.head;
+        self.cut_slot = at.cut_slot;
     }
 
     /// Appends an off-diagonal entry `A_ij = -a` to the row being built.
+    #[cfg_attr(not(any(test, feature = "internals")), allow(dead_code))]
     #[inline(always)]
     pub fn push(&mut self, col: usize, a: f32) -> Result<(), Error> {
-        self.open_row()?;
-        let k = self.take()?;
-        self.col[k] = col as u16;
-        self.val[k] = a;
-        Ok(())
+        let mut w = self.writer();
+        let r = w.push(col, a);
+        let at = w.at;
+        self.keep(at);
+        r
     }
 
     /// Closes row `i` (which must be the next row, `i == rows`) with
     /// diagonal `d` and unbalanced part `c = A_ii - sum_(unknown j) a_ij`.
     /// With `M = 0` only the diagonal is kept. On an error the row stays
     /// open and is not counted.
+    #[cfg_attr(not(any(test, feature = "internals")), allow(dead_code))]
     #[inline(always)]
     pub fn end_row(&mut self, i: usize, d: f32, c: f32) -> Result<(), Error> {
-        if i != self.rows || i >= N {
-            return Err(Error::InvalidParameter {
-                name: Param::Row,
-                reason: "rows must be closed in order 0, 1, ... within the capacity",
-            });
+        let mut w = self.writer();
+        let r = w.end_row(i, d, c);
+        let at = w.at;
+        self.keep(at);
+        r
+    }
+
+    /// Builds the matrix of `rows` rows anew: `f(range, writer, out)` builds
+    /// the rows of `range` in order with the writer's [`RowWriter::push`]
+    /// and [`RowWriter::end_row`] and writes their right-hand side into
+    /// `out` (row `range.start` first).
+    ///
+    /// With the `parallel` feature the two halves of the rows are built on
+    /// two threads, the second half in the upper half of the slots, then
+    /// moved down behind the first: the same slots, bit for bit, as one
+    /// pass (rows are relocatable: a header holds a count, no slot). When
+    /// a half does not fit its half of the slots, or fails, the rows are
+    /// built again in one pass, which gives the serial result or error.
+    pub fn build<F>(&mut self, rows: usize, out: &mut [f32], f: F) -> Result<(), Error>
+    where
+        F: Fn(Range<usize>, &mut RowWriter<'_>, &mut [f32]) -> Result<(), Error> + Sync,
+    {
+        let rows = rows.min(N).min(out.len());
+        self.clear(rows);
+        if crate::par::splits(rows) {
+            let m = crate::par::cut(rows);
+            let mid = M / 2;
+            let (ca, cb) = self.col.split_at_mut(mid);
+            let (va, vb) = self.val.split_at_mut(mid);
+            let (da, db) = self.diag[..rows].split_at_mut(m);
+            let (oa, ob) = out[..rows].split_at_mut(m);
+            let start = |first: usize| RowState {
+                rows: first,
+                used: 0,
+                head: 0,
+                cut_row: usize::MAX,
+                cut_slot: 0,
+            };
+            let mut wa = RowWriter::part(start(0), ca, va, da, M);
+            let mut wb = RowWriter::part(start(m), cb, vb, db, M);
+            let (ra, rb) = {
+                let (wa, wb, f) = (&mut wa, &mut wb, &f);
+                crate::par::both(move || f(0..m, wa, oa), move || f(m..rows, wb, ob))
+            };
+            let (a, b) = (wa.at, wb.at);
+            if ra.is_ok() && rb.is_ok() && a.closed(m) && b.closed(rows) {
+                self.col.copy_within(mid..mid + b.used, a.used);
+                self.val.copy_within(mid..mid + b.used, a.used);
+                self.rows = rows;
+                self.used = a.used + b.used;
+                self.head = self.used;
+                self.cut_slot = a.used;
+                return Ok(());
+            }
+            self.clear(rows);
         }
-        if M > 0 {
-            self.open_row()?;
-            let len = (self.used - self.head - 1) as u16;
-            let t = self.take()?;
-            self.col[self.head] = len;
-            self.val[self.head] = c;
-            // The trailer's value is not read.
-            self.col[t] = len;
-            self.head = self.used;
-        }
-        self.diag[i] = d;
-        self.rows += 1;
-        if self.rows == crate::par::cut(self.expect) {
-            self.cut_slot = self.used;
-        }
-        Ok(())
+        let mut w = self.writer();
+        let r = f(0..rows, &mut w, &mut out[..rows]);
+        let at = w.at;
+        self.keep(at);
+        r
     }
 
     /// Replaces the diagonal `A_ii` of the closed rows (the preconditioner

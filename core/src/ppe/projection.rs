@@ -3,6 +3,7 @@
 
 use super::*;
 use core::cell::RefCell;
+use core::ops::Range;
 
 /// What the projection operator needs of the particles: the neighbour
 /// rule, the kernel and the densities of the divergence `D` and the
@@ -145,14 +146,58 @@ impl<const N: usize> ProjectionParts<'_, N> {
     /// same result bit for bit.
     pub fn fill_cache(&self, col: &mut [u16], c: &mut [f32]) -> Option<CacheFill> {
         let cap = col.len().min(c.len());
+        let (col, c) = (&mut col[..cap], &mut c[..cap]);
+        let cut = crate::par::cut(self.rows);
+        // The two halves of the rows, each from its first slot; rows are
+        // relocatable (a header holds counts, no slot).
+        let mut halves = None;
+        if crate::par::splits(self.rows) {
+            // On two threads, the second half into the upper half of the
+            // slots, then moved down behind the first (the same slots as
+            // one pass); when a half does not fit there, one pass decides.
+            let mid = cap / 2;
+            let (ca, cb) = col.split_at_mut(mid);
+            let (va, vb) = c.split_at_mut(mid);
+            let (a, b) = crate::par::both(
+                || self.fill_rows(0..cut, ca, va),
+                || self.fill_rows(cut..self.rows, cb, vb),
+            );
+            if let (Some(a), Some(b)) = (a, b) {
+                col.copy_within(mid..mid + b, a);
+                c.copy_within(mid..mid + b, a);
+                halves = Some((a, b));
+            }
+        }
+        let (a, b) = match halves {
+            Some(h) => h,
+            None => {
+                let a = self.fill_rows(0..cut, col, c)?;
+                (
+                    a,
+                    self.fill_rows(cut..self.rows, &mut col[a..], &mut c[a..])?,
+                )
+            }
+        };
+        let s = a + b;
+        let total = s + SCRATCH_PER_ROW * self.rows;
+        if total > cap {
+            return None;
+        }
+        Some(CacheFill {
+            row_slots: s,
+            slots: total,
+            cut_slot: a,
+        })
+    }
+
+    /// The cached rows `rows` into `col` and `c` from their first slot (see
+    /// [`Self::fill_cache`]): the slots they take, or `None` when they do
+    /// not fit.
+    fn fill_rows(&self, rows: Range<usize>, col: &mut [u16], c: &mut [f32]) -> Option<usize> {
+        let cap = col.len().min(c.len());
         let (x, y) = (self.x, self.y);
         let mut s = 0usize;
-        let cut = crate::par::cut(self.rows);
-        let mut cut_slot = 0usize;
-        for j in 0..self.rows {
-            if j == cut {
-                cut_slot = s;
-            }
+        for j in rows {
             if s + 2 > cap {
                 return None;
             }
@@ -213,15 +258,7 @@ impl<const N: usize> ProjectionParts<'_, N> {
             // How many neighbours have a smaller index than j.
             col[head + 1] = below as u16;
         }
-        let total = s + SCRATCH_PER_ROW * self.rows;
-        if total > c.len() {
-            return None;
-        }
-        Some(CacheFill {
-            row_slots: s,
-            slots: total,
-            cut_slot,
-        })
+        Some(s)
     }
 
     /// Attaches the rows filled by [`ProjectionParts::fill_cache`] (`c`
@@ -410,7 +447,7 @@ impl<const N: usize, L: Operator> Projection<'_, N, L> {
         let (col, c) = (cache.col, cache.c);
         // Row `rows.start`'s slot: 0 or the recorded cut.
         let first = |start: usize| if start == 0 { 0 } else { cache.cut_slot };
-        crate::par::halves2(gxs, &mut gys[..n], |rows, gx_out, gy_out| {
+        crate::par::halves((&mut gxs[..n], &mut gys[..n]), |rows, (gx_out, gy_out)| {
             let mut s = first(rows.start);
             for (o, j) in rows.enumerate() {
                 let Some((_, start, end)) = row_span(col, s) else {
