@@ -32,6 +32,54 @@ pub fn number_density<const N: usize>(
     n
 }
 
+/// Whether the included neighbours of particle `i` within `re` surround it:
+/// each of the eight directions (sectors of 45 deg centred on the axes and
+/// the diagonals, so that a square or triangular lattice's neighbours sit
+/// inside them, not on their edges) holds one. A particle at a free surface
+/// has at least three sectors empty; a full neighbourhood has none. No
+/// transcendental function: a sector follows from the signs of the offset
+/// and the ratio of its components against `tan 22.5 deg`.
+#[inline]
+pub fn surrounded<const N: usize>(
+    grid: &Grid<N>,
+    x: &[f32],
+    y: &[f32],
+    i: usize,
+    re: f32,
+    include: impl Fn(usize) -> bool,
+) -> bool {
+    const TAN_22_5: f32 = 0.414_213_57;
+    let mut sectors = 0u8;
+    grid.for_each_neighbour(x, y, i, re, |j, dx, dy, _| {
+        if !include(j) {
+            return;
+        }
+        let (ax, ay) = (dx.abs(), dy.abs());
+        let s = if ay < TAN_22_5 * ax {
+            if dx > 0.0 {
+                0
+            } else {
+                4
+            }
+        } else if ax < TAN_22_5 * ay {
+            if dy > 0.0 {
+                2
+            } else {
+                6
+            }
+        } else {
+            match (dx > 0.0, dy > 0.0) {
+                (true, true) => 1,
+                (false, true) => 3,
+                (false, false) => 5,
+                (true, false) => 7,
+            }
+        };
+        sectors |= 1 << s;
+    });
+    sectors == u8::MAX
+}
+
 /// [`number_density`] (5) over the neighbours of `include_n`, and the
 /// velocity divergence with the gradient model (4), `d/n0 sum (u_j - u_i).
 /// (r_j - r_i) w / r^2`, over those of `include_d` (the divergence and

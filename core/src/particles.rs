@@ -34,6 +34,13 @@ pub const ACTIVE: u8 = 1;
 pub const SURFACE: u8 = 2;
 /// Bit of [`Particles::flags`]: an unknown of this step's PPE.
 pub const UNKNOWN: u8 = 4;
+/// Bit of [`Particles::flags`], a diagnostic: a free-surface particle whose
+/// neighbours surround it in all eight directions
+/// ([`crate::operators::surrounded`]), so one that is not at a free surface.
+pub const ENCLOSED: u8 = 8;
+/// Bit of [`Particles::flags`], a diagnostic: the PPE gave this particle a
+/// negative pressure this step, which the clamp set to 0.
+pub const CLAMPED: u8 = 16;
 
 /// Structure-of-arrays storage for up to `N` particles (SI units).
 pub struct Particles<const N: usize> {

@@ -32,7 +32,7 @@ use crate::grid::{Grid, NO_CELL};
 use crate::kernel::Lattice;
 use crate::math::{maxf, sqrtf};
 use crate::operators;
-use crate::particles::{Kind, Particles, ACTIVE, SURFACE, UNKNOWN};
+use crate::particles::{Kind, Particles, ACTIVE, CLAMPED, ENCLOSED, SURFACE, UNKNOWN};
 use crate::ppe::{self, Csr, Work};
 use crate::rigid::{Body, BodySpec, Motion, Shape};
 use crate::scalar::Scalar;
@@ -99,6 +99,13 @@ pub struct StepReport {
     pub entries: u32,
     /// Free-surface particles.
     pub surface: u32,
+    /// Of these, the ones whose neighbours surround them in all eight
+    /// directions (`operators::surrounded`): flagged by the surface test
+    /// although not at a free surface, so Dirichlet holes `P = 0` in the bulk.
+    pub surface_enclosed: u32,
+    /// Negative pressures set to 0 by the clamp
+    /// ([`Config::clamp_negative`](crate::Config)).
+    pub clamped: u32,
     /// Fluid particles dropped so far for leaving the domain.
     pub out_of_domain: u32,
     /// Whether the projection operator's coefficients fitted in the spare
@@ -226,6 +233,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 unknowns: 0,
                 entries: 0,
                 surface: 0,
+                surface_enclosed: 0,
+                clamped: 0,
                 out_of_domain: 0,
                 coefficients_cached: false,
                 products: 0,
@@ -618,6 +627,16 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     pub fn is_surface(&self, i: usize) -> bool {
         i < self.parts.len && self.parts.flags[i] & SURFACE != 0
     }
+    /// Whether particle `i` was flagged as free surface in the last step
+    /// although its neighbours surround it ([`StepReport::surface_enclosed`]).
+    pub fn is_enclosed_surface(&self, i: usize) -> bool {
+        i < self.parts.len && self.parts.flags[i] & ENCLOSED != 0
+    }
+    /// Whether particle `i`'s pressure was negative in the last step's
+    /// solve and clamped to 0 ([`StepReport::clamped`]).
+    pub fn is_clamped(&self, i: usize) -> bool {
+        i < self.parts.len && self.parts.flags[i] & CLAMPED != 0
+    }
     /// Whether particle `i` is still in the computation.
     pub fn is_active(&self, i: usize) -> bool {
         i < self.parts.len && self.parts.active(i)
@@ -802,11 +821,11 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         mark(Phase::Explicit);
         self.find_neighbours(dt)?;
         mark(Phase::Neighbours);
-        let surface = self.density_and_surface();
+        let (surface, surface_enclosed) = self.density_and_surface();
         mark(Phase::Density);
         let entries = self.assemble(dt)?;
         mark(Phase::Assembly);
-        let (unknowns, rep, cached, products) = self.solve_ppe(dt)?;
+        let (unknowns, rep, cached, products, clamped) = self.solve_ppe(dt)?;
         mark(Phase::Solve);
         if !rep.converged && self.cfg.require_convergence {
             return Err(Error::SolverNotConverged {
@@ -841,6 +860,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             unknowns,
             entries,
             surface,
+            surface_enclosed,
+            clamped,
             out_of_domain: self.out_count,
             coefficients_cached: cached,
             products,
@@ -960,7 +981,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     /// Phase 4, the number density `n*` (5), the divergence of `u*` for the
     /// divergence and mixed sources, and the free surface (19). Returns the
     /// number of surface particles.
-    fn density_and_surface(&mut self) -> u32 {
+    fn density_and_surface(&mut self) -> (u32, u32) {
         let cfg = self.cfg;
         let len = self.parts.len;
         let l0 = cfg.l0;
@@ -1017,37 +1038,56 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 } else {
                     (operators::number_density(grid, x, y, i, re_s, active), 0.0)
                 };
-                let on_surface = n < threshold
-                    && (cfg.wall_surface || kind[i] != Kind::Wall)
-                    && match cfg.surface {
-                        SurfaceTest::NumberDensity => true,
-                        SurfaceTest::Distribution { threshold } => {
-                            one_sided(grid, x, y, i, re_s, threshold * l0, active)
+                // 0 off the surface, 1 on it; 2 on it but surrounded (a
+                // diagnostic of a surface test that flags the bulk,
+                // `ENCLOSED`).
+                let candidate = n < threshold && (cfg.wall_surface || kind[i] != Kind::Wall);
+                let surrounded = || operators::surrounded(grid, x, y, i, re_s, active);
+                let test = match cfg.surface {
+                    _ if !candidate => 0.0,
+                    SurfaceTest::Enclosure => {
+                        if surrounded() {
+                            0.0
+                        } else {
+                            1.0
                         }
-                    };
+                    }
+                    SurfaceTest::Distribution { threshold }
+                        if !one_sided(grid, x, y, i, re_s, threshold * l0, active) =>
+                    {
+                        0.0
+                    }
+                    _ if surrounded() => 2.0,
+                    _ => 1.0,
+                };
                 n_out[o] = n;
                 q_out[o] = div;
-                s_out[o] = if on_surface { 1.0 } else { 0.0 };
+                s_out[o] = test;
             }
         });
         let p = &mut self.parts;
-        let mut surface = 0u32;
+        let (mut surface, mut enclosed) = (0u32, 0u32);
         for i in 0..len {
             if !p.active(i) {
                 continue;
             }
-            let mut f = p.flags[i] & !(SURFACE | UNKNOWN);
+            let mut f = p.flags[i] & !(SURFACE | UNKNOWN | ENCLOSED | CLAMPED);
             if p.kind[i] != Kind::Dummy {
-                if self.work.r[i] != 0.0 {
+                let test = self.work.r[i];
+                if test != 0.0 {
                     f |= SURFACE;
                     surface += 1;
+                    if test > 1.0 {
+                        f |= ENCLOSED;
+                        enclosed += 1;
+                    }
                 } else {
                     f |= UNKNOWN;
                 }
             }
             p.flags[i] = f;
         }
-        surface
+        (surface, enclosed)
     }
 
     /// Phase 5, the PPE (9) after its assembly ([`Solver::assemble`]):
@@ -1055,7 +1095,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     /// clamped when configured. Returns the unknowns, the solve's report,
     /// whether the projection's coefficients were cached and the operator
     /// products taken.
-    fn solve_ppe(&mut self, dt: f32) -> Result<(u32, ppe::SolveReport, bool, u32), Error> {
+    #[allow(clippy::type_complexity)]
+    fn solve_ppe(&mut self, dt: f32) -> Result<(u32, ppe::SolveReport, bool, u32, u32), Error> {
         let cfg = self.cfg;
         let len = self.parts.len;
         let mut unknowns = 0u32;
@@ -1067,14 +1108,18 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             }
         }
         let (rep, cached, products) = self.solve_pressure(dt)?;
+        let mut clamped = 0u32;
         if cfg.clamp_negative {
-            for pi in self.parts.p[..len].iter_mut() {
+            let p = &mut self.parts;
+            for (pi, f) in p.p[..len].iter_mut().zip(p.flags[..len].iter_mut()) {
                 if *pi < 0.0 {
                     *pi = 0.0;
+                    *f |= CLAMPED;
+                    clamped += 1;
                 }
             }
         }
-        Ok((unknowns, rep, cached, products))
+        Ok((unknowns, rep, cached, products, clamped))
     }
 
     /// Phase 7, the bodies: free ones made rigid again (13)-(18), forced

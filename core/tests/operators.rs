@@ -521,3 +521,41 @@ fn csr_build_in_halves_matches_rows_in_order() {
         Err(mps_core::Error::CapacityExceeded { .. })
     ));
 }
+
+/// `operators::surrounded` (the diagnostic behind `StepReport::
+/// surface_enclosed`): on a 21 x 21 square block at the small radius every
+/// particle of the interior and of the row under the top is surrounded (its
+/// neighbours fill all eight 45 deg sectors), and no particle of the block's
+/// edges or corners is.
+#[test]
+fn surrounded_is_the_interior_of_a_lattice() {
+    big_stack(|| {
+        for (rs, rl) in [(2.1f32, 4.0f32), (3.1, 3.1)] {
+            let (s, c) = lattice(rs, rl);
+            let p = s.particles();
+            let re = rs * 0.01;
+            let all = |_: usize| true;
+            let at = |ix: usize, iy: usize| iy * 21 + ix;
+            assert!(operators::surrounded(s.grid(), &p.x, &p.y, c, re, all));
+            for k in 1..20 {
+                // Edges and corners: a half-plane or a quadrant is empty.
+                for i in [at(k, 0), at(k, 20), at(0, k), at(20, k)] {
+                    assert!(
+                        !operators::surrounded(s.grid(), &p.x, &p.y, i, re, all),
+                        "re {rs}: edge particle {i}"
+                    );
+                }
+                // One row in: all eight sectors are filled.
+                for i in [at(k, 19), at(k, 1), at(1, k), at(19, k)] {
+                    assert!(
+                        operators::surrounded(s.grid(), &p.x, &p.y, i, re, all),
+                        "re {rs}: particle {i}, one row in"
+                    );
+                }
+            }
+            // Excluding the neighbours above empties the upper sectors.
+            let below = |j: usize| p.y[j] <= p.y[c];
+            assert!(!operators::surrounded(s.grid(), &p.x, &p.y, c, re, below));
+        }
+    });
+}

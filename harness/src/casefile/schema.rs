@@ -63,7 +63,7 @@ pub struct Numerics {
     pub collision_distance_l0: f32,
     /// Collision restitution coefficient (dimensionless).
     pub collision_restitution: f32,
-    /// `"number_density"` (eq. (19) alone) or `"distribution"`.
+    /// `"number_density"` (eq. (19) alone), `"distribution"` or `"enclosure"`.
     pub surface_test: SurfaceName,
     /// Threshold of the neighbour-distribution test (in `l0`).
     pub surface_threshold_l0: f32,
@@ -97,6 +97,8 @@ pub enum SurfaceName {
     NumberDensity,
     /// Eq. (19) confirmed by the neighbour-distribution test.
     Distribution,
+    /// Eq. (19) confirmed by an empty 45 deg sector around the particle.
+    Enclosure,
 }
 
 /// PPE linear solver names.
@@ -714,6 +716,7 @@ impl Numerics {
                 SurfaceName::Distribution => SurfaceTest::Distribution {
                     threshold: self.surface_threshold_l0,
                 },
+                SurfaceName::Enclosure => SurfaceTest::Enclosure,
             },
             operator: match self.ppe_operator {
                 OperatorName::Laplacian => PpeOperator::Laplacian,

@@ -1,7 +1,10 @@
 //! ParaView output: one XML UnstructuredGrid (`.vtu`, ASCII) per snapshot,
 //! each active particle a `VTK_VERTEX` cell, with point data `pressure`
-//! (Pa), `velocity` (m/s, z = 0) and `kind` (0 fluid, 1 wall, 2 dummy,
-//! 3 rigid body); and a `.pvd` collection listing the snapshots with their
+//! (Pa), `velocity` (m/s, z = 0), `kind` (0 fluid, 1 wall, 2 dummy,
+//! 3 rigid body), `surface` (the last step's free-surface flag (19): 1, or
+//! 2 where the particle's neighbours surround it, a surface test's false
+//! positive; 0 off the surface) and `clamped` (1 where the last solve's
+//! negative pressure was clamped to 0); and a `.pvd` collection listing the snapshots with their
 //! times.
 
 use mps_core::Solver;
@@ -38,6 +41,21 @@ pub fn vtu<const N: usize, const M: usize>(s: &Solver<N, M>) -> (String, usize) 
     o.push_str("        <DataArray type=\"Int32\" Name=\"kind\" format=\"ascii\">\n");
     for &i in &idx {
         let _ = writeln!(o, "{}", p.kind[i] as u8);
+    }
+    o.push_str("        </DataArray>\n");
+    o.push_str("        <DataArray type=\"Int32\" Name=\"surface\" format=\"ascii\">\n");
+    for &i in &idx {
+        let f = if s.is_enclosed_surface(i) {
+            2
+        } else {
+            u8::from(s.is_surface(i))
+        };
+        let _ = writeln!(o, "{f}");
+    }
+    o.push_str("        </DataArray>\n");
+    o.push_str("        <DataArray type=\"Int32\" Name=\"clamped\" format=\"ascii\">\n");
+    for &i in &idx {
+        let _ = writeln!(o, "{}", u8::from(s.is_clamped(i)));
     }
     o.push_str("        </DataArray>\n");
     o.push_str("      </PointData>\n");

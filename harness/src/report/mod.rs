@@ -68,8 +68,8 @@ pub fn config_json(c: &Config) -> Value {
         "courant": c.courant, "dt_max_s": c.dt_max, "water_density_kg_m3": c.rho,
         "gravity_x_m_s2": c.gx, "gravity_y_m_s2": c.gy, "viscosity_m2_s": c.nu,
         "gradient": match c.gradient { GradientForm::Stabilised => "stabilised", GradientForm::Printed => "printed", GradientForm::Pairwise => "pairwise" },
-        "surface_test": match c.surface { SurfaceTest::NumberDensity => "number_density", SurfaceTest::Distribution { .. } => "distribution" },
-        "surface_threshold_l0": match c.surface { SurfaceTest::NumberDensity => None, SurfaceTest::Distribution { threshold } => Some(threshold) },
+        "surface_test": match c.surface { SurfaceTest::NumberDensity => "number_density", SurfaceTest::Distribution { .. } => "distribution", SurfaceTest::Enclosure => "enclosure" },
+        "surface_threshold_l0": match c.surface { SurfaceTest::Distribution { threshold } => Some(threshold), _ => None },
         "clamp_negative_pressure": c.clamp_negative,
         "linear_solver": match c.solver {
             LinearSolverKind::Pcg => "pcg", LinearSolverKind::PcgSgs => "pcg_sgs", LinearSolverKind::PcgCoarse => "pcg_coarse", LinearSolverKind::Jacobi => "jacobi",

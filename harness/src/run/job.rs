@@ -376,7 +376,7 @@ fn energy_summary(rows: &[Row]) -> EnergySummary {
 fn csv(rows: &[Row], ngauges: usize) -> String {
     let mut o = String::with_capacity(rows.len() * 160);
     o.push_str(&crate::output::csv_run_line());
-    o.push_str("time_s,dt_s,ppe_iterations,ppe_residual,ppe_converged,u_max_m_s,surface_particles,out_of_domain");
+    o.push_str("time_s,dt_s,ppe_iterations,ppe_residual,ppe_converged,u_max_m_s,surface_particles,surface_enclosed,pressures_clamped,out_of_domain");
     for g in 0..ngauges {
         let _ = write!(o, ",gauge{g}_pa");
     }
@@ -393,7 +393,7 @@ fn csv(rows: &[Row], ngauges: usize) -> String {
         let r = &row.r;
         let _ = write!(
             o,
-            "{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{}",
             r.time,
             r.dt,
             r.iterations,
@@ -401,6 +401,8 @@ fn csv(rows: &[Row], ngauges: usize) -> String {
             r.converged as u8,
             r.u_max,
             r.surface,
+            r.surface_enclosed,
+            r.clamped,
             r.out_of_domain
         );
         for g in row.gauges.iter().chain(row.readings.iter()) {
