@@ -114,9 +114,10 @@ pub enum SurfaceTest {
         threshold: f32,
     },
     /// Eq. (19), confirmed by an empty direction: a particle with
-    /// `n* < beta n0` is on the surface only if one of the eight 45 deg
-    /// sectors around it holds no active particle within the small radius
-    /// ([`crate::operators::surrounded`]; walls, dummies and bodies count, so
+    /// `n* < beta n0` is on the surface only if two neighbouring ones of the
+    /// eight 45 deg sectors around it (a quarter-plane) hold no active
+    /// particle within the small radius ([`crate::operators::sectors`],
+    /// [`crate::operators::widest_gap`]; walls, dummies and bodies count, so
     /// a particle against a wall or a body is not on a free surface). The
     /// free region ahead of a surface particle is the idea of the
     /// scan-region test of Marrone et al. (2010, "Fast free-surface
@@ -124,7 +125,7 @@ pub enum SurfaceTest {
     /// Comput. Phys. 229), here on the 8 directions of the neighbour lattice.
     /// A particle beside a void of one or two particles in the bulk (which
     /// the settling square lattice opens, deep under the surface) has a low
-    /// `n*` but no empty direction, so it stays an unknown instead of a
+    /// `n*` but no free quarter-plane, so it stays an unknown instead of a
     /// Dirichlet hole `P = 0`.
     Enclosure,
 }

@@ -32,24 +32,24 @@ pub fn number_density<const N: usize>(
     n
 }
 
-/// Whether the included neighbours of particle `i` within `re` surround it:
-/// each of the eight directions (sectors of 45 deg centred on the axes and
-/// the diagonals, so that a square or triangular lattice's neighbours sit
-/// inside them, not on their edges) holds one. A particle at a free surface
-/// has at least three sectors empty; a full neighbourhood has none. No
-/// transcendental function: a sector follows from the signs of the offset
-/// and the ratio of its components against `tan 22.5 deg`.
+/// The directions around particle `i` that hold an included neighbour
+/// within `re`: bit `s` for the sector of 45 deg centred on direction
+/// `s x 45 deg` (counter-clockwise from +x), centred on the axes and the
+/// diagonals so that a square or triangular lattice's neighbours sit inside
+/// them, not on their edges. No transcendental function: a sector follows
+/// from the signs of the offset and the ratio of its components against
+/// `tan 22.5 deg`.
 #[inline]
-pub fn surrounded<const N: usize>(
+pub fn sectors<const N: usize>(
     grid: &Grid<N>,
     x: &[f32],
     y: &[f32],
     i: usize,
     re: f32,
     include: impl Fn(usize) -> bool,
-) -> bool {
+) -> u8 {
     const TAN_22_5: f32 = 0.414_213_57;
-    let mut sectors = 0u8;
+    let mut mask = 0u8;
     grid.for_each_neighbour(x, y, i, re, |j, dx, dy, _| {
         if !include(j) {
             return;
@@ -75,9 +75,46 @@ pub fn surrounded<const N: usize>(
                 (true, false) => 7,
             }
         };
-        sectors |= 1 << s;
+        mask |= 1 << s;
     });
-    sectors == u8::MAX
+    mask
+}
+
+/// Whether [`sectors`] are all filled: the particle's neighbours surround
+/// it (a full neighbourhood; a particle at a free surface has an empty
+/// half-plane, three sectors or more).
+#[inline]
+pub fn surrounded<const N: usize>(
+    grid: &Grid<N>,
+    x: &[f32],
+    y: &[f32],
+    i: usize,
+    re: f32,
+    include: impl Fn(usize) -> bool,
+) -> bool {
+    sectors(grid, x, y, i, re, include) == u8::MAX
+}
+
+/// The longest run of consecutive empty sectors of a [`sectors`] mask,
+/// around the circle (0 to 8): the widest free direction, in 45 deg.
+#[inline]
+pub fn widest_gap(mask: u8) -> u32 {
+    if mask == 0 {
+        return 8;
+    }
+    // Rotate so that a filled sector comes last; then the runs of zeros do
+    // not wrap.
+    let r = mask.rotate_right(mask.trailing_zeros() + 1);
+    let (mut best, mut run) = (0u32, 0u32);
+    for s in 0..8 {
+        if r & (1 << s) == 0 {
+            run += 1;
+            best = best.max(run);
+        } else {
+            run = 0;
+        }
+    }
+    best
 }
 
 /// [`number_density`] (5) over the neighbours of `include_n`, and the

@@ -1046,10 +1046,11 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 let test = match cfg.surface {
                     _ if !candidate => 0.0,
                     SurfaceTest::Enclosure => {
-                        if surrounded() {
-                            0.0
-                        } else {
+                        let mask = operators::sectors(grid, x, y, i, re_s, active);
+                        if operators::widest_gap(mask) >= ENCLOSURE_GAP {
                             1.0
+                        } else {
+                            0.0
                         }
                     }
                     SurfaceTest::Distribution { threshold }
@@ -1872,6 +1873,13 @@ fn moves_freely<const N: usize>(p: &Particles<N>, bodies: &[Body], i: usize) -> 
         _ => false,
     }
 }
+
+/// Empty 45 deg sectors in a row that make a particle with `n* < beta n0`
+/// a free-surface particle under [`SurfaceTest::Enclosure`]: two (a free
+/// quarter-plane). A flat surface leaves three, a corner more; one alone
+/// opens in the bulk of a deformed lattice (measured in the plate tank
+/// while its square lattice settles), which is not a free surface.
+const ENCLOSURE_GAP: u32 = 2;
 
 /// `|u|^2` in f64.
 #[inline(always)]

@@ -559,3 +559,17 @@ fn surrounded_is_the_interior_of_a_lattice() {
         }
     });
 }
+
+#[test]
+fn widest_gap_counts_empty_sectors_around_the_circle() {
+    use operators::widest_gap;
+    assert_eq!(widest_gap(0xFF), 0);
+    assert_eq!(widest_gap(0), 8);
+    assert_eq!(widest_gap(0b1111_1110), 1);
+    // A flat surface: sectors 1, 2, 3 (NE, N, NW) empty.
+    assert_eq!(widest_gap(0b1111_0001), 3);
+    // Wrapping around sector 0: 7 and 0 empty.
+    assert_eq!(widest_gap(0b0111_1110), 2);
+    // Two single gaps are not a quarter-plane.
+    assert_eq!(widest_gap(0b1110_1110), 1);
+}
