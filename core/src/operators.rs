@@ -32,8 +32,8 @@ pub fn number_density<const N: usize>(
     n
 }
 
-/// The directions around particle `i` that hold an included neighbour
-/// within `re`: bit `s` for the sector of 45 deg centred on direction
+/// The directions around particle `i` that hold a neighbour within `re`
+/// for which `include(j, r^2)` holds: bit `s` for the sector of 45 deg centred on direction
 /// `s x 45 deg` (counter-clockwise from +x), centred on the axes and the
 /// diagonals so that a square or triangular lattice's neighbours sit inside
 /// them, not on their edges. No transcendental function: a sector follows
@@ -46,12 +46,12 @@ pub fn sectors<const N: usize>(
     y: &[f32],
     i: usize,
     re: f32,
-    include: impl Fn(usize) -> bool,
+    include: impl Fn(usize, f32) -> bool,
 ) -> u8 {
     const TAN_22_5: f32 = 0.414_213_57;
     let mut mask = 0u8;
-    grid.for_each_neighbour(x, y, i, re, |j, dx, dy, _| {
-        if !include(j) {
+    grid.for_each_neighbour(x, y, i, re, |j, dx, dy, r2| {
+        if !include(j, r2) {
             return;
         }
         let (ax, ay) = (dx.abs(), dy.abs());
@@ -92,7 +92,7 @@ pub fn surrounded<const N: usize>(
     re: f32,
     include: impl Fn(usize) -> bool,
 ) -> bool {
-    sectors(grid, x, y, i, re, include) == u8::MAX
+    sectors(grid, x, y, i, re, |j, _| include(j)) == u8::MAX
 }
 
 /// The longest run of consecutive empty sectors of a [`sectors`] mask,

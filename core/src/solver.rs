@@ -1046,7 +1046,17 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 let test = match cfg.surface {
                     _ if !candidate => 0.0,
                     SurfaceTest::Enclosure => {
-                        let mask = operators::sectors(grid, x, y, i, re_s, active);
+                        // A body's particles fill their sectors once the
+                        // particle touches the body (one of them within
+                        // the first ring), not across an air gap.
+                        let r2_touch = (ENCLOSURE_TOUCH * l0) * (ENCLOSURE_TOUCH * l0);
+                        let body = |j: usize| active(j) && kind[j] == Kind::Rigid;
+                        let touching = operators::sectors(grid, x, y, i, re_s, |j, r2| {
+                            body(j) && r2 < r2_touch
+                        }) != 0;
+                        let mask = operators::sectors(grid, x, y, i, re_s, |j, _| {
+                            active(j) && (touching || kind[j] != Kind::Rigid)
+                        });
                         if operators::widest_gap(mask) >= ENCLOSURE_GAP {
                             1.0
                         } else {
@@ -1880,6 +1890,16 @@ fn moves_freely<const N: usize>(p: &Particles<N>, bodies: &[Body], i: usize) -> 
 /// opens in the bulk of a deformed lattice (measured in the plate tank
 /// while its square lattice settles), which is not a free surface.
 const ENCLOSURE_GAP: u32 = 2;
+
+/// Distance (in `l0`) at which a particle touches a body for
+/// [`SurfaceTest::Enclosure`]: the first ring of the lattice (`l0` and
+/// `sqrt 2 l0`). Until then the body's particles fill no sector, so that a
+/// body encloses a fluid particle once it touches it, not across an air
+/// gap. Measured (plate, 10 deg, 0-0.06 s, transducer Cp at -L): bodies
+/// filling their sectors across the gap 108.6, eq. (19) alone 75.3
+/// (reference 47.9): an enclosure across the gap loads the plate before
+/// the water touches it.
+const ENCLOSURE_TOUCH: f32 = 1.5;
 
 /// `|u|^2` in f64.
 #[inline(always)]

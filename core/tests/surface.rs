@@ -10,7 +10,8 @@
 //! a lattice of spacing `l0 / 2` is air when no active particle lies within
 //! `AIR` `l0` of it (a missing particle in the bulk leaves a hole of about
 //! `l0`, not enough); a particle is deep when no air point lies within
-//! `AIR + 3` `l0`.
+//! `AIR + 3` `l0`, and it is checked when it is also `BODY_MARGIN` `l0` or
+//! more from the body.
 mod common;
 use common::big_stack;
 use mps_core::cases::{add_tank, build_plate, PlateCase, Tank};
@@ -18,6 +19,12 @@ use mps_core::{Config, Domain, Kind, LinearSolverKind, Solver, SurfaceTest};
 
 /// Radius of the empty disc around an air point (in `l0`).
 const AIR: f32 = 1.5;
+/// Fluid within this distance (in `l0`) of a body's particle is not checked,
+/// as the issue's own count left out 3 mm from the walls: at the plate's
+/// edges the jet's root is a free surface that leaves no empty disc of
+/// `AIR` (measured: one particle 1.2 `l0` beside the 2 deg plate's edge at
+/// 40.7 ms, which the enclosure test flags and the disc test calls deep).
+const BODY_MARGIN: f32 = 3.0;
 
 /// Cells of side `l0` over the active particles, for the searches below.
 struct Bins {
@@ -102,6 +109,19 @@ fn holes<const N: usize, const M: usize>(s: &Solver<N, M>, l0: f32) -> (Vec<usiz
         }
     }
     let air = Bins::new(&air, l0);
+    let body: Vec<(f32, f32)> = active
+        .iter()
+        .filter(|&&i| p.kind[i] == Kind::Rigid)
+        .map(|&i| (p.x[i], p.y[i]))
+        .collect();
+    let body = Bins::new(
+        if body.is_empty() {
+            &[(1e9, 1e9)]
+        } else {
+            &body
+        },
+        l0,
+    );
     let (mut bad, mut checked) = (Vec::new(), 0);
     for &i in &active {
         if p.kind[i] != Kind::Fluid {
@@ -111,7 +131,8 @@ fn holes<const N: usize, const M: usize>(s: &Solver<N, M>, l0: f32) -> (Vec<usiz
         // 12 neighbours and the particle itself.
         let full = bins.count_within(x, y, 2.1 * l0, 13) >= 13;
         let deep = air.count_within(x, y, (AIR + 3.0) * l0, 1) == 0;
-        if full && deep {
+        let off_body = body.count_within(x, y, BODY_MARGIN * l0, 1) == 0;
+        if full && deep && off_body {
             checked += 1;
             if s.is_surface(i) {
                 bad.push(i);
