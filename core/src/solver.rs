@@ -897,9 +897,25 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             }
         }
         if cfg.body_courant > 0.0 && ubody > 0.0 {
-            let c = cfg.body_courant * l0 / sqrtf(ubody);
-            if c < dt && self.body_near_fluid(cfg.re_lap * l0 + dt * (umax + sqrtf(ubody))) {
-                dt = c;
+            let ub = sqrtf(ubody);
+            let c = cfg.body_courant * l0 / ub;
+            if c < dt {
+                let margin = cfg.re_lap * l0 + dt * (umax + ub);
+                if self.body_near_fluid(margin) {
+                    dt = c;
+                } else {
+                    // On the approach the step shrinks towards `c` by at
+                    // most `APPROACH` of itself a step, reaching it as the
+                    // gap reaches the margin: a sudden four-fold cut of
+                    // `dt` scales the non-hydrostatic part of the pressure
+                    // (the divergence source goes as 1/dt) four-fold in one
+                    // step, which pulled the whole plate tank negative for
+                    // that step (8411 of 10 000 pressures clamped at 33.9 ms).
+                    let ramp = c + APPROACH * (self.body_gap() - margin) / ub;
+                    if ramp < dt {
+                        dt = ramp;
+                    }
+                }
             }
         }
         if cfg.nu > 0.0 {
@@ -1661,6 +1677,37 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         false
     }
 
+    /// The smallest distance (m, in the max norm) from a moving body's
+    /// bounding box to an active fluid particle; `f32::MAX` without one.
+    fn body_gap(&self) -> f32 {
+        let p = &self.parts;
+        let mut gap = f32::MAX;
+        for b in self.bodies.iter() {
+            let (mut x0, mut y0, mut x1, mut y1) = (f32::MAX, f32::MAX, f32::MIN, f32::MIN);
+            let mut moving = false;
+            for i in b.start..b.start + b.count {
+                x0 = crate::math::minf(x0, p.x[i]);
+                x1 = maxf(x1, p.x[i]);
+                y0 = crate::math::minf(y0, p.y[i]);
+                y1 = maxf(y1, p.y[i]);
+                moving |= p.u[i] != 0.0 || p.v[i] != 0.0;
+            }
+            if !moving {
+                continue;
+            }
+            for i in 0..p.len {
+                if p.kind[i] == Kind::Fluid && p.active(i) {
+                    let d = maxf(
+                        maxf(x0 - p.x[i], p.x[i] - x1),
+                        maxf(y0 - p.y[i], p.y[i] - y1),
+                    );
+                    gap = crate::math::minf(gap, maxf(d, 0.0));
+                }
+            }
+        }
+        gap
+    }
+
     /// Particle shifting (see [`crate::config::Shifting`]), at the corrected
     /// positions `r^{n+1}`.
     fn shift(&mut self, coefficient: f32) -> Result<(), Error> {
@@ -1900,6 +1947,12 @@ const ENCLOSURE_GAP: u32 = 2;
 /// (reference 47.9): an enclosure across the gap loads the plate before
 /// the water touches it.
 const ENCLOSURE_TOUCH: f32 = 1.5;
+
+/// The fraction of the distance left to the contact margin that a moving
+/// body may cover in one step on its approach, beyond the body Courant
+/// step (see [`Solver::time_step`]): the step falls by at most a fifth a
+/// step, instead of by the whole ratio of the two limits at once.
+const APPROACH: f32 = 0.2;
 
 /// `|u|^2` in f64.
 #[inline(always)]
