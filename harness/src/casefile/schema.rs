@@ -97,7 +97,7 @@ pub enum SurfaceName {
     NumberDensity,
     /// Eq. (19) confirmed by the neighbour-distribution test.
     Distribution,
-    /// Eq. (19) confirmed by an empty 45 deg sector around the particle.
+    /// Eq. (19) confirmed by an empty quarter-plane around the particle.
     Enclosure,
 }
 
