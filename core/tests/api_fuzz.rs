@@ -149,7 +149,8 @@ fn config(r: &mut Rng) -> Config {
         c.operator = PpeOperator::Laplacian;
     }
     if pick(r) {
-        c.surface = SurfaceTest::NumberDensity;
+        c.surface =
+            [SurfaceTest::NumberDensity, SurfaceTest::Enclosure][(r.next_u64() % 2) as usize];
     }
     if pick(r) {
         c.solver = [
