@@ -361,3 +361,56 @@ fn heavy_block_reaches_bottom() {
         "the 2000 kg/m^3 block did not reach the bottom: lowest particle {lowest}"
     );
 }
+
+/// The time step's approach (issue 26): as a forced body nears the water
+/// the step comes down to the body Courant step `C_b l0 / U` by at most a
+/// fifth a step, not at once (a four-fold cut in one step pulled the plate
+/// tank's pressure negative for that step), and it gets there before the
+/// contact.
+#[test]
+fn a_body_approaching_the_water_lowers_the_step_gradually() {
+    use mps_core::cases::{build_plate, PlateCase};
+    let (dts, c_b) = big_stack(|| {
+        let mut c = PlateCase::paper(0.0);
+        c.config.l0 = 0.0025;
+        c.tank = Tank {
+            inner_width: 40,
+            side_height: 40,
+            wall_layers: 4,
+            dummy_layers: 0,
+        };
+        c.fluid_nx = 40;
+        c.fluid_ny = 40;
+        c.plate_nx = 24;
+        c.plate_ny = 2;
+        c.gap = 0.02;
+        let c_b = c.config.body_courant * c.config.l0 / c.velocity;
+        let mut s: Box<Solver<2600, { 2600 * mps_core::ENTRIES_PER_PARTICLE }>> =
+            Box::new(Solver::new());
+        build_plate(&mut s, &c).unwrap();
+        let mut dts = Vec::new();
+        // The gap closes at U: 0.02 m in 25 ms.
+        while s.time() < 0.028 {
+            dts.push(s.step().unwrap().dt);
+        }
+        (dts, c_b)
+    });
+    let first = dts
+        .iter()
+        .position(|&d| d <= c_b * 1.0001)
+        .expect("the body Courant step is reached");
+    let largest = dts[..first].iter().cloned().fold(0.0f32, f32::max);
+    println!("approach: steps of {largest:.3e} s come down to {c_b:.3e} s at step {first}; the last ten: {:?}", &dts[first.saturating_sub(10)..=first]);
+    assert!(
+        largest > 2.0 * c_b,
+        "the step in the air ({largest}) is not above the body's ({c_b})"
+    );
+    for k in 1..=first {
+        assert!(
+            dts[k] >= 0.8 * dts[k - 1] * (1.0 - 1e-5),
+            "step {k}: {} after {}",
+            dts[k],
+            dts[k - 1]
+        );
+    }
+}
