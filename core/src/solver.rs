@@ -1642,6 +1642,22 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         self.work_done.pressure += 0.5 * m * de;
     }
 
+    /// The bounding box `(x0, y0, x1, y1)` of body `b`'s particles, or
+    /// `None` when none of them moves (a body at rest gates no step).
+    fn moving_box(&self, b: &Body) -> Option<(f32, f32, f32, f32)> {
+        let p = &self.parts;
+        let (mut x0, mut y0, mut x1, mut y1) = (f32::MAX, f32::MAX, f32::MIN, f32::MIN);
+        let mut moving = false;
+        for i in b.start..b.start + b.count {
+            x0 = crate::math::minf(x0, p.x[i]);
+            x1 = maxf(x1, p.x[i]);
+            y0 = crate::math::minf(y0, p.y[i]);
+            y1 = maxf(y1, p.y[i]);
+            moving |= p.u[i] != 0.0 || p.v[i] != 0.0;
+        }
+        moving.then_some((x0, y0, x1, y1))
+    }
+
     /// Whether a moving body's particles come within `margin` (m) of an
     /// active fluid particle: the bounding box of each moving body, grown by
     /// `margin`, holds one. Gates [`Config::body_courant`] to the contact,
@@ -1649,18 +1665,9 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     fn body_near_fluid(&self, margin: f32) -> bool {
         let p = &self.parts;
         for b in self.bodies.iter() {
-            let (mut x0, mut y0, mut x1, mut y1) = (f32::MAX, f32::MAX, f32::MIN, f32::MIN);
-            let mut moving = false;
-            for i in b.start..b.start + b.count {
-                x0 = crate::math::minf(x0, p.x[i]);
-                x1 = maxf(x1, p.x[i]);
-                y0 = crate::math::minf(y0, p.y[i]);
-                y1 = maxf(y1, p.y[i]);
-                moving |= p.u[i] != 0.0 || p.v[i] != 0.0;
-            }
-            if !moving {
+            let Some((x0, y0, x1, y1)) = self.moving_box(b) else {
                 continue;
-            }
+            };
             let (x0, y0, x1, y1) = (x0 - margin, y0 - margin, x1 + margin, y1 + margin);
             for i in 0..p.len {
                 if p.kind[i] == Kind::Fluid
@@ -1683,18 +1690,9 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         let p = &self.parts;
         let mut gap = f32::MAX;
         for b in self.bodies.iter() {
-            let (mut x0, mut y0, mut x1, mut y1) = (f32::MAX, f32::MAX, f32::MIN, f32::MIN);
-            let mut moving = false;
-            for i in b.start..b.start + b.count {
-                x0 = crate::math::minf(x0, p.x[i]);
-                x1 = maxf(x1, p.x[i]);
-                y0 = crate::math::minf(y0, p.y[i]);
-                y1 = maxf(y1, p.y[i]);
-                moving |= p.u[i] != 0.0 || p.v[i] != 0.0;
-            }
-            if !moving {
+            let Some((x0, y0, x1, y1)) = self.moving_box(b) else {
                 continue;
-            }
+            };
             for i in 0..p.len {
                 if p.kind[i] == Kind::Fluid && p.active(i) {
                     let d = maxf(

@@ -9,7 +9,7 @@
 //! two-level PPE preconditioner of the case files.
 mod common;
 use common::big_stack;
-use mps_core::cases::{build_dam_break, build_plate, DamBreakCase, PlateCase, Tank};
+use mps_core::cases::{build_dam_break, build_plate, DamBreakCase};
 use mps_core::{Energy, LinearSolverKind, Solver};
 
 /// Tolerance on the energy created: this fraction of the work done by the
@@ -47,21 +47,9 @@ type Small = Solver<2600, { 2600 * mps_core::ENTRIES_PER_PARTICLE }>;
 #[test]
 fn plate_impact_creates_no_energy() {
     let (worst, t, w, e0, ke) = big_stack(|| {
-        // The paper's 0-degree plate case at l0 = 2.5 mm (40 x 40 fluid,
-        // a 24 x 2 plate: 6 cm x 5 mm), touching the water from the start.
-        let mut c = PlateCase::paper(0.0);
-        c.config.l0 = 0.0025;
-        c.tank = Tank {
-            inner_width: 40,
-            side_height: 40,
-            wall_layers: 4,
-            dummy_layers: 0,
-        };
-        c.fluid_nx = 40;
-        c.fluid_ny = 40;
-        c.plate_nx = 24;
-        c.plate_ny = 2;
-        c.gap = 0.0;
+        // The paper's 0-degree plate case at l0 = 2.5 mm, touching the water
+        // from the start.
+        let mut c = common::small_plate(0.0, 0.0);
         c.config.solver = LinearSolverKind::PcgCoarse;
         let mut s: Box<Small> = Box::new(Small::new());
         build_plate(&mut s, &c).unwrap();

@@ -369,21 +369,9 @@ fn heavy_block_reaches_bottom() {
 /// contact.
 #[test]
 fn a_body_approaching_the_water_lowers_the_step_gradually() {
-    use mps_core::cases::{build_plate, PlateCase};
+    use mps_core::cases::build_plate;
     let (dts, c_b) = big_stack(|| {
-        let mut c = PlateCase::paper(0.0);
-        c.config.l0 = 0.0025;
-        c.tank = Tank {
-            inner_width: 40,
-            side_height: 40,
-            wall_layers: 4,
-            dummy_layers: 0,
-        };
-        c.fluid_nx = 40;
-        c.fluid_ny = 40;
-        c.plate_nx = 24;
-        c.plate_ny = 2;
-        c.gap = 0.02;
+        let c = common::small_plate(0.0, 0.02);
         let c_b = c.config.body_courant * c.config.l0 / c.velocity;
         let mut s: Box<Solver<2600, { 2600 * mps_core::ENTRIES_PER_PARTICLE }>> =
             Box::new(Solver::new());

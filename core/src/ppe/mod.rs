@@ -176,9 +176,12 @@ impl<const N: usize> Default for Work<N> {
 mod csr;
 mod matrix_free;
 mod projection;
+mod row_writer;
 mod solvers;
 
 pub use csr::*;
 pub use matrix_free::*;
 pub use projection::*;
+use row_writer::RowState;
+pub use row_writer::RowWriter;
 pub use solvers::*;

@@ -27,3 +27,23 @@ impl Rng {
         (self.next_u64() >> 40) as f32 / (1u64 << 24) as f32
     }
 }
+
+/// The paper's plate case at a quarter of its resolution (`l0` = 2.5 mm,
+/// 40 x 40 fluid in a 4-layer tank, a 24 x 2 plate: 6 cm x 5 mm) at
+/// `angle_deg`, its lowest particles `gap` (m) above the water.
+pub fn small_plate(angle_deg: f32, gap: f32) -> mps_core::cases::PlateCase {
+    let mut c = mps_core::cases::PlateCase::paper(angle_deg);
+    c.config.l0 = 0.0025;
+    c.tank = mps_core::cases::Tank {
+        inner_width: 40,
+        side_height: 40,
+        wall_layers: 4,
+        dummy_layers: 0,
+    };
+    c.fluid_nx = 40;
+    c.fluid_ny = 40;
+    c.plate_nx = 24;
+    c.plate_ny = 2;
+    c.gap = gap;
+    c
+}
