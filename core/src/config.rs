@@ -116,8 +116,8 @@ pub enum SurfaceTest {
     /// Eq. (19), confirmed by an empty direction: a particle with
     /// `n* < beta n0` is on the surface only if two neighbouring ones of the
     /// eight 45 deg sectors around it (a quarter-plane) hold no active
-    /// particle within the small radius ([`crate::operators::sectors`],
-    /// [`crate::operators::widest_gap`]; walls, dummies and bodies count, so
+    /// particle within the small radius (`operators::sectors`,
+    /// `operators::widest_gap`; walls, dummies and bodies count, so
     /// a particle against a wall or a body is not on a free surface). The
     /// free region ahead of a surface particle is the idea of the
     /// scan-region test of Marrone et al. (2010, "Fast free-surface

@@ -36,7 +36,7 @@ pub const SURFACE: u8 = 2;
 pub const UNKNOWN: u8 = 4;
 /// Bit of [`Particles::flags`], a diagnostic: a free-surface particle whose
 /// neighbours surround it in all eight directions
-/// ([`crate::operators::surrounded`]), so one that is not at a free surface.
+/// (`operators::surrounded`), so one that is not at a free surface.
 pub const ENCLOSED: u8 = 8;
 /// Bit of [`Particles::flags`], a diagnostic: the PPE gave this particle a
 /// negative pressure this step, which the clamp set to 0.

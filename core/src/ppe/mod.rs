@@ -173,12 +173,14 @@ impl<const N: usize> Default for Work<N> {
     }
 }
 
+mod coefficient_cache;
 mod csr;
 mod matrix_free;
 mod projection;
 mod row_writer;
 mod solvers;
 
+pub use coefficient_cache::*;
 pub use csr::*;
 pub use matrix_free::*;
 pub use projection::*;
