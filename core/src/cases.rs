@@ -3,10 +3,13 @@
 //!
 //! Layouts (the paper gives sizes only in its figures; these hit its particle
 //! counts exactly):
-//! - **Block drop** (section 4.1, fig. 6): 50 x 50 fluid particles, a 10 x 10
-//!   block, a tank of inner width 50 `l0` and side height 90 `l0` with walls
-//!   3 layers thick (all wall particles, PPE unknowns, no dummies): 3 * 56 + 2 * 3 * 90 = 708, in all
-//!   2500 + 100 + 708 = 3308.
+//! - **Block drop** (section 4.1, fig. 6): 50 cm x 50 cm of water, a 10 x 10
+//!   block, a tank of inner width 50 `l0` with walls 3 layers thick (all wall
+//!   particles, PPE unknowns, no dummies). [`BlockCase::paper`] lays the
+//!   water and the tank on the triangular lattice of [`TriangularPool`]
+//!   (47 columns, 54 rows of water, side walls 84 `l0` = 90 rows high):
+//!   2511 fluid + 697 wall + 100 rigid = 3308. On the square lattice
+//!   ([`Packing::Square`], side walls 90 `l0`): 2500 + 708 + 100 = 3308.
 //! - **Plate entry** (section 4.2, fig. 9): `l0` = 1 mm, 100 x 100 fluid
 //!   (10 cm deep), a 60 x 5 plate (6 cm x 5 mm, 3L = 6 cm of Table 1), a tank
 //!   of inner width and side height 100 `l0` with walls 4 layers thick
@@ -246,6 +249,14 @@ impl TriangularPool {
         n.and_then(|n| usize::try_from(n).ok())
             .unwrap_or(usize::MAX)
     }
+    /// Fluid particles (rows alternate `columns` and `columns - 1`).
+    pub fn fluid_count(&self) -> usize {
+        let (c, r) = (self.columns as u64, self.rows as u64);
+        (c * r)
+            .checked_sub(r / 2)
+            .and_then(|n| usize::try_from(n).ok())
+            .unwrap_or(usize::MAX)
+    }
     /// Depth of the bottom fluid row under the surface (m): the surface is
     /// half a row above the top row.
     pub fn head(&self, l0: f32) -> f32 {
@@ -303,6 +314,20 @@ pub fn add_triangular_pool<const N: usize, const M: usize>(
     result
 }
 
+/// The start lattice of a case's water and tank.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum Packing {
+    /// Particles at `(i l0, j l0)`. Under gravity this start rearranges once
+    /// (see [`TriangularPool`]): the block drop then gains about 2 J/m
+    /// of energy before the block touches the water.
+    Square,
+    /// The [`TriangularPool`] lattice, which is stable at rest. Sizes given
+    /// in `l0` are turned into columns and rows of the same extent
+    /// (rounded).
+    Triangular,
+}
+
 /// The free drop of a rigid block (section 4.1).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
@@ -327,19 +352,75 @@ pub struct BlockCase {
     /// Domain above the top of the tank walls (m); particles thrown higher
     /// leave the computation.
     pub headroom: f32,
+    /// Start lattice of the water and the tank.
+    pub packing: Packing,
 }
 
 impl BlockCase {
     /// The particles [`build_block`] adds.
     pub fn need(&self) -> Need {
-        Need::of(
-            &self.tank,
-            (self.fluid_nx, self.fluid_ny),
-            (self.block_nx, self.block_ny),
-        )
+        match self.pool() {
+            None => Need::of(
+                &self.tank,
+                (self.fluid_nx, self.fluid_ny),
+                (self.block_nx, self.block_ny),
+            ),
+            Some(p) => {
+                let fluid = p.fluid_count() as u64;
+                Need {
+                    fluid,
+                    tank: (p.particle_count() as u64).saturating_sub(fluid),
+                    body: self.block_nx as u64 * self.block_ny as u64,
+                }
+            }
+        }
     }
 
-    /// The paper's layout (see the module docs), `l0` = 1 cm, a 10 cm gap.
+    /// The triangular pool of [`Packing::Triangular`] (`None` for the square
+    /// lattice): the water's `fluid_nx l0` by `fluid_ny l0` and the walls'
+    /// `side_height l0` in lattice columns and rows, rounded.
+    pub fn pool(&self) -> Option<TriangularPool> {
+        match self.packing {
+            Packing::Square => None,
+            Packing::Triangular => {
+                let l0 = self.config.l0;
+                let (dx, dy) = TriangularPool::spacing(l0);
+                let n = |extent: u32, step: f32| {
+                    let v = crate::math::roundf(extent as f32 * l0 / step);
+                    if v.is_finite() && v >= 0.0 && v < u32::MAX as f32 {
+                        v as u32
+                    } else {
+                        0
+                    }
+                };
+                Some(TriangularPool {
+                    columns: n(self.fluid_nx, dx),
+                    rows: n(self.fluid_ny, dy),
+                    wall_layers: self.tank.wall_layers,
+                    side_rows: n(self.tank.side_height, dy),
+                })
+            }
+        }
+    }
+
+    /// The still-water level (m): half a row above the top fluid row.
+    pub fn still_water(&self) -> f32 {
+        match self.pool() {
+            None => (self.fluid_ny as f32 - 0.5) * self.config.l0,
+            Some(p) => p.head(self.config.l0),
+        }
+    }
+
+    /// The height of the tank's innermost floor layer (m).
+    pub fn floor(&self) -> f32 {
+        match self.pool() {
+            None => -self.config.l0,
+            Some(_) => -TriangularPool::spacing(self.config.l0).1,
+        }
+    }
+
+    /// The paper's layout (see the module docs) on the triangular lattice,
+    /// `l0` = 1 cm, a 10 cm gap.
     pub fn paper(density: f32) -> BlockCase {
         let config = Config {
             l0: 0.01,
@@ -351,7 +432,8 @@ impl BlockCase {
             config,
             tank: Tank {
                 inner_width: 50,
-                side_height: 90,
+                // 90 rows of the triangular lattice: 3308 particles in all.
+                side_height: 84,
                 wall_layers: 3,
                 dummy_layers: 0,
             },
@@ -362,6 +444,7 @@ impl BlockCase {
             density,
             gap: 0.10,
             headroom: 0.20,
+            packing: Packing::Triangular,
         }
     }
 }
@@ -428,8 +511,31 @@ pub fn build_block<const N: usize, const M: usize>(
     }
     check_layout(c.gap, c.headroom, c.fluid_nx, &c.tank)?;
     let l0 = c.config.l0;
-    let top_fluid = (c.fluid_ny as f32 - 1.0) * l0;
     let hb = (c.block_ny as f32 - 1.0) * 0.5 * l0;
+    let pool = c.pool();
+    if let Some(p) = pool {
+        if c.tank.dummy_layers != 0 || c.fluid_nx != c.tank.inner_width {
+            return Err(Error::InvalidParameter {
+                name: Param::TriangularPool,
+                reason: "needs no dummy layers and fluid columns filling the tank",
+            });
+        }
+        let (dx, dy) = TriangularPool::spacing(l0);
+        let cy = (p.rows as f32 - 1.0) * dy + l0 + c.gap + hb;
+        let cx = (p.columns as f32 - 1.0) * 0.5 * dx;
+        let l = p.wall_layers as f32;
+        let mut cfg = c.config;
+        cfg.domain = Domain {
+            xmin: -(l + 2.5) * dx,
+            ymin: -(l + 0.5) * dy,
+            xmax: (p.columns as f32 - 1.0 + l + 2.5) * dx,
+            ymax: maxf_(p.side_rows as f32 * dy, cy + hb + l0) + c.headroom,
+        };
+        s.reset(cfg)?;
+        add_triangular_pool(s, &p)?;
+        return add_block(s, c, cx, cy, hb);
+    }
+    let top_fluid = (c.fluid_ny as f32 - 1.0) * l0;
     let cy = top_fluid + l0 + c.gap + hb;
     let cx = (c.tank.inner_width as f32 - 1.0) * 0.5 * l0;
     let top = maxf_(c.tank.side_height as f32 * l0, cy + hb + l0) + c.headroom;
@@ -438,6 +544,18 @@ pub fn build_block<const N: usize, const M: usize>(
     s.reset(cfg)?;
     s.add_rect(Kind::Fluid, 0.0, 0.0, c.fluid_nx, c.fluid_ny)?;
     add_tank(s, &c.tank)?;
+    add_block(s, c, cx, cy, hb)
+}
+
+/// The block of [`build_block`] centred at `(cx, cy)`, half height `hb`,
+/// with its bottom-centre gauge.
+fn add_block<const N: usize, const M: usize>(
+    s: &mut Solver<N, M>,
+    c: &BlockCase,
+    cx: f32,
+    cy: f32,
+    hb: f32,
+) -> Result<Built, Error> {
     let body = s.add_body(BodySpec {
         cx,
         cy,

@@ -233,6 +233,15 @@ pub struct Config {
     /// impulse) is resolved only if the body advances a small fraction of
     /// a spacing per step.
     pub body_courant: f32,
+    /// Courant number of the contact point (issue 26), 0 for none. While a
+    /// moving body is wetting ([`crate::contact::Wetting`]: its wetted span
+    /// grows along it and has not reached both ends), `dt <=
+    /// contact_courant l0 / max(u_contact, |u_body|)`, with `u_contact` the
+    /// span's measured speed (`body_courant` until it is known). Once the
+    /// body is wetted over its length there is no contact point, and
+    /// `body_courant` no longer applies: the step grows back by at most
+    /// 20 % a step to what (20) and the other limits allow.
+    pub contact_courant: f32,
     /// Relaxation time of the density term of [`Source::Divergence`] (s):
     /// the projection targets `<div u^{n+1}> = (n* - n0) / (kappa n0
     /// density_time)`, so a density error decays as `exp(-t/density_time)`
@@ -273,6 +282,7 @@ impl Default for Config {
             operator: PpeOperator::Projection { blend: 0.5 },
             wall_surface: false,
             body_courant: 0.05,
+            contact_courant: 0.0,
             density_time: DENSITY_TIME,
             shifting: None,
             domain: Domain {
@@ -304,6 +314,7 @@ impl Config {
             operator: PpeOperator::Laplacian,
             wall_surface: true,
             body_courant: 0.0,
+            contact_courant: 0.0,
             density_time: 0.0,
             ..Config::default()
         }
@@ -403,6 +414,12 @@ impl Config {
         if !(self.body_courant.is_finite() && self.body_courant >= 0.0 && self.body_courant <= 1.0)
         {
             return Err(bad(Param::BodyCourant, "must be in [0, 1]"));
+        }
+        if !(self.contact_courant.is_finite()
+            && self.contact_courant >= 0.0
+            && self.contact_courant <= 1.0)
+        {
+            return Err(bad(Param::ContactCourant, "must be in [0, 1]"));
         }
         if !(self.density_time.is_finite() && self.density_time >= 0.0) {
             return Err(bad(Param::DensityTime, "must be finite and >= 0"));

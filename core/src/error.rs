@@ -93,6 +93,8 @@ params! {
     SurfaceThreshold => "surface.threshold",
     /// The body's Courant limit (`body_courant`).
     BodyCourant => "body_courant",
+    /// The contact point's Courant limit (`contact_courant`).
+    ContactCourant => "contact_courant",
     /// The density source's time scale (`density_time`).
     DensityTime => "density_time",
     /// The particle shifting coefficient (`shifting.coefficient`).

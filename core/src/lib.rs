@@ -120,6 +120,7 @@ extern crate std;
 
 pub mod cases;
 pub mod config;
+pub mod contact;
 pub mod digest;
 pub mod energy;
 pub mod error;
@@ -173,8 +174,9 @@ pub const MAX_BODIES: usize = 4;
 /// Largest number of pressure gauges a solver holds.
 pub const MAX_GAUGES: usize = 8;
 
-/// Particle capacity of the paper's block-drop case (section 4.1): 2500 fluid,
-/// 100 rigid and 708 wall/dummy particles.
+/// Particle capacity of the paper's block-drop case (section 4.1): on the
+/// triangular lattice of `cases::BlockCase::paper` 2511 fluid, 100 rigid and
+/// 697 wall particles (on the square lattice 2500, 100 and 708).
 pub const BLOCK_PARTICLES: usize = 3308;
 /// Particle capacity of the paper's plate case (section 4.2): 10000 fluid,
 /// 300 plate and 1232 wall/dummy particles.

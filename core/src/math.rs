@@ -56,6 +56,13 @@ pub fn expf(x: f32) -> f32 {
     libm::expf(x)
 }
 
+/// Nearest integer, halves away from zero (f32): lattice sizes from
+/// extents. Always `libm`'s (exact on every target).
+#[inline]
+pub fn roundf(x: f32) -> f32 {
+    libm::roundf(x)
+}
+
 /// Square root (f64), used only for the lattice constants.
 #[inline]
 pub fn sqrt(x: f64) -> f64 {

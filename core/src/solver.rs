@@ -140,6 +140,8 @@ pub struct Solver<const N: usize, const M: usize> {
     out_count: u32,
     last: StepReport,
     work_done: energy::Work,
+    /// Each body's wetting, tracked when `contact_courant > 0`.
+    wetting: [crate::contact::Wetting; MAX_BODIES],
 }
 
 const EMPTY_LATTICE: Lattice = Lattice {
@@ -199,6 +201,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 operator: crate::config::PpeOperator::Laplacian,
                 wall_surface: false,
                 body_courant: 0.0,
+                contact_courant: 0.0,
                 density_time: 0.0,
                 shifting: None,
                 domain: crate::config::Domain {
@@ -240,6 +243,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 products: 0,
             },
             work_done: energy::Work::ZERO,
+            wetting: [crate::contact::Wetting::DRY; MAX_BODIES],
         }
     }
 
@@ -276,6 +280,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         self.steps = 0;
         self.out_count = 0;
         self.work_done = energy::Work::ZERO;
+        self.wetting = [crate::contact::Wetting::DRY; MAX_BODIES];
         self.last = StepReport {
             converged: true,
             ..StepReport::default()
@@ -848,6 +853,9 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             g.update(&self.parts.p, dt, self.time, self.steps);
         }
         self.check_finite()?;
+        if self.cfg.contact_courant > 0.0 {
+            self.track_wetting();
+        }
         mark(Phase::Rest);
         self.last = StepReport {
             step: self.steps,
@@ -896,7 +904,37 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 dt = c;
             }
         }
-        if cfg.body_courant > 0.0 && ubody > 0.0 {
+        // The contact step: once a body is wet, its contact point (while
+        // it wets) or nothing (once wetted) replaces `body_courant`.
+        let mut contact = false;
+        if cfg.contact_courant > 0.0 && ubody > 0.0 {
+            let ub = sqrtf(ubody);
+            for w in self.wetting.iter().take(self.bodies.len()) {
+                if w.span.is_none() {
+                    continue;
+                }
+                contact = true;
+                if !w.wetting() {
+                    continue;
+                }
+                let c = match w.speed_at(self.time, l0) {
+                    Some(uc) => cfg.contact_courant * l0 / maxf(uc, ub),
+                    // Not measured yet (the first contact): the body's own.
+                    None if cfg.body_courant > 0.0 => cfg.body_courant * l0 / ub,
+                    None => dt,
+                };
+                if c < dt {
+                    dt = c;
+                }
+            }
+            // Growth by at most `APPROACH` a step: the divergence source
+            // goes as 1/dt (see the approach below).
+            let grow = self.last.dt * (1.0 + APPROACH);
+            if contact && self.last.dt > 0.0 && grow < dt {
+                dt = grow;
+            }
+        }
+        if !contact && cfg.body_courant > 0.0 && ubody > 0.0 {
             let ub = sqrtf(ubody);
             let c = cfg.body_courant * l0 / ub;
             if c < dt {
@@ -1682,6 +1720,50 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             }
         }
         false
+    }
+
+    /// Updates each moving body's [`crate::contact::Wetting`] from the
+    /// positions at the end of a step (the grid is binned on the predicted
+    /// ones, within a spacing of them: the wet radius stays well inside a
+    /// cell).
+    fn track_wetting(&mut self) {
+        let l0 = self.cfg.l0;
+        let radius = crate::contact::WET_RADIUS * l0;
+        let p = &self.parts;
+        let mut spans = [(None, (0.0f32, 0.0f32)); MAX_BODIES];
+        for (k, b) in self.bodies.iter().enumerate() {
+            if self.moving_box(b).is_none() {
+                continue;
+            }
+            let (c, s) = (crate::math::cosf(b.angle), crate::math::sinf(b.angle));
+            let (mut lo, mut hi) = (f32::MAX, f32::MIN);
+            let mut span: Option<(f32, f32)> = None;
+            for i in b.start..b.start + b.count {
+                let a = (p.x[i] - b.cx) * c + (p.y[i] - b.cy) * s;
+                lo = crate::math::minf(lo, a);
+                hi = maxf(hi, a);
+                let mut wet = false;
+                self.grid
+                    .for_each_neighbour(&p.x, &p.y, i, radius, |j, _, _, _| {
+                        wet |= p.kind[j] == Kind::Fluid && p.active(j);
+                    });
+                if wet {
+                    span = Some(match span {
+                        None => (a, a),
+                        Some((s0, s1)) => (crate::math::minf(s0, a), maxf(s1, a)),
+                    });
+                }
+            }
+            spans[k] = (span, (lo, hi));
+        }
+        for (w, (span, extent)) in self.wetting.iter_mut().zip(spans.iter()) {
+            w.update(*span, *extent, self.time, l0);
+        }
+    }
+
+    /// Each body's wetting (tracked only when `contact_courant > 0`).
+    pub fn wetting(&self) -> &[crate::contact::Wetting] {
+        &self.wetting[..self.bodies.len()]
     }
 
     /// The smallest distance (m, in the max norm) from a moving body's

@@ -315,37 +315,44 @@ fn neutral_body_stays_put() {
     );
 }
 
-fn drop_block(density: f32, t_end: f32) -> (f32, f32, f32) {
+/// Drops the paper's block (`BlockCase::paper`, the triangular pool) to
+/// `t_end`: the lowest centre over the last 0.5 s, the lowest body particle,
+/// the largest |angle| (rad), the largest energy excess (J/m) and the case.
+fn drop_block(density: f32, t_end: f32) -> (f32, f32, f32, f64, BlockCase) {
     big_stack(move || {
         let mut s: Box<mps_core::BlockSolver> = Box::new(mps_core::BlockSolver::new());
         let mut case = BlockCase::paper(density);
         case.config.solver = LinearSolverKind::PcgCoarse;
         build_block(&mut s, &case).unwrap();
-        let (mut ymin_late, mut lowest) = (f32::MAX, f32::MAX);
+        let e0 = s.energy();
+        let (mut ymin_late, mut lowest, mut tilt, mut excess) =
+            (f32::MAX, f32::MAX, 0.0f32, f64::NEG_INFINITY);
         while s.time() < t_end {
             s.step().unwrap();
             let b = s.bodies()[0];
             if s.time() > t_end - 0.5 {
                 ymin_late = ymin_late.min(b.cy);
             }
+            tilt = tilt.max(b.angle.abs());
+            excess = excess.max(s.energy().excess_over(&e0));
             let p = s.particles();
             for i in b.start..b.start + b.count {
                 lowest = lowest.min(p.y[i]);
             }
         }
-        (ymin_late, lowest, case.config.l0)
+        (ymin_late, lowest, tilt, excess, case)
     })
 }
 
 #[test]
 fn light_block_floats() {
-    let (ymin_late, _, l0) = drop_block(500.0, 1.5);
-    // Still-water level: the top fluid row, 49 l0; half the block is 4.5 l0
-    // (particle centres) + 0.5 l0.
-    let level = 49.0 * l0;
+    let (ymin_late, _, _, _, case) = drop_block(500.0, 1.5);
+    let (level, l0) = (case.still_water(), case.config.l0);
     println!(
-        "block 500: lowest centre over 1.0-1.5 s {ymin_late:.4} m (still-water level {level:.2} m)"
+        "block 500: lowest centre over 1.0-1.5 s {ymin_late:.4} m (still-water level {level:.3} m)"
     );
+    // Half the block's height is 5 l0: a floating block's centre stays
+    // within that of the surface.
     assert!(
         ymin_late > level - 5.0 * l0,
         "the 500 kg/m^3 block sank: centre {ymin_late}"
@@ -354,12 +361,37 @@ fn light_block_floats() {
 
 #[test]
 fn heavy_block_reaches_bottom() {
-    let (_, lowest, l0) = drop_block(2000.0, 1.0);
-    println!("block 2000: lowest body particle {lowest:.4} m (first fluid row at 0, wall at -l0)");
+    let (_, lowest, _, _, case) = drop_block(2000.0, 1.0);
+    let l0 = case.config.l0;
+    println!("block 2000: lowest body particle {lowest:.4} m (first fluid row at 0)");
+    // At most the bottom row of water stays under it: on the triangular
+    // lattice that row sits in the floor's pockets and is not squeezed out
+    // (docs/impact-physics.md).
     assert!(
-        lowest < 1.0 * l0,
+        lowest < 1.5 * l0,
         "the 2000 kg/m^3 block did not reach the bottom: lowest particle {lowest}"
     );
+}
+
+/// Issue 26, point 7: the neutral block (1000 kg/m^3) of the paper's layout
+/// stays within 5 deg of upright for 3 s, and the run creates less than
+/// 0.1 J/m of energy (`E - E0 - W`). A square start lattice fails both
+/// (about 7 deg and 1.97 J/m, made as that lattice rearranges before the
+/// contact). The angle of a neutral body is set by the flow's asymmetry,
+/// so this pins the scheme's mirror symmetry through the entry too.
+#[test]
+fn neutral_block_stays_upright_and_creates_no_energy() {
+    let (_, _, tilt, excess, _) = drop_block(1000.0, 3.0);
+    println!(
+        "block 1000 over 3 s: largest angle {:.2} deg, largest energy excess {excess:+.4} J/m",
+        tilt.to_degrees()
+    );
+    assert!(
+        tilt.to_degrees() < 5.0,
+        "the neutral block turned {:.2} deg",
+        tilt.to_degrees()
+    );
+    assert!(excess < 0.1, "the block drop created {excess:.4} J/m");
 }
 
 /// The time step's approach (issue 26): as a forced body nears the water

@@ -19,12 +19,56 @@ fn main() {
     let a: Vec<String> = std::env::args().collect();
     let density: f32 = a.get(1).map(|v| v.parse().unwrap()).unwrap_or(1000.0);
     let end: f32 = a.get(2).map(|v| v.parse().unwrap()).unwrap_or(3.0);
-    let square = a.get(3).map(|v| v == "square").unwrap_or(false);
-    let c = BlockCase::paper(density);
+    let square = a
+        .get(3)
+        .map(|v| v == "square" || v == "settled")
+        .unwrap_or(false);
+    let settle: f32 = a.get(4).map(|v| v.parse().unwrap()).unwrap_or(0.0);
+    let mut c = BlockCase::paper(density);
+    if let Ok(v) = std::env::var("LAB_SIDE") {
+        c.tank.side_height = v.parse().unwrap();
+    }
+    if let Ok(v) = std::env::var("LAB_PCG") {
+        c.config.solver = mps_core::LinearSolverKind::Pcg;
+        c.config.tolerance = v.parse().unwrap();
+    }
     let l0 = c.config.l0;
     let mut s: Box<Lab> = Box::new(Solver::new());
     let body = if square {
-        build_block(&mut *s, &c).unwrap().body
+        if settle > 0.0 {
+            let mut probe: Box<Lab> = Box::new(Solver::new());
+            build_block(&mut *probe, &c).unwrap();
+            let cfg = *probe.config();
+            s.reset(cfg).unwrap();
+            s.add_rect(mps_core::Kind::Fluid, 0.0, 0.0, c.fluid_nx, c.fluid_ny)
+                .unwrap();
+            mps_core::cases::add_tank(&mut *s, &c.tank).unwrap();
+            while s.time() < settle {
+                s.step().unwrap();
+                for i in 0..s.len() {
+                    if s.kind(i) == Some(mps_core::Kind::Fluid) {
+                        s.set_velocity(i, 0.0, 0.0).unwrap();
+                    }
+                }
+            }
+            let top_fluid = (c.fluid_ny as f32 - 1.0) * l0;
+            let hb = (c.block_ny as f32 - 1.0) * 0.5 * l0;
+            let body = s
+                .add_body(BodySpec {
+                    cx: (c.tank.inner_width as f32 - 1.0) * 0.5 * l0,
+                    cy: top_fluid + l0 + c.gap + hb,
+                    nx: c.block_nx,
+                    ny: c.block_ny,
+                    angle: 0.0,
+                    motion: Motion::Free { density },
+                    shape: Shape::Rectangle,
+                })
+                .unwrap();
+            s.add_gauge(body, 0.0, -hb).unwrap();
+            body
+        } else {
+            build_block(&mut *s, &c).unwrap().body
+        }
     } else {
         // The paper's 50 x 50 l0 of water in a tank 50 l0 wide, 90 high.
         let (dx, dy) = TriangularPool::spacing(l0);
@@ -67,6 +111,7 @@ fn main() {
     let (mut exc, mut t_exc, mut ke_pre, mut angle_max) =
         (f64::NEG_INFINITY, 0.0f32, 0.0f64, 0.0f32);
     let mut contact = f32::NAN;
+    let end = end + s.time();
     while s.time() < end {
         s.step().unwrap();
         let e = s.energy();
@@ -82,6 +127,15 @@ fn main() {
             }
         }
         angle_max = angle_max.max(b.angle.abs());
+        if std::env::var("LAB_TRACE").is_ok() && s.steps() % 100 == 0 {
+            eprintln!(
+                "t {:.4} angle {:.3e} cx-c {:.3e} omega {:.3e}",
+                s.time(),
+                b.angle,
+                b.cx - 0.245,
+                b.omega
+            );
+        }
     }
     let b = &s.bodies()[body];
     println!(

@@ -245,21 +245,31 @@ fn angle_outside_0_to_45_degrees() {
 
 #[test]
 fn particle_counts_above_the_compiled_capacity() {
+    // The error points at the file's `[fluid]` table.
+    let fluid_line = |file: &str| {
+        let text =
+            std::fs::read_to_string(format!("{}/../cases/{file}", env!("CARGO_MANIFEST_DIR")))
+                .unwrap();
+        let n = text.lines().position(|l| l.trim() == "[fluid]").unwrap() + 1;
+        format!("{file}:{n}:")
+    };
+    let plate = fluid_line("plate.toml");
     fails(
         edited("plate.toml", replace_line("ny = 100 ", "ny = 120")),
         &["--cases", "cases", "plate", "2"],
         &[
-            "plate.toml:86:",
+            plate.as_str(),
             "fluid.nx*fluid.ny",
             "13532 particles",
             "compiled capacity 11532",
         ],
     );
+    let block = fluid_line("block.toml");
     fails(
         edited("block.toml", replace_line("nx = 10 ", "nx = 20")),
         &["--cases", "cases", "block", "500"],
         &[
-            "block.toml:100:",
+            block.as_str(),
             "block.nx*block.ny",
             "3408 particles",
             "compiled capacity 3308",

@@ -324,7 +324,7 @@ fn block_run_prints_the_counts_and_quiet_prints_no_progress() {
     let (so, se) = (stdout(&out), stderr(&out));
     assert_eq!(out.status.code(), Some(0), "stdout: {so}\nstderr: {se}");
     assert!(
-        so.contains("3308 particles = 2500 fluid + 100 rigid + 708 wall/dummy"),
+        so.contains("3308 particles = 2511 fluid + 100 rigid + 697 wall/dummy"),
         "{so}"
     );
     assert!(

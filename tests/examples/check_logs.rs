@@ -81,7 +81,11 @@ fn app_on_host(steps: u32) -> BTreeMap<String, u64> {
         .stack_size(64 << 20)
         .spawn(move || {
             let mut s = Box::new(BlockSolverLean::new());
-            mps_core::cases::build_block(&mut *s, &block_case(1000.0)).expect("build");
+            mps_core::cases::build_block(
+                &mut *s,
+                &block_case(1000.0, mps_core::cases::Packing::Triangular),
+            )
+            .expect("build");
             for _ in 0..steps {
                 s.step().expect("step");
             }

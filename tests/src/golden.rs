@@ -174,26 +174,26 @@ pub static GOLDEN: &[Golden] = &[
     },
     Golden {
         variant: "lean-block-1000",
-        // 3308 particles; simulated 0.020000 s; max PPE matrix entries 0 (0.0 per particle); max PPE iterations 87; unconverged steps 1
+        // 3308 particles; simulated 0.020000 s; max PPE matrix entries 0 (0.0 per particle); max PPE iterations 84; unconverged steps 4
         steps: 20,
         first_band: &[
-            d(0x8b918f90c740348d, 0x34c73e7268783922, 0xd65c7972db36b66e, 0x78038ef6794b04f7, 0xc887938f07232d1f, 0x061915a3379f068e, 0x6d1bec545f5f5d29), // step 1
-            d(0x8b918f90c740348d, 0x4d172d877aa40375, 0x4a0f2ee5528a28ac, 0xef6854e79de54b4f, 0x40a0ca03d2201f2a, 0xdd13f865aba25824, 0xb6502b07ee32a8f1), // step 2
-            d(0x8b918f90c740348d, 0x03ed5c439540c6b0, 0xf78e9724d1620487, 0x4c4f890d9638a81a, 0xef07a999fa7bc567, 0x59c5e9d21e571cad, 0x73e03958c53abdc4), // step 3
-            d(0x8b918f90c740348d, 0x1bb01c671c2caccb, 0x8060e17dd26dbac4, 0x7bc4d66f5160b5f3, 0x263e0b4bccd8d46f, 0x828ba512e0fe3d4b, 0xa91d7a1ec397bc44), // step 4
-            d(0x8b918f90c740348d, 0xfe10b3a3953d8358, 0x3f2a9d6dbd807434, 0x02c206bee6b1d98c, 0xd21f1575c0cbea8c, 0x1d75c0db1a60916b, 0x93e800eb0cc24702), // step 5
-            d(0x8b918f90c740348d, 0x7aefd77819791dbf, 0x117f8b7b865c8b0a, 0xdeb480be196d869b, 0x361191b34a72adc4, 0x67630185343a83ba, 0x6dce5a067f4a0216), // step 6
-            d(0x8b918f90c740348d, 0x55ba69d52c630546, 0x1f6affda5e0d220b, 0xfd10ec59a7152db7, 0x4585ca194039a981, 0x70cb148d1c7a929a, 0x793208e8e416b70b), // step 7
-            d(0x8b918f90c740348d, 0x13d67ec61ffdcdcd, 0x74132a4d94910680, 0xf33dc4cc1423ff98, 0xe020508516019806, 0x59ec1d7b0f2e8af6, 0xe2c8d94bb6da8e45), // step 8
-            d(0x8b918f90c740348d, 0x20d6deb9e26fac1e, 0xd91cd37bc463ebae, 0x6f239c25d35402d5, 0x8b900887d9b04e27, 0xda3e5f91300e64c2, 0x248b917cf6db329a), // step 9
-            d(0x8b918f90c740348d, 0x8f238d4af0eb63fd, 0x2a2e0aec31c15c16, 0x699fa80e5a370d4c, 0x282b58e69d7ff772, 0x1121b1dce1facada, 0x5f2d1ad46ba8fd5f), // step 10
+            d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0x2408de9ee3681816, 0xee61613387889ce5, 0x05d5c43edc4b7793, 0xee61613387889ce5, 0x494bca22a71aadfc), // step 1
+            d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0xe9236bf20f13b20f, 0xee61613387889ce5, 0xfb6807a469767913, 0xee61613387889ce5, 0x971fa47c1fcde4be), // step 2
+            d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0x5f428f11335d0232, 0xee61613387889ce5, 0x479ee59e41900cb5, 0xee61613387889ce5, 0xc4ce727eb853cc70), // step 3
+            d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0xdf2a0ce390ef339c, 0xee61613387889ce5, 0xc4e78ea1f2e0edf0, 0xee61613387889ce5, 0xaa1a1687369abec6), // step 4
+            d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0x14e5f9fba60f543b, 0xee61613387889ce5, 0x08f4aff501b7ab76, 0xee61613387889ce5, 0x688ee13773f69fae), // step 5
+            d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0x5fcbb199618ddfa3, 0xee61613387889ce5, 0xe079033221f5638e, 0xee61613387889ce5, 0x8e7dfd285116842a), // step 6
+            d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0xe3c8d716dd7e8477, 0xee61613387889ce5, 0x4ffbfa383b3ca4c0, 0xee61613387889ce5, 0x3628b3b854558355), // step 7
+            d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0x75523161ab16556b, 0xee61613387889ce5, 0xb5fc7d8317fbd470, 0xee61613387889ce5, 0x51eea4f23d3853cf), // step 8
+            d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0x246055a744052bb4, 0xee61613387889ce5, 0x974f37b13da46a91, 0xee61613387889ce5, 0x133a5259ced141fe), // step 9
+            d(0x6e41de4328238fa2, 0x1163bacc4aafcebd, 0x7b44d8a0537e88fd, 0x579a360100914d82, 0x003ebe9a4aee449f, 0x19d6d1f744578029, 0x778afd40248f1dba), // step 10
         ],
         bands: &[
-            d(0x8b918f90c740348d, 0x8f238d4af0eb63fd, 0x2a2e0aec31c15c16, 0x699fa80e5a370d4c, 0x282b58e69d7ff772, 0x1121b1dce1facada, 0x5f2d1ad46ba8fd5f), // step 10
-            d(0x74c4e647ac8015c9, 0x49caf270839fe037, 0x8a3b8391e1111025, 0xcf5d5196d72eeaf2, 0xfd779ccb289b4853, 0x0189a8bbd0aec1fc, 0x7db5a4ffd1715426), // step 20
+            d(0x6e41de4328238fa2, 0x1163bacc4aafcebd, 0x7b44d8a0537e88fd, 0x579a360100914d82, 0x003ebe9a4aee449f, 0x19d6d1f744578029, 0x778afd40248f1dba), // step 10
+            d(0x72366a39afceb7e2, 0x469578003929bc46, 0x083617b9a1a4a4c4, 0xa3096db144d3322b, 0x8c269ac0e377411c, 0xef6631bbe43b30b9, 0xf5c516e99026d133), // step 20
         ],
-        combined: 0xf2ee81d6a8cf1be2,
-        gauge_max: &[0x43ebdb28], // 471.712 Pa
+        combined: 0x2421d6bc7e130237,
+        gauge_max: &[0x44549025], // 850.252 Pa
     },
     Golden {
         variant: "lean-plate-2deg",

@@ -30,7 +30,7 @@
 #[rustfmt::skip]
 pub mod golden;
 
-use mps_core::cases::{build_block, build_plate, BlockCase, PlateCase};
+use mps_core::cases::{build_block, build_plate, BlockCase, Packing, PlateCase};
 use mps_core::digest::FieldDigests;
 use mps_core::{Error, LinearSolverKind, Solver, MAX_GAUGES, PLATE_PARTICLES};
 
@@ -81,6 +81,12 @@ pub enum Case {
     Block {
         /// Block density (kg/m^3).
         density: f32,
+        /// Start lattice. The block variants keep the square one: with no
+        /// gap their block loads the water from the first step, which the
+        /// soft-float Cortex-M3 needs (on the triangular lattice the top
+        /// row is half a spacing off and the block falls 45 steps first).
+        /// The matrix-free block runs the paper's triangular lattice.
+        packing: Packing,
     },
     /// Forced entry of the flat plate (section 4.2) at this incident angle.
     Plate {
@@ -125,7 +131,10 @@ impl Variant {
 pub const BLOCK_VARIANTS: [Variant; 3] = [
     Variant {
         name: "block-500",
-        case: Case::Block { density: 500.0 },
+        case: Case::Block {
+            density: 500.0,
+            packing: Packing::Square,
+        },
         steps: 100,
         hard_float_steps: 10,
         soft_float_steps: 1,
@@ -133,7 +142,10 @@ pub const BLOCK_VARIANTS: [Variant; 3] = [
     },
     Variant {
         name: "block-1000",
-        case: Case::Block { density: 1000.0 },
+        case: Case::Block {
+            density: 1000.0,
+            packing: Packing::Square,
+        },
         steps: 100,
         hard_float_steps: 10,
         soft_float_steps: 1,
@@ -141,7 +153,10 @@ pub const BLOCK_VARIANTS: [Variant; 3] = [
     },
     Variant {
         name: "block-2000",
-        case: Case::Block { density: 2000.0 },
+        case: Case::Block {
+            density: 2000.0,
+            packing: Packing::Square,
+        },
         steps: 100,
         hard_float_steps: 10,
         soft_float_steps: 1,
@@ -185,7 +200,10 @@ pub const PLATE_VARIANTS: [Variant; 3] = [
 /// slow for the soft-float emulation (`soft_float_steps` is 0).
 pub const LEAN_BLOCK_VARIANTS: [Variant; 1] = [Variant {
     name: "lean-block-1000",
-    case: Case::Block { density: 1000.0 },
+    case: Case::Block {
+        density: 1000.0,
+        packing: Packing::Triangular,
+    },
     steps: 20,
     hard_float_steps: 2,
     soft_float_steps: 0,
@@ -226,12 +244,18 @@ pub fn variant(name: &str) -> Option<&'static Variant> {
 }
 
 /// The block case of a variant: [`BlockCase::paper`] with the gap
-/// [`BLOCK_GAP`] and the diagonal-preconditioned CG (the two-level
-/// preconditioner of the paper builders needs spare matrix slots that the
-/// plate firmware and the matrix-free variant do not have).
-pub fn block_case(density: f32) -> BlockCase {
+/// [`BLOCK_GAP`], the start lattice `packing` (the square one with its side
+/// walls 90 `l0` high: 3308 particles, as the paper's layout) and the
+/// diagonal-preconditioned CG (the two-level preconditioner of the paper
+/// builders needs spare matrix slots that the plate firmware and the
+/// matrix-free variant do not have).
+pub fn block_case(density: f32, packing: Packing) -> BlockCase {
     let mut c = BlockCase::paper(density);
     c.gap = BLOCK_GAP;
+    if packing == Packing::Square {
+        c.packing = Packing::Square;
+        c.tank.side_height = 90;
+    }
     c.config.solver = LinearSolverKind::Pcg;
     c
 }
@@ -251,7 +275,9 @@ pub fn build<const N: usize, const M: usize>(
     v: &Variant,
 ) -> Result<(), Error> {
     match v.case {
-        Case::Block { density } => build_block(s, &block_case(density)).map(|_| ()),
+        Case::Block { density, packing } => {
+            build_block(s, &block_case(density, packing)).map(|_| ())
+        }
         Case::Plate { angle_deg } => build_plate(s, &plate_case(angle_deg)).map(|_| ()),
     }
 }

@@ -81,6 +81,7 @@ fn scaled_config(c: &Config, l0: f32, v: &Variant) -> Config {
     c.courant = (c.courant as f64 / v.courant_div) as f32;
     // The bodies' Courant number binds at the contact: it is divided too.
     c.body_courant = (c.body_courant as f64 / v.courant_div) as f32;
+    c.contact_courant = (c.contact_courant as f64 / v.courant_div) as f32;
     c.dt_max = (c.dt_max as f64 / (f * v.courant_div)) as f32;
     c
 }
@@ -557,7 +558,12 @@ mod tests {
         let d = scale_dam_break(&DamBreakCase::standard(), &VARIANTS[1]);
         assert_eq!(d.width, 28);
         assert!((d.a() - 0.1).abs() < 1e-6);
+        // Triangular pool at l0/2: 100 x 100 l0 of water and walls 168 l0
+        // high become 93 columns, 107 rows and 181 wall rows; 3 wall layers
+        // (not scaled) and a 20 x 20 block.
         let b = scale_block(&BlockCase::paper(2000.0), &VARIANTS[2]);
-        assert_eq!(b.need().total(), 11_798);
+        let p = b.pool().unwrap();
+        assert_eq!((p.columns, p.rows, p.side_rows), (93, 107, 181));
+        assert_eq!(b.need().total(), 11_679);
     }
 }

@@ -104,6 +104,7 @@ fn core_key(name: Param, body: &'static str) -> Option<(&'static str, &'static s
         Param::CollisionRestitution => (n, "collision_restitution"),
         Param::SurfaceThreshold => (n, "surface_threshold_l0"),
         Param::BodyCourant => (n, "body_courant"),
+        Param::ContactCourant => (n, "contact_courant"),
         Param::DensityTime => (n, "density_time_s"),
         Param::OperatorBlend => (n, "projection_blend"),
         Param::Solver => (n, "linear_solver"),

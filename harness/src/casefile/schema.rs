@@ -3,7 +3,9 @@
 //! of a file into the core's cases ([`PlateCase`], [`BlockCase`],
 //! [`DamBreakCase`], [`HydrostaticCase`]).
 
-use mps_core::cases::{BlockCase, DamBreakCase, HydrostaticCase, PlateCase, Tank, WedgeCase};
+use mps_core::cases::{
+    BlockCase, DamBreakCase, HydrostaticCase, Packing, PlateCase, Tank, WedgeCase,
+};
 use mps_core::config::{Collision, GradientForm, PpeOperator, Source, SurfaceTest};
 use mps_core::{Config, LinearSolverKind};
 use serde::Deserialize;
@@ -75,6 +77,8 @@ pub struct Numerics {
     pub wall_surface: bool,
     /// Courant number of the bodies' speed (dimensionless, 0 = none).
     pub body_courant: f32,
+    /// Courant number of the contact point while a body wets (0 = none).
+    pub contact_courant: f32,
     /// Relaxation time of the divergence source's density term (s, 0 = per step).
     pub density_time_s: f32,
 }
@@ -99,6 +103,16 @@ pub enum SurfaceName {
     Distribution,
     /// Eq. (19) confirmed by an empty quarter-plane around the particle.
     Enclosure,
+}
+
+/// Start lattice names (`[fluid] lattice` of a block file).
+#[derive(Deserialize, Debug, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum LatticeName {
+    /// `(i l0, j l0)`.
+    Square,
+    /// The core's `TriangularPool`.
+    Triangular,
 }
 
 /// PPE linear solver names.
@@ -177,6 +191,18 @@ pub struct FluidFile {
     pub nx: u32,
     /// Fluid rows (particles along y).
     pub ny: u32,
+}
+
+/// `[fluid]` of a block file: the water's size and its start lattice.
+#[derive(Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BlockFluidFile {
+    /// Fluid columns (the water's width in `l0`).
+    pub nx: u32,
+    /// Fluid rows (the water's depth in `l0`).
+    pub ny: u32,
+    /// Start lattice of the water and the tank.
+    pub lattice: LatticeName,
 }
 
 /// `[output]`.
@@ -287,7 +313,7 @@ pub struct BlockFile {
     /// `[tank]`.
     pub tank: TankFile,
     /// `[fluid]`.
-    pub fluid: FluidFile,
+    pub fluid: BlockFluidFile,
     /// `[block]`.
     pub block: BlockBody,
     /// `[analysis]`.
@@ -726,6 +752,7 @@ impl Numerics {
             },
             wall_surface: self.wall_surface,
             body_courant: self.body_courant,
+            contact_courant: self.contact_courant,
             density_time: self.density_time_s,
             shifting: None,
             domain: Config::default().domain,
@@ -778,6 +805,10 @@ impl BlockFile {
             density,
             gap: self.block.gap_m,
             headroom: self.block.headroom_m,
+            packing: match self.fluid.lattice {
+                LatticeName::Square => Packing::Square,
+                LatticeName::Triangular => Packing::Triangular,
+            },
         }
     }
 }

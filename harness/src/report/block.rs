@@ -36,12 +36,19 @@ pub fn block_report(o: &Outcome, b: &BlockOutcome) -> (String, Value) {
         b.floor,
         b.min_bottom
     );
+    let _ = writeln!(
+        t,
+        "  largest tilt: {:.2} deg at t = {:.4} s",
+        b.max_tilt.0.to_degrees(),
+        b.max_tilt.1
+    );
     let _ = writeln!(t, "{}", outputs_line(o));
     let summary = json!({
         "case": o.name, "kind": "block", "case_file": shown(&o.source),
         "density_kg_m3": b.case.density, "gap_m": b.case.gap,
         "block_particles": [b.case.block_nx, b.case.block_ny],
         "fluid_particles": [b.case.fluid_nx, b.case.fluid_ny],
+        "lattice": match b.case.packing { mps_core::cases::Packing::Square => "square", mps_core::cases::Packing::Triangular => "triangular" },
         "tank": {"inner_width_l0": b.case.tank.inner_width, "side_height_l0": b.case.tank.side_height,
                  "wall_layers": b.case.tank.wall_layers, "dummy_layers": b.case.tank.dummy_layers},
         "config": config_json(&b.case.config),
@@ -59,6 +66,7 @@ pub fn block_report(o: &Outcome, b: &BlockOutcome) -> (String, Value) {
             "still_water_level_m": b.still_water, "floor_layer_y_m": b.floor, "lowest_bottom_y_m": b.min_bottom,
             "bottom_contact_l0": b.analysis.bottom_contact_l0,
         },
+        "largest_tilt": {"angle_deg": b.max_tilt.0.to_degrees(), "time_s": b.max_tilt.1},
         "outputs": outputs_json(o),
     });
     (t, summary)

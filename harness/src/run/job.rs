@@ -239,6 +239,8 @@ pub struct BlockOutcome {
     pub still_water: f32,
     /// The innermost floor layer, y (m).
     pub floor: f32,
+    /// Largest |angle| of the block over the run (rad) and its time (s).
+    pub max_tilt: (f32, f32),
     /// Final lowest body particle, y (m).
     pub final_bottom: f32,
     /// Final highest body particle, y (m).
@@ -783,7 +785,7 @@ impl Probe for JobProbe {
             }
             Tracker::Block(t, case) => {
                 let l0 = case.config.l0;
-                let still = (case.fluid_ny as f32 - 0.5) * l0;
+                let still = case.still_water();
                 let (lo, hi) = body_extent(s, built.body);
                 let b = s.bodies()[built.body];
                 let state = if lo - t.floor <= t.analysis.bottom_contact_l0 * l0 {
@@ -812,6 +814,7 @@ impl Probe for JobProbe {
                     final_centre: (b.cx, b.cy),
                     final_velocity: (b.vx, b.vy),
                     min_bottom: t.min_bottom,
+                    max_tilt: t.max_tilt,
                     state,
                 })
             }
@@ -863,7 +866,7 @@ pub fn run_job(job: Job, slot: &Slot) -> Result<Outcome, HarnessError> {
             },
             c,
         ),
-        JobCase::Block(c, analysis) => Tracker::Block(BlockTracker::new(analysis, -c.config.l0), c),
+        JobCase::Block(c, analysis) => Tracker::Block(BlockTracker::new(analysis, c.floor()), c),
     };
     let snaps = Snapshots {
         dir: stage.clone(),

@@ -57,6 +57,8 @@ pub(crate) struct BlockTracker {
     pub(crate) end_time: f32,
     pub(crate) end: WindowEnd,
     pub(crate) min_bottom: f32,
+    /// Largest |angle| of the block over the run (rad) and its time (s).
+    pub(crate) max_tilt: (f32, f32),
 }
 
 impl BlockTracker {
@@ -72,6 +74,7 @@ impl BlockTracker {
             end_time: 0.0,
             end: WindowEnd::EndOfRun,
             min_bottom: f32::INFINITY,
+            max_tilt: (0.0, 0.0),
         }
     }
 
@@ -82,6 +85,10 @@ impl BlockTracker {
     ) {
         let (lo, _) = body_extent(s, built.body);
         self.min_bottom = self.min_bottom.min(lo);
+        let tilt = s.bodies()[built.body].angle.abs();
+        if tilt > self.max_tilt.0 {
+            self.max_tilt = (tilt, s.time());
+        }
         if !self.open {
             return;
         }

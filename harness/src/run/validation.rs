@@ -694,7 +694,7 @@ pub fn run_block(
 ) -> Result<BlockRun, HarnessError> {
     let probe = BlockProbe {
         case,
-        tracker: BlockTracker::new(analysis, -case.config.l0),
+        tracker: BlockTracker::new(analysis, case.floor()),
     };
     run_case(&case, probe, name, end, slot, None)
 }
