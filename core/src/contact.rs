@@ -8,8 +8,12 @@
 //! 0.786 m/s). The step has to resolve that point while it exists, and only
 //! then. The speed is measured, not assumed: the span is the extent, along
 //! the body's own x axis, of its particles with a fluid particle within
-//! [`WET_RADIUS`] `l0`; it moves in jumps of about one spacing, so its speed
-//! is taken from one change to the next.
+//! [`WET_RADIUS`] `l0`. It moves in jumps, at times several spacings at
+//! once after a pause (the surface lifts onto a few particles together), so
+//! its speed is the mean since the first contact: a speed taken from one
+//! jump to the next swings four-fold, and the step with it (each cut of
+//! `dt` scales the divergence source up, measured: 1232 pressures clamped at
+//! one such cut at 2 deg).
 
 /// A body particle is wet when a fluid particle is this close (in `l0`):
 /// the spacing plus half of it, so that a particle in contact counts and
@@ -23,10 +27,12 @@ pub struct Wetting {
     /// Wetted span `(low, high)` along the body's own x axis (m, from its
     /// reference point); `None` while the body is dry.
     pub span: Option<(f32, f32)>,
-    /// Time the span last changed (s).
-    pub changed: f32,
-    /// Speed of the span's faster end over its last change (m/s); 0 until
-    /// it has changed once after the first contact.
+    /// The span at the first contact.
+    pub origin: (f32, f32),
+    /// Time of the first contact (s).
+    pub since: f32,
+    /// Mean speed of the span's faster end since the first contact, at its
+    /// last change (m/s); 0 until it has changed once.
     pub speed: f32,
     /// Whether the span has reached both ends of the body: the wetting is
     /// over, and the contact point with it.
@@ -37,7 +43,8 @@ impl Wetting {
     /// A dry body.
     pub const DRY: Wetting = Wetting {
         span: None,
-        changed: 0.0,
+        origin: (0.0, 0.0),
+        since: 0.0,
         speed: 0.0,
         full: false,
     };
@@ -51,16 +58,17 @@ impl Wetting {
         match self.span {
             None => {
                 self.span = Some(new);
-                self.changed = t;
+                self.origin = new;
+                self.since = t;
             }
             Some(old) if old != new => {
-                let moved = crate::math::maxf((new.0 - old.0).abs(), (new.1 - old.1).abs());
-                let elapsed = t - self.changed;
+                let o = self.origin;
+                let moved = crate::math::maxf((new.0 - o.0).abs(), (new.1 - o.1).abs());
+                let elapsed = t - self.since;
                 if elapsed > 0.0 {
                     self.speed = moved / elapsed;
                 }
                 self.span = Some(new);
-                self.changed = t;
             }
             Some(_) => {}
         }
@@ -75,20 +83,11 @@ impl Wetting {
         self.span.is_some() && !self.full
     }
 
-    /// An estimate of the contact point's speed at time `t` (m/s), `None`
-    /// while it is not known (dry, or no change since the first contact):
-    /// the last measured speed, but no more than one spacing over the time
-    /// since the last change (the point has not jumped since).
-    pub fn speed_at(&self, t: f32, l0: f32) -> Option<f32> {
-        if self.span.is_none() || self.speed <= 0.0 {
-            return None;
-        }
-        let elapsed = t - self.changed;
-        Some(if elapsed > 0.0 {
-            crate::math::minf(self.speed, l0 / elapsed)
-        } else {
-            self.speed
-        })
+    /// The contact point's speed (m/s): the mean since the first contact,
+    /// `None` while it is not known (dry, or no change since the first
+    /// contact).
+    pub fn speed(&self) -> Option<f32> {
+        (self.span.is_some() && self.speed > 0.0).then_some(self.speed)
     }
 }
 
@@ -102,7 +101,7 @@ mod tests {
         let mut w = Wetting::DRY;
         let extent = (-0.03, 0.03);
         w.update(None, extent, 0.0, l0);
-        assert_eq!(w.speed_at(0.0, l0), None);
+        assert_eq!(w.speed(), None);
         let mut high = 0.03f32;
         let mut t = 0.0f32;
         for step in 1..=40 {
@@ -113,12 +112,13 @@ mod tests {
             w.update(Some((high, 0.03)), extent, t, l0);
         }
         // One spacing per 4 steps: 25 m/s.
-        let u = w.speed_at(t, l0).unwrap();
-        assert!((u - 25.0).abs() < 0.5, "speed {u}");
+        let u = w.speed().unwrap();
+        assert!((u - 25.0).abs() < 1.0, "speed {u}");
         assert!(w.wetting());
-        // No change for 40 steps: the bound falls to l0 / 0.4 ms.
-        let u = w.speed_at(t + 40.0 * dt, l0).unwrap();
-        assert!((u - 2.5).abs() < 0.05, "bounded speed {u}");
+        // A pause, then three spacings at once: the mean, not 3 l0 / dt.
+        w.update(Some((high - 3.0 * l0, 0.03)), extent, t + 12.0 * dt, l0);
+        let u = w.speed().unwrap();
+        assert!((u - 25.0).abs() < 1.0, "mean speed {u}");
         // The span reaches the far end: wetted.
         w.update(Some((-0.0299, 0.03)), extent, t + dt, l0);
         assert!(w.full && !w.wetting());

@@ -917,7 +917,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 if !w.wetting() {
                     continue;
                 }
-                let c = match w.speed_at(self.time, l0) {
+                let c = match w.speed() {
                     Some(uc) => cfg.contact_courant * l0 / maxf(uc, ub),
                     // Not measured yet (the first contact): the body's own.
                     None if cfg.body_courant > 0.0 => cfg.body_courant * l0 / ub,
