@@ -58,9 +58,7 @@ fn exact_particle_counts_of_both_cases() {
         assert_eq!((c.fluid, c.rigid, c.wall + c.dummy), (2511, 100, 697));
         assert_eq!(j.built.gauges, 1);
         // The square lattice of the same water, walls 90 l0 high.
-        let mut sq = BlockCase::paper(d);
-        sq.packing = mps_core::cases::Packing::Square;
-        sq.tank.side_height = 90;
+        let sq = BlockCase::paper_square(d);
         let j = prepare_block("b".into(), p, "", sq, a, S, "unused".into()).unwrap();
         let c: Counts = j.built.counts;
         assert_eq!((c.fluid, c.rigid, c.wall + c.dummy), (2500, 100, 708));

@@ -250,12 +250,11 @@ pub fn variant(name: &str) -> Option<&'static Variant> {
 /// builders needs spare matrix slots that the plate firmware and the
 /// matrix-free variant do not have).
 pub fn block_case(density: f32, packing: Packing) -> BlockCase {
-    let mut c = BlockCase::paper(density);
+    let mut c = match packing {
+        Packing::Square => BlockCase::paper_square(density),
+        Packing::Triangular => BlockCase::paper(density),
+    };
     c.gap = BLOCK_GAP;
-    if packing == Packing::Square {
-        c.packing = Packing::Square;
-        c.tank.side_height = 90;
-    }
     c.config.solver = LinearSolverKind::Pcg;
     c
 }

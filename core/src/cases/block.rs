@@ -1,0 +1,217 @@
+//! The free drop of a rigid block (section 4.1): [`BlockCase`], [`build_block`].
+
+use super::*;
+
+/// The start lattice of a case's water and tank.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum Packing {
+    /// Particles at `(i l0, j l0)`. Under gravity this start rearranges once
+    /// (see [`TriangularPool`]): the block drop then gains about 2 J/m
+    /// of energy before the block touches the water.
+    Square,
+    /// The [`TriangularPool`] lattice, which is stable at rest. Sizes given
+    /// in `l0` are turned into columns and rows of the same extent
+    /// (rounded).
+    Triangular,
+}
+
+/// The free drop of a rigid block (section 4.1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct BlockCase {
+    /// Numerical and physical parameters (`domain` is set by the builder).
+    pub config: Config,
+    /// The tank.
+    pub tank: Tank,
+    /// Fluid columns.
+    pub fluid_nx: u32,
+    /// Fluid rows.
+    pub fluid_ny: u32,
+    /// Block particles along x.
+    pub block_nx: u16,
+    /// Block particles along y.
+    pub block_ny: u16,
+    /// Block density (kg/m^3).
+    pub density: f32,
+    /// Clear gap between the water surface and the block's bottom (m): the
+    /// block's lowest row is at `top fluid row + l0 + gap`.
+    pub gap: f32,
+    /// Domain above the top of the tank walls (m); particles thrown higher
+    /// leave the computation.
+    pub headroom: f32,
+    /// Start lattice of the water and the tank.
+    pub packing: Packing,
+}
+
+impl BlockCase {
+    /// The particles [`build_block`] adds.
+    pub fn need(&self) -> Need {
+        match self.pool() {
+            None => Need::of(
+                &self.tank,
+                (self.fluid_nx, self.fluid_ny),
+                (self.block_nx, self.block_ny),
+            ),
+            Some(p) => {
+                let fluid = p.fluid_count() as u64;
+                Need {
+                    fluid,
+                    tank: (p.particle_count() as u64).saturating_sub(fluid),
+                    body: self.block_nx as u64 * self.block_ny as u64,
+                }
+            }
+        }
+    }
+
+    /// The triangular pool of [`Packing::Triangular`] (`None` for the square
+    /// lattice): the water's `fluid_nx l0` by `fluid_ny l0` and the walls'
+    /// `side_height l0` in lattice columns and rows, rounded.
+    pub fn pool(&self) -> Option<TriangularPool> {
+        match self.packing {
+            Packing::Square => None,
+            Packing::Triangular => {
+                let l0 = self.config.l0;
+                let (dx, dy) = TriangularPool::spacing(l0);
+                let n = |extent: u32, step: f32| {
+                    let v = crate::math::roundf(extent as f32 * l0 / step);
+                    if v.is_finite() && v >= 0.0 && v < u32::MAX as f32 {
+                        v as u32
+                    } else {
+                        0
+                    }
+                };
+                Some(TriangularPool {
+                    columns: n(self.fluid_nx, dx),
+                    rows: n(self.fluid_ny, dy),
+                    wall_layers: self.tank.wall_layers,
+                    side_rows: n(self.tank.side_height, dy),
+                })
+            }
+        }
+    }
+
+    /// The still-water level (m): half a row above the top fluid row.
+    pub fn still_water(&self) -> f32 {
+        match self.pool() {
+            None => (self.fluid_ny as f32 - 0.5) * self.config.l0,
+            Some(p) => p.head(self.config.l0),
+        }
+    }
+
+    /// The height of the tank's innermost floor layer (m).
+    pub fn floor(&self) -> f32 {
+        match self.pool() {
+            None => -self.config.l0,
+            Some(_) => -TriangularPool::spacing(self.config.l0).1,
+        }
+    }
+
+    /// The paper's layout on the square lattice, side walls 90 `l0` high:
+    /// 2500 fluid + 708 wall + 100 rigid = 3308 particles.
+    pub fn paper_square(density: f32) -> BlockCase {
+        let mut c = BlockCase::paper(density);
+        c.packing = Packing::Square;
+        c.tank.side_height = 90;
+        c
+    }
+
+    /// The paper's layout (see the module docs) on the triangular lattice,
+    /// `l0` = 1 cm, a 10 cm gap.
+    pub fn paper(density: f32) -> BlockCase {
+        let config = Config {
+            l0: 0.01,
+            dt_max: 1.0e-3,
+            solver: LinearSolverKind::PcgCoarse,
+            ..Config::default()
+        };
+        BlockCase {
+            config,
+            tank: Tank {
+                inner_width: 50,
+                // 90 rows of the triangular lattice: 3308 particles in all.
+                side_height: 84,
+                wall_layers: 3,
+                dummy_layers: 0,
+            },
+            fluid_nx: 50,
+            fluid_ny: 50,
+            block_nx: 10,
+            block_ny: 10,
+            density,
+            gap: 0.10,
+            headroom: 0.20,
+            packing: Packing::Triangular,
+        }
+    }
+}
+
+/// Builds the block drop into `s` (which is reset). The block's bottom-centre
+/// gauge is gauge 0.
+pub fn build_block<const N: usize, const M: usize>(
+    s: &mut Solver<N, M>,
+    c: &BlockCase,
+) -> Result<Built, Error> {
+    if !(c.density.is_finite() && c.density > 0.0) {
+        return Err(Error::InvalidParameter {
+            name: Param::Density,
+            reason: "must be > 0",
+        });
+    }
+    check_layout(c.gap, c.headroom, c.fluid_nx, &c.tank)?;
+    let l0 = c.config.l0;
+    let pool = c.pool();
+    // The lattice's column and row steps, its columns and layers, the top
+    // fluid row and the walls' top.
+    let t = &c.tank;
+    let (dx, dy, columns, layers, top_fluid, wall_top) = match pool {
+        None => (
+            l0,
+            l0,
+            t.inner_width,
+            t.wall_layers + t.dummy_layers,
+            (c.fluid_ny as f32 - 1.0) * l0,
+            t.side_height as f32 * l0,
+        ),
+        Some(p) => {
+            if t.dummy_layers != 0 || c.fluid_nx != t.inner_width {
+                return Err(Error::InvalidParameter {
+                    name: Param::TriangularPool,
+                    reason: "needs no dummy layers and fluid columns filling the tank",
+                });
+            }
+            let (dx, dy) = TriangularPool::spacing(l0);
+            let (top, wall) = ((p.rows as f32 - 1.0) * dy, p.side_rows as f32 * dy);
+            (dx, dy, p.columns, p.wall_layers, top, wall)
+        }
+    };
+    let hb = (c.block_ny as f32 - 1.0) * 0.5 * l0;
+    let cy = top_fluid + l0 + c.gap + hb;
+    let cx = (columns as f32 - 1.0) * 0.5 * dx;
+    let top = maxf_(wall_top, cy + hb + l0) + c.headroom;
+    let mut cfg = c.config;
+    cfg.domain = lattice_domain(dx, dy, layers, columns, top);
+    s.reset(cfg)?;
+    match pool {
+        None => {
+            s.add_rect(Kind::Fluid, 0.0, 0.0, c.fluid_nx, c.fluid_ny)?;
+            add_tank(s, t)?;
+        }
+        Some(p) => add_triangular_pool(s, &p)?,
+    }
+    let body = s.add_body(BodySpec {
+        cx,
+        cy,
+        nx: c.block_nx,
+        ny: c.block_ny,
+        angle: 0.0,
+        motion: Motion::Free { density: c.density },
+        shape: Shape::Rectangle,
+    })?;
+    s.add_gauge(body, 0.0, -hb)?;
+    Ok(Built {
+        counts: Counts::of(s),
+        body,
+        gauges: 1,
+    })
+}

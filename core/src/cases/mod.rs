@@ -1,0 +1,260 @@
+//! Builders of the paper's two cases, so that every target (desktop harness,
+//! firmware, regression tests) makes the identical initial state.
+//!
+//! Layouts (the paper gives sizes only in its figures; these hit its particle
+//! counts exactly):
+//! - **Block drop** (section 4.1, fig. 6): 50 cm x 50 cm of water, a 10 x 10
+//!   block, a tank of inner width 50 `l0` with walls 3 layers thick (all wall
+//!   particles, PPE unknowns, no dummies). [`BlockCase::paper`] lays the
+//!   water and the tank on the triangular lattice of [`TriangularPool`]
+//!   (47 columns, 54 rows of water, side walls 84 `l0` = 90 rows high):
+//!   2511 fluid + 697 wall + 100 rigid = 3308. On the square lattice
+//!   ([`BlockCase::paper_square`], side walls 90 `l0`): 2500 + 708 + 100 = 3308.
+//! - **Plate entry** (section 4.2, fig. 9): `l0` = 1 mm, 100 x 100 fluid
+//!   (10 cm deep), a 60 x 5 plate (6 cm x 5 mm, 3L = 6 cm of Table 1), a tank
+//!   of inner width and side height 100 `l0` with walls 4 layers thick
+//!   (all wall particles): 4 * 108 + 2 * 4 * 100 = 1232, in all
+//!   10000 + 300 + 1232 = 11532.
+//! - **Wedge entry** (a benchmark beyond the paper: the similarity flow of a
+//!   symmetric wedge entering calm water at constant speed, Wagner 1932,
+//!   Zhao & Faltinsen 1993): [`WedgeCase::standard`], `l0` = 1 mm, 240 x 120
+//!   fluid, a tank of inner width 240 `l0` and side height 160 `l0` with 4
+//!   wall layers, a wedge of 5 layers whose chine is about 50 `l0` from its
+//!   keel (at 30 deg: 58 particles per face, 31 652 particles in all).
+//!
+//! Coordinates: the bottom-left fluid particle is at the origin; fluid
+//! particles are at `(i l0, j l0)`; the tank's innermost wall layer is at
+//! `x = -l0`, `x = W l0` and `y = -l0`. Particles are stored fluid first,
+//! then the tank (bottom rows, then side columns), then the body.
+
+use crate::config::{Config, Domain, LinearSolverKind};
+use crate::error::{Error, Param};
+use crate::particles::Kind;
+use crate::rigid::{BodySpec, Motion, Shape};
+use crate::solver::Solver;
+use core::ops::Range;
+
+mod block;
+mod dam_break;
+mod hydrostatic;
+mod plate;
+mod triangular;
+mod wedge;
+
+pub use block::*;
+pub use dam_break::*;
+pub use hydrostatic::*;
+pub use plate::*;
+pub use triangular::*;
+pub use wedge::*;
+
+/// A rectangular open tank of wall and dummy layers around the fluid region.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Tank {
+    /// Inner width in `l0` (fluid columns that fit).
+    pub inner_width: u32,
+    /// Height of the side walls above the bottom, in `l0` (rows).
+    pub side_height: u32,
+    /// Wall layers (PPE unknowns), innermost first.
+    pub wall_layers: u32,
+    /// Dummy layers behind them.
+    pub dummy_layers: u32,
+}
+
+impl Tank {
+    /// Particles the tank needs.
+    /// Particles the tank needs (`usize::MAX` when that overflows, which no
+    /// capacity holds).
+    pub fn particle_count(&self) -> usize {
+        let l = self.wall_layers as u64 + self.dummy_layers as u64;
+        let (w, h) = (self.inner_width as u64, self.side_height as u64);
+        let n = l
+            .checked_mul(w + 2 * l)
+            .and_then(|b| (2 * l).checked_mul(h).and_then(|s| b.checked_add(s)));
+        n.and_then(|n| usize::try_from(n).ok())
+            .unwrap_or(usize::MAX)
+    }
+}
+
+/// The particles a case's layout needs, known before it is built: what a
+/// front end checks against a capacity, and picks a capacity by. Each part
+/// saturates at `u64::MAX` (which no capacity holds) instead of wrapping.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Need {
+    /// Fluid particles.
+    pub fluid: u64,
+    /// Wall and dummy particles of the tank ([`Tank::particle_count`]).
+    pub tank: u64,
+    /// Rigid-body particles.
+    pub body: u64,
+}
+
+impl Need {
+    fn of(tank: &Tank, fluid: (u32, u32), body: (u16, u16)) -> Need {
+        Need::with_body(tank, fluid, body.0 as u64 * body.1 as u64)
+    }
+
+    /// With the body's particle count given (a wedge has two faces).
+    fn with_body(tank: &Tank, fluid: (u32, u32), body: u64) -> Need {
+        Need {
+            fluid: fluid.0 as u64 * fluid.1 as u64,
+            tank: tank.particle_count() as u64,
+            body,
+        }
+    }
+
+    /// All particles.
+    pub fn total(&self) -> u64 {
+        self.fluid
+            .saturating_add(self.tank)
+            .saturating_add(self.body)
+    }
+}
+
+/// Particle counts of a built case.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Counts {
+    /// Fluid particles.
+    pub fluid: usize,
+    /// Rigid-body particles.
+    pub rigid: usize,
+    /// Wall particles.
+    pub wall: usize,
+    /// Dummy particles.
+    pub dummy: usize,
+}
+
+impl Counts {
+    /// All particles.
+    pub fn total(&self) -> usize {
+        self.fluid + self.rigid + self.wall + self.dummy
+    }
+    /// Counts of a solver's particles.
+    pub fn of<const N: usize, const M: usize>(s: &Solver<N, M>) -> Counts {
+        Counts {
+            fluid: s.count(Kind::Fluid),
+            rigid: s.count(Kind::Rigid),
+            wall: s.count(Kind::Wall),
+            dummy: s.count(Kind::Dummy),
+        }
+    }
+}
+
+/// Adds the tank's particles (bottom rows, then the left and right columns).
+pub fn add_tank<const N: usize, const M: usize>(
+    s: &mut Solver<N, M>,
+    t: &Tank,
+) -> Result<(), Error> {
+    if t.wall_layers == 0 {
+        return Err(Error::InvalidParameter {
+            name: Param::TankWallLayers,
+            reason: "must be >= 1",
+        });
+    }
+    if t.inner_width == 0 {
+        return Err(Error::InvalidParameter {
+            name: Param::TankInnerWidth,
+            reason: "must be >= 1",
+        });
+    }
+    let need = s.len().saturating_add(t.particle_count());
+    if need > N {
+        return Err(Error::CapacityExceeded {
+            what: "particles",
+            capacity: N,
+        });
+    }
+    let l0 = s.config().l0;
+    let l = t.wall_layers as i64 + t.dummy_layers as i64;
+    let w = t.inner_width as i64;
+    let kind_of = |layer: i64| {
+        if layer <= t.wall_layers as i64 {
+            Kind::Wall
+        } else {
+            Kind::Dummy
+        }
+    };
+    // Bottom: rows y = -1 .. -l, columns -l .. w + l - 1.
+    for jy in 1..=l {
+        for ix in -l..w + l {
+            let ox = if ix < 0 {
+                -ix
+            } else if ix >= w {
+                ix - w + 1
+            } else {
+                0
+            };
+            let layer = ox.max(jy);
+            s.add_particle(kind_of(layer), ix as f32 * l0, -(jy as f32) * l0)?;
+        }
+    }
+    // Sides: rows 0 .. side_height - 1.
+    for jy in 0..t.side_height as i64 {
+        for layer in 1..=l {
+            s.add_particle(kind_of(layer), -(layer as f32) * l0, jy as f32 * l0)?;
+            s.add_particle(kind_of(layer), (w - 1 + layer) as f32 * l0, jy as f32 * l0)?;
+        }
+    }
+    Ok(())
+}
+
+/// Result of a builder: the counts, the body and its gauges.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Built {
+    /// Particle counts.
+    pub counts: Counts,
+    /// Index of the body.
+    pub body: usize,
+    /// Gauges added (indices `0..gauges`).
+    pub gauges: usize,
+}
+
+fn tank_domain(l0: f32, t: &Tank, top: f32) -> Domain {
+    lattice_domain(l0, l0, t.wall_layers + t.dummy_layers, t.inner_width, top)
+}
+
+/// The domain around `columns` of water between walls of `layers` lattice
+/// columns (steps `dx`) and under it `layers` rows (steps `dy`), up to
+/// `top`: half a step (two and a half at the sides) beyond the outermost
+/// layer, so no lattice particle sits on the domain edge.
+fn lattice_domain(dx: f32, dy: f32, layers: u32, columns: u32, top: f32) -> Domain {
+    let l = layers as f32;
+    Domain {
+        xmin: -(l + 2.5) * dx,
+        ymin: -(l + 0.5) * dy,
+        xmax: (columns as f32 - 1.0 + l + 2.5) * dx,
+        ymax: top,
+    }
+}
+
+/// The checks the block and the plate layouts share: gap and headroom
+/// finite and >= 0, the fluid no wider than the tank.
+fn check_layout(gap: f32, headroom: f32, fluid_nx: u32, tank: &Tank) -> Result<(), Error> {
+    if !(gap.is_finite() && gap >= 0.0) {
+        return Err(Error::InvalidParameter {
+            name: Param::Gap,
+            reason: "must be >= 0",
+        });
+    }
+    if !(headroom.is_finite() && headroom >= 0.0) {
+        return Err(Error::InvalidParameter {
+            name: Param::Headroom,
+            reason: "must be >= 0",
+        });
+    }
+    if fluid_nx > tank.inner_width {
+        return Err(Error::InvalidParameter {
+            name: Param::FluidNx,
+            reason: "wider than the tank",
+        });
+    }
+    Ok(())
+}
+
+fn maxf_(a: f32, b: f32) -> f32 {
+    crate::math::maxf(a, b)
+}

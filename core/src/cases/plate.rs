@@ -1,0 +1,143 @@
+//! The forced entry of a flat plate (section 4.2): [`PlateCase`], [`build_plate`].
+
+use super::*;
+
+/// The forced entry of a flat plate (section 4.2, Table 1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct PlateCase {
+    /// Numerical and physical parameters (`domain` is set by the builder).
+    pub config: Config,
+    /// The tank.
+    pub tank: Tank,
+    /// Fluid columns.
+    pub fluid_nx: u32,
+    /// Fluid rows.
+    pub fluid_ny: u32,
+    /// Plate particles along its length.
+    pub plate_nx: u16,
+    /// Plate particles across its thickness.
+    pub plate_ny: u16,
+    /// Incident angle (degrees), held constant. The plate is turned
+    /// clockwise by it (its right end lower), which matches the sign of the
+    /// paper's Table 2.
+    pub angle_deg: f32,
+    /// Entry speed `U` (m/s), downwards, held constant.
+    pub velocity: f32,
+    /// Clear gap between the water surface and the plate's lowest particle
+    /// (m): that particle is at `top fluid row + l0 + gap`.
+    pub gap: f32,
+    /// Gauge positions along the plate's bottom, from its centre (m).
+    pub gauges: [f32; 3],
+    /// Sensing face of each gauge's transducer reading (m), see
+    /// [`crate::gauge`]: 5 mm, the face of a miniature tank-test transducer.
+    pub sensor_face: f32,
+    /// Time constant of the transducer reading (s): 0.1 ms, a 1.6 kHz
+    /// bandwidth, well inside what a 10-50 kHz tank-test acquisition records.
+    pub sensor_tau: f32,
+    /// Domain above the plate's top (m).
+    pub headroom: f32,
+}
+
+impl PlateCase {
+    /// The particles [`build_plate`] adds.
+    pub fn need(&self) -> Need {
+        Need::of(
+            &self.tank,
+            (self.fluid_nx, self.fluid_ny),
+            (self.plate_nx, self.plate_ny),
+        )
+    }
+
+    /// The paper's layout (see the module docs) at `angle_deg`: `l0` = 1 mm,
+    /// U = 0.786 m/s, a 3 cm gap, gauges at the centre and +-L (L = 2 cm).
+    pub fn paper(angle_deg: f32) -> PlateCase {
+        let config = Config {
+            l0: 0.001,
+            dt_max: 5.0e-4,
+            solver: LinearSolverKind::PcgCoarse,
+            ..Config::default()
+        };
+        PlateCase {
+            config,
+            tank: Tank {
+                inner_width: 100,
+                side_height: 100,
+                wall_layers: 4,
+                dummy_layers: 0,
+            },
+            fluid_nx: 100,
+            fluid_ny: 100,
+            plate_nx: 60,
+            plate_ny: 5,
+            angle_deg,
+            velocity: 0.786,
+            gap: 0.03,
+            gauges: [-0.02, 0.0, 0.02],
+            sensor_face: 0.005,
+            sensor_tau: 1.0e-4,
+            headroom: 0.01,
+        }
+    }
+}
+
+/// Builds the plate entry into `s` (which is reset). Gauges 0, 1, 2 are at
+/// `gauges[0..3]` along the plate's bottom.
+pub fn build_plate<const N: usize, const M: usize>(
+    s: &mut Solver<N, M>,
+    c: &PlateCase,
+) -> Result<Built, Error> {
+    if !(c.angle_deg.is_finite() && c.angle_deg >= 0.0 && c.angle_deg <= 45.0) {
+        return Err(Error::InvalidParameter {
+            name: Param::AngleDeg,
+            reason: "must be in [0, 45] degrees",
+        });
+    }
+    if !(c.velocity.is_finite() && c.velocity > 0.0) {
+        return Err(Error::InvalidParameter {
+            name: Param::Velocity,
+            reason: "must be > 0",
+        });
+    }
+    check_layout(c.gap, c.headroom, c.fluid_nx, &c.tank)?;
+    let l0 = c.config.l0;
+    let a = c.angle_deg * (core::f32::consts::PI / 180.0);
+    let (sa, ca) = (crate::math::sinf(a), crate::math::cosf(a));
+    let hx = (c.plate_nx as f32 - 1.0) * 0.5 * l0;
+    let hy = (c.plate_ny as f32 - 1.0) * 0.5 * l0;
+    let top_fluid = (c.fluid_ny as f32 - 1.0) * l0;
+    // The plate is turned clockwise by alpha, so its right end is the lower
+    // one: the wetting front then runs leftwards and the water under the
+    // bottom centre moves to -x, the sign of the paper's Table 2 (u < 0).
+    // Lowest particle: the corner (+hx, -hy).
+    let low = top_fluid + l0 + c.gap;
+    let cy = low + hx * sa + hy * ca;
+    let cx = (c.tank.inner_width as f32 - 1.0) * 0.5 * l0;
+    let high = cy + hx * sa + hy * ca;
+    let top = maxf_(c.tank.side_height as f32 * l0, high + l0) + c.headroom;
+    let mut cfg = c.config;
+    cfg.domain = tank_domain(l0, &c.tank, top);
+    s.reset(cfg)?;
+    s.add_rect(Kind::Fluid, 0.0, 0.0, c.fluid_nx, c.fluid_ny)?;
+    add_tank(s, &c.tank)?;
+    let body = s.add_body(BodySpec {
+        cx,
+        cy,
+        nx: c.plate_nx,
+        ny: c.plate_ny,
+        angle: -a,
+        motion: Motion::Forced {
+            vx: 0.0,
+            vy: -c.velocity,
+        },
+        shape: Shape::Rectangle,
+    })?;
+    for g in c.gauges {
+        s.add_transducer(body, g, -hy, c.sensor_face, c.sensor_tau)?;
+    }
+    Ok(Built {
+        counts: Counts::of(s),
+        body,
+        gauges: c.gauges.len(),
+    })
+}

@@ -1,0 +1,134 @@
+//! Reading the state, and the two setters a caller may use between steps.
+
+use super::*;
+
+impl<const N: usize, const M: usize> Solver<N, M> {
+    /// The configuration.
+    pub fn config(&self) -> &Config {
+        &self.cfg
+    }
+
+    /// Particles in use.
+    pub fn len(&self) -> usize {
+        self.parts.len
+    }
+
+    /// Whether there are no particles.
+    pub fn is_empty(&self) -> bool {
+        self.parts.len == 0
+    }
+
+    /// Read access to the particle arrays.
+    pub fn particles(&self) -> &Particles<N> {
+        &self.parts
+    }
+
+    /// Kind of particle `i` (`None` past the end).
+    pub fn kind(&self, i: usize) -> Option<Kind> {
+        (i < self.parts.len).then(|| self.parts.kind[i])
+    }
+
+    /// Whether particle `i` is a free-surface particle after the last step.
+    pub fn is_surface(&self, i: usize) -> bool {
+        i < self.parts.len && self.parts.flags[i] & SURFACE != 0
+    }
+
+    /// Whether particle `i` was flagged as free surface in the last step
+    /// although its neighbours surround it ([`StepReport::surface_enclosed`]).
+    pub fn is_enclosed_surface(&self, i: usize) -> bool {
+        i < self.parts.len && self.parts.flags[i] & ENCLOSED != 0
+    }
+
+    /// Whether particle `i`'s pressure was negative in the last step's
+    /// solve and clamped to 0 ([`StepReport::clamped`]).
+    pub fn is_clamped(&self, i: usize) -> bool {
+        i < self.parts.len && self.parts.flags[i] & CLAMPED != 0
+    }
+
+    /// Whether particle `i` is still in the computation.
+    pub fn is_active(&self, i: usize) -> bool {
+        i < self.parts.len && self.parts.active(i)
+    }
+
+    /// Count of particles of `kind`.
+    pub fn count(&self, kind: Kind) -> usize {
+        self.parts.kind[..self.parts.len]
+            .iter()
+            .filter(|k| **k == kind)
+            .count()
+    }
+
+    /// The bodies.
+    pub fn bodies(&self) -> &[Body] {
+        &self.bodies
+    }
+
+    /// The gauges.
+    pub fn gauges(&self) -> &[Gauge] {
+        &self.gauges
+    }
+
+    /// Simulated time (s).
+    pub fn time(&self) -> f32 {
+        self.time
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u32 {
+        self.steps
+    }
+
+    /// Report of the last step.
+    pub fn last_report(&self) -> StepReport {
+        self.last
+    }
+
+    /// Lattice constants of the small radius (number density, gradient).
+    pub fn lattice_small(&self) -> Lattice {
+        self.small
+    }
+
+    /// Lattice constants of the Laplacian radius.
+    pub fn lattice_lap(&self) -> Lattice {
+        self.lap
+    }
+
+    /// The neighbour grid.
+    #[cfg(feature = "internals")]
+    pub fn grid(&self) -> &Grid<N> {
+        &self.grid
+    }
+
+    /// The PPE matrix of the last step.
+    #[cfg(feature = "internals")]
+    pub fn matrix(&self) -> &Csr<N, M> {
+        &self.a
+    }
+
+    /// Sets particle `i`'s velocity (for initial conditions and tests).
+    pub fn set_velocity(&mut self, i: usize, u: f32, v: f32) -> Result<(), Error> {
+        if i >= self.parts.len {
+            return Err(Error::InvalidParameter {
+                name: Param::Particle,
+                reason: "index past the end",
+            });
+        }
+        self.parts.u[i] = u;
+        self.parts.v[i] = v;
+        Ok(())
+    }
+
+    /// Sets particle `i`'s position (for tests; rigid particles are rebuilt
+    /// from their body at the end of each step).
+    pub fn set_position(&mut self, i: usize, x: f32, y: f32) -> Result<(), Error> {
+        if i >= self.parts.len {
+            return Err(Error::InvalidParameter {
+                name: Param::Particle,
+                reason: "index past the end",
+            });
+        }
+        self.parts.x[i] = x;
+        self.parts.y[i] = y;
+        Ok(())
+    }
+}

@@ -1,0 +1,304 @@
+//! Building a case: particles, rectangles, bodies, gauges and their transducers.
+
+use super::*;
+
+impl<const N: usize, const M: usize> Solver<N, M> {
+    /// Adds one particle at rest. Returns its index.
+    pub fn add_particle(&mut self, kind: Kind, x: f32, y: f32) -> Result<usize, Error> {
+        self.check_configured()?;
+        let i = self.parts.len;
+        if i >= N {
+            return Err(Error::CapacityExceeded {
+                what: "particles",
+                capacity: N,
+            });
+        }
+        if kind == Kind::Rigid {
+            return Err(Error::InvalidParameter {
+                name: Param::Kind,
+                reason: "rigid particles are added with add_body",
+            });
+        }
+        if self.grid.coords(x, y).is_none() {
+            return Err(Error::OutOfDomain { particle: i });
+        }
+        self.push_raw(kind, 0, x, y);
+        Ok(i)
+    }
+
+    pub(super) fn push_raw(&mut self, kind: Kind, body: u8, x: f32, y: f32) {
+        let p = &mut self.parts;
+        let i = p.len;
+        p.x[i] = x;
+        p.y[i] = y;
+        p.u[i] = 0.0;
+        p.v[i] = 0.0;
+        p.p[i] = 0.0;
+        p.n[i] = 0.0;
+        p.kind[i] = kind;
+        p.body[i] = body;
+        p.flags[i] = ACTIVE;
+        p.len += 1;
+    }
+
+    /// Adds an `nx x ny` block of particles of `kind` at spacing `l0`, the
+    /// first at `(x0, y0)`, row by row. Returns the index range's start.
+    pub fn add_rect(
+        &mut self,
+        kind: Kind,
+        x0: f32,
+        y0: f32,
+        nx: u32,
+        ny: u32,
+    ) -> Result<usize, Error> {
+        self.check_configured()?;
+        let start = self.parts.len;
+        // In u64: `nx ny` overflows a 32-bit usize.
+        let total = nx as u64 * ny as u64;
+        if total == 0 {
+            return Ok(start);
+        }
+        if start as u64 + total > N as u64 {
+            return Err(Error::CapacityExceeded {
+                what: "particles",
+                capacity: N,
+            });
+        }
+        let l0 = self.cfg.l0;
+        for j in 0..ny {
+            for i in 0..nx {
+                self.add_particle(kind, x0 + i as f32 * l0, y0 + j as f32 * l0)?;
+            }
+        }
+        Ok(start)
+    }
+
+    /// Adds a rigid body (a rectangle or a wedge, see [`Shape`]); returns
+    /// its index.
+    pub fn add_body(&mut self, spec: BodySpec) -> Result<usize, Error> {
+        self.check_configured()?;
+        if self.bodies.len() >= MAX_BODIES {
+            return Err(Error::CapacityExceeded {
+                what: "bodies",
+                capacity: MAX_BODIES,
+            });
+        }
+        if spec.nx == 0 || spec.ny == 0 {
+            return Err(Error::InvalidParameter {
+                name: Param::BodySize,
+                reason: "nx and ny must be >= 1",
+            });
+        }
+        if !(spec.cx.is_finite() && spec.cy.is_finite() && spec.angle.is_finite()) {
+            return Err(Error::InvalidParameter {
+                name: Param::BodyPosition,
+                reason: "must be finite",
+            });
+        }
+        if let Shape::Wedge { deadrise } = spec.shape {
+            if !(deadrise.is_finite() && deadrise > 0.0 && deadrise < core::f32::consts::FRAC_PI_2)
+            {
+                return Err(Error::InvalidParameter {
+                    name: Param::Deadrise,
+                    reason: "must be in (0, pi/2) rad",
+                });
+            }
+        }
+        match spec.motion {
+            Motion::Free { density } => {
+                if !(density.is_finite() && density > 0.0) {
+                    return Err(Error::InvalidParameter {
+                        name: Param::BodyDensity,
+                        reason: "must be > 0",
+                    });
+                }
+            }
+            Motion::Forced { vx, vy } => {
+                if !(vx.is_finite() && vy.is_finite()) {
+                    return Err(Error::InvalidParameter {
+                        name: Param::BodyVelocity,
+                        reason: "must be finite",
+                    });
+                }
+            }
+        }
+        let start = self.parts.len;
+        // In u64: a wedge's `2 nx ny` overflows a 32-bit usize.
+        if start as u64 + spec.particle_count() > N as u64 {
+            return Err(Error::CapacityExceeded {
+                what: "particles",
+                capacity: N,
+            });
+        }
+        let count = spec.particle_count() as usize;
+        let (vx, vy) = match spec.motion {
+            Motion::Free { .. } => (0.0, 0.0),
+            Motion::Forced { vx, vy } => (vx, vy),
+        };
+        let body = Body {
+            spec,
+            start,
+            count,
+            cx: spec.cx,
+            cy: spec.cy,
+            angle: spec.angle,
+            vx,
+            vy,
+            omega: 0.0,
+            fx: 0.0,
+            fy: 0.0,
+        };
+        let index = self.bodies.len();
+        for _ in 0..count {
+            self.push_raw(Kind::Rigid, index as u8, 0.0, 0.0);
+        }
+        let p = &mut self.parts;
+        body.place(self.cfg.l0, &mut p.x, &mut p.y, &mut p.u, &mut p.v);
+        for i in start..start + count {
+            if self.grid.coords(p.x[i], p.y[i]).is_none() {
+                p.len = start;
+                return Err(Error::OutOfDomain { particle: i });
+            }
+        }
+        // Cannot fail: checked above.
+        let _ = self.bodies.push(body);
+        Ok(index)
+    }
+
+    /// Adds a point gauge on `body` at the body-frame point `(local_x,
+    /// local_y)` (m): its transducer reading is the point reading.
+    pub fn add_gauge(&mut self, body: usize, local_x: f32, local_y: f32) -> Result<usize, Error> {
+        self.add_transducer(body, local_x, local_y, 0.0, 0.0)
+    }
+
+    /// Adds a gauge whose transducer reading averages the pressure over a
+    /// face of length `face` (m) along the body's x axis, centred on the
+    /// point, and low-passes it with time constant `tau` (s); see
+    /// [`crate::gauge`].
+    ///
+    /// The face is the rectangle's: particles whose body-frame `y` is within
+    /// `l0/2` of the point's, along the body's x axis. On a wedge the same
+    /// rule applies (it does not follow the inclined faces), so there a
+    /// point gauge (`face = 0`) is the meaningful reading.
+    pub fn add_transducer(
+        &mut self,
+        body: usize,
+        local_x: f32,
+        local_y: f32,
+        face: f32,
+        tau: f32,
+    ) -> Result<usize, Error> {
+        self.check_configured()?;
+        let b = *self.bodies.get(body).ok_or(Error::UnknownBody { body })?;
+        if self.gauges.len() >= MAX_GAUGES {
+            return Err(Error::CapacityExceeded {
+                what: "gauges",
+                capacity: MAX_GAUGES,
+            });
+        }
+        if !(local_x.is_finite() && local_y.is_finite()) {
+            return Err(Error::InvalidParameter {
+                name: Param::GaugePosition,
+                reason: "must be finite",
+            });
+        }
+        if !(face.is_finite() && face >= 0.0) {
+            return Err(Error::InvalidParameter {
+                name: Param::GaugeFace,
+                reason: "must be finite and >= 0",
+            });
+        }
+        if !(tau.is_finite() && tau >= 0.0) {
+            return Err(Error::InvalidParameter {
+                name: Param::GaugeTimeConstant,
+                reason: "must be finite and >= 0",
+            });
+        }
+        let l0 = self.cfg.l0;
+        let r2max = (GAUGE_RADIUS * l0) * (GAUGE_RADIUS * l0);
+        let mut particles = [0u32; GAUGE_PARTICLES];
+        let mut count = 0u8;
+        for k in 0..b.count {
+            let (qx, qy) = b.local(k, l0);
+            let dx = qx - local_x;
+            let dy = qy - local_y;
+            if dx * dx + dy * dy <= r2max && (count as usize) < GAUGE_PARTICLES {
+                particles[count as usize] = (b.start + k) as u32;
+                count += 1;
+            }
+        }
+        if count == 0 {
+            return Err(Error::InvalidParameter {
+                name: Param::GaugePosition,
+                reason: "no body particle within 0.75 l0 of it",
+            });
+        }
+        // The face: particles of the point's row (within l0/2 of local_y)
+        // whose strip [qx - l0/2, qx + l0/2] overlaps [x - face/2, x + face/2].
+        let (mut face_particles, mut face_weights) =
+            ([0u32; GAUGE_PARTICLES], [0.0f32; GAUGE_PARTICLES]);
+        let mut face_count = 0u8;
+        if face > 0.0 {
+            let (lo, hi) = (local_x - 0.5 * face, local_x + 0.5 * face);
+            let mut total = 0.0f32;
+            for k in 0..b.count {
+                let (qx, qy) = b.local(k, l0);
+                if !((qy - local_y).abs() <= 0.5 * l0) {
+                    continue;
+                }
+                let overlap = crate::math::minf(qx + 0.5 * l0, hi) - maxf(qx - 0.5 * l0, lo);
+                if overlap > 0.0 {
+                    if face_count as usize >= GAUGE_PARTICLES {
+                        return Err(Error::CapacityExceeded {
+                            what: "gauge face particles",
+                            capacity: GAUGE_PARTICLES,
+                        });
+                    }
+                    face_particles[face_count as usize] = (b.start + k) as u32;
+                    face_weights[face_count as usize] = overlap;
+                    total += overlap;
+                    face_count += 1;
+                }
+            }
+            if face_count == 0 {
+                return Err(Error::InvalidParameter {
+                    name: Param::GaugeFace,
+                    reason: "covers no body particle of the gauge's row",
+                });
+            }
+            for w in face_weights[..face_count as usize].iter_mut() {
+                *w /= total;
+            }
+        } else {
+            let w = 1.0 / count as f32;
+            for k in 0..count as usize {
+                face_particles[k] = particles[k];
+                face_weights[k] = w;
+            }
+            face_count = count;
+        }
+        let g = Gauge {
+            body,
+            local_x,
+            local_y,
+            particles,
+            count,
+            face,
+            tau,
+            face_particles,
+            face_weights,
+            face_count,
+            value: 0.0,
+            max: 0.0,
+            t_max: 0.0,
+            step_max: 0,
+            reading: 0.0,
+            reading_max: 0.0,
+            reading_t_max: 0.0,
+            face_value: 0.0,
+        };
+        let index = self.gauges.len();
+        let _ = self.gauges.push(g);
+        Ok(index)
+    }
+}
