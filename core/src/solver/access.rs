@@ -1,4 +1,4 @@
-//! Reading the state, and the two setters a caller may use between steps.
+//! Reading the state, the two setters a caller may use between steps, and rebinning after them.
 
 use super::*;
 
@@ -129,6 +129,55 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         }
         self.parts.x[i] = x;
         self.parts.y[i] = y;
+        Ok(())
+    }
+
+    /// Bins all active particles. Fluid particles outside the domain are
+    /// deactivated and counted; a body particle outside is an error.
+    pub fn rebin(&mut self) -> Result<(), Error> {
+        self.check_configured()?;
+        let len = self.parts.len;
+        let flags = &mut self.parts.flags;
+        let kinds = &self.parts.kind;
+        let mut bad_body: Option<usize> = None;
+        let mut dropped = 0u32;
+        // First pass: find leavers (binning reads flags, so mark afterwards).
+        {
+            let (x, y) = (&self.parts.x, &self.parts.y);
+            let g = &mut self.grid;
+            let fl: &[u8] = &flags[..];
+            // Collect out-of-domain particles into the scratch vector `z`.
+            let outs = &mut self.work.d;
+            let mut nout = 0usize;
+            g.bin(
+                x,
+                y,
+                len,
+                |i| fl[i] & ACTIVE != 0,
+                |i| {
+                    outs[nout] = i as f32;
+                    nout += 1;
+                },
+            );
+            for &o in &outs[..nout] {
+                let i = o as usize;
+                match kinds[i] {
+                    Kind::Rigid | Kind::Wall | Kind::Dummy => {
+                        if bad_body.is_none() {
+                            bad_body = Some(i);
+                        }
+                    }
+                    Kind::Fluid => {
+                        flags[i] &= !(ACTIVE | SURFACE | UNKNOWN);
+                        dropped += 1;
+                    }
+                }
+            }
+        }
+        self.out_count += dropped;
+        if let Some(i) = bad_body {
+            return Err(Error::OutOfDomain { particle: i });
+        }
         Ok(())
     }
 }

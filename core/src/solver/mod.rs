@@ -20,7 +20,7 @@
 //! live beside it: `time_step.rs` (1, with the bodies' limits and the
 //! wetting), `forces.rs` (viscosity, collision, shifting), `pressure.rs`
 //! (4-6: density, surface, the PPE and the correction), `setup.rs` (the
-//! builders), `access.rs` (reading the state) and `diagnostics.rs` (energy
+//! builders), `access.rs` (reading the state, the setters, rebinning) and `diagnostics.rs` (energy
 //! budget, digests).
 //!
 //! # Other densities than water's
@@ -336,55 +336,6 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     #[inline(always)]
     fn moves_freely(&self, i: usize) -> bool {
         moves_freely(&self.parts, &self.bodies, i)
-    }
-
-    /// Bins all active particles. Fluid particles outside the domain are
-    /// deactivated and counted; a body particle outside is an error.
-    pub fn rebin(&mut self) -> Result<(), Error> {
-        self.check_configured()?;
-        let len = self.parts.len;
-        let flags = &mut self.parts.flags;
-        let kinds = &self.parts.kind;
-        let mut bad_body: Option<usize> = None;
-        let mut dropped = 0u32;
-        // First pass: find leavers (binning reads flags, so mark afterwards).
-        {
-            let (x, y) = (&self.parts.x, &self.parts.y);
-            let g = &mut self.grid;
-            let fl: &[u8] = &flags[..];
-            // Collect out-of-domain particles into the scratch vector `z`.
-            let outs = &mut self.work.d;
-            let mut nout = 0usize;
-            g.bin(
-                x,
-                y,
-                len,
-                |i| fl[i] & ACTIVE != 0,
-                |i| {
-                    outs[nout] = i as f32;
-                    nout += 1;
-                },
-            );
-            for &o in &outs[..nout] {
-                let i = o as usize;
-                match kinds[i] {
-                    Kind::Rigid | Kind::Wall | Kind::Dummy => {
-                        if bad_body.is_none() {
-                            bad_body = Some(i);
-                        }
-                    }
-                    Kind::Fluid => {
-                        flags[i] &= !(ACTIVE | SURFACE | UNKNOWN);
-                        dropped += 1;
-                    }
-                }
-            }
-        }
-        self.out_count += dropped;
-        if let Some(i) = bad_body {
-            return Err(Error::OutOfDomain { particle: i });
-        }
-        Ok(())
     }
 
     // -------------------------------------------------------------------- step

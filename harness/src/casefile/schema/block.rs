@@ -1,0 +1,112 @@
+//! The block file (`kind = "block"`): its tables and the core's `BlockCase` from them.
+
+use super::*;
+
+/// `[fluid]` of a block file: the water's size and its start lattice.
+#[derive(Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BlockFluidFile {
+    /// Fluid columns (the water's width in `l0`).
+    pub nx: u32,
+    /// Fluid rows (the water's depth in `l0`).
+    pub ny: u32,
+    /// Start lattice of the water and the tank.
+    pub lattice: LatticeName,
+}
+
+/// `[block]`.
+#[derive(Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BlockBody {
+    /// Particles along x (count).
+    pub nx: u16,
+    /// Particles along y (count).
+    pub ny: u16,
+    /// Densities run by `harness block all` and `harness run` (kg/m^3).
+    pub densities_kg_m3: Vec<f32>,
+    /// Gap between the water surface and the block's bottom (m).
+    pub gap_m: f32,
+    /// Domain above the tank walls (m).
+    pub headroom_m: f32,
+}
+
+/// `[analysis]` of the block file.
+#[derive(Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BlockAnalysisFile {
+    /// The impact window closes when the block's bottom row comes this close
+    /// to the tank's innermost floor layer (in `l0`).
+    pub floor_clearance_l0: f32,
+    /// At the end, a block whose bottom row is within this distance of the
+    /// innermost floor layer has hit the bottom (in `l0`).
+    pub bottom_contact_l0: f32,
+}
+
+/// A whole block file.
+#[derive(Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BlockFile {
+    /// `[case]`.
+    pub case: CaseMeta,
+    /// `[numerics]`.
+    pub numerics: Numerics,
+    /// `[physics]`.
+    pub physics: Physics,
+    /// `[tank]`.
+    pub tank: TankFile,
+    /// `[fluid]`.
+    pub fluid: BlockFluidFile,
+    /// `[block]`.
+    pub block: BlockBody,
+    /// `[analysis]`.
+    pub analysis: BlockAnalysisFile,
+    /// `[output]`.
+    pub output: OutputFile,
+}
+
+/// Thresholds of the block analysis (in `l0`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BlockAnalysis {
+    /// See [`BlockAnalysisFile::floor_clearance_l0`].
+    pub floor_clearance_l0: f32,
+    /// See [`BlockAnalysisFile::bottom_contact_l0`].
+    pub bottom_contact_l0: f32,
+}
+
+/// A loaded block file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BlockSpec {
+    /// The file it came from.
+    pub path: PathBuf,
+    /// Its text.
+    pub text: String,
+    /// The parsed file.
+    pub file: BlockFile,
+    /// The core's case at the file's first density.
+    pub case: BlockCase,
+    /// End time and output interval.
+    pub settings: RunSettings,
+    /// Analysis thresholds.
+    pub analysis: BlockAnalysis,
+}
+
+impl BlockFile {
+    /// The core's case at `density` (kg/m^3).
+    pub fn case_at(&self, density: f32) -> BlockCase {
+        BlockCase {
+            config: self.numerics.config(&self.physics),
+            tank: self.tank.tank(),
+            fluid_nx: self.fluid.nx,
+            fluid_ny: self.fluid.ny,
+            block_nx: self.block.nx,
+            block_ny: self.block.ny,
+            density,
+            gap: self.block.gap_m,
+            headroom: self.block.headroom_m,
+            packing: match self.fluid.lattice {
+                LatticeName::Square => Packing::Square,
+                LatticeName::Triangular => Packing::Triangular,
+            },
+        }
+    }
+}

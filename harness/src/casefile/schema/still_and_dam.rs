@@ -1,0 +1,149 @@
+//! The validation files of still water (`kind = "hydrostatic"`) and the dam break (`kind = "dambreak"`).
+
+use super::*;
+
+/// `[column]` of the dam-break file.
+#[derive(Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ColumnFile {
+    /// Column width in particles (count); `a = width l0`, height `2a`.
+    pub width: u32,
+    /// Tank inner length in column widths (count).
+    pub tank_widths: u32,
+}
+
+/// `[tank]` of the validation files: only the layers (the builders size it).
+#[derive(Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct LayersFile {
+    /// Wall layers (count).
+    pub wall_layers: u32,
+    /// Dummy layers (count).
+    pub dummy_layers: u32,
+}
+
+/// `[analysis]` of the dam-break file.
+#[derive(Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DamBreakAnalysisFile {
+    /// Fluid particles closer than this to the floor's wall layer count for the front (in `l0`).
+    pub front_band_l0: f32,
+    /// Added to the largest x of those particles to give the front `z` (in `l0`).
+    pub front_offset_l0: f32,
+    /// The RMS deviation uses the data points with `T <=` this (dimensionless).
+    pub compare_t_max: f64,
+}
+
+/// A whole dam-break file.
+#[derive(Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DamBreakFile {
+    /// `[case]`.
+    pub case: CaseMeta,
+    /// `[numerics]`.
+    pub numerics: Numerics,
+    /// `[physics]`.
+    pub physics: Physics,
+    /// `[column]`.
+    pub column: ColumnFile,
+    /// `[tank]`.
+    pub tank: LayersFile,
+    /// `[analysis]`.
+    pub analysis: DamBreakAnalysisFile,
+    /// `[output]`.
+    pub output: OutputFile,
+}
+
+/// `[water]` of the still-water file.
+#[derive(Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct WaterFile {
+    /// Water columns (count), also the tank's inner width.
+    pub width: u32,
+    /// Water rows (count).
+    pub depth: u32,
+}
+
+/// `[analysis]` of the still-water file.
+#[derive(Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct HydrostaticAnalysisFile {
+    /// Pressures are averaged from this time to the end time (s).
+    pub average_from_s: f64,
+}
+
+/// A whole still-water file.
+#[derive(Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct HydrostaticFile {
+    /// `[case]`.
+    pub case: CaseMeta,
+    /// `[numerics]`.
+    pub numerics: Numerics,
+    /// `[physics]`.
+    pub physics: Physics,
+    /// `[water]`.
+    pub water: WaterFile,
+    /// `[tank]`.
+    pub tank: LayersFile,
+    /// `[analysis]`.
+    pub analysis: HydrostaticAnalysisFile,
+    /// `[output]`.
+    pub output: OutputFile,
+}
+
+/// A loaded dam-break file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DamBreakSpec {
+    /// The file it came from.
+    pub path: PathBuf,
+    /// Its text.
+    pub text: String,
+    /// The parsed file.
+    pub file: DamBreakFile,
+    /// The core's case.
+    pub case: DamBreakCase,
+    /// End time and output interval.
+    pub settings: RunSettings,
+}
+
+/// A loaded still-water file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HydrostaticSpec {
+    /// The file it came from.
+    pub path: PathBuf,
+    /// Its text.
+    pub text: String,
+    /// The parsed file.
+    pub file: HydrostaticFile,
+    /// The core's case.
+    pub case: HydrostaticCase,
+    /// End time and output interval.
+    pub settings: RunSettings,
+}
+
+impl DamBreakFile {
+    /// The core's case.
+    pub fn case(&self) -> DamBreakCase {
+        DamBreakCase {
+            config: self.numerics.config(&self.physics),
+            width: self.column.width,
+            tank_widths: self.column.tank_widths,
+            wall_layers: self.tank.wall_layers,
+            dummy_layers: self.tank.dummy_layers,
+        }
+    }
+}
+
+impl HydrostaticFile {
+    /// The core's case.
+    pub fn case(&self) -> HydrostaticCase {
+        HydrostaticCase {
+            config: self.numerics.config(&self.physics),
+            width: self.water.width,
+            depth: self.water.depth,
+            wall_layers: self.tank.wall_layers,
+            dummy_layers: self.tank.dummy_layers,
+        }
+    }
+}
