@@ -169,7 +169,7 @@ pub fn build_block<const N: usize, const M: usize>(
             l0,
             l0,
             t.inner_width,
-            t.wall_layers + t.dummy_layers,
+            t.wall_layers as f32 + t.dummy_layers as f32,
             (c.fluid_ny as f32 - 1.0) * l0,
             t.side_height as f32 * l0,
         ),
@@ -182,7 +182,7 @@ pub fn build_block<const N: usize, const M: usize>(
             }
             let (dx, dy) = TriangularPool::spacing(l0);
             let (top, wall) = ((p.rows as f32 - 1.0) * dy, p.side_rows as f32 * dy);
-            (dx, dy, p.columns, p.wall_layers, top, wall)
+            (dx, dy, p.columns, p.wall_layers as f32, top, wall)
         }
     };
     let hb = (c.block_ny as f32 - 1.0) * 0.5 * l0;

@@ -214,15 +214,16 @@ pub struct Built {
 }
 
 fn tank_domain(l0: f32, t: &Tank, top: f32) -> Domain {
-    lattice_domain(l0, l0, t.wall_layers + t.dummy_layers, t.inner_width, top)
+    // In f32: the layer counts are u32 a caller may set to anything.
+    let layers = t.wall_layers as f32 + t.dummy_layers as f32;
+    lattice_domain(l0, l0, layers, t.inner_width, top)
 }
 
-/// The domain around `columns` of water between walls of `layers` lattice
-/// columns (steps `dx`) and under it `layers` rows (steps `dy`), up to
+/// The domain around `columns` of water between walls of `l` lattice
+/// columns (steps `dx`) and under it `l` rows (steps `dy`), up to
 /// `top`: half a step (two and a half at the sides) beyond the outermost
 /// layer, so no lattice particle sits on the domain edge.
-fn lattice_domain(dx: f32, dy: f32, layers: u32, columns: u32, top: f32) -> Domain {
-    let l = layers as f32;
+fn lattice_domain(dx: f32, dy: f32, l: f32, columns: u32, top: f32) -> Domain {
     Domain {
         xmin: -(l + 2.5) * dx,
         ymin: -(l + 0.5) * dy,
