@@ -8,15 +8,18 @@
 #
 #   sh scripts/loads-references.sh                  # everything
 #   STEPS=plate sh scripts/loads-references.sh      # only the plate tables
+#   STEPS=ensemble sh scripts/loads-references.sh   # only the lattice-phase ensembles
 set -eu
 cd "$(dirname "$0")/.."
 OUT=${OUT:-out/loads-references}
-STEPS=${STEPS:-"plate wedge"}
+STEPS=${STEPS:-"plate ensemble wedge"}
 JOBS=${JOBS:-2}
 # HARNESS and EXAMPLE name prebuilt binaries (then nothing is built).
-[ -n "${HARNESS:-}" ] || cargo build --release -p harness --bin harness --example plate_reference
+[ -n "${HARNESS:-}" ] || cargo build --release -p harness --bin harness --example plate_reference --example plate_ensemble
 H=${HARNESS:-target/release/harness}
 EXAMPLE=${EXAMPLE:-target/release/examples/plate_reference}
+ENSEMBLE=${ENSEMBLE:-target/release/examples/plate_ensemble}
+OFFSETS=0,0.25,0.5,0.75
 mkdir -p "$OUT"
 ANGLES="2 4 6 8 10"
 END=0.06
@@ -27,6 +30,19 @@ if echo "$STEPS" | grep -q plate; then
     for f in 1 2; do
         $EXAMPLE "$f" $END "$JOBS" $ANGLES > "$OUT/plate_factor$f.md"
     done
+fi
+if echo "$STEPS" | grep -q ensemble; then
+    # The same plate started a quarter of l0 later, three times: the
+    # readings' spread over the phase of the contact on the lattice; on the
+    # case file's triangular pool and on the square lattice.
+    mkdir -p "$OUT/square"
+    sed -e 's/^lattice = "triangular"/lattice = "square"/' \
+        -e 's/^side_height_l0 = 108 /side_height_l0 = 100 /' cases/plate.toml > "$OUT/square/plate.toml"
+    grep -q '^lattice = "square"' "$OUT/square/plate.toml"
+    MEMBERS_CSV="$OUT/ensemble_triangular.csv" CASE_FILE=cases/plate.toml \
+        $ENSEMBLE 1 $END "$JOBS" $OFFSETS $ANGLES > "$OUT/ensemble_triangular.md"
+    MEMBERS_CSV="$OUT/ensemble_square.csv" CASE_FILE="$OUT/square/plate.toml" \
+        $ENSEMBLE 1 $END "$JOBS" $OFFSETS $ANGLES > "$OUT/ensemble_square.md"
 fi
 if echo "$STEPS" | grep -q wedge; then
     for d in 30 20; do
@@ -48,6 +64,23 @@ doc=docs/loads-references.md
         if [ "$f" = 1 ]; then echo "### l0 = 1 mm (the paper's resolution)"; else echo "### l0 = 0.5 mm"; fi
         echo
         cat "$OUT/plate_factor$f.md"
+    done
+    for lat in triangular square; do
+        f="$OUT/ensemble_$lat.md"
+        [ -f "$f" ] || continue
+        echo
+        if [ "$lat" = triangular ]; then
+            echo "## The plate's readings over the phase of the contact on the lattice"
+            echo
+            echo "The same plate (l0 = 1 mm) started 0, 1/4, 1/2 and 3/4 l0 higher: the plate meets the water's particles at another phase of the lattice, the physics is the same (the contact only comes later). Per gauge: the mean of the four readings, their standard deviation and range, and the deviations of the mean and of the range from the like-for-like reference (\`harness/examples/plate_ensemble.rs\`). A single run's deviation is one draw from the range."
+            echo
+            echo "### The case file's triangular pool"
+        else
+            echo
+            echo "### The square lattice (\`lattice = \"square\"\`, side walls 100 l0: the paper's 11 532 particles)"
+        fi
+        echo
+        cat "$f"
     done
     echo
     echo "## The wedge benchmark"

@@ -24,6 +24,10 @@ fn each_case_needs_what_its_builder_adds() {
             let c = PlateCase::paper(angle);
             let built = build_plate(&mut s, &c).unwrap();
             agree(c.need(), built.counts);
+            assert_eq!(c.need().total(), 11_528);
+            let c = PlateCase::paper_square(angle);
+            let built = build_plate(&mut s, &c).unwrap();
+            agree(c.need(), built.counts);
             assert_eq!(c.need().total(), 11_532);
         }
         let c = DamBreakCase::standard();
@@ -66,7 +70,9 @@ fn the_wedge_needs_what_its_builder_adds() {
 
 #[test]
 fn a_need_saturates_instead_of_wrapping() {
-    let mut c = PlateCase::paper(2.0);
+    // The square lattice's counts (a triangular pool's that large are 0,
+    // which its builder rejects).
+    let mut c = PlateCase::paper_square(2.0);
     c.fluid_nx = u32::MAX;
     c.fluid_ny = u32::MAX;
     c.tank.wall_layers = u32::MAX;

@@ -8,7 +8,9 @@
 //! `END_S`, the angles `JOBS` at a time, and prints a Markdown table: per
 //! gauge the largest transducer reading's Cp, the reference
 //! (`harness::analysis::wagner_plate`) and the deviation, with the raw
-//! one-particle peak and the run's steps and wall time.
+//! one-particle peak and the run's steps and wall time. With `CASE_FILE=PATH`
+//! in the environment the plate is read from that case file (for a variant
+//! of a setting) instead of `PlateCase::paper`.
 use harness::analysis::converge::{scale_plate, Variant};
 use harness::analysis::wagner_plate::for_case;
 use harness::output::progress::Mode;
@@ -36,10 +38,20 @@ fn main() {
         factor,
         courant_div: 1.0,
     };
+    let file = std::env::var_os("CASE_FILE").map(|p| {
+        harness::casefile::plate_file(std::path::Path::new(&p)).unwrap_or_else(|e| {
+            eprintln!("{e}");
+            std::process::exit(2)
+        })
+    });
+    let base = |ang: f32| match &file {
+        Some(f) => f.file.case_at(ang),
+        None => PlateCase::paper(ang),
+    };
     let tasks: Vec<Task<_>> = angles
         .iter()
         .map(|&ang| {
-            let case = scale_plate(&PlateCase::paper(ang), &v);
+            let case = scale_plate(&base(ang), &v);
             let name = format!("plate_{ang}deg_l0/{factor}");
             let n2 = name.clone();
             Task {
@@ -53,7 +65,7 @@ fn main() {
         })
         .collect();
     let results = run_tasks(tasks, jobs.max(1), Mode::detect(true));
-    let first = scale_plate(&PlateCase::paper(angles[0]), &v);
+    let first = scale_plate(&base(angles[0]), &v);
     println!(
         "l0 = {:.3} mm, {} particles, end time {end} s\n",
         first.config.l0 * 1e3,

@@ -254,14 +254,26 @@ fn particle_counts_above_the_compiled_capacity() {
         format!("{file}:{n}:")
     };
     let plate = fluid_line("plate.toml");
+    // 116 rows of water, as high as the walls: 9898 + 832 fluid.
     fails(
-        edited("plate.toml", replace_line("ny = 100 ", "ny = 120")),
+        edited("plate.toml", replace_line("ny = 100 ", "ny = 108")),
         &["--cases", "cases", "plate", "2"],
         &[
             plate.as_str(),
             "fluid.nx*fluid.ny",
-            "13532 particles",
+            "12360 particles",
             "compiled capacity 11532",
+        ],
+    );
+    // Deeper water than the triangular pool's walls: named at the walls.
+    fails(
+        edited("plate.toml", replace_line("ny = 100 ", "ny = 120")),
+        &["--cases", "cases", "plate", "2"],
+        &[
+            "plate.toml:",
+            "tank.side_height_l0",
+            "116 rows",
+            "lower than the water's 129 rows",
         ],
     );
     let block = fluid_line("block.toml");

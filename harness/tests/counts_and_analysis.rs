@@ -17,25 +17,17 @@ const S: RunSettings = RunSettings {
 fn exact_particle_counts_of_both_cases() {
     let p = std::path::Path::new("plate.toml");
     for angle in [0.0f32, 2.0, 10.0] {
-        let j = prepare_plate(
-            "p".into(),
-            p,
-            "",
-            PlateCase::paper(angle),
-            S,
-            "unused".into(),
-        )
-        .unwrap();
-        assert_eq!(j.built.counts.total(), 11532);
-        assert_eq!(
-            (
-                j.built.counts.fluid,
-                j.built.counts.rigid,
-                j.built.counts.wall + j.built.counts.dummy
-            ),
-            (10000, 300, 1232)
-        );
-        assert_eq!(j.built.gauges, 3);
+        for (case, want) in [
+            // The triangular pool: 107 rows of 93 and 92, walls 116 rows.
+            (PlateCase::paper(angle), (9898, 300, 1330)),
+            // The square lattice, the paper's 11 532.
+            (PlateCase::paper_square(angle), (10000, 300, 1232)),
+        ] {
+            let j = prepare_plate("p".into(), p, "", case, S, "unused".into()).unwrap();
+            let c: Counts = j.built.counts;
+            assert_eq!((c.fluid, c.rigid, c.wall + c.dummy), want);
+            assert_eq!(j.built.gauges, 3);
+        }
     }
     let a = harness::casefile::BlockAnalysis {
         floor_clearance_l0: 4.0,

@@ -171,7 +171,7 @@ fn short_plate_run_writes_parseable_outputs() {
     assert_eq!(out.status.code(), Some(0), "stdout: {so}\nstderr: {se}");
     // The counts, printed at the start.
     assert!(
-        so.contains("11532 particles = 10000 fluid + 300 plate + 1232 wall/dummy"),
+        so.contains("11528 particles = 9898 fluid + 300 plate + 1330 wall/dummy"),
         "{so}"
     );
     // The report: one row per gauge and the overall one beside the
@@ -259,7 +259,7 @@ fn short_plate_run_writes_parseable_outputs() {
         (rows.last().unwrap()[vy] + 0.786).abs() < 1e-6,
         "the plate moves down at U"
     );
-    assert_eq!(summary["counts"]["total"], 11532);
+    assert_eq!(summary["counts"]["total"], 11528);
     assert_eq!(summary["angle_deg"], 2.0);
     // The like-for-like reference per gauge (not reached by this 2 ms run:
     // no deviation), and the wedge's point peak as the classic.
@@ -294,8 +294,8 @@ fn short_plate_run_writes_parseable_outputs() {
         .count();
     assert_eq!(vtus, snaps.len(), "every .vtu is in the .pvd");
     for s in &snaps {
-        assert_eq!(s.points, 11532, "{s:?}");
-        assert_eq!(s.cells, 11532, "{s:?}");
+        assert_eq!(s.points, 11528, "{s:?}");
+        assert_eq!(s.cells, 11528, "{s:?}");
         for a in [
             "pressure",
             "velocity",
@@ -305,7 +305,7 @@ fn short_plate_run_writes_parseable_outputs() {
             "offsets",
             "types",
         ] {
-            assert_eq!(s.arrays.get(a), Some(&11532), "{a} in {s:?}");
+            assert_eq!(s.arrays.get(a), Some(&11528), "{a} in {s:?}");
         }
         // Fluid, wall and rigid; the tank has no dummy layers (kind 2).
         assert_eq!(s.kinds, vec![0, 1, 3]);

@@ -124,7 +124,7 @@ fn the_plate_writes_its_peak_and_impact_figures_and_a_viewer() {
     let out = plate_run(dir.path());
     let summary = json(&out.join("summary.json"));
     let n = active(&summary);
-    assert_eq!(n, 11532);
+    assert_eq!(n, 11528);
     check_svg(&out.join("snapshots/peak.svg"), 1, n);
     check_svg(&out.join("snapshots/impact.svg"), 4, n);
     // The peak figure's caption carries the overall Cp of the summary.

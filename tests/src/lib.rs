@@ -259,10 +259,12 @@ pub fn block_case(density: f32, packing: Packing) -> BlockCase {
     c
 }
 
-/// The plate case of a variant: [`PlateCase::paper`] with the gap
+/// The plate case of a variant: [`PlateCase::paper_square`] (the square
+/// lattice, as the block variants of the matrix: their goldens predate the
+/// triangular pool, which `lean-block-1000` covers) with the gap
 /// [`PLATE_GAP`] and the diagonal-preconditioned CG (see [`block_case`]).
 pub fn plate_case(angle_deg: f32) -> PlateCase {
-    let mut c = PlateCase::paper(angle_deg);
+    let mut c = PlateCase::paper_square(angle_deg);
     c.gap = PLATE_GAP;
     c.config.solver = LinearSolverKind::Pcg;
     c

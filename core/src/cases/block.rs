@@ -53,14 +53,7 @@ impl BlockCase {
                 (self.fluid_nx, self.fluid_ny),
                 (self.block_nx, self.block_ny),
             ),
-            Some(p) => {
-                let fluid = p.fluid_count() as u64;
-                Need {
-                    fluid,
-                    tank: (p.particle_count() as u64).saturating_sub(fluid),
-                    body: self.block_nx as u64 * self.block_ny as u64,
-                }
-            }
+            Some(p) => p.need(self.block_nx as u64 * self.block_ny as u64),
         }
     }
 
@@ -70,24 +63,12 @@ impl BlockCase {
     pub fn pool(&self) -> Option<TriangularPool> {
         match self.packing {
             Packing::Square => None,
-            Packing::Triangular => {
-                let l0 = self.config.l0;
-                let (dx, dy) = TriangularPool::spacing(l0);
-                let n = |extent: u32, step: f32| {
-                    let v = crate::math::roundf(extent as f32 * l0 / step);
-                    if v.is_finite() && v >= 0.0 && v < u32::MAX as f32 {
-                        v as u32
-                    } else {
-                        0
-                    }
-                };
-                Some(TriangularPool {
-                    columns: n(self.fluid_nx, dx),
-                    rows: n(self.fluid_ny, dy),
-                    wall_layers: self.tank.wall_layers,
-                    side_rows: n(self.tank.side_height, dy),
-                })
-            }
+            Packing::Triangular => Some(TriangularPool::covering(
+                self.config.l0,
+                self.fluid_nx,
+                self.fluid_ny,
+                &self.tank,
+            )),
         }
     }
 
@@ -161,44 +142,15 @@ pub fn build_block<const N: usize, const M: usize>(
     check_layout(c.gap, c.headroom, c.fluid_nx, &c.tank)?;
     let l0 = c.config.l0;
     let pool = c.pool();
-    // The lattice's column and row steps, its columns and layers, the top
-    // fluid row and the walls' top.
-    let t = &c.tank;
-    let (dx, dy, columns, layers, top_fluid, wall_top) = match pool {
-        None => (
-            l0,
-            l0,
-            t.inner_width,
-            t.wall_layers as f32 + t.dummy_layers as f32,
-            (c.fluid_ny as f32 - 1.0) * l0,
-            t.side_height as f32 * l0,
-        ),
-        Some(p) => {
-            if t.dummy_layers != 0 || c.fluid_nx != t.inner_width {
-                return Err(Error::InvalidParameter {
-                    name: Param::TriangularPool,
-                    reason: "needs no dummy layers and fluid columns filling the tank",
-                });
-            }
-            let (dx, dy) = TriangularPool::spacing(l0);
-            let (top, wall) = ((p.rows as f32 - 1.0) * dy, p.side_rows as f32 * dy);
-            (dx, dy, p.columns, p.wall_layers as f32, top, wall)
-        }
-    };
+    let w = Water::of(l0, &c.tank, c.fluid_ny, c.fluid_nx, pool)?;
     let hb = (c.block_ny as f32 - 1.0) * 0.5 * l0;
-    let cy = top_fluid + l0 + c.gap + hb;
-    let cx = (columns as f32 - 1.0) * 0.5 * dx;
-    let top = maxf_(wall_top, cy + hb + l0) + c.headroom;
+    let cy = w.top_fluid + l0 + c.gap + hb;
+    let cx = w.centre();
+    let top = maxf_(w.wall_top, cy + hb + l0) + c.headroom;
     let mut cfg = c.config;
-    cfg.domain = lattice_domain(dx, dy, layers, columns, top);
+    cfg.domain = w.domain(top);
     s.reset(cfg)?;
-    match pool {
-        None => {
-            s.add_rect(Kind::Fluid, 0.0, 0.0, c.fluid_nx, c.fluid_ny)?;
-            add_tank(s, t)?;
-        }
-        Some(p) => add_triangular_pool(s, &p)?,
-    }
+    add_water(s, &c.tank, (c.fluid_nx, c.fluid_ny), pool)?;
     let body = s.add_body(BodySpec {
         cx,
         cy,

@@ -232,6 +232,84 @@ fn lattice_domain(dx: f32, dy: f32, l: f32, columns: u32, top: f32) -> Domain {
     }
 }
 
+/// Where a case's water and tank lie, on either lattice: the lattice's
+/// column and row steps, its columns, the layers around the water, the top
+/// fluid row's height and the side walls' top (m).
+struct Water {
+    dx: f32,
+    dy: f32,
+    columns: u32,
+    layers: f32,
+    top_fluid: f32,
+    wall_top: f32,
+}
+
+impl Water {
+    /// The square lattice's layout (`pool` `None`) or the pool's; a pool
+    /// needs no dummy layers and fluid columns that fill the tank.
+    fn of(
+        l0: f32,
+        t: &Tank,
+        fluid_ny: u32,
+        fluid_nx: u32,
+        pool: Option<TriangularPool>,
+    ) -> Result<Water, Error> {
+        Ok(match pool {
+            None => Water {
+                dx: l0,
+                dy: l0,
+                columns: t.inner_width,
+                // In f32: the layer counts are u32 a caller may set to anything.
+                layers: t.wall_layers as f32 + t.dummy_layers as f32,
+                top_fluid: (fluid_ny as f32 - 1.0) * l0,
+                wall_top: t.side_height as f32 * l0,
+            },
+            Some(p) => {
+                if t.dummy_layers != 0 || fluid_nx != t.inner_width {
+                    return Err(Error::InvalidParameter {
+                        name: Param::TriangularPool,
+                        reason: "needs no dummy layers and fluid columns filling the tank",
+                    });
+                }
+                let (dx, dy) = TriangularPool::spacing(l0);
+                Water {
+                    dx,
+                    dy,
+                    columns: p.columns,
+                    layers: p.wall_layers as f32,
+                    top_fluid: (p.rows as f32 - 1.0) * dy,
+                    wall_top: p.side_rows as f32 * dy,
+                }
+            }
+        })
+    }
+    /// The domain up to `top` (see [`lattice_domain`]).
+    fn domain(&self, top: f32) -> Domain {
+        lattice_domain(self.dx, self.dy, self.layers, self.columns, top)
+    }
+    /// The centre line of the water (m).
+    fn centre(&self) -> f32 {
+        (self.columns as f32 - 1.0) * 0.5 * self.dx
+    }
+}
+
+/// Adds the water and its tank: the square lattice's rectangle and tank, or
+/// the pool.
+fn add_water<const N: usize, const M: usize>(
+    s: &mut Solver<N, M>,
+    t: &Tank,
+    fluid: (u32, u32),
+    pool: Option<TriangularPool>,
+) -> Result<(), Error> {
+    match pool {
+        None => {
+            s.add_rect(Kind::Fluid, 0.0, 0.0, fluid.0, fluid.1)?;
+            add_tank(s, t)
+        }
+        Some(p) => add_triangular_pool(s, &p),
+    }
+}
+
 /// The checks the block and the plate layouts share: gap and headroom
 /// finite and >= 0, the fluid no wider than the tank.
 fn check_layout(gap: f32, headroom: f32, fluid_nx: u32, tank: &Tank) -> Result<(), Error> {

@@ -37,20 +37,60 @@ pub struct PlateCase {
     pub sensor_tau: f32,
     /// Domain above the plate's top (m).
     pub headroom: f32,
+    /// Start lattice of the water and the tank.
+    pub packing: Packing,
 }
 
 impl PlateCase {
     /// The particles [`build_plate`] adds.
     pub fn need(&self) -> Need {
-        Need::of(
-            &self.tank,
-            (self.fluid_nx, self.fluid_ny),
-            (self.plate_nx, self.plate_ny),
-        )
+        match self.pool() {
+            None => Need::of(
+                &self.tank,
+                (self.fluid_nx, self.fluid_ny),
+                (self.plate_nx, self.plate_ny),
+            ),
+            Some(p) => p.need(self.plate_nx as u64 * self.plate_ny as u64),
+        }
     }
 
-    /// The paper's layout (see the module docs) at `angle_deg`: `l0` = 1 mm,
-    /// U = 0.786 m/s, a 3 cm gap, gauges at the centre and +-L (L = 2 cm).
+    /// The triangular pool of [`Packing::Triangular`] (`None` for the square
+    /// lattice), see [`TriangularPool::covering`].
+    pub fn pool(&self) -> Option<TriangularPool> {
+        match self.packing {
+            Packing::Square => None,
+            Packing::Triangular => Some(TriangularPool::covering(
+                self.config.l0,
+                self.fluid_nx,
+                self.fluid_ny,
+                &self.tank,
+            )),
+        }
+    }
+
+    /// The still-water level (m): half a row above the top fluid row.
+    pub fn still_water(&self) -> f32 {
+        match self.pool() {
+            None => (self.fluid_ny as f32 - 0.5) * self.config.l0,
+            Some(p) => p.head(self.config.l0),
+        }
+    }
+
+    /// The paper's layout on the square lattice (walls as high as the
+    /// water): 10 000 fluid + 1232 wall + 300 plate = 11 532 particles.
+    pub fn paper_square(angle_deg: f32) -> PlateCase {
+        let mut c = PlateCase::paper(angle_deg);
+        c.packing = Packing::Square;
+        c.tank.side_height = 100;
+        c
+    }
+
+    /// The paper's layout (see the module docs) at `angle_deg` on the
+    /// triangular lattice: `l0` = 1 mm, 10 cm x 10 cm of water (93 x 107
+    /// rows, 9898 particles), U = 0.786 m/s, a 3 cm gap, gauges at the
+    /// centre and +-L (L = 2 cm). Side walls of 108 `l0` (116 rows) give
+    /// 9898 fluid + 1330 wall + 300 plate = 11 528 particles, the nearest
+    /// this lattice comes to the paper's 11 532 (a wall row is 8).
     pub fn paper(angle_deg: f32) -> PlateCase {
         let config = Config {
             l0: 0.001,
@@ -62,7 +102,8 @@ impl PlateCase {
             config,
             tank: Tank {
                 inner_width: 100,
-                side_height: 100,
+                // 116 rows of the triangular lattice, 9 above the water.
+                side_height: 108,
                 wall_layers: 4,
                 dummy_layers: 0,
             },
@@ -77,6 +118,7 @@ impl PlateCase {
             sensor_face: 0.005,
             sensor_tau: 1.0e-4,
             headroom: 0.01,
+            packing: Packing::Triangular,
         }
     }
 }
@@ -105,21 +147,21 @@ pub fn build_plate<const N: usize, const M: usize>(
     let (sa, ca) = (crate::math::sinf(a), crate::math::cosf(a));
     let hx = (c.plate_nx as f32 - 1.0) * 0.5 * l0;
     let hy = (c.plate_ny as f32 - 1.0) * 0.5 * l0;
-    let top_fluid = (c.fluid_ny as f32 - 1.0) * l0;
+    let pool = c.pool();
+    let w = Water::of(l0, &c.tank, c.fluid_ny, c.fluid_nx, pool)?;
     // The plate is turned clockwise by alpha, so its right end is the lower
     // one: the wetting front then runs leftwards and the water under the
     // bottom centre moves to -x, the sign of the paper's Table 2 (u < 0).
     // Lowest particle: the corner (+hx, -hy).
-    let low = top_fluid + l0 + c.gap;
+    let low = w.top_fluid + l0 + c.gap;
     let cy = low + hx * sa + hy * ca;
-    let cx = (c.tank.inner_width as f32 - 1.0) * 0.5 * l0;
+    let cx = w.centre();
     let high = cy + hx * sa + hy * ca;
-    let top = maxf_(c.tank.side_height as f32 * l0, high + l0) + c.headroom;
+    let top = maxf_(w.wall_top, high + l0) + c.headroom;
     let mut cfg = c.config;
-    cfg.domain = tank_domain(l0, &c.tank, top);
+    cfg.domain = w.domain(top);
     s.reset(cfg)?;
-    s.add_rect(Kind::Fluid, 0.0, 0.0, c.fluid_nx, c.fluid_ny)?;
-    add_tank(s, &c.tank)?;
+    add_water(s, &c.tank, (c.fluid_nx, c.fluid_ny), pool)?;
     let body = s.add_body(BodySpec {
         cx,
         cy,

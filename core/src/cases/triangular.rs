@@ -35,6 +35,36 @@ pub struct TriangularPool {
 }
 
 impl TriangularPool {
+    /// The pool that covers a square-lattice layout of the same extents:
+    /// the water's `fluid_nx l0` by `fluid_ny l0` and the walls'
+    /// `side_height l0` in lattice columns and rows, rounded (a count that
+    /// does not fit a `u32` becomes 0, which the builders reject).
+    pub fn covering(l0: f32, fluid_nx: u32, fluid_ny: u32, tank: &Tank) -> TriangularPool {
+        let (dx, dy) = TriangularPool::spacing(l0);
+        let n = |extent: u32, step: f32| {
+            let v = crate::math::roundf(extent as f32 * l0 / step);
+            if v.is_finite() && v >= 0.0 && v < u32::MAX as f32 {
+                v as u32
+            } else {
+                0
+            }
+        };
+        TriangularPool {
+            columns: n(fluid_nx, dx),
+            rows: n(fluid_ny, dy),
+            wall_layers: tank.wall_layers,
+            side_rows: n(tank.side_height, dy),
+        }
+    }
+    /// The [`Need`] of the pool with `body` particles of bodies.
+    pub fn need(&self, body: u64) -> Need {
+        let fluid = self.fluid_count() as u64;
+        Need {
+            fluid,
+            tank: (self.particle_count() as u64).saturating_sub(fluid),
+            body,
+        }
+    }
     /// Column and row spacing `(dx, dy)` (m) for the particle spacing `l0`.
     pub fn spacing(l0: f32) -> (f32, f32) {
         let dx = l0 * crate::math::sqrtf(2.0 / crate::math::sqrtf(3.0));

@@ -32,7 +32,7 @@ impl Rng {
 /// 40 x 40 fluid in a 4-layer tank, a 24 x 2 plate: 6 cm x 5 mm) at
 /// `angle_deg`, its lowest particles `gap` (m) above the water.
 pub fn small_plate(angle_deg: f32, gap: f32) -> mps_core::cases::PlateCase {
-    let mut c = mps_core::cases::PlateCase::paper(angle_deg);
+    let mut c = mps_core::cases::PlateCase::paper_square(angle_deg);
     c.config.l0 = 0.0025;
     c.tank = mps_core::cases::Tank {
         inner_width: 40,

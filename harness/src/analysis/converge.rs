@@ -538,7 +538,7 @@ mod tests {
 
     #[test]
     fn scaling_keeps_metres_and_rounds_counts() {
-        let c = PlateCase::paper(2.0);
+        let c = PlateCase::paper_square(2.0);
         let s = scale_plate(&c, &VARIANTS[2]);
         assert_eq!(
             (s.fluid_nx, s.fluid_ny, s.plate_nx, s.plate_ny),
@@ -555,6 +555,12 @@ mod tests {
         let s = scale_plate(&c, &VARIANTS[4]);
         assert_eq!(s.fluid_nx, 100);
         assert!((s.config.courant - 0.05).abs() < 1e-7);
+        // The paper's triangular pool at l0/2: 100 x 100 l0 of water and
+        // walls 108 l0 high become 186 columns, 215 rows and 232 wall rows.
+        let t = scale_plate(&PlateCase::paper(2.0), &VARIANTS[2]);
+        let p = t.pool().unwrap();
+        assert_eq!((p.columns, p.rows, p.side_rows), (186, 215, 232));
+        assert_eq!(t.need().total(), 43_713);
         let d = scale_dam_break(&DamBreakCase::standard(), &VARIANTS[1]);
         assert_eq!(d.width, 28);
         assert!((d.a() - 0.1).abs() < 1e-6);

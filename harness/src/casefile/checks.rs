@@ -87,6 +87,48 @@ fn capacity_check(
 /// The slowest transducer a plate case may have (s).
 pub const MAX_SENSOR_TAU: f32 = 0.1;
 
+/// The triangular lattice's layout rules (`mps_core::cases::TriangularPool`),
+/// each reported at its key before the capacity is checked: the water
+/// fills the tank, the tank has no dummy layers, the side walls are at
+/// least as high as the water.
+fn check_pool(
+    path: &Path,
+    text: &str,
+    pool: Option<mps_core::cases::TriangularPool>,
+    fluid_nx: u32,
+    tank: &mps_core::cases::Tank,
+) -> Result<(), HarnessError> {
+    let Some(p) = pool else { return Ok(()) };
+    if fluid_nx != tank.inner_width {
+        return Err(key_error(path, text, "fluid", "nx", &format!(
+            "must equal tank.inner_width_l0 ({}) on the triangular lattice (fluid.lattice): the water fills the tank",
+            tank.inner_width
+        )));
+    }
+    if tank.dummy_layers != 0 {
+        return Err(key_error(
+            path,
+            text,
+            "tank",
+            "dummy_layers",
+            "must be 0 on the triangular lattice (fluid.lattice): its walls are PPE unknowns",
+        ));
+    }
+    if p.columns < 2 || p.rows == 0 {
+        return Err(key_error(path, text, "fluid", "ny", &format!(
+            "gives {} columns and {} rows of the triangular lattice: at least 2 columns and 1 row are needed",
+            p.columns, p.rows
+        )));
+    }
+    if p.side_rows < p.rows {
+        return Err(key_error(path, text, "tank", "side_height_l0", &format!(
+            "gives side walls of {} rows of the triangular lattice, lower than the water's {} rows (fluid.ny): the walls must be at least as high as the water",
+            p.side_rows, p.rows
+        )));
+    }
+    Ok(())
+}
+
 /// Checks a plate case before it is built: the core's `Config::validate`,
 /// the capacity, and the harness's own ranges.
 pub fn check_plate_case(
@@ -128,6 +170,7 @@ pub fn check_plate_case(
             ));
         }
     }
+    check_pool(path, text, case.pool(), case.fluid_nx, &case.tank)?;
     let need = case.need();
     capacity_check(
         path,
@@ -181,6 +224,13 @@ pub fn check_block(
         };
         return Err(core_error(&spec.path, &spec.text, "block", &e, note));
     }
+    check_pool(
+        &spec.path,
+        &spec.text,
+        case.pool(),
+        case.fluid_nx,
+        &case.tank,
+    )?;
     let need = case.need();
     capacity_check(
         &spec.path,

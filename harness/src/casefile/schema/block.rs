@@ -2,18 +2,6 @@
 
 use super::*;
 
-/// `[fluid]` of a block file: the water's size and its start lattice.
-#[derive(Deserialize, Debug, Clone, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct BlockFluidFile {
-    /// Fluid columns (the water's width in `l0`).
-    pub nx: u32,
-    /// Fluid rows (the water's depth in `l0`).
-    pub ny: u32,
-    /// Start lattice of the water and the tank.
-    pub lattice: LatticeName,
-}
-
 /// `[block]`.
 #[derive(Deserialize, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -55,7 +43,7 @@ pub struct BlockFile {
     /// `[tank]`.
     pub tank: TankFile,
     /// `[fluid]`.
-    pub fluid: BlockFluidFile,
+    pub fluid: LatticeFluidFile,
     /// `[block]`.
     pub block: BlockBody,
     /// `[analysis]`.
@@ -103,10 +91,7 @@ impl BlockFile {
             density,
             gap: self.block.gap_m,
             headroom: self.block.headroom_m,
-            packing: match self.fluid.lattice {
-                LatticeName::Square => Packing::Square,
-                LatticeName::Triangular => Packing::Triangular,
-            },
+            packing: self.fluid.packing(),
         }
     }
 }

@@ -133,6 +133,28 @@ pub struct FluidFile {
     pub ny: u32,
 }
 
+/// `[fluid]` of a block or plate file: the water's size and its start lattice.
+#[derive(Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct LatticeFluidFile {
+    /// Fluid columns (the water's width in `l0`).
+    pub nx: u32,
+    /// Fluid rows (the water's depth in `l0`).
+    pub ny: u32,
+    /// Start lattice of the water and the tank.
+    pub lattice: LatticeName,
+}
+
+impl LatticeFluidFile {
+    /// The core's start lattice.
+    pub fn packing(&self) -> Packing {
+        match self.lattice {
+            LatticeName::Square => Packing::Square,
+            LatticeName::Triangular => Packing::Triangular,
+        }
+    }
+}
+
 /// `[output]`.
 #[derive(Deserialize, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]

@@ -47,7 +47,7 @@ pub struct PlateFile {
     /// `[tank]`.
     pub tank: TankFile,
     /// `[fluid]`.
-    pub fluid: FluidFile,
+    pub fluid: LatticeFluidFile,
     /// `[plate]`.
     pub plate: PlateBody,
     /// `[output]`.
@@ -88,6 +88,7 @@ impl PlateFile {
             sensor_face: self.plate.sensor_face_m,
             sensor_tau: self.plate.sensor_time_constant_s,
             headroom: self.plate.headroom_m,
+            packing: self.fluid.packing(),
         }
     }
 }
