@@ -16,6 +16,18 @@ pub enum Packing {
     Triangular,
 }
 
+impl Packing {
+    /// The pool of this packing for a layout of `fluid` (`l0` columns and
+    /// rows) in `tank` (`None` for the square lattice), see
+    /// [`TriangularPool::covering`].
+    pub fn pool(self, l0: f32, fluid: (u32, u32), tank: &Tank) -> Option<TriangularPool> {
+        match self {
+            Packing::Square => None,
+            Packing::Triangular => Some(TriangularPool::covering(l0, fluid.0, fluid.1, tank)),
+        }
+    }
+}
+
 /// The free drop of a rigid block (section 4.1).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
@@ -47,29 +59,21 @@ pub struct BlockCase {
 impl BlockCase {
     /// The particles [`build_block`] adds.
     pub fn need(&self) -> Need {
-        match self.pool() {
-            None => Need::of(
-                &self.tank,
-                (self.fluid_nx, self.fluid_ny),
-                (self.block_nx, self.block_ny),
-            ),
-            Some(p) => p.need(self.block_nx as u64 * self.block_ny as u64),
-        }
+        let fluid = (self.fluid_nx, self.fluid_ny);
+        Need::of_water(
+            &self.tank,
+            fluid,
+            self.pool(),
+            (self.block_nx, self.block_ny),
+        )
     }
 
     /// The triangular pool of [`Packing::Triangular`] (`None` for the square
     /// lattice): the water's `fluid_nx l0` by `fluid_ny l0` and the walls'
     /// `side_height l0` in lattice columns and rows, rounded.
     pub fn pool(&self) -> Option<TriangularPool> {
-        match self.packing {
-            Packing::Square => None,
-            Packing::Triangular => Some(TriangularPool::covering(
-                self.config.l0,
-                self.fluid_nx,
-                self.fluid_ny,
-                &self.tank,
-            )),
-        }
+        let fluid = (self.fluid_nx, self.fluid_ny);
+        self.packing.pool(self.config.l0, fluid, &self.tank)
     }
 
     /// The still-water level (m): half a row above the top fluid row.
@@ -142,7 +146,7 @@ pub fn build_block<const N: usize, const M: usize>(
     check_layout(c.gap, c.headroom, c.fluid_nx, &c.tank)?;
     let l0 = c.config.l0;
     let pool = c.pool();
-    let w = Water::of(l0, &c.tank, c.fluid_ny, c.fluid_nx, pool)?;
+    let w = Water::of(l0, &c.tank, (c.fluid_nx, c.fluid_ny), pool)?;
     let hb = (c.block_ny as f32 - 1.0) * 0.5 * l0;
     let cy = w.top_fluid + l0 + c.gap + hb;
     let cx = w.centre();

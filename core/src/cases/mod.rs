@@ -96,6 +96,20 @@ impl Need {
         Need::with_body(tank, fluid, body.0 as u64 * body.1 as u64)
     }
 
+    /// The square lattice's water and tank (`pool` `None`) or the pool's,
+    /// with a body of `body` particles.
+    fn of_water(
+        tank: &Tank,
+        fluid: (u32, u32),
+        pool: Option<TriangularPool>,
+        body: (u16, u16),
+    ) -> Need {
+        match pool {
+            None => Need::of(tank, fluid, body),
+            Some(p) => p.need(body.0 as u64 * body.1 as u64),
+        }
+    }
+
     /// With the body's particle count given (a wedge has two faces).
     fn with_body(tank: &Tank, fluid: (u32, u32), body: u64) -> Need {
         Need {
@@ -250,8 +264,7 @@ impl Water {
     fn of(
         l0: f32,
         t: &Tank,
-        fluid_ny: u32,
-        fluid_nx: u32,
+        (fluid_nx, fluid_ny): (u32, u32),
         pool: Option<TriangularPool>,
     ) -> Result<Water, Error> {
         Ok(match pool {

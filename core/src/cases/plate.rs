@@ -44,36 +44,20 @@ pub struct PlateCase {
 impl PlateCase {
     /// The particles [`build_plate`] adds.
     pub fn need(&self) -> Need {
-        match self.pool() {
-            None => Need::of(
-                &self.tank,
-                (self.fluid_nx, self.fluid_ny),
-                (self.plate_nx, self.plate_ny),
-            ),
-            Some(p) => p.need(self.plate_nx as u64 * self.plate_ny as u64),
-        }
+        let fluid = (self.fluid_nx, self.fluid_ny);
+        Need::of_water(
+            &self.tank,
+            fluid,
+            self.pool(),
+            (self.plate_nx, self.plate_ny),
+        )
     }
 
     /// The triangular pool of [`Packing::Triangular`] (`None` for the square
     /// lattice), see [`TriangularPool::covering`].
     pub fn pool(&self) -> Option<TriangularPool> {
-        match self.packing {
-            Packing::Square => None,
-            Packing::Triangular => Some(TriangularPool::covering(
-                self.config.l0,
-                self.fluid_nx,
-                self.fluid_ny,
-                &self.tank,
-            )),
-        }
-    }
-
-    /// The still-water level (m): half a row above the top fluid row.
-    pub fn still_water(&self) -> f32 {
-        match self.pool() {
-            None => (self.fluid_ny as f32 - 0.5) * self.config.l0,
-            Some(p) => p.head(self.config.l0),
-        }
+        let fluid = (self.fluid_nx, self.fluid_ny);
+        self.packing.pool(self.config.l0, fluid, &self.tank)
     }
 
     /// The paper's layout on the square lattice (walls as high as the
@@ -148,7 +132,7 @@ pub fn build_plate<const N: usize, const M: usize>(
     let hx = (c.plate_nx as f32 - 1.0) * 0.5 * l0;
     let hy = (c.plate_ny as f32 - 1.0) * 0.5 * l0;
     let pool = c.pool();
-    let w = Water::of(l0, &c.tank, c.fluid_ny, c.fluid_nx, pool)?;
+    let w = Water::of(l0, &c.tank, (c.fluid_nx, c.fluid_ny), pool)?;
     // The plate is turned clockwise by alpha, so its right end is the lower
     // one: the wetting front then runs leftwards and the water under the
     // bottom centre moves to -x, the sign of the paper's Table 2 (u < 0).

@@ -114,11 +114,26 @@ fn check_pool(
             "must be 0 on the triangular lattice (fluid.lattice): its walls are PPE unknowns",
         ));
     }
-    if p.columns < 2 || p.rows == 0 {
-        return Err(key_error(path, text, "fluid", "ny", &format!(
-            "gives {} columns and {} rows of the triangular lattice: at least 2 columns and 1 row are needed",
-            p.columns, p.rows
-        )));
+    if p.columns < 2 {
+        return Err(key_error(
+            path,
+            text,
+            "fluid",
+            "nx",
+            &format!(
+                "gives {} columns of the triangular lattice: at least 2 are needed",
+                p.columns
+            ),
+        ));
+    }
+    if p.rows == 0 {
+        return Err(key_error(
+            path,
+            text,
+            "fluid",
+            "ny",
+            "gives no row of the triangular lattice: at least 1 is needed",
+        ));
     }
     if p.side_rows < p.rows {
         return Err(key_error(path, text, "tank", "side_height_l0", &format!(
