@@ -260,3 +260,28 @@ fn the_number_density_test_alone_leaves_holes_in_the_bulk() {
     println!("plate 0 deg, number-density test, 15-32 ms: at most {holes} hole(s) a checked step (t = {t:.4} s)");
     assert!(holes > 0);
 }
+
+/// The same check on the paper's triangular pool, 15-60 ms, with eq. (19)
+/// and with the enclosure test: a measurement for docs/impact-physics.md
+/// ("The enclosure test on the pool"), where the enclosure test leaves 1-2
+/// holes a step, so it is not a pass/fail test of point 4. It asserts that
+/// the check saw the bulk and that eq. (19)'s holes are there to be found.
+/// About 2.5 minutes in release: `cargo test --release -p mps-core --test
+/// surface -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn holes_on_the_triangular_pool_through_the_impacts() {
+    for angle in [0.0f32, 2.0] {
+        for surface in [SurfaceTest::NumberDensity, SurfaceTest::Enclosure] {
+            let (holes, t, checked) = plate(PlateCase::paper(angle), surface, 0.015, 0.06);
+            println!("pool, plate {angle} deg, {surface:?}, 15-60 ms: at most {holes} hole(s) a checked step (t = {t:.4} s) among {checked} deep particles");
+            assert!(
+                checked > 5000,
+                "the check saw only {checked} deep particles"
+            );
+            if surface == SurfaceTest::NumberDensity {
+                assert!(holes > 0, "eq. (19) left no hole at {angle} deg");
+            }
+        }
+    }
+}

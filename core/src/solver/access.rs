@@ -58,6 +58,38 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             .count()
     }
 
+    /// The active fluid particle nearest the point `(x, y)` (m) and its
+    /// distance (m); the lowest index among equally near ones; `None`
+    /// without active fluid. A linear scan: for probes, not the step.
+    ///
+    /// ```
+    /// use mps_core::{Config, Kind, Solver};
+    /// let mut s: Box<Solver<256, { 256 * 56 }>> = Box::new(Solver::new());
+    /// let mut cfg = Config::default();
+    /// cfg.l0 = 0.01;
+    /// cfg.domain = mps_core::Domain { xmin: -0.05, ymin: -0.05, xmax: 0.15, ymax: 0.15 };
+    /// s.reset(cfg).unwrap();
+    /// s.add_rect(Kind::Fluid, 0.0, 0.0, 4, 4).unwrap();
+    /// let (i, d) = s.nearest_fluid(0.031, 0.012).unwrap();
+    /// assert_eq!((s.particles().x[i], s.particles().y[i]), (0.03, 0.01));
+    /// assert!((d - 0.002_236).abs() < 1e-6);
+    /// ```
+    pub fn nearest_fluid(&self, x: f32, y: f32) -> Option<(usize, f32)> {
+        let p = &self.parts;
+        let mut near: Option<(usize, f32)> = None;
+        for i in 0..p.len {
+            if p.kind[i] != Kind::Fluid || !p.active(i) {
+                continue;
+            }
+            let (dx, dy) = (p.x[i] - x, p.y[i] - y);
+            let d2 = dx * dx + dy * dy;
+            if near.is_none_or(|(_, b)| d2 < b) {
+                near = Some((i, d2));
+            }
+        }
+        near.map(|(i, d2)| (i, libm::sqrtf(d2)))
+    }
+
     /// The bodies.
     pub fn bodies(&self) -> &[Body] {
         &self.bodies

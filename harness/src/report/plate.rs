@@ -36,6 +36,14 @@ pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference, like: Like) ->
                 1e3 * l.wetting_time,
                 100.0 * l.left_out
             );
+            // The reference's plate is thin; the case's has a blunt lower
+            // edge whose load the linear theory does not hold.
+            let _ = writeln!(
+                t,
+                "  the reference's plate is thin; this one is {:.1} mm thick (plate.ny = {}), whose blunt lower edge the reference leaves out (a thinner plate reads lower: docs/impact-physics.md, \"The plate's thickness\")",
+                f64::from(p.case.plate_ny) * f64::from(p.case.config.l0) * 1e3,
+                p.case.plate_ny
+            );
             if !(angle > 0.0) {
                 let _ = writeln!(t, "  at 0 deg the linear load is an impulse (no finite peak to read): `harness validate` compares the pressure impulse at every gauge");
             }

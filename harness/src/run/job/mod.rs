@@ -188,17 +188,7 @@ impl PlateTracker {
         let (sa, ca) = (b.angle.sin(), b.angle.cos());
         let centre = (b.cx + sa * hy, b.cy - ca * hy);
         let p = s.particles();
-        let mut near: Option<(usize, f32)> = None;
-        for i in 0..s.len() {
-            if p.kind[i] != Kind::Fluid || !s.is_active(i) {
-                continue;
-            }
-            let d2 = (p.x[i] - centre.0).powi(2) + (p.y[i] - centre.1).powi(2);
-            if near.map(|(_, b)| d2 < b).unwrap_or(true) {
-                near = Some((i, d2));
-            }
-        }
-        if let Some((i, d2)) = near {
+        if let Some((i, distance)) = s.nearest_fluid(centre.0, centre.1) {
             self.peak = Some(PeakCapture {
                 time: s.time(),
                 step: s.steps(),
@@ -209,7 +199,7 @@ impl PlateTracker {
                 y: p.y[i],
                 u: p.u[i],
                 v: p.v[i],
-                distance: d2.sqrt(),
+                distance,
                 centre,
             });
         }
