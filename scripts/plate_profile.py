@@ -1,25 +1,25 @@
 #!/usr/bin/env python3
 """The pressure along a plate run's bottom row against the linear theory's.
 
-    scripts/plate_profile.py OUT_DIR ANGLE_DEG CONTACT_S [T_FROM_S T_TO_S]
+    scripts/plate_profile.py OUT_DIR [T_FROM_S T_TO_S]
 
-OUT_DIR is a `harness plate ... --output-interval 0.001` output folder (its
-`particles.pvd` and `vtk/`); CONTACT_S the reference's contact time, which
-`harness plate` prints on its `ref. Cp` line. For every snapshot between
-T_FROM_S and T_TO_S (default: all after the contact) it prints the wetted
-length (the farthest bottom particle from the lower edge with Cp > 0.05)
-beside Wagner's b = 4 U t / (3 tan alpha) of the half-space, and Cp every
-3 mm from the lower edge as MPS / half-space outer solution
+OUT_DIR is a `harness plate ... --output-interval 0.001` output folder: its
+`summary.json` gives the angle, U, 0.5 rho U^2 and the reference's contact
+time, its `particles.pvd` and `vtk/` the snapshots. For every snapshot
+between T_FROM_S and T_TO_S (default: all after the contact) it prints the
+wetted length (the farthest bottom particle from the lower edge with
+Cp > 0.05) beside Wagner's b = 4 U t / (3 tan alpha) of the half-space, and
+Cp every 3 mm from the lower edge as MPS / half-space outer solution
 (p = (rho U bdot / 2) sqrt(x / (b - x)); `harness::analysis::wagner_plate`).
 The tank's walls raise the outer pressure near full wetting; this profile
 leaves them out. Standard library only.
 """
+import json
 import math
 import os
 import re
 import sys
 
-RHO, U = 1000.0, 0.786
 RIGID = 3  # `kind` of a body particle in the VTK files
 
 
@@ -35,17 +35,25 @@ def arrays(path):
 
 
 def main(argv):
-    if len(argv) not in (4, 6):
+    if len(argv) not in (2, 4):
         sys.exit(__doc__)
-    out_dir, alpha, contact = argv[1], math.radians(float(argv[2])), float(argv[3])
-    t_from, t_to = (float(argv[4]), float(argv[5])) if len(argv) == 6 else (contact, math.inf)
+    out_dir = argv[1]
+    summary = os.path.join(out_dir, "summary.json")
+    try:
+        run = json.load(open(summary))
+        alpha = math.radians(run["angle_deg"])
+        u, q = run["velocity_m_s"], run["dynamic_pressure_pa"]
+        contact = run["reference"]["contact_time_s"]
+    except (OSError, ValueError, KeyError, TypeError) as e:
+        sys.exit(f"{summary}: not a plate run's summary with its reference ({e})")
+    rho = q / (0.5 * u * u)
+    t_from, t_to = (float(argv[2]), float(argv[3])) if len(argv) == 4 else (contact, math.inf)
     pvd = os.path.join(out_dir, "particles.pvd")
     try:
         sets = re.findall(r'timestep="([^"]+)"[^>]*file="([^"]+)"', open(pvd).read())
     except OSError as e:
         sys.exit(f"{pvd}: {e}")
-    bdot = 4.0 * U / (3.0 * math.tan(alpha))
-    q = 0.5 * RHO * U * U
+    bdot = 4.0 * u / (3.0 * math.tan(alpha))
     ca, sa = math.cos(alpha), math.sin(alpha)
     for t, name in sets:
         t = float(t)
@@ -66,7 +74,7 @@ def main(argv):
         print(f"t = {t * 1e3:.2f} ms: wetted {wet * 1e3:.1f} mm, Wagner's half-space b {b * 1e3:.1f} mm")
         cells = []
         for s, cp in row[::3]:
-            ref = (RHO * U * bdot / 2.0) * math.sqrt(s / (b - s)) / q if 0.0 < s < b else 0.0
+            ref = (rho * u * bdot / 2.0) * math.sqrt(s / (b - s)) / q if 0.0 < s < b else 0.0
             cells.append(f"{s * 1e3:.0f}:{cp:.0f}/{ref:.0f}")
         print("  mm:MPS/outer  " + " ".join(cells))
 
