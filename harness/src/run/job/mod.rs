@@ -15,7 +15,7 @@ use crate::run::time_loop::{RunStats, Snapshots};
 pub use crate::run::tracker::WindowEnd;
 use crate::run::tracker::{body_extent, BlockTracker};
 use mps_core::cases::{BlockCase, Built, Counts, PlateCase};
-use mps_core::{Kind, Solver, StepReport};
+use mps_core::{Solver, StepReport};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
