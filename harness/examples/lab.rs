@@ -413,8 +413,8 @@ fn plate_n<const N: usize, const M: usize>(angle: f32, kv: &[(String, String)], 
         let mut fimp = 0.0f64;
         for h in &hist {
             if h.0 - h.1 >= tc - 1e-12 && h.0 <= tc + w + 1e-12 {
-                for k in 0..3 {
-                    imp[k] += h.2[k] * h.1;
+                for (v, g) in imp.iter_mut().zip(h.2) {
+                    *v += g * h.1;
                 }
                 fimp += h.3 * h.1;
             }

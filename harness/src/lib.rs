@@ -22,6 +22,7 @@
 //! | layer | what it holds |
 //! |---|---|
 //! | [`commands`] | one function per subcommand, thin: check every input, build every case, then create outputs |
+//! | [`validate`] | `harness validate`: one file per check behind one interface (its runs, its verdicts, its section of the report) |
 //! | [`report`] | end-of-run tables and JSON summaries, the sweep table |
 //! | [`analysis`] | Cp, references (the one-sided Wagner plate, the wedge's), the dam-break front, impulse, convergence studies, the sweep rows |
 //! | [`run`] | the one time loop with its health verdict (a blow-up stops the run), trackers, runs with and without outputs, the worker pool, bench runs |
@@ -92,5 +93,6 @@ pub mod output;
 pub mod report;
 pub mod run;
 pub mod sizes;
+pub mod validate;
 
 pub use error::HarnessError;

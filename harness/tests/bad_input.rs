@@ -496,7 +496,7 @@ fn collect_refuses_impossible_rows() {
             let t = std::fs::read_to_string(&p).unwrap();
             // Replace the value: drop the old one after the inserted field.
             let a = t.find(from).unwrap();
-            let b = a + t[a..].find(|c: char| c == ',' || c == '\n').unwrap();
+            let b = a + t[a..].find([',', '\n']).unwrap();
             let new = format!("{}{}{}", &t[..a], to.trim_end_matches(", \"x\": "), &t[b..]);
             std::fs::write(&p, new).unwrap();
         };

@@ -6,6 +6,11 @@ use crate::analysis::reference::split_csv;
 use crate::error::HarnessError;
 use std::path::Path;
 
+/// Largest gate delay of the data fitted in the dam-break section (in T):
+/// 0.5 is 27 ms for the 2.25 in column, above any hand-lifted gate's
+/// opening time that would still let the data be called a dam break.
+pub const DAM_BREAK_MAX_DELAY: f64 = 0.5;
+
 /// Linear interpolation of `series` (sorted by x) at `x`; `None` outside it.
 pub fn interpolate(series: &[(f64, f64)], x: f64) -> Option<f64> {
     let k = series.partition_point(|p| p.0 < x);

@@ -26,6 +26,7 @@
 //!   solution.
 
 use crate::analysis::wagner_plate::inner_zeta;
+use mps_core::cases::WedgeCase;
 use std::f64::consts::PI;
 
 /// The exact similarity solution's peak `Cp` (Jain et al. 2022, table 1,
@@ -331,6 +332,42 @@ pub fn confinement(case: &mps_core::cases::WedgeCase, c: f64) -> Option<f64> {
     };
     let s = TankSolution::solve(g, (2.0 * c / 400.0).min(1e-4)).ok()?;
     Some(s.added_area() / (PI * c * c / 2.0) - 1.0)
+}
+
+/// The force coefficient is averaged from the step at which Wagner's
+/// wetted half-width is this fraction of the wedge's (earlier the keel's
+/// first few particle spacings dominate) to the last instant.
+pub const FORCE_FROM: f64 = 0.3;
+
+/// The references of a case, for the report and the figures.
+pub struct References {
+    /// Wagner's solution.
+    pub wagner: Wagner,
+    /// Wagner's composite peak Cp and its position over the wetted half-width.
+    pub wagner_peak: (f64, f64),
+    /// Wagner's force coefficient.
+    pub wagner_force: f64,
+    /// The modified Logvinovich force coefficient.
+    pub mlm_force: f64,
+    /// The exact similarity peak, if tabulated at this angle.
+    pub exact_peak: Option<f64>,
+}
+
+/// The references at the case's deadrise.
+pub fn references(case: &WedgeCase) -> References {
+    let tb = (case.deadrise_deg as f64).to_radians().tan();
+    let wagner = Wagner {
+        rho: case.config.rho as f64,
+        v: case.velocity as f64,
+        tan_beta: tb,
+    };
+    References {
+        wagner,
+        wagner_peak: wagner.peak(),
+        wagner_force: wagner.force_coefficient(),
+        mlm_force: mlm_force_coefficient(tb),
+        exact_peak: exact_peak_cp(case.deadrise_deg as f64),
+    }
 }
 
 #[cfg(test)]

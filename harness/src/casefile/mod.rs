@@ -339,35 +339,68 @@ pub fn load_kind(path: &Path, kind: &str) -> Result<CaseSpec, HarnessError> {
     Ok(spec)
 }
 
+/// [`load_kind`], then the spec of that kind (`pick` returns it).
+fn load_as<T>(
+    path: &Path,
+    kind: &str,
+    pick: impl FnOnce(CaseSpec) -> Option<T>,
+) -> Result<T, HarnessError> {
+    pick(load_kind(path, kind)?).ok_or_else(|| {
+        HarnessError::input(format!("{}: case.kind: expected `{kind}`", path.display()))
+    })
+}
+
 /// Loads a case file that must be a plate case.
 pub fn plate_file(path: &Path) -> Result<PlateSpec, HarnessError> {
-    match load_kind(path, "plate")? {
-        CaseSpec::Plate(s) => Ok(s),
-        _ => Err(HarnessError::input(format!(
-            "{}: case.kind: expected `plate`",
-            path.display()
-        ))),
-    }
+    load_as(path, "plate", |s| {
+        if let CaseSpec::Plate(s) = s {
+            Some(s)
+        } else {
+            None
+        }
+    })
 }
 
 /// Loads a case file that must be a wedge case.
 pub fn wedge_file(path: &Path) -> Result<WedgeSpec, HarnessError> {
-    match load_kind(path, "wedge")? {
-        CaseSpec::Wedge(s) => Ok(s),
-        _ => Err(HarnessError::input(format!(
-            "{}: case.kind: expected `wedge`",
-            path.display()
-        ))),
-    }
+    load_as(path, "wedge", |s| {
+        if let CaseSpec::Wedge(s) = s {
+            Some(s)
+        } else {
+            None
+        }
+    })
 }
 
 /// Loads a case file that must be a block case.
 pub fn block_file(path: &Path) -> Result<BlockSpec, HarnessError> {
-    match load_kind(path, "block")? {
-        CaseSpec::Block(s) => Ok(s),
-        _ => Err(HarnessError::input(format!(
-            "{}: case.kind: expected `block`",
-            path.display()
-        ))),
-    }
+    load_as(path, "block", |s| {
+        if let CaseSpec::Block(s) = s {
+            Some(s)
+        } else {
+            None
+        }
+    })
+}
+
+/// Loads a still-water case file.
+pub fn hydrostatic_file(path: &Path) -> Result<HydrostaticSpec, HarnessError> {
+    load_as(path, "hydrostatic", |s| {
+        if let CaseSpec::Hydrostatic(s) = s {
+            Some(s)
+        } else {
+            None
+        }
+    })
+}
+
+/// Loads a dam-break case file.
+pub fn dam_break_file(path: &Path) -> Result<DamBreakSpec, HarnessError> {
+    load_as(path, "dambreak", |s| {
+        if let CaseSpec::DamBreak(s) = s {
+            Some(s)
+        } else {
+            None
+        }
+    })
 }

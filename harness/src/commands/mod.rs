@@ -3,10 +3,12 @@
 
 mod bench;
 pub mod collect;
+pub mod converge;
+pub mod dam_break;
 mod entry;
+pub mod hydrostatic;
 mod list;
 pub use entry::main_with_args;
-pub mod validate;
 pub mod view;
 pub mod wedge;
 
@@ -25,6 +27,16 @@ use crate::report::{self, pretty};
 use crate::run::job::{self, counts_line, shown, Job, Outcome};
 use serde_json::json;
 use std::path::{Path, PathBuf};
+
+/// Runs one case on a large-stack worker with progress ([`run_single`]).
+pub(crate) fn one<T: Send + 'static>(
+    cli: &Cli,
+    name: &str,
+    end: f64,
+    run: impl FnOnce(&crate::output::progress::Slot, &str) -> Result<T, HarnessError> + Send + 'static,
+) -> Result<T, HarnessError> {
+    crate::run::pool::run_single(name, end, Mode::detect(cli.quiet), run)
+}
 
 /// Refuses a global option the command does not use (an option that is
 /// silently ignored lets a user believe it took effect).
@@ -101,10 +113,10 @@ pub fn run(cli: &Cli) -> Result<(), HarnessError> {
                 run_blocks_named(cli, &spec, &ds, false, group, &stem)
             }
             CaseSpec::DamBreak(spec) => {
-                crate::commands::validate::dam_break_command(cli, &cases, &spec, &stem(case))
+                crate::commands::dam_break::dam_break_command(cli, &cases, &spec, &stem(case))
             }
             CaseSpec::Hydrostatic(spec) => {
-                crate::commands::validate::hydrostatic_command(cli, &spec, &stem(case))
+                crate::commands::hydrostatic::hydrostatic_command(cli, &spec, &stem(case))
             }
             CaseSpec::Wedge(spec) => {
                 let d = spec.case.deadrise_deg;
@@ -116,20 +128,19 @@ pub fn run(cli: &Cli) -> Result<(), HarnessError> {
             crate::commands::wedge::wedge_command(cli, &spec, *deadrise, true)
         }
         Command::Dambreak => {
-            let spec = crate::commands::validate::dam_break_file(&cases.join("dambreak.toml"))?;
-            crate::commands::validate::dam_break_command(cli, &cases, &spec, "dambreak")
+            let spec = crate::casefile::dam_break_file(&cases.join("dambreak.toml"))?;
+            crate::commands::dam_break::dam_break_command(cli, &cases, &spec, "dambreak")
         }
         Command::Hydrostatic => {
-            let spec =
-                crate::commands::validate::hydrostatic_file(&cases.join("hydrostatic.toml"))?;
-            crate::commands::validate::hydrostatic_command(cli, &spec, "hydrostatic")
+            let spec = crate::casefile::hydrostatic_file(&cases.join("hydrostatic.toml"))?;
+            crate::commands::hydrostatic::hydrostatic_command(cli, &spec, "hydrostatic")
         }
         Command::Converge {
             case,
             angle,
             density,
-        } => crate::commands::validate::converge_command(cli, &cases, *case, *angle, *density),
-        Command::Validate => crate::commands::validate::validate_command(cli, &cases),
+        } => crate::commands::converge::converge_command(cli, &cases, *case, *angle, *density),
+        Command::Validate => crate::validate::validate_command(cli, &cases),
         Command::Collect { dirs } => crate::commands::collect::collect_command(cli, dirs),
         Command::View { dir, every } => crate::commands::view::view_command(dir, every.get()),
         Command::Sweep {

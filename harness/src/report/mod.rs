@@ -3,8 +3,11 @@
 //! block drops.
 
 mod block;
+pub mod dam_break;
+pub mod hydrostatic;
 mod plate;
 pub mod sweep_table;
+pub mod wedge;
 
 pub use block::{block_all_report, block_report, linear_fit, paper_state};
 pub use plate::plate_report;

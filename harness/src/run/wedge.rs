@@ -4,6 +4,7 @@
 //! similarity variable `x / (V t)`. What is made of them (bins, peaks,
 //! coefficients) is `crate::analysis::wedge`'s.
 
+use crate::casefile::{check_wedge_case, core_error, WedgeFile, WedgeSpec};
 use crate::error::HarnessError;
 use crate::output::progress::Slot;
 use crate::output::snapshot::FrameLog;
@@ -219,4 +220,38 @@ pub fn build_check(
     crate::run::job::on_big_stack(name, move || {
         crate::run::pipeline::prepare::<WedgeProbe>(&case).map(|_| ())
     })
+}
+
+/// The case at `deadrise` (degrees) of `spec`, checked and built once (a
+/// builder's error, e.g. a wedge wider than the tank, names the file's key
+/// and exits 2 before anything is written).
+pub fn checked_case(
+    spec: &WedgeSpec,
+    deadrise: f32,
+    from_cli: bool,
+    name: &str,
+) -> Result<WedgeCase, HarnessError> {
+    checked(spec, spec.file.case_at(deadrise), from_cli, name)
+}
+
+/// [`checked_case`] of a given case of `spec`'s file.
+pub fn checked(
+    spec: &WedgeSpec,
+    case: WedgeCase,
+    from_cli: bool,
+    name: &str,
+) -> Result<WedgeCase, HarnessError> {
+    check_wedge_case(spec, &case, from_cli)?;
+    build_check(case, name)?.map_err(|e| core_error(&spec.path, &spec.text, "wedge", &e, None))?;
+    Ok(case)
+}
+
+/// The analysis instants `(fraction, t since contact)` of a case.
+pub fn instants_of(file: &WedgeFile, case: &WedgeCase) -> Vec<(f64, f64)> {
+    let t0 = WedgeFile::contact_time(case);
+    file.analysis
+        .instants_wetted_fraction
+        .iter()
+        .map(|&f| (f, WedgeFile::time_at(case, f) - t0))
+        .collect()
 }

@@ -12,6 +12,16 @@ pub struct FrontRule {
     pub offset_l0: f32,
 }
 
+impl FrontRule {
+    /// The rule of a dam-break file's `[analysis]`.
+    pub fn of(spec: &crate::casefile::DamBreakSpec) -> FrontRule {
+        FrontRule {
+            band_l0: spec.file.analysis.front_band_l0,
+            offset_l0: spec.file.analysis.front_offset_l0,
+        }
+    }
+}
+
 /// A dam-break run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DamBreakRun {

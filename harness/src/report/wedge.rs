@@ -1,9 +1,15 @@
 //! The wedge run's report: the page of figures against the references, its
 //! SVG plots and CSV tables.
 
-use super::*;
+use crate::analysis::wedge::{self, force_series, Instant, References, EXACT_SOURCE, FORCE_FROM};
+use crate::error::HarnessError;
+use crate::output::plot::{self, Style};
+use crate::report::num;
+use crate::run::wedge::WedgeRun;
+use serde_json::{json, Value};
+use std::fmt::Write as _;
 
-pub(super) fn pct(v: f64, r: f64) -> f64 {
+pub fn pct(v: f64, r: f64) -> f64 {
     100.0 * (v - r) / r
 }
 
@@ -253,7 +259,7 @@ pub fn force_svg(name: &str, run: &WedgeRun, r: &References) -> Result<String, H
     )
 }
 
-pub(super) fn history_csv(run: &WedgeRun) -> String {
+pub fn history_csv(run: &WedgeRun) -> String {
     let c = &run.case;
     let (rho, v) = (c.config.rho as f64, c.velocity as f64);
     let q = 0.5 * rho * v * v;
@@ -281,7 +287,7 @@ pub(super) fn history_csv(run: &WedgeRun) -> String {
     o
 }
 
-pub(super) fn distribution_csv(inst: &[Instant], tb: f64) -> String {
+pub fn distribution_csv(inst: &[Instant], tb: f64) -> String {
     let mut o = crate::output::csv_run_line()
         + "wetted_fraction,t_s,x_over_vt,x_over_wagner_half_width,cp,samples\n";
     for i in inst {

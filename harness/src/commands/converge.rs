@@ -1,6 +1,19 @@
 //! `harness converge`: the spacing and step study of a case.
 
-use super::*;
+use crate::analysis::converge::{self, Study};
+use crate::analysis::dam_break::load_martin_moyce;
+use crate::casefile::{self, block_file, dam_break_file, plate_file};
+use crate::cli::{Cli, ConvergeCase};
+use crate::error::HarnessError;
+use crate::output::progress::{hms, Mode};
+use crate::output::{prepare_dir, write_file};
+use crate::report::pretty;
+use crate::run::job::shown;
+use crate::run::validation::{self, FrontRule};
+use crate::validate::{BLOCK_SHORT_END, PLATE_SHORT_END};
+use serde_json::json;
+use std::path::Path;
+use std::time::Instant;
 
 /// `harness converge <case>`.
 pub fn converge_command(
@@ -56,7 +69,7 @@ pub fn converge_command(
             let end = cli.settings(spec.settings).end_time;
             let t_max = spec.file.analysis.compare_t_max;
             (
-                Study::DamBreak(spec.case, rule_of(&spec), t_max, data),
+                Study::DamBreak(spec.case, FrontRule::of(&spec), t_max, data),
                 "converge dambreak".to_string(),
                 end,
                 "converge_dambreak".to_string(),

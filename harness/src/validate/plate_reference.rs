@@ -1,0 +1,168 @@
+//! The plate at 2-10 degrees: each gauge's transducer Cp against the
+//! like-for-like reference ([`crate::analysis::wagner_plate`]); writes
+//! `plate_cp_reference.csv` and `plate_cp_reference.svg`.
+
+use super::{pass_fail, Check, Inputs, Put, RunKey, Runs, Section, Verdict, PLATE_ANGLES};
+use crate::analysis::reference::wagner_cp;
+use crate::analysis::wagner_plate::{self, PlateReference, REFERENCE_NAME};
+use crate::error::HarnessError;
+use crate::output::plot;
+use crate::run::validation::PlateRun;
+use std::fmt::Write as _;
+
+/// Tolerance of the plate's transducer Cp against the like-for-like
+/// reference, each gauge, 2-10 degrees.
+pub const PLATE_TOLERANCE: f64 = 0.15;
+
+/// The check.
+pub struct PlateReferenceCp;
+
+/// The plate runs of the angle checks: 0 degrees, then [`PLATE_ANGLES`].
+pub(super) fn angle_runs() -> Vec<RunKey> {
+    let mut keys = vec![RunKey::Plate(0.0)];
+    keys.extend(PLATE_ANGLES.iter().map(|a| RunKey::Plate(*a)));
+    keys
+}
+
+/// The plates of [`angle_runs`] and the like-for-like reference of each
+/// (or why there is none).
+pub(super) fn plates_and_references(
+    runs: &Runs,
+) -> Result<(Vec<&PlateRun>, Vec<Result<PlateReference, String>>), HarnessError> {
+    let mut angles = vec![0.0f32];
+    angles.extend_from_slice(&PLATE_ANGLES);
+    let plates = runs.plates(&angles)?;
+    let likes = plates
+        .iter()
+        .map(|p| wagner_plate::for_case(&p.case).map_err(|e| e.to_string()))
+        .collect();
+    Ok((plates, likes))
+}
+
+impl Check for PlateReferenceCp {
+    fn runs(&self) -> Vec<RunKey> {
+        angle_runs()
+    }
+
+    fn judge(&self, _: &Inputs, runs: &Runs, put: &Put) -> Result<Section, HarnessError> {
+        let (plates, likes) = plates_and_references(runs)?;
+        section(&plates, &likes, put)
+    }
+}
+
+/// The plate's transducer Cp at 2-10 degrees against the like-for-like
+/// reference, per gauge: summary row, report section, `plate_cp_reference.csv`
+/// and `plate_cp_reference.svg`.
+fn section(
+    plates: &[&PlateRun],
+    likes: &[Result<PlateReference, String>],
+    put: &Put,
+) -> Result<Section, HarnessError> {
+    let ng = plates.first().map(|p| p.gauges.len()).unwrap_or(0);
+    let mut table = String::from("| alpha (deg) |");
+    let mut rule = String::from("| ---: |");
+    for g in 0..ng {
+        let _ = write!(table, " gauge {g}: MPS / ref. / deviation |");
+        rule.push_str(" --- |");
+    }
+    table.push_str(" wetting (ms) | wedge point peak (classic) |\n");
+    let _ = writeln!(table, "{rule} ---: | ---: |");
+    let mut csv = String::from("alpha_deg,gauge,local_x_m,cp_mps,t_peak_s,cp_reference,t_reference_s,deviation_percent,cp_reference_outer_only,cp_reference_half_space,wedge_point_peak_cp\n");
+    let mut all_ok = true;
+    let mut worst = (0.0f64, String::new());
+    let mut mps_pts: Vec<Vec<(f64, f64)>> = vec![Vec::new(); ng];
+    let mut ref_pts: Vec<Vec<(f64, f64)>> = vec![Vec::new(); ng];
+    let mut overall = Vec::new();
+    let mut missing = Vec::new();
+    for (p, like) in plates.iter().zip(likes) {
+        let a = p.case.angle_deg as f64;
+        if !(a > 0.0) {
+            continue;
+        }
+        let cps = p.gauge_cps();
+        overall.push((a, p.cp()));
+        let l = match like {
+            Ok(l) => l,
+            Err(e) => {
+                missing.push(format!("{a} deg: {e}"));
+                continue;
+            }
+        };
+        let _ = write!(table, "| {a} |");
+        for (k, cp) in cps.iter().enumerate() {
+            let r = &l.gauges[k];
+            let rc = r.cp.unwrap_or(f64::NAN);
+            let d = (cp - rc) / rc;
+            all_ok &= d.abs() <= PLATE_TOLERANCE;
+            if d.abs() > worst.0.abs() {
+                worst = (d, format!("{a} deg gauge {k}"));
+            }
+            mps_pts[k].push((a, *cp));
+            ref_pts[k].push((a, rc));
+            let flag = if d.abs() > PLATE_TOLERANCE {
+                " **beyond 15 %**"
+            } else {
+                ""
+            };
+            let _ = write!(table, " {cp:.1} / {rc:.1} / {:+.1} %{flag} |", 100.0 * d);
+            let _ = writeln!(
+                csv,
+                "{a},{k},{},{cp},{},{rc},{},{},{},{},{}",
+                r.local_x,
+                p.readings[k].1,
+                r.t_peak.unwrap_or(f64::NAN),
+                100.0 * d,
+                r.cp_outer.unwrap_or(f64::NAN),
+                r.cp_half_space.unwrap_or(f64::NAN),
+                wagner_cp(a)
+            );
+        }
+        let _ = writeln!(
+            table,
+            " {:.2} | {:.1} |",
+            1e3 * l.wetting_time,
+            wagner_cp(a)
+        );
+    }
+    all_ok &= missing.is_empty();
+    put("plate_cp_reference.csv", csv)?;
+    let label = |k: usize, what: &str| {
+        let x = plates.first().map(|p| p.gauges[k].0).unwrap_or(0.0);
+        format!("{what} gauge {k} (x = {x:+.3} m)")
+    };
+    put(
+        "plate_cp_reference.svg",
+        plot::cp_vs_angle(
+            &overall,
+            &(0..ng)
+                .map(|k| (label(k, "MPS"), mps_pts[k].clone()))
+                .collect::<Vec<_>>(),
+            &(0..ng)
+                .map(|k| (label(k, "reference,"), ref_pts[k].clone()))
+                .collect::<Vec<_>>(),
+            wagner_cp,
+        )?,
+    )?;
+    let verdict = Verdict {
+        what: "plate transducer Cp vs the one-sided Wagner plate read by the same transducer, 2-10 deg, every gauge".into(),
+        measured: format!(
+            "largest deviation {:+.1} % ({}){}",
+            100.0 * worst.0,
+            worst.1,
+            if missing.is_empty() { String::new() } else { format!("; no reference: {}", missing.join("; ")) }
+        ),
+        tolerance: format!("every gauge within {:.0} %", 100.0 * PLATE_TOLERANCE),
+        pass: all_ok,
+    };
+    let mut body = String::new();
+    let _ = writeln!(
+        body,
+        "## Plate Cp against the like-for-like reference, 2-10 degrees ({})\n\nCp = P_max / (0.5 rho U^2) of each gauge's transducer reading (the case file's face and time constant) against the {REFERENCE_NAME} (`harness::analysis::wagner_plate`: the linear theory of the one-sided entry, the contact point running up the plate at about 4U/(3 tan alpha), the jet-root inner solution matched to it, solved in the case's tank and averaged over the same face, through the same first-order filter). The theory leaves out terms of relative order 3 tan(alpha)/4 (2.6 % at 2 deg, 13 % at 10 deg), and it treats the plate as thin: the case's plate is `plate.ny` l0 thick, and a thinner plate reads lower (docs/impact-physics.md, \"The plate's thickness\"). Tolerance {:.0} % at every gauge; deviations beyond it are marked. Wagner's (1932) point peak of a symmetric wedge is shown for scale only: it is microns wide and no transducer reads it.\n\n{table}\n![Cp against the reference](plate_cp_reference.svg)\n",
+        pass_fail(all_ok),
+        100.0 * PLATE_TOLERANCE
+    );
+    Ok(Section {
+        verdicts: vec![verdict],
+        body,
+    })
+}
