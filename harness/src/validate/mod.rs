@@ -29,6 +29,7 @@ mod dam_break;
 mod hydrostatic;
 mod plate_impulse;
 mod plate_impulse_angles;
+mod plate_raw_peak;
 mod plate_reference;
 mod plate_symmetry;
 pub mod runs;
@@ -52,6 +53,7 @@ pub const CHECKS: &[&dyn Check] = &[
     &plate_impulse::PlateImpulse,
     &plate_reference::PlateReferenceCp,
     &plate_impulse_angles::PlateImpulseAngles,
+    &plate_raw_peak::PlateRawPeak,
     &wedge::Wedge,
 ];
 
