@@ -38,7 +38,7 @@ fn main() {
 fn run(angle: f32, blend: Option<f32>) {
     let mut c = PlateCase::paper(angle);
     if let Some(b) = blend {
-        c.config.operator = PpeOperator::Projection { blend: b };
+        c.config.pressure.operator = PpeOperator::Projection { blend: b };
     }
     let mut s: Box<PlateSolver> = Box::new(PlateSolver::new());
     let built = match build_plate(&mut *s, &c) {
@@ -48,8 +48,8 @@ fn run(angle: f32, blend: Option<f32>) {
             std::process::exit(1)
         }
     };
-    let q = 0.5 * c.config.rho * c.velocity * c.velocity;
-    let l0 = c.config.l0;
+    let q = 0.5 * c.config.physics.rho * c.velocity * c.velocity;
+    let l0 = c.config.kernel.l0;
     let hy = (c.plate_ny as f32 - 1.0) * 0.5 * l0;
     // A closed pipe (`| head`) ends the run quietly.
     let mut out = std::io::stdout().lock();

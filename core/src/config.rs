@@ -53,18 +53,25 @@ pub enum GradientForm {
     Pairwise,
 }
 
-/// Source term of the pressure Poisson equation.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// Source term of the pressure Poisson equation, with its parameters.
+#[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum Source {
     /// Eq. (9) as printed: `-(gamma rho/dt^2)(n* - n0)/n0`.
-    Density,
+    Density {
+        /// Relaxation `gamma`: the right-hand side of (9) is multiplied by
+        /// it (the paper prints 1, which makes still water ring), in `(0, 1]`.
+        relaxation: f32,
+    },
     /// Tanaka & Masunaga (2010): `(rho/dt) div u* - (gamma rho/dt^2)(n* - n0)/n0`.
     /// The divergence term makes the velocity field itself (not only the
     /// positions) incompressible, which removes most of the velocity noise of
     /// the density-only source; `gamma` then only stops the density drift.
     /// The compressibility enters as a rate, `alpha (P - P^n)/dt^2`.
-    Mixed,
+    Mixed {
+        /// Relaxation `gamma` of the density term, in `(0, 1]`.
+        relaxation: f32,
+    },
     /// Velocity divergence with a calibrated density term: the projection
     /// makes `<div u^{n+1}> = gamma (n* - n0) / (kappa n0 dt)`, where
     /// `kappa` is the number density's response to a volumetric strain on
@@ -74,7 +81,55 @@ pub enum Source {
     /// difference form `d/n0 sum (u_j - u_i).r_ij w / r^2` over the same
     /// neighbours as the gradient. Compressibility as a rate, as for
     /// [`Source::Mixed`].
-    Divergence,
+    Divergence {
+        /// Relaxation `gamma` of the density term, in `(0, 1]`; unused
+        /// when `density_time > 0`.
+        relaxation: f32,
+        /// Relaxation time of the density term (s): the projection targets
+        /// `<div u^{n+1}> = (n* - n0) / (kappa n0 density_time)`, so a
+        /// density error decays as `exp(-t/density_time)` whatever the step,
+        /// and the pressure it takes is `O(rho l0^2 e / (density_time dt))`,
+        /// whose velocity does not grow as `dt` shrinks. 0: the per-step
+        /// form with `relaxation` (`gamma/dt`).
+        density_time: f32,
+    },
+}
+
+impl Source {
+    /// The relaxation `gamma` of the density term.
+    pub const fn relaxation(&self) -> f32 {
+        match *self {
+            Source::Density { relaxation }
+            | Source::Mixed { relaxation }
+            | Source::Divergence { relaxation, .. } => relaxation,
+        }
+    }
+
+    /// Sets the relaxation `gamma` of whichever form this is.
+    pub fn set_relaxation(&mut self, gamma: f32) {
+        match self {
+            Source::Density { relaxation }
+            | Source::Mixed { relaxation }
+            | Source::Divergence { relaxation, .. } => *relaxation = gamma,
+        }
+    }
+
+    /// Sets the relaxation time of [`Source::Divergence`] (s); the other
+    /// forms have none and are left as they are.
+    pub fn set_density_time(&mut self, t: f32) {
+        if let Source::Divergence { density_time, .. } = self {
+            *density_time = t;
+        }
+    }
+
+    /// The relaxation time of [`Source::Divergence`]'s density term (s), 0
+    /// for the other forms (which relax per step).
+    pub const fn density_time(&self) -> f32 {
+        match *self {
+            Source::Divergence { density_time, .. } => density_time,
+            _ => 0.0,
+        }
+    }
 }
 
 /// The operator of the pressure equation.
@@ -159,19 +214,10 @@ pub struct Shifting {
     pub coefficient: f32,
 }
 
-/// All parameters of a run.
-///
-/// `Default` is the project's scheme: the paper's radii (2.1/4.0 `l0`), no
-/// viscosity, no collision model, and an energy-consistent projection in
-/// place of the printed PPE (9): the pairwise-antisymmetric gradient, the
-/// divergence source with a relaxed density term and the blended discrete
-/// projection operator (see [`PpeOperator::Projection`] and
-/// `mps_core::ppe::Projection`). [`Config::printed`] is eq. (9)-(10) as the
-/// paper prints them; [`Config::legacy`] the stabilised scheme of the
-/// project's first releases.
+/// The kernel of the particle interactions: the spacing and the radii.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
-pub struct Config {
+pub struct Kernel {
     /// Initial particle spacing `l0` (m).
     pub l0: f32,
     /// Kernel radius for number density, gradient, viscosity and surface
@@ -179,53 +225,16 @@ pub struct Config {
     pub re_small: f32,
     /// Kernel radius for the PPE Laplacian, in `l0` (paper: 4.0).
     pub re_lap: f32,
-    /// Free-surface threshold `beta` of eq. (19), in (0, 1) (default 0.97).
-    pub beta: f32,
+}
+
+/// The time step: eq. (20) and the limits that resolve a moving body's contact.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct TimeStep {
     /// Courant number `C` of eq. (20) (default 0.2).
     pub courant: f32,
     /// Upper bound of the time step (s).
     pub dt_max: f32,
-    /// Water density (kg/m^3), also the density of wall particles in the PPE.
-    pub rho: f32,
-    /// Gravity, x component (m/s^2).
-    pub gx: f32,
-    /// Gravity, y component (m/s^2).
-    pub gy: f32,
-    /// Kinematic viscosity (m^2/s); 0 in the paper.
-    pub nu: f32,
-    /// Gradient form of the correction (10).
-    pub gradient: GradientForm,
-    /// Clamp negative pressures to 0 after each solve (default true).
-    pub clamp_negative: bool,
-    /// Linear solver of the PPE.
-    pub solver: LinearSolverKind,
-    /// Relative-residual tolerance of the PPE solve (`||b - Ax|| / ||b||`).
-    pub tolerance: f32,
-    /// Iteration cap of the PPE solve.
-    pub max_iterations: u32,
-    /// Return [`Error::SolverNotConverged`] instead of only flagging it.
-    pub require_convergence: bool,
-    /// PPE source term (default [`Source::Density`], the paper's; see the crate README).
-    pub source: Source,
-    /// Relaxation coefficient `gamma` of the PPE source: the right-hand side
-    /// of (9) is multiplied by it (default 0.2; the paper prints 1, which
-    /// makes still water ring). See the crate README.
-    pub relaxation: f32,
-    /// Artificial compressibility `alpha` (1/Pa): adds `-(alpha rho/dt^2) P`
-    /// to the left of (9), which makes the matrix strictly diagonally dominant
-    /// (default 4.5e-10; 0 gives the printed equation).
-    pub compressibility: f32,
-    /// Collision model, `None` to disable.
-    pub collision: Option<Collision>,
-    /// Free-surface test (default: eq. (19) alone).
-    pub surface: SurfaceTest,
-    /// Operator of the pressure equation.
-    pub operator: PpeOperator,
-    /// Whether wall particles can be free-surface particles (eq. (19)
-    /// applied to them, as in the paper). With `false` every wall particle
-    /// is a PPE unknown, which a tank built of wall layers only (no
-    /// dummies) needs: its outer layers have a low number density.
-    pub wall_surface: bool,
     /// Courant number of the bodies' own speed, 0 for `courant`: `dt <=
     /// body_courant l0 / max |u_body|` while a moving body is within the
     /// Laplacian radius (plus a step's travel) of the fluid. A body particle meets a fluid
@@ -242,61 +251,169 @@ pub struct Config {
     /// `body_courant` no longer applies: the step grows back by at most
     /// 20 % a step to what (20) and the other limits allow.
     pub contact_courant: f32,
-    /// Relaxation time of the density term of [`Source::Divergence`] (s):
-    /// the projection targets `<div u^{n+1}> = (n* - n0) / (kappa n0
-    /// density_time)`, so a density error decays as `exp(-t/density_time)`
-    /// whatever the step, and the pressure it takes is `O(rho l0^2 e /
-    /// (density_time dt))`, whose velocity does not grow as `dt` shrinks.
-    /// 0: the per-step form with `relaxation` (`gamma/dt`).
-    pub density_time: f32,
+}
+
+/// The fluid's physical constants.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Physics {
+    /// Water density (kg/m^3), also the density of wall particles in the PPE.
+    pub rho: f32,
+    /// Gravity, x component (m/s^2).
+    pub gx: f32,
+    /// Gravity, y component (m/s^2).
+    pub gy: f32,
+    /// Kinematic viscosity (m^2/s); 0 in the paper.
+    pub nu: f32,
+}
+
+/// How the free surface is found (its particles get `P = 0`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Surface {
+    /// The test (default: eq. (19) alone).
+    pub test: SurfaceTest,
+    /// Free-surface threshold `beta` of eq. (19), in (0, 1) (default 0.97).
+    pub beta: f32,
+    /// Whether wall particles can be free-surface particles (eq. (19)
+    /// applied to them, as in the paper). With `false` every wall particle
+    /// is a PPE unknown, which a tank built of wall layers only (no
+    /// dummies) needs: its outer layers have a low number density.
+    pub wall_surface: bool,
+}
+
+/// The pressure equation (9) and the correction (10).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Pressure {
+    /// Gradient form of the correction (10).
+    pub gradient: GradientForm,
+    /// Source term, with its parameters (default [`Source::Divergence`],
+    /// relaxation 0.05, relaxation time 0.01 s).
+    pub source: Source,
+    /// Operator of the pressure equation.
+    pub operator: PpeOperator,
+    /// Artificial compressibility `alpha` (1/Pa): adds `-(alpha rho/dt^2) P`
+    /// to the left of (9), which makes the matrix strictly diagonally dominant
+    /// (default 4.5e-10; 0 gives the printed equation).
+    pub compressibility: f32,
+    /// Clamp negative pressures to 0 after each solve (default true).
+    pub clamp_negative: bool,
+}
+
+/// The linear solver of the pressure equation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct LinearSolver {
+    /// Which solver.
+    pub kind: LinearSolverKind,
+    /// Relative-residual tolerance of the solve (`||b - Ax|| / ||b||`).
+    pub tolerance: f32,
+    /// Iteration cap of the solve.
+    pub max_iterations: u32,
+    /// Return [`Error::SolverNotConverged`] instead of only flagging it.
+    pub require_convergence: bool,
+}
+
+/// All parameters of a run, in the groups of a case file.
+///
+/// `Default` is the project's scheme: the paper's radii (2.1/4.0 `l0`), no
+/// viscosity, no collision model, and an energy-consistent projection in
+/// place of the printed PPE (9): the pairwise-antisymmetric gradient, the
+/// divergence source with a relaxed density term and the blended discrete
+/// projection operator (see [`PpeOperator::Projection`] and
+/// `mps_core::ppe::Projection`). [`Config::printed`] is eq. (9)-(10) as the
+/// paper prints them; [`Config::legacy`] the stabilised scheme of the
+/// project's first releases.
+///
+/// ```
+/// use mps_core::config::{Config, SurfaceTest};
+/// let mut cfg = Config::default();
+/// cfg.kernel.l0 = 0.001;
+/// cfg.surface.test = SurfaceTest::Enclosure;
+/// assert!(cfg.validate().is_ok());
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Config {
+    /// Spacing and radii.
+    pub kernel: Kernel,
+    /// The time step.
+    pub time: TimeStep,
+    /// Density, gravity, viscosity.
+    pub physics: Physics,
+    /// The free-surface test.
+    pub surface: Surface,
+    /// The pressure equation and the correction.
+    pub pressure: Pressure,
+    /// The linear solver of the pressure equation.
+    pub linear_solver: LinearSolver,
+    /// Collision model, `None` to disable.
+    pub collision: Option<Collision>,
     /// Particle shifting, `None` to disable (the paper has none).
     pub shifting: Option<Shifting>,
     /// The neighbour-grid domain.
     pub domain: Domain,
 }
 
-impl Default for Config {
-    fn default() -> Config {
-        Config {
+impl Config {
+    /// [`Config::default`], as a constant (the solver's placeholder before
+    /// it is configured).
+    pub const DEFAULT: Config = Config {
+        kernel: Kernel {
             l0: 0.01,
             re_small: 2.1,
             re_lap: 4.0,
-            beta: 0.97,
+        },
+        time: TimeStep {
             courant: 0.2,
             dt_max: 1.0e-3,
+            body_courant: 0.05,
+            contact_courant: 0.0,
+        },
+        physics: Physics {
             rho: 1000.0,
             gx: 0.0,
             gy: -9.81,
             nu: 0.0,
+        },
+        surface: Surface {
+            test: SurfaceTest::NumberDensity,
+            beta: 0.97,
+            wall_surface: false,
+        },
+        pressure: Pressure {
             gradient: GradientForm::Pairwise,
+            source: Source::Divergence {
+                relaxation: 0.05,
+                density_time: 0.01,
+            },
+            operator: PpeOperator::Projection { blend: 0.5 },
+            compressibility: 4.5e-10,
             clamp_negative: true,
-            solver: LinearSolverKind::Pcg,
+        },
+        linear_solver: LinearSolver {
+            kind: LinearSolverKind::Pcg,
             tolerance: 1.0e-5,
             max_iterations: 2000,
             require_convergence: false,
-            source: Source::Divergence,
-            relaxation: 0.05,
-            compressibility: 4.5e-10,
-            collision: None,
-            surface: SurfaceTest::NumberDensity,
-            operator: PpeOperator::Projection { blend: 0.5 },
-            wall_surface: false,
-            body_courant: 0.05,
-            contact_courant: 0.0,
-            density_time: DENSITY_TIME,
-            shifting: None,
-            domain: Domain {
-                xmin: -1.0,
-                ymin: -1.0,
-                xmax: 1.0,
-                ymax: 1.0,
-            },
-        }
-    }
+        },
+        collision: None,
+        shifting: None,
+        domain: Domain {
+            xmin: -1.0,
+            ymin: -1.0,
+            xmax: 1.0,
+            ymax: 1.0,
+        },
+    };
 }
 
-/// Default relaxation time of the density term (s), see [`Config::density_time`].
-const DENSITY_TIME: f32 = 0.01;
+impl Default for Config {
+    fn default() -> Config {
+        Config::DEFAULT
+    }
+}
 
 impl Config {
     /// Eqs. (4), (9), (10) as the paper prints them: the gradient with
@@ -306,18 +423,18 @@ impl Config {
     /// paper's radii (see the README's formulation section); kept to
     /// measure it.
     pub fn printed() -> Config {
-        Config {
+        let mut c = Config::default();
+        c.pressure = Pressure {
             gradient: GradientForm::Printed,
-            source: Source::Density,
-            relaxation: 1.0,
-            compressibility: 0.0,
+            source: Source::Density { relaxation: 1.0 },
             operator: PpeOperator::Laplacian,
-            wall_surface: true,
-            body_courant: 0.0,
-            contact_courant: 0.0,
-            density_time: 0.0,
-            ..Config::default()
-        }
+            compressibility: 0.0,
+            ..c.pressure
+        };
+        c.surface.wall_surface = true;
+        c.time.body_courant = 0.0;
+        c.time.contact_courant = 0.0;
+        c
     }
 
     /// The stabilised scheme of the project's first releases: the
@@ -326,21 +443,15 @@ impl Config {
     /// the collision model (distance 0.5 `l0`, restitution 0.2). It creates
     /// energy at impact (see the README).
     pub fn legacy() -> Config {
-        Config {
-            gradient: GradientForm::Stabilised,
-            relaxation: 0.2,
-            collision: Some(Collision {
-                distance: 0.5,
-                restitution: 0.2,
-            }),
-            ..Config::printed()
-        }
-        .with_compressibility(4.5e-10)
-    }
-
-    fn with_compressibility(mut self, alpha: f32) -> Config {
-        self.compressibility = alpha;
-        self
+        let mut c = Config::printed();
+        c.pressure.gradient = GradientForm::Stabilised;
+        c.pressure.source = Source::Density { relaxation: 0.2 };
+        c.pressure.compressibility = 4.5e-10;
+        c.collision = Some(Collision {
+            distance: 0.5,
+            restitution: 0.2,
+        });
+        c
     }
 }
 
@@ -361,41 +472,53 @@ fn positive(v: f32, name: Param) -> Result<(), Error> {
 impl Config {
     /// Checks every field; the error names the first bad one.
     pub fn validate(&self) -> Result<(), Error> {
-        positive(self.l0, Param::L0)?;
-        if !(self.re_small.is_finite() && self.re_small > 1.0 && self.re_small <= 64.0) {
+        positive(self.kernel.l0, Param::L0)?;
+        if !(self.kernel.re_small.is_finite()
+            && self.kernel.re_small > 1.0
+            && self.kernel.re_small <= 64.0)
+        {
             return Err(bad(Param::ReSmall, "must be in (1, 64] l0"));
         }
-        if !(self.re_lap.is_finite() && self.re_lap > 1.0 && self.re_lap <= 64.0) {
+        if !(self.kernel.re_lap.is_finite()
+            && self.kernel.re_lap > 1.0
+            && self.kernel.re_lap <= 64.0)
+        {
             return Err(bad(Param::ReLap, "must be in (1, 64] l0"));
         }
-        if !(self.beta > 0.0 && self.beta < 1.0) {
+        if !(self.surface.beta > 0.0 && self.surface.beta < 1.0) {
             return Err(bad(Param::Beta, "must be in (0, 1)"));
         }
-        positive(self.courant, Param::Courant)?;
-        if self.courant > 1.0 {
+        positive(self.time.courant, Param::Courant)?;
+        if self.time.courant > 1.0 {
             return Err(bad(Param::Courant, "must be <= 1"));
         }
-        positive(self.dt_max, Param::DtMax)?;
-        positive(self.rho, Param::Rho)?;
-        if !self.gx.is_finite() {
+        positive(self.time.dt_max, Param::DtMax)?;
+        positive(self.physics.rho, Param::Rho)?;
+        if !self.physics.gx.is_finite() {
             return Err(bad(Param::Gx, "must be finite"));
         }
-        if !self.gy.is_finite() {
+        if !self.physics.gy.is_finite() {
             return Err(bad(Param::Gy, "must be finite"));
         }
-        if !(self.nu.is_finite() && self.nu >= 0.0) {
+        if !(self.physics.nu.is_finite() && self.physics.nu >= 0.0) {
             return Err(bad(Param::Nu, "must be finite and >= 0"));
         }
-        if !(self.tolerance.is_finite() && self.tolerance > 0.0 && self.tolerance < 1.0) {
+        if !(self.linear_solver.tolerance.is_finite()
+            && self.linear_solver.tolerance > 0.0
+            && self.linear_solver.tolerance < 1.0)
+        {
             return Err(bad(Param::Tolerance, "must be in (0, 1)"));
         }
-        if self.max_iterations == 0 {
+        if self.linear_solver.max_iterations == 0 {
             return Err(bad(Param::MaxIterations, "must be >= 1"));
         }
-        if !(self.relaxation.is_finite() && self.relaxation > 0.0 && self.relaxation <= 1.0) {
+        if !(self.pressure.source.relaxation().is_finite()
+            && self.pressure.source.relaxation() > 0.0
+            && self.pressure.source.relaxation() <= 1.0)
+        {
             return Err(bad(Param::Relaxation, "must be in (0, 1]"));
         }
-        if !(self.compressibility.is_finite() && self.compressibility >= 0.0) {
+        if !(self.pressure.compressibility.is_finite() && self.pressure.compressibility >= 0.0) {
             return Err(bad(Param::Compressibility, "must be finite and >= 0"));
         }
         if let Some(c) = self.collision {
@@ -406,22 +529,26 @@ impl Config {
                 return Err(bad(Param::CollisionRestitution, "must be in [0, 1]"));
             }
         }
-        if let SurfaceTest::Distribution { threshold } = self.surface {
+        if let SurfaceTest::Distribution { threshold } = self.surface.test {
             if !(threshold.is_finite() && threshold > 0.0) {
                 return Err(bad(Param::SurfaceThreshold, "must be > 0 l0"));
             }
         }
-        if !(self.body_courant.is_finite() && self.body_courant >= 0.0 && self.body_courant <= 1.0)
+        if !(self.time.body_courant.is_finite()
+            && self.time.body_courant >= 0.0
+            && self.time.body_courant <= 1.0)
         {
             return Err(bad(Param::BodyCourant, "must be in [0, 1]"));
         }
-        if !(self.contact_courant.is_finite()
-            && self.contact_courant >= 0.0
-            && self.contact_courant <= 1.0)
+        if !(self.time.contact_courant.is_finite()
+            && self.time.contact_courant >= 0.0
+            && self.time.contact_courant <= 1.0)
         {
             return Err(bad(Param::ContactCourant, "must be in [0, 1]"));
         }
-        if !(self.density_time.is_finite() && self.density_time >= 0.0) {
+        if !(self.pressure.source.density_time().is_finite()
+            && self.pressure.source.density_time() >= 0.0)
+        {
             return Err(bad(Param::DensityTime, "must be finite and >= 0"));
         }
         if let Some(sh) = self.shifting {
@@ -429,11 +556,11 @@ impl Config {
                 return Err(bad(Param::ShiftingCoefficient, "must be in (0, 0.5]"));
             }
         }
-        if let PpeOperator::Projection { blend } = self.operator {
+        if let PpeOperator::Projection { blend } = self.pressure.operator {
             if !(0.0..=1.0).contains(&blend) {
                 return Err(bad(Param::OperatorBlend, "must be in [0, 1]"));
             }
-            if self.solver == LinearSolverKind::PcgSgs {
+            if self.linear_solver.kind == LinearSolverKind::PcgSgs {
                 return Err(bad(
                     Param::Solver,
                     "the projection operator has no Gauss-Seidel sweep: use pcg or jacobi",

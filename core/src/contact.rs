@@ -1,6 +1,6 @@
 //! The wetting of a moving body: how far along its own x axis it is wet
 //! and how fast that span grows, for the contact step
-//! ([`crate::Config::contact_courant`]).
+//! ([`crate::config::TimeStep::contact_courant`]).
 //!
 //! A plate entering at a small incident angle `alpha` wets from its low end
 //! with a contact point that runs at several times the entry speed (linear

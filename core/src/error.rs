@@ -201,7 +201,7 @@ pub enum Error {
         field: Field,
     },
     /// The pressure solve did not reach its tolerance and
-    /// [`crate::Config::require_convergence`] is set.
+    /// [`crate::config::LinearSolver::require_convergence`] is set.
     SolverNotConverged {
         /// Step number.
         step: u32,

@@ -21,7 +21,7 @@
 //! // A small solver: 256 particles, 256 * 56 matrix slots.
 //! let mut s: Box<Solver<256, { 256 * 56 }>> = Box::new(Solver::new());
 //! let mut cfg = Config::default();
-//! cfg.l0 = 0.01;
+//! cfg.kernel.l0 = 0.01;
 //! cfg.domain = mps_core::Domain { xmin: -0.05, ymin: -0.05, xmax: 0.15, ymax: 0.15 };
 //! s.reset(cfg).unwrap();
 //! s.add_rect(Kind::Fluid, 0.0, 0.0, 4, 4).unwrap();

@@ -71,63 +71,64 @@ fn wild_index(r: &mut Rng, len: usize) -> usize {
 }
 
 fn config(r: &mut Rng) -> Config {
-    let base = Config {
-        l0: 0.01,
-        domain: Domain {
+    let base = {
+        let mut c = Config::default();
+        c.kernel.l0 = 0.01;
+        c.domain = Domain {
             xmin: -0.1,
             ymin: -0.1,
             xmax: 0.3,
             ymax: 0.3,
-        },
-        max_iterations: 50,
-        ..Config::default()
+        };
+        c.linear_solver.max_iterations = 50;
+        c
     };
     let mut c = base;
     // Each field is left alone, or made wild, with a fixed chance.
     // About one field in twelve: most configurations stay valid and run.
     let pick = |r: &mut Rng| r.next_u64() % 12 == 0;
     if pick(r) {
-        c.l0 = wild(r, 0.01);
+        c.kernel.l0 = wild(r, 0.01);
     }
     if pick(r) {
-        c.re_small = wild(r, 2.1);
+        c.kernel.re_small = wild(r, 2.1);
     }
     if pick(r) {
-        c.re_lap = wild(r, 4.0);
+        c.kernel.re_lap = wild(r, 4.0);
     }
     if pick(r) {
-        c.beta = wild(r, 0.97);
+        c.surface.beta = wild(r, 0.97);
     }
     if pick(r) {
-        c.courant = wild(r, 0.2);
+        c.time.courant = wild(r, 0.2);
     }
     if pick(r) {
-        c.dt_max = wild(r, 1e-3);
+        c.time.dt_max = wild(r, 1e-3);
     }
     if pick(r) {
-        c.rho = wild(r, 1000.0);
+        c.physics.rho = wild(r, 1000.0);
     }
     if pick(r) {
-        c.gx = wild(r, 1.0);
+        c.physics.gx = wild(r, 1.0);
     }
     if pick(r) {
-        c.gy = wild(r, -9.81);
+        c.physics.gy = wild(r, -9.81);
     }
     if pick(r) {
-        c.nu = wild(r, 1e-6);
+        c.physics.nu = wild(r, 1e-6);
     }
     if pick(r) {
-        c.tolerance = wild(r, 1e-6);
+        c.linear_solver.tolerance = wild(r, 1e-6);
     }
     if pick(r) {
-        c.max_iterations = wild_u32(r, 50);
-        c.max_iterations = c.max_iterations.min(200);
+        c.linear_solver.max_iterations = wild_u32(r, 50);
+        c.linear_solver.max_iterations = c.linear_solver.max_iterations.min(200);
     }
     if pick(r) {
-        c.relaxation = wild(r, 0.2);
+        c.pressure.source.set_relaxation(wild(r, 0.2));
     }
     if pick(r) {
-        c.compressibility = wild(r, 4.5e-10);
+        c.pressure.compressibility = wild(r, 4.5e-10);
     }
     if pick(r) {
         c.collision = Some(Collision {
@@ -141,19 +142,19 @@ fn config(r: &mut Rng) -> Config {
         });
     }
     if pick(r) {
-        c.operator = PpeOperator::Projection {
+        c.pressure.operator = PpeOperator::Projection {
             blend: wild(r, 0.5),
         };
     }
     if pick(r) {
-        c.operator = PpeOperator::Laplacian;
+        c.pressure.operator = PpeOperator::Laplacian;
     }
     if pick(r) {
-        c.surface =
+        c.surface.test =
             [SurfaceTest::NumberDensity, SurfaceTest::Enclosure][(r.next_u64() % 2) as usize];
     }
     if pick(r) {
-        c.solver = [
+        c.linear_solver.kind = [
             LinearSolverKind::Jacobi,
             LinearSolverKind::Pcg,
             LinearSolverKind::PcgSgs,
@@ -161,13 +162,13 @@ fn config(r: &mut Rng) -> Config {
         ][(r.next_u64() % 4) as usize];
     }
     if pick(r) {
-        c.body_courant = wild(r, 0.05);
+        c.time.body_courant = wild(r, 0.05);
     }
     if pick(r) {
-        c.density_time = wild(r, 0.01);
+        c.pressure.source.set_density_time(wild(r, 0.01));
     }
     if pick(r) {
-        c.require_convergence = true;
+        c.linear_solver.require_convergence = true;
     }
     if pick(r) {
         c.domain.xmin = wild(r, -0.1);
@@ -208,7 +209,7 @@ fn session(seed: u64, s: &mut S) {
     no_panic(seed, "reset", || {
         let _ = s.reset(cfg);
     });
-    let l0 = s.config().l0;
+    let l0 = s.config().kernel.l0;
     for _ in 0..(r.next_u64() % 40) {
         let kind = [Kind::Fluid, Kind::Wall, Kind::Dummy, Kind::Rigid][(r.next_u64() % 4) as usize];
         let (x, y) = (wild(r, 0.05), wild(r, 0.05));
@@ -447,15 +448,16 @@ fn triangular_pool_count_matches_its_particles() {
                 wall_layers,
                 side_rows,
             };
-            s.reset(Config {
-                l0: 0.01,
-                domain: Domain {
+            s.reset({
+                let mut c = Config::default();
+                c.kernel.l0 = 0.01;
+                c.domain = Domain {
                     xmin: -0.05,
                     ymin: -0.05,
                     xmax: 0.15,
                     ymax: 0.15,
-                },
-                ..Config::default()
+                };
+                c
             })
             .unwrap();
             add_triangular_pool(&mut *s, &p).unwrap();

@@ -56,7 +56,7 @@ fn the_wedge_needs_what_its_builder_adds() {
             assert_eq!(c.need().body, 2 * face as u64 * 5);
             assert_eq!(built.gauges, 0);
             // The chine about 50 l0 from the centre line.
-            let hw = c.half_width() / c.config.l0;
+            let hw = c.half_width() / c.config.kernel.l0;
             assert!((hw - 50.0).abs() < 1.0, "{deg} deg: half-width {hw} l0");
         }
         assert_eq!(WedgeCase::standard(30.0).need().total(), 31_652);

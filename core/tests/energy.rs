@@ -50,7 +50,7 @@ fn plate_impact_creates_no_energy() {
         // The paper's 0-degree plate case at l0 = 2.5 mm, touching the water
         // from the start.
         let mut c = common::small_plate(0.0, 0.0);
-        c.config.solver = LinearSolverKind::PcgCoarse;
+        c.config.linear_solver.kind = LinearSolverKind::PcgCoarse;
         let mut s: Box<Small> = Box::new(Small::new());
         build_plate(&mut s, &c).unwrap();
         // 8 ms: the impact and the start of the wetting of the whole plate.
@@ -72,7 +72,7 @@ fn plate_impact_creates_no_energy() {
 fn dam_break_creates_no_energy() {
     let (worst, t, w, e0, ke) = big_stack(|| {
         let mut c = DamBreakCase::standard();
-        c.config.solver = LinearSolverKind::PcgCoarse;
+        c.config.linear_solver.kind = LinearSolverKind::PcgCoarse;
         let mut s: Box<Small> = Box::new(Small::new());
         build_dam_break(&mut s, &c).unwrap();
         // T = t sqrt(2 g / a) = 3: the front reaches the far wall about then.

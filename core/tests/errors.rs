@@ -7,15 +7,16 @@ use mps_core::{BodySpec, Config, Domain, Error, Field, Kind, Motion, Param, Shap
 type S = Solver<256, 4096>;
 
 fn base() -> Config {
-    Config {
-        l0: 0.01,
-        domain: Domain {
+    {
+        let mut c = Config::default();
+        c.kernel.l0 = 0.01;
+        c.domain = Domain {
             xmin: -0.1,
             ymin: -0.1,
             xmax: 0.2,
             ymax: 0.2,
-        },
-        ..Config::default()
+        };
+        c
     }
 }
 
@@ -30,27 +31,39 @@ fn name_of(e: Error) -> &'static str {
 fn each_bad_parameter_is_named() {
     let nan = f32::NAN;
     let cases: Vec<(&str, Box<dyn Fn(&mut Config) + Send>)> = vec![
-        ("l0", Box::new(|c| c.l0 = 0.0)),
-        ("l0", Box::new(move |c| c.l0 = nan)),
-        ("re_small", Box::new(|c| c.re_small = 0.0)),
-        ("re_small", Box::new(|c| c.re_small = -2.1)),
-        ("re_lap", Box::new(|c| c.re_lap = 1.0)),
-        ("re_lap", Box::new(|c| c.re_lap = f32::INFINITY)),
-        ("beta", Box::new(|c| c.beta = 0.0)),
-        ("beta", Box::new(|c| c.beta = 1.0)),
-        ("courant", Box::new(|c| c.courant = 0.0)),
-        ("courant", Box::new(|c| c.courant = 1.5)),
-        ("dt_max", Box::new(|c| c.dt_max = -1e-3)),
-        ("rho", Box::new(|c| c.rho = 0.0)),
-        ("gx", Box::new(move |c| c.gx = nan)),
-        ("gy", Box::new(|c| c.gy = f32::INFINITY)),
-        ("nu", Box::new(|c| c.nu = -1.0)),
-        ("tolerance", Box::new(|c| c.tolerance = 0.0)),
-        ("tolerance", Box::new(|c| c.tolerance = 1.0)),
-        ("max_iterations", Box::new(|c| c.max_iterations = 0)),
-        ("relaxation", Box::new(|c| c.relaxation = 0.0)),
-        ("relaxation", Box::new(|c| c.relaxation = 2.0)),
-        ("compressibility", Box::new(|c| c.compressibility = -1e-9)),
+        ("l0", Box::new(|c| c.kernel.l0 = 0.0)),
+        ("l0", Box::new(move |c| c.kernel.l0 = nan)),
+        ("re_small", Box::new(|c| c.kernel.re_small = 0.0)),
+        ("re_small", Box::new(|c| c.kernel.re_small = -2.1)),
+        ("re_lap", Box::new(|c| c.kernel.re_lap = 1.0)),
+        ("re_lap", Box::new(|c| c.kernel.re_lap = f32::INFINITY)),
+        ("beta", Box::new(|c| c.surface.beta = 0.0)),
+        ("beta", Box::new(|c| c.surface.beta = 1.0)),
+        ("courant", Box::new(|c| c.time.courant = 0.0)),
+        ("courant", Box::new(|c| c.time.courant = 1.5)),
+        ("dt_max", Box::new(|c| c.time.dt_max = -1e-3)),
+        ("rho", Box::new(|c| c.physics.rho = 0.0)),
+        ("gx", Box::new(move |c| c.physics.gx = nan)),
+        ("gy", Box::new(|c| c.physics.gy = f32::INFINITY)),
+        ("nu", Box::new(|c| c.physics.nu = -1.0)),
+        ("tolerance", Box::new(|c| c.linear_solver.tolerance = 0.0)),
+        ("tolerance", Box::new(|c| c.linear_solver.tolerance = 1.0)),
+        (
+            "max_iterations",
+            Box::new(|c| c.linear_solver.max_iterations = 0),
+        ),
+        (
+            "relaxation",
+            Box::new(|c| c.pressure.source.set_relaxation(0.0)),
+        ),
+        (
+            "relaxation",
+            Box::new(|c| c.pressure.source.set_relaxation(2.0)),
+        ),
+        (
+            "compressibility",
+            Box::new(|c| c.pressure.compressibility = -1e-9),
+        ),
         (
             "collision.distance",
             Box::new(|c| {
@@ -69,17 +82,23 @@ fn each_bad_parameter_is_named() {
                 })
             }),
         ),
-        ("body_courant", Box::new(|c| c.body_courant = -0.1)),
-        ("body_courant", Box::new(|c| c.body_courant = 2.0)),
-        ("density_time", Box::new(|c| c.density_time = -1e-3)),
-        ("density_time", Box::new(move |c| c.density_time = nan)),
+        ("body_courant", Box::new(|c| c.time.body_courant = -0.1)),
+        ("body_courant", Box::new(|c| c.time.body_courant = 2.0)),
+        (
+            "density_time",
+            Box::new(|c| c.pressure.source.set_density_time(-1e-3)),
+        ),
+        (
+            "density_time",
+            Box::new(move |c| c.pressure.source.set_density_time(nan)),
+        ),
         (
             "operator.blend",
-            Box::new(|c| c.operator = PpeOperator::Projection { blend: 1.5 }),
+            Box::new(|c| c.pressure.operator = PpeOperator::Projection { blend: 1.5 }),
         ),
         (
             "surface.threshold",
-            Box::new(|c| c.surface = SurfaceTest::Distribution { threshold: 0.0 }),
+            Box::new(|c| c.surface.test = SurfaceTest::Distribution { threshold: 0.0 }),
         ),
         (
             "shifting.coefficient",
@@ -297,15 +316,15 @@ fn unconverged_solve_is_flagged_or_an_error() {
     big_stack(|| {
         let mut s: Box<S> = Box::new(S::new());
         let mut c = base();
-        c.max_iterations = 1;
-        c.tolerance = 1e-9;
+        c.linear_solver.max_iterations = 1;
+        c.linear_solver.tolerance = 1e-9;
         s.reset(c).unwrap();
         s.add_rect(Kind::Fluid, 0.0, 0.0, 8, 8).unwrap();
         s.add_rect(Kind::Wall, -0.02, -0.01, 12, 1).unwrap();
         s.add_rect(Kind::Dummy, -0.02, -0.02, 12, 2).unwrap();
         let r = s.step().unwrap();
         assert!(!r.converged && r.iterations == 1, "{r:?}");
-        c.require_convergence = true;
+        c.linear_solver.require_convergence = true;
         s.reset(c).unwrap();
         s.add_rect(Kind::Fluid, 0.0, 0.0, 8, 8).unwrap();
         s.add_rect(Kind::Wall, -0.02, -0.01, 12, 1).unwrap();
@@ -376,9 +395,10 @@ fn stalled_clock_and_capped_step() {
     big_stack(|| {
         // dt_max 1e-12 s once the clock reads 1e-4 s: 1e-4 + 1e-12 == 1e-4.
         let mut s: Box<S> = Box::new(S::new());
-        s.reset(Config {
-            dt_max: 1.0e-4,
-            ..base()
+        s.reset({
+            let mut c = base();
+            c.time.dt_max = 1.0e-4;
+            c
         })
         .unwrap();
         for k in 0..4 {

@@ -56,17 +56,18 @@ fn n0_and_lambda_match_a_direct_sum() {
 /// A 21 x 21 lattice, l0 = 1 cm, binned; returns the solver and the centre index.
 fn lattice(re_small: f32, re_lap: f32) -> (Box<Lat>, usize) {
     let mut s: Box<Lat> = Box::new(Lat::new());
-    let cfg = Config {
-        l0: 0.01,
-        re_small,
-        re_lap,
-        domain: Domain {
+    let cfg = {
+        let mut c = Config::default();
+        c.kernel.l0 = 0.01;
+        c.kernel.re_small = re_small;
+        c.kernel.re_lap = re_lap;
+        c.domain = Domain {
             xmin: -0.15,
             ymin: -0.15,
             xmax: 0.15,
             ymax: 0.15,
-        },
-        ..Config::default()
+        };
+        c
     };
     s.reset(cfg).unwrap();
     s.add_rect(Kind::Fluid, -0.1, -0.1, 21, 21).unwrap();
@@ -155,18 +156,19 @@ fn grid_search_equals_brute_force() {
         for seed in 1..=5u64 {
             for re in [2.1f32, 4.0] {
                 let mut s: Box<Lat> = Box::new(Lat::new());
-                let cfg = Config {
-                    l0: 0.01,
-                    re_small: 2.1,
-                    re_lap: re.max(2.1),
-                    collision: None,
-                    domain: Domain {
+                let cfg = {
+                    let mut c = Config::default();
+                    c.kernel.l0 = 0.01;
+                    c.kernel.re_small = 2.1;
+                    c.kernel.re_lap = re.max(2.1);
+                    c.collision = None;
+                    c.domain = Domain {
                         xmin: 0.0,
                         ymin: 0.0,
                         xmax: 0.5,
                         ymax: 0.4,
-                    },
-                    ..Config::default()
+                    };
+                    c
                 };
                 s.reset(cfg).unwrap();
                 let h = s.grid().cell_size();

@@ -20,17 +20,18 @@ fn still_tank<const N: usize, const M: usize>(s: &mut Solver<N, M>, body: Option
 /// The still-water tanks' configuration: the default scheme at `l0` = 1 cm,
 /// `dt_max` 1 ms, the domain reaching `xmax` (m).
 fn still_config(solver: LinearSolverKind, xmax: f32) -> Config {
-    Config {
-        solver,
-        l0: 0.01,
-        dt_max: 1.0e-3,
-        domain: Domain {
+    {
+        let mut c = Config::default();
+        c.linear_solver.kind = solver;
+        c.kernel.l0 = 0.01;
+        c.time.dt_max = 1.0e-3;
+        c.domain = Domain {
             xmin: -0.055,
             ymin: -0.035,
             xmax,
             ymax: 0.40,
-        },
-        ..Config::default()
+        };
+        c
     }
 }
 
@@ -90,7 +91,7 @@ fn still_pool<const N: usize, const M: usize>(s: &mut Solver<N, M>) -> (Config, 
         side_rows: 32,
     };
     add_triangular_pool(s, &pool).unwrap();
-    (cfg, pool.head(cfg.l0))
+    (cfg, pool.head(cfg.kernel.l0))
 }
 
 fn hydrostatic<const N: usize, const M: usize>(label: &'static str) {
@@ -100,7 +101,7 @@ fn hydrostatic<const N: usize, const M: usize>(label: &'static str) {
         // Depth of the bottom row: the surface is half a row above the top
         // row.
         let (cfg, h) = still_pool(&mut s);
-        let g = -cfg.gy;
+        let g = -cfg.physics.gy;
         let (mut sum, mut cnt) = (0.0f64, 0u32);
         let (mut v_late, mut v_all, mut rms_late) = (0.0f32, 0.0f32, 0.0f32);
         while s.time() < 3.0 {
@@ -122,7 +123,7 @@ fn hydrostatic<const N: usize, const M: usize>(label: &'static str) {
             }
             if r.time > 2.0 {
                 for i in 0..s.len() {
-                    if p.kind[i] == Kind::Fluid && p.y[i] < 0.5 * cfg.l0 {
+                    if p.kind[i] == Kind::Fluid && p.y[i] < 0.5 * cfg.kernel.l0 {
                         sum += p.p[i] as f64;
                         cnt += 1;
                     }
@@ -131,7 +132,7 @@ fn hydrostatic<const N: usize, const M: usize>(label: &'static str) {
         }
         (
             (sum / cnt as f64) as f32,
-            cfg.rho * g * h,
+            cfg.physics.rho * g * h,
             v_late,
             v_all,
             rms_late,
@@ -302,7 +303,7 @@ fn neutral_body_stays_put() {
             s.step().unwrap();
             dy_max = dy_max.max((s.bodies()[0].cy - y0).abs());
         }
-        (dy_max, cfg.l0)
+        (dy_max, cfg.kernel.l0)
     });
     println!(
         "neutral body: largest vertical drift over 1 s {:.4} l0",
@@ -322,7 +323,7 @@ fn drop_block(density: f32, t_end: f32) -> (f32, f32, f32, f64, BlockCase) {
     big_stack(move || {
         let mut s: Box<mps_core::BlockSolver> = Box::new(mps_core::BlockSolver::new());
         let mut case = BlockCase::paper(density);
-        case.config.solver = LinearSolverKind::PcgCoarse;
+        case.config.linear_solver.kind = LinearSolverKind::PcgCoarse;
         build_block(&mut s, &case).unwrap();
         let e0 = s.energy();
         let (mut ymin_late, mut lowest, mut tilt, mut excess) =
@@ -347,7 +348,7 @@ fn drop_block(density: f32, t_end: f32) -> (f32, f32, f32, f64, BlockCase) {
 #[test]
 fn light_block_floats() {
     let (ymin_late, _, _, _, case) = drop_block(500.0, 1.5);
-    let (level, l0) = (case.still_water(), case.config.l0);
+    let (level, l0) = (case.still_water(), case.config.kernel.l0);
     println!(
         "block 500: lowest centre over 1.0-1.5 s {ymin_late:.4} m (still-water level {level:.3} m)"
     );
@@ -362,7 +363,7 @@ fn light_block_floats() {
 #[test]
 fn heavy_block_reaches_bottom() {
     let (_, lowest, _, _, case) = drop_block(2000.0, 1.0);
-    let l0 = case.config.l0;
+    let l0 = case.config.kernel.l0;
     println!("block 2000: lowest body particle {lowest:.4} m (first fluid row at 0)");
     // At most the bottom row of water stays under it: on the triangular
     // lattice that row sits in the floor's pockets and is not squeezed out
@@ -404,7 +405,7 @@ fn a_body_approaching_the_water_lowers_the_step_gradually() {
     use mps_core::cases::build_plate;
     let (dts, c_b) = big_stack(|| {
         let c = common::small_plate(0.0, 0.02);
-        let c_b = c.config.body_courant * c.config.l0 / c.velocity;
+        let c_b = c.config.time.body_courant * c.config.kernel.l0 / c.velocity;
         let mut s: Box<Solver<2600, { 2600 * mps_core::ENTRIES_PER_PARTICLE }>> =
             Box::new(Solver::new());
         build_plate(&mut s, &c).unwrap();

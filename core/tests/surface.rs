@@ -151,18 +151,19 @@ type Paper = Solver<12000, { 12000 * mps_core::ENTRIES_PER_PARTICLE }>;
 fn still_water(surface: SurfaceTest) -> (usize, usize) {
     big_stack(move || {
         let mut s: Box<Tank20> = Box::new(Solver::new());
-        let cfg = Config {
-            solver: LinearSolverKind::PcgCoarse,
-            l0: 0.01,
-            dt_max: 1.0e-3,
-            surface,
-            domain: Domain {
+        let cfg = {
+            let mut c = Config::default();
+            c.linear_solver.kind = LinearSolverKind::PcgCoarse;
+            c.kernel.l0 = 0.01;
+            c.time.dt_max = 1.0e-3;
+            c.surface.test = surface;
+            c.domain = Domain {
                 xmin: -0.055,
                 ymin: -0.035,
                 xmax: 0.245,
                 ymax: 0.40,
-            },
-            ..Config::default()
+            };
+            c
         };
         s.reset(cfg).unwrap();
         for j in 0..20 {
@@ -182,7 +183,7 @@ fn still_water(surface: SurfaceTest) -> (usize, usize) {
         while s.time() < 0.6 {
             s.step().unwrap();
             if s.time() > 0.5 {
-                let (bad, c) = holes(&s, cfg.l0);
+                let (bad, c) = holes(&s, cfg.kernel.l0);
                 worst = worst.max(bad.len());
                 checked = checked.max(c);
             }
@@ -196,14 +197,14 @@ fn still_water(surface: SurfaceTest) -> (usize, usize) {
 /// checked step, its time, and the most particles checked.
 fn plate(mut c: PlateCase, surface: SurfaceTest, t0: f32, t1: f32) -> (usize, f32, usize) {
     big_stack(move || {
-        c.config.surface = surface;
+        c.config.surface.test = surface;
         let mut s: Box<Paper> = Box::new(Solver::new());
         build_plate(&mut s, &c).unwrap();
         let (mut worst, mut t_worst, mut checked) = (0, 0.0, 0);
         while s.time() < t1 {
             let r = s.step().unwrap();
             if s.time() >= t0 && r.step % 5 == 0 {
-                let (bad, n) = holes(&s, c.config.l0);
+                let (bad, n) = holes(&s, c.config.kernel.l0);
                 if bad.len() > worst {
                     (worst, t_worst) = (bad.len(), s.time());
                 }

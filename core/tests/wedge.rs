@@ -198,15 +198,16 @@ fn a_free_wedge_turns_about_its_centroid() {
 type Tiny = Solver<2000, 0>;
 
 fn tiny_config() -> Config {
-    Config {
-        l0: L0,
-        domain: Domain {
+    {
+        let mut c = Config::default();
+        c.kernel.l0 = L0;
+        c.domain = Domain {
             xmin: -0.03,
             ymin: -0.03,
             xmax: 0.03,
             ymax: 0.03,
-        },
-        ..Config::default()
+        };
+        c
     }
 }
 

@@ -37,7 +37,7 @@ fn body() {
     let case = scale_plate(&PlateCase::paper(0.0), &v);
     let slot = Slot::new("impulse_res", end);
     let run = run_plate(case, end, "impulse_res", &slot).expect("run");
-    let l0 = case.config.l0 as f64;
+    let l0 = case.config.kernel.l0 as f64;
     let u = case.velocity as f64;
     let tl = l0 / u;
     let centre = run

@@ -7,12 +7,25 @@ use mps_core::cases::*;
 use mps_core::config::{Collision, GradientForm, PpeOperator, Source, SurfaceTest};
 use mps_core::{Config, Kind, PlateSolver, StepReport};
 
+/// The divergence source with `s`'s relaxation (and its relaxation time, or
+/// the default one).
+fn divergence(s: Source) -> Source {
+    let t = match s {
+        Source::Divergence { density_time, .. } => density_time,
+        _ => Config::default().pressure.source.density_time(),
+    };
+    Source::Divergence {
+        relaxation: s.relaxation(),
+        density_time: t,
+    }
+}
+
 fn apply(cfg: &mut Config, kv: &[(String, String)], extra: &mut Vec<(String, String)>) {
     for (k, v) in kv {
         let f = || v.parse::<f32>().unwrap();
         match k.as_str() {
             "gradient" => {
-                cfg.gradient = match v.as_str() {
+                cfg.pressure.gradient = match v.as_str() {
                     "printed" => GradientForm::Printed,
                     "stabilised" => GradientForm::Stabilised,
                     "pairwise" => GradientForm::Pairwise,
@@ -20,16 +33,17 @@ fn apply(cfg: &mut Config, kv: &[(String, String)], extra: &mut Vec<(String, Str
                 }
             }
             "source" => {
-                cfg.source = match v.as_str() {
-                    "density" => Source::Density,
-                    "mixed" => Source::Mixed,
-                    "div" => Source::Divergence,
+                let relaxation = cfg.pressure.source.relaxation();
+                cfg.pressure.source = match v.as_str() {
+                    "density" => Source::Density { relaxation },
+                    "mixed" => Source::Mixed { relaxation },
+                    "div" => divergence(cfg.pressure.source),
                     _ => panic!("source {v}"),
                 }
             }
-            "gamma" => cfg.relaxation = f(),
+            "gamma" => cfg.pressure.source.set_relaxation(f()),
             "op" => {
-                cfg.operator = if v == "lap" {
+                cfg.pressure.operator = if v == "lap" {
                     PpeOperator::Laplacian
                 } else {
                     PpeOperator::Projection { blend: f() }
@@ -38,11 +52,11 @@ fn apply(cfg: &mut Config, kv: &[(String, String)], extra: &mut Vec<(String, Str
             "proj" => {
                 // The energy-consistent scheme: pairwise gradient, divergence
                 // source, projection operator with blend v.
-                cfg.gradient = GradientForm::Pairwise;
-                cfg.source = Source::Divergence;
-                cfg.operator = PpeOperator::Projection { blend: f() };
+                cfg.pressure.gradient = GradientForm::Pairwise;
+                cfg.pressure.source = divergence(cfg.pressure.source);
+                cfg.pressure.operator = PpeOperator::Projection { blend: f() };
             }
-            "alpha" => cfg.compressibility = f(),
+            "alpha" => cfg.pressure.compressibility = f(),
             "collision" => {
                 if v == "off" {
                     cfg.collision = None
@@ -53,24 +67,24 @@ fn apply(cfg: &mut Config, kv: &[(String, String)], extra: &mut Vec<(String, Str
                     })
                 }
             }
-            "beta" => cfg.beta = f(),
+            "beta" => cfg.surface.beta = f(),
             "surface" => {
-                cfg.surface = if v == "nd" {
+                cfg.surface.test = if v == "nd" {
                     SurfaceTest::NumberDensity
                 } else {
                     SurfaceTest::Distribution { threshold: f() }
                 }
             }
-            "re_small" => cfg.re_small = f(),
-            "re_lap" => cfg.re_lap = f(),
-            "courant" => cfg.courant = f(),
-            "dtmax" => cfg.dt_max = f(),
-            "nu" => cfg.nu = f(),
-            "clamp" => cfg.clamp_negative = v == "on",
-            "tol" => cfg.tolerance = f(),
-            "wallsurf" => cfg.wall_surface = v == "on",
-            "cbody" => cfg.body_courant = f(),
-            "tdens" => cfg.density_time = f(),
+            "re_small" => cfg.kernel.re_small = f(),
+            "re_lap" => cfg.kernel.re_lap = f(),
+            "courant" => cfg.time.courant = f(),
+            "dtmax" => cfg.time.dt_max = f(),
+            "nu" => cfg.physics.nu = f(),
+            "clamp" => cfg.pressure.clamp_negative = v == "on",
+            "tol" => cfg.linear_solver.tolerance = f(),
+            "wallsurf" => cfg.surface.wall_surface = v == "on",
+            "cbody" => cfg.time.body_courant = f(),
+            "tdens" => cfg.pressure.source.set_density_time(f()),
             "shift" => cfg.shifting = Some(mps_core::config::Shifting { coefficient: f() }),
             _ => extra.push((k.clone(), v.clone())),
         }
@@ -116,15 +130,15 @@ fn run_loop<const N: usize, const M: usize>(
 
 fn still(kv: &[(String, String)]) {
     let mut c = HydrostaticCase::standard();
-    c.config.re_small = 2.1;
-    c.config.re_lap = 4.0;
-    c.config.nu = 0.0;
+    c.config.kernel.re_small = 2.1;
+    c.config.kernel.re_lap = 4.0;
+    c.config.physics.nu = 0.0;
     let mut extra = vec![];
     apply(&mut c.config, kv, &mut extra);
     if get(&extra, "layers").is_some() {
         c.wall_layers += c.dummy_layers;
         c.dummy_layers = 0;
-        c.config.wall_surface = false;
+        c.config.surface.wall_surface = false;
     }
     if let Some(d) = get(&extra, "dummies") {
         // The paper's tank: one wall layer and dummies behind it.
@@ -133,25 +147,27 @@ fn still(kv: &[(String, String)]) {
         c.dummy_layers = d as u32;
     }
     if extra.iter().any(|(k, v)| k == "preset" && v == "printed") {
-        let (l0, dt_max) = (c.config.l0, c.config.dt_max);
-        c.config = Config {
-            l0,
-            dt_max,
-            ..Config::printed()
+        let (l0, dt_max) = (c.config.kernel.l0, c.config.time.dt_max);
+        c.config = {
+            let mut c = Config::printed();
+            c.kernel.l0 = l0;
+            c.time.dt_max = dt_max;
+            c
         };
     }
     if extra.iter().any(|(k, v)| k == "preset" && v == "legacy") {
-        let (l0, dt_max) = (c.config.l0, c.config.dt_max);
-        c.config = Config {
-            l0,
-            dt_max,
-            ..Config::legacy()
+        let (l0, dt_max) = (c.config.kernel.l0, c.config.time.dt_max);
+        c.config = {
+            let mut c = Config::legacy();
+            c.kernel.l0 = l0;
+            c.time.dt_max = dt_max;
+            c
         };
     }
     let end = get(&extra, "end").unwrap_or(3.0);
     let mut s: Box<S> = Box::new(S::new());
     build_hydrostatic(&mut s, &c).unwrap();
-    let l0 = c.config.l0 as f64;
+    let l0 = c.config.kernel.l0 as f64;
     let h = c.head(0) as f64;
     let g = 9.81f64;
     let sgh = (g * h).sqrt();
@@ -324,7 +340,7 @@ fn plate_n<const N: usize, const M: usize>(angle: f32, kv: &[(String, String)], 
     if get(&extra, "layers").is_some() {
         c.tank.wall_layers += c.tank.dummy_layers;
         c.tank.dummy_layers = 0;
-        c.config.wall_surface = false;
+        c.config.surface.wall_surface = false;
     }
     if let Some(g) = get(&extra, "gap") {
         c.gap = g as f32;
@@ -334,7 +350,7 @@ fn plate_n<const N: usize, const M: usize>(angle: f32, kv: &[(String, String)], 
     let mut s: Box<mps_core::Solver<N, M>> = Box::new(mps_core::Solver::new());
     build_plate(&mut s, &c).unwrap();
     let e0 = s.energy();
-    let hy = (c.plate_ny as f32 - 1.0) * 0.5 * c.config.l0;
+    let hy = (c.plate_ny as f32 - 1.0) * 0.5 * c.config.kernel.l0;
     // History: t, dt, gauges, fy, ke
     let mut hist: Vec<(f64, f64, [f64; 3], f64, f64)> = vec![];
     let (mut vmax, mut kemax, mut exc_max) = (0.0f64, 0.0f64, f64::NEG_INFINITY);
@@ -425,7 +441,7 @@ fn plate_n<const N: usize, const M: usize>(angle: f32, kv: &[(String, String)], 
     {
         // Geometric contact: the plate's bottom face reaches the still-water
         // surface (top row + l0/2): travel = gap.
-        let l0 = c.config.l0 as f64;
+        let l0 = c.config.kernel.l0 as f64;
         let u = c.velocity as f64;
         let t0 = c.gap as f64 / u;
         let (a, b, e) = (t0 - l0 / u, t0 + 2.0 * l0 / u, t0 + 4.0 * l0 / u);
@@ -504,18 +520,18 @@ fn dambreak(kv: &[(String, String)]) {
     if get(&extra, "layers").is_some() {
         c.wall_layers += c.dummy_layers;
         c.dummy_layers = 0;
-        c.config.wall_surface = false;
+        c.config.surface.wall_surface = false;
     }
     if let Some(w) = get(&extra, "width") {
         c.width = w as u32;
-        c.config.l0 = 0.1 / w as f32;
+        c.config.kernel.l0 = 0.1 / w as f32;
     }
     let a = c.a() as f64;
     let k = (2.0 * 9.81 / a).sqrt();
     let end = get(&extra, "end").unwrap_or(3.2 / k);
     let mut s: Box<S> = Box::new(S::new());
     build_dam_break(&mut s, &c).unwrap();
-    let l0 = c.config.l0;
+    let l0 = c.config.kernel.l0;
     let e0 = s.energy();
     let mut front = vec![];
     let mut exc_max = f64::NEG_INFINITY;
@@ -568,7 +584,7 @@ fn block(density: f32, kv: &[(String, String)]) {
     if get(&extra, "layers").is_some() {
         c.tank.wall_layers += c.tank.dummy_layers;
         c.tank.dummy_layers = 0;
-        c.config.wall_surface = false;
+        c.config.surface.wall_surface = false;
     }
     let end = get(&extra, "end").unwrap_or(3.0);
     let mut s: Box<S> = Box::new(S::new());

@@ -57,7 +57,7 @@ fn main() {
             Some(f) => f.file.case_at(ang),
             None => PlateCase::paper(ang),
         };
-        c.gap += off * c.config.l0;
+        c.gap += off * c.config.kernel.l0;
         scale_plate(&c, &v)
     };
     let mut tasks = Vec::new();
@@ -80,7 +80,7 @@ fn main() {
     let first = base(angles[0], 0.0);
     println!(
         "l0 = {:.3} mm, {} particles, end time {end} s, gap offsets {:?} l0\n",
-        first.config.l0 * 1e3,
+        first.config.kernel.l0 * 1e3,
         first.need().total(),
         offsets
     );

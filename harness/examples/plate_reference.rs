@@ -68,7 +68,7 @@ fn main() {
     let first = scale_plate(&base(angles[0]), &v);
     println!(
         "l0 = {:.3} mm, {} particles, end time {end} s\n",
-        first.config.l0 * 1e3,
+        first.config.kernel.l0 * 1e3,
         first.need().total()
     );
     println!("| alpha (deg) | gauge 0 (-L): MPS / ref. / dev. | gauge 1 (centre) | gauge 2 (+L) | raw peak Cp (max) | steps | wall (s) |");

@@ -18,24 +18,25 @@ fn main() {
     let end: f32 = args.get(2).map(|s| s.parse().unwrap()).unwrap_or(0.6);
     let tdens: f32 = args.get(3).map(|s| s.parse().unwrap()).unwrap_or(0.01);
     let mut s: Box<Small> = Box::new(Solver::new());
-    let mut cfg = Config {
-        solver: LinearSolverKind::PcgCoarse,
-        l0: 0.01,
-        dt_max: 1.0e-3,
-        domain: Domain {
+    let mut cfg = {
+        let mut c = Config::default();
+        c.linear_solver.kind = LinearSolverKind::PcgCoarse;
+        c.kernel.l0 = 0.01;
+        c.time.dt_max = 1.0e-3;
+        c.domain = Domain {
             xmin: -0.055,
             ymin: -0.035,
             xmax: 0.245,
             ymax: 0.40,
-        },
-        ..Config::default()
+        };
+        c
     };
-    cfg.density_time = tdens;
+    cfg.pressure.source.set_density_time(tdens);
     if let Some(d) = args.get(4) {
-        cfg.dt_max = d.parse().unwrap();
+        cfg.time.dt_max = d.parse().unwrap();
     }
     if let Some(b) = args.get(5) {
-        cfg.operator = mps_core::config::PpeOperator::Projection {
+        cfg.pressure.operator = mps_core::config::PpeOperator::Projection {
             blend: b.parse().unwrap(),
         };
     }
@@ -43,7 +44,7 @@ fn main() {
         cfg.shifting = Some(mps_core::config::Shifting { coefficient: shift });
     }
     if std::env::var("NOCLAMP").is_ok() {
-        cfg.clamp_negative = false;
+        cfg.pressure.clamp_negative = false;
     }
     s.reset(cfg).unwrap();
     if std::env::var("HEXWALL").is_ok() {
@@ -93,7 +94,7 @@ fn main() {
         .unwrap_or(0.0);
     // Still water keeps dt = dt_max.
     let k = if damp > 0.0 {
-        (-cfg.dt_max / damp).exp()
+        (-cfg.time.dt_max / damp).exp()
     } else {
         0.0
     };

@@ -32,7 +32,7 @@ fn settled(s: &mut Lab, c: &BlockCase, settle: f32) -> usize {
             }
         }
     }
-    let l0 = c.config.l0;
+    let l0 = c.config.kernel.l0;
     let hb = (c.block_ny as f32 - 1.0) * 0.5 * l0;
     let body = s
         .add_body(BodySpec {

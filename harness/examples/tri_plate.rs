@@ -18,14 +18,14 @@ fn main() {
     let square = a.get(4).map(|v| v == "square").unwrap_or(false);
     let c = PlateCase::paper(angle);
     let mut cfg = c.config;
-    cfg.courant /= div;
-    cfg.body_courant /= div;
-    cfg.dt_max /= div;
+    cfg.time.courant /= div;
+    cfg.time.body_courant /= div;
+    cfg.time.dt_max /= div;
     // Env `NOCLAMP`: keep negative pressures (the case files clamp them).
     if std::env::var("NOCLAMP").is_ok() {
-        cfg.clamp_negative = false;
+        cfg.pressure.clamp_negative = false;
     }
-    let l0 = cfg.l0;
+    let l0 = cfg.kernel.l0;
     let (dx, dy) = if square {
         (l0, l0)
     } else {

@@ -21,28 +21,44 @@ fn block() -> harness::casefile::BlockSpec {
 }
 
 fn same_config(a: &mps_core::Config, b: &mps_core::Config) {
-    assert_eq!(a.l0, b.l0, "l0");
-    assert_eq!(a.re_small, b.re_small, "re_small");
-    assert_eq!(a.re_lap, b.re_lap, "re_lap");
-    assert_eq!(a.beta, b.beta, "beta");
-    assert_eq!(a.courant, b.courant, "courant");
-    assert_eq!(a.dt_max, b.dt_max, "dt_max");
-    assert_eq!(a.rho, b.rho, "rho");
-    assert_eq!(a.gx, b.gx, "gx");
-    assert_eq!(a.gy, b.gy, "gy");
-    assert_eq!(a.nu, b.nu, "nu");
-    assert_eq!(a.gradient, b.gradient, "gradient");
-    assert_eq!(a.clamp_negative, b.clamp_negative, "clamp_negative");
-    assert_eq!(a.solver, b.solver, "solver");
-    assert_eq!(a.tolerance, b.tolerance, "tolerance");
-    assert_eq!(a.max_iterations, b.max_iterations, "max_iterations");
+    assert_eq!(a.kernel.l0, b.kernel.l0, "l0");
+    assert_eq!(a.kernel.re_small, b.kernel.re_small, "re_small");
+    assert_eq!(a.kernel.re_lap, b.kernel.re_lap, "re_lap");
+    assert_eq!(a.surface.beta, b.surface.beta, "beta");
+    assert_eq!(a.time.courant, b.time.courant, "courant");
+    assert_eq!(a.time.dt_max, b.time.dt_max, "dt_max");
+    assert_eq!(a.physics.rho, b.physics.rho, "rho");
+    assert_eq!(a.physics.gx, b.physics.gx, "gx");
+    assert_eq!(a.physics.gy, b.physics.gy, "gy");
+    assert_eq!(a.physics.nu, b.physics.nu, "nu");
+    assert_eq!(a.pressure.gradient, b.pressure.gradient, "gradient");
     assert_eq!(
-        a.require_convergence, b.require_convergence,
+        a.pressure.clamp_negative, b.pressure.clamp_negative,
+        "clamp_negative"
+    );
+    assert_eq!(a.linear_solver.kind, b.linear_solver.kind, "solver");
+    assert_eq!(
+        a.linear_solver.tolerance, b.linear_solver.tolerance,
+        "tolerance"
+    );
+    assert_eq!(
+        a.linear_solver.max_iterations, b.linear_solver.max_iterations,
+        "max_iterations"
+    );
+    assert_eq!(
+        a.linear_solver.require_convergence, b.linear_solver.require_convergence,
         "require_convergence"
     );
-    assert_eq!(a.source, b.source, "source");
-    assert_eq!(a.relaxation, b.relaxation, "relaxation");
-    assert_eq!(a.compressibility, b.compressibility, "compressibility");
+    assert_eq!(a.pressure.source, b.pressure.source, "source");
+    assert_eq!(
+        a.pressure.source.relaxation(),
+        b.pressure.source.relaxation(),
+        "relaxation"
+    );
+    assert_eq!(
+        a.pressure.compressibility, b.pressure.compressibility,
+        "compressibility"
+    );
     assert_eq!(a.collision, b.collision, "collision");
     assert_eq!(a.domain, b.domain, "domain");
     assert_eq!(a, b);

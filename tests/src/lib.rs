@@ -255,7 +255,7 @@ pub fn block_case(density: f32, packing: Packing) -> BlockCase {
         Packing::Triangular => BlockCase::paper(density),
     };
     c.gap = BLOCK_GAP;
-    c.config.solver = LinearSolverKind::Pcg;
+    c.config.linear_solver.kind = LinearSolverKind::Pcg;
     c
 }
 
@@ -266,7 +266,7 @@ pub fn block_case(density: f32, packing: Packing) -> BlockCase {
 pub fn plate_case(angle_deg: f32) -> PlateCase {
     let mut c = PlateCase::paper_square(angle_deg);
     c.gap = PLATE_GAP;
-    c.config.solver = LinearSolverKind::Pcg;
+    c.config.linear_solver.kind = LinearSolverKind::Pcg;
     c
 }
 

@@ -73,22 +73,22 @@ impl BlockCase {
     /// `side_height l0` in lattice columns and rows, rounded.
     pub fn pool(&self) -> Option<TriangularPool> {
         let fluid = (self.fluid_nx, self.fluid_ny);
-        self.packing.pool(self.config.l0, fluid, &self.tank)
+        self.packing.pool(self.config.kernel.l0, fluid, &self.tank)
     }
 
     /// The still-water level (m): half a row above the top fluid row.
     pub fn still_water(&self) -> f32 {
         match self.pool() {
-            None => (self.fluid_ny as f32 - 0.5) * self.config.l0,
-            Some(p) => p.head(self.config.l0),
+            None => (self.fluid_ny as f32 - 0.5) * self.config.kernel.l0,
+            Some(p) => p.head(self.config.kernel.l0),
         }
     }
 
     /// The height of the tank's innermost floor layer (m).
     pub fn floor(&self) -> f32 {
         match self.pool() {
-            None => -self.config.l0,
-            Some(_) => -TriangularPool::spacing(self.config.l0).1,
+            None => -self.config.kernel.l0,
+            Some(_) => -TriangularPool::spacing(self.config.kernel.l0).1,
         }
     }
 
@@ -104,11 +104,12 @@ impl BlockCase {
     /// The paper's layout (see the module docs) on the triangular lattice,
     /// `l0` = 1 cm, a 10 cm gap.
     pub fn paper(density: f32) -> BlockCase {
-        let config = Config {
-            l0: 0.01,
-            dt_max: 1.0e-3,
-            solver: LinearSolverKind::PcgCoarse,
-            ..Config::default()
+        let config = {
+            let mut c = Config::default();
+            c.kernel.l0 = 0.01;
+            c.time.dt_max = 1.0e-3;
+            c.linear_solver.kind = LinearSolverKind::PcgCoarse;
+            c
         };
         BlockCase {
             config,
@@ -144,7 +145,7 @@ pub fn build_block<const N: usize, const M: usize>(
         });
     }
     check_layout(c.gap, c.headroom, c.fluid_nx, &c.tank)?;
-    let l0 = c.config.l0;
+    let l0 = c.config.kernel.l0;
     let pool = c.pool();
     let w = Water::of(l0, &c.tank, (c.fluid_nx, c.fluid_ny), pool)?;
     let hb = (c.block_ny as f32 - 1.0) * 0.5 * l0;

@@ -34,11 +34,12 @@ impl DamBreakCase {
     /// `a` = 0.1 m at `l0` = 5 mm (20 x 40 particles), tank 0.4 m long.
     pub fn standard() -> DamBreakCase {
         DamBreakCase {
-            config: Config {
-                l0: 0.005,
-                dt_max: 1.0e-3,
-                solver: LinearSolverKind::PcgCoarse,
-                ..Config::default()
+            config: {
+                let mut c = Config::default();
+                c.kernel.l0 = 0.005;
+                c.time.dt_max = 1.0e-3;
+                c.linear_solver.kind = LinearSolverKind::PcgCoarse;
+                c
             },
             width: 20,
             tank_widths: 4,
@@ -49,7 +50,7 @@ impl DamBreakCase {
 
     /// Column width `a` (m).
     pub fn a(&self) -> f32 {
-        self.width as f32 * self.config.l0
+        self.width as f32 * self.config.kernel.l0
     }
 
     /// The tank: `tank_widths` columns long, side walls 2.5 `a` high (the
@@ -81,7 +82,7 @@ pub fn build_dam_break<const N: usize, const M: usize>(
             reason: "must be >= 2",
         });
     }
-    let l0 = c.config.l0;
+    let l0 = c.config.kernel.l0;
     let tank = c.tank();
     let mut cfg = c.config;
     cfg.domain = tank_domain(l0, &tank, (tank.side_height as f32 + c.width as f32) * l0);

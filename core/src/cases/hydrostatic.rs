@@ -28,11 +28,12 @@ impl HydrostaticCase {
     /// radii, no viscosity, in a tank of 3 wall layers.
     pub fn standard() -> HydrostaticCase {
         HydrostaticCase {
-            config: Config {
-                l0: 0.01,
-                dt_max: 1.0e-3,
-                solver: LinearSolverKind::PcgCoarse,
-                ..Config::default()
+            config: {
+                let mut c = Config::default();
+                c.kernel.l0 = 0.01;
+                c.time.dt_max = 1.0e-3;
+                c.linear_solver.kind = LinearSolverKind::PcgCoarse;
+                c
             },
             width: 20,
             depth: 20,
@@ -48,7 +49,7 @@ impl HydrostaticCase {
     /// Dirichlet condition, puts the discrete surface between `depth - 1`
     /// and `depth`; the difference is first order in `l0`.)
     pub fn head(&self, j: u32) -> f32 {
-        (self.depth as f32 - 0.5 - j as f32) * self.config.l0
+        (self.depth as f32 - 0.5 - j as f32) * self.config.kernel.l0
     }
 
     /// The tank: as wide as the water, side walls 1.5 times its depth.
@@ -73,7 +74,7 @@ pub fn build_hydrostatic<const N: usize, const M: usize>(
             reason: "width and depth must be >= 1",
         });
     }
-    let l0 = c.config.l0;
+    let l0 = c.config.kernel.l0;
     let tank = c.tank();
     let mut cfg = c.config;
     cfg.domain = tank_domain(l0, &tank, (tank.side_height as f32 + 4.0) * l0);

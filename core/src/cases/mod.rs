@@ -181,7 +181,7 @@ pub fn add_tank<const N: usize, const M: usize>(
             capacity: N,
         });
     }
-    let l0 = s.config().l0;
+    let l0 = s.config().kernel.l0;
     let l = t.wall_layers as i64 + t.dummy_layers as i64;
     let w = t.inner_width as i64;
     let kind_of = |layer: i64| {

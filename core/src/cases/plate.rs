@@ -57,7 +57,7 @@ impl PlateCase {
     /// lattice), see [`TriangularPool::covering`].
     pub fn pool(&self) -> Option<TriangularPool> {
         let fluid = (self.fluid_nx, self.fluid_ny);
-        self.packing.pool(self.config.l0, fluid, &self.tank)
+        self.packing.pool(self.config.kernel.l0, fluid, &self.tank)
     }
 
     /// The paper's layout on the square lattice (walls as high as the
@@ -76,11 +76,12 @@ impl PlateCase {
     /// 9898 fluid + 1330 wall + 300 plate = 11 528 particles, the nearest
     /// this lattice comes to the paper's 11 532 (a wall row is 8).
     pub fn paper(angle_deg: f32) -> PlateCase {
-        let config = Config {
-            l0: 0.001,
-            dt_max: 5.0e-4,
-            solver: LinearSolverKind::PcgCoarse,
-            ..Config::default()
+        let config = {
+            let mut c = Config::default();
+            c.kernel.l0 = 0.001;
+            c.time.dt_max = 5.0e-4;
+            c.linear_solver.kind = LinearSolverKind::PcgCoarse;
+            c
         };
         PlateCase {
             config,
@@ -126,7 +127,7 @@ pub fn build_plate<const N: usize, const M: usize>(
         });
     }
     check_layout(c.gap, c.headroom, c.fluid_nx, &c.tank)?;
-    let l0 = c.config.l0;
+    let l0 = c.config.kernel.l0;
     let a = c.angle_deg * (core::f32::consts::PI / 180.0);
     let (sa, ca) = (crate::math::sinf(a), crate::math::cosf(a));
     let hx = (c.plate_nx as f32 - 1.0) * 0.5 * l0;

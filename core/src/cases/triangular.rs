@@ -147,7 +147,7 @@ pub fn add_triangular_pool<const N: usize, const M: usize>(
             capacity: N,
         });
     }
-    let l0 = s.config().l0;
+    let l0 = s.config().kernel.l0;
     let mut result = Ok(());
     for pass in [Kind::Fluid, Kind::Wall] {
         p.for_each(l0, |k, x, y| {

@@ -56,14 +56,15 @@ impl WedgeCase {
     /// harness's largest capacity) up to about 88 deg. A `deadrise_deg`
     /// outside `(0, 90)` gives a case that [`build_wedge`] rejects.
     pub fn standard(deadrise_deg: f32) -> WedgeCase {
-        let config = Config {
-            l0: 0.001,
-            dt_max: 5.0e-4,
-            gx: 0.0,
-            gy: 0.0,
-            nu: 0.0,
-            solver: LinearSolverKind::PcgCoarse,
-            ..Config::default()
+        let config = {
+            let mut c = Config::default();
+            c.kernel.l0 = 0.001;
+            c.time.dt_max = 5.0e-4;
+            c.physics.gx = 0.0;
+            c.physics.gy = 0.0;
+            c.physics.nu = 0.0;
+            c.linear_solver.kind = LinearSolverKind::PcgCoarse;
+            c
         };
         let cos = crate::math::cosf(deadrise_deg * DEG);
         // Rounded to the nearest (saturating; NaN and negatives give 0).
@@ -101,7 +102,7 @@ impl WedgeCase {
     /// above the water surface (each fluid particle stands for an `l0`
     /// cell, so the surface is half a spacing above the top row).
     pub fn keel(&self) -> (f32, f32) {
-        let l0 = self.config.l0;
+        let l0 = self.config.kernel.l0;
         let x = (self.tank.inner_width as f32 - 1.0) * 0.5 * l0;
         let top_fluid = (self.fluid_ny as f32 - 1.0) * l0;
         (x, top_fluid + 0.5 * l0 + self.gap)
@@ -111,7 +112,7 @@ impl WedgeCase {
     /// corner of the last cell of an outer row, `(nx l0 + l0/2 tan b) cos b
     /// = nx l0 cos b + l0/2 sin b` from the centre line (see [`Shape::Wedge`]).
     pub fn half_width(&self) -> f32 {
-        let l0 = self.config.l0;
+        let l0 = self.config.kernel.l0;
         let b = self.deadrise();
         let (sin, cos) = (crate::math::sinf(b), crate::math::cosf(b));
         self.face_particles as f32 * l0 * cos + 0.5 * l0 * sin
@@ -133,7 +134,7 @@ impl WedgeCase {
     /// the outermost centres, `(nx - 1/2) l0 cos b` in every layer, plus
     /// half a spacing.
     fn extent(&self) -> f32 {
-        let l0 = self.config.l0;
+        let l0 = self.config.kernel.l0;
         let cos = crate::math::cosf(self.deadrise());
         (self.face_particles as f32 - 0.5) * l0 * cos + 0.5 * l0
     }
@@ -142,7 +143,7 @@ impl WedgeCase {
     /// particle of the innermost layer, `(nx - 1/2) l0 sin b + (ny - 1/2)
     /// l0 / cos b`.
     fn height(&self) -> f32 {
-        let l0 = self.config.l0;
+        let l0 = self.config.kernel.l0;
         let b = self.deadrise();
         let (sin, cos) = (crate::math::sinf(b), crate::math::cosf(b));
         (self.face_particles as f32 - 0.5) * l0 * sin + (self.layers as f32 - 0.5) * l0 / cos
@@ -172,7 +173,7 @@ pub fn build_wedge<const N: usize, const M: usize>(
         });
     }
     check_layout(c.gap, c.headroom, c.fluid_nx, &c.tank)?;
-    let l0 = c.config.l0;
+    let l0 = c.config.kernel.l0;
     // The tank's inner wall faces are half a spacing inside its innermost
     // wall particles, `inner_width l0 / 2` from the centre line.
     if !(c.extent() < c.tank.inner_width as f32 * 0.5 * l0) {

@@ -5,15 +5,15 @@ use super::*;
 impl<const N: usize, const M: usize> Solver<N, M> {
     /// Mass of a particle of density `rho` per metre of depth (kg/m).
     pub(super) fn particle_mass(&self, rho: f32) -> f64 {
-        let l0 = self.cfg.l0 as f64;
+        let l0 = self.cfg.kernel.l0 as f64;
         rho as f64 * l0 * l0
     }
 
     /// The energy budget now (see [`crate::energy`]).
     pub fn energy(&self) -> Energy {
         let cfg = &self.cfg;
-        let (gx, gy) = (cfg.gx as f64, cfg.gy as f64);
-        let m = self.particle_mass(cfg.rho);
+        let (gx, gy) = (cfg.physics.gx as f64, cfg.physics.gy as f64);
+        let m = self.particle_mass(cfg.physics.rho);
         let p = &self.parts;
         let (mut k, mut u) = (0.0f64, 0.0f64);
         for i in 0..p.len {
@@ -31,7 +31,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 if matches!(b.spec.shape, Shape::Rectangle) {
                     // The reference point is the centroid.
                     for q in 0..b.count {
-                        let (qx, qy) = b.local(q, cfg.l0);
+                        let (qx, qy) = b.local(q, cfg.kernel.l0);
                         i2 += qx as f64 * qx as f64 + qy as f64 * qy as f64;
                     }
                     bk += 0.5 * mass * ke2(b.vx, b.vy)
@@ -39,14 +39,14 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                     bu -= mass * (gx * b.cx as f64 + gy * b.cy as f64);
                 } else {
                     // About the centroid (16), (17).
-                    let (qgx, qgy) = b.centroid_local(cfg.l0);
+                    let (qgx, qgy) = b.centroid_local(cfg.kernel.l0);
                     let layout = b.layout();
                     for q in 0..b.count {
-                        let (qx, qy) = layout.offset(q, cfg.l0);
+                        let (qx, qy) = layout.offset(q, cfg.kernel.l0);
                         let (dx, dy) = (qx as f64 - qgx, qy as f64 - qgy);
                         i2 += dx * dx + dy * dy;
                     }
-                    let (px, py, vx, vy) = b.centroid_state(cfg.l0);
+                    let (px, py, vx, vy) = b.centroid_state(cfg.kernel.l0);
                     bk += 0.5 * mass * (vx * vx + vy * vy)
                         + 0.5 * mp * i2 * (b.omega as f64 * b.omega as f64);
                     bu -= mass * (gx * px + gy * py);
@@ -73,7 +73,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 reason: "past the end or not binned",
             });
         }
-        if !(re_l0 > 0.0 && re_l0 * self.cfg.l0 <= 2.0 * self.grid.cell_size()) {
+        if !(re_l0 > 0.0 && re_l0 * self.cfg.kernel.l0 <= 2.0 * self.grid.cell_size()) {
             return Err(Error::InvalidParameter {
                 name: Param::Re,
                 reason: "must be in (0, 2 cell sizes]",
@@ -85,7 +85,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             &p.x,
             &p.y,
             i,
-            self.cfg.l0,
+            self.cfg.kernel.l0,
             re_l0,
             |j| p.flags[j] & ACTIVE != 0,
         ))

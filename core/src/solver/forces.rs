@@ -7,8 +7,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     /// velocities (walls at rest give no slip).
     pub(super) fn viscosity(&mut self, dt: f32) {
         let cfg = self.cfg;
-        let re = cfg.re_small * cfg.l0;
-        let lambda = self.small.lambda * cfg.l0 * cfg.l0;
+        let re = cfg.kernel.re_small * cfg.kernel.l0;
+        let lambda = self.small.lambda * cfg.kernel.l0 * cfg.kernel.l0;
         let n0 = self.small.n0;
         let len = self.parts.len;
         let include =
@@ -26,8 +26,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 operators::laplacian(&self.grid, &p.x, &p.y, &p.v, i, re, n0, lambda, include);
         }
         for i in 0..len {
-            self.parts.u[i] += dt * cfg.nu * self.work.r[i];
-            self.parts.v[i] += dt * cfg.nu * self.work.q[i];
+            self.parts.u[i] += dt * cfg.physics.nu * self.work.r[i];
+            self.parts.v[i] += dt * cfg.physics.nu * self.work.q[i];
         }
     }
 
@@ -86,7 +86,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             self.work.q[i] = nv;
         }
         if any {
-            let m = self.particle_mass(self.cfg.rho);
+            let m = self.particle_mass(self.cfg.physics.rho);
             let p = &mut self.parts;
             let mut de = 0.0f64;
             for i in 0..len {
@@ -111,8 +111,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     pub(super) fn shift(&mut self, coefficient: f32) -> Result<(), Error> {
         self.rebin()?;
         let cfg = self.cfg;
-        let l0 = cfg.l0;
-        let re = cfg.re_small * l0;
+        let l0 = cfg.kernel.l0;
+        let re = cfg.kernel.re_small * l0;
         let n0 = self.small.n0;
         let len = self.parts.len;
         let k = coefficient * l0 * l0 / n0;
@@ -169,13 +169,13 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             self.work.r[i] = sx;
             self.work.q[i] = sy;
         }
-        let m = self.particle_mass(cfg.rho);
+        let m = self.particle_mass(cfg.physics.rho);
         let mut de = 0.0f64;
         let p = &mut self.parts;
         for i in 0..len {
             let (sx, sy) = (self.work.r[i], self.work.q[i]);
             if sx != 0.0 || sy != 0.0 {
-                de -= (cfg.gx * sx + cfg.gy * sy) as f64;
+                de -= (cfg.physics.gx * sx + cfg.physics.gy * sy) as f64;
                 p.x[i] += sx;
                 p.y[i] += sy;
             }

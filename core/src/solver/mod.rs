@@ -119,7 +119,7 @@ pub struct StepReport {
     /// although not at a free surface, so Dirichlet holes `P = 0` in the bulk.
     pub surface_enclosed: u32,
     /// Negative pressures set to 0 by the clamp
-    /// ([`Config::clamp_negative`](crate::Config)).
+    /// ([`Pressure::clamp_negative`](crate::config::Pressure::clamp_negative)).
     pub clamped: u32,
     /// Fluid particles dropped so far for leaving the domain.
     pub out_of_domain: u32,
@@ -182,8 +182,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
 
     /// An empty, unconfigured solver: `const` and all zero bits, so that a
     /// `static` of it lands in `.bss` and takes no flash for an initial image.
-    /// The configuration here is a placeholder (every enum at its first
-    /// variant, every flag off); [`Solver::reset`] must install a real one
+    /// The configuration here is a placeholder ([`Config::DEFAULT`]);
+    /// [`Solver::reset`] must install a real one
     /// before any use; until then the fallible calls return
     /// [`Error::NotConfigured`].
     pub const fn new() -> Self {
@@ -191,41 +191,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         #[allow(clippy::let_unit_value)]
         let () = Self::FITS_U16;
         Solver {
-            cfg: Config {
-                l0: 0.0,
-                re_small: 0.0,
-                re_lap: 0.0,
-                beta: 0.0,
-                courant: 0.0,
-                dt_max: 0.0,
-                rho: 0.0,
-                gx: 0.0,
-                gy: 0.0,
-                nu: 0.0,
-                gradient: GradientForm::Printed,
-                clamp_negative: false,
-                solver: crate::config::LinearSolverKind::Jacobi,
-                tolerance: 0.0,
-                max_iterations: 0,
-                require_convergence: false,
-                source: crate::config::Source::Density,
-                relaxation: 0.0,
-                compressibility: 0.0,
-                collision: None,
-                surface: SurfaceTest::NumberDensity,
-                operator: crate::config::PpeOperator::Laplacian,
-                wall_surface: false,
-                body_courant: 0.0,
-                contact_courant: 0.0,
-                density_time: 0.0,
-                shifting: None,
-                domain: crate::config::Domain {
-                    xmin: 0.0,
-                    ymin: 0.0,
-                    xmax: 0.0,
-                    ymax: 0.0,
-                },
-            },
+            cfg: Config::DEFAULT,
             configured: false,
             parts: Particles::new(),
             grid: Grid::new(),
@@ -267,22 +233,22 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     pub fn reset(&mut self, cfg: Config) -> Result<(), Error> {
         self.configured = false;
         cfg.validate()?;
-        let small = Lattice::new(cfg.re_small).ok_or(Error::InvalidParameter {
+        let small = Lattice::new(cfg.kernel.re_small).ok_or(Error::InvalidParameter {
             name: Param::ReSmall,
             reason: "must be in (1, 64] l0",
         })?;
-        let lap = Lattice::new(cfg.re_lap).ok_or(Error::InvalidParameter {
+        let lap = Lattice::new(cfg.kernel.re_lap).ok_or(Error::InvalidParameter {
             name: Param::ReLap,
             reason: "must be in (1, 64] l0",
         })?;
         // Cells cover the small radius in one cell and the Laplacian radius in
         // two; a hair above, so that rounding in the cell coordinates can
         // never separate two neighbours by one cell more.
-        let mut rmax = maxf(cfg.re_small, 0.5 * cfg.re_lap);
+        let mut rmax = maxf(cfg.kernel.re_small, 0.5 * cfg.kernel.re_lap);
         if let Some(c) = cfg.collision {
             rmax = maxf(rmax, c.distance);
         }
-        let h = rmax * cfg.l0 * 1.001;
+        let h = rmax * cfg.kernel.l0 * 1.001;
         let d = cfg.domain;
         self.grid.configure(d.xmin, d.ymin, d.xmax, d.ymax, h)?;
         self.cfg = cfg;
@@ -323,12 +289,12 @@ impl<const N: usize, const M: usize> Solver<N, M> {
 
     /// The densities of the PPE and the correction ([`ppe::Densities`]).
     fn densities(&self) -> ppe::Densities {
-        let mut body = [self.cfg.rho; MAX_BODIES];
+        let mut body = [self.cfg.physics.rho; MAX_BODIES];
         for (k, b) in self.bodies.iter().enumerate() {
-            body[k] = b.density(self.cfg.rho);
+            body[k] = b.density(self.cfg.physics.rho);
         }
         ppe::Densities {
-            rho: self.cfg.rho,
+            rho: self.cfg.physics.rho,
             body,
         }
     }
@@ -385,7 +351,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         mark(Phase::Assembly);
         let (unknowns, rep, cached, products, clamped) = self.solve_ppe(dt)?;
         mark(Phase::Solve);
-        if !rep.converged && self.cfg.require_convergence {
+        if !rep.converged && self.cfg.linear_solver.require_convergence {
             return Err(Error::SolverNotConverged {
                 step: self.steps + 1,
                 iterations: rep.iterations,
@@ -406,7 +372,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             g.update(&self.parts.p, dt, self.time, self.steps);
         }
         self.check_finite()?;
-        if self.cfg.contact_courant > 0.0 {
+        if self.cfg.time.contact_courant > 0.0 {
             self.track_wetting();
         }
         mark(Phase::Rest);
@@ -435,7 +401,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     fn predict(&mut self, dt: f32) -> Result<(), Error> {
         let cfg = self.cfg;
         let len = self.parts.len;
-        if cfg.nu > 0.0 {
+        if cfg.physics.nu > 0.0 {
             self.rebin()?;
             self.viscosity(dt);
         }
@@ -444,8 +410,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 continue;
             }
             let p = &mut self.parts;
-            p.u[i] += dt * cfg.gx;
-            p.v[i] += dt * cfg.gy;
+            p.u[i] += dt * cfg.physics.gx;
+            p.v[i] += dt * cfg.physics.gy;
             p.x[i] += dt * p.u[i];
             p.y[i] += dt * p.v[i];
         }
@@ -467,7 +433,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     /// Phase 3, the neighbours at `r*`, with the optional collision model.
     fn find_neighbours(&mut self, dt: f32) -> Result<(), Error> {
         let cfg = self.cfg;
-        let l0 = cfg.l0;
+        let l0 = cfg.kernel.l0;
         self.rebin()?;
         if let Some(c) = cfg.collision {
             if self.collide(dt, c.distance * l0, c.restitution) {
@@ -480,7 +446,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     /// Phase 7, the bodies: free ones made rigid again (13)-(18), forced
     /// ones moved along their velocity.
     fn restore_bodies(&mut self, dt: f32) {
-        let l0 = self.cfg.l0;
+        let l0 = self.cfg.kernel.l0;
         for b in 0..self.bodies.len() {
             let p = &mut self.parts;
             let body = &mut self.bodies[b];
@@ -497,12 +463,12 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     fn gravity_work(&mut self, dt: f32) {
         let cfg = self.cfg;
         let len = self.parts.len;
-        let m = self.particle_mass(cfg.rho);
+        let m = self.particle_mass(cfg.physics.rho);
         let mut wg = 0.0f64;
         for i in 0..len {
             let p = &self.parts;
             if p.active(i) && p.kind[i] == Kind::Fluid {
-                wg += (cfg.gx * p.u[i] + cfg.gy * p.v[i]) as f64;
+                wg += (cfg.physics.gx * p.u[i] + cfg.physics.gy * p.v[i]) as f64;
             }
         }
         self.work_done.gravity += m * dt as f64 * wg;

@@ -10,11 +10,14 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     pub(super) fn density_and_surface(&mut self) -> (u32, u32) {
         let cfg = self.cfg;
         let len = self.parts.len;
-        let l0 = cfg.l0;
-        let re_s = cfg.re_small * l0;
-        let threshold = cfg.beta * self.small.n0;
-        let mixed = cfg.source == crate::config::Source::Mixed;
-        let divergence = cfg.source == crate::config::Source::Divergence;
+        let l0 = cfg.kernel.l0;
+        let re_s = cfg.kernel.re_small * l0;
+        let threshold = cfg.surface.beta * self.small.n0;
+        let mixed = matches!(cfg.pressure.source, crate::config::Source::Mixed { .. });
+        let divergence = matches!(
+            cfg.pressure.source,
+            crate::config::Source::Divergence { .. }
+        );
         // Each particle's number density, divergence and surface test, into
         // `n`, `work.q` (div u*, for the assembly) and `work.r` (1 on the
         // surface): independent per particle, so the halves of the particles
@@ -67,9 +70,10 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 // 0 off the surface, 1 on it; 2 on it but surrounded (a
                 // diagnostic of a surface test that flags the bulk,
                 // `ENCLOSED`).
-                let candidate = n < threshold && (cfg.wall_surface || kind[i] != Kind::Wall);
+                let candidate =
+                    n < threshold && (cfg.surface.wall_surface || kind[i] != Kind::Wall);
                 let surrounded = || operators::surrounded(grid, x, y, i, re_s, active);
-                let test = match cfg.surface {
+                let test = match cfg.surface.test {
                     _ if !candidate => 0.0,
                     SurfaceTest::Enclosure => {
                         // A body's particles fill their sectors once the
@@ -149,7 +153,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         }
         let (rep, cached, products) = self.solve_pressure(dt)?;
         let mut clamped = 0u32;
-        if cfg.clamp_negative {
+        if cfg.pressure.clamp_negative {
             let p = &mut self.parts;
             for (pi, f) in p.p[..len].iter_mut().zip(p.flags[..len].iter_mut()) {
                 if *pi < 0.0 {
@@ -166,21 +170,28 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     /// entries used.
     pub(super) fn assemble(&mut self, dt: f32) -> Result<u32, Error> {
         let cfg = self.cfg;
-        let l0 = cfg.l0;
-        let re = cfg.re_lap * l0;
+        let l0 = cfg.kernel.l0;
+        let re = cfg.kernel.re_lap * l0;
         let coef = self.lap_coef();
         let inv_dt2 = 1.0 / (dt * dt);
-        let comp = cfg.compressibility / (dt * dt);
+        let comp = cfg.pressure.compressibility / (dt * dt);
         let store = M > 0;
         let n0s = self.small.n0;
-        let src = cfg.relaxation * inv_dt2;
+        let (relaxation, density_time) = (
+            cfg.pressure.source.relaxation(),
+            cfg.pressure.source.density_time(),
+        );
+        let src = relaxation * inv_dt2;
         let len = self.parts.len;
-        let mixed = cfg.source == crate::config::Source::Mixed;
-        let divergence = cfg.source == crate::config::Source::Divergence;
-        let src_div = if cfg.density_time > 0.0 {
-            1.0 / (self.small.strain * cfg.density_time * dt)
+        let mixed = matches!(cfg.pressure.source, crate::config::Source::Mixed { .. });
+        let divergence = matches!(
+            cfg.pressure.source,
+            crate::config::Source::Divergence { .. }
+        );
+        let src_div = if density_time > 0.0 {
+            1.0 / (self.small.strain * density_time * dt)
         } else {
-            cfg.relaxation * inv_dt2 / self.small.strain
+            relaxation * inv_dt2 / self.small.strain
         };
         // Densities into scratch, to keep the pair loop cheap.
         let d = self.densities();
@@ -267,7 +278,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
 
     /// `2d / (lambda n0)` of the Laplacian (6) (1/m^2).
     pub(super) fn lap_coef(&self) -> f32 {
-        let l0 = self.cfg.l0;
+        let l0 = self.cfg.kernel.l0;
         2.0 * operators::DIM / (self.lap.lambda * l0 * l0 * self.lap.n0)
     }
 
@@ -278,15 +289,15 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         dt: f32,
     ) -> Result<(ppe::SolveReport, bool, u32), Error> {
         let cfg = self.cfg;
-        let l0 = cfg.l0;
+        let l0 = cfg.kernel.l0;
         let len = self.parts.len;
-        let comp = cfg.compressibility / (dt * dt);
+        let comp = cfg.pressure.compressibility / (dt * dt);
         let densities = self.densities();
         let mut free = [false; MAX_BODIES];
         for (k, b) in self.bodies.iter().enumerate() {
             free[k] = b.is_free();
         }
-        let blend = match cfg.operator {
+        let blend = match cfg.pressure.operator {
             crate::config::PpeOperator::Laplacian => None,
             crate::config::PpeOperator::Projection { blend } => Some(blend),
         };
@@ -303,7 +314,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                     body: &$p.body,
                     densities,
                     free,
-                    re: cfg.re_small * l0,
+                    re: cfg.kernel.re_small * l0,
                     c0: operators::DIM / self.small.n0,
                     rows: len,
                     cache: None,
@@ -352,11 +363,11 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             x: &mut [f32],
             w: &mut ppe::Work<N>,
         ) -> Result<(ppe::SolveReport, u32), Error> {
-            let (tol, max) = (c.tolerance, c.max_iterations);
+            let (tol, max) = (c.linear_solver.tolerance, c.linear_solver.max_iterations);
             use ppe::Operator;
             let op = &ppe::Counted::new(op);
-            if c.solver != crate::config::LinearSolverKind::PcgCoarse {
-                let r = ppe::solve(c.solver, op, b, x, w, tol, max);
+            if c.linear_solver.kind != crate::config::LinearSolverKind::PcgCoarse {
+                let r = ppe::solve(c.linear_solver.kind, op, b, x, w, tol, max);
                 return Ok((r, op.count()));
             }
             // The probing products use `d` and `q`, which the solve
@@ -379,7 +390,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 kind: &p.kind,
                 body: &p.body,
                 densities,
-                re: cfg.re_lap * l0,
+                re: cfg.kernel.re_lap * l0,
                 coef: 2.0 * operators::DIM / (self.lap.lambda * l0 * l0 * self.lap.n0),
                 comp,
                 diag: ppe::Operator::diag(&lap),
@@ -408,10 +419,10 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     /// force on every body, and the energy terms of the correction.
     pub(super) fn correct(&mut self, dt: f32) {
         let cfg = self.cfg;
-        let l0 = cfg.l0;
-        let re = cfg.re_small * l0;
+        let l0 = cfg.kernel.l0;
+        let re = cfg.kernel.re_small * l0;
         let n0 = self.small.n0;
-        let form = cfg.gradient;
+        let form = cfg.pressure.gradient;
         let len = self.parts.len;
         let (p, grid, bodies) = (&self.parts, &self.grid, &self.bodies);
         let in_terms = |j: usize| p.flags[j] & ACTIVE != 0 && p.kind[j].in_pressure_terms();
@@ -479,7 +490,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                     dt as f64 * (vx as f64 * force[k].0 + vy as f64 * force[k].1);
             }
         }
-        let m = self.particle_mass(cfg.rho);
+        let m = self.particle_mass(cfg.physics.rho);
         let p = &mut self.parts;
         let mut de = 0.0f64;
         for i in 0..len {

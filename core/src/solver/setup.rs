@@ -64,7 +64,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 capacity: N,
             });
         }
-        let l0 = self.cfg.l0;
+        let l0 = self.cfg.kernel.l0;
         for j in 0..ny {
             for i in 0..nx {
                 self.add_particle(kind, x0 + i as f32 * l0, y0 + j as f32 * l0)?;
@@ -153,7 +153,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             self.push_raw(Kind::Rigid, index as u8, 0.0, 0.0);
         }
         let p = &mut self.parts;
-        body.place(self.cfg.l0, &mut p.x, &mut p.y, &mut p.u, &mut p.v);
+        body.place(self.cfg.kernel.l0, &mut p.x, &mut p.y, &mut p.u, &mut p.v);
         for i in start..start + count {
             if self.grid.coords(p.x[i], p.y[i]).is_none() {
                 p.len = start;
@@ -214,7 +214,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 reason: "must be finite and >= 0",
             });
         }
-        let l0 = self.cfg.l0;
+        let l0 = self.cfg.kernel.l0;
         let r2max = (GAUGE_RADIUS * l0) * (GAUGE_RADIUS * l0);
         let mut particles = [0u32; GAUGE_PARTICLES];
         let mut count = 0u8;

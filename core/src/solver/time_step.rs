@@ -12,7 +12,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     pub(super) fn time_step(&self, max_dt: f32) -> Result<(f32, f32), Error> {
         let cfg = self.cfg;
         let len = self.parts.len;
-        let l0 = cfg.l0;
+        let l0 = cfg.kernel.l0;
         let (mut umax, mut ubody) = (0.0f32, 0.0f32);
         for i in 0..len {
             let k = self.parts.kind[i];
@@ -25,9 +25,9 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             }
         }
         let umax = sqrtf(umax);
-        let mut dt = cfg.dt_max;
+        let mut dt = cfg.time.dt_max;
         if umax > 0.0 {
-            let c = cfg.courant * l0 / umax;
+            let c = cfg.time.courant * l0 / umax;
             if c < dt {
                 dt = c;
             }
@@ -35,7 +35,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         // The contact step: once a body is wet, its contact point (while
         // it wets) or nothing (once wetted) replaces `body_courant`.
         let mut contact = false;
-        if cfg.contact_courant > 0.0 && ubody > 0.0 {
+        if cfg.time.contact_courant > 0.0 && ubody > 0.0 {
             let ub = sqrtf(ubody);
             for w in self.wetting.iter().take(self.bodies.len()) {
                 if w.span.is_none() {
@@ -46,9 +46,9 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                     continue;
                 }
                 let c = match w.speed() {
-                    Some(uc) => cfg.contact_courant * l0 / maxf(uc, ub),
+                    Some(uc) => cfg.time.contact_courant * l0 / maxf(uc, ub),
                     // Not measured yet (the first contact): the body's own.
-                    None if cfg.body_courant > 0.0 => cfg.body_courant * l0 / ub,
+                    None if cfg.time.body_courant > 0.0 => cfg.time.body_courant * l0 / ub,
                     None => dt,
                 };
                 if c < dt {
@@ -62,11 +62,11 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 dt = grow;
             }
         }
-        if !contact && cfg.body_courant > 0.0 && ubody > 0.0 {
+        if !contact && cfg.time.body_courant > 0.0 && ubody > 0.0 {
             let ub = sqrtf(ubody);
-            let c = cfg.body_courant * l0 / ub;
+            let c = cfg.time.body_courant * l0 / ub;
             if c < dt {
-                let margin = cfg.re_lap * l0 + dt * (umax + ub);
+                let margin = cfg.kernel.re_lap * l0 + dt * (umax + ub);
                 if self.body_near_fluid(margin) {
                     dt = c;
                 } else {
@@ -84,9 +84,9 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 }
             }
         }
-        if cfg.nu > 0.0 {
+        if cfg.physics.nu > 0.0 {
             // Explicit viscosity is stable for nu dt / l0^2 below ~0.2.
-            let dv = 0.2 * l0 * l0 / cfg.nu;
+            let dv = 0.2 * l0 * l0 / cfg.physics.nu;
             if dv < dt {
                 dt = dv;
             }
@@ -131,7 +131,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
 
     /// Whether a moving body's particles come within `margin` (m) of an
     /// active fluid particle: the bounding box of each moving body, grown by
-    /// `margin`, holds one. Gates [`Config::body_courant`] to the contact,
+    /// `margin`, holds one. Gates [`TimeStep::body_courant`](crate::config::TimeStep::body_courant) to the contact,
     /// where it is needed; a body in the air or at rest keeps the step of (20).
     pub(super) fn body_near_fluid(&self, margin: f32) -> bool {
         let p = &self.parts;
@@ -160,7 +160,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     /// ones, within a spacing of them: the wet radius stays well inside a
     /// cell).
     pub(super) fn track_wetting(&mut self) {
-        let l0 = self.cfg.l0;
+        let l0 = self.cfg.kernel.l0;
         let radius = crate::contact::WET_RADIUS * l0;
         let p = &self.parts;
         let mut spans = [(None, (0.0f32, 0.0f32)); MAX_BODIES];

@@ -33,7 +33,7 @@ impl Rng {
 /// `angle_deg`, its lowest particles `gap` (m) above the water.
 pub fn small_plate(angle_deg: f32, gap: f32) -> mps_core::cases::PlateCase {
     let mut c = mps_core::cases::PlateCase::paper_square(angle_deg);
-    c.config.l0 = 0.0025;
+    c.config.kernel.l0 = 0.0025;
     c.tank = mps_core::cases::Tank {
         inner_width: 40,
         side_height: 40,

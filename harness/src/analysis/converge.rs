@@ -76,13 +76,13 @@ fn count16(n: u16, f: f64) -> u16 {
 
 fn scaled_config(c: &Config, l0: f32, v: &Variant) -> Config {
     let mut c = *c;
-    let f = c.l0 as f64 / l0 as f64;
-    c.l0 = l0;
-    c.courant = (c.courant as f64 / v.courant_div) as f32;
+    let f = c.kernel.l0 as f64 / l0 as f64;
+    c.kernel.l0 = l0;
+    c.time.courant = (c.time.courant as f64 / v.courant_div) as f32;
     // The bodies' Courant number binds at the contact: it is divided too.
-    c.body_courant = (c.body_courant as f64 / v.courant_div) as f32;
-    c.contact_courant = (c.contact_courant as f64 / v.courant_div) as f32;
-    c.dt_max = (c.dt_max as f64 / (f * v.courant_div)) as f32;
+    c.time.body_courant = (c.time.body_courant as f64 / v.courant_div) as f32;
+    c.time.contact_courant = (c.time.contact_courant as f64 / v.courant_div) as f32;
+    c.time.dt_max = (c.time.dt_max as f64 / (f * v.courant_div)) as f32;
     c
 }
 
@@ -114,7 +114,7 @@ pub fn scale_wedge(c: &WedgeCase, v: &Variant, half_width: f32) -> WedgeCase {
         v,
     );
     o.face_particles =
-        crate::casefile::WedgeFile::face_particles(half_width, o.config.l0, o.deadrise_deg);
+        crate::casefile::WedgeFile::face_particles(half_width, o.config.kernel.l0, o.deadrise_deg);
     o
 }
 
@@ -137,7 +137,7 @@ pub fn scale_block(c: &BlockCase, v: &Variant) -> BlockCase {
 /// the tank and the fluid block (counts rounded).
 fn scale_layout(config: &mut Config, tank: &mut Tank, nx: &mut u32, ny: &mut u32, v: &Variant) {
     let f = v.factor;
-    let l0 = (config.l0 as f64 / f) as f32;
+    let l0 = (config.kernel.l0 as f64 / f) as f32;
     *config = scaled_config(config, l0, v);
     tank.inner_width = count(tank.inner_width, f);
     tank.side_height = count(tank.side_height, f);
@@ -298,9 +298,9 @@ impl Study {
                                  extra: f64,
                                  by_tau: Vec<f64>| Row {
                     variant: v,
-                    l0: cfg.l0 as f64,
-                    courant: cfg.courant as f64,
-                    dt_max: cfg.dt_max as f64,
+                    l0: cfg.kernel.l0 as f64,
+                    courant: cfg.time.courant as f64,
+                    dt_max: cfg.time.dt_max as f64,
                     particles: stats.counts.total(),
                     capacity: stats.capacity.1,
                     steps: stats.steps,
@@ -546,15 +546,15 @@ mod tests {
         );
         assert_eq!(s.gauges, c.gauges);
         assert_eq!(s.gap, c.gap);
-        assert!((s.config.l0 - 0.0005).abs() < 1e-9);
-        assert!((s.config.dt_max - 2.5e-4).abs() < 1e-9);
+        assert!((s.config.kernel.l0 - 0.0005).abs() < 1e-9);
+        assert!((s.config.time.dt_max - 2.5e-4).abs() < 1e-9);
         assert_eq!(s.need().total(), 43_632);
         let s = scale_plate(&c, &VARIANTS[1]);
         assert_eq!((s.fluid_nx, s.plate_nx, s.plate_ny), (141, 85, 7));
         assert_eq!(s.need().total(), 22_200);
         let s = scale_plate(&c, &VARIANTS[4]);
         assert_eq!(s.fluid_nx, 100);
-        assert!((s.config.courant - 0.05).abs() < 1e-7);
+        assert!((s.config.time.courant - 0.05).abs() < 1e-7);
         // The paper's triangular pool at l0/2: 100 x 100 l0 of water and
         // walls 108 l0 high become 186 columns, 215 rows and 232 wall rows.
         let t = scale_plate(&PlateCase::paper(2.0), &VARIANTS[2]);

@@ -57,14 +57,14 @@ impl ImpulseProblem {
     /// cell, so the water spans `inner_width l0` by `fluid_ny l0`, the plate
     /// `plate_nx l0`, centred over the tank's centre line; at the contact.
     pub fn for_plate(c: &mps_core::cases::PlateCase) -> ImpulseProblem {
-        let l0 = c.config.l0 as f64;
+        let l0 = c.config.kernel.l0 as f64;
         let width = c.tank.inner_width as f64 * l0;
         ImpulseProblem {
             width,
             depth: c.fluid_ny as f64 * l0,
             x_c: 0.5 * width,
             b: 0.5 * c.plate_nx as f64 * l0,
-            rho: c.config.rho as f64,
+            rho: c.config.physics.rho as f64,
             u: c.velocity as f64,
             sunk: 0.0,
             slope: 0.0,

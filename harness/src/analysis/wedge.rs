@@ -186,10 +186,10 @@ pub const WETTED_FRACTION: f64 = 0.05;
 /// instant.
 pub fn instants(run: &crate::run::wedge::WedgeRun, bin_l0: f64) -> Vec<Instant> {
     let c = &run.case;
-    let (rho, v) = (c.config.rho as f64, c.velocity as f64);
+    let (rho, v) = (c.config.physics.rho as f64, c.velocity as f64);
     let q = 0.5 * rho * v * v;
     let tb = (c.deadrise_deg as f64).to_radians().tan();
-    let l0 = c.config.l0 as f64;
+    let l0 = c.config.kernel.l0 as f64;
     run.windows
         .iter()
         .map(|w| {
@@ -277,8 +277,8 @@ pub fn instants(run: &crate::run::wedge::WedgeRun, bin_l0: f64) -> Vec<Instant> 
 /// gone `l0` deep (earlier the coefficient divides by a tiny `t`).
 pub fn force_series(run: &crate::run::wedge::WedgeRun) -> Vec<(f64, f64)> {
     let c = &run.case;
-    let (rho, v) = (c.config.rho as f64, c.velocity as f64);
-    let t_min = c.config.l0 as f64 / v;
+    let (rho, v) = (c.config.physics.rho as f64, c.velocity as f64);
+    let t_min = c.config.kernel.l0 as f64 / v;
     run.history
         .iter()
         .map(|h| (h.time - run.contact_time, h.fy))
@@ -294,7 +294,7 @@ pub fn force_series(run: &crate::run::wedge::WedgeRun) -> Vec<(f64, f64)> {
 pub fn mean_force_coefficient(run: &crate::run::wedge::WedgeRun, from: f64, to: f64) -> (f64, f64) {
     let c = &run.case;
     let w = Wagner {
-        rho: c.config.rho as f64,
+        rho: c.config.physics.rho as f64,
         v: c.velocity as f64,
         tan_beta: (c.deadrise_deg as f64).to_radians().tan(),
     };
@@ -322,7 +322,7 @@ pub fn mean_force_coefficient(run: &crate::run::wedge::WedgeRun, from: f64, to: 
 /// [`crate::analysis::wagner_plate::TankSolution`]), minus one.
 pub fn confinement(case: &mps_core::cases::WedgeCase, c: f64) -> Option<f64> {
     use crate::analysis::wagner_plate::{TankGeometry, TankSolution};
-    let l0 = case.config.l0 as f64;
+    let l0 = case.config.kernel.l0 as f64;
     let width = case.tank.inner_width as f64 * l0;
     let g = TankGeometry {
         width,
@@ -357,7 +357,7 @@ pub struct References {
 pub fn references(case: &WedgeCase) -> References {
     let tb = (case.deadrise_deg as f64).to_radians().tan();
     let wagner = Wagner {
-        rho: case.config.rho as f64,
+        rho: case.config.physics.rho as f64,
         v: case.velocity as f64,
         tan_beta: tb,
     };

@@ -43,7 +43,7 @@ pub fn dam_break_command(
         };
         // Frames at the times of (up to) six of the Martin & Moyce points
         // within the run, for the snapshot panel.
-        let k = (2.0 * (-case.config.gy) as f64 / case.a() as f64).sqrt();
+        let k = (2.0 * (-case.config.physics.gy) as f64 / case.a() as f64).sqrt();
         let times: Vec<f64> = data.iter().map(|p| p.0 / k).filter(|&t| t <= end).collect();
         let picked: Vec<f64> = (0..DAM_PANEL.min(times.len()))
             .map(|j| times[j * (times.len() - 1) / (DAM_PANEL.min(times.len()) - 1).max(1)])
@@ -65,7 +65,7 @@ pub fn dam_break_command(
             dam_break_svg(&run, &data)?.as_bytes(),
         )?;
         let summary = json!({
-            "case": name, "case_file": shown(&spec.path), "a_m": run.a, "l0_m": case.config.l0,
+            "case": name, "case_file": shown(&spec.path), "a_m": run.a, "l0_m": case.config.kernel.l0,
             "particles": run.stats.counts.total(), "steps": run.stats.steps, "time_s": run.stats.time, "wall_s": run.stats.wall_seconds,
             "fluid_particles_out_of_domain": run.stats.out_of_domain, "fluid_lost_warning": run.stats.fluid_lost,
             "compare_t_max": t_max,

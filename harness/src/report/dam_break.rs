@@ -37,7 +37,7 @@ pub fn dam_break_text(
     t_max: f64,
 ) -> String {
     let c = &run.case;
-    let l0 = c.config.l0 as f64;
+    let l0 = c.config.kernel.l0 as f64;
     let mut o = String::new();
     let _ = writeln!(
         o,
@@ -105,7 +105,7 @@ pub fn dam_break_svg(run: &DamBreakRun, data: &[(f64, f64)]) -> Result<String, H
         &format!(
             "Dam break: surge front, MPS (a = {:.3} m, l0 = {:.3} mm) and Martin & Moyce (1952)",
             run.a,
-            run.case.config.l0 * 1e3
+            run.case.config.kernel.l0 * 1e3
         ),
         "T = t sqrt(2g/a)",
         "Z = z/a",

@@ -67,23 +67,23 @@ pub(crate) fn ref_cp_text(v: f64) -> String {
 /// The configuration as JSON, keyed like the case files.
 pub fn config_json(c: &Config) -> Value {
     json!({
-        "l0_m": c.l0, "re_small_l0": c.re_small, "re_lap_l0": c.re_lap, "beta": c.beta,
-        "courant": c.courant, "dt_max_s": c.dt_max, "water_density_kg_m3": c.rho,
-        "gravity_x_m_s2": c.gx, "gravity_y_m_s2": c.gy, "viscosity_m2_s": c.nu,
-        "gradient": match c.gradient { GradientForm::Stabilised => "stabilised", GradientForm::Printed => "printed", GradientForm::Pairwise => "pairwise" },
-        "surface_test": match c.surface { SurfaceTest::NumberDensity => "number_density", SurfaceTest::Distribution { .. } => "distribution", SurfaceTest::Enclosure => "enclosure" },
-        "surface_threshold_l0": match c.surface { SurfaceTest::Distribution { threshold } => Some(threshold), _ => None },
-        "clamp_negative_pressure": c.clamp_negative,
-        "linear_solver": match c.solver {
+        "l0_m": c.kernel.l0, "re_small_l0": c.kernel.re_small, "re_lap_l0": c.kernel.re_lap, "beta": c.surface.beta,
+        "courant": c.time.courant, "dt_max_s": c.time.dt_max, "water_density_kg_m3": c.physics.rho,
+        "gravity_x_m_s2": c.physics.gx, "gravity_y_m_s2": c.physics.gy, "viscosity_m2_s": c.physics.nu,
+        "gradient": match c.pressure.gradient { GradientForm::Stabilised => "stabilised", GradientForm::Printed => "printed", GradientForm::Pairwise => "pairwise" },
+        "surface_test": match c.surface.test { SurfaceTest::NumberDensity => "number_density", SurfaceTest::Distribution { .. } => "distribution", SurfaceTest::Enclosure => "enclosure" },
+        "surface_threshold_l0": match c.surface.test { SurfaceTest::Distribution { threshold } => Some(threshold), _ => None },
+        "clamp_negative_pressure": c.pressure.clamp_negative,
+        "linear_solver": match c.linear_solver.kind {
             LinearSolverKind::Pcg => "pcg", LinearSolverKind::PcgSgs => "pcg_sgs", LinearSolverKind::PcgCoarse => "pcg_coarse", LinearSolverKind::Jacobi => "jacobi",
         },
-        "tolerance": c.tolerance,
-        "max_iterations": c.max_iterations, "require_convergence": c.require_convergence,
-        "ppe_source": match c.source { Source::Density => "density", Source::Mixed => "mixed", Source::Divergence => "divergence" },
-        "ppe_operator": match c.operator { PpeOperator::Laplacian => "laplacian", PpeOperator::Projection { .. } => "projection" },
-        "projection_blend": match c.operator { PpeOperator::Laplacian => None, PpeOperator::Projection { blend } => Some(blend) },
-        "relaxation": c.relaxation,
-        "compressibility_per_pa": c.compressibility,
+        "tolerance": c.linear_solver.tolerance,
+        "max_iterations": c.linear_solver.max_iterations, "require_convergence": c.linear_solver.require_convergence,
+        "ppe_source": match c.pressure.source { Source::Density { .. } => "density", Source::Mixed { .. } => "mixed", Source::Divergence { .. } => "divergence" },
+        "ppe_operator": match c.pressure.operator { PpeOperator::Laplacian => "laplacian", PpeOperator::Projection { .. } => "projection" },
+        "projection_blend": match c.pressure.operator { PpeOperator::Laplacian => None, PpeOperator::Projection { blend } => Some(blend) },
+        "relaxation": c.pressure.source.relaxation(),
+        "compressibility_per_pa": c.pressure.compressibility,
         "collision": c.collision.map(|k| json!({"distance_l0": k.distance, "restitution": k.restitution})),
     })
 }

@@ -41,7 +41,7 @@ pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference, like: Like) ->
             let _ = writeln!(
                 t,
                 "  the reference's plate is thin; this one is {:.1} mm thick (plate.ny = {}), whose blunt lower edge the reference leaves out (a thinner plate reads lower: docs/impact-physics.md, \"The plate's thickness\")",
-                f64::from(p.case.plate_ny) * f64::from(p.case.config.l0) * 1e3,
+                f64::from(p.case.plate_ny) * f64::from(p.case.config.kernel.l0) * 1e3,
                 p.case.plate_ny
             );
             if !(angle > 0.0) {

@@ -22,7 +22,7 @@ pub fn wedge_report(
     bin_l0: f64,
 ) -> (String, Value) {
     let c = &run.case;
-    let l0 = c.config.l0 as f64;
+    let l0 = c.config.kernel.l0 as f64;
     let v = c.velocity as f64;
     let b = c.half_width() as f64;
     let tb = (c.deadrise_deg as f64).to_radians().tan();
@@ -35,8 +35,8 @@ pub fn wedge_report(
         1e3 * l0,
         1e3 * b,
         c.face_particles,
-        c.config.gx,
-        c.config.gy
+        c.config.physics.gx,
+        c.config.physics.gy
     );
     let s = &run.stats;
     let _ = writeln!(
@@ -160,7 +160,7 @@ pub fn wedge_report(
     let summary = json!({
         "case": name, "kind": "wedge", "deadrise_deg": c.deadrise_deg, "velocity_m_s": v, "l0_m": l0,
         "half_width_m": b, "face_particles": c.face_particles, "layers": c.layers,
-        "gravity_m_s2": [c.config.gx, c.config.gy],
+        "gravity_m_s2": [c.config.physics.gx, c.config.physics.gy],
         "particles": s.counts.total(), "steps": s.steps, "time_s": s.time, "wall_s": s.wall_seconds,
         "contact_time_s": run.contact_time,
         "unconverged_ppe_solves": s.unconverged, "fluid_particles_out_of_domain": s.out_of_domain,
@@ -261,7 +261,7 @@ pub fn force_svg(name: &str, run: &WedgeRun, r: &References) -> Result<String, H
 
 pub fn history_csv(run: &WedgeRun) -> String {
     let c = &run.case;
-    let (rho, v) = (c.config.rho as f64, c.velocity as f64);
+    let (rho, v) = (c.config.physics.rho as f64, c.velocity as f64);
     let q = 0.5 * rho * v * v;
     let mut o = crate::output::csv_run_line()
         + "time_s,t_since_contact_s,dt_s,force_y_n_m,force_x_n_m,force_coefficient,p_max_pa,cp_max,x_max_m\n";

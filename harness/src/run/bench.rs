@@ -40,11 +40,11 @@ pub const DAM_BREAK_INTERVAL: f32 = 0.2;
 pub fn dam_break_case() -> DamBreakCase {
     let mut c = DamBreakCase::standard();
     c.width = 52;
-    c.config.l0 = 0.005;
-    c.config.re_small = 2.1;
-    c.config.re_lap = 3.1;
-    c.config.dt_max = 1.0e-3;
-    c.config.courant = 1.0;
+    c.config.kernel.l0 = 0.005;
+    c.config.kernel.re_small = 2.1;
+    c.config.kernel.re_lap = 3.1;
+    c.config.time.dt_max = 1.0e-3;
+    c.config.time.courant = 1.0;
     c
 }
 
@@ -137,7 +137,7 @@ impl Probe for BenchProbe<'_> {
             worst_residual: self.worst,
             unconverged: stats.unconverged,
             peak,
-            tolerance: s.config().tolerance,
+            tolerance: s.config().linear_solver.tolerance,
             matrix: (self.entries, self.unknowns),
             entry_products: self.entry_products,
             products: self.products,
@@ -182,17 +182,17 @@ pub fn run_once<const N: usize, const M: usize>(
     match case {
         BenchCase::Block => {
             let mut c = BlockCase::paper(1000.0);
-            c.config.solver = solver;
+            c.config.linear_solver.kind = solver;
             time_loop::<N, M>(&c, BLOCK_INTERVAL)
         }
         BenchCase::Plate => {
             let mut c = PlateCase::paper(2.0);
-            c.config.solver = solver;
+            c.config.linear_solver.kind = solver;
             time_loop::<N, M>(&c, PLATE_INTERVAL)
         }
         BenchCase::DamBreak => {
             let mut c = dam_break_case();
-            c.config.solver = solver;
+            c.config.linear_solver.kind = solver;
             time_loop::<N, M>(&c, DAM_BREAK_INTERVAL)
         }
     }

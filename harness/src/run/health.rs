@@ -65,7 +65,7 @@ impl Monitor {
     /// The limits of the case in `s` (at its start).
     pub fn of<const N: usize, const M: usize>(s: &Solver<N, M>) -> Monitor {
         let c = s.config();
-        let g = ((c.gx as f64).powi(2) + (c.gy as f64).powi(2)).sqrt();
+        let g = ((c.physics.gx as f64).powi(2) + (c.physics.gy as f64).powi(2)).sqrt();
         let h = (c.domain.ymax - c.domain.ymin) as f64;
         let body = s
             .bodies()
@@ -78,17 +78,17 @@ impl Monitor {
             })
             .fold(0.0, f64::max);
         let scale = (2.0 * g * h.max(0.0)).sqrt() + body + 0.1;
-        let area = s.count(mps_core::Kind::Fluid) as f64 * (c.l0 as f64).powi(2);
+        let area = s.count(mps_core::Kind::Fluid) as f64 * (c.kernel.l0 as f64).powi(2);
         Monitor {
             e0: s.energy(),
-            k_scale: 0.5 * c.rho as f64 * scale * scale * area,
+            k_scale: 0.5 * c.physics.rho as f64 * scale * scale * area,
             verdict: Verdict {
                 healthy: true,
                 reason: None,
                 speed_scale: scale,
                 speed_limit: SPEED_FACTOR * scale,
                 speed_max: 0.0,
-                dt_floor: STEP_FLOOR * c.courant as f64 * c.l0 as f64 / scale,
+                dt_floor: STEP_FLOOR * c.time.courant as f64 * c.kernel.l0 as f64 / scale,
                 dt_min: f64::INFINITY,
                 energy_limit: 0.0,
                 energy_excess_max: f64::NEG_INFINITY,

@@ -101,7 +101,7 @@ impl BlockTracker {
         if b.vy < 0.0 {
             self.descended = true;
         }
-        let l0 = s.config().l0;
+        let l0 = s.config().kernel.l0;
         let close = if lo - self.floor <= self.analysis.floor_clearance_l0 * l0 {
             Some(WindowEnd::NearFloor)
         } else if self.descended && b.vy >= 0.0 {

@@ -95,7 +95,7 @@ impl WedgeProbe {
         let b = s.bodies()[built.body];
         let p = s.particles();
         let (r, l) = self.case.surface_rows();
-        let l0 = self.case.config.l0 as f64;
+        let l0 = self.case.config.kernel.l0 as f64;
         let beta = (self.case.deadrise_deg as f64).to_radians();
         // The outer row's cell i covers s in [i, i + 1] l0 + l0 tan(b)/2
         // along the face from the apex; its foot on the face is at its

@@ -85,9 +85,9 @@ impl Check for PlateImpulse {
             pass: all_ok,
         });
         // The acoustic limit of the solver's own compressibility.
-        let alpha = c.config.compressibility as f64;
+        let alpha = c.config.pressure.compressibility as f64;
         let cp_ac = if alpha > 0.0 {
-            2.0 / (c.config.rho as f64 * alpha).sqrt() / c.velocity as f64
+            2.0 / (c.config.physics.rho as f64 * alpha).sqrt() / c.velocity as f64
         } else {
             f64::INFINITY
         };

@@ -154,14 +154,14 @@ pub const REFERENCE_NAME: &str =
 /// its width and depth), the plate's horizontal projection, the gauges'
 /// faces and time constant of the case file.
 pub fn for_case(c: &mps_core::cases::PlateCase) -> Result<PlateReference, TankError> {
-    let l0 = c.config.l0 as f64;
+    let l0 = c.config.kernel.l0 as f64;
     if c.fluid_nx != c.tank.inner_width {
         return Err(TankError(format!(
             "tank reference: the water must fill the tank's width (fluid.nx {} against tank.inner_width_l0 {})",
             c.fluid_nx, c.tank.inner_width
         )));
     }
-    let (rho, u) = (c.config.rho as f64, c.velocity as f64);
+    let (rho, u) = (c.config.physics.rho as f64, c.velocity as f64);
     let a = (c.angle_deg as f64).to_radians();
     let (sa, ca, ta) = (a.sin(), a.cos(), a.tan());
     let width = c.tank.inner_width as f64 * l0;

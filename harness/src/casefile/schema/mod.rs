@@ -6,7 +6,10 @@
 use mps_core::cases::{
     BlockCase, DamBreakCase, HydrostaticCase, Packing, PlateCase, Tank, WedgeCase,
 };
-use mps_core::config::{Collision, GradientForm, PpeOperator, Source, SurfaceTest};
+use mps_core::config::{
+    Collision, GradientForm, Kernel, LinearSolver, PpeOperator, Pressure, Source, Surface,
+    SurfaceTest, TimeStep,
+};
 use mps_core::{Config, LinearSolverKind};
 use serde::Deserialize;
 use std::path::PathBuf;
@@ -211,39 +214,70 @@ impl Numerics {
     /// The core configuration (its `domain` is left at the default: the
     /// builders set it from the tank).
     pub fn config(&self, p: &Physics) -> Config {
+        let relaxation = self.relaxation;
         Config {
-            l0: self.l0_m,
-            re_small: self.re_small_l0,
-            re_lap: self.re_lap_l0,
-            beta: self.beta,
-            courant: self.courant,
-            dt_max: self.dt_max_s,
-            rho: p.water_density_kg_m3,
-            gx: p.gravity_x_m_s2,
-            gy: p.gravity_y_m_s2,
-            nu: p.viscosity_m2_s,
-            gradient: match self.gradient {
-                GradientName::Stabilised => GradientForm::Stabilised,
-                GradientName::Printed => GradientForm::Printed,
-                GradientName::Pairwise => GradientForm::Pairwise,
+            kernel: Kernel {
+                l0: self.l0_m,
+                re_small: self.re_small_l0,
+                re_lap: self.re_lap_l0,
             },
-            clamp_negative: self.clamp_negative_pressure,
-            solver: match self.linear_solver {
-                SolverName::Pcg => LinearSolverKind::Pcg,
-                SolverName::Jacobi => LinearSolverKind::Jacobi,
-                SolverName::PcgSgs => LinearSolverKind::PcgSgs,
-                SolverName::PcgCoarse => LinearSolverKind::PcgCoarse,
+            time: TimeStep {
+                courant: self.courant,
+                dt_max: self.dt_max_s,
+                body_courant: self.body_courant,
+                contact_courant: self.contact_courant,
             },
-            tolerance: self.tolerance,
-            max_iterations: self.max_iterations,
-            require_convergence: self.require_convergence,
-            source: match self.ppe_source {
-                SourceName::Density => Source::Density,
-                SourceName::Mixed => Source::Mixed,
-                SourceName::Divergence => Source::Divergence,
+            physics: mps_core::config::Physics {
+                rho: p.water_density_kg_m3,
+                gx: p.gravity_x_m_s2,
+                gy: p.gravity_y_m_s2,
+                nu: p.viscosity_m2_s,
             },
-            relaxation: self.relaxation,
-            compressibility: self.compressibility_per_pa,
+            surface: Surface {
+                test: match self.surface_test {
+                    SurfaceName::NumberDensity => SurfaceTest::NumberDensity,
+                    SurfaceName::Distribution => SurfaceTest::Distribution {
+                        threshold: self.surface_threshold_l0,
+                    },
+                    SurfaceName::Enclosure => SurfaceTest::Enclosure,
+                },
+                beta: self.beta,
+                wall_surface: self.wall_surface,
+            },
+            pressure: Pressure {
+                gradient: match self.gradient {
+                    GradientName::Stabilised => GradientForm::Stabilised,
+                    GradientName::Printed => GradientForm::Printed,
+                    GradientName::Pairwise => GradientForm::Pairwise,
+                },
+                source: match self.ppe_source {
+                    SourceName::Density => Source::Density { relaxation },
+                    SourceName::Mixed => Source::Mixed { relaxation },
+                    SourceName::Divergence => Source::Divergence {
+                        relaxation,
+                        density_time: self.density_time_s,
+                    },
+                },
+                operator: match self.ppe_operator {
+                    OperatorName::Laplacian => PpeOperator::Laplacian,
+                    OperatorName::Projection => PpeOperator::Projection {
+                        blend: self.projection_blend,
+                    },
+                },
+                compressibility: self.compressibility_per_pa,
+                clamp_negative: self.clamp_negative_pressure,
+            },
+            linear_solver: LinearSolver {
+                kind: match self.linear_solver {
+                    SolverName::Pcg => LinearSolverKind::Pcg,
+                    SolverName::Jacobi => LinearSolverKind::Jacobi,
+                    SolverName::PcgSgs => LinearSolverKind::PcgSgs,
+                    SolverName::PcgCoarse => LinearSolverKind::PcgCoarse,
+                },
+                tolerance: self.tolerance,
+                max_iterations: self.max_iterations,
+                require_convergence: self.require_convergence,
+            },
             collision: if self.collision {
                 Some(Collision {
                     distance: self.collision_distance_l0,
@@ -252,23 +286,6 @@ impl Numerics {
             } else {
                 None
             },
-            surface: match self.surface_test {
-                SurfaceName::NumberDensity => SurfaceTest::NumberDensity,
-                SurfaceName::Distribution => SurfaceTest::Distribution {
-                    threshold: self.surface_threshold_l0,
-                },
-                SurfaceName::Enclosure => SurfaceTest::Enclosure,
-            },
-            operator: match self.ppe_operator {
-                OperatorName::Laplacian => PpeOperator::Laplacian,
-                OperatorName::Projection => PpeOperator::Projection {
-                    blend: self.projection_blend,
-                },
-            },
-            wall_surface: self.wall_surface,
-            body_courant: self.body_courant,
-            contact_courant: self.contact_courant,
-            density_time: self.density_time_s,
             shifting: None,
             domain: Config::default().domain,
         }

@@ -52,12 +52,12 @@ pub fn converge_wedge(cli: &Cli, cases: &Path, deadrise: Option<f32>) -> Result<
         lines.push(format!(
             "  {:<9} l0 = {:.4} mm, fluid {} x {}, tank {} wide, C = {}, C_b = {}: {} particles",
             v.label,
-            1e3 * case.config.l0,
+            1e3 * case.config.kernel.l0,
             case.fluid_nx,
             case.fluid_ny,
             case.tank.inner_width,
-            case.config.courant,
-            case.config.body_courant,
+            case.config.time.courant,
+            case.config.time.body_courant,
             case.need().total()
         ));
         let inst = instants_of(file, &case);
@@ -65,7 +65,7 @@ pub fn converge_wedge(cli: &Cli, cases: &Path, deadrise: Option<f32>) -> Result<
         let contact = WedgeFile::contact_time(&case);
         let n2 = name.clone();
         let cost = case.need().total() as f64 * v.courant_div * v.factor;
-        let l0 = case.config.l0 as f64;
+        let l0 = case.config.kernel.l0 as f64;
         let np = case.need().total() as usize;
         tasks.push(Task {
             name,
@@ -158,7 +158,7 @@ pub fn converge_wedge(cli: &Cli, cases: &Path, deadrise: Option<f32>) -> Result<
                 csv,
                 "{},{l0},{},{np},{},{},{},{},{},{}",
                 v.label,
-                run.case.config.courant,
+                run.case.config.time.courant,
                 run.stats.steps,
                 run.stats.wall_seconds,
                 i.fraction,
@@ -166,7 +166,7 @@ pub fn converge_wedge(cli: &Cli, cases: &Path, deadrise: Option<f32>) -> Result<
                 i.peak_over_wagner,
                 i.force_coefficient
             );
-            js.push(json!({"run": v.label, "l0_m": l0, "courant": run.case.config.courant, "particles": np, "steps": run.stats.steps, "wall_s": run.stats.wall_seconds,
+            js.push(json!({"run": v.label, "l0_m": l0, "courant": run.case.config.time.courant, "particles": np, "steps": run.stats.steps, "wall_s": run.stats.wall_seconds,
                 "wetted_fraction": i.fraction, "peak_cp": i.peak_cp, "peak_x_over_wagner": i.peak_over_wagner, "force_coefficient": num(i.force_coefficient)}));
         }
         md.push('\n');

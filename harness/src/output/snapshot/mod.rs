@@ -48,7 +48,7 @@ impl Frame {
     /// The solver's state now.
     pub fn of<const N: usize, const M: usize>(s: &Solver<N, M>) -> Frame {
         let pa = s.particles();
-        let l0 = s.config().l0;
+        let l0 = s.config().kernel.l0;
         let idx: Vec<usize> = (0..s.len()).filter(|&i| s.is_active(i)).collect();
         let pick = |a: &[f32]| idx.iter().map(|&i| a[i]).collect::<Vec<f32>>();
         let bodies = s

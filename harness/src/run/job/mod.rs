@@ -182,7 +182,7 @@ impl PlateTracker {
         }
         self.best = best;
         let b = s.bodies()[built.body];
-        let l0 = s.config().l0;
+        let l0 = s.config().kernel.l0;
         let hy = (plate_ny as f32 - 1.0) * 0.5 * l0;
         // Body-frame (0, -hy) in the global frame.
         let (sa, ca) = (b.angle.sin(), b.angle.cos());
@@ -349,7 +349,7 @@ impl Probe for JobProbe {
             &tracker,
             &frames,
             peak.as_ref(),
-            s.config().rho,
+            s.config().physics.rho,
             out,
             final_dir,
         )?;
@@ -365,7 +365,7 @@ impl Probe for JobProbe {
                 })
             }
             Tracker::Block(t, case) => {
-                let l0 = case.config.l0;
+                let l0 = case.config.kernel.l0;
                 let still = case.still_water();
                 let (lo, hi) = body_extent(s, built.body);
                 let b = s.bodies()[built.body];

@@ -54,7 +54,7 @@ impl DamBreakRun {
 }
 
 pub(crate) fn front_of<const N: usize, const M: usize>(s: &Solver<N, M>, rule: FrontRule) -> f64 {
-    let l0 = s.config().l0;
+    let l0 = s.config().kernel.l0;
     let top = -l0 + rule.band_l0 * l0;
     let p = s.particles();
     let mut xmax = f32::NEG_INFINITY;
@@ -104,7 +104,7 @@ impl Probe for DamBreakProbe {
             case,
             rule: self.rule,
             a: case.a() as f64,
-            g: (-case.config.gy) as f64,
+            g: (-case.config.physics.gy) as f64,
             front: self.front,
             stats,
             frames: self.frames,

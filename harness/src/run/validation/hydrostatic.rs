@@ -64,7 +64,7 @@ impl Probe for HydrostaticProbe {
         if (s.time() as f64) < self.average_from {
             return;
         }
-        let (depth, l0) = (self.case.depth as usize, self.case.config.l0);
+        let (depth, l0) = (self.case.depth as usize, self.case.config.kernel.l0);
         let p = s.particles();
         for i in 0..s.len() {
             if p.kind[i] != Kind::Fluid || !s.is_active(i) {
@@ -87,8 +87,8 @@ impl Probe for HydrostaticProbe {
         stats: RunStats,
     ) -> Result<HydrostaticRun, HarnessError> {
         let case = self.case;
-        let l0 = case.config.l0;
-        let rho_g = case.config.rho as f64 * (-case.config.gy) as f64;
+        let l0 = case.config.kernel.l0;
+        let rho_g = case.config.physics.rho as f64 * (-case.config.physics.gy) as f64;
         let (sum, cnt) = (&self.sum, &self.cnt);
         let rows = (0..case.depth as usize)
             .map(|j| {

@@ -257,7 +257,7 @@ impl Probe for PlateProbe {
             .map(|g| (g.reading_max, g.reading_t_max))
             .collect();
         let case = self.case;
-        let q = 0.5 * case.config.rho as f64 * (case.velocity as f64).powi(2);
+        let q = 0.5 * case.config.physics.rho as f64 * (case.velocity as f64).powi(2);
         Ok(PlateRun {
             case,
             q,
@@ -310,7 +310,7 @@ pub struct Symmetry {
 pub fn symmetry(run: &PlateRun) -> Option<Symmetry> {
     let p = run.peak.as_ref()?;
     let (nx, ny) = (p.nx, p.ny);
-    let l0 = run.case.config.l0 as f64;
+    let l0 = run.case.config.kernel.l0 as f64;
     let (mut max_pair, mut pair, mut max_bottom) = (0.0f64, (0usize, nx.saturating_sub(1)), 0.0f64);
     for ky in 0..ny {
         for kx in 0..nx / 2 {
