@@ -87,7 +87,7 @@ fn run(s: &mut BlockSolverLean) -> Result<(), Error> {
     // diagonal preconditioner (the two-level one needs the matrix slots that
     // the matrix-free solver does not have).
     case.gap = 0.0;
-    case.config.solver = LinearSolverKind::Pcg;
+    case.config.linear_solver.kind = LinearSolverKind::Pcg;
     build_block(s, &case)?;
     for _ in 0..STEPS {
         s.step()?;
