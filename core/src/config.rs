@@ -20,6 +20,11 @@ pub struct Domain {
 /// Which linear solver the pressure Poisson equation (9) uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Deserialize),
+    serde(rename_all = "snake_case", deny_unknown_fields)
+)]
 pub enum LinearSolverKind {
     /// Jacobi iteration.
     Jacobi,
@@ -37,6 +42,11 @@ pub enum LinearSolverKind {
 /// Which form of the pressure gradient (4) the correction (10) uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Deserialize),
+    serde(rename_all = "snake_case", deny_unknown_fields)
+)]
 pub enum GradientForm {
     /// Eq. (4) as printed: `(P_j - P_i)`.
     Printed,
@@ -56,6 +66,11 @@ pub enum GradientForm {
 /// Source term of the pressure Poisson equation, with its parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Deserialize),
+    serde(rename_all = "snake_case", deny_unknown_fields)
+)]
 pub enum Source {
     /// Eq. (9) as printed: `-(gamma rho/dt^2)(n* - n0)/n0`.
     Density {
@@ -91,6 +106,7 @@ pub enum Source {
         /// and the pressure it takes is `O(rho l0^2 e / (density_time dt))`,
         /// whose velocity does not grow as `dt` shrinks. 0: the per-step
         /// form with `relaxation` (`gamma/dt`).
+        #[cfg_attr(feature = "serde", serde(rename = "density_time_s"))]
         density_time: f32,
     },
 }
@@ -135,6 +151,11 @@ impl Source {
 /// The operator of the pressure equation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Deserialize),
+    serde(rename_all = "snake_case", deny_unknown_fields)
+)]
 pub enum PpeOperator {
     /// The Laplacian model (6) at `re_lap` (the paper's).
     Laplacian,
@@ -155,6 +176,11 @@ pub enum PpeOperator {
 /// How free-surface particles are found (they get `P = 0`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Deserialize),
+    serde(rename_all = "snake_case", deny_unknown_fields)
+)]
 pub enum SurfaceTest {
     /// Eq. (19): `n* < beta n0`.
     NumberDensity,
@@ -166,6 +192,7 @@ pub enum SurfaceTest {
     /// unknowns, which removes most surface flicker in still water.
     Distribution {
         /// Threshold in `l0` (MPS-Basic uses 0.2).
+        #[cfg_attr(feature = "serde", serde(rename = "threshold_l0"))]
         threshold: f32,
     },
     /// Eq. (19), confirmed by an empty direction: a particle with
@@ -190,8 +217,14 @@ pub enum SurfaceTest {
 /// its normal relative velocity reversed with restitution `restitution`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct Collision {
     /// Collision distance in units of `l0` (default 0.5).
+    #[cfg_attr(feature = "serde", serde(rename = "distance_l0"))]
     pub distance: f32,
     /// Restitution coefficient in `[0, 1]` (default 0.2).
     pub restitution: f32,
@@ -209,6 +242,11 @@ pub struct Collision {
 /// booked in [`crate::energy::Work::shifting`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct Shifting {
     /// Dimensionless coefficient (a fraction of `l0^2` per step).
     pub coefficient: f32,
@@ -217,23 +255,37 @@ pub struct Shifting {
 /// The kernel of the particle interactions: the spacing and the radii.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Deserialize),
+    serde(deny_unknown_fields, default)
+)]
 pub struct Kernel {
     /// Initial particle spacing `l0` (m).
+    #[cfg_attr(feature = "serde", serde(rename = "l0_m"))]
     pub l0: f32,
     /// Kernel radius for number density, gradient, viscosity and surface
     /// detection, in `l0` (paper: 2.1).
+    #[cfg_attr(feature = "serde", serde(rename = "re_small_l0"))]
     pub re_small: f32,
     /// Kernel radius for the PPE Laplacian, in `l0` (paper: 4.0).
+    #[cfg_attr(feature = "serde", serde(rename = "re_lap_l0"))]
     pub re_lap: f32,
 }
 
 /// The time step: eq. (20) and the limits that resolve a moving body's contact.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Deserialize),
+    serde(deny_unknown_fields, default)
+)]
 pub struct TimeStep {
     /// Courant number `C` of eq. (20) (default 0.2).
     pub courant: f32,
     /// Upper bound of the time step (s).
+    #[cfg_attr(feature = "serde", serde(rename = "dt_max_s"))]
     pub dt_max: f32,
     /// Courant number of the bodies' own speed, 0 for `courant`: `dt <=
     /// body_courant l0 / max |u_body|` while a moving body is within the
@@ -256,20 +308,34 @@ pub struct TimeStep {
 /// The fluid's physical constants.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Deserialize),
+    serde(deny_unknown_fields, default)
+)]
 pub struct Physics {
     /// Water density (kg/m^3), also the density of wall particles in the PPE.
+    #[cfg_attr(feature = "serde", serde(rename = "water_density_kg_m3"))]
     pub rho: f32,
     /// Gravity, x component (m/s^2).
+    #[cfg_attr(feature = "serde", serde(rename = "gravity_x_m_s2"))]
     pub gx: f32,
     /// Gravity, y component (m/s^2).
+    #[cfg_attr(feature = "serde", serde(rename = "gravity_y_m_s2"))]
     pub gy: f32,
     /// Kinematic viscosity (m^2/s); 0 in the paper.
+    #[cfg_attr(feature = "serde", serde(rename = "viscosity_m2_s"))]
     pub nu: f32,
 }
 
 /// How the free surface is found (its particles get `P = 0`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Deserialize),
+    serde(deny_unknown_fields, default)
+)]
 pub struct Surface {
     /// The test (default: eq. (19) alone).
     pub test: SurfaceTest,
@@ -285,6 +351,11 @@ pub struct Surface {
 /// The pressure equation (9) and the correction (10).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Deserialize),
+    serde(deny_unknown_fields, default)
+)]
 pub struct Pressure {
     /// Gradient form of the correction (10).
     pub gradient: GradientForm,
@@ -296,14 +367,21 @@ pub struct Pressure {
     /// Artificial compressibility `alpha` (1/Pa): adds `-(alpha rho/dt^2) P`
     /// to the left of (9), which makes the matrix strictly diagonally dominant
     /// (default 4.5e-10; 0 gives the printed equation).
+    #[cfg_attr(feature = "serde", serde(rename = "compressibility_per_pa"))]
     pub compressibility: f32,
     /// Clamp negative pressures to 0 after each solve (default true).
+    #[cfg_attr(feature = "serde", serde(rename = "clamp_negative_pressure"))]
     pub clamp_negative: bool,
 }
 
 /// The linear solver of the pressure equation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Deserialize),
+    serde(deny_unknown_fields, default)
+)]
 pub struct LinearSolver {
     /// Which solver.
     pub kind: LinearSolverKind,
@@ -335,6 +413,7 @@ pub struct LinearSolver {
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize), serde(default))]
 pub struct Config {
     /// Spacing and radii.
     pub kernel: Kernel,
@@ -353,12 +432,12 @@ pub struct Config {
     /// Particle shifting, `None` to disable (the paper has none).
     pub shifting: Option<Shifting>,
     /// The neighbour-grid domain.
+    #[cfg_attr(feature = "serde", serde(skip))]
     pub domain: Domain,
 }
 
 impl Config {
-    /// [`Config::default`], as a constant (the solver's placeholder before
-    /// it is configured).
+    /// [`Config::default`], as a constant.
     pub const DEFAULT: Config = Config {
         kernel: Kernel {
             l0: 0.01,
@@ -409,11 +488,84 @@ impl Config {
     };
 }
 
+impl Config {
+    /// Every number 0, every enum at its first variant, every option off:
+    /// all zero bits, so that a `static` [`crate::Solver`] (which holds its
+    /// configuration) sits in `.bss`, not in flash. Not a valid
+    /// configuration: the solver's placeholder until it is configured.
+    pub(crate) const ZEROED: Config = Config {
+        kernel: Kernel {
+            l0: 0.0,
+            re_small: 0.0,
+            re_lap: 0.0,
+        },
+        time: TimeStep {
+            courant: 0.0,
+            dt_max: 0.0,
+            body_courant: 0.0,
+            contact_courant: 0.0,
+        },
+        physics: Physics {
+            rho: 0.0,
+            gx: 0.0,
+            gy: 0.0,
+            nu: 0.0,
+        },
+        surface: Surface {
+            test: SurfaceTest::NumberDensity,
+            beta: 0.0,
+            wall_surface: false,
+        },
+        pressure: Pressure {
+            gradient: GradientForm::Printed,
+            source: Source::Density { relaxation: 0.0 },
+            operator: PpeOperator::Laplacian,
+            compressibility: 0.0,
+            clamp_negative: false,
+        },
+        linear_solver: LinearSolver {
+            kind: LinearSolverKind::Jacobi,
+            tolerance: 0.0,
+            max_iterations: 0,
+            require_convergence: false,
+        },
+        collision: None,
+        shifting: None,
+        domain: Domain {
+            xmin: 0.0,
+            ymin: 0.0,
+            xmax: 0.0,
+            ymax: 0.0,
+        },
+    };
+}
+
 impl Default for Config {
     fn default() -> Config {
         Config::DEFAULT
     }
 }
+
+/// Each group's default is its part of [`Config::DEFAULT`] (what a case
+/// file's left-out keys take).
+macro_rules! group_defaults {
+    ($($group:ident: $ty:ty),*) => {
+        $(impl Default for $ty {
+            fn default() -> $ty {
+                Config::DEFAULT.$group
+            }
+        })*
+    };
+}
+
+group_defaults!(
+    kernel: Kernel,
+    time: TimeStep,
+    physics: Physics,
+    surface: Surface,
+    pressure: Pressure,
+    linear_solver: LinearSolver
+);
 
 impl Config {
     /// Eqs. (4), (9), (10) as the paper prints them: the gradient with
@@ -452,6 +604,41 @@ impl Config {
             restitution: 0.2,
         });
         c
+    }
+}
+
+impl Param {
+    /// The case file's table and key of a [`Config`] parameter (the serde
+    /// names of its group and field; `.` descends into an enum's table, `*`
+    /// is whichever variant the file names), `None` for a parameter the
+    /// builders check. The harness points its messages at this key.
+    pub const fn config_key(self) -> Option<(&'static str, &'static str)> {
+        Some(match self {
+            Param::L0 => ("kernel", "l0_m"),
+            Param::ReSmall => ("kernel", "re_small_l0"),
+            Param::ReLap => ("kernel", "re_lap_l0"),
+            Param::Courant => ("time", "courant"),
+            Param::DtMax => ("time", "dt_max_s"),
+            Param::BodyCourant => ("time", "body_courant"),
+            Param::ContactCourant => ("time", "contact_courant"),
+            Param::Rho => ("physics", "water_density_kg_m3"),
+            Param::Gx => ("physics", "gravity_x_m_s2"),
+            Param::Gy => ("physics", "gravity_y_m_s2"),
+            Param::Nu => ("physics", "viscosity_m2_s"),
+            Param::Beta => ("surface", "beta"),
+            Param::SurfaceThreshold => ("surface", "test.distribution.threshold_l0"),
+            Param::Compressibility => ("pressure", "compressibility_per_pa"),
+            Param::Relaxation => ("pressure", "source.*.relaxation"),
+            Param::DensityTime => ("pressure", "source.divergence.density_time_s"),
+            Param::OperatorBlend => ("pressure", "operator.projection.blend"),
+            Param::Solver => ("linear_solver", "kind"),
+            Param::Tolerance => ("linear_solver", "tolerance"),
+            Param::MaxIterations => ("linear_solver", "max_iterations"),
+            Param::CollisionDistance => ("collision", "distance_l0"),
+            Param::CollisionRestitution => ("collision", "restitution"),
+            Param::ShiftingCoefficient => ("shifting", "coefficient"),
+            _ => return None,
+        })
     }
 }
 

@@ -113,10 +113,12 @@ fn malformed_toml() {
 
 #[test]
 fn missing_parameter() {
+    // A key of the case's own tables is required (a key of the solver's
+    // tables takes the core's default: tests/casefile.rs).
     fails(
-        edited("plate.toml", replace_line("beta = ", "")),
+        edited("plate.toml", replace_line("velocity_m_s = ", "")),
         &["--cases", "cases", "plate", "2deg"],
-        &["plate.toml:", "numerics.beta", "missing field"],
+        &["plate.toml:", "plate.velocity_m_s", "missing field"],
     );
     fails(
         edited("block.toml", replace_line("gap_m = ", "")),
@@ -138,7 +140,7 @@ fn wrong_type_or_unknown_key() {
             replace_line("courant = ", "courant = \"fast\""),
         ),
         &["--cases", "cases", "plate", "2"],
-        &["plate.toml:", "numerics.courant", "invalid type"],
+        &["plate.toml:", "time.courant", "invalid type"],
     );
     fails(
         edited(
@@ -146,7 +148,31 @@ fn wrong_type_or_unknown_key() {
             replace_line("courant = ", "courant = 0.2\ncourrant = 0.3"),
         ),
         &["--cases", "cases", "plate", "2"],
-        &["plate.toml:", "numerics.courrant", "unknown field"],
+        &["plate.toml:", "time.courrant", "unknown field"],
+    );
+    // A misspelt variant of the source, and a table of the old layout.
+    fails(
+        edited(
+            "plate.toml",
+            replace_line(
+                "source = ",
+                "source = { divergance = { relaxation = 0.05 } }",
+            ),
+        ),
+        &["--cases", "cases", "plate", "2"],
+        &[
+            "plate.toml:",
+            "pressure.source",
+            "unknown variant `divergance`",
+        ],
+    );
+    fails(
+        edited(
+            "plate.toml",
+            replace_line("[kernel]", "[numerics]\nbeta = 0.97\n[kernel]"),
+        ),
+        &["--cases", "cases", "plate", "2"],
+        &["plate.toml:", "numerics: unknown table", "[kernel]"],
     );
 }
 
@@ -156,7 +182,7 @@ fn negative_parameter() {
     fails(
         edited("plate.toml", replace_line("l0_m = ", "l0_m = -0.001")),
         &["--cases", "cases", "plate", "2deg"],
-        &["plate.toml:", "numerics.l0_m", "must be > 0"],
+        &["plate.toml:", "kernel.l0_m", "must be > 0"],
     );
     fails(
         edited(
@@ -164,7 +190,7 @@ fn negative_parameter() {
             replace_line("dt_max_s = ", "dt_max_s = -1e-3"),
         ),
         &["--cases", "cases", "block", "500"],
-        &["block.toml:", "numerics.dt_max_s", "must be > 0"],
+        &["block.toml:", "time.dt_max_s", "must be > 0"],
     );
     // Checked by the core's builder.
     fails(

@@ -132,3 +132,36 @@ fn every_parameter_is_documented_with_a_comment() {
         }
     }
 }
+
+/// A key of the solver's tables that a file leaves out takes the core's
+/// default (`Config::default()`), and only that key: the file's other
+/// values stay.
+#[test]
+fn a_left_out_solver_key_takes_the_core_default() {
+    let text = std::fs::read_to_string(common::cases_dir().join("plate.toml")).unwrap();
+    let cut: String = text
+        .lines()
+        .filter(|l| !l.starts_with("beta = ") && !l.starts_with("kind = \"pcg_coarse\""))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    assert_ne!(cut, text);
+    let dir = std::env::temp_dir().join(format!("mps-left-out-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join("plate.toml");
+    std::fs::write(&p, cut).unwrap();
+    let CaseSpec::Plate(s) = load(&p).unwrap() else {
+        panic!("not a plate case")
+    };
+    std::fs::remove_dir_all(&dir).unwrap();
+    let (got, full, default) = (
+        s.file.config,
+        plate().file.config,
+        mps_core::Config::default(),
+    );
+    assert_eq!(got.surface.beta, default.surface.beta);
+    assert_eq!(got.linear_solver.kind, default.linear_solver.kind);
+    assert_ne!(full.linear_solver.kind, default.linear_solver.kind);
+    assert_eq!(got.kernel, full.kernel);
+    assert_eq!(got.pressure, full.pressure);
+    assert_eq!(got.linear_solver.tolerance, full.linear_solver.tolerance);
+}

@@ -76,8 +76,8 @@ fn the_laplacian_alone_stops_with_one_line() {
     let t = t
         .lines()
         .map(|l| {
-            if l.starts_with("projection_blend = ") {
-                "projection_blend = 1.0".to_string()
+            if l.starts_with("operator = ") {
+                "operator = { projection = { blend = 1.0 } }".to_string()
             } else {
                 l.to_string()
             }

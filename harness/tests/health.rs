@@ -25,10 +25,10 @@ fn printed_case(dir: &Path, solver: &str, allow: bool) {
             let key = l.split('=').next().unwrap_or("").trim();
             let set = |v: &str| format!("{key} = {v}");
             match (table.as_str(), key) {
-                ("[numerics]", "ppe_operator") => set("\"laplacian\""),
-                ("[numerics]", "gradient") => set("\"printed\""),
-                ("[numerics]", "ppe_source") => set("\"density\""),
-                ("[numerics]", "linear_solver") => set(&format!("\"{solver}\"")),
+                ("[pressure]", "operator") => set("\"laplacian\""),
+                ("[pressure]", "gradient") => set("\"printed\""),
+                ("[pressure]", "source") => set("{ density = { relaxation = 0.05 } }"),
+                ("[linear_solver]", "kind") => set(&format!("\"{solver}\"")),
                 ("[tank]", "inner_width_l0") => set("70"),
                 ("[tank]", "side_height_l0") => set("40"),
                 ("[fluid]", "nx") => set("70"),

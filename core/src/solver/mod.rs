@@ -182,7 +182,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
 
     /// An empty, unconfigured solver: `const` and all zero bits, so that a
     /// `static` of it lands in `.bss` and takes no flash for an initial image.
-    /// The configuration here is a placeholder ([`Config::DEFAULT`]);
+    /// The configuration here is a placeholder of zero bits (a `static`
+    /// solver stays in `.bss`);
     /// [`Solver::reset`] must install a real one
     /// before any use; until then the fallible calls return
     /// [`Error::NotConfigured`].
@@ -191,7 +192,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         #[allow(clippy::let_unit_value)]
         let () = Self::FITS_U16;
         Solver {
-            cfg: Config::DEFAULT,
+            cfg: Config::ZEROED,
             configured: false,
             parts: Particles::new(),
             grid: Grid::new(),

@@ -14,10 +14,11 @@ pub fn key_error(path: &Path, text: &str, table: &str, key: &str, reason: &str) 
     // line 1 when the table is missing too).
     let spans = Spans::of(text);
     let line = spans
-        .key_line(table, key)
+        .nearest_key_line(table, key)
         .or_else(|| spans.table_line(table))
         .unwrap_or(1);
     let loc = format!("{}:{}", path.display(), line);
+    let key = spans.resolve(table, key);
     HarnessError::input(format!("{loc}: {table}.{key}: {reason}"))
 }
 
@@ -83,35 +84,16 @@ pub(super) fn toml_error(
 }
 
 /// The case file's key (`table`, `key`) of a core parameter, `None` for a
-/// parameter no key sets (a builder's internal check). An exhaustive
-/// `match`: a parameter added to the core must be given its key here.
+/// parameter no key sets (a builder's internal check): the solver's from
+/// the core ([`Param::config_key`]), the builders' here (the test below
+/// fails for a parameter that neither maps).
 /// `body` is the table of the case's body or water (`plate`, `block`,
 /// `column`, `water`).
 fn core_key(name: Param, body: &'static str) -> Option<(&'static str, &'static str)> {
-    let n = "numerics";
+    if let Some(k) = name.config_key() {
+        return Some(k);
+    }
     let k = match name {
-        Param::L0 => (n, "l0_m"),
-        Param::ReSmall => (n, "re_small_l0"),
-        Param::ReLap => (n, "re_lap_l0"),
-        Param::Beta => (n, "beta"),
-        Param::Courant => (n, "courant"),
-        Param::DtMax => (n, "dt_max_s"),
-        Param::Tolerance => (n, "tolerance"),
-        Param::MaxIterations => (n, "max_iterations"),
-        Param::Relaxation => (n, "relaxation"),
-        Param::Compressibility => (n, "compressibility_per_pa"),
-        Param::CollisionDistance => (n, "collision_distance_l0"),
-        Param::CollisionRestitution => (n, "collision_restitution"),
-        Param::SurfaceThreshold => (n, "surface_threshold_l0"),
-        Param::BodyCourant => (n, "body_courant"),
-        Param::ContactCourant => (n, "contact_courant"),
-        Param::DensityTime => (n, "density_time_s"),
-        Param::OperatorBlend => (n, "projection_blend"),
-        Param::Solver => (n, "linear_solver"),
-        Param::Rho => ("physics", "water_density_kg_m3"),
-        Param::Gx => ("physics", "gravity_x_m_s2"),
-        Param::Gy => ("physics", "gravity_y_m_s2"),
-        Param::Nu => ("physics", "viscosity_m2_s"),
         // The grid domain is derived from the tank's height.
         Param::DomainXmin | Param::DomainYmin | Param::DomainXmax | Param::DomainYmax => {
             ("tank", "side_height_l0")
@@ -135,16 +117,10 @@ fn core_key(name: Param, body: &'static str) -> Option<(&'static str, &'static s
         Param::TankWidths => ("column", "tank_widths"),
         Param::Deadrise => ("wedge", "deadrise_deg"),
         Param::WedgeWidth => ("wedge", "half_width_m"),
-        // Set by the builders, not by a key.
-        Param::ShiftingCoefficient
-        | Param::BodyPosition
-        | Param::CellSize
-        | Param::CoarseLevel
-        | Param::Kind
-        | Param::Particle
-        | Param::Re
-        | Param::Row
-        | Param::TriangularPool => return None,
+        // Set by the builders, not by a key (BodyPosition, CellSize,
+        // CoarseLevel, Kind, Particle, Re, Row, TriangularPool: the test
+        // below counts them), or mapped by the core above.
+        _ => return None,
     };
     Some(k)
 }
@@ -230,14 +206,21 @@ mod tests {
                 }
             }
             let pending = !wedge && matches!(core_key(p, "wedge"), Some(("wedge", _)));
+            // The optional tables and variants: no shipped case turns
+            // collision or shifting on, or uses the distribution test.
+            let optional = matches!(
+                core_key(p, ""),
+                Some(("collision" | "shifting", _))
+                    | Some(("surface", "test.distribution.threshold_l0"))
+            );
             match seen {
-                Some(false) if pending => {}
+                Some(false) if pending || optional => {}
                 Some(false) => panic!("{p:?} (`{p}`) maps to a key that no case file has"),
                 Some(true) => {}
                 None => unmapped.push(p),
             }
         }
         // The parameters only the builders check (no key sets them).
-        assert_eq!(unmapped.len(), 9, "{unmapped:?}");
+        assert_eq!(unmapped.len(), 8, "{unmapped:?}");
     }
 }

@@ -2,12 +2,17 @@
 //! error messages, and their translation into the core's
 //! [`mps_core::cases::BlockCase`] and [`mps_core::cases::PlateCase`].
 //!
-//! Every key is required (a missing key is an error, never a silent
-//! default) and unknown keys are rejected, so that a typo cannot go unseen.
+//! The case's own tables (`[case]`, `[tank]`, `[plate]`, ...) must give
+//! every key; the solver's tables (`[kernel]`, `[time]`, `[physics]`,
+//! `[surface]`, `[pressure]`, `[linear_solver]`, `[collision]`,
+//! `[shifting]`) are read straight into the core's [`Config`] (its `serde`
+//! feature), where a key left out takes the core's default. Unknown tables
+//! and keys are rejected everywhere, so that a typo cannot go unseen.
 //! Keys carry their unit as a suffix (`_m`, `_s`, `_kg_m3`, `_l0` for
 //! multiples of the particle spacing, ...); dimensionless keys have none.
 
 mod checks;
+mod fields;
 mod messages;
 mod schema;
 mod spans;
@@ -19,11 +24,40 @@ pub use schema::*;
 use crate::error::HarnessError;
 use checks::{check_plate, check_validation_case, settings};
 use messages::toml_error;
+use mps_core::Config;
 use std::path::Path;
 
+/// Parses `text` as a case file `F`: `F`'s own tables (their keys checked
+/// by `F`'s schema), the solver's tables into the core's [`Config`] (put in
+/// the file by `put`; a key left out takes the core's default), and no
+/// other table or top-level key.
+fn parse<F: serde::de::DeserializeOwned>(
+    path: &Path,
+    text: &str,
+    put: impl FnOnce(&mut F, Config),
+) -> Result<F, HarnessError> {
+    let table: toml::Table = toml::from_str(text).map_err(|e| toml_error(path, text, &e, true))?;
+    let (own, solver) = (fields::fields_of::<F>(), fields::fields_of::<Config>());
+    if let Some(k) = table
+        .keys()
+        .find(|k| !own.contains(&k.as_str()) && !solver.contains(&k.as_str()))
+    {
+        let line = spans::Spans::of(text).table_line(k).unwrap_or(1);
+        let known: Vec<String> = own.iter().chain(solver).map(|t| format!("[{t}]")).collect();
+        return Err(HarnessError::input(format!(
+            "{}:{line}: {k}: unknown table, expected one of {}",
+            path.display(),
+            known.join(", ")
+        )));
+    }
+    let mut file: F = toml::from_str(text).map_err(|e| toml_error(path, text, &e, false))?;
+    let config: Config = toml::from_str(text).map_err(|e| toml_error(path, text, &e, false))?;
+    put(&mut file, config);
+    Ok(file)
+}
+
 fn load_dam_break(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
-    let file: DamBreakFile =
-        toml::from_str(&text).map_err(|e| toml_error(path, &text, &e, false))?;
+    let file: DamBreakFile = parse(path, &text, |f: &mut DamBreakFile, c| f.config = c)?;
     let settings = settings(path, &text, &file.output)?;
     let c = &file.column;
     if c.width < 2 {
@@ -82,7 +116,7 @@ fn load_dam_break(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
     }
     // The front is compared in Martin & Moyce's variables, T = t sqrt(2g/a)
     // and Z = z/a: they need the column to fall down, along -y.
-    if !(file.physics.gravity_y_m_s2 < 0.0) {
+    if !(file.config.physics.gy < 0.0) {
         return Err(key_error(
             path,
             &text,
@@ -103,8 +137,7 @@ fn load_dam_break(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
 }
 
 fn load_hydrostatic(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
-    let file: HydrostaticFile =
-        toml::from_str(&text).map_err(|e| toml_error(path, &text, &e, false))?;
+    let file: HydrostaticFile = parse(path, &text, |f: &mut HydrostaticFile, c| f.config = c)?;
     let settings = settings(path, &text, &file.output)?;
     if file.water.width == 0 {
         return Err(key_error(path, &text, "water", "width", "must be >= 1"));
@@ -152,7 +185,7 @@ fn load_hydrostatic(path: &Path, text: String) -> Result<CaseSpec, HarnessError>
 }
 
 fn load_wedge(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
-    let file: WedgeFile = toml::from_str(&text).map_err(|e| toml_error(path, &text, &e, false))?;
+    let file: WedgeFile = parse(path, &text, |f: &mut WedgeFile, c| f.config = c)?;
     let a = &file.analysis;
     if a.instants_wetted_fraction.is_empty()
         || !a
@@ -280,7 +313,7 @@ pub fn load(path: &Path) -> Result<CaseSpec, HarnessError> {
         };
     match kind.as_str() {
         "plate" => {
-            let file: PlateFile = toml::from_str(&text).map_err(|e| toml_error(path, &text, &e, false))?;
+            let file: PlateFile = parse(path, &text, |f: &mut PlateFile, c| f.config = c)?;
             let settings = settings(path, &text, &file.output)?;
             let case = file.case_at(file.plate.angle_deg);
             let spec = PlateSpec { path: path.to_path_buf(), text, file, case, settings };
@@ -288,7 +321,7 @@ pub fn load(path: &Path) -> Result<CaseSpec, HarnessError> {
             Ok(CaseSpec::Plate(spec))
         }
         "block" => {
-            let file: BlockFile = toml::from_str(&text).map_err(|e| toml_error(path, &text, &e, false))?;
+            let file: BlockFile = parse(path, &text, |f: &mut BlockFile, c| f.config = c)?;
             let settings = settings(path, &text, &file.output)?;
             if file.block.densities_kg_m3.is_empty() {
                 return Err(key_error(path, &text, "block", "densities_kg_m3", "must list at least one density"));

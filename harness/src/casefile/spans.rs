@@ -39,10 +39,75 @@ impl<'a> Spans<'a> {
         Some(self.line_of(at.start))
     }
 
-    /// The line of `key` inside `[table]`.
+    /// The line of `key` inside `[table]`, `None` when the file does not
+    /// hold it. A dotted `key` descends into sub-tables and inline tables
+    /// (`source.divergence.relaxation`), `*` standing for the one key a
+    /// table holds (an enum's variant).
+    #[cfg_attr(not(test), allow(dead_code))]
     pub(crate) fn key_line(&self, table: &str, key: &str) -> Option<usize> {
-        let at = self.table(table)?.key(key)?.span()?;
-        Some(self.line_of(at.start))
+        match self.deepest(table, key) {
+            (line, true) => line,
+            _ => None,
+        }
+    }
+
+    /// The line of `key`, or of the deepest of its leading keys that the
+    /// file holds (a variant other than the one named).
+    pub(crate) fn nearest_key_line(&self, table: &str, key: &str) -> Option<usize> {
+        self.deepest(table, key).0
+    }
+
+    /// The line of the deepest key of the path found, and whether it is
+    /// the whole path.
+    fn deepest(&self, table: &str, key: &str) -> (Option<usize>, bool) {
+        let Some(mut like) = self.table(table).map(|t| t as &dyn toml_edit::TableLike) else {
+            return (None, false);
+        };
+        let mut line = None;
+        let segs: Vec<&str> = key.split('.').collect();
+        for (n, seg) in segs.iter().enumerate() {
+            let name = if *seg == "*" {
+                match like.iter().next() {
+                    Some((k, _)) => k.to_string(),
+                    None => return (line, false),
+                }
+            } else {
+                seg.to_string()
+            };
+            let Some((k, item)) = like.get_key_value(&name) else {
+                return (line, false);
+            };
+            // Keys inside inline tables carry no span here: their value's.
+            if let Some(at) = k.span().or_else(|| item.span()) {
+                line = Some(self.line_of(at.start));
+            }
+            match item.as_table_like() {
+                Some(t) => like = t,
+                None => return (line, n + 1 == segs.len()),
+            }
+        }
+        (line, true)
+    }
+
+    /// `key` with each `*` replaced by the key the file holds there (as
+    /// [`Spans::key_line`] reads it); a `*` the file does not resolve stays.
+    pub(crate) fn resolve(&self, table: &str, key: &str) -> String {
+        let mut like: Option<&dyn toml_edit::TableLike> = self.table(table).map(|t| t as _);
+        let mut out = Vec::new();
+        for seg in key.split('.') {
+            let name = match (seg, like) {
+                ("*", Some(t)) => t
+                    .iter()
+                    .next()
+                    .map_or("*".to_string(), |(k, _)| k.to_string()),
+                _ => seg.to_string(),
+            };
+            like = like
+                .and_then(|t| t.get(&name))
+                .and_then(|i| i.as_table_like());
+            out.push(name);
+        }
+        out.join(".")
     }
 
     /// The table and the key whose text holds byte `offset` (a key's text
@@ -100,6 +165,32 @@ mod tests {
         assert_eq!(s.key_line("tank", "wall_layers"), Some(9));
         assert_eq!(s.key_line("tank", "beta"), None);
         assert_eq!(s.table_line("physics"), None);
+    }
+
+    #[test]
+    fn dotted_keys_descend_into_inline_tables() {
+        let t = "[pressure]\ngradient = \"pairwise\"\noperator = \"laplacian\"\nsource = { divergence = { relaxation = 0.05, density_time_s = 0.01 } }\n";
+        let s = Spans::of(t);
+        assert_eq!(
+            s.key_line("pressure", "source.divergence.density_time_s"),
+            Some(4)
+        );
+        assert_eq!(s.key_line("pressure", "source.*.relaxation"), Some(4));
+        assert_eq!(
+            s.resolve("pressure", "source.*.relaxation"),
+            "source.divergence.relaxation"
+        );
+        // A missing variant: not there, but the deepest key found is.
+        assert_eq!(s.key_line("pressure", "source.mixed.relaxation"), None);
+        assert_eq!(
+            s.nearest_key_line("pressure", "source.mixed.relaxation"),
+            Some(4)
+        );
+        // The same through sub-table headers.
+        let s = Spans::of(
+            "[pressure]\ngradient = \"pairwise\"\n[pressure.source.density]\nrelaxation = 0.2\n",
+        );
+        assert_eq!(s.key_line("pressure", "source.*.relaxation"), Some(4));
     }
 
     #[test]

@@ -64,7 +64,8 @@ pub(crate) fn ref_cp_text(v: f64) -> String {
     }
 }
 
-/// The configuration as JSON, keyed like the case files.
+/// The configuration as JSON, flat, keyed as the case files were before
+/// their solver tables were grouped (kept: summaries compare across versions).
 pub fn config_json(c: &Config) -> Value {
     json!({
         "l0_m": c.kernel.l0, "re_small_l0": c.kernel.re_small, "re_lap_l0": c.kernel.re_lap, "beta": c.surface.beta,

@@ -32,14 +32,15 @@ pub struct BlockAnalysisFile {
 
 /// A whole block file.
 #[derive(Deserialize, Debug, Clone, PartialEq)]
-#[serde(deny_unknown_fields)]
+// Top-level tables are checked by the loader (the solver\'s are `Config`\'s).
 pub struct BlockFile {
     /// `[case]`.
     pub case: CaseMeta,
-    /// `[numerics]`.
-    pub numerics: Numerics,
-    /// `[physics]`.
-    pub physics: Physics,
+    /// The solver's tables (`[kernel]`, `[time]`, `[physics]`, `[surface]`,
+    /// `[pressure]`, `[linear_solver]`, `[collision]`, `[shifting]`): read
+    /// into the core's [`Config`] by [`crate::casefile::load`].
+    #[serde(skip)]
+    pub config: Config,
     /// `[tank]`.
     pub tank: TankFile,
     /// `[fluid]`.
@@ -82,7 +83,7 @@ impl BlockFile {
     /// The core's case at `density` (kg/m^3).
     pub fn case_at(&self, density: f32) -> BlockCase {
         BlockCase {
-            config: self.numerics.config(&self.physics),
+            config: self.config,
             tank: self.tank.tank(),
             fluid_nx: self.fluid.nx,
             fluid_ny: self.fluid.ny,

@@ -36,14 +36,15 @@ pub struct SweepFile {
 
 /// A whole plate file.
 #[derive(Deserialize, Debug, Clone, PartialEq)]
-#[serde(deny_unknown_fields)]
+// Top-level tables are checked by the loader (the solver\'s are `Config`\'s).
 pub struct PlateFile {
     /// `[case]`.
     pub case: CaseMeta,
-    /// `[numerics]`.
-    pub numerics: Numerics,
-    /// `[physics]`.
-    pub physics: Physics,
+    /// The solver's tables (`[kernel]`, `[time]`, `[physics]`, `[surface]`,
+    /// `[pressure]`, `[linear_solver]`, `[collision]`, `[shifting]`): read
+    /// into the core's [`Config`] by [`crate::casefile::load`].
+    #[serde(skip)]
+    pub config: Config,
     /// `[tank]`.
     pub tank: TankFile,
     /// `[fluid]`.
@@ -75,7 +76,7 @@ impl PlateFile {
     /// The core's case at `angle_deg`.
     pub fn case_at(&self, angle_deg: f32) -> PlateCase {
         PlateCase {
-            config: self.numerics.config(&self.physics),
+            config: self.config,
             tank: self.tank.tank(),
             fluid_nx: self.fluid.nx,
             fluid_ny: self.fluid.ny,

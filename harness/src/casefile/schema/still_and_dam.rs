@@ -36,14 +36,15 @@ pub struct DamBreakAnalysisFile {
 
 /// A whole dam-break file.
 #[derive(Deserialize, Debug, Clone, PartialEq)]
-#[serde(deny_unknown_fields)]
+// Top-level tables are checked by the loader (the solver\'s are `Config`\'s).
 pub struct DamBreakFile {
     /// `[case]`.
     pub case: CaseMeta,
-    /// `[numerics]`.
-    pub numerics: Numerics,
-    /// `[physics]`.
-    pub physics: Physics,
+    /// The solver's tables (`[kernel]`, `[time]`, `[physics]`, `[surface]`,
+    /// `[pressure]`, `[linear_solver]`, `[collision]`, `[shifting]`): read
+    /// into the core's [`Config`] by [`crate::casefile::load`].
+    #[serde(skip)]
+    pub config: Config,
     /// `[column]`.
     pub column: ColumnFile,
     /// `[tank]`.
@@ -74,14 +75,15 @@ pub struct HydrostaticAnalysisFile {
 
 /// A whole still-water file.
 #[derive(Deserialize, Debug, Clone, PartialEq)]
-#[serde(deny_unknown_fields)]
+// Top-level tables are checked by the loader (the solver\'s are `Config`\'s).
 pub struct HydrostaticFile {
     /// `[case]`.
     pub case: CaseMeta,
-    /// `[numerics]`.
-    pub numerics: Numerics,
-    /// `[physics]`.
-    pub physics: Physics,
+    /// The solver's tables (`[kernel]`, `[time]`, `[physics]`, `[surface]`,
+    /// `[pressure]`, `[linear_solver]`, `[collision]`, `[shifting]`): read
+    /// into the core's [`Config`] by [`crate::casefile::load`].
+    #[serde(skip)]
+    pub config: Config,
     /// `[water]`.
     pub water: WaterFile,
     /// `[tank]`.
@@ -126,7 +128,7 @@ impl DamBreakFile {
     /// The core's case.
     pub fn case(&self) -> DamBreakCase {
         DamBreakCase {
-            config: self.numerics.config(&self.physics),
+            config: self.config,
             width: self.column.width,
             tank_widths: self.column.tank_widths,
             wall_layers: self.tank.wall_layers,
@@ -139,7 +141,7 @@ impl HydrostaticFile {
     /// The core's case.
     pub fn case(&self) -> HydrostaticCase {
         HydrostaticCase {
-            config: self.numerics.config(&self.physics),
+            config: self.config,
             width: self.water.width,
             depth: self.water.depth,
             wall_layers: self.tank.wall_layers,

@@ -54,14 +54,15 @@ pub struct WedgeOutputFile {
 
 /// A whole wedge file.
 #[derive(Deserialize, Debug, Clone, PartialEq)]
-#[serde(deny_unknown_fields)]
+// Top-level tables are checked by the loader (the solver\'s are `Config`\'s).
 pub struct WedgeFile {
     /// `[case]`.
     pub case: CaseMeta,
-    /// `[numerics]`.
-    pub numerics: Numerics,
-    /// `[physics]`.
-    pub physics: Physics,
+    /// The solver's tables (`[kernel]`, `[time]`, `[physics]`, `[surface]`,
+    /// `[pressure]`, `[linear_solver]`, `[collision]`, `[shifting]`): read
+    /// into the core's [`Config`] by [`crate::casefile::load`].
+    #[serde(skip)]
+    pub config: Config,
     /// `[tank]`.
     pub tank: TankFile,
     /// `[fluid]`.
@@ -79,9 +80,9 @@ impl WedgeFile {
     /// half-width (the outer row's last cell reaches it).
     pub fn case_at(&self, deadrise_deg: f32) -> WedgeCase {
         let face_particles =
-            Self::face_particles(self.wedge.half_width_m, self.numerics.l0_m, deadrise_deg);
+            Self::face_particles(self.wedge.half_width_m, self.config.kernel.l0, deadrise_deg);
         WedgeCase {
-            config: self.numerics.config(&self.physics),
+            config: self.config,
             tank: self.tank.tank(),
             fluid_nx: self.fluid.nx,
             fluid_ny: self.fluid.ny,
