@@ -20,11 +20,8 @@ pub struct Domain {
 /// Which linear solver the pressure Poisson equation (9) uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Deserialize),
-    serde(rename_all = "snake_case", deny_unknown_fields)
-)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case", deny_unknown_fields))]
 pub enum LinearSolverKind {
     /// Jacobi iteration.
     Jacobi,
@@ -42,11 +39,8 @@ pub enum LinearSolverKind {
 /// Which form of the pressure gradient (4) the correction (10) uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Deserialize),
-    serde(rename_all = "snake_case", deny_unknown_fields)
-)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case", deny_unknown_fields))]
 pub enum GradientForm {
     /// Eq. (4) as printed: `(P_j - P_i)`.
     Printed,
@@ -66,11 +60,8 @@ pub enum GradientForm {
 /// Source term of the pressure Poisson equation, with its parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Deserialize),
-    serde(rename_all = "snake_case", deny_unknown_fields)
-)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case", deny_unknown_fields))]
 pub enum Source {
     /// Eq. (9) as printed: `-(gamma rho/dt^2)(n* - n0)/n0`.
     Density {
@@ -151,11 +142,8 @@ impl Source {
 /// The operator of the pressure equation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Deserialize),
-    serde(rename_all = "snake_case", deny_unknown_fields)
-)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case", deny_unknown_fields))]
 pub enum PpeOperator {
     /// The Laplacian model (6) at `re_lap` (the paper's).
     Laplacian,
@@ -176,11 +164,8 @@ pub enum PpeOperator {
 /// How free-surface particles are found (they get `P = 0`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Deserialize),
-    serde(rename_all = "snake_case", deny_unknown_fields)
-)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case", deny_unknown_fields))]
 pub enum SurfaceTest {
     /// Eq. (19): `n* < beta n0`.
     NumberDensity,
@@ -217,11 +202,8 @@ pub enum SurfaceTest {
 /// its normal relative velocity reversed with restitution `restitution`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Deserialize),
-    serde(deny_unknown_fields)
-)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct Collision {
     /// Collision distance in units of `l0` (default 0.5).
     #[cfg_attr(feature = "serde", serde(rename = "distance_l0"))]
@@ -242,11 +224,8 @@ pub struct Collision {
 /// booked in [`crate::energy::Work::shifting`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Deserialize),
-    serde(deny_unknown_fields)
-)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct Shifting {
     /// Dimensionless coefficient (a fraction of `l0^2` per step).
     pub coefficient: f32,
@@ -255,11 +234,8 @@ pub struct Shifting {
 /// The kernel of the particle interactions: the spacing and the radii.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Deserialize),
-    serde(deny_unknown_fields, default)
-)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
 pub struct Kernel {
     /// Initial particle spacing `l0` (m).
     #[cfg_attr(feature = "serde", serde(rename = "l0_m"))]
@@ -276,11 +252,8 @@ pub struct Kernel {
 /// The time step: eq. (20) and the limits that resolve a moving body's contact.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Deserialize),
-    serde(deny_unknown_fields, default)
-)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
 pub struct TimeStep {
     /// Courant number `C` of eq. (20) (default 0.2).
     pub courant: f32,
@@ -308,11 +281,8 @@ pub struct TimeStep {
 /// The fluid's physical constants.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Deserialize),
-    serde(deny_unknown_fields, default)
-)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
 pub struct Physics {
     /// Water density (kg/m^3), also the density of wall particles in the PPE.
     #[cfg_attr(feature = "serde", serde(rename = "water_density_kg_m3"))]
@@ -331,11 +301,8 @@ pub struct Physics {
 /// How the free surface is found (its particles get `P = 0`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Deserialize),
-    serde(deny_unknown_fields, default)
-)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
 pub struct Surface {
     /// The test (default: eq. (19) alone).
     pub test: SurfaceTest,
@@ -351,11 +318,8 @@ pub struct Surface {
 /// The pressure equation (9) and the correction (10).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Deserialize),
-    serde(deny_unknown_fields, default)
-)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
 pub struct Pressure {
     /// Gradient form of the correction (10).
     pub gradient: GradientForm,
@@ -377,11 +341,8 @@ pub struct Pressure {
 /// The linear solver of the pressure equation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Deserialize),
-    serde(deny_unknown_fields, default)
-)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
 pub struct LinearSolver {
     /// Which solver.
     pub kind: LinearSolverKind,
@@ -413,7 +374,8 @@ pub struct LinearSolver {
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
-#[cfg_attr(feature = "serde", derive(serde::Deserialize), serde(default))]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default))]
 pub struct Config {
     /// Spacing and radii.
     pub kernel: Kernel,

@@ -5,11 +5,8 @@ use super::*;
 /// The start lattice of a case's water and tank.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Deserialize),
-    serde(rename_all = "snake_case")
-)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Packing {
     /// Particles at `(i l0, j l0)`. Under gravity this start rearranges once
     /// (see [`TriangularPool`]): the block drop then gains about 2 J/m

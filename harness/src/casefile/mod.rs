@@ -372,68 +372,32 @@ pub fn load_kind(path: &Path, kind: &str) -> Result<CaseSpec, HarnessError> {
     Ok(spec)
 }
 
-/// [`load_kind`], then the spec of that kind (`pick` returns it).
-fn load_as<T>(
-    path: &Path,
-    kind: &str,
-    pick: impl FnOnce(CaseSpec) -> Option<T>,
-) -> Result<T, HarnessError> {
-    pick(load_kind(path, kind)?).ok_or_else(|| {
-        HarnessError::input(format!("{}: case.kind: expected `{kind}`", path.display()))
-    })
+/// A loader of one kind of case file: [`load_kind`], then its spec.
+macro_rules! loader {
+    ($($(#[$doc:meta])* $name:ident: $kind:literal => $variant:ident($spec:ty);)*) => {$(
+        $(#[$doc])*
+        pub fn $name(path: &Path) -> Result<$spec, HarnessError> {
+            match load_kind(path, $kind)? {
+                CaseSpec::$variant(s) => Ok(s),
+                _ => Err(HarnessError::input(format!(
+                    "{}: case.kind: expected `{}`",
+                    path.display(),
+                    $kind
+                ))),
+            }
+        }
+    )*};
 }
 
-/// Loads a case file that must be a plate case.
-pub fn plate_file(path: &Path) -> Result<PlateSpec, HarnessError> {
-    load_as(path, "plate", |s| {
-        if let CaseSpec::Plate(s) = s {
-            Some(s)
-        } else {
-            None
-        }
-    })
-}
-
-/// Loads a case file that must be a wedge case.
-pub fn wedge_file(path: &Path) -> Result<WedgeSpec, HarnessError> {
-    load_as(path, "wedge", |s| {
-        if let CaseSpec::Wedge(s) = s {
-            Some(s)
-        } else {
-            None
-        }
-    })
-}
-
-/// Loads a case file that must be a block case.
-pub fn block_file(path: &Path) -> Result<BlockSpec, HarnessError> {
-    load_as(path, "block", |s| {
-        if let CaseSpec::Block(s) = s {
-            Some(s)
-        } else {
-            None
-        }
-    })
-}
-
-/// Loads a still-water case file.
-pub fn hydrostatic_file(path: &Path) -> Result<HydrostaticSpec, HarnessError> {
-    load_as(path, "hydrostatic", |s| {
-        if let CaseSpec::Hydrostatic(s) = s {
-            Some(s)
-        } else {
-            None
-        }
-    })
-}
-
-/// Loads a dam-break case file.
-pub fn dam_break_file(path: &Path) -> Result<DamBreakSpec, HarnessError> {
-    load_as(path, "dambreak", |s| {
-        if let CaseSpec::DamBreak(s) = s {
-            Some(s)
-        } else {
-            None
-        }
-    })
+loader! {
+    /// Loads a case file that must be a plate case.
+    plate_file: "plate" => Plate(PlateSpec);
+    /// Loads a case file that must be a wedge case.
+    wedge_file: "wedge" => Wedge(WedgeSpec);
+    /// Loads a case file that must be a block case.
+    block_file: "block" => Block(BlockSpec);
+    /// Loads a still-water case file.
+    hydrostatic_file: "hydrostatic" => Hydrostatic(HydrostaticSpec);
+    /// Loads a dam-break case file.
+    dam_break_file: "dambreak" => DamBreak(DamBreakSpec);
 }

@@ -51,8 +51,8 @@ pub const CHECKS: &[&dyn Check] = &[
     &dam_break::DamBreak,
     &plate_symmetry::PlateSymmetry,
     &plate_impulse::PlateImpulse,
-    &plate_reference::PlateReferenceCp,
-    &plate_impulse_angles::PlateImpulseAngles,
+    &plate_reference::PLATE_REFERENCE_CP,
+    &plate_impulse_angles::PLATE_IMPULSE_ANGLES,
     &plate_raw_peak::PlateRawPeak,
     &wedge::Wedge,
 ];

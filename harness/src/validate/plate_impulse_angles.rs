@@ -4,8 +4,8 @@
 //! `plate_impulse_angles.svg`.
 
 use super::plate_impulse::{IMPULSE_TOLERANCE, IMPULSE_WINDOW};
-use super::plate_reference::{angle_runs, plates_and_references};
-use super::{pass_fail, Check, Inputs, Put, RunKey, Runs, Section, Verdict};
+use super::plate_reference::AngleCheck;
+use super::{pass_fail, Put, Section, Verdict};
 use crate::analysis::impulse::{ImpulseProblem, Reference};
 use crate::analysis::wagner_plate::PlateReference;
 use crate::error::HarnessError;
@@ -14,18 +14,7 @@ use crate::run::validation::PlateRun;
 use std::fmt::Write as _;
 
 /// The check.
-pub struct PlateImpulseAngles;
-
-impl Check for PlateImpulseAngles {
-    fn runs(&self) -> Vec<RunKey> {
-        angle_runs()
-    }
-
-    fn judge(&self, _: &Inputs, runs: &Runs, put: &Put) -> Result<Section, HarnessError> {
-        let (plates, likes) = plates_and_references(runs)?;
-        section(&plates, &likes, put)
-    }
-}
+pub const PLATE_IMPULSE_ANGLES: AngleCheck = AngleCheck(section);
 
 /// The pressure impulse of each gauge's face average from the contact to
 /// full wetting (plus the 0-degree window) at every angle, against the flat

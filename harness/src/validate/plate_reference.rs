@@ -14,11 +14,17 @@ use std::fmt::Write as _;
 /// reference, each gauge, 2-10 degrees.
 pub const PLATE_TOLERANCE: f64 = 0.15;
 
+/// A check of the plates at 0 degrees and [`PLATE_ANGLES`] with their
+/// like-for-like references: its verdicts and section from them.
+pub struct AngleCheck(
+    pub fn(&[&PlateRun], &[Result<PlateReference, String>], &Put) -> Result<Section, HarnessError>,
+);
+
 /// The check.
-pub struct PlateReferenceCp;
+pub const PLATE_REFERENCE_CP: AngleCheck = AngleCheck(section);
 
 /// The plate runs of the angle checks: 0 degrees, then [`PLATE_ANGLES`].
-pub(super) fn angle_runs() -> Vec<RunKey> {
+fn angle_runs() -> Vec<RunKey> {
     let mut keys = vec![RunKey::Plate(0.0)];
     keys.extend(PLATE_ANGLES.iter().map(|a| RunKey::Plate(*a)));
     keys
@@ -26,7 +32,7 @@ pub(super) fn angle_runs() -> Vec<RunKey> {
 
 /// The plates of [`angle_runs`] and the like-for-like reference of each
 /// (or why there is none).
-pub(super) fn plates_and_references(
+fn plates_and_references(
     runs: &Runs,
 ) -> Result<(Vec<&PlateRun>, Vec<Result<PlateReference, String>>), HarnessError> {
     let mut angles = vec![0.0f32];
@@ -39,14 +45,14 @@ pub(super) fn plates_and_references(
     Ok((plates, likes))
 }
 
-impl Check for PlateReferenceCp {
+impl Check for AngleCheck {
     fn runs(&self) -> Vec<RunKey> {
         angle_runs()
     }
 
     fn judge(&self, _: &Inputs, runs: &Runs, put: &Put) -> Result<Section, HarnessError> {
         let (plates, likes) = plates_and_references(runs)?;
-        section(&plates, &likes, put)
+        (self.0)(&plates, &likes, put)
     }
 }
 
