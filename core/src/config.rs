@@ -21,7 +21,10 @@ pub struct Domain {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[cfg_attr(feature = "serde", derive(serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "snake_case", deny_unknown_fields))]
+#[cfg_attr(
+    feature = "serde",
+    serde(rename_all = "snake_case", deny_unknown_fields)
+)]
 pub enum LinearSolverKind {
     /// Jacobi iteration.
     Jacobi,
@@ -40,7 +43,10 @@ pub enum LinearSolverKind {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[cfg_attr(feature = "serde", derive(serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "snake_case", deny_unknown_fields))]
+#[cfg_attr(
+    feature = "serde",
+    serde(rename_all = "snake_case", deny_unknown_fields)
+)]
 pub enum GradientForm {
     /// Eq. (4) as printed: `(P_j - P_i)`.
     Printed,
@@ -61,7 +67,10 @@ pub enum GradientForm {
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[cfg_attr(feature = "serde", derive(serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "snake_case", deny_unknown_fields))]
+#[cfg_attr(
+    feature = "serde",
+    serde(rename_all = "snake_case", deny_unknown_fields)
+)]
 pub enum Source {
     /// Eq. (9) as printed: `-(gamma rho/dt^2)(n* - n0)/n0`.
     Density {
@@ -143,7 +152,10 @@ impl Source {
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[cfg_attr(feature = "serde", derive(serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "snake_case", deny_unknown_fields))]
+#[cfg_attr(
+    feature = "serde",
+    serde(rename_all = "snake_case", deny_unknown_fields)
+)]
 pub enum PpeOperator {
     /// The Laplacian model (6) at `re_lap` (the paper's).
     Laplacian,
@@ -165,7 +177,10 @@ pub enum PpeOperator {
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[cfg_attr(feature = "serde", derive(serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "snake_case", deny_unknown_fields))]
+#[cfg_attr(
+    feature = "serde",
+    serde(rename_all = "snake_case", deny_unknown_fields)
+)]
 pub enum SurfaceTest {
     /// Eq. (19): `n* < beta n0`.
     NumberDensity,
@@ -276,6 +291,11 @@ pub struct TimeStep {
     /// `body_courant` no longer applies: the step grows back by at most
     /// 20 % a step to what (20) and the other limits allow.
     pub contact_courant: f32,
+    /// Largest relative change of the step from one step to the next
+    /// while a moving body approaches the fluid or wets (default 0.2): a
+    /// sudden cut of `dt` scales the divergence source (`1/dt`) at once,
+    /// which can pull a whole tank negative for a step; in `(0, 1]`.
+    pub step_change: f32,
 }
 
 /// The fluid's physical constants.
@@ -411,6 +431,7 @@ impl Config {
             dt_max: 1.0e-3,
             body_courant: 0.05,
             contact_courant: 0.0,
+            step_change: 0.2,
         },
         physics: Physics {
             rho: 1000.0,
@@ -466,6 +487,7 @@ impl Config {
             dt_max: 0.0,
             body_courant: 0.0,
             contact_courant: 0.0,
+            step_change: 0.0,
         },
         physics: Physics {
             rho: 0.0,
@@ -583,6 +605,7 @@ impl Param {
             Param::DtMax => ("time", "dt_max_s"),
             Param::BodyCourant => ("time", "body_courant"),
             Param::ContactCourant => ("time", "contact_courant"),
+            Param::StepChange => ("time", "step_change"),
             Param::Rho => ("physics", "water_density_kg_m3"),
             Param::Gx => ("physics", "gravity_x_m_s2"),
             Param::Gy => ("physics", "gravity_y_m_s2"),
@@ -694,6 +717,9 @@ impl Config {
             && self.time.contact_courant <= 1.0)
         {
             return Err(bad(Param::ContactCourant, "must be in [0, 1]"));
+        }
+        if !(self.time.step_change > 0.0 && self.time.step_change <= 1.0) {
+            return Err(bad(Param::StepChange, "must be in (0, 1]"));
         }
         if !(self.pressure.source.density_time().is_finite()
             && self.pressure.source.density_time() >= 0.0)

@@ -95,6 +95,8 @@ params! {
     BodyCourant => "body_courant",
     /// The contact point's Courant limit (`contact_courant`).
     ContactCourant => "contact_courant",
+    /// The step's largest relative change near a body (`step_change`).
+    StepChange => "step_change",
     /// The density source's time scale (`density_time`).
     DensityTime => "density_time",
     /// The particle shifting coefficient (`shifting.coefficient`).

@@ -55,9 +55,9 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                     dt = c;
                 }
             }
-            // Growth by at most `APPROACH` a step: the divergence source
-            // goes as 1/dt (see the approach below).
-            let grow = self.last.dt * (1.0 + APPROACH);
+            // Growth by at most `step_change` a step: the divergence
+            // source goes as 1/dt (see the approach below).
+            let grow = self.last.dt * (1.0 + cfg.time.step_change);
             if contact && self.last.dt > 0.0 && grow < dt {
                 dt = grow;
             }
@@ -71,13 +71,13 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                     dt = c;
                 } else {
                     // On the approach the step shrinks towards `c` by at
-                    // most `APPROACH` of itself a step, reaching it as the
+                    // most `step_change` of itself a step, reaching it as the
                     // gap reaches the margin: a sudden four-fold cut of
                     // `dt` scales the non-hydrostatic part of the pressure
                     // (the divergence source goes as 1/dt) four-fold in one
                     // step, which pulled the whole plate tank negative for
                     // that step (8411 of 10 000 pressures clamped at 33.9 ms).
-                    let ramp = c + APPROACH * (self.body_gap() - margin) / ub;
+                    let ramp = c + cfg.time.step_change * (self.body_gap() - margin) / ub;
                     if ramp < dt {
                         dt = ramp;
                     }
@@ -221,9 +221,3 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         gap
     }
 }
-
-/// The fraction of the distance left to the contact margin that a moving
-/// body may cover in one step on its approach, beyond the body Courant
-/// step (see [`Solver::time_step`]): the step falls by at most a fifth a
-/// step, instead of by the whole ratio of the two limits at once.
-pub(super) const APPROACH: f32 = 0.2;
