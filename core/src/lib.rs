@@ -45,7 +45,18 @@
 //! - [`cases`]: builders for the paper's two cases (and the dam break, still
 //!   water and the wedge-entry benchmark);
 //! - [`energy`]: the energy budget (state energies and work terms);
-//! - [`digest`]: a 64-bit state digest for regression tests.
+//! - [`digest`]: a 64-bit state digest for regression tests;
+//! - [`config`]: every parameter of a run, in the groups of a case file
+//!   (with the `serde` feature, read straight from one).
+//!
+//! **Where things are.** The step: `Solver::step` (`solver/mod.rs`), a
+//! list of the paper's phases, each in its own file of `solver/`. A new
+//! parameter: its field, default (`Config::DEFAULT`), zero placeholder
+//! (`Config::ZEROED`), check (`Config::validate`) and case-file key
+//! (`Param::config_key`) in `config.rs`, its name in [`Param`] (`error.rs`),
+//! its use where the physics is; a case file that leaves it out takes the
+//! default. A new case: its builder in [`cases`]; the harness's case files
+//! and checks are described in its own crate docs.
 //!
 //! # Formulation choices (stated plainly)
 //!

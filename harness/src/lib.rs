@@ -29,6 +29,12 @@
 //! | [`cli`] | the command line (clap) |
 //! | [`casefile`] | case files: schema, checks, messages with lines from spans |
 //! | [`output`], [`sizes`], [`error`] | which folders the harness may write (marker, lock), files written atomically, regular files read with a size limit, VTK, SVG plots, snapshot figures (SVG, PNG), progress; compiled capacities; the error type |
+//!
+//! **Where things are.** A new check of `harness validate`: a file in
+//! [`validate`] and its two lines there. A new solver parameter: the core's
+//! `config.rs` (the case files read it with no change here). A new kind of
+//! case: its builder in `mps_core::cases`, its tables in `casefile/schema/`,
+//! a [`casefile::CaseSpec`] variant with its loader, and a command.
 
 // `!(x > 0.0)` is meant: it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
