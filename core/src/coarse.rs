@@ -364,7 +364,7 @@ mod tests {
         grid.bin(&x, &y, n, |i| flags[i] & ACTIVE != 0, |_| {});
         let densities = Densities {
             rho: 1000.0,
-            body: [1000.0; crate::MAX_BODIES],
+            body: [1000.0; crate::capacity::MAX_BODIES],
         };
         let (coef, comp) = (3.0e4f32, 2.0f32);
         let mut a: Csr<N, M> = Csr::new();
@@ -400,7 +400,7 @@ mod tests {
             kind: &kind,
             body: &[0u8; N],
             densities,
-            free: [false; crate::MAX_BODIES],
+            free: [false; crate::capacity::MAX_BODIES],
             re: re_s,
             c0: 2.0 / 6.0,
             rows: n,

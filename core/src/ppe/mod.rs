@@ -23,13 +23,13 @@
 //! scratch ([`Work`]). The operators are in `csr` (assembled matrix),
 //! `matrix_free` and `projection`; the solvers in `solvers`.
 
+use crate::capacity::MAX_BODIES;
 use crate::config::LinearSolverKind;
 use crate::error::{Error, Param};
 use crate::grid::Grid;
 use crate::kernel::{weight, R_MIN_FRACTION};
 use crate::math::sqrtf;
 use crate::particles::{Kind, ACTIVE, UNKNOWN};
-use crate::MAX_BODIES;
 
 /// The density each particle carries in the PPE (9) and the correction
 /// (10): the water's for fluid, wall and dummy particles, its body's

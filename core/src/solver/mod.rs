@@ -30,6 +30,7 @@
 //! For water alone this is exactly (9). A free body uses its own density;
 //! walls and forced bodies use the water's.
 
+use crate::capacity::{MAX_BODIES, MAX_GAUGES};
 use crate::coarse;
 use crate::config::{Config, GradientForm, SurfaceTest};
 use crate::digest::{FieldDigests, Fnv64};
@@ -44,7 +45,6 @@ use crate::particles::{Kind, Particles, ACTIVE, CLAMPED, ENCLOSED, SURFACE, UNKN
 use crate::ppe::{self, Csr, Work};
 use crate::rigid::{Body, BodySpec, Motion, Shape};
 use crate::scalar::Scalar;
-use crate::{MAX_BODIES, MAX_GAUGES};
 
 mod access;
 mod diagnostics;

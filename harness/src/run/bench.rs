@@ -169,7 +169,12 @@ fn time_loop<const N: usize, const M: usize>(
         phases[ph.index()] += (now - last.get()).as_secs_f64();
         last.set(now);
     };
-    let mut stats = ready.run_marked(probe, "bench", t_end as f64, &slot, &mut mark)?;
+    let opts = crate::run::pipeline::RunOptions {
+        snaps: None,
+        allow_unhealthy: false,
+        mark: &mut mark,
+    };
+    let mut stats = ready.run(probe, "bench", t_end as f64, &slot, opts)?;
     stats.phases = phases;
     Ok(stats)
 }

@@ -86,29 +86,28 @@ pub trait Probe {
     ) -> Result<Self::Output, HarnessError>;
 }
 
+/// What watches a run besides its probe.
+pub struct RunOptions<'a> {
+    /// VTK snapshots, if any.
+    pub snaps: Option<&'a Snapshots>,
+    /// Keep an unhealthy run going (it is still reported unhealthy).
+    pub allow_unhealthy: bool,
+    /// Called as each phase of a step ends (the bench times the phases).
+    pub mark: &'a mut dyn FnMut(Phase),
+}
+
 /// A built solver (of any compiled capacity), ready to be run with a `P`.
 pub trait Ready<P: Probe>: Send {
     /// The builder's result.
     fn built(&self) -> &Built;
-    /// Steps to `end` (s) with `probe` watching; VTK snapshots when asked.
+    /// Steps to `end` (s) with `probe` watching, as `opts` asks.
     fn run(
         self: Box<Self>,
         probe: P,
         name: &str,
         end: f64,
         slot: &Slot,
-        snaps: Option<&Snapshots>,
-        allow_unhealthy: bool,
-    ) -> Result<P::Output, HarnessError>;
-    /// [`Ready::run`], calling `mark(phase)` as each phase of a step ends
-    /// (the bench times the phases with it).
-    fn run_marked(
-        self: Box<Self>,
-        probe: P,
-        name: &str,
-        end: f64,
-        slot: &Slot,
-        mark: &mut dyn FnMut(Phase),
+        opts: RunOptions,
     ) -> Result<P::Output, HarnessError>;
 }
 
@@ -123,48 +122,22 @@ impl<P: Probe, const N: usize, const M: usize> Ready<P> for Solved<N, M> {
     }
     fn run(
         self: Box<Self>,
-        probe: P,
-        name: &str,
-        end: f64,
-        slot: &Slot,
-        snaps: Option<&Snapshots>,
-        allow_unhealthy: bool,
-    ) -> Result<P::Output, HarnessError> {
-        (*self).run_with(probe, name, end, slot, snaps, allow_unhealthy, &mut |_| {})
-    }
-    fn run_marked(
-        self: Box<Self>,
-        probe: P,
-        name: &str,
-        end: f64,
-        slot: &Slot,
-        mark: &mut dyn FnMut(Phase),
-    ) -> Result<P::Output, HarnessError> {
-        (*self).run_with(probe, name, end, slot, None, false, mark)
-    }
-}
-
-impl<const N: usize, const M: usize> Solved<N, M> {
-    fn run_with<P: Probe>(
-        self,
         mut probe: P,
         name: &str,
         end: f64,
         slot: &Slot,
-        snaps: Option<&Snapshots>,
-        allow_unhealthy: bool,
-        mark: &mut dyn FnMut(Phase),
+        opts: RunOptions,
     ) -> Result<P::Output, HarnessError> {
-        let Solved { mut solver, built } = self;
+        let Solved { mut solver, built } = *self;
         probe.start(&solver, &built);
         let stats = step_loop(
             &mut solver,
             name,
             end,
             slot,
-            snaps,
-            allow_unhealthy,
-            mark,
+            opts.snaps,
+            opts.allow_unhealthy,
+            opts.mark,
             |s, r| probe.after_step(s, &built, r),
         )?;
         probe.finish(&solver, &built, stats)
@@ -214,5 +187,10 @@ pub fn run_case<P: Probe>(
     snaps: Option<&Snapshots>,
 ) -> Result<P::Output, HarnessError> {
     let ready = prepare::<P>(case).map_err(|e| HarnessError::runtime(format!("{name}: {e}")))?;
-    ready.run(probe, name, end, slot, snaps, false)
+    let opts = RunOptions {
+        snaps,
+        allow_unhealthy: false,
+        mark: &mut |_| {},
+    };
+    ready.run(probe, name, end, slot, opts)
 }

@@ -468,14 +468,12 @@ pub fn run_job(job: Job, slot: &Slot) -> Result<Outcome, HarnessError> {
         tracker,
         rows: Vec::new(),
     };
-    let r = ready.run(
-        probe,
-        &name,
-        settings.end_time,
-        slot,
-        Some(&snaps),
-        settings.allow_unhealthy,
-    );
+    let opts = crate::run::pipeline::RunOptions {
+        snaps: Some(&snaps),
+        allow_unhealthy: settings.allow_unhealthy,
+        mark: &mut |_| {},
+    };
+    let r = ready.run(probe, &name, settings.end_time, slot, opts);
     if r.is_err() {
         crate::output::abandon_staging(&stage);
     }
