@@ -106,13 +106,7 @@ impl BlockCase {
     /// The paper's layout (see the module docs) on the triangular lattice,
     /// `l0` = 1 cm, a 10 cm gap.
     pub fn paper(density: f32) -> BlockCase {
-        let config = {
-            let mut c = Config::default();
-            c.kernel.l0 = 0.01;
-            c.time.dt_max = 1.0e-3;
-            c.linear_solver.kind = LinearSolverKind::PcgCoarse;
-            c
-        };
+        let config = super::case_config(0.01, 1.0e-3);
         BlockCase {
             config,
             tank: Tank {

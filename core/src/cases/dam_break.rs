@@ -34,13 +34,7 @@ impl DamBreakCase {
     /// `a` = 0.1 m at `l0` = 5 mm (20 x 40 particles), tank 0.4 m long.
     pub fn standard() -> DamBreakCase {
         DamBreakCase {
-            config: {
-                let mut c = Config::default();
-                c.kernel.l0 = 0.005;
-                c.time.dt_max = 1.0e-3;
-                c.linear_solver.kind = LinearSolverKind::PcgCoarse;
-                c
-            },
+            config: super::case_config(0.005, 1.0e-3),
             width: 20,
             tank_widths: 4,
             wall_layers: 3,

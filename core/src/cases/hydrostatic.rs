@@ -28,13 +28,7 @@ impl HydrostaticCase {
     /// radii, no viscosity, in a tank of 3 wall layers.
     pub fn standard() -> HydrostaticCase {
         HydrostaticCase {
-            config: {
-                let mut c = Config::default();
-                c.kernel.l0 = 0.01;
-                c.time.dt_max = 1.0e-3;
-                c.linear_solver.kind = LinearSolverKind::PcgCoarse;
-                c
-            },
+            config: super::case_config(0.01, 1.0e-3),
             width: 20,
             depth: 20,
             wall_layers: 3,

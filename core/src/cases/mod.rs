@@ -227,6 +227,17 @@ pub struct Built {
     pub gauges: usize,
 }
 
+/// The configuration of every shipped case: the default scheme at spacing
+/// `l0` (m) and step cap `dt_max` (s), solved with the two-level
+/// preconditioner (`pcg_coarse`, as in every case file).
+fn case_config(l0: f32, dt_max: f32) -> Config {
+    let mut c = Config::default();
+    c.kernel.l0 = l0;
+    c.time.dt_max = dt_max;
+    c.linear_solver.kind = LinearSolverKind::PcgCoarse;
+    c
+}
+
 fn tank_domain(l0: f32, t: &Tank, top: f32) -> Domain {
     // In f32: the layer counts are u32 a caller may set to anything.
     let layers = t.wall_layers as f32 + t.dummy_layers as f32;

@@ -76,13 +76,7 @@ impl PlateCase {
     /// 9898 fluid + 1330 wall + 300 plate = 11 528 particles, the nearest
     /// this lattice comes to the paper's 11 532 (a wall row is 8).
     pub fn paper(angle_deg: f32) -> PlateCase {
-        let config = {
-            let mut c = Config::default();
-            c.kernel.l0 = 0.001;
-            c.time.dt_max = 5.0e-4;
-            c.linear_solver.kind = LinearSolverKind::PcgCoarse;
-            c
-        };
+        let config = super::case_config(0.001, 5.0e-4);
         PlateCase {
             config,
             tank: Tank {

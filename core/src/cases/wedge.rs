@@ -57,13 +57,10 @@ impl WedgeCase {
     /// outside `(0, 90)` gives a case that [`build_wedge`] rejects.
     pub fn standard(deadrise_deg: f32) -> WedgeCase {
         let config = {
-            let mut c = Config::default();
-            c.kernel.l0 = 0.001;
-            c.time.dt_max = 5.0e-4;
+            let mut c = super::case_config(0.001, 5.0e-4);
             c.physics.gx = 0.0;
             c.physics.gy = 0.0;
             c.physics.nu = 0.0;
-            c.linear_solver.kind = LinearSolverKind::PcgCoarse;
             c
         };
         let cos = crate::math::cosf(deadrise_deg * DEG);
