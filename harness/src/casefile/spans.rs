@@ -45,69 +45,58 @@ impl<'a> Spans<'a> {
     /// table holds (an enum's variant).
     #[cfg_attr(not(test), allow(dead_code))]
     pub(crate) fn key_line(&self, table: &str, key: &str) -> Option<usize> {
-        match self.deepest(table, key) {
-            (line, true) => line,
-            _ => None,
-        }
+        let w = self.walk(table, key);
+        w.complete.then_some(w.line).flatten()
     }
 
     /// The line of `key`, or of the deepest of its leading keys that the
     /// file holds (a variant other than the one named).
     pub(crate) fn nearest_key_line(&self, table: &str, key: &str) -> Option<usize> {
-        self.deepest(table, key).0
-    }
-
-    /// The line of the deepest key of the path found, and whether it is
-    /// the whole path.
-    fn deepest(&self, table: &str, key: &str) -> (Option<usize>, bool) {
-        let Some(mut like) = self.table(table).map(|t| t as &dyn toml_edit::TableLike) else {
-            return (None, false);
-        };
-        let mut line = None;
-        let segs: Vec<&str> = key.split('.').collect();
-        for (n, seg) in segs.iter().enumerate() {
-            let name = if *seg == "*" {
-                match like.iter().next() {
-                    Some((k, _)) => k.to_string(),
-                    None => return (line, false),
-                }
-            } else {
-                seg.to_string()
-            };
-            let Some((k, item)) = like.get_key_value(&name) else {
-                return (line, false);
-            };
-            // Keys inside inline tables carry no span here: their value's.
-            if let Some(at) = k.span().or_else(|| item.span()) {
-                line = Some(self.line_of(at.start));
-            }
-            match item.as_table_like() {
-                Some(t) => like = t,
-                None => return (line, n + 1 == segs.len()),
-            }
-        }
-        (line, true)
+        self.walk(table, key).line
     }
 
     /// `key` with each `*` replaced by the key the file holds there (as
     /// [`Spans::key_line`] reads it); a `*` the file does not resolve stays.
     pub(crate) fn resolve(&self, table: &str, key: &str) -> String {
-        let mut like: Option<&dyn toml_edit::TableLike> = self.table(table).map(|t| t as _);
-        let mut out = Vec::new();
-        for seg in key.split('.') {
-            let name = match (seg, like) {
-                ("*", Some(t)) => t
-                    .iter()
-                    .next()
-                    .map_or("*".to_string(), |(k, _)| k.to_string()),
-                _ => seg.to_string(),
+        self.walk(table, key).path.join(".")
+    }
+
+    /// Follows the dotted `key` inside `[table]` as far as the file holds it.
+    fn walk(&self, table: &str, key: &str) -> Walk {
+        let segs: Vec<&str> = key.split('.').collect();
+        let mut w = Walk {
+            line: None,
+            complete: false,
+            path: Vec::new(),
+        };
+        let mut like = self.table(table).map(|t| t as &dyn toml_edit::TableLike);
+        for (n, seg) in segs.iter().enumerate() {
+            let found = like.and_then(|t| {
+                let name = match *seg {
+                    "*" => t.iter().next()?.0.to_string(),
+                    _ => seg.to_string(),
+                };
+                let (k, item) = t.get_key_value(&name)?;
+                Some((name, k, item))
+            });
+            let Some((name, k, item)) = found else {
+                w.path.extend(segs[n..].iter().map(|s| s.to_string()));
+                return w;
             };
-            like = like
-                .and_then(|t| t.get(&name))
-                .and_then(|i| i.as_table_like());
-            out.push(name);
+            // Keys inside inline tables carry no span here: their value's.
+            if let Some(at) = k.span().or_else(|| item.span()) {
+                w.line = Some(self.line_of(at.start));
+            }
+            w.path.push(name);
+            like = item.as_table_like();
+            if like.is_none() {
+                w.complete = n + 1 == segs.len();
+                w.path.extend(segs[n + 1..].iter().map(|s| s.to_string()));
+                return w;
+            }
         }
-        out.join(".")
+        w.complete = true;
+        w
     }
 
     /// The table and the key whose text holds byte `offset` (a key's text
@@ -139,6 +128,14 @@ impl<'a> Spans<'a> {
         }
         (None, None)
     }
+}
+
+/// How far a dotted key was found: the deepest key's line, whether the
+/// whole path is in the file, and the path with its `*` resolved.
+struct Walk {
+    line: Option<usize>,
+    complete: bool,
+    path: Vec<String>,
 }
 
 /// 1-based line of byte `offset` in `text`.

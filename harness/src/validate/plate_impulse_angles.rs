@@ -22,7 +22,7 @@ pub const PLATE_IMPULSE_ANGLES: AngleCheck = AngleCheck(section);
 /// `plate_impulse_angles.csv` and `plate_impulse_angles.svg`.
 fn section(
     plates: &[&PlateRun],
-    likes: &[Result<PlateReference, String>],
+    likes: &[&Result<PlateReference, String>],
     put: &Put,
 ) -> Result<Section, HarnessError> {
     let Some(first) = plates.first() else {

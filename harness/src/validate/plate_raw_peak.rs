@@ -7,7 +7,6 @@
 //! at most 1.5 times the point peak).
 
 use super::{Check, Inputs, Put, RunKey, Runs, Section, Verdict};
-use crate::analysis::wagner_plate;
 use crate::error::HarnessError;
 
 /// The angles of the check (degrees).
@@ -29,7 +28,9 @@ impl Check for PlateRawPeak {
         let mut rows = String::new();
         for a in RAW_PEAK_ANGLES {
             let p = runs.plate(a)?;
-            let point = wagner_plate::for_case(&p.case)
+            let point = runs
+                .plate_reference(a)?
+                .as_ref()
                 .map(|r| r.point_peak_cp)
                 .unwrap_or(f64::NAN);
             let ratio = p.raw_cp() / point;

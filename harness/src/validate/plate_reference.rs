@@ -4,7 +4,7 @@
 
 use super::{pass_fail, Check, Inputs, Put, RunKey, Runs, Section, Verdict, PLATE_ANGLES};
 use crate::analysis::reference::wagner_cp;
-use crate::analysis::wagner_plate::{self, PlateReference, REFERENCE_NAME};
+use crate::analysis::wagner_plate::{PlateReference, REFERENCE_NAME};
 use crate::error::HarnessError;
 use crate::output::plot;
 use crate::run::validation::PlateRun;
@@ -17,7 +17,7 @@ pub const PLATE_TOLERANCE: f64 = 0.15;
 /// A check of the plates at 0 degrees and [`PLATE_ANGLES`] with their
 /// like-for-like references: its verdicts and section from them.
 pub struct AngleCheck(
-    pub fn(&[&PlateRun], &[Result<PlateReference, String>], &Put) -> Result<Section, HarnessError>,
+    pub fn(&[&PlateRun], &[&Result<PlateReference, String>], &Put) -> Result<Section, HarnessError>,
 );
 
 /// The check.
@@ -34,14 +34,14 @@ fn angle_runs() -> Vec<RunKey> {
 /// (or why there is none).
 fn plates_and_references(
     runs: &Runs,
-) -> Result<(Vec<&PlateRun>, Vec<Result<PlateReference, String>>), HarnessError> {
+) -> Result<(Vec<&PlateRun>, Vec<&Result<PlateReference, String>>), HarnessError> {
     let mut angles = vec![0.0f32];
     angles.extend_from_slice(&PLATE_ANGLES);
     let plates = runs.plates(&angles)?;
-    let likes = plates
+    let likes = angles
         .iter()
-        .map(|p| wagner_plate::for_case(&p.case).map_err(|e| e.to_string()))
-        .collect();
+        .map(|a| runs.plate_reference(*a))
+        .collect::<Result<_, _>>()?;
     Ok((plates, likes))
 }
 
@@ -61,7 +61,7 @@ impl Check for AngleCheck {
 /// and `plate_cp_reference.svg`.
 fn section(
     plates: &[&PlateRun],
-    likes: &[Result<PlateReference, String>],
+    likes: &[&Result<PlateReference, String>],
     put: &Put,
 ) -> Result<Section, HarnessError> {
     let ng = plates.first().map(|p| p.gauges.len()).unwrap_or(0);

@@ -2,6 +2,7 @@
 //! their names ([`RunKey`]) and the finished runs ([`Runs`]).
 
 use crate::analysis::dam_break::load_martin_moyce;
+use crate::analysis::wagner_plate::{self, PlateReference};
 use crate::casefile::{
     check_plate_case, dam_break_file, hydrostatic_file, plate_file, wedge_file, DamBreakSpec,
     HydrostaticSpec, PlateSpec, WedgeFile, WedgeSpec,
@@ -14,6 +15,7 @@ use crate::run::validation::{
     Task,
 };
 use crate::run::wedge::{checked_case, instants_of, run_wedge, WedgeRun};
+use std::cell::OnceCell;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -186,9 +188,11 @@ impl Inputs {
     }
 }
 
-/// The finished runs, by key.
+/// The finished runs, by key, and the like-for-like reference of each
+/// plate run, solved once when a check first asks for it.
 pub struct Runs {
     items: Vec<(RunKey, Piece)>,
+    references: Vec<(RunKey, OnceCell<Result<PlateReference, String>>)>,
 }
 
 fn missing(key: RunKey) -> HarnessError {
@@ -200,9 +204,13 @@ impl Runs {
     pub fn new(
         results: impl Iterator<Item = Result<(RunKey, Piece), HarnessError>>,
     ) -> Result<Runs, HarnessError> {
-        Ok(Runs {
-            items: results.collect::<Result<_, _>>()?,
-        })
+        let items: Vec<(RunKey, Piece)> = results.collect::<Result<_, _>>()?;
+        let references = items
+            .iter()
+            .filter(|(k, _)| matches!(k, RunKey::Plate(_)))
+            .map(|(k, _)| (*k, OnceCell::new()))
+            .collect();
+        Ok(Runs { items, references })
     }
 
     /// How many runs.
@@ -250,6 +258,22 @@ impl Runs {
     /// The plates at `angles`, in that order.
     pub fn plates(&self, angles: &[f32]) -> Result<Vec<&PlateRun>, HarnessError> {
         angles.iter().map(|a| self.plate(*a)).collect()
+    }
+
+    /// The like-for-like reference of the plate at `angle` (degrees;
+    /// [`wagner_plate::for_case`]), or why there is none.
+    pub fn plate_reference(
+        &self,
+        angle: f32,
+    ) -> Result<&Result<PlateReference, String>, HarnessError> {
+        let run = self.plate(angle)?;
+        let key = RunKey::Plate(angle);
+        let (_, cell) = self
+            .references
+            .iter()
+            .find(|(k, _)| *k == key)
+            .ok_or_else(|| missing(key))?;
+        Ok(cell.get_or_init(|| wagner_plate::for_case(&run.case).map_err(|e| e.to_string())))
     }
 
     /// The wedge at `deadrise` (degrees).
