@@ -18,29 +18,58 @@ pub enum Field {
     Dt,
 }
 
+/// A parameter of [`crate::Config`], named by its case-file table and key
+/// (the serde names of its group and field): the check that rejects a value
+/// names it where it stands, so that a new knob needs no entry elsewhere.
+/// In `key`, `.` descends into an enum's table and `*` stands for whichever
+/// variant the file names (`source.*.relaxation`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct ConfigKey {
+    /// The group's table (`time`).
+    pub table: &'static str,
+    /// The key in it (`dt_max_s`).
+    pub key: &'static str,
+}
+
 /// Declares [`Param`] with its list [`Param::ALL`] and names
 /// [`Param::as_str`] from one table, so that they cannot disagree.
 macro_rules! params {
     ($($(#[$doc:meta])* $variant:ident => $name:literal,)*) => {
         /// The parameter an [`Error::InvalidParameter`] names: a field of
-        /// [`crate::Config`] or of a case builder. A typed name, so that a front end
-        /// maps each to its own input (a key of a case file) with an exhaustive
-        /// `match` instead of comparing strings.
+        /// [`crate::Config`] (by its case-file key) or of a case builder. A
+        /// typed name, so that a front end maps each to its own input (a key
+        /// of a case file) with an exhaustive `match` instead of comparing
+        /// strings.
         #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
         #[cfg_attr(feature = "defmt", derive(defmt::Format))]
         pub enum Param {
+            /// A field of [`crate::Config`].
+            Config(ConfigKey),
             $($(#[$doc])* $variant,)*
         }
 
         impl Param {
-            /// Every parameter, in declaration order.
+            /// Every builder's parameter, in declaration order (those of
+            /// [`crate::Config`] are named by their [`ConfigKey`]).
             pub const ALL: &[Param] = &[$(Param::$variant,)*];
 
-            /// The parameter's name as in [`crate::Config`] or the builder (the
-            /// text of [`Error`]'s `Display`).
+            /// The parameter's name: the key of a [`crate::Config`] field
+            /// (`dt_max_s`), the builder's name of another (`angle_deg`).
             pub const fn as_str(self) -> &'static str {
                 match self {
+                    Param::Config(k) => k.key,
                     $(Param::$variant => $name,)*
+                }
+            }
+
+            /// The case file's table and key of a [`crate::Config`]
+            /// parameter, `None` for a parameter the builders check. The
+            /// harness points its messages at this key.
+            pub const fn config_key(self) -> Option<(&'static str, &'static str)> {
+                match self {
+                    Param::Config(k) => Some((k.table, k.key)),
+                    _ => None,
                 }
             }
 
@@ -57,54 +86,6 @@ macro_rules! params {
 }
 
 params! {
-    /// The particle spacing (`l0`).
-    L0 => "l0",
-    /// The small influence radius (eq. 5, 8, 19) (`re_small`).
-    ReSmall => "re_small",
-    /// The Laplacian's influence radius (eq. 9) (`re_lap`).
-    ReLap => "re_lap",
-    /// The free-surface threshold on the number density (eq. 19) (`beta`).
-    Beta => "beta",
-    /// The Courant number (eq. 20) (`courant`).
-    Courant => "courant",
-    /// The largest time step (`dt_max`).
-    DtMax => "dt_max",
-    /// The water density (`rho`).
-    Rho => "rho",
-    /// Gravity, x (`gx`).
-    Gx => "gx",
-    /// Gravity, y (`gy`).
-    Gy => "gy",
-    /// The kinematic viscosity (`nu`).
-    Nu => "nu",
-    /// The PPE solver's relative tolerance (`tolerance`).
-    Tolerance => "tolerance",
-    /// The PPE solver's iteration limit (`max_iterations`).
-    MaxIterations => "max_iterations",
-    /// The source term's relaxation (eq. 9) (`relaxation`).
-    Relaxation => "relaxation",
-    /// The artificial compressibility of the PPE (`compressibility`).
-    Compressibility => "compressibility",
-    /// The collision model's distance (`collision.distance`).
-    CollisionDistance => "collision.distance",
-    /// The collision model's restitution (`collision.restitution`).
-    CollisionRestitution => "collision.restitution",
-    /// The distribution surface test's threshold (`surface.threshold`).
-    SurfaceThreshold => "surface.threshold",
-    /// The body's Courant limit (`body_courant`).
-    BodyCourant => "body_courant",
-    /// The contact point's Courant limit (`contact_courant`).
-    ContactCourant => "contact_courant",
-    /// The step's largest relative change near a body (`step_change`).
-    StepChange => "step_change",
-    /// The density source's time scale (`density_time`).
-    DensityTime => "density_time",
-    /// The particle shifting coefficient (`shifting.coefficient`).
-    ShiftingCoefficient => "shifting.coefficient",
-    /// The projection operator's blend (`operator.blend`).
-    OperatorBlend => "operator.blend",
-    /// The PPE solver kind (`solver`).
-    Solver => "solver",
     /// The grid domain, left (`domain.xmin`).
     DomainXmin => "domain.xmin",
     /// The grid domain, bottom (`domain.ymin`).
@@ -170,7 +151,10 @@ params! {
 
 impl core::fmt::Display for Param {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        f.write_str(self.as_str())
+        match self {
+            Param::Config(k) => write!(f, "{}.{}", k.table, k.key),
+            other => f.write_str(other.as_str()),
+        }
     }
 }
 
@@ -188,7 +172,7 @@ pub enum Error {
     },
     /// A configuration or geometry value is out of range.
     InvalidParameter {
-        /// The parameter (its `Display` is the name in [`crate::Config`], e.g. `beta`).
+        /// The parameter (its `Display` is a case-file key, e.g. `surface.beta`, or a builder's name).
         name: Param,
         /// Why it is rejected.
         reason: &'static str,

@@ -51,11 +51,11 @@
 //!
 //! **Where things are.** The step: `Solver::step` (`solver/mod.rs`), a
 //! list of the paper's phases, each in its own file of `solver/`. A new
-//! parameter: its field, default (`Config::DEFAULT`), zero placeholder
-//! (`Config::ZEROED`), check (`Config::validate`) and case-file key
-//! (`Param::config_key`) in `config.rs`, its name in [`Param`] (`error.rs`),
-//! its use where the physics is; a case file that leaves it out takes the
-//! default. A new case: its builder in [`cases`]; the harness's case files
+//! parameter: its field, its line in its group's `DEFAULT`, zero placeholder
+//! and `check` (which names it by its case-file key, a [`ConfigKey`]), all
+//! beside the group in `config/mod.rs` (`config/choices.rs` for collision,
+//! shifting and the domain), and its use where the physics is; a case file
+//! that leaves it out takes the default. A new case: its builder in [`cases`]; the harness's case files
 //! and checks are described in its own crate docs.
 //!
 //! # Formulation choices (stated plainly)
@@ -172,7 +172,7 @@ pub(crate) mod ppe;
 
 pub use config::{Config, Domain, GradientForm, LinearSolverKind, Source, SurfaceTest};
 pub use energy::Energy;
-pub use error::{Error, Field, Param};
+pub use error::{ConfigKey, Error, Field, Param};
 pub use particles::Kind;
 pub use rigid::{BodySpec, Motion, Shape};
 pub use solver::{Phase, Solver, StepReport};

@@ -20,9 +20,11 @@ fn base() -> Config {
     }
 }
 
-fn name_of(e: Error) -> &'static str {
+/// The parameter's `Display`: a case-file key (`time.courant`) for a
+/// [`Config`] field, the builder's name for another.
+fn name_of(e: Error) -> String {
     match e {
-        Error::InvalidParameter { name, .. } => name.as_str(),
+        Error::InvalidParameter { name, .. } => name.to_string(),
         other => panic!("expected InvalidParameter, got {other:?}"),
     }
 }
@@ -31,41 +33,41 @@ fn name_of(e: Error) -> &'static str {
 fn each_bad_parameter_is_named() {
     let nan = f32::NAN;
     let cases: Vec<(&str, Box<dyn Fn(&mut Config) + Send>)> = vec![
-        ("l0", Box::new(|c| c.kernel.l0 = 0.0)),
-        ("l0", Box::new(move |c| c.kernel.l0 = nan)),
-        ("re_small", Box::new(|c| c.kernel.re_small = 0.0)),
-        ("re_small", Box::new(|c| c.kernel.re_small = -2.1)),
-        ("re_lap", Box::new(|c| c.kernel.re_lap = 1.0)),
-        ("re_lap", Box::new(|c| c.kernel.re_lap = f32::INFINITY)),
-        ("beta", Box::new(|c| c.surface.beta = 0.0)),
-        ("beta", Box::new(|c| c.surface.beta = 1.0)),
-        ("courant", Box::new(|c| c.time.courant = 0.0)),
-        ("courant", Box::new(|c| c.time.courant = 1.5)),
-        ("dt_max", Box::new(|c| c.time.dt_max = -1e-3)),
-        ("rho", Box::new(|c| c.physics.rho = 0.0)),
-        ("gx", Box::new(move |c| c.physics.gx = nan)),
-        ("gy", Box::new(|c| c.physics.gy = f32::INFINITY)),
-        ("nu", Box::new(|c| c.physics.nu = -1.0)),
-        ("tolerance", Box::new(|c| c.linear_solver.tolerance = 0.0)),
-        ("tolerance", Box::new(|c| c.linear_solver.tolerance = 1.0)),
+        ("kernel.l0_m", Box::new(|c| c.kernel.l0 = 0.0)),
+        ("kernel.l0_m", Box::new(move |c| c.kernel.l0 = nan)),
+        ("kernel.re_small_l0", Box::new(|c| c.kernel.re_small = 0.0)),
+        ("kernel.re_small_l0", Box::new(|c| c.kernel.re_small = -2.1)),
+        ("kernel.re_lap_l0", Box::new(|c| c.kernel.re_lap = 1.0)),
+        ("kernel.re_lap_l0", Box::new(|c| c.kernel.re_lap = f32::INFINITY)),
+        ("surface.beta", Box::new(|c| c.surface.beta = 0.0)),
+        ("surface.beta", Box::new(|c| c.surface.beta = 1.0)),
+        ("time.courant", Box::new(|c| c.time.courant = 0.0)),
+        ("time.courant", Box::new(|c| c.time.courant = 1.5)),
+        ("time.dt_max_s", Box::new(|c| c.time.dt_max = -1e-3)),
+        ("physics.water_density_kg_m3", Box::new(|c| c.physics.rho = 0.0)),
+        ("physics.gravity_x_m_s2", Box::new(move |c| c.physics.gx = nan)),
+        ("physics.gravity_y_m_s2", Box::new(|c| c.physics.gy = f32::INFINITY)),
+        ("physics.viscosity_m2_s", Box::new(|c| c.physics.nu = -1.0)),
+        ("linear_solver.tolerance", Box::new(|c| c.linear_solver.tolerance = 0.0)),
+        ("linear_solver.tolerance", Box::new(|c| c.linear_solver.tolerance = 1.0)),
         (
-            "max_iterations",
+            "linear_solver.max_iterations",
             Box::new(|c| c.linear_solver.max_iterations = 0),
         ),
         (
-            "relaxation",
+            "pressure.source.*.relaxation",
             Box::new(|c| c.pressure.source.set_relaxation(0.0)),
         ),
         (
-            "relaxation",
+            "pressure.source.*.relaxation",
             Box::new(|c| c.pressure.source.set_relaxation(2.0)),
         ),
         (
-            "compressibility",
+            "pressure.compressibility_per_pa",
             Box::new(|c| c.pressure.compressibility = -1e-9),
         ),
         (
-            "collision.distance",
+            "collision.distance_l0",
             Box::new(|c| {
                 c.collision = Some(Collision {
                     distance: 1.5,
@@ -82,22 +84,22 @@ fn each_bad_parameter_is_named() {
                 })
             }),
         ),
-        ("body_courant", Box::new(|c| c.time.body_courant = -0.1)),
-        ("body_courant", Box::new(|c| c.time.body_courant = 2.0)),
+        ("time.body_courant", Box::new(|c| c.time.body_courant = -0.1)),
+        ("time.body_courant", Box::new(|c| c.time.body_courant = 2.0)),
         (
-            "density_time",
+            "pressure.source.divergence.density_time_s",
             Box::new(|c| c.pressure.source.set_density_time(-1e-3)),
         ),
         (
-            "density_time",
+            "pressure.source.divergence.density_time_s",
             Box::new(move |c| c.pressure.source.set_density_time(nan)),
         ),
         (
-            "operator.blend",
+            "pressure.operator.projection.blend",
             Box::new(|c| c.pressure.operator = PpeOperator::Projection { blend: 1.5 }),
         ),
         (
-            "surface.threshold",
+            "surface.test.distribution.threshold_l0",
             Box::new(|c| c.surface.test = SurfaceTest::Distribution { threshold: 0.0 }),
         ),
         (

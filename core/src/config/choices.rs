@@ -1,6 +1,9 @@
 //! The choices of a run's scheme (solver, gradient, source, operator,
 //! surface test, collision, shifting) and the grid domain.
 
+use super::check::{key, require};
+use crate::error::{Error, Param};
+
 /// The rectangle covered by the neighbour grid, in metres. A fluid particle
 /// that leaves it is dropped from the computation and counted.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -14,6 +17,21 @@ pub struct Domain {
     pub xmax: f32,
     /// Top edge (m).
     pub ymax: f32,
+}
+
+impl Domain {
+    pub(super) fn check(&self) -> Result<(), Error> {
+        for (v, name) in [
+            (self.xmin, Param::DomainXmin),
+            (self.ymin, Param::DomainYmin),
+            (self.xmax, Param::DomainXmax),
+            (self.ymax, Param::DomainYmax),
+        ] {
+            require(v.is_finite(), name, "must be finite")?;
+        }
+        require(self.xmax > self.xmin, Param::DomainXmax, "must be > domain.xmin")?;
+        require(self.ymax > self.ymin, Param::DomainYmax, "must be > domain.ymin")
+    }
 }
 
 /// Which linear solver the pressure Poisson equation (9) uses.
@@ -216,6 +234,19 @@ pub struct Collision {
     pub restitution: f32,
 }
 
+impl Collision {
+    pub(super) fn check(&self) -> Result<(), Error> {
+        let k = key("collision");
+        let d = self.distance;
+        require(d.is_finite() && d > 0.0 && d < 1.0, k("distance_l0"), "must be in (0, 1) l0")?;
+        require(
+            self.restitution >= 0.0 && self.restitution <= 1.0,
+            k("restitution"),
+            "must be in [0, 1]",
+        )
+    }
+}
+
 /// Particle shifting (Lind et al. 2012, in the Fickian form of Skillen et
 /// al. 2013 with the MPS number density as the concentration): after the
 /// correction (12) each fluid particle moves by
@@ -233,4 +264,15 @@ pub struct Collision {
 pub struct Shifting {
     /// Dimensionless coefficient (a fraction of `l0^2` per step).
     pub coefficient: f32,
+}
+
+impl Shifting {
+    pub(super) fn check(&self) -> Result<(), Error> {
+        let c = self.coefficient;
+        require(
+            c.is_finite() && c > 0.0 && c <= 0.5,
+            key("shifting")("coefficient"),
+            "must be in (0, 0.5]",
+        )
+    }
 }

@@ -1,10 +1,17 @@
 //! Physical and numerical parameters of a run, in the groups of a case
 //! file, with their validation ([`Config::validate`]).
+//!
+//! Each group holds its fields, its `DEFAULT`, its all-zero placeholder and
+//! its check, which names a rejected field by its case-file key
+//! ([`crate::ConfigKey`]): a new knob is a field and its lines in these
+//! three, in this file, and nothing else in the core.
 
 mod check;
 mod choices;
 
+use check::{key, positive, require};
 pub use choices::*;
+use crate::error::Error;
 
 /// The kernel of the particle interactions: the spacing and the radii.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -23,6 +30,36 @@ pub struct Kernel {
     /// Kernel radius for the PPE Laplacian, in `l0` (paper: 4.0).
     #[cfg_attr(feature = "serde", serde(rename = "re_lap_l0"))]
     pub re_lap: f32,
+}
+
+impl Kernel {
+    /// The paper's radii (2.1 and 4.0 `l0`) at `l0` = 1 cm.
+    pub const DEFAULT: Kernel = Kernel {
+        l0: 0.01,
+        re_small: 2.1,
+        re_lap: 4.0,
+    };
+    const ZEROED: Kernel = Kernel {
+        l0: 0.0,
+        re_small: 0.0,
+        re_lap: 0.0,
+    };
+
+    fn check(&self) -> Result<(), Error> {
+        let k = key("kernel");
+        positive(self.l0, k("l0_m"))?;
+        // `kernel::Lattice::new` takes radii in (1, 64] l0.
+        require(
+            self.re_small.is_finite() && self.re_small > 1.0 && self.re_small <= 64.0,
+            k("re_small_l0"),
+            "must be in (1, 64] l0",
+        )?;
+        require(
+            self.re_lap.is_finite() && self.re_lap > 1.0 && self.re_lap <= 64.0,
+            k("re_lap_l0"),
+            "must be in (1, 64] l0",
+        )
+    }
 }
 
 /// The time step: eq. (20) and the limits that resolve a moving body's contact.
@@ -60,6 +97,39 @@ pub struct TimeStep {
     pub step_change: f32,
 }
 
+impl TimeStep {
+    /// `C` = 0.2, `dt <= 1 ms`, `C_b` = 0.05, no contact limit, a fifth a step.
+    pub const DEFAULT: TimeStep = TimeStep {
+        courant: 0.2,
+        dt_max: 1.0e-3,
+        body_courant: 0.05,
+        contact_courant: 0.0,
+        step_change: 0.2,
+    };
+    const ZEROED: TimeStep = TimeStep {
+        courant: 0.0,
+        dt_max: 0.0,
+        body_courant: 0.0,
+        contact_courant: 0.0,
+        step_change: 0.0,
+    };
+
+    fn check(&self) -> Result<(), Error> {
+        let k = key("time");
+        positive(self.courant, k("courant"))?;
+        require(self.courant <= 1.0, k("courant"), "must be <= 1")?;
+        positive(self.dt_max, k("dt_max_s"))?;
+        let unit = |v: f32| v.is_finite() && (0.0..=1.0).contains(&v);
+        require(unit(self.body_courant), k("body_courant"), "must be in [0, 1]")?;
+        require(unit(self.contact_courant), k("contact_courant"), "must be in [0, 1]")?;
+        require(
+            self.step_change > 0.0 && self.step_change <= 1.0,
+            k("step_change"),
+            "must be in (0, 1]",
+        )
+    }
+}
+
 /// The fluid's physical constants.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
@@ -81,6 +151,34 @@ pub struct Physics {
     pub nu: f32,
 }
 
+impl Physics {
+    /// Water, standard gravity downwards, no viscosity (the paper's).
+    pub const DEFAULT: Physics = Physics {
+        rho: 1000.0,
+        gx: 0.0,
+        gy: -9.81,
+        nu: 0.0,
+    };
+    const ZEROED: Physics = Physics {
+        rho: 0.0,
+        gx: 0.0,
+        gy: 0.0,
+        nu: 0.0,
+    };
+
+    fn check(&self) -> Result<(), Error> {
+        let k = key("physics");
+        positive(self.rho, k("water_density_kg_m3"))?;
+        require(self.gx.is_finite(), k("gravity_x_m_s2"), "must be finite")?;
+        require(self.gy.is_finite(), k("gravity_y_m_s2"), "must be finite")?;
+        require(
+            self.nu.is_finite() && self.nu >= 0.0,
+            k("viscosity_m2_s"),
+            "must be finite and >= 0",
+        )
+    }
+}
+
 /// How the free surface is found (its particles get `P = 0`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
@@ -97,6 +195,33 @@ pub struct Surface {
     /// is a PPE unknown, which a tank built of wall layers only (no
     /// dummies) needs: its outer layers have a low number density.
     pub wall_surface: bool,
+}
+
+impl Surface {
+    /// Eq. (19) alone with `beta` = 0.97, wall particles always unknowns.
+    pub const DEFAULT: Surface = Surface {
+        test: SurfaceTest::NumberDensity,
+        beta: 0.97,
+        wall_surface: false,
+    };
+    const ZEROED: Surface = Surface {
+        test: SurfaceTest::NumberDensity,
+        beta: 0.0,
+        wall_surface: false,
+    };
+
+    fn check(&self) -> Result<(), Error> {
+        let k = key("surface");
+        require(self.beta > 0.0 && self.beta < 1.0, k("beta"), "must be in (0, 1)")?;
+        if let SurfaceTest::Distribution { threshold } = self.test {
+            require(
+                threshold.is_finite() && threshold > 0.0,
+                k("test.distribution.threshold_l0"),
+                "must be > 0 l0",
+            )?;
+        }
+        Ok(())
+    }
 }
 
 /// The pressure equation (9) and the correction (10).
@@ -123,6 +248,57 @@ pub struct Pressure {
     pub clamp_negative: bool,
 }
 
+impl Pressure {
+    /// The energy-consistent projection: the pairwise gradient, the
+    /// divergence source (relaxation 0.05, density time 0.01 s), the
+    /// projection operator with blend 0.5, compressibility 4.5e-10 /Pa.
+    pub const DEFAULT: Pressure = Pressure {
+        gradient: GradientForm::Pairwise,
+        source: Source::Divergence {
+            relaxation: 0.05,
+            density_time: 0.01,
+        },
+        operator: PpeOperator::Projection { blend: 0.5 },
+        compressibility: 4.5e-10,
+        clamp_negative: true,
+    };
+    const ZEROED: Pressure = Pressure {
+        gradient: GradientForm::Printed,
+        source: Source::Density { relaxation: 0.0 },
+        operator: PpeOperator::Laplacian,
+        compressibility: 0.0,
+        clamp_negative: false,
+    };
+
+    fn check(&self) -> Result<(), Error> {
+        let k = key("pressure");
+        let gamma = self.source.relaxation();
+        require(
+            gamma.is_finite() && gamma > 0.0 && gamma <= 1.0,
+            k("source.*.relaxation"),
+            "must be in (0, 1]",
+        )?;
+        let t = self.source.density_time();
+        require(
+            t.is_finite() && t >= 0.0,
+            k("source.divergence.density_time_s"),
+            "must be finite and >= 0",
+        )?;
+        if let PpeOperator::Projection { blend } = self.operator {
+            require(
+                (0.0..=1.0).contains(&blend),
+                k("operator.projection.blend"),
+                "must be in [0, 1]",
+            )?;
+        }
+        require(
+            self.compressibility.is_finite() && self.compressibility >= 0.0,
+            k("compressibility_per_pa"),
+            "must be finite and >= 0",
+        )
+    }
+}
+
 /// The linear solver of the pressure equation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
@@ -138,6 +314,32 @@ pub struct LinearSolver {
     pub max_iterations: u32,
     /// Return [`crate::Error::SolverNotConverged`] instead of only flagging it.
     pub require_convergence: bool,
+}
+
+impl LinearSolver {
+    /// Diagonal PCG to a relative residual of 1e-5, at most 2000 iterations.
+    pub const DEFAULT: LinearSolver = LinearSolver {
+        kind: LinearSolverKind::Pcg,
+        tolerance: 1.0e-5,
+        max_iterations: 2000,
+        require_convergence: false,
+    };
+    const ZEROED: LinearSolver = LinearSolver {
+        kind: LinearSolverKind::Jacobi,
+        tolerance: 0.0,
+        max_iterations: 0,
+        require_convergence: false,
+    };
+
+    fn check(&self) -> Result<(), Error> {
+        let k = key("linear_solver");
+        require(
+            self.tolerance.is_finite() && self.tolerance > 0.0 && self.tolerance < 1.0,
+            k("tolerance"),
+            "must be in (0, 1)",
+        )?;
+        require(self.max_iterations >= 1, k("max_iterations"), "must be >= 1")
+    }
 }
 
 /// All parameters of a run, in the groups of a case file.
@@ -185,47 +387,14 @@ pub struct Config {
 }
 
 impl Config {
-    /// [`Config::default`], as a constant.
+    /// [`Config::default`], as a constant: each group's `DEFAULT`.
     pub const DEFAULT: Config = Config {
-        kernel: Kernel {
-            l0: 0.01,
-            re_small: 2.1,
-            re_lap: 4.0,
-        },
-        time: TimeStep {
-            courant: 0.2,
-            dt_max: 1.0e-3,
-            body_courant: 0.05,
-            contact_courant: 0.0,
-            step_change: 0.2,
-        },
-        physics: Physics {
-            rho: 1000.0,
-            gx: 0.0,
-            gy: -9.81,
-            nu: 0.0,
-        },
-        surface: Surface {
-            test: SurfaceTest::NumberDensity,
-            beta: 0.97,
-            wall_surface: false,
-        },
-        pressure: Pressure {
-            gradient: GradientForm::Pairwise,
-            source: Source::Divergence {
-                relaxation: 0.05,
-                density_time: 0.01,
-            },
-            operator: PpeOperator::Projection { blend: 0.5 },
-            compressibility: 4.5e-10,
-            clamp_negative: true,
-        },
-        linear_solver: LinearSolver {
-            kind: LinearSolverKind::Pcg,
-            tolerance: 1.0e-5,
-            max_iterations: 2000,
-            require_convergence: false,
-        },
+        kernel: Kernel::DEFAULT,
+        time: TimeStep::DEFAULT,
+        physics: Physics::DEFAULT,
+        surface: Surface::DEFAULT,
+        pressure: Pressure::DEFAULT,
+        linear_solver: LinearSolver::DEFAULT,
         collision: None,
         shifting: None,
         domain: Domain {
@@ -235,50 +404,18 @@ impl Config {
             ymax: 1.0,
         },
     };
-}
 
-impl Config {
     /// Every number 0, every enum at its first variant, every option off:
     /// all zero bits, so that a `static` [`crate::Solver`] (which holds its
     /// configuration) sits in `.bss`, not in flash. Not a valid
     /// configuration: the solver's placeholder until it is configured.
     pub(crate) const ZEROED: Config = Config {
-        kernel: Kernel {
-            l0: 0.0,
-            re_small: 0.0,
-            re_lap: 0.0,
-        },
-        time: TimeStep {
-            courant: 0.0,
-            dt_max: 0.0,
-            body_courant: 0.0,
-            contact_courant: 0.0,
-            step_change: 0.0,
-        },
-        physics: Physics {
-            rho: 0.0,
-            gx: 0.0,
-            gy: 0.0,
-            nu: 0.0,
-        },
-        surface: Surface {
-            test: SurfaceTest::NumberDensity,
-            beta: 0.0,
-            wall_surface: false,
-        },
-        pressure: Pressure {
-            gradient: GradientForm::Printed,
-            source: Source::Density { relaxation: 0.0 },
-            operator: PpeOperator::Laplacian,
-            compressibility: 0.0,
-            clamp_negative: false,
-        },
-        linear_solver: LinearSolver {
-            kind: LinearSolverKind::Jacobi,
-            tolerance: 0.0,
-            max_iterations: 0,
-            require_convergence: false,
-        },
+        kernel: Kernel::ZEROED,
+        time: TimeStep::ZEROED,
+        physics: Physics::ZEROED,
+        surface: Surface::ZEROED,
+        pressure: Pressure::ZEROED,
+        linear_solver: LinearSolver::ZEROED,
         collision: None,
         shifting: None,
         domain: Domain {
@@ -296,26 +433,19 @@ impl Default for Config {
     }
 }
 
-/// Each group's default is its part of [`Config::DEFAULT`] (what a case
-/// file's left-out keys take).
+/// Each group's default is its `DEFAULT` (what a case file's left-out keys
+/// take).
 macro_rules! group_defaults {
-    ($($group:ident: $ty:ty),*) => {
+    ($($ty:ident),*) => {
         $(impl Default for $ty {
             fn default() -> $ty {
-                Config::DEFAULT.$group
+                $ty::DEFAULT
             }
         })*
     };
 }
 
-group_defaults!(
-    kernel: Kernel,
-    time: TimeStep,
-    physics: Physics,
-    surface: Surface,
-    pressure: Pressure,
-    linear_solver: LinearSolver
-);
+group_defaults!(Kernel, TimeStep, Physics, Surface, Pressure, LinearSolver);
 
 impl Config {
     /// Eqs. (4), (9), (10) as the paper prints them: the gradient with

@@ -35,7 +35,7 @@ use crate::coarse;
 use crate::config::{Config, GradientForm, SurfaceTest};
 use crate::digest::{FieldDigests, Fnv64};
 use crate::energy::{self, Energy};
-use crate::error::{Error, Field, Param};
+use crate::error::{ConfigKey, Error, Field, Param};
 use crate::gauge::{Gauge, GAUGE_PARTICLES, GAUGE_RADIUS};
 use crate::grid::{Grid, NO_CELL};
 use crate::kernel::Lattice;
@@ -235,11 +235,17 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         self.configured = false;
         cfg.validate()?;
         let small = Lattice::new(cfg.kernel.re_small).ok_or(Error::InvalidParameter {
-            name: Param::ReSmall,
+            name: Param::Config(ConfigKey {
+                table: "kernel",
+                key: "re_small_l0",
+            }),
             reason: "must be in (1, 64] l0",
         })?;
         let lap = Lattice::new(cfg.kernel.re_lap).ok_or(Error::InvalidParameter {
-            name: Param::ReLap,
+            name: Param::Config(ConfigKey {
+                table: "kernel",
+                key: "re_lap_l0",
+            }),
             reason: "must be in (1, 64] l0",
         })?;
         // Cells cover the small radius in one cell and the Laplacian radius in

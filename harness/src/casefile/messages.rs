@@ -178,7 +178,8 @@ mod tests {
 
     /// Every key a core parameter maps to is a key of a shipped case file
     /// (a renamed key or a mistyped table would otherwise send the user to
-    /// a line that does not exist).
+    /// a line that does not exist). The builders' parameters; those of the
+    /// core's `Config` are checked by `tests/config_keys.rs`.
     #[test]
     fn every_core_parameter_maps_to_a_real_key() {
         let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../cases"));
@@ -206,15 +207,8 @@ mod tests {
                 }
             }
             let pending = !wedge && matches!(core_key(p, "wedge"), Some(("wedge", _)));
-            // The optional tables and variants: no shipped case turns
-            // collision or shifting on, or uses the distribution test.
-            let optional = matches!(
-                core_key(p, ""),
-                Some(("collision" | "shifting", _))
-                    | Some(("surface", "test.distribution.threshold_l0"))
-            );
             match seen {
-                Some(false) if pending || optional => {}
+                Some(false) if pending => {}
                 Some(false) => panic!("{p:?} (`{p}`) maps to a key that no case file has"),
                 Some(true) => {}
                 None => unmapped.push(p),
