@@ -95,6 +95,9 @@ pub struct TimeStep {
     /// sudden cut of `dt` scales the divergence source (`1/dt`) at once,
     /// which can pull a whole tank negative for a step; in `(0, 1]`.
     pub step_change: f32,
+    /// Limit of the explicit viscosity's diffusion number: `dt <=
+    /// viscous_number l0^2 / nu` when `nu > 0` (default 0.2); `> 0`.
+    pub viscous_number: f32,
 }
 
 impl TimeStep {
@@ -105,6 +108,7 @@ impl TimeStep {
         body_courant: 0.05,
         contact_courant: 0.0,
         step_change: 0.2,
+        viscous_number: 0.2,
     };
     const ZEROED: TimeStep = TimeStep {
         courant: 0.0,
@@ -112,6 +116,7 @@ impl TimeStep {
         body_courant: 0.0,
         contact_courant: 0.0,
         step_change: 0.0,
+        viscous_number: 0.0,
     };
 
     fn check(&self) -> Result<(), Error> {
@@ -126,7 +131,8 @@ impl TimeStep {
             self.step_change > 0.0 && self.step_change <= 1.0,
             k("step_change"),
             "must be in (0, 1]",
-        )
+        )?;
+        positive(self.viscous_number, k("viscous_number"))
     }
 }
 

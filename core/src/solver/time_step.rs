@@ -85,8 +85,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             }
         }
         if cfg.physics.nu > 0.0 {
-            // Explicit viscosity is stable for nu dt / l0^2 below ~0.2.
-            let dv = 0.2 * l0 * l0 / cfg.physics.nu;
+            // Explicit viscosity: the diffusion number nu dt / l0^2.
+            let dv = cfg.time.viscous_number * l0 * l0 / cfg.physics.nu;
             if dv < dt {
                 dt = dv;
             }
