@@ -28,11 +28,17 @@ fn documents() -> Vec<Table> {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../cases/plate.toml");
     let mut doc: Table = std::fs::read_to_string(path).unwrap().parse().unwrap();
     let table = |text: &str| Value::Table(text.parse().unwrap());
-    doc.insert("collision".into(), table("distance_l0 = 0.5\nrestitution = 0.2"));
+    doc.insert(
+        "collision".into(),
+        table("distance_l0 = 0.5\nrestitution = 0.2"),
+    );
     doc.insert("shifting".into(), table("coefficient = 0.1"));
     let mut distribution = doc.clone();
     let surface = distribution["surface"].as_table_mut().unwrap();
-    surface.insert("test".into(), table("distribution = { threshold_l0 = 0.2 }"));
+    surface.insert(
+        "test".into(),
+        table("distribution = { threshold_l0 = 0.2 }"),
+    );
     vec![doc, distribution]
 }
 
@@ -100,7 +106,10 @@ fn each_check_names_the_key_it_rejects() {
                         name: Param::Config(k),
                         ..
                     }) => {
-                        assert!(names(k.table, k.key, path), "{path} = {b}: the check names {k:?}");
+                        assert!(
+                            names(k.table, k.key, path),
+                            "{path} = {b}: the check names {k:?}"
+                        );
                         rejected = true;
                     }
                     Err(e) => panic!("{path} = {b}: {e}"),

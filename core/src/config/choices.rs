@@ -29,8 +29,16 @@ impl Domain {
         ] {
             require(v.is_finite(), name, "must be finite")?;
         }
-        require(self.xmax > self.xmin, Param::DomainXmax, "must be > domain.xmin")?;
-        require(self.ymax > self.ymin, Param::DomainYmax, "must be > domain.ymin")
+        require(
+            self.xmax > self.xmin,
+            Param::DomainXmax,
+            "must be > domain.xmin",
+        )?;
+        require(
+            self.ymax > self.ymin,
+            Param::DomainYmax,
+            "must be > domain.ymin",
+        )
     }
 }
 
@@ -238,7 +246,11 @@ impl Collision {
     pub(super) fn check(&self) -> Result<(), Error> {
         let k = key("collision");
         let d = self.distance;
-        require(d.is_finite() && d > 0.0 && d < 1.0, k("distance_l0"), "must be in (0, 1) l0")?;
+        require(
+            d.is_finite() && d > 0.0 && d < 1.0,
+            k("distance_l0"),
+            "must be in (0, 1) l0",
+        )?;
         require(
             self.restitution >= 0.0 && self.restitution <= 1.0,
             k("restitution"),

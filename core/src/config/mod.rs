@@ -9,9 +9,9 @@
 mod check;
 mod choices;
 
+use crate::error::Error;
 use check::{key, positive, require};
 pub use choices::*;
-use crate::error::Error;
 
 /// The kernel of the particle interactions: the spacing and the radii.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -125,8 +125,16 @@ impl TimeStep {
         require(self.courant <= 1.0, k("courant"), "must be <= 1")?;
         positive(self.dt_max, k("dt_max_s"))?;
         let unit = |v: f32| v.is_finite() && (0.0..=1.0).contains(&v);
-        require(unit(self.body_courant), k("body_courant"), "must be in [0, 1]")?;
-        require(unit(self.contact_courant), k("contact_courant"), "must be in [0, 1]")?;
+        require(
+            unit(self.body_courant),
+            k("body_courant"),
+            "must be in [0, 1]",
+        )?;
+        require(
+            unit(self.contact_courant),
+            k("contact_courant"),
+            "must be in [0, 1]",
+        )?;
         require(
             self.step_change > 0.0 && self.step_change <= 1.0,
             k("step_change"),
@@ -218,7 +226,11 @@ impl Surface {
 
     fn check(&self) -> Result<(), Error> {
         let k = key("surface");
-        require(self.beta > 0.0 && self.beta < 1.0, k("beta"), "must be in (0, 1)")?;
+        require(
+            self.beta > 0.0 && self.beta < 1.0,
+            k("beta"),
+            "must be in (0, 1)",
+        )?;
         if let SurfaceTest::Distribution { threshold } = self.test {
             require(
                 threshold.is_finite() && threshold > 0.0,
@@ -344,7 +356,11 @@ impl LinearSolver {
             k("tolerance"),
             "must be in (0, 1)",
         )?;
-        require(self.max_iterations >= 1, k("max_iterations"), "must be >= 1")
+        require(
+            self.max_iterations >= 1,
+            k("max_iterations"),
+            "must be >= 1",
+        )
     }
 }
 

@@ -18,7 +18,8 @@
 //! # Files
 //! This file holds the world and the step as a list of phases. The phases
 //! live beside it: `time_step.rs` (1, with the bodies' limits and the
-//! wetting), `forces.rs` (viscosity, collision, shifting), `pressure.rs`
+//! wetting), `forces/` (viscosity, collision, shifting: a file each behind
+//! one `Explicit` interface), `pressure.rs`
 //! (4-6: density, surface, the PPE and the correction), `setup.rs` (the
 //! builders), `access.rs` (reading the state, the setters, rebinning) and `diagnostics.rs` (energy
 //! budget, digests).
@@ -49,6 +50,7 @@ use crate::scalar::Scalar;
 mod access;
 mod diagnostics;
 mod forces;
+use forces::{Explicit, Viscosity};
 mod pressure;
 mod setup;
 mod time_step;
@@ -368,7 +370,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         // Correction (10)-(12), then particle shifting.
         self.correct(dt);
         if let Some(sh) = self.cfg.shifting {
-            self.shift(sh.coefficient)?;
+            sh.apply(self, dt)?;
         }
         self.restore_bodies(dt);
         self.gravity_work(dt);
@@ -409,8 +411,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         let cfg = self.cfg;
         let len = self.parts.len;
         if cfg.physics.nu > 0.0 {
-            self.rebin()?;
-            self.viscosity(dt);
+            Viscosity { nu: cfg.physics.nu }.apply(self, dt)?;
         }
         for i in 0..len {
             if !self.parts.active(i) || !self.moves_freely(i) {
@@ -439,13 +440,9 @@ impl<const N: usize, const M: usize> Solver<N, M> {
 
     /// Phase 3, the neighbours at `r*`, with the optional collision model.
     fn find_neighbours(&mut self, dt: f32) -> Result<(), Error> {
-        let cfg = self.cfg;
-        let l0 = cfg.kernel.l0;
         self.rebin()?;
-        if let Some(c) = cfg.collision {
-            if self.collide(dt, c.distance * l0, c.restitution) {
-                self.rebin()?;
-            }
+        if let Some(c) = self.cfg.collision {
+            c.apply(self, dt)?;
         }
         Ok(())
     }
