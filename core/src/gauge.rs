@@ -69,6 +69,28 @@ pub struct Gauge {
     pub reading_t_max: f32,
 }
 
+/// One step of the transducer's first-order low-pass of time constant
+/// `tau` (s), discretised exactly for a step of `dt`: the reading `y` moves
+/// towards the face average `x` by `1 - exp(-dt/tau)` of the gap; `tau = 0`
+/// passes `x` through. The one filter of the project: a caller that applies
+/// another bandwidth to a run's recorded face averages calls it too, and with
+/// the gauge's `tau` gets the gauge's readings bit for bit.
+///
+/// ```
+/// use mps_core::gauge::low_pass;
+/// assert_eq!(low_pass(1.0, 5.0, 1e-4, 0.0), 5.0);
+/// let y = low_pass(0.0, 1.0, 1e-4, 1e-4); // one time constant: 1 - 1/e
+/// assert!((y - 0.632_120_6).abs() < 1e-6);
+/// ```
+pub fn low_pass(y: f32, x: f32, dt: f32, tau: f32) -> f32 {
+    if tau > 0.0 {
+        let a = 1.0 - crate::math::expf(-dt / tau);
+        y + a * (x - y)
+    } else {
+        x
+    }
+}
+
 impl Gauge {
     /// Updates both readings from the particle pressures `p` after a step
     /// of `dt` ending at `time` (step `step`).
@@ -88,12 +110,7 @@ impl Gauge {
             f += self.face_weights[k] * p[self.face_particles[k] as usize];
         }
         self.face_value = f;
-        self.reading = if self.tau > 0.0 {
-            let a = 1.0 - crate::math::expf(-dt / self.tau);
-            self.reading + a * (f - self.reading)
-        } else {
-            f
-        };
+        self.reading = low_pass(self.reading, f, dt, self.tau);
         if self.reading > self.reading_max {
             self.reading_max = self.reading;
             self.reading_t_max = time;

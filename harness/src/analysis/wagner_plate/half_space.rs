@@ -125,8 +125,11 @@ impl HalfSpace {
 }
 
 /// A first-order low-pass of time constant `tau` (s), discretised exactly
-/// for a step `dt` as the solver's gauge does (`mps_core::gauge`): `y +=
-/// (1 - exp(-dt/tau)) (x - y)`, `tau = 0` passing the input through.
+/// for a step `dt` as the solver's gauge does (`mps_core::gauge::low_pass`):
+/// `y += (1 - exp(-dt/tau)) (x - y)`, `tau = 0` passing the input through.
+/// The same formula in f64 on purpose: this filters the analytic reference,
+/// which should not carry the solver's f32 rounding; a run's readings are
+/// refiltered by the core's function itself (`PlateRun::cp_with_tau`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LowPass {
     /// Time constant (s).

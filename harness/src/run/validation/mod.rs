@@ -86,23 +86,19 @@ impl PlateRun {
     }
     /// The largest transducer reading over `0.5 rho U^2` had the low-pass
     /// time constant been `tau` (s) instead of the case's: the same face
-    /// averages, filtered as [`mps_core::gauge::Gauge::update`] does (in f64).
+    /// averages through the gauge's own filter ([`mps_core::gauge::low_pass`],
+    /// in f32), so that the case's `tau` gives [`PlateRun::cp`] bit for bit.
     pub fn cp_with_tau(&self, tau: f64) -> f64 {
         let ng = self.gauges.len();
-        let mut y = vec![0.0f64; ng];
-        let mut best = 0.0f64;
+        let mut y = vec![0.0f32; ng];
+        let mut best = 0.0f32;
         for h in self.history.iter().skip(1) {
-            let a = if tau > 0.0 {
-                1.0 - (-h.dt / tau).exp()
-            } else {
-                1.0
-            };
             for (k, f) in h.faces.iter().enumerate().take(ng) {
-                y[k] += a * (f - y[k]);
+                y[k] = mps_core::gauge::low_pass(y[k], *f as f32, h.dt as f32, tau as f32);
                 best = best.max(y[k]);
             }
         }
-        best / self.q
+        best as f64 / self.q
     }
     /// The largest raw one-particle gauge peak over `0.5 rho U^2`.
     pub fn raw_cp(&self) -> f64 {
@@ -389,13 +385,10 @@ mod tests {
             .unwrap();
         let (cp, again) = (r.cp(), r.cp_with_tau(c.sensor_tau as f64));
         assert!(cp > 1.0, "the plate never loaded its gauges: Cp {cp}");
-        assert!(
-            (again - cp).abs() <= 1e-5 * cp,
-            "{again} against the core's {cp}"
-        );
+        assert_eq!(again, cp, "the refiltered peak against the core's gauge");
         let raw = r.cp_with_tau(0.0);
         for tau in [5.0e-5, 2.0e-4, 5.0e-4] {
-            assert!(r.cp_with_tau(tau) <= raw * (1.0 + 1e-12), "tau {tau}");
+            assert!(r.cp_with_tau(tau) <= raw * (1.0 + 1e-6), "tau {tau}");
         }
     }
 }
