@@ -10,8 +10,8 @@
 //! checks name are made once each (two checks of the 0 degree plate read
 //! the same run), on the harness's worker pool.
 //!
-//! Adding a check is its file, its `mod` line and its line in [`CHECKS`]
-//! (both in this file); a check that reads runs another check names costs
+//! Adding a check is its file and its line in the `checks!` list of this
+//! file (which declares the module and puts it in [`CHECKS`]); a check that reads runs another check names costs
 //! no extra run. A check of a case that no [`RunKey`] names also needs the
 //! key and the run's construction ([`runs`]).
 
@@ -24,16 +24,7 @@ use crate::run::validation;
 use std::path::Path;
 use std::time::Instant;
 
-// One module a check (listed in `CHECKS` below), and the runs they read.
-mod dam_break;
-mod hydrostatic;
-mod plate_impulse;
-mod plate_impulse_angles;
-mod plate_raw_peak;
-mod plate_reference;
-mod plate_symmetry;
 pub mod runs;
-mod wedge;
 
 pub use runs::{Inputs, RunKey, Runs};
 
@@ -45,17 +36,27 @@ pub const BLOCK_SHORT_END: f64 = 0.3;
 /// against the like-for-like reference and the impulse at every gauge.
 pub const PLATE_ANGLES: [f32; 5] = [2.0, 4.0, 6.0, 8.0, 10.0];
 
-/// The checks, in the report's order.
-pub const CHECKS: &[&dyn Check] = &[
-    &hydrostatic::Hydrostatic,
-    &dam_break::DamBreak,
-    &plate_symmetry::PlateSymmetry,
-    &plate_impulse::PlateImpulse,
-    &plate_reference::PLATE_REFERENCE_CP,
-    &plate_impulse_angles::PLATE_IMPULSE_ANGLES,
-    &plate_raw_peak::PlateRawPeak,
-    &wedge::Wedge,
-];
+/// Declares each check's module (`module::Check`: its file in this folder
+/// and the value that implements [`Check`]) and lists them, in the report's
+/// order, in [`CHECKS`]; a new check is its file and one line here.
+macro_rules! checks {
+    ($($module:ident :: $check:ident),* $(,)?) => {
+        $(mod $module;)*
+        /// The checks, in the report's order.
+        pub const CHECKS: &[&dyn Check] = &[$(&$module::$check),*];
+    };
+}
+
+checks! {
+    hydrostatic::Hydrostatic,
+    dam_break::DamBreak,
+    plate_symmetry::PlateSymmetry,
+    plate_impulse::PlateImpulse,
+    plate_reference::PLATE_REFERENCE_CP,
+    plate_impulse_angles::PLATE_IMPULSE_ANGLES,
+    plate_raw_peak::PlateRawPeak,
+    wedge::Wedge,
+}
 
 /// One comparison: a row of the report's summary table.
 #[derive(Debug, Clone, PartialEq)]
