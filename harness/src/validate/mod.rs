@@ -54,6 +54,7 @@ checks! {
     plate_impulse::PlateImpulse,
     plate_reference::PLATE_REFERENCE_CP,
     plate_impulse_angles::PLATE_IMPULSE_ANGLES,
+    plate_energy::PlateEnergy,
     plate_raw_peak::PlateRawPeak,
     wedge::Wedge,
 }
