@@ -3,7 +3,7 @@
 //! The building blocks behind the `internals` feature are outside this
 //! promise and are not called here.
 mod common;
-use common::{big_stack, Rng};
+use common::{big_stack, config_in, Rng};
 use mps_core::cases::{
     add_tank, add_triangular_pool, build_block, build_dam_break, build_hydrostatic, build_plate,
     build_wedge, BlockCase, Counts, DamBreakCase, HydrostaticCase, PlateCase, Tank, TriangularPool,
@@ -12,9 +12,7 @@ use mps_core::cases::{
 use mps_core::config::{Collision, PpeOperator, Shifting};
 use mps_core::kernel::{number_density, weight, Lattice};
 use mps_core::scalar::{Fix, Scalar};
-use mps_core::{
-    BodySpec, Config, Domain, Kind, LinearSolverKind, Motion, Shape, Solver, SurfaceTest,
-};
+use mps_core::{BodySpec, Config, Kind, LinearSolverKind, Motion, Shape, Solver, SurfaceTest};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicU32, Ordering::Relaxed};
 
@@ -72,14 +70,7 @@ fn wild_index(r: &mut Rng, len: usize) -> usize {
 
 fn config(r: &mut Rng) -> Config {
     let base = {
-        let mut c = Config::default();
-        c.kernel.l0 = 0.01;
-        c.domain = Domain {
-            xmin: -0.1,
-            ymin: -0.1,
-            xmax: 0.3,
-            ymax: 0.3,
-        };
+        let mut c = config_in(0.01, (-0.1, -0.1), (0.3, 0.3));
         c.linear_solver.max_iterations = 50;
         c
     };
@@ -188,6 +179,12 @@ fn tank(r: &mut Rng) -> Tank {
     }
 }
 
+/// What every tank case's builder takes, made wild in this order: the
+/// configuration, the tank and the fluid block's columns and rows.
+fn layout(r: &mut Rng) -> (Config, Tank, u32, u32) {
+    (config(r), tank(r), wild_u32(r, 8), wild_u32(r, 8))
+}
+
 /// Runs `f` and fails the test, naming the seed and the call, if it panics.
 fn no_panic(seed: u64, what: &str, f: impl FnOnce()) {
     if std::env::var("FUZZ_TRACE").is_ok() {
@@ -196,6 +193,20 @@ fn no_panic(seed: u64, what: &str, f: impl FnOnce()) {
     if catch_unwind(AssertUnwindSafe(f)).is_err() {
         panic!("seed {seed}: `{what}` panicked");
     }
+}
+
+/// Under [`no_panic`]: `build(s)` and, if it succeeds, one step.
+fn build_then_step<R, E>(
+    seed: u64,
+    what: &str,
+    s: &mut S,
+    build: impl FnOnce(&mut S) -> Result<R, E>,
+) {
+    no_panic(seed, what, || {
+        if build(s).is_ok() {
+            count(s.step());
+        }
+    });
 }
 
 /// One random session with a solver: configure, add, step, read.
@@ -324,10 +335,7 @@ fn session(seed: u64, s: &mut S) {
         let _ = add_triangular_pool(s, &pool);
     });
     let mut plate = PlateCase::paper(wild(r, 4.0));
-    plate.config = config(r);
-    plate.tank = tank(r);
-    plate.fluid_nx = wild_u32(r, 8);
-    plate.fluid_ny = wild_u32(r, 8);
+    (plate.config, plate.tank, plate.fluid_nx, plate.fluid_ny) = layout(r);
     plate.plate_nx = wild_u16(r, 6);
     plate.plate_ny = wild_u16(r, 2);
     plate.velocity = wild(r, 0.786);
@@ -336,65 +344,45 @@ fn session(seed: u64, s: &mut S) {
     plate.sensor_face = wild(r, 0.005);
     plate.sensor_tau = wild(r, 1e-4);
     plate.headroom = wild(r, 0.01);
-    no_panic(seed, "build_plate + step", || {
-        if build_plate(s, &plate).is_ok() {
-            count(s.step());
-        }
-    });
+    build_then_step(seed, "build_plate + step", s, |s| build_plate(s, &plate));
     let mut block = BlockCase::paper(wild(r, 1000.0));
-    block.config = config(r);
-    block.tank = tank(r);
-    block.fluid_nx = wild_u32(r, 8);
-    block.fluid_ny = wild_u32(r, 8);
+    (block.config, block.tank, block.fluid_nx, block.fluid_ny) = layout(r);
     block.block_nx = wild_u16(r, 4);
     block.block_ny = wild_u16(r, 4);
     block.gap = wild(r, 0.02);
     block.headroom = wild(r, 0.01);
-    no_panic(seed, "build_block + step", || {
-        if build_block(s, &block).is_ok() {
-            count(s.step());
-        }
-    });
+    build_then_step(seed, "build_block + step", s, |s| build_block(s, &block));
     let mut wedge = WedgeCase::standard(wild(r, 30.0));
-    wedge.config = config(r);
-    wedge.tank = tank(r);
-    wedge.fluid_nx = wild_u32(r, 8);
-    wedge.fluid_ny = wild_u32(r, 8);
+    (wedge.config, wedge.tank, wedge.fluid_nx, wedge.fluid_ny) = layout(r);
     wedge.face_particles = wild_u16(r, 4);
     wedge.layers = wild_u16(r, 2);
     wedge.velocity = wild(r, 1.0);
     wedge.gap = wild(r, 0.01);
     wedge.headroom = wild(r, 0.01);
-    no_panic(seed, "build_wedge + step", || {
+    build_then_step(seed, "build_wedge + step", s, |s| {
         let _ = (
             wedge.keel(),
             wedge.half_width(),
             wedge.surface_rows(),
             wedge.need(),
         );
-        if build_wedge(s, &wedge).is_ok() {
-            count(s.step());
-        }
+        build_wedge(s, &wedge)
     });
     let mut dam = DamBreakCase::standard();
     dam.config = config(r);
     dam.width = wild_u32(r, 8);
-    no_panic(seed, "build_dam_break", || {
+    build_then_step(seed, "build_dam_break", s, |s| {
         let _ = (dam.a(), dam.tank());
-        if build_dam_break(s, &dam).is_ok() {
-            count(s.step());
-        }
+        build_dam_break(s, &dam)
     });
     let mut still = HydrostaticCase::standard();
     still.config = config(r);
     still.width = wild_u32(r, 6);
     still.depth = wild_u32(r, 6);
     let j = wild_u32(r, 4);
-    no_panic(seed, "build_hydrostatic", || {
+    build_then_step(seed, "build_hydrostatic", s, |s| {
         let _ = (still.head(j), still.tank());
-        if build_hydrostatic(s, &still).is_ok() {
-            count(s.step());
-        }
+        build_hydrostatic(s, &still)
     });
     // The kernel, the lattice constants and the scalars.
     let (a, b) = (wild(r, 1.0), wild(r, 2.1));
@@ -448,18 +436,8 @@ fn triangular_pool_count_matches_its_particles() {
                 wall_layers,
                 side_rows,
             };
-            s.reset({
-                let mut c = Config::default();
-                c.kernel.l0 = 0.01;
-                c.domain = Domain {
-                    xmin: -0.05,
-                    ymin: -0.05,
-                    xmax: 0.15,
-                    ymax: 0.15,
-                };
-                c
-            })
-            .unwrap();
+            s.reset(config_in(0.01, (-0.05, -0.05), (0.15, 0.15)))
+                .unwrap();
             add_triangular_pool(&mut *s, &p).unwrap();
             assert_eq!(p.particle_count(), s.len(), "{p:?}");
         }

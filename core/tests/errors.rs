@@ -1,23 +1,13 @@
 //! Every bad input gives its typed error, never a panic.
 mod common;
-use common::big_stack;
+use common::{big_stack, body_at_rest, config_in, rectangle};
 use mps_core::config::{Collision, PpeOperator, Shifting, SurfaceTest};
-use mps_core::{BodySpec, Config, Domain, Error, Field, Kind, Motion, Param, Shape, Solver};
+use mps_core::{Config, Error, Field, Kind, Motion, Param, Solver};
 
 type S = Solver<256, 4096>;
 
 fn base() -> Config {
-    {
-        let mut c = Config::default();
-        c.kernel.l0 = 0.01;
-        c.domain = Domain {
-            xmin: -0.1,
-            ymin: -0.1,
-            xmax: 0.2,
-            ymax: 0.2,
-        };
-        c
-    }
+    config_in(0.01, (-0.1, -0.1), (0.2, 0.2))
 }
 
 /// The parameter's `Display`: a case-file key (`time.courant`) for a
@@ -138,26 +128,16 @@ fn capacity_errors() {
         ));
         // Bodies.
         for k in 0..mps_core::MAX_BODIES {
-            s.add_body(BodySpec {
-                cx: 0.01 * k as f32,
-                cy: 0.1,
-                nx: 1,
-                ny: 1,
-                angle: 0.0,
-                motion: Motion::Free { density: 500.0 },
-                shape: Shape::Rectangle,
-            })
+            s.add_body(rectangle(
+                0.01 * k as f32,
+                0.1,
+                1,
+                1,
+                Motion::Free { density: 500.0 },
+            ))
             .unwrap();
         }
-        let e = s.add_body(BodySpec {
-            cx: 0.0,
-            cy: 0.0,
-            nx: 1,
-            ny: 1,
-            angle: 0.0,
-            motion: Motion::Free { density: 500.0 },
-            shape: Shape::Rectangle,
-        });
+        let e = s.add_body(rectangle(0.0, 0.0, 1, 1, Motion::Free { density: 500.0 }));
         assert!(matches!(
             e,
             Err(Error::CapacityExceeded { what: "bodies", .. })
@@ -219,48 +199,22 @@ fn domain_body_and_finite_errors() {
             s.add_gauge(3, 0.0, 0.0),
             Err(Error::UnknownBody { body: 3 })
         );
-        let e = s.add_body(BodySpec {
-            cx: 0.0,
-            cy: 0.0,
-            nx: 2,
-            ny: 2,
-            angle: 0.0,
-            motion: Motion::Free { density: -1.0 },
-            shape: Shape::Rectangle,
-        });
+        let e = s.add_body(rectangle(0.0, 0.0, 2, 2, Motion::Free { density: -1.0 }));
         assert_eq!(name_of(e.unwrap_err()), "body density");
-        let e = s.add_body(BodySpec {
-            cx: 0.0,
-            cy: 0.0,
-            nx: 0,
-            ny: 2,
-            angle: 0.0,
-            motion: Motion::Free { density: 1.0 },
-            shape: Shape::Rectangle,
-        });
+        let e = s.add_body(rectangle(0.0, 0.0, 0, 2, Motion::Free { density: 1.0 }));
         assert_eq!(name_of(e.unwrap_err()), "body size");
-        let e = s.add_body(BodySpec {
-            cx: 0.19,
-            cy: 0.0,
-            nx: 4,
-            ny: 2,
-            angle: 0.0,
-            motion: Motion::Free { density: 1.0 },
-            shape: Shape::Rectangle,
-        });
+        let e = s.add_body(rectangle(0.19, 0.0, 4, 2, Motion::Free { density: 1.0 }));
         assert!(matches!(e, Err(Error::OutOfDomain { .. })));
         assert_eq!(s.len(), 0, "a rejected body leaves no particles");
         // A forced body driven out of the domain.
         let b = s
-            .add_body(BodySpec {
-                cx: 0.1,
-                cy: 0.0,
-                nx: 2,
-                ny: 2,
-                angle: 0.0,
-                motion: Motion::Forced { vx: 50.0, vy: 0.0 },
-                shape: Shape::Rectangle,
-            })
+            .add_body(rectangle(
+                0.1,
+                0.0,
+                2,
+                2,
+                Motion::Forced { vx: 50.0, vy: 0.0 },
+            ))
             .unwrap();
         assert_eq!(
             name_of(s.add_gauge(b, 1.0, 1.0).unwrap_err()),
@@ -438,7 +392,6 @@ fn former_panics_are_values_or_errors() {
     use mps_core::grid::{Grid, NO_CELL};
     use mps_core::kernel::weight;
     use mps_core::particles::Particles;
-    use mps_core::rigid::Body;
     use mps_core::scalar::{Fix, Scalar};
     big_stack(|| {
         // Grid never configured, and indices past its capacity.
@@ -453,27 +406,8 @@ fn former_panics_are_values_or_errors() {
         let p: Box<Particles<4>> = Box::new(Particles::new());
         assert!(!p.active(999));
         // A body with no columns.
-        let b = Body {
-            spec: BodySpec {
-                cx: 0.0,
-                cy: 0.0,
-                nx: 0,
-                ny: 3,
-                angle: 0.0,
-                motion: Motion::Free { density: 1.0 },
-                shape: Shape::Rectangle,
-            },
-            start: 0,
-            count: 3,
-            cx: 0.0,
-            cy: 0.0,
-            angle: 0.0,
-            vx: 0.0,
-            vy: 0.0,
-            omega: 0.0,
-            fx: 0.0,
-            fy: 0.0,
-        };
+        let spec = rectangle(0.0, 0.0, 0, 3, Motion::Free { density: 1.0 });
+        let b = body_at_rest(spec, 3);
         assert!(b.local(2, 0.01).1.is_finite());
         let mut b2 = b;
         let (mut x, mut y, mut u, mut v) = ([0.0f32; 1], [0.0f32; 1], [0.0f32; 1], [0.0f32; 1]);

@@ -8,24 +8,27 @@ use mps_core::{
 fn solver_sizes() {
     let b = core::mem::size_of::<BlockSolver>();
     let p = core::mem::size_of::<PlateSolver>();
-    println!(
-        "BlockSolver ({BLOCK_PARTICLES} particles): {b} bytes, {:.1} B/particle",
-        b as f64 / BLOCK_PARTICLES as f64
-    );
-    println!(
-        "PlateSolver ({PLATE_PARTICLES} particles): {p} bytes, {:.1} B/particle",
-        p as f64 / PLATE_PARTICLES as f64
-    );
     let bl = core::mem::size_of::<BlockSolverLean>();
     let pl = core::mem::size_of::<PlateSolverLean>();
-    println!(
-        "BlockSolverLean (matrix-free): {bl} bytes, {:.1} B/particle",
-        bl as f64 / BLOCK_PARTICLES as f64
-    );
-    println!(
-        "PlateSolverLean (matrix-free): {pl} bytes, {:.1} B/particle",
-        pl as f64 / PLATE_PARTICLES as f64
-    );
+    for (name, bytes, particles) in [
+        (
+            format!("BlockSolver ({BLOCK_PARTICLES} particles)"),
+            b,
+            BLOCK_PARTICLES,
+        ),
+        (
+            format!("PlateSolver ({PLATE_PARTICLES} particles)"),
+            p,
+            PLATE_PARTICLES,
+        ),
+        ("BlockSolverLean (matrix-free)".into(), bl, BLOCK_PARTICLES),
+        ("PlateSolverLean (matrix-free)".into(), pl, PLATE_PARTICLES),
+    ] {
+        println!(
+            "{name}: {bytes} bytes, {:.1} B/particle",
+            bytes as f64 / particles as f64
+        );
+    }
     assert!(
         bl <= 64 * BLOCK_PARTICLES,
         "matrix-free block solver above 64 B/particle"

@@ -1,14 +1,14 @@
 //! Unit checks of the MPS operators, the neighbour search, the linear
 //! solvers, the fixed-point kernel and the rigid-body restoration.
 mod common;
-use common::{big_stack, Rng};
+use common::{big_stack, body_at_rest, config_in, Rng};
 use mps_core::config::GradientForm;
 use mps_core::kernel::{weight, Lattice};
 use mps_core::operators;
 use mps_core::ppe::{Csr, Jacobi, LinearSolver, Pcg, PcgSgs, Work};
-use mps_core::rigid::{Body, BodySpec, Motion, Shape};
+use mps_core::rigid::{BodySpec, Motion, Shape};
 use mps_core::scalar::{Fix, Scalar};
-use mps_core::{Config, Domain, Kind, Solver};
+use mps_core::{Kind, Solver};
 
 type Lat = Solver<512, { 512 * 56 }>;
 
@@ -57,16 +57,9 @@ fn n0_and_lambda_match_a_direct_sum() {
 fn lattice(re_small: f32, re_lap: f32) -> (Box<Lat>, usize) {
     let mut s: Box<Lat> = Box::new(Lat::new());
     let cfg = {
-        let mut c = Config::default();
-        c.kernel.l0 = 0.01;
+        let mut c = config_in(0.01, (-0.15, -0.15), (0.15, 0.15));
         c.kernel.re_small = re_small;
         c.kernel.re_lap = re_lap;
-        c.domain = Domain {
-            xmin: -0.15,
-            ymin: -0.15,
-            xmax: 0.15,
-            ymax: 0.15,
-        };
         c
     };
     s.reset(cfg).unwrap();
@@ -75,67 +68,75 @@ fn lattice(re_small: f32, re_lap: f32) -> (Box<Lat>, usize) {
     (s, 10 * 21 + 10)
 }
 
+/// Runs `check(s, c, re_small, re_lap)` on a big stack on the [`lattice`]
+/// of each `(re_small, re_lap)` of `radii`.
+fn on_lattices(radii: [(f32, f32); 2], check: fn(&Lat, usize, f32, f32)) {
+    big_stack(move || {
+        for (rs, rl) in radii {
+            let (s, c) = lattice(rs, rl);
+            check(&s, c, rs, rl);
+        }
+    });
+}
+
 #[test]
 fn gradient_of_linear_and_laplacian_of_quadratic_fields() {
-    big_stack(|| {
-        for (rs, rl) in [(2.1f32, 4.0f32), (4.0, 2.1)] {
-            let (s, c) = lattice(rs, rl);
-            let p = s.particles();
-            let n = s.len();
-            // Linear field 3 + 2x - 5y (Pa, m).
-            let lin: Vec<f32> = (0..n).map(|i| 3.0 + 2.0 * p.x[i] - 5.0 * p.y[i]).collect();
-            // Quadratic field x^2 + 3y^2 (Laplacian 8).
-            let quad: Vec<f32> = (0..n)
-                .map(|i| p.x[i] * p.x[i] + 3.0 * p.y[i] * p.y[i])
+    on_lattices([(2.1, 4.0), (4.0, 2.1)], |s, c, rs, rl| {
+        let p = s.particles();
+        let n = s.len();
+        // Linear field 3 + 2x - 5y (Pa, m).
+        let lin: Vec<f32> = (0..n).map(|i| 3.0 + 2.0 * p.x[i] - 5.0 * p.y[i]).collect();
+        // Quadratic field x^2 + 3y^2 (Laplacian 8).
+        let quad: Vec<f32> = (0..n)
+            .map(|i| p.x[i] * p.x[i] + 3.0 * p.y[i] * p.y[i])
+            .collect();
+        for re_l0 in [rs, rl] {
+            let lat = Lattice::new(re_l0).unwrap();
+            let re = re_l0 * 0.01;
+            let pmin: Vec<f32> = (0..n)
+                .map(|i| operators::neighbour_min(s.grid(), &p.x, &p.y, &lin, i, re, |_| true))
                 .collect();
-            for re_l0 in [rs, rl] {
-                let lat = Lattice::new(re_l0).unwrap();
-                let re = re_l0 * 0.01;
-                let pmin: Vec<f32> = (0..n)
-                    .map(|i| operators::neighbour_min(s.grid(), &p.x, &p.y, &lin, i, re, |_| true))
-                    .collect();
-                for form in [
-                    GradientForm::Printed,
-                    GradientForm::Stabilised,
-                    GradientForm::Pairwise,
-                ] {
-                    let (gx, gy) = operators::gradient(
-                        s.grid(),
-                        &p.x,
-                        &p.y,
-                        &lin,
-                        &pmin,
-                        c,
-                        re,
-                        lat.n0,
-                        form,
-                        |_| true,
-                    );
-                    println!("re {re_l0}, {form:?}: grad = ({gx}, {gy})");
-                    // The pairwise form adds 2 P_i sum e_ij w/r^2, zero on an
-                    // exact lattice; the f32 positions leave ~1e-4 of it.
-                    let tol = if form == GradientForm::Pairwise {
-                        1e-3
-                    } else {
-                        1e-4
-                    };
-                    assert!(((gx - 2.0) / 2.0).abs() < tol, "grad x {gx}");
-                    assert!(((gy + 5.0) / 5.0).abs() < tol, "grad y {gy}");
-                }
-                let lap = operators::laplacian(
+            for form in [
+                GradientForm::Printed,
+                GradientForm::Stabilised,
+                GradientForm::Pairwise,
+            ] {
+                let (gx, gy) = operators::gradient(
                     s.grid(),
                     &p.x,
                     &p.y,
-                    &quad,
+                    &lin,
+                    &pmin,
                     c,
                     re,
                     lat.n0,
-                    lat.lambda * 1e-4,
+                    form,
                     |_| true,
                 );
-                println!("re {re_l0}: laplacian = {lap}");
-                assert!(((lap - 8.0) / 8.0).abs() < 1e-4, "laplacian {lap}");
+                println!("re {re_l0}, {form:?}: grad = ({gx}, {gy})");
+                // The pairwise form adds 2 P_i sum e_ij w/r^2, zero on an
+                // exact lattice; the f32 positions leave ~1e-4 of it.
+                let tol = if form == GradientForm::Pairwise {
+                    1e-3
+                } else {
+                    1e-4
+                };
+                assert!(((gx - 2.0) / 2.0).abs() < tol, "grad x {gx}");
+                assert!(((gy + 5.0) / 5.0).abs() < tol, "grad y {gy}");
             }
+            let lap = operators::laplacian(
+                s.grid(),
+                &p.x,
+                &p.y,
+                &quad,
+                c,
+                re,
+                lat.n0,
+                lat.lambda * 1e-4,
+                |_| true,
+            );
+            println!("re {re_l0}: laplacian = {lap}");
+            assert!(((lap - 8.0) / 8.0).abs() < 1e-4, "laplacian {lap}");
         }
     });
 }
@@ -157,17 +158,10 @@ fn grid_search_equals_brute_force() {
             for re in [2.1f32, 4.0] {
                 let mut s: Box<Lat> = Box::new(Lat::new());
                 let cfg = {
-                    let mut c = Config::default();
-                    c.kernel.l0 = 0.01;
+                    let mut c = config_in(0.01, (0.0, 0.0), (0.5, 0.4));
                     c.kernel.re_small = 2.1;
                     c.kernel.re_lap = re.max(2.1);
                     c.collision = None;
-                    c.domain = Domain {
-                        xmin: 0.0,
-                        ymin: 0.0,
-                        xmax: 0.5,
-                        ymax: 0.4,
-                    };
                     c
                 };
                 s.reset(cfg).unwrap();
@@ -378,19 +372,7 @@ fn rigid_restoration_keeps_pair_distances() {
         motion: Motion::Free { density: 800.0 },
         shape: Shape::Rectangle,
     };
-    let mut b = Body {
-        spec,
-        start: 0,
-        count: 60,
-        cx: spec.cx,
-        cy: spec.cy,
-        angle: spec.angle,
-        vx: 0.0,
-        vy: 0.0,
-        omega: 0.0,
-        fx: 0.0,
-        fy: 0.0,
-    };
+    let mut b = body_at_rest(spec, 60);
     let (mut x, mut y, mut u, mut v) = ([0f32; 60], [0f32; 60], [0f32; 60], [0f32; 60]);
     b.place(l0, &mut x, &mut y, &mut u, &mut v);
     let d0: Vec<f32> = (0..60)
@@ -531,34 +513,31 @@ fn csr_build_in_halves_matches_rows_in_order() {
 /// edges or corners is.
 #[test]
 fn surrounded_is_the_interior_of_a_lattice() {
-    big_stack(|| {
-        for (rs, rl) in [(2.1f32, 4.0f32), (3.1, 3.1)] {
-            let (s, c) = lattice(rs, rl);
-            let p = s.particles();
-            let re = rs * 0.01;
-            let all = |_: usize| true;
-            let at = |ix: usize, iy: usize| iy * 21 + ix;
-            assert!(operators::surrounded(s.grid(), &p.x, &p.y, c, re, all));
-            for k in 1..20 {
-                // Edges and corners: a half-plane or a quadrant is empty.
-                for i in [at(k, 0), at(k, 20), at(0, k), at(20, k)] {
-                    assert!(
-                        !operators::surrounded(s.grid(), &p.x, &p.y, i, re, all),
-                        "re {rs}: edge particle {i}"
-                    );
-                }
-                // One row in: all eight sectors are filled.
-                for i in [at(k, 19), at(k, 1), at(1, k), at(19, k)] {
-                    assert!(
-                        operators::surrounded(s.grid(), &p.x, &p.y, i, re, all),
-                        "re {rs}: particle {i}, one row in"
-                    );
-                }
+    on_lattices([(2.1, 4.0), (3.1, 3.1)], |s, c, rs, _| {
+        let p = s.particles();
+        let re = rs * 0.01;
+        let all = |_: usize| true;
+        let at = |ix: usize, iy: usize| iy * 21 + ix;
+        assert!(operators::surrounded(s.grid(), &p.x, &p.y, c, re, all));
+        for k in 1..20 {
+            // Edges and corners: a half-plane or a quadrant is empty.
+            for i in [at(k, 0), at(k, 20), at(0, k), at(20, k)] {
+                assert!(
+                    !operators::surrounded(s.grid(), &p.x, &p.y, i, re, all),
+                    "re {rs}: edge particle {i}"
+                );
             }
-            // Excluding the neighbours above empties the upper sectors.
-            let below = |j: usize| p.y[j] <= p.y[c];
-            assert!(!operators::surrounded(s.grid(), &p.x, &p.y, c, re, below));
+            // One row in: all eight sectors are filled.
+            for i in [at(k, 19), at(k, 1), at(1, k), at(19, k)] {
+                assert!(
+                    operators::surrounded(s.grid(), &p.x, &p.y, i, re, all),
+                    "re {rs}: particle {i}, one row in"
+                );
+            }
         }
+        // Excluding the neighbours above empties the upper sectors.
+        let below = |j: usize| p.y[j] <= p.y[c];
+        assert!(!operators::surrounded(s.grid(), &p.x, &p.y, c, re, below));
     });
 }
 

@@ -1,11 +1,9 @@
 //! Physics checks: hydrostatic pressure (the canonical MPS test), a neutral
 //! body in still water, and the paper's free-body outcomes.
 mod common;
-use common::big_stack;
-use mps_core::cases::{
-    add_tank, add_triangular_pool, build_block, BlockCase, Tank, TriangularPool,
-};
-use mps_core::{BodySpec, Config, Domain, Kind, LinearSolverKind, Motion, Shape, Solver};
+use common::{big_stack, fill_still_tank, still_config};
+use mps_core::cases::{add_triangular_pool, build_block, BlockCase, TriangularPool};
+use mps_core::{Config, Kind, LinearSolverKind, Solver};
 
 type Small = Solver<1400, { 1400 * mps_core::ENTRIES_PER_PARTICLE }>;
 
@@ -17,24 +15,6 @@ fn still_tank<const N: usize, const M: usize>(s: &mut Solver<N, M>, body: Option
     still_tank_with(s, body, LinearSolverKind::PcgCoarse)
 }
 
-/// The still-water tanks' configuration: the default scheme at `l0` = 1 cm,
-/// `dt_max` 1 ms, the domain reaching `xmax` (m).
-fn still_config(solver: LinearSolverKind, xmax: f32) -> Config {
-    {
-        let mut c = Config::default();
-        c.linear_solver.kind = solver;
-        c.kernel.l0 = 0.01;
-        c.time.dt_max = 1.0e-3;
-        c.domain = Domain {
-            xmin: -0.055,
-            ymin: -0.035,
-            xmax,
-            ymax: 0.40,
-        };
-        c
-    }
-}
-
 /// [`still_tank`] with the PPE solved by `solver`.
 fn still_tank_with<const N: usize, const M: usize>(
     s: &mut Solver<N, M>,
@@ -42,39 +22,7 @@ fn still_tank_with<const N: usize, const M: usize>(
     solver: LinearSolverKind,
 ) -> Config {
     let cfg = still_config(solver, 0.245);
-    s.reset(cfg).unwrap();
-    let (bx0, bx1, by0, by1) = (8, 12, 8, 12);
-    for j in 0..20 {
-        for i in 0..20 {
-            let inside = body.is_some() && i >= bx0 && i < bx1 && j >= by0 && j < by1;
-            if !inside {
-                s.add_particle(Kind::Fluid, i as f32 * 0.01, j as f32 * 0.01)
-                    .unwrap();
-            }
-        }
-    }
-    add_tank(
-        s,
-        &Tank {
-            inner_width: 20,
-            side_height: 30,
-            wall_layers: 3,
-            dummy_layers: 0,
-        },
-    )
-    .unwrap();
-    if let Some(density) = body {
-        s.add_body(BodySpec {
-            cx: 0.095,
-            cy: 0.095,
-            nx: 4,
-            ny: 4,
-            angle: 0.0,
-            motion: Motion::Free { density },
-            shape: Shape::Rectangle,
-        })
-        .unwrap();
-    }
+    fill_still_tank(s, cfg, body);
     cfg
 }
 

@@ -13,9 +13,9 @@
 //! `AIR + 3` `l0`, and it is checked when it is also `BODY_MARGIN` `l0` or
 //! more from the body.
 mod common;
-use common::big_stack;
-use mps_core::cases::{add_tank, build_plate, PlateCase, Tank};
-use mps_core::{Config, Domain, Kind, LinearSolverKind, Solver, SurfaceTest};
+use common::{big_stack, fill_still_tank, still_config};
+use mps_core::cases::{build_plate, PlateCase};
+use mps_core::{Kind, LinearSolverKind, Solver, SurfaceTest};
 
 /// Radius of the empty disc around an air point (in `l0`).
 const AIR: f32 = 1.5;
@@ -151,34 +151,9 @@ type Paper = Solver<12000, { 12000 * mps_core::ENTRIES_PER_PARTICLE }>;
 fn still_water(surface: SurfaceTest) -> (usize, usize) {
     big_stack(move || {
         let mut s: Box<Tank20> = Box::new(Solver::new());
-        let cfg = {
-            let mut c = Config::default();
-            c.linear_solver.kind = LinearSolverKind::PcgCoarse;
-            c.kernel.l0 = 0.01;
-            c.time.dt_max = 1.0e-3;
-            c.surface.test = surface;
-            c.domain = Domain {
-                xmin: -0.055,
-                ymin: -0.035,
-                xmax: 0.245,
-                ymax: 0.40,
-            };
-            c
-        };
-        s.reset(cfg).unwrap();
-        for j in 0..20 {
-            for i in 0..20 {
-                s.add_particle(Kind::Fluid, i as f32 * 0.01, j as f32 * 0.01)
-                    .unwrap();
-            }
-        }
-        let tank = Tank {
-            inner_width: 20,
-            side_height: 30,
-            wall_layers: 3,
-            dummy_layers: 0,
-        };
-        add_tank(&mut s, &tank).unwrap();
+        let mut cfg = still_config(LinearSolverKind::PcgCoarse, 0.245);
+        cfg.surface.test = surface;
+        fill_still_tank(&mut *s, cfg, None);
         let (mut worst, mut checked) = (0, 0);
         while s.time() < 0.6 {
             s.step().unwrap();

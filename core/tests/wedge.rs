@@ -2,10 +2,10 @@
 //! layout's geometry, the typed errors of bad input, and a short entry
 //! into water whose pressure is symmetric and pushes the wedge up.
 mod common;
-use common::big_stack;
-use mps_core::cases::{build_wedge, Tank, WedgeCase};
+use common::{big_stack, body_at_rest, config_in, walled_tank};
+use mps_core::cases::{build_wedge, WedgeCase};
 use mps_core::rigid::Body;
-use mps_core::{BodySpec, Config, Domain, Error, Motion, Param, Shape, Solver};
+use mps_core::{BodySpec, Config, Error, Motion, Param, Shape, Solver};
 
 const L0: f32 = 0.001;
 
@@ -22,19 +22,7 @@ fn wedge(deadrise_deg: f32, nx: u16, ny: u16, motion: Motion) -> Body {
             deadrise: deadrise_deg.to_radians(),
         },
     };
-    Body {
-        spec,
-        start: 0,
-        count: spec.particle_count() as usize,
-        cx: spec.cx,
-        cy: spec.cy,
-        angle: 0.0,
-        vx: 0.0,
-        vy: 0.0,
-        omega: 0.0,
-        fx: 0.0,
-        fy: 0.0,
-    }
+    body_at_rest(spec, spec.particle_count() as usize)
 }
 
 fn placed(b: &Body) -> [Vec<f32>; 4] {
@@ -198,17 +186,7 @@ fn a_free_wedge_turns_about_its_centroid() {
 type Tiny = Solver<2000, 0>;
 
 fn tiny_config() -> Config {
-    {
-        let mut c = Config::default();
-        c.kernel.l0 = L0;
-        c.domain = Domain {
-            xmin: -0.03,
-            ymin: -0.03,
-            xmax: 0.03,
-            ymax: 0.03,
-        };
-        c
-    }
+    config_in(L0, (-0.03, -0.03), (0.03, 0.03))
 }
 
 fn name(e: Result<impl core::fmt::Debug, Error>) -> Param {
@@ -291,12 +269,7 @@ fn bad_wedges_give_typed_errors() {
 /// `l0` wide, 25 particles a face (chine 21.9 `l0` from the centre line).
 fn small_case() -> WedgeCase {
     let mut c = WedgeCase::standard(30.0);
-    c.tank = Tank {
-        inner_width: 120,
-        side_height: 80,
-        wall_layers: 4,
-        dummy_layers: 0,
-    };
+    c.tank = walled_tank(120, 80, 4);
     c.fluid_nx = 120;
     c.fluid_ny = 60;
     c.face_particles = 25;
