@@ -26,8 +26,12 @@ const JOBS: [(&str, &str, &str); 6] = [
     ("m3-plate", "cortex-m3", "plate"),
 ];
 
+/// What a firmware log says: the digests of its `BAND` lines by variant and
+/// step, and the variants of its `PASS` lines.
+type Log = (BTreeMap<(String, u32), [u64; 7]>, BTreeSet<String>);
+
 /// `BAND <variant> <step> flags=.. x=.. ...` lines and `PASS <variant>` lines.
-fn read_log(text: &str) -> (BTreeMap<(String, u32), [u64; 7]>, BTreeSet<String>) {
+fn read_log(text: &str) -> Log {
     let (mut got, mut passed) = (BTreeMap::new(), BTreeSet::new());
     for line in text.lines() {
         let f: Vec<&str> = line.split_whitespace().collect();
