@@ -3,7 +3,9 @@
 
 mod common;
 
-use common::{copy_cases, harness, stderr, stdout, tree, Scratch};
+use common::{
+    copy_cases, dev_full, edit_case, one_line_error, stderr, stdout, tree, words, Scratch,
+};
 use std::path::Path;
 
 /// Runs the binary in a fresh folder and checks the failure contract:
@@ -14,23 +16,9 @@ fn fails(setup: impl FnOnce(&Path), args: &[&str], expect: &[&str]) {
     let dir = Scratch::new("bad");
     setup(dir.path());
     let before = tree(dir.path());
-    let out = harness(dir.path(), args);
+    let out = one_line_error(dir.path(), args, 2, expect);
     let err = stderr(&out);
-    assert_eq!(
-        out.status.code(),
-        Some(2),
-        "{args:?}: exit code; stderr: {err}"
-    );
-    let lines: Vec<&str> = err.lines().collect();
-    assert_eq!(
-        lines.len(),
-        1,
-        "{args:?}: the error must be one line, got: {err:?}"
-    );
-    assert!(lines[0].starts_with("harness: error: "), "{args:?}: {err}");
-    for e in expect {
-        assert!(lines[0].contains(e), "{args:?}: `{e}` missing from: {err}");
-    }
+    assert!(err.starts_with("harness: error: "), "{args:?}: {err}");
     assert_eq!(
         stdout(&out),
         "",
@@ -44,11 +32,7 @@ fn edited(file: &'static str, edit: impl Fn(&str) -> String) -> impl FnOnce(&Pat
     move |dir: &Path| {
         let cases = dir.join("cases");
         copy_cases(&cases);
-        let p = cases.join(file);
-        let text = std::fs::read_to_string(&p).unwrap();
-        let new = edit(&text);
-        assert_ne!(new, text, "the edit changed nothing");
-        std::fs::write(&p, new).unwrap();
+        edit_case(&cases, file, edit);
     }
 }
 
@@ -69,6 +53,36 @@ fn replace_line(prefix: &'static str, with: &'static str) -> impl Fn(&str) -> St
 
 fn nothing(_: &Path) {}
 
+/// A refused edit: the case file (copied with the others into `cases`),
+/// the start of its line to replace, the line put instead, the command line
+/// and the pieces of the error.
+type Edit = (
+    &'static str,
+    &'static str,
+    &'static str,
+    &'static str,
+    &'static [&'static str],
+);
+
+/// [`fails`] for each edit of `edits`.
+fn edits_fail(edits: &[Edit]) {
+    for &(file, prefix, with, args, expect) in edits {
+        fails(
+            edited(file, replace_line(prefix, with)),
+            &words(args),
+            expect,
+        );
+    }
+}
+
+/// [`fails`] for each `(command line, pieces of the error)` of `runs`, in
+/// an empty folder.
+fn args_fail(runs: &[(&str, &[&str])]) {
+    for &(args, expect) in runs {
+        fails(nothing, &words(args), expect);
+    }
+}
+
 #[test]
 fn unknown_subcommand() {
     fails(
@@ -79,194 +93,82 @@ fn unknown_subcommand() {
 }
 
 #[test]
+#[rustfmt::skip]
 fn unknown_case() {
-    fails(
-        nothing,
-        &["run", "nosuch.toml"],
-        &["nosuch.toml", "cannot read"],
-    );
-    fails(
-        nothing,
-        &["sweep", "block"],
-        &["block", "possible values: plate"],
-    );
-    fails(
-        edited("plate.toml", replace_line("kind = ", "kind = \"boat\"")),
-        &["run", "cases/plate.toml"],
-        &["plate.toml:", "case.kind", "unknown case `boat`"],
-    );
+    args_fail(&[
+        ("run nosuch.toml", &["nosuch.toml", "cannot read"]),
+        ("sweep block", &["block", "possible values: plate"]),
+    ]);
+    edits_fail(&[
+        ("plate.toml", "kind = ", "kind = \"boat\"", "run cases/plate.toml", &["plate.toml:", "case.kind", "unknown case `boat`"]),
+    ]);
 }
 
 #[test]
+#[rustfmt::skip]
 fn malformed_toml() {
-    fails(
-        edited("plate.toml", replace_line("[tank]", "[tank")),
-        &["--cases", "cases", "plate", "2deg"],
-        &["plate.toml:", "malformed TOML"],
-    );
-    fails(
-        edited("block.toml", replace_line("beta = ", "beta = 0.97 0.98")),
-        &["--cases", "cases", "block", "500"],
-        &["block.toml:", "malformed TOML"],
-    );
+    edits_fail(&[
+        ("plate.toml", "[tank]", "[tank", "--cases cases plate 2deg", &["plate.toml:", "malformed TOML"]),
+        ("block.toml", "beta = ", "beta = 0.97 0.98", "--cases cases block 500", &["block.toml:", "malformed TOML"]),
+    ]);
 }
 
 #[test]
+#[rustfmt::skip]
 fn missing_parameter() {
     // A key of the case's own tables is required (a key of the solver's
     // tables takes the core's default: tests/casefile.rs).
-    fails(
-        edited("plate.toml", replace_line("velocity_m_s = ", "")),
-        &["--cases", "cases", "plate", "2deg"],
-        &["plate.toml:", "plate.velocity_m_s", "missing field"],
-    );
-    fails(
-        edited("block.toml", replace_line("gap_m = ", "")),
-        &["--cases", "cases", "block", "all"],
-        &["block.toml:", "block.gap_m", "missing field"],
-    );
-    fails(
-        edited("plate.toml", replace_line("gauges_m = ", "")),
-        &["--cases", "cases", "plate", "2"],
-        &["plate.toml:", "plate.gauges_m", "missing field"],
-    );
+    edits_fail(&[
+        ("plate.toml", "velocity_m_s = ", "", "--cases cases plate 2deg", &["plate.toml:", "plate.velocity_m_s", "missing field"]),
+        ("block.toml", "gap_m = ", "", "--cases cases block all", &["block.toml:", "block.gap_m", "missing field"]),
+        ("plate.toml", "gauges_m = ", "", "--cases cases plate 2", &["plate.toml:", "plate.gauges_m", "missing field"]),
+    ]);
 }
 
 #[test]
+#[rustfmt::skip]
 fn wrong_type_or_unknown_key() {
-    fails(
-        edited(
-            "plate.toml",
-            replace_line("courant = ", "courant = \"fast\""),
-        ),
-        &["--cases", "cases", "plate", "2"],
-        &["plate.toml:", "time.courant", "invalid type"],
-    );
-    fails(
-        edited(
-            "plate.toml",
-            replace_line("courant = ", "courant = 0.2\ncourrant = 0.3"),
-        ),
-        &["--cases", "cases", "plate", "2"],
-        &["plate.toml:", "time.courrant", "unknown field"],
-    );
-    // A misspelt variant of the source, and a table of the old layout.
-    fails(
-        edited(
-            "plate.toml",
-            replace_line(
-                "source = ",
-                "source = { divergance = { relaxation = 0.05 } }",
-            ),
-        ),
-        &["--cases", "cases", "plate", "2"],
-        &[
-            "plate.toml:",
-            "pressure.source",
-            "unknown variant `divergance`",
-        ],
-    );
-    fails(
-        edited(
-            "plate.toml",
-            replace_line("[kernel]", "[numerics]\nbeta = 0.97\n[kernel]"),
-        ),
-        &["--cases", "cases", "plate", "2"],
-        &["plate.toml:", "numerics: unknown table", "[kernel]"],
-    );
+    edits_fail(&[
+        ("plate.toml", "courant = ", "courant = \"fast\"", "--cases cases plate 2", &["plate.toml:", "time.courant", "invalid type"]),
+        ("plate.toml", "courant = ", "courant = 0.2\ncourrant = 0.3", "--cases cases plate 2", &["plate.toml:", "time.courrant", "unknown field"]),
+        // A misspelt variant of the source, and a table of the old layout.
+        ("plate.toml", "source = ", "source = { divergance = { relaxation = 0.05 } }", "--cases cases plate 2", &["plate.toml:", "pressure.source", "unknown variant `divergance`"]),
+        ("plate.toml", "[kernel]", "[numerics]\nbeta = 0.97\n[kernel]", "--cases cases plate 2", &["plate.toml:", "numerics: unknown table", "[kernel]"]),
+    ]);
 }
 
 #[test]
+#[rustfmt::skip]
 fn negative_parameter() {
     // Checked by the core's Config::validate, named by its TOML key.
-    fails(
-        edited("plate.toml", replace_line("l0_m = ", "l0_m = -0.001")),
-        &["--cases", "cases", "plate", "2deg"],
-        &["plate.toml:", "kernel.l0_m", "must be > 0"],
-    );
-    fails(
-        edited(
-            "block.toml",
-            replace_line("dt_max_s = ", "dt_max_s = -1e-3"),
-        ),
-        &["--cases", "cases", "block", "500"],
-        &["block.toml:", "time.dt_max_s", "must be > 0"],
-    );
-    // Checked by the core's builder.
-    fails(
-        edited(
-            "plate.toml",
-            replace_line("velocity_m_s = ", "velocity_m_s = -0.786"),
-        ),
-        &["--cases", "cases", "plate", "2deg"],
-        &["plate.toml:", "plate.velocity_m_s", "must be > 0"],
-    );
-    fails(
-        edited("block.toml", replace_line("gap_m = ", "gap_m = -0.1")),
-        &["--cases", "cases", "block", "1000"],
-        &["block.toml:", "block.gap_m", "must be >= 0"],
-    );
-    fails(
-        edited(
-            "block.toml",
-            replace_line("densities_kg_m3 = ", "densities_kg_m3 = [500.0, -1000.0]"),
-        ),
-        &["--cases", "cases", "block", "all"],
-        &["block.toml:", "block.densities_kg_m3", "must be > 0"],
-    );
-    fails(
-        edited(
-            "plate.toml",
-            replace_line("wall_layers = ", "wall_layers = -1"),
-        ),
-        &["--cases", "cases", "plate", "2"],
-        &["plate.toml:", "tank.wall_layers", "invalid value"],
-    );
-    fails(
-        edited(
-            "plate.toml",
-            replace_line("end_time_s = ", "end_time_s = -0.15"),
-        ),
-        &["--cases", "cases", "plate", "2"],
-        &["plate.toml:", "output.end_time_s", "must be finite and > 0"],
-    );
-    fails(nothing, &["block", "-500"], &["density", "must be > 0"]);
-    fails(
-        nothing,
-        &["plate", "2", "--end-time", "-1"],
-        &["--end-time", "> 0"],
-    );
+    edits_fail(&[
+        ("plate.toml", "l0_m = ", "l0_m = -0.001", "--cases cases plate 2deg", &["plate.toml:", "kernel.l0_m", "must be > 0"]),
+        ("block.toml", "dt_max_s = ", "dt_max_s = -1e-3", "--cases cases block 500", &["block.toml:", "time.dt_max_s", "must be > 0"]),
+        // Checked by the core's builder.
+        ("plate.toml", "velocity_m_s = ", "velocity_m_s = -0.786", "--cases cases plate 2deg", &["plate.toml:", "plate.velocity_m_s", "must be > 0"]),
+        ("block.toml", "gap_m = ", "gap_m = -0.1", "--cases cases block 1000", &["block.toml:", "block.gap_m", "must be >= 0"]),
+        ("block.toml", "densities_kg_m3 = ", "densities_kg_m3 = [500.0, -1000.0]", "--cases cases block all", &["block.toml:", "block.densities_kg_m3", "must be > 0"]),
+        ("plate.toml", "wall_layers = ", "wall_layers = -1", "--cases cases plate 2", &["plate.toml:", "tank.wall_layers", "invalid value"]),
+        ("plate.toml", "end_time_s = ", "end_time_s = -0.15", "--cases cases plate 2", &["plate.toml:", "output.end_time_s", "must be finite and > 0"]),
+    ]);
+    args_fail(&[
+        ("block -500", &["density", "must be > 0"]),
+        ("plate 2 --end-time -1", &["--end-time", "> 0"]),
+    ]);
 }
 
 #[test]
+#[rustfmt::skip]
 fn angle_outside_0_to_45_degrees() {
-    fails(
-        nothing,
-        &["plate", "50deg"],
-        &["50deg", "outside 0 to 45 degrees"],
-    );
-    fails(nothing, &["plate", "-2"], &["outside 0 to 45 degrees"]);
-    fails(
-        nothing,
-        &["sweep", "plate", "--angles", "0,46"],
-        &["--angles", "outside 0 to 45 degrees"],
-    );
-    fails(
-        edited(
-            "plate.toml",
-            replace_line("angle_deg = ", "angle_deg = 60.0"),
-        ),
-        &["run", "cases/plate.toml"],
-        &["plate.toml:", "plate.angle_deg", "[0, 45]"],
-    );
-    fails(
-        edited(
-            "plate.toml",
-            replace_line("angles_deg = ", "angles_deg = [0, 5, 90]"),
-        ),
-        &["--cases", "cases", "sweep", "plate"],
-        &["plate.toml:", "sweep.angles_deg", "outside 0 to 45"],
-    );
+    args_fail(&[
+        ("plate 50deg", &["50deg", "outside 0 to 45 degrees"]),
+        ("plate -2", &["outside 0 to 45 degrees"]),
+        ("sweep plate --angles 0,46", &["--angles", "outside 0 to 45 degrees"]),
+    ]);
+    edits_fail(&[
+        ("plate.toml", "angle_deg = ", "angle_deg = 60.0", "run cases/plate.toml", &["plate.toml:", "plate.angle_deg", "[0, 45]"]),
+        ("plate.toml", "angles_deg = ", "angles_deg = [0, 5, 90]", "--cases cases sweep plate", &["plate.toml:", "sweep.angles_deg", "outside 0 to 45"]),
+    ]);
 }
 
 #[test]
@@ -370,72 +272,36 @@ fn bad_wedge_input() {
         &["--cases", "cases", "wedge", "steep"],
         &["`steep` is not an angle"],
     );
-    fails(
-        wedge_edited(replace_line("deadrise_deg = ", "deadrise_deg = 120.0")),
-        &["--cases", "cases", "run", "cases/wedge.toml"],
-        &[
-            "wedge.toml:",
-            "wedge.deadrise_deg",
-            "must be in (0, 90) degrees",
-        ],
-    );
-    fails(
-        wedge_edited(replace_line("half_width_m = ", "half_width_m = 0.1")),
-        &["--cases", "cases", "wedge", "30deg"],
-        &[
-            "wedge.toml:",
-            "wedge.half_width_m",
-            "the wedge is wider than the tank",
-        ],
-    );
-    fails(
-        wedge_edited(replace_line(
-            "end_wetted_fraction = ",
-            "end_wetted_fraction = 1.5",
-        )),
-        &["--cases", "cases", "wedge", "30"],
-        &[
-            "wedge.toml:",
-            "analysis.end_wetted_fraction",
-            "must be in (0, 1]",
-        ],
-    );
-    fails(
-        wedge_edited(replace_line("velocity_m_s = ", "velocity_m_s = 0.0")),
-        &["--cases", "cases", "wedge", "30"],
-        &["wedge.toml:", "wedge.velocity_m_s", "must be > 0"],
-    );
+    // The file's own errors: the start of a line, the line put instead, the
+    // command line and the pieces of the error.
+    #[rustfmt::skip]
+    let edits: [(&'static str, &'static str, &str, &[&str]); 4] = [
+        ("deadrise_deg = ", "deadrise_deg = 120.0", "--cases cases run cases/wedge.toml", &["wedge.toml:", "wedge.deadrise_deg", "must be in (0, 90) degrees"]),
+        ("half_width_m = ", "half_width_m = 0.1", "--cases cases wedge 30deg", &["wedge.toml:", "wedge.half_width_m", "the wedge is wider than the tank"]),
+        ("end_wetted_fraction = ", "end_wetted_fraction = 1.5", "--cases cases wedge 30", &["wedge.toml:", "analysis.end_wetted_fraction", "must be in (0, 1]"]),
+        ("velocity_m_s = ", "velocity_m_s = 0.0", "--cases cases wedge 30", &["wedge.toml:", "wedge.velocity_m_s", "must be > 0"]),
+    ];
+    for (prefix, with, args, expect) in edits {
+        fails(
+            wedge_edited(replace_line(prefix, with)),
+            &words(args),
+            expect,
+        );
+    }
 }
 
 /// Issue 24, point 11: a global option the command does not use is refused,
 /// not ignored.
 #[test]
+#[rustfmt::skip]
 fn unused_options_are_refused() {
-    fails(
-        nothing,
-        &["bench", "block", "--runs", "1", "--end-time", "0.002"],
-        &["--end-time is not used by `harness bench`"],
-    );
-    fails(
-        nothing,
-        &["bench", "--out", "x"],
-        &["--out is not used by `harness bench`"],
-    );
-    fails(
-        nothing,
-        &["list", "--jobs", "2"],
-        &["--jobs is not used by `harness list`"],
-    );
-    fails(
-        nothing,
-        &["validate", "--output-interval", "0.01"],
-        &["--output-interval is not used by `harness validate`"],
-    );
-    fails(
-        nothing,
-        &["collect", "a", "--end-time", "1"],
-        &["--end-time is not used by `harness collect`"],
-    );
+    args_fail(&[
+        ("bench block --runs 1 --end-time 0.002", &["--end-time is not used by `harness bench`"]),
+        ("bench --out x", &["--out is not used by `harness bench`"]),
+        ("list --jobs 2", &["--jobs is not used by `harness list`"]),
+        ("validate --output-interval 0.01", &["--output-interval is not used by `harness validate`"]),
+        ("collect a --end-time 1", &["--end-time is not used by `harness collect`"]),
+    ]);
 }
 
 /// Issue 24, point 12: the capacity error of a gauge's face names its key
@@ -457,10 +323,7 @@ fn a_face_too_wide_names_its_key() {
 #[test]
 fn a_full_standard_output_is_an_error() {
     let dir = Scratch::new("devfull");
-    let full = std::fs::OpenOptions::new()
-        .write(true)
-        .open("/dev/full")
-        .unwrap();
+    let full = dev_full();
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_harness"))
         .args(["--cases", common::cases_dir().to_str().unwrap(), "list"])
         .current_dir(dir.path())

@@ -20,6 +20,14 @@ fn block() -> harness::casefile::BlockSpec {
     }
 }
 
+/// Asserts that `a` and `b` agree in each named field, in that order, with
+/// the field's name as the message (a function cannot name fields).
+macro_rules! same_fields {
+    ($a:expr, $b:expr, $($field:ident),+) => {
+        $(assert_eq!($a.$field, $b.$field, stringify!($field));)+
+    };
+}
+
 fn same_config(a: &mps_core::Config, b: &mps_core::Config) {
     assert_eq!(a.kernel.l0, b.kernel.l0, "l0");
     assert_eq!(a.kernel.re_small, b.kernel.re_small, "re_small");
@@ -71,16 +79,8 @@ fn plate_toml_equals_the_paper_builder() {
         let a = spec.file.case_at(angle);
         let b = PlateCase::paper(angle);
         same_config(&a.config, &b.config);
-        assert_eq!(a.tank, b.tank, "tank");
-        assert_eq!(a.fluid_nx, b.fluid_nx, "fluid_nx");
-        assert_eq!(a.fluid_ny, b.fluid_ny, "fluid_ny");
-        assert_eq!(a.plate_nx, b.plate_nx, "plate_nx");
-        assert_eq!(a.plate_ny, b.plate_ny, "plate_ny");
-        assert_eq!(a.angle_deg, b.angle_deg, "angle_deg");
-        assert_eq!(a.velocity, b.velocity, "velocity");
-        assert_eq!(a.gap, b.gap, "gap");
-        assert_eq!(a.gauges, b.gauges, "gauges");
-        assert_eq!(a.headroom, b.headroom, "headroom");
+        same_fields!(a, b, tank, fluid_nx, fluid_ny, plate_nx, plate_ny);
+        same_fields!(a, b, angle_deg, velocity, gap, gauges, headroom);
         assert_eq!(a, b);
     }
     // The file's own angle, end time and sweep.
@@ -101,14 +101,8 @@ fn block_toml_equals_the_paper_builder() {
         let a = spec.file.case_at(d);
         let b = BlockCase::paper(d);
         same_config(&a.config, &b.config);
-        assert_eq!(a.tank, b.tank, "tank");
-        assert_eq!(a.fluid_nx, b.fluid_nx, "fluid_nx");
-        assert_eq!(a.fluid_ny, b.fluid_ny, "fluid_ny");
-        assert_eq!(a.block_nx, b.block_nx, "block_nx");
-        assert_eq!(a.block_ny, b.block_ny, "block_ny");
-        assert_eq!(a.density, b.density, "density");
-        assert_eq!(a.gap, b.gap, "gap");
-        assert_eq!(a.headroom, b.headroom, "headroom");
+        same_fields!(a, b, tank, fluid_nx, fluid_ny, block_nx, block_ny);
+        same_fields!(a, b, density, gap, headroom);
         assert_eq!(a, b);
     }
     assert_eq!(spec.settings.end_time, 1.5);

@@ -5,9 +5,19 @@
 mod common;
 mod vtk_xml;
 
-use common::{harness, stderr, stdout, tree, Scratch};
+use common::{
+    assert_files, harness, harness_ok, harness_ok_with_stderr, stderr, stdout, tree, words, Scratch,
+};
 use std::collections::BTreeMap;
 use std::path::Path;
+
+/// The files every plate or block run writes.
+const CASE_OUTPUTS: [&str; 4] = [
+    "gauges.csv",
+    "summary.json",
+    "pressure.svg",
+    "particles.pvd",
+];
 
 /// One snapshot of a `.pvd` collection, as [`check_vtk`] read it.
 #[derive(Debug, Clone, PartialEq)]
@@ -154,21 +164,10 @@ fn check_vtk(pvd: &Path) -> Vec<Snapshot> {
 #[test]
 fn short_plate_run_writes_parseable_outputs() {
     let dir = Scratch::new("plate");
-    let out = harness(
+    let (so, se) = harness_ok_with_stderr(
         dir.path(),
-        &[
-            "plate",
-            "2deg",
-            "--end-time",
-            "0.002",
-            "--output-interval",
-            "0.0005",
-            "--out",
-            "run",
-        ],
+        &words("plate 2deg --end-time 0.002 --output-interval 0.0005 --out run"),
     );
-    let (so, se) = (stdout(&out), stderr(&out));
-    assert_eq!(out.status.code(), Some(0), "stdout: {so}\nstderr: {se}");
     // The counts, printed at the start.
     assert!(
         so.contains("11528 particles = 9898 fluid + 300 plate + 1330 wall/dummy"),
@@ -205,14 +204,7 @@ fn short_plate_run_writes_parseable_outputs() {
     assert!(se.contains("plate_2deg: finished"), "{se}");
 
     let run = dir.path().join("run");
-    for f in [
-        "gauges.csv",
-        "summary.json",
-        "pressure.svg",
-        "particles.pvd",
-    ] {
-        assert!(run.join(f).is_file(), "{f} missing: {:?}", tree(&run));
-    }
+    assert_files(&run, &CASE_OUTPUTS);
     assert!(
         !tree(dir.path()).iter().any(|f| f.ends_with(".tmp")),
         "temporary files left: {:?}",
@@ -317,12 +309,10 @@ fn short_plate_run_writes_parseable_outputs() {
 #[test]
 fn block_run_prints_the_counts_and_quiet_prints_no_progress() {
     let dir = Scratch::new("block");
-    let out = harness(
+    let (so, se) = harness_ok_with_stderr(
         dir.path(),
         &["block", "500", "--end-time", "0.003", "--quiet"],
     );
-    let (so, se) = (stdout(&out), stderr(&out));
-    assert_eq!(out.status.code(), Some(0), "stdout: {so}\nstderr: {se}");
     assert!(
         so.contains("3308 particles = 2511 fluid + 100 rigid + 697 wall/dummy"),
         "{so}"
@@ -334,14 +324,7 @@ fn block_run_prints_the_counts_and_quiet_prints_no_progress() {
     assert_eq!(se, "", "--quiet shows no progress");
     // Default output folder out/<case>.
     let run = dir.path().join("out").join("block_500");
-    for f in [
-        "gauges.csv",
-        "summary.json",
-        "pressure.svg",
-        "particles.pvd",
-    ] {
-        assert!(run.join(f).is_file(), "{f} missing: {:?}", tree(dir.path()));
-    }
+    assert_files(&run, &CASE_OUTPUTS);
     let snaps = check_vtk(&run.join("particles.pvd"));
     // The initial state and the final one (the interval is longer than the run).
     assert_eq!(snaps.len(), 2, "{snaps:?}");
@@ -352,21 +335,10 @@ fn block_run_prints_the_counts_and_quiet_prints_no_progress() {
 fn block_all_fits_the_peak_against_density() {
     // Long enough for each block to enter the water (at about 0.14 s).
     let dir = Scratch::new("block-all");
-    let out = harness(
+    let so = harness_ok(
         dir.path(),
-        &[
-            "block",
-            "all",
-            "--end-time",
-            "0.17",
-            "--output-interval",
-            "1",
-            "--out",
-            "all",
-        ],
+        &words("block all --end-time 0.17 --output-interval 1 --out all"),
     );
-    let (so, se) = (stdout(&out), stderr(&out));
-    assert_eq!(out.status.code(), Some(0), "stdout: {so}\nstderr: {se}");
     let summary: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(dir.path().join("all/summary.json")).unwrap(),
     )
@@ -406,23 +378,10 @@ fn block_all_fits_the_peak_against_density() {
 #[test]
 fn sweep_runs_cases_in_parallel_and_prints_the_table() {
     let dir = Scratch::new("sweep");
-    let out = harness(
+    let so = harness_ok(
         dir.path(),
-        &[
-            "sweep",
-            "plate",
-            "--angles",
-            "0,2",
-            "--end-time",
-            "0.001",
-            "--jobs",
-            "2",
-            "--out",
-            "sw",
-        ],
+        &words("sweep plate --angles 0,2 --end-time 0.001 --jobs 2 --out sw"),
     );
-    let (so, se) = (stdout(&out), stderr(&out));
-    assert_eq!(out.status.code(), Some(0), "stdout: {so}\nstderr: {se}");
     assert!(
         so.contains("plate sweep: Cp = P_max / (0.5 rho U^2) against incident angle"),
         "{so}"
@@ -468,15 +427,7 @@ fn sweep_runs_cases_in_parallel_and_prints_the_table() {
     // snapshot).
     let out = harness(
         dir.path(),
-        &[
-            "plate",
-            "2",
-            "--end-time",
-            "0.001",
-            "--quiet",
-            "--out",
-            "single",
-        ],
+        &words("plate 2 --end-time 0.001 --quiet --out single"),
     );
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     // The same bits but for the run line (each run has its own id).

@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{harness, harness_ok, stderr, stdout, Scratch};
+use common::{harness, harness_ok, replace_lines, stderr, stdout, words, Scratch};
 use std::time::Instant;
 
 fn mkfifo(p: &std::path::Path) {
@@ -44,16 +44,7 @@ fn view_refuses_a_fifo_snapshot() {
     let d = Scratch::new("hang-view");
     harness_ok(
         d.path(),
-        &[
-            "plate",
-            "2",
-            "--end-time",
-            "0.001",
-            "--output-interval",
-            "0.0005",
-            "--out",
-            "r",
-        ],
+        &words("plate 2 --end-time 0.001 --output-interval 0.0005 --out r"),
     );
     let vtu = d.path().join("r/vtk/particles_00001.vtu");
     std::fs::remove_file(&vtu).unwrap();
@@ -73,31 +64,16 @@ fn the_laplacian_alone_stops_with_one_line() {
     common::copy_cases(&cases);
     let p = cases.join("plate.toml");
     let t = std::fs::read_to_string(&p).unwrap();
-    let t = t
-        .lines()
-        .map(|l| {
-            if l.starts_with("operator = ") {
-                "operator = { projection = { blend = 1.0 } }".to_string()
-            } else {
-                l.to_string()
-            }
-        })
-        .collect::<Vec<_>>()
-        .join("\n");
+    let t = replace_lines(
+        &t,
+        |l| l.starts_with("operator = "),
+        "operator = { projection = { blend = 1.0 } }",
+    );
     std::fs::write(&p, t).unwrap();
     let t0 = Instant::now();
     let o = harness(
         d.path(),
-        &[
-            "--cases",
-            "cases",
-            "plate",
-            "2",
-            "--end-time",
-            "0.05",
-            "--out",
-            "r",
-        ],
+        &words("--cases cases plate 2 --end-time 0.05 --out r"),
     );
     assert!(t0.elapsed().as_secs() < 60, "took {:?}", t0.elapsed());
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));

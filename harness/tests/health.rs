@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{harness, stderr, stdout, Scratch};
+use common::{harness, harness_err, stderr, stdout, words, Scratch};
 use std::path::Path;
 
 /// The plate case with the printed scheme in a 70 x 30 tank, `solver` and
@@ -49,16 +49,7 @@ fn a_blow_up_stops_with_an_error() {
         printed_case(d.path(), solver, false);
         let o = harness(
             d.path(),
-            &[
-                "--cases",
-                "cases",
-                "plate",
-                "4",
-                "--end-time",
-                "0.05",
-                "--out",
-                "r",
-            ],
+            &words("--cases cases plate 4 --end-time 0.05 --out r"),
         );
         let err = stderr(&o);
         assert_eq!(o.status.code(), Some(1), "{solver}: {err}");
@@ -84,18 +75,7 @@ fn an_opted_in_blow_up_is_reported_unhealthy() {
     printed_case(d.path(), "pcg_coarse", true);
     let o = harness(
         d.path(),
-        &[
-            "--cases",
-            "cases",
-            "sweep",
-            "plate",
-            "--angles",
-            "4",
-            "--end-time",
-            "0.005",
-            "--out",
-            "s",
-        ],
+        &words("--cases cases sweep plate --angles 4 --end-time 0.005 --out s"),
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(
@@ -111,12 +91,7 @@ fn an_opted_in_blow_up_is_reported_unhealthy() {
     let h = &s["run"]["health"];
     assert_eq!(h["healthy"], false, "{h}");
     assert!(h["reason"].as_str().unwrap().contains("created"), "{h}");
-    let o = harness(d.path(), &["collect", "s", "--out", "c"]);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains("the run was unhealthy"),
-        "{}",
-        stderr(&o)
-    );
+    let err = harness_err(d.path(), &words("collect s --out c"), 2);
+    assert!(err.contains("the run was unhealthy"), "{err}");
     assert!(!d.path().join("c").exists());
 }

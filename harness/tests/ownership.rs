@@ -4,7 +4,10 @@
 
 mod common;
 
-use common::{copy_cases, harness, harness_ok, stderr, stdout, tree, Scratch};
+use common::{
+    copy_cases, harness, harness_err, harness_ok, one_line_error, stderr, stdout, tree, words,
+    Scratch,
+};
 use std::path::Path;
 
 const SHORT: [&str; 4] = ["--end-time", "0.002", "--output-interval", "0.001"];
@@ -19,15 +22,8 @@ fn plate(out: &str) -> Vec<String> {
 
 fn refused(dir: &Path, args: &[String], expect: &[&str]) {
     let before = tree(dir);
-    let a: Vec<&str> = args.iter().map(String::as_str).collect();
     let t0 = std::time::Instant::now();
-    let out = harness(dir, &a);
-    let err = stderr(&out);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-    assert_eq!(err.lines().count(), 1, "{args:?}: one line: {err}");
-    for e in expect {
-        assert!(err.contains(e), "{args:?}: `{e}` missing from {err}");
-    }
+    let out = one_line_error(dir, args, 2, expect);
     assert_eq!(stdout(&out), "", "{args:?}");
     assert_eq!(
         tree(dir),
@@ -79,15 +75,9 @@ fn a_rerun_replaces_only_its_own_result() {
     let d = Scratch::new("own-rerun");
     std::fs::create_dir(d.path().join("bk.old")).unwrap();
     std::fs::write(d.path().join("bk.old/IMPORTANT"), b"b").unwrap();
-    harness_ok(
-        d.path(),
-        &plate("bk").iter().map(String::as_str).collect::<Vec<_>>(),
-    );
+    harness_ok(d.path(), &plate("bk"));
     assert!(d.path().join("bk/.harness-result").is_file());
-    harness_ok(
-        d.path(),
-        &plate("bk").iter().map(String::as_str).collect::<Vec<_>>(),
-    );
+    harness_ok(d.path(), &plate("bk"));
     assert_eq!(
         std::fs::read(d.path().join("bk.old/IMPORTANT")).unwrap(),
         b"b"
@@ -100,39 +90,12 @@ fn a_rerun_replaces_only_its_own_result() {
     names.sort();
     assert_eq!(names, ["bk", "bk.old"], "left behind: {names:?}");
     // A result of another kind is not replaced: collect into a sweep's folder.
-    let sweep = [
-        "sweep",
-        "plate",
-        "--angles",
-        "2",
-        "--end-time",
-        "0.002",
-        "--out",
-        "sw",
-    ];
-    harness_ok(d.path(), &sweep);
+    let sweep = "sweep plate --angles 2 --end-time 0.002 --out";
+    harness_ok(d.path(), &words(&format!("{sweep} sw")));
     let before = tree(&d.path().join("sw"));
-    let out = harness(d.path(), &["collect", "sw", "--out", "bk"]);
-    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
-    assert!(
-        stderr(&out).contains("another kind (case, not collect)"),
-        "{}",
-        stderr(&out)
-    );
-    let out = harness(
-        d.path(),
-        &[
-            "sweep",
-            "plate",
-            "--angles",
-            "2",
-            "--end-time",
-            "0.002",
-            "--out",
-            "bk",
-        ],
-    );
-    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    let err = harness_err(d.path(), &words("collect sw --out bk"), 2);
+    assert!(err.contains("another kind (case, not collect)"), "{err}");
+    harness_err(d.path(), &words(&format!("{sweep} bk")), 2);
     assert_eq!(tree(&d.path().join("sw")), before);
 }
 
@@ -158,16 +121,8 @@ fn two_runs_never_share_a_result() {
         assert!(t0.elapsed().as_secs() < 60, "no lock taken");
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
-    let out = harness(
-        d.path(),
-        &["plate", "4", "--end-time", "0.002", "--out", "R"],
-    );
-    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
-    assert!(
-        stderr(&out).contains("another harness run (process"),
-        "{}",
-        stderr(&out)
-    );
+    let err = harness_err(d.path(), &words("plate 4 --end-time 0.002 --out R"), 2);
+    assert!(err.contains("another harness run (process"), "{err}");
     let st = child.wait().unwrap();
     assert!(st.success());
     let s: serde_json::Value =
@@ -180,10 +135,7 @@ fn two_runs_never_share_a_result() {
     assert!(!d.path().join("R.lock").exists(), "the lock is released");
     // A stale lock: a process id that is not running.
     std::fs::write(d.path().join("S.lock"), b"4000000000\n").unwrap();
-    harness_ok(
-        d.path(),
-        &plate("S").iter().map(String::as_str).collect::<Vec<_>>(),
-    );
+    harness_ok(d.path(), &plate("S"));
     assert!(!d.path().join("S.lock").exists());
 }
 
@@ -307,13 +259,8 @@ fn collect_and_links_are_refused() {
     sweep("shA");
     sweep("fullA");
     let before = tree(&d.path().join("fullA"));
-    let o = harness(d.path(), &["collect", "shA", "--out", "fullA"]);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains("another kind (group, not collect)"),
-        "{}",
-        stderr(&o)
-    );
+    let err = harness_err(d.path(), &words("collect shA --out fullA"), 2);
+    assert!(err.contains("another kind (group, not collect)"), "{err}");
     assert_eq!(tree(&d.path().join("fullA")), before);
     std::os::unix::fs::symlink("shA/plate_2deg", d.path().join("link")).unwrap();
     refused(d.path(), &plate("link"), &["is a symbolic link"]);

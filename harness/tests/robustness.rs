@@ -5,7 +5,10 @@
 
 mod common;
 
-use common::{copy_all_cases, harness, stderr, stdout, tree, Scratch};
+use common::{
+    copy_all_cases, dev_full, edit_case, harness, harness_ok, harness_ok_with_stderr,
+    replace_lines, stderr, stdout, tree, words, Scratch,
+};
 use std::path::Path;
 
 /// Copies every case file and the reference data into `<dir>/cases`,
@@ -13,11 +16,7 @@ use std::path::Path;
 fn cases_with(dir: &Path, file: &str, edit: impl Fn(&str) -> String) {
     let dst = dir.join("cases");
     copy_all_cases(&dst);
-    let p = dst.join(file);
-    let text = std::fs::read_to_string(&p).unwrap();
-    let new = edit(&text);
-    assert_ne!(new, text, "the edit changed nothing");
-    std::fs::write(&p, new).unwrap();
+    edit_case(&dst, file, edit);
 }
 
 /// Every file below `d` with its bytes, by relative path.
@@ -35,18 +34,35 @@ fn files_of(d: &Path) -> Vec<(String, Vec<u8>)> {
 /// Replaces the line that starts with `key` by `key = value`.
 fn set(key: &'static str, value: &'static str) -> impl Fn(&str) -> String {
     move |t: &str| {
-        t.lines()
-            .map(|l| {
-                if l.trim_start().starts_with(key) && l[key.len()..].trim_start().starts_with('=') {
-                    format!("{key} = {value}")
-                } else {
-                    l.to_string()
-                }
-            })
-            .collect::<Vec<_>>()
-            .join("\n")
+        let is_key = |l: &str| {
+            l.trim_start().starts_with(key) && l[key.len()..].trim_start().starts_with('=')
+        };
+        replace_lines(t, is_key, &format!("{key} = {value}"))
     }
 }
+
+/// In a fresh scratch folder `tag` with the cases (`file` rewritten as it
+/// is), a run of the command line `args` (into `run`) that succeeds; the
+/// folder and the files of `run`.
+fn completed_run(tag: &str, file: &str, args: &str) -> (Scratch, Vec<(String, Vec<u8>)>) {
+    let dir = Scratch::new(tag);
+    cases_with(dir.path(), file, |t| t.to_string() + "\n");
+    let out = harness(dir.path(), &words(args));
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let before = files_of(&dir.path().join("run"));
+    (dir, before)
+}
+
+/// Sets `key = value` in the case file `file` of `<dir>/cases`.
+fn set_in(dir: &Path, file: &str, key: &'static str, value: &'static str) {
+    let p = dir.join("cases").join(file);
+    let text = std::fs::read_to_string(&p).unwrap();
+    std::fs::write(&p, set(key, value)(&text)).unwrap();
+}
+
+/// The short 2 deg plate run of the rerun checks: 1 ms, snapshots every
+/// 0.5 ms, into `run`.
+const SHORT_PLATE: &str = "plate 2deg --end-time 0.001 --output-interval 0.0005 --out run";
 
 /// One line on stderr starting `harness: error:` with every piece of
 /// `expect`; the exit code `code`.
@@ -87,16 +103,11 @@ fn fluid_thrown_out_of_the_domain_is_a_run_time_error() {
 fn losing_some_fluid_is_a_warning_and_a_flag() {
     let dir = Scratch::new("rob-lost");
     cases_with(dir.path(), "dambreak.toml", set("gravity_x_m_s2", "1000.0"));
-    let out = harness(
-        dir.path(),
-        &["dambreak", "--end-time", "0.035", "--out", "run"],
-    );
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let (_, err) =
+        harness_ok_with_stderr(dir.path(), &words("dambreak --end-time 0.035 --out run"));
     assert!(
-        stderr(&out).contains("harness: warning: dambreak:")
-            && stderr(&out).contains("have left the domain"),
-        "{}",
-        stderr(&out)
+        err.contains("harness: warning: dambreak:") && err.contains("have left the domain"),
+        "{err}"
     );
     let summary = std::fs::read_to_string(dir.path().join("run").join("summary.json")).unwrap();
     assert!(
@@ -109,11 +120,7 @@ fn losing_some_fluid_is_a_warning_and_a_flag() {
 fn the_last_step_ends_at_the_end_time() {
     let dir = Scratch::new("rob-dt");
     cases_with(dir.path(), "dambreak.toml", set("dt_max_s", "1.0"));
-    let out = harness(
-        dir.path(),
-        &["dambreak", "--end-time", "0.002", "--out", "run"],
-    );
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    harness_ok(dir.path(), &words("dambreak --end-time 0.002 --out run"));
     let csv = std::fs::read_to_string(dir.path().join("run").join("front.csv")).unwrap();
     let last = csv.lines().last().unwrap();
     let t: f64 = last.split(',').next().unwrap().parse().unwrap();
@@ -155,27 +162,11 @@ fn a_step_too_small_to_finish_is_an_error_at_once() {
 /// A rerun that fails at run time leaves the earlier result byte for byte.
 #[test]
 fn a_failed_rerun_keeps_the_previous_result() {
-    let dir = Scratch::new("rob-rerun");
-    cases_with(dir.path(), "plate.toml", |t| t.to_string() + "\n");
-    let args = [
-        "plate",
-        "2deg",
-        "--end-time",
-        "0.001",
-        "--output-interval",
-        "0.0005",
-        "--out",
-        "run",
-    ];
-    let out = harness(dir.path(), &args);
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    let before = files_of(&dir.path().join("run"));
+    let (dir, before) = completed_run("rob-rerun", "plate.toml", SHORT_PLATE);
     assert!(before.iter().any(|(p, _)| p.ends_with("summary.json")));
     // The same case with a viscosity that makes the step hopeless.
-    let p = dir.path().join("cases").join("plate.toml");
-    let text = std::fs::read_to_string(&p).unwrap();
-    std::fs::write(&p, set("viscosity_m2_s", "1.0e6")(&text)).unwrap();
-    let out = harness(dir.path(), &args);
+    set_in(dir.path(), "plate.toml", "viscosity_m2_s", "1.0e6");
+    let out = harness(dir.path(), &words(SHORT_PLATE));
     assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
     assert_eq!(
         files_of(&dir.path().join("run")),
@@ -190,33 +181,12 @@ fn a_failed_rerun_keeps_the_previous_result() {
 /// which the next complete run replaces.
 #[test]
 fn an_interrupted_rerun_keeps_the_previous_result() {
-    let dir = Scratch::new("rob-int");
-    cases_with(dir.path(), "plate.toml", |t| t.to_string() + "\n");
-    let short = [
-        "plate",
-        "2deg",
-        "--end-time",
-        "0.001",
-        "--output-interval",
-        "0.0005",
-        "--out",
-        "run",
-    ];
-    let out = harness(dir.path(), &short);
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let (dir, before) = completed_run("rob-int", "plate.toml", SHORT_PLATE);
     let run = dir.path().join("run");
-    let before = files_of(&run);
     let partial = dir.path().join("run.partial");
     for signal in ["-INT", "-KILL"] {
         let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_harness"))
-            .args([
-                "plate",
-                "2deg",
-                "--output-interval",
-                "0.001",
-                "--out",
-                "run",
-            ])
+            .args(words("plate 2deg --output-interval 0.001 --out run"))
             .current_dir(dir.path())
             .stdout(std::process::Stdio::null())
             .stderr(std::process::Stdio::null())
@@ -242,7 +212,7 @@ fn an_interrupted_rerun_keeps_the_previous_result() {
         );
     }
     // A complete run replaces both the partial folder and the result.
-    let out = harness(dir.path(), &short);
+    let out = harness(dir.path(), &words(SHORT_PLATE));
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     assert!(!partial.exists(), "the partial folder stayed");
     assert!(run.join("summary.json").exists());
@@ -289,10 +259,7 @@ fn messages_name_a_line_and_a_reason() {
 #[test]
 fn bad_input_exits_2_with_stderr_on_a_full_device() {
     let dir = Scratch::new("rob-full");
-    let full = std::fs::OpenOptions::new()
-        .write(true)
-        .open("/dev/full")
-        .unwrap();
+    let full = dev_full();
     let st = std::process::Command::new(env!("CARGO_BIN_EXE_harness"))
         .args(["plate", "2deg", "--end-time", "-1"])
         .current_dir(dir.path())
@@ -308,14 +275,7 @@ fn minus_zero_degrees_is_zero() {
     let dir = Scratch::new("rob-m0");
     let out = harness(
         dir.path(),
-        &[
-            "plate",
-            "-0deg",
-            "--end-time",
-            "0.0005",
-            "--output-interval",
-            "0.0005",
-        ],
+        &words("plate -0deg --end-time 0.0005 --output-interval 0.0005"),
     );
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     assert!(dir
@@ -331,17 +291,11 @@ fn minus_zero_degrees_is_zero() {
 /// The dam break (and still water) write through a staging folder too.
 #[test]
 fn a_failed_dam_break_rerun_keeps_the_previous_result() {
-    let dir = Scratch::new("rob-dbrerun");
-    cases_with(dir.path(), "dambreak.toml", |t| t.to_string() + "\n");
-    let args = ["dambreak", "--end-time", "0.002", "--out", "run"];
-    let out = harness(dir.path(), &args);
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let args = "dambreak --end-time 0.002 --out run";
+    let (dir, before) = completed_run("rob-dbrerun", "dambreak.toml", args);
     let run = dir.path().join("run");
-    let before = files_of(&run);
     assert!(before.iter().any(|(p, _)| p == "front.csv"));
-    let p = dir.path().join("cases").join("dambreak.toml");
-    let text = std::fs::read_to_string(&p).unwrap();
-    std::fs::write(&p, set("gravity_x_m_s2", "1.0e6")(&text)).unwrap();
+    set_in(dir.path(), "dambreak.toml", "gravity_x_m_s2", "1.0e6");
     let out = harness(
         dir.path(),
         &["dambreak", "--end-time", "0.05", "--out", "run"],

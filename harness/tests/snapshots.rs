@@ -7,7 +7,7 @@
 mod common;
 
 use common::harness_ok as run;
-use common::{harness, stderr, Scratch};
+use common::{harness, stderr, words, Scratch};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
@@ -173,17 +173,7 @@ fn the_block_and_the_dam_break_write_their_panels() {
     let dir = Scratch::new("snap-block");
     run(
         dir.path(),
-        &[
-            "block",
-            "1000",
-            "--end-time",
-            "0.06",
-            "--output-interval",
-            "0.01",
-            "--out",
-            "b",
-            "--quiet",
-        ],
+        &words("block 1000 --end-time 0.06 --output-interval 0.01 --out b --quiet"),
     );
     let b = dir.path().join("b");
     // Frames every 0.01 s from 0 to 0.06: six of the seven.
@@ -224,21 +214,14 @@ fn chromium() -> PathBuf {
     p
 }
 
+/// The options of every headless Chromium run (before its profile folder).
+const CHROMIUM_OPTIONS: &str = "--headless --no-sandbox --disable-gpu --disable-quic \
+    --no-first-run --disable-background-networking --disable-component-update --disable-sync \
+    --force-device-scale-factor=1 --window-size=1000,1300 --virtual-time-budget=10000";
+
 fn headless(profile: &Path, args: &[&str]) -> std::process::Output {
     std::process::Command::new(chromium())
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-quic",
-            "--no-first-run",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--force-device-scale-factor=1",
-            "--window-size=1000,1300",
-            "--virtual-time-budget=10000",
-        ])
+        .args(words(CHROMIUM_OPTIONS))
         .arg(format!("--user-data-dir={}", profile.display()))
         .args(args)
         .output()

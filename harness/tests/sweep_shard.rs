@@ -5,7 +5,7 @@
 mod common;
 
 use common::harness_ok as ok;
-use common::{copy_cases, harness, stderr, stdout, tree, Scratch};
+use common::{copy_cases, one_line_error, stderr, tree, words, Scratch};
 use serde_json::Value;
 use std::path::Path;
 
@@ -25,19 +25,7 @@ fn near_plate_cases(dir: &Path) {
 /// Runs the harness in `dir`, asserts exit 2 with every one of `wants` in
 /// its one-line error, and returns that line.
 fn input_error(dir: &Path, args: &[&str], wants: &[&str]) -> String {
-    let out = harness(dir, args);
-    let se = stderr(&out);
-    assert_eq!(
-        out.status.code(),
-        Some(2),
-        "{args:?}\nstdout: {}\nstderr: {se}",
-        stdout(&out)
-    );
-    assert_eq!(se.lines().count(), 1, "one line: {se}");
-    for w in wants {
-        assert!(se.contains(w), "{args:?}: `{w}` not in: {se}");
-    }
-    se
+    stderr(&one_line_error(dir, args, 2, wants))
 }
 
 /// The printed sweep table: from its title to before its outputs line.
@@ -252,17 +240,7 @@ fn collect_refuses_bad_folders_and_writes_nothing() {
     near_plate_cases(d);
     ok(
         d,
-        &[
-            "sweep",
-            "plate",
-            "--angles",
-            "0,2",
-            "--end-time",
-            "0.0005",
-            "--quiet",
-            "--out",
-            "a",
-        ],
+        &words("sweep plate --angles 0,2 --end-time 0.0005 --quiet --out a"),
     );
     // A whole sweep's folder collects to its own table.
     ok(d, &["collect", "a", "--out", "a_table"]);

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{harness, stderr, stdout, tree, Scratch};
+use common::{harness, harness_err, harness_ok, replace_lines, stderr, tree, words, Scratch};
 use harness::casefile::{load, CaseSpec};
 use harness::cli::{Cli, Command, ConvergeCase};
 use mps_core::cases::{DamBreakCase, HydrostaticCase};
@@ -33,17 +33,7 @@ fn copy_validation_cases(dst: &Path) {
 
 fn edit(path: &Path, prefix: &str, line: &str) {
     let t = std::fs::read_to_string(path).unwrap();
-    let n: Vec<String> = t
-        .lines()
-        .map(|l| {
-            if l.starts_with(prefix) {
-                line.to_string()
-            } else {
-                l.to_string()
-            }
-        })
-        .collect();
-    let n = n.join("\n") + "\n";
+    let n = replace_lines(&t, |l| l.starts_with(prefix), line) + "\n";
     assert_ne!(n, t, "edit of `{prefix}` changed nothing");
     std::fs::write(path, n).unwrap();
 }
@@ -102,21 +92,10 @@ fn short_dam_break_run_end_to_end() {
     let dir = Scratch::new("dambreak");
     copy_validation_cases(&dir.path().join("cases"));
     // T = 0.07 * 14.007 = 0.98: covers the first data point (T = 0.832).
-    let out = harness(
+    let so = harness_ok(
         dir.path(),
-        &[
-            "dambreak",
-            "--end-time",
-            "0.07",
-            "--output-interval",
-            "0.05",
-            "--out",
-            "run",
-            "--quiet",
-        ],
+        &words("dambreak --end-time 0.07 --output-interval 0.05 --out run --quiet"),
     );
-    let (so, se) = (stdout(&out), stderr(&out));
-    assert_eq!(out.status.code(), Some(0), "stdout: {so}\nstderr: {se}");
     assert!(so.contains("20 x 40 fluid particles"), "{so}");
     assert!(
         so.contains("RMS deviation over the 1 data point(s) with T <= 3"),
@@ -168,21 +147,10 @@ fn short_hydrostatic_run_end_to_end() {
         "average_from_s",
         "average_from_s = 0.15",
     );
-    let out = harness(
+    let so = harness_ok(
         dir.path(),
-        &[
-            "hydrostatic",
-            "--end-time",
-            "0.25",
-            "--output-interval",
-            "0.1",
-            "--out",
-            "run",
-            "--quiet",
-        ],
+        &words("hydrostatic --end-time 0.25 --output-interval 0.1 --out run --quiet"),
     );
-    let (so, se) = (stdout(&out), stderr(&out));
-    assert_eq!(out.status.code(), Some(0), "stdout: {so}\nstderr: {se}");
     assert!(so.contains("bottom row:"), "{so}");
     let rows = csv_rows(&dir.path().join("run/profile.csv"));
     assert_eq!(rows.len(), 20);
@@ -211,13 +179,13 @@ fn short_hydrostatic_run_end_to_end() {
 fn hydrostatic_end_before_the_window_is_bad_input() {
     let dir = Scratch::new("hydro-bad");
     copy_validation_cases(&dir.path().join("cases"));
-    let out = harness(
+    let err = harness_err(
         dir.path(),
-        &["hydrostatic", "--end-time", "1.0", "--out", "run"],
+        &words("hydrostatic --end-time 1.0 --out run"),
+        2,
     );
-    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
-    assert_eq!(stderr(&out).lines().count(), 1, "{}", stderr(&out));
-    assert!(stderr(&out).contains("average_from_s"), "{}", stderr(&out));
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("average_from_s"), "{err}");
     assert!(!dir.path().join("run").exists());
 }
 

@@ -6,22 +6,13 @@
 
 mod common;
 
-use common::{harness, harness_ok, stderr, tree, Scratch};
+use common::{harness_ok, one_line_error, tree, words, Scratch};
 use std::path::Path;
 
 fn short_run(d: &Path) {
     harness_ok(
         d,
-        &[
-            "plate",
-            "2",
-            "--end-time",
-            "0.001",
-            "--output-interval",
-            "0.00025",
-            "--out",
-            "r",
-        ],
+        &words("plate 2 --end-time 0.001 --output-interval 0.00025 --out r"),
     );
 }
 
@@ -41,13 +32,7 @@ fn poke(d: &Path, name: &str, value: &str) {
 
 fn refused(d: &Path, args: &[&str], expect: &[&str]) {
     let before = tree(d);
-    let o = harness(d, args);
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
-    assert_eq!(err.lines().count(), 1, "{err}");
-    for e in expect {
-        assert!(err.contains(e), "{args:?}: `{e}` missing: {err}");
-    }
+    one_line_error(d, args, 2, expect);
     assert_eq!(tree(d), before, "{args:?}: wrote");
 }
 

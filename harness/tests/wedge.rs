@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{harness, harness_ok, stderr, stdout, Scratch};
+use common::{assert_files, harness, harness_ok, stderr, stdout, Scratch};
 
 #[test]
 fn wedge_runs_and_writes_its_outputs() {
@@ -31,17 +31,18 @@ fn wedge_runs_and_writes_its_outputs() {
     assert!(so.contains("not reached: the run ends at"), "{so}");
     assert!(so.contains("tank confinement"), "{so}");
     let w = dir.path().join("w");
-    for f in [
-        "wedge.csv",
-        "distribution.csv",
-        "distribution.svg",
-        "force.svg",
-        "summary.json",
-        "particles.pvd",
-        "snapshots/entry.svg",
-    ] {
-        assert!(w.join(f).is_file(), "{f} missing");
-    }
+    assert_files(
+        &w,
+        &[
+            "wedge.csv",
+            "distribution.csv",
+            "distribution.svg",
+            "force.svg",
+            "summary.json",
+            "particles.pvd",
+            "snapshots/entry.svg",
+        ],
+    );
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(w.join("summary.json")).unwrap()).unwrap();
     assert_eq!(s["kind"], "wedge");

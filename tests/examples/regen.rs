@@ -87,6 +87,12 @@ fn record_variant(v: &'static Variant) -> Record {
         .expect("variant run panicked")
 }
 
+/// The variant's name as the start of a static's name: `lean-block-1000`
+/// gives `LEAN_BLOCK_1000`.
+fn ident(name: &str) -> String {
+    name.to_uppercase().replace('-', "_")
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let out = match args.as_slice() {
@@ -120,17 +126,17 @@ fn main() {
          use mps_core::digest::FieldDigests;\n\n\
          const fn d(flags: u64, x: u64, y: u64, u: u64, v: u64, p: u64, bodies: u64) -> FieldDigests {\n    \
          FieldDigests { flags, x, y, u, v, p, bodies }\n}\n\n\
-         /// The golden records, one per variant.\n\
+         /// The golden records, one per variant; their digests follow, one\n\
+         /// static per list.\n\
          pub static GOLDEN: &[Golden] = &[\n",
     );
     for r in &records {
         let v = r.variant;
         let st = &r.stats;
-        writeln!(src, "    Golden {{").unwrap();
-        writeln!(src, "        variant: {:?},", v.name).unwrap();
+        let id = ident(v.name);
         writeln!(
             src,
-            "        // {} particles; simulated {:.6} s; max PPE matrix entries {} ({:.1} per particle); max PPE iterations {}; unconverged steps {}",
+            "    // {} particles; simulated {:.6} s; max PPE matrix entries {} ({:.1} per particle); max PPE iterations {}; unconverged steps {}",
             r.particles,
             st.time,
             st.max_entries,
@@ -139,31 +145,6 @@ fn main() {
             st.unconverged
         )
         .unwrap();
-        writeln!(src, "        steps: {},", st.steps).unwrap();
-        for (field, list, first, stride) in [
-            ("first_band", &r.first_band, 1, 1),
-            ("bands", &r.bands, BAND, BAND),
-        ] {
-            writeln!(src, "        {field}: &[").unwrap();
-            for (k, b) in list.iter().enumerate() {
-                let a = b.as_array();
-                writeln!(
-                    src,
-                    "            d({:#018x}, {:#018x}, {:#018x}, {:#018x}, {:#018x}, {:#018x}, {:#018x}), // step {}",
-                    a[0],
-                    a[1],
-                    a[2],
-                    a[3],
-                    a[4],
-                    a[5],
-                    a[6],
-                    first + k as u32 * stride
-                )
-                .unwrap();
-            }
-            writeln!(src, "        ],").unwrap();
-        }
-        writeln!(src, "        combined: {:#018x},", r.combined).unwrap();
         let gm: Vec<String> = r
             .gauge_max
             .iter()
@@ -172,12 +153,14 @@ fn main() {
         let gv: Vec<String> = r.gauge_max.iter().map(|g| format!("{g:.3}")).collect();
         writeln!(
             src,
-            "        gauge_max: &[{}], // {} Pa",
+            "    Golden {{ variant: {:?}, steps: {}, first_band: &{id}_FIRST_BAND, bands: &{id}_BANDS, combined: {:#018x}, gauge_max: &[{}] }}, // {} Pa",
+            v.name,
+            st.steps,
+            r.combined,
             gm.join(", "),
             gv.join(", ")
         )
         .unwrap();
-        writeln!(src, "    }},").unwrap();
         eprintln!(
             "{}: {} steps, t = {:.6} s, max entries {} ({:.2}/particle), max iterations {}, unconverged {}, gauge max {:?}",
             v.name,
@@ -191,6 +174,44 @@ fn main() {
         );
     }
     src.push_str("];\n");
+    for r in &records {
+        let id = ident(r.variant.name);
+        for (list_id, what, list, first, stride) in [
+            (
+                "FIRST_BAND",
+                "each step of the first band",
+                &r.first_band,
+                1,
+                1,
+            ),
+            ("BANDS", "the end of each band", &r.bands, BAND, BAND),
+        ] {
+            writeln!(src, "\n/// `{}`: the digests after {what}.", r.variant.name).unwrap();
+            writeln!(
+                src,
+                "static {id}_{list_id}: [FieldDigests; {}] = [",
+                list.len()
+            )
+            .unwrap();
+            for (k, b) in list.iter().enumerate() {
+                let a = b.as_array();
+                writeln!(
+                    src,
+                    "    d({:#018x}, {:#018x}, {:#018x}, {:#018x}, {:#018x}, {:#018x}, {:#018x}), // step {}",
+                    a[0],
+                    a[1],
+                    a[2],
+                    a[3],
+                    a[4],
+                    a[5],
+                    a[6],
+                    first + k as u32 * stride
+                )
+                .unwrap();
+            }
+            src.push_str("];\n");
+        }
+    }
 
     match out {
         None => print!("{src}"),

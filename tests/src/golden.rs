@@ -9,212 +9,205 @@ const fn d(flags: u64, x: u64, y: u64, u: u64, v: u64, p: u64, bodies: u64) -> F
     FieldDigests { flags, x, y, u, v, p, bodies }
 }
 
-/// The golden records, one per variant.
+/// The golden records, one per variant; their digests follow, one
+/// static per list.
 pub static GOLDEN: &[Golden] = &[
-    Golden {
-        variant: "block-500",
-        // 3308 particles; simulated 0.100000 s; max PPE matrix entries 141170 (42.7 per particle); max PPE iterations 101; unconverged steps 0
-        steps: 100,
-        first_band: &[
-            d(0x8b918f90c740348d, 0x8b8986da9ff534fa, 0xbbfbfe4439fb4f44, 0x3f743b15498b9145, 0x81e0650194db297a, 0x7f95e032f9ae4435, 0xd67162e9d3c787a5), // step 1
-            d(0x8b918f90c740348d, 0x548be3c01dcedbd8, 0x991d956849d6f950, 0x9fae2574d65c0ad8, 0x75f93b978763c86e, 0x1a1ac40c8c36fd42, 0x0618a6672e301d79), // step 2
-            d(0x8b918f90c740348d, 0x46bebc00ea2dea23, 0x5b2c45b5488f5f28, 0x369b9242631d7861, 0xd541127adcabad4b, 0x4a4d732b56c8cb6e, 0xa03cb8f17fb6dfdd), // step 3
-            d(0x8b918f90c740348d, 0xb7511f3f986fbadb, 0x06fdffa0d8bbc038, 0x8dda5948962ee848, 0x3f62630b61a157de, 0x5393f8bbcb9d5781, 0x8141edae79815182), // step 4
-            d(0x8b918f90c740348d, 0x3dac7f72b0c4d005, 0x6a4d31dfbc542498, 0xddc6722e91ce2ad5, 0xc3eb424579562593, 0xfa34ea65f0a87bfe, 0x40db16b0bb569e69), // step 5
-            d(0x8b918f90c740348d, 0x57197a3eda0e2592, 0xbe0e40c08d27c4e3, 0x75091cb8bdd56e81, 0xd415b29e1979ff24, 0x6640b9602e727599, 0x3ba9ec5ba438a2a0), // step 6
-            d(0x8b918f90c740348d, 0x0259f740897d9bfd, 0x8506bbb29e8b7541, 0x6eb23eed3f506cd5, 0xbba45390c027f5bc, 0x3d8e86ecf46e9d5c, 0xea681da5ca62afd7), // step 7
-            d(0x8b918f90c740348d, 0xd836759b354eb830, 0x9bbbf73c196a010a, 0x329900af288e7d0c, 0x37f6cebc03b5bad3, 0x2e594e6747ba7656, 0x5542e67d0547007d), // step 8
-            d(0x8b918f90c740348d, 0xb02a544ef1ff00dd, 0xaeaf633ec11f6fa8, 0x6e21b2440febbc68, 0xd0edfe8df47cb70d, 0x50362419ab0de447, 0x598d5ef55c2a1028), // step 9
-            d(0x8b918f90c740348d, 0x41c8803d9d8dbe14, 0xf2e19aff93c1c49b, 0x28c858b5a1d9dc07, 0x426c1f0414861629, 0xc2500390869c7bb4, 0xf2385761b86ca652), // step 10
-        ],
-        bands: &[
-            d(0x8b918f90c740348d, 0x41c8803d9d8dbe14, 0xf2e19aff93c1c49b, 0x28c858b5a1d9dc07, 0x426c1f0414861629, 0xc2500390869c7bb4, 0xf2385761b86ca652), // step 10
-            d(0x74c4e647ac8015c9, 0x791f8e88cabf70a5, 0x0ae75dd2708036ab, 0x1aec2a0e2c7d3a5e, 0x146004033bb73164, 0xe4fc7d445ebf49e9, 0x2d5ca0f59af0621f), // step 20
-            d(0x74c4e647ac8015c9, 0x475f0c5ce02e1833, 0x04b259b75249ead7, 0xf74c38eb4321006a, 0x25c5aeabb8b309e6, 0x43f941cf67bfd83c, 0xf89161438c3ac676), // step 30
-            d(0x74c4e647ac8015c9, 0xe97f75a5dc406caa, 0x5ac0ecfde880573b, 0x6c4d4876dfa13e56, 0xb23ab79aa81f52ba, 0x45736ae8323522d7, 0xebd03f34f3bef92a), // step 40
-            d(0xc75eb81b86a63135, 0x6e628c88e10740dc, 0xb4942c184af6e749, 0x28d11d4c98493e3e, 0x42eb2e77a82269a6, 0x1fae06a6568ea141, 0x1d951002b250b772), // step 50
-            d(0x1a6894faec6d41c1, 0xeb8ae85e2f98f849, 0xdb5a0f7dc9def0cb, 0x606c6fe2faa60acf, 0x06eb1564da46fb62, 0xe6f190c5640a3cca, 0xa5504a5c0d2e4bf7), // step 60
-            d(0x25042e6f3af090d1, 0x5deb3b7db79f9259, 0x40ed778b916f13e2, 0xc8bf2a76b48ca4fb, 0x71b38334d2341e6f, 0x23728a406855f225, 0x2a89b2eb094b3748), // step 70
-            d(0x003d97df7e959689, 0x686294f2363ff00d, 0x4d80d8a2ff252f06, 0x8be7a9f910ee3138, 0x999d2abfe3ac788b, 0x8ecf625c30b6eeb1, 0xccfa40a519325fe4), // step 80
-            d(0x740c51e82d53f43f, 0x5e1710f407489691, 0x7508e5f0ba3edfb9, 0x946b852dc50c2200, 0x03ba4947cae67c4e, 0xdb1f7c65175680a9, 0x6d627d2588054d52), // step 90
-            d(0x3bec4cd04973b049, 0x2d3e24704c8bd9ef, 0x9ca34ac668572f3d, 0x46170a7095d20bbd, 0xef8a54a9350b6514, 0xc56690d1b0055ad2, 0x713205b6ecef7f52), // step 100
-        ],
-        combined: 0xf58f208b3d2b7a71,
-        gauge_max: &[0x441d3912], // 628.892 Pa
-    },
-    Golden {
-        variant: "block-1000",
-        // 3308 particles; simulated 0.100000 s; max PPE matrix entries 141648 (42.8 per particle); max PPE iterations 100; unconverged steps 0
-        steps: 100,
-        first_band: &[
-            d(0x8b918f90c740348d, 0x6421b6ee99030a8c, 0x6b8debbf2b321b8d, 0x5de2caa7953e920e, 0x7b65d1c65ead3856, 0x4d4c1cbc560b4db4, 0x6c10d154794f1f44), // step 1
-            d(0x8b918f90c740348d, 0xad6ddebf63670131, 0x15043fe3d510efda, 0x94e6debe3117bd70, 0x60d58989b87d2535, 0x64737a8befe1bfa2, 0xd7da800cb2632946), // step 2
-            d(0x8b918f90c740348d, 0x0ad33d7f2b176264, 0x8fed0f935a254c6a, 0x1e1bcf753960819f, 0x6646ac305cd714ac, 0xb0a52c5d255449ea, 0xa361bc10178a870f), // step 3
-            d(0x8b918f90c740348d, 0x3649d373767603e4, 0x74e0bbd74e586403, 0x7e35a2613182b26e, 0x9ce4b3e08b2accdc, 0x69fd70a43dadc98c, 0x7b71a82541a574a2), // step 4
-            d(0x8b918f90c740348d, 0xd29d808141b75ed9, 0x1be326c767bdae9a, 0xfc3388051545100b, 0xba37d318f7a87e12, 0xdc1544a64664eabc, 0xa7a55dabd9c59bc5), // step 5
-            d(0x8b918f90c740348d, 0xc2be693e34afb77e, 0xcc8dddb451931bfa, 0xb6525924d6774363, 0x9480394a56afa887, 0x35687a41dc8fe3c2, 0x095f941820168bc1), // step 6
-            d(0x8b918f90c740348d, 0xdd7fed39d89b0008, 0x20bfe4b93a24195e, 0xa4b9f37ba9b06ed5, 0xa5ac7458e32a5ead, 0xc703b12170c2b0e1, 0xcaa19b0e5c808ba6), // step 7
-            d(0x8b918f90c740348d, 0xa2ff3e198180acd0, 0x47c6a2edc26f75b6, 0x571c36969817ddc0, 0x0deb5e4b690477f6, 0xabec891b65ab60c4, 0x87cc0a52257ee129), // step 8
-            d(0x8b918f90c740348d, 0xb8269849e64c07b4, 0xc009069271468e87, 0x577b7b59ff488230, 0x0a6e1834889e3d89, 0x2fde0055d576eab9, 0x92776e55c38dfb2f), // step 9
-            d(0x8b918f90c740348d, 0xd113ec3fd2c83db1, 0x2999e01e4b0bb95b, 0x311d40107d060942, 0x93c5d48c83981a83, 0x0440019e29a3652c, 0xb66ef749baa803e3), // step 10
-        ],
-        bands: &[
-            d(0x8b918f90c740348d, 0xd113ec3fd2c83db1, 0x2999e01e4b0bb95b, 0x311d40107d060942, 0x93c5d48c83981a83, 0x0440019e29a3652c, 0xb66ef749baa803e3), // step 10
-            d(0x74c4e647ac8015c9, 0x9cfef42df9e80897, 0x52acab14c2531027, 0x363dbc162222543c, 0xf0f683d96cf31748, 0x63dd683fe5d7fea5, 0x784b1536d96daea1), // step 20
-            d(0x74c4e647ac8015c9, 0xeb073e5be9f94398, 0xbf4ac6f268b73a62, 0x0f353a93c195c090, 0x1f6edfbd6e094cf2, 0x45ea33f054bba0dc, 0xf46ae4335fc6c834), // step 30
-            d(0xc75eb81b86a63135, 0xfdf4d31f26254289, 0x73c47fa7d5ea83fe, 0x06f6d8daf6294e94, 0x492a78a085873018, 0xc77f4bea988f38a2, 0x6b75e54cc9e40741), // step 40
-            d(0x8b918f90c740348d, 0x7611412f6b319f84, 0xcde2124edda31788, 0xe74a74b4b4455405, 0xf05e41d862f33c0e, 0xc8c5d0a5413b1260, 0xb5a6bac8b69a5abe), // step 50
-            d(0xa3339883cba0faf7, 0x40a855e73090e340, 0x214db7be85ce4ca7, 0xef538cbbc8e8f040, 0x47f6dd516851ca69, 0xcb86d32f0ad56ae8, 0x4f8ae93faa73dd95), // step 60
-            d(0x075ca10b69a7e4e9, 0x4a395865ba46a496, 0x39cab5563b3efb90, 0x85d55968c71a2e43, 0x6c96f6e3a430999c, 0xe701ff96fb6e4462, 0x2a1b092978025ddb), // step 70
-            d(0xdbc5516b7731c9ed, 0x1ced0ea69f7b472b, 0x02278514d12cca57, 0xb50d3de761aaf8c6, 0xf4b1778bf0c964a2, 0x674b81df7d4b84f5, 0xfc29e1a7b355d6aa), // step 80
-            d(0xc88baba8eac14b3b, 0xa8fe4f7007477f34, 0xa09e97cc774d5584, 0xc1dc487b56ca32ec, 0x71eb43062a1f85ad, 0x33011f5dc9deb89d, 0x0b07d1b39a014c98), // step 90
-            d(0xfaec216d0afdf053, 0x9c3b517e61d12ca6, 0x49e60a7197b2a197, 0x4b46c31b29056d02, 0xffe93f38c6c65539, 0x6d38b6ae37014de9, 0xa12551275a499f52), // step 100
-        ],
-        combined: 0xd52802526b75a884,
-        gauge_max: &[0x448d5d8e], // 1130.924 Pa
-    },
-    Golden {
-        variant: "block-2000",
-        // 3308 particles; simulated 0.098180 s; max PPE matrix entries 141544 (42.8 per particle); max PPE iterations 100; unconverged steps 0
-        steps: 100,
-        first_band: &[
-            d(0x8b918f90c740348d, 0xf20e9316622cf265, 0x3922782880ade8a1, 0x2b303e351a9771b7, 0x0999655594d4dde4, 0x38a56f34e3676281, 0xc5cf7cd9c2a5efea), // step 1
-            d(0x8b918f90c740348d, 0x90295c163a4babe0, 0xf00c2b96e89d2293, 0xc7eb11787f76cc78, 0xa8724a45d3f73f25, 0x57b346d41681e766, 0x13e9ca0fe99c5514), // step 2
-            d(0x8b918f90c740348d, 0x30720cb3763ea689, 0x13ee856becbe95e8, 0x944f0fd47237541d, 0xf8d70a1693a2aeca, 0xc76d46f0fa137cb3, 0x384b5bfdb78260ee), // step 3
-            d(0x8b918f90c740348d, 0x58f71d510f3d852c, 0x0eeffe484ee72357, 0xfd522bcb3965f076, 0x4647d4a504097574, 0x5fcd7d28642dc94d, 0xa90ab1af374d4a31), // step 4
-            d(0x8b918f90c740348d, 0xf2ac38b003f88f58, 0x7672ff739daf3b56, 0x0a2c49331922ede9, 0x04333544faa632b3, 0x841a1f36f239abbd, 0x70a0e4e7a887a737), // step 5
-            d(0x8b918f90c740348d, 0xcb09e179c244108b, 0x00be4c8fdc79f3a6, 0x7518219aa4a354c3, 0xb759c1923012982b, 0x79d3f4255e4e2ae4, 0x702219d72ca16336), // step 6
-            d(0x8b918f90c740348d, 0xe30503a73f5a567f, 0x3ff45d1cafa6dc97, 0x7c2f40b85178d2d2, 0xb2d4e945d4352625, 0xb58e54d2ec1cd145, 0x8a63503c9811d0b2), // step 7
-            d(0x8b918f90c740348d, 0x233705ca6c486e19, 0xea27482b54a8fcb3, 0xa486633fea39b838, 0xdd5bdd6d65315f2f, 0xfe1c8a917699d6f3, 0x0ac75822fda946fc), // step 8
-            d(0x8b918f90c740348d, 0x70704133a7f38a38, 0xab77b5ad4eb0e815, 0x494abc994c921c19, 0x988fdedb963f39b0, 0xa0a39e6162e38909, 0x02053e8f86005942), // step 9
-            d(0x8b918f90c740348d, 0xf7acbef37f8015ce, 0x9539baad4b67834f, 0x3db5412e4569085e, 0x14a19850ca2834b0, 0x4e32db519ef7f73c, 0xd0ec5f9c8691ca67), // step 10
-        ],
-        bands: &[
-            d(0x8b918f90c740348d, 0xf7acbef37f8015ce, 0x9539baad4b67834f, 0x3db5412e4569085e, 0x14a19850ca2834b0, 0x4e32db519ef7f73c, 0xd0ec5f9c8691ca67), // step 10
-            d(0x74c4e647ac8015c9, 0x81804cb7880b729d, 0x8e10a4f0d6076d54, 0x13de83a2f6ab9557, 0x28a6cd26d4e2a318, 0xda7d96a8181eea40, 0x1845fb71c118a71b), // step 20
-            d(0x74c4e647ac8015c9, 0x1d40781abd048104, 0x1958b48830e202c6, 0x887065837ddbabe8, 0xba2649d5162b70ea, 0xea150ae82dcc2722, 0x540e7e02d5b1762b), // step 30
-            d(0xc75eb81b86a63135, 0xf06ec4ac4eabc339, 0x946fd58b77ad0d38, 0x839cfc05f008db1d, 0xa755076b84cf1a0e, 0xd3c9325de2c3c2c6, 0x5124e6ee7609b9e3), // step 40
-            d(0x8b918f90c740348d, 0x7021f41f5fe90744, 0xf51f94b858fba9ad, 0xee4d7a5cc3851991, 0xaca763c029d9e281, 0xd2b4e365649f9d9a, 0x120b37b1edc02a33), // step 50
-            d(0xa3339883cba0faf7, 0xc59806e25d36c771, 0xbd5c3c8a1d83df5e, 0x6bcf8a5daca735e8, 0x66245c7bb63681e8, 0x1a3ae401a8f1007a, 0xa3e3be994df9aaf0), // step 60
-            d(0xd014f7633b34fccd, 0xd4b597d9f09b8faf, 0xdfe521d04ec62347, 0xcdfea6a88e98f18c, 0x423b74321cedefd2, 0x1f9b272517d985c2, 0x6603e25779b98f77), // step 70
-            d(0xd60515277565fa7d, 0x2ce1f5161e807b0f, 0xe109a21e2312fa54, 0x67c3b3d5c0808bf9, 0x4a9b4ac96bd725dd, 0x88ba0400184d0cd2, 0x4c032d7274fbd5f2), // step 80
-            d(0x1bbe7af1a4d128ab, 0x637c63405005dece, 0x5d739f463d822a35, 0x0235b0881c46062f, 0xae05bad3146134ba, 0xe6c18cbcf19302fb, 0xbf4165c1d1635435), // step 90
-            d(0x59a307299169629d, 0x98c080e24e586eeb, 0x2b83ddb40b218423, 0xe17cba39b728567b, 0x71c3d4369a4417c5, 0xce0c8767c1dfd81f, 0x7fb7402437a178ff), // step 100
-        ],
-        combined: 0xe6d5e6e9db088eb9,
-        gauge_max: &[0x44c5b71a], // 1581.722 Pa
-    },
-    Golden {
-        variant: "plate-0deg",
-        // 11532 particles; simulated 0.000569 s; max PPE matrix entries 512926 (44.5 per particle); max PPE iterations 125; unconverged steps 0
-        steps: 10,
-        first_band: &[
-            d(0x0304ecfedd21fa5d, 0x6a95c110f3a2b130, 0x38ac4cab81a05ef4, 0xf792462c6707c27c, 0x8b676f4cbbc72141, 0xe272b1aa8947766a, 0xdf3f61fb2753e917), // step 1
-            d(0xceb05c7e1047f525, 0xe6bf8d0ea23a7b52, 0x4c187846cb798e95, 0x31e91f4bf5a02ba2, 0x4e0bc4b32515caa8, 0xf98cd875cbcda4a3, 0x1bdeafb4f3de5987), // step 2
-            d(0xceb05c7e1047f525, 0x5040993ddaea271d, 0x48c4ebb7f458d1a5, 0x7ebe40508aa76aa4, 0x8ba66bbafda392f8, 0xdc1deddaace2ed18, 0xdcf3b2c7a0133342), // step 3
-            d(0xe392792cd1ea6fad, 0x8c064157cffab572, 0xd6866bc6bc718ce9, 0x86a94c785455d054, 0x345a167cfa0ef522, 0x0813676e1487569a, 0x2a045d659524eb93), // step 4
-            d(0xfe079b9fd1a7888d, 0x6c1a362c398a226e, 0x81b052f9e88df8e1, 0x8287650ea5e9480c, 0xf102dd9049b345f8, 0x0eb15c29595bcafc, 0xa75373afc51d92f7), // step 5
-            d(0xe392792cd1ea6fad, 0x49f43eb98be0d2c8, 0xe343bddf610d8835, 0xea45c244a88c4e7e, 0xd0fa780fd1e2a0ed, 0x2286e383e1fb19eb, 0x72adcecc9ecc56f3), // step 6
-            d(0x1c1d75a158a1628d, 0x35080e61d77013ab, 0xa01018e4b19be9a9, 0x50cf2239785dd145, 0x69bd020564ea2c3c, 0xba8fc080b85e9791, 0xb3237b342b9aca1e), // step 7
-            d(0x17e709ad9ec474e5, 0x88e39f1795bcb1bf, 0xa76c2dcd0f0238a0, 0x7118742c6ff4b40c, 0x4f9cfbce4d2a7fe3, 0xd7ac4cde1319c9b6, 0xad0c5a39234ec60b), // step 8
-            d(0x17e709ad9ec474e5, 0xe8a156a03c6b0fa0, 0xe1ffef6d1377275b, 0x120c4dd00bb8bf88, 0xd0a1a31c3af0a508, 0xdf3092860eddbc8b, 0xd6b705ce2147a93a), // step 9
-            d(0x4bb2ce804e8aaa65, 0x9ca415b58ed1832a, 0xe5cb6c5be181453b, 0xb302dd1f32bbe55e, 0xaa6ff6ed53bdf280, 0x0b55d7edecf662a8, 0xb2a51496394e8fa3), // step 10
-        ],
-        bands: &[
-            d(0x4bb2ce804e8aaa65, 0x9ca415b58ed1832a, 0xe5cb6c5be181453b, 0xb302dd1f32bbe55e, 0xaa6ff6ed53bdf280, 0x0b55d7edecf662a8, 0xb2a51496394e8fa3), // step 10
-        ],
-        combined: 0x90323b2a46542169,
-        gauge_max: &[0x47a62218, 0x47c6dc4c, 0x47a6220c], // 85060.188, 101816.594, 85060.094 Pa
-    },
-    Golden {
-        variant: "plate-2deg",
-        // 11532 particles; simulated 0.000636 s; max PPE matrix entries 502974 (43.6 per particle); max PPE iterations 138; unconverged steps 0
-        steps: 10,
-        first_band: &[
-            d(0xf44cacbc27d0f37d, 0x4b3ae57e4cb4a30b, 0xe7110f884c6eecc0, 0x977b6d98aeb211b3, 0x9cb88d003b28891a, 0x24053dd6cc00d254, 0xa7cd408d98fcc7e1), // step 1
-            d(0x76b8b7d7277a15ad, 0xb1390259a6e92aab, 0x4ce986ffe45f22e4, 0xd3e40d8f24cb09d2, 0x665e54bfaa197ab1, 0x8a6bd5bd1ec2be4e, 0x4c882fb9161e5de0), // step 2
-            d(0x3663d913a5a47ef1, 0xa0fca94cc9c8a2ab, 0x5cfbbbb13f845d43, 0x83286963842a8825, 0x500f64287120f92d, 0xfe8772f1af177f73, 0x8ec9975cdf29065a), // step 3
-            d(0x307e4386a59abfe7, 0xf2e67b008fcf5de6, 0x3375bf8aaf41a7e8, 0xd6c1f5797ae70a78, 0x9b7e39a26b512877, 0xda2e262eee1b1985, 0xeeddddca6f6d2099), // step 4
-            d(0x06199f1bffb8ca37, 0x3c6ff9c4b2b2356a, 0xfae5d637d720dc0b, 0x685924f18c94a184, 0xd9e388ad1f658fab, 0x59ca9916188024e7, 0x1cf65c1ef593b3cb), // step 5
-            d(0xc460b63a722697ed, 0x4f8ea18f9a9aaceb, 0xc31ee8f5cd7468d6, 0xcd7f24f8ea32af96, 0xd6ecf3472c942d6e, 0xa32129a121d0bc07, 0xee2f59513e719eeb), // step 6
-            d(0xb05bb1c17ff92d5d, 0xb8bf62513512e92a, 0xe08e244401b88867, 0x741c4f624fcb8cea, 0x28d0dbf25f8c4a6b, 0x6e41b3c98cbacb76, 0x63c48e36afa68330), // step 7
-            d(0x7807406eb3c1201d, 0x74391fcb99b44b50, 0xfddf172314d2faad, 0x2241fe1dbad69475, 0x7685d9de2721f471, 0x50f9d14c3ff1d320, 0x948518920ac8c91c), // step 8
-            d(0x3ebc2b37ba1d2505, 0x86160dca5497538d, 0xe69d193ab26fcbe7, 0xf70590a3efe8e1ea, 0xd8363f24dd4c7fbe, 0x03b2f58c1ddd4ec3, 0xf9b5be43e6c31a21), // step 9
-            d(0xd77a794cf630faf7, 0x4500bfc855847973, 0x0f3975866039638b, 0x1184e1dd0e8820ee, 0x9c764633fa3932bc, 0x7b275690a3040615, 0x1a74121dd7e89648), // step 10
-        ],
-        bands: &[
-            d(0xd77a794cf630faf7, 0x4500bfc855847973, 0x0f3975866039638b, 0x1184e1dd0e8820ee, 0x9c764633fa3932bc, 0x7b275690a3040615, 0x1a74121dd7e89648), // step 10
-        ],
-        combined: 0x4ba215188dd0d43e,
-        gauge_max: &[0x00000000, 0x00000000, 0x46dd8207], // 0.000, 0.000, 28353.014 Pa
-    },
-    Golden {
-        variant: "plate-8deg",
-        // 11532 particles; simulated 0.001908 s; max PPE matrix entries 502118 (43.5 per particle); max PPE iterations 150; unconverged steps 0
-        steps: 30,
-        first_band: &[
-            d(0x1059900ef6d8be1d, 0x4c1b8b8018e4cc5a, 0x011214e907e07074, 0xcb702d5fcbdecd60, 0x93ae79c4c81bed9e, 0xfb18065503b5136c, 0x2e21c56bcd7d5088), // step 1
-            d(0xc8879ec59a3dd9c3, 0xe4aa2482478c6bca, 0x83c79b2b22aca700, 0xc290424b56f3c7b9, 0xe4ba3df36f43b87b, 0xe92c9927df575f1e, 0xa74daefc2ad383b1), // step 2
-            d(0x23325c944112e5b1, 0xcb2e6ea5aed2aa6b, 0x5504656fb645b50c, 0xe535062965d24032, 0x8ed9bd0b41014c66, 0x000eb9c2db64a381, 0xd11d8d46b1d2f5ef), // step 3
-            d(0x07c2ee538f37f307, 0x9601bb3e564224b6, 0x001a3a03880a2ec7, 0x17302f0746bb418b, 0x1e70737d33d883b4, 0x69a78aca96961454, 0x153a03752489d693), // step 4
-            d(0xd8691cfa3981215f, 0xa1002749691576dd, 0xb8b8cea9f4e39ec2, 0x60a60178e3d63a08, 0x02110ebcc8989039, 0x00888d7fcc962af9, 0x14940b36201d87fa), // step 5
-            d(0xd8691cfa3981215f, 0x9864e2aa283f3f8a, 0x5363e9cca6133c1b, 0x2d212c640fcce9d7, 0x555cb1a09f2924b1, 0x23f543ec64608ebc, 0xd1184bb7d113e26e), // step 6
-            d(0x1a532c665ddb2c17, 0xf0ec8096ad191bae, 0x833492bf50129df1, 0x7d71ab67f63fe2a6, 0x2e668b63d1f7717c, 0xb772485a5a40609f, 0x38501c9a263abac5), // step 7
-            d(0x9d33bc3dbbadfa6d, 0x8d19a0fabe67387f, 0x751923067f097009, 0x661265cb93363b44, 0xeedfb5a94e6b0b1d, 0x4b655542ca5c341d, 0x1ab96786fc48729b), // step 8
-            d(0x0b66fa9be4b24313, 0x6042f2f099f7765f, 0x340b53d87d85505c, 0x8ee0f80f3ff2f219, 0x1f24dc7e0ada5b46, 0xb5c64717b8cf0092, 0x3f6a66fa04be7f3a), // step 9
-            d(0xbc02eefca96c4973, 0x1ce4d84ed0b76553, 0xdd624c62c7d623d9, 0xd3610f94008d3d22, 0x9d251b4e246ecdc7, 0x02b37ae7ac2f019e, 0x464707f3b0a9fa44), // step 10
-        ],
-        bands: &[
-            d(0xbc02eefca96c4973, 0x1ce4d84ed0b76553, 0xdd624c62c7d623d9, 0xd3610f94008d3d22, 0x9d251b4e246ecdc7, 0x02b37ae7ac2f019e, 0x464707f3b0a9fa44), // step 10
-            d(0xdeb91ef7be1c68e5, 0x074f84ebb605834b, 0xc6acc2893f781405, 0x68671798ed85def4, 0x5bcc06fe0ce9b208, 0xdaa71536ca65a0d8, 0xa52c12726a616413), // step 20
-            d(0x94b600c3d3931a59, 0xb747905432a280aa, 0xff460a24acd4c2c3, 0xf655a5b69e268be5, 0xf8e80fb3f385d687, 0x4b2ebf5fc204eafb, 0x5e4216daac178d68), // step 30
-        ],
-        combined: 0x23cd155c33b014da,
-        gauge_max: &[0x00000000, 0x00000000, 0x4683e350], // 0.000, 0.000, 16881.656 Pa
-    },
-    Golden {
-        variant: "lean-block-1000",
-        // 3308 particles; simulated 0.020000 s; max PPE matrix entries 0 (0.0 per particle); max PPE iterations 84; unconverged steps 4
-        steps: 20,
-        first_band: &[
-            d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0x2408de9ee3681816, 0xee61613387889ce5, 0x05d5c43edc4b7793, 0xee61613387889ce5, 0x494bca22a71aadfc), // step 1
-            d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0xe9236bf20f13b20f, 0xee61613387889ce5, 0xfb6807a469767913, 0xee61613387889ce5, 0x971fa47c1fcde4be), // step 2
-            d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0x5f428f11335d0232, 0xee61613387889ce5, 0x479ee59e41900cb5, 0xee61613387889ce5, 0xc4ce727eb853cc70), // step 3
-            d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0xdf2a0ce390ef339c, 0xee61613387889ce5, 0xc4e78ea1f2e0edf0, 0xee61613387889ce5, 0xaa1a1687369abec6), // step 4
-            d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0x14e5f9fba60f543b, 0xee61613387889ce5, 0x08f4aff501b7ab76, 0xee61613387889ce5, 0x688ee13773f69fae), // step 5
-            d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0x5fcbb199618ddfa3, 0xee61613387889ce5, 0xe079033221f5638e, 0xee61613387889ce5, 0x8e7dfd285116842a), // step 6
-            d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0xe3c8d716dd7e8477, 0xee61613387889ce5, 0x4ffbfa383b3ca4c0, 0xee61613387889ce5, 0x3628b3b854558355), // step 7
-            d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0x75523161ab16556b, 0xee61613387889ce5, 0xb5fc7d8317fbd470, 0xee61613387889ce5, 0x51eea4f23d3853cf), // step 8
-            d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0x246055a744052bb4, 0xee61613387889ce5, 0x974f37b13da46a91, 0xee61613387889ce5, 0x133a5259ced141fe), // step 9
-            d(0x6e41de4328238fa2, 0x1163bacc4aafcebd, 0x7b44d8a0537e88fd, 0x579a360100914d82, 0x003ebe9a4aee449f, 0x19d6d1f744578029, 0x778afd40248f1dba), // step 10
-        ],
-        bands: &[
-            d(0x6e41de4328238fa2, 0x1163bacc4aafcebd, 0x7b44d8a0537e88fd, 0x579a360100914d82, 0x003ebe9a4aee449f, 0x19d6d1f744578029, 0x778afd40248f1dba), // step 10
-            d(0x72366a39afceb7e2, 0x469578003929bc46, 0x083617b9a1a4a4c4, 0xa3096db144d3322b, 0x8c269ac0e377411c, 0xef6631bbe43b30b9, 0xf5c516e99026d133), // step 20
-        ],
-        combined: 0x2421d6bc7e130237,
-        gauge_max: &[0x44549025], // 850.252 Pa
-    },
-    Golden {
-        variant: "lean-plate-2deg",
-        // 11532 particles; simulated 0.000636 s; max PPE matrix entries 0 (0.0 per particle); max PPE iterations 138; unconverged steps 0
-        steps: 10,
-        first_band: &[
-            d(0xf44cacbc27d0f37d, 0x73b9b2c94206bf15, 0xdbb1e2b21cf045c9, 0x5e0b018b1a85b8de, 0xcf3c3e1954aef015, 0x36542995950ffced, 0xa7cd408d98fcc7e1), // step 1
-            d(0x76b8b7d7277a15ad, 0xd13ed860291fcd92, 0xd313d39dd3a41bfe, 0x22bbfac7d8fb485b, 0x9f0bdeeffd86ddb0, 0xbd148b8c3f04838a, 0x4c882fb9161e5de0), // step 2
-            d(0x3663d913a5a47ef1, 0xdf9a64397a79b1b4, 0x711a1b4f2c899ec7, 0xa41a211b23d5290b, 0xf9a6e62272e9bf3c, 0xe41614c408d3a6b8, 0x8ec9975cdf29065a), // step 3
-            d(0x307e4386a59abfe7, 0x5be4b322d8ae5fd0, 0x459ba740663d35d2, 0xfb7cff7a6c2d38ee, 0xc58f866f8d22b56f, 0xfe0e57333582f7f9, 0xeeddddca6f6d2099), // step 4
-            d(0x06199f1bffb8ca37, 0xae3b76dd80c74adc, 0xf14e53ea541445c5, 0x6eca5038e5ebcdfb, 0x7ba3c8aa2e427dd4, 0x19a9a6e1e28be328, 0xad0118ae38bd5cca), // step 5
-            d(0xc460b63a722697ed, 0x69eab9a072bb3271, 0x8b77f562d65909f3, 0x67c15b358ae8e67a, 0x7fa85244b5bdbec2, 0x10193c90d1e1ef17, 0x7fb5a0d4b00a0a6a), // step 6
-            d(0xb05bb1c17ff92d5d, 0xd38c0e708dd9dbd2, 0xc6e5e8354100b2c6, 0x9a1e1798c201f6e6, 0xd3077c019bbe0f56, 0x30148d82ba69db6c, 0xfabe3a090f8fa681), // step 7
-            d(0x7807406eb3c1201d, 0x33401e5145188315, 0x3e5919c7ab96784f, 0x2422c5e5c7433db2, 0x74f1f98eceda9abb, 0xd7d82cf85ad881d1, 0x2d9b2a52719011fd), // step 8
-            d(0x3ebc2b37ba1d2505, 0xeb88dc6991649c5d, 0x7133e230ac55faef, 0x1584e7b896081985, 0xc5c809c9d070c80d, 0x45493a3d5d8678db, 0x2775f09141d38c50), // step 9
-            d(0xd77a794cf630faf7, 0x00bad247b85f0381, 0x870768e3d3e5c22c, 0x35435f4633b2dbdc, 0x732bdbb570d04ce7, 0x3ca2f345f6273fa9, 0xc026247459d24199), // step 10
-        ],
-        bands: &[
-            d(0xd77a794cf630faf7, 0x00bad247b85f0381, 0x870768e3d3e5c22c, 0x35435f4633b2dbdc, 0x732bdbb570d04ce7, 0x3ca2f345f6273fa9, 0xc026247459d24199), // step 10
-        ],
-        combined: 0x752031787319d077,
-        gauge_max: &[0x00000000, 0x00000000, 0x46dd8206], // 0.000, 0.000, 28353.012 Pa
-    },
+    // 3308 particles; simulated 0.100000 s; max PPE matrix entries 141170 (42.7 per particle); max PPE iterations 101; unconverged steps 0
+    Golden { variant: "block-500", steps: 100, first_band: &BLOCK_500_FIRST_BAND, bands: &BLOCK_500_BANDS, combined: 0xf58f208b3d2b7a71, gauge_max: &[0x441d3912] }, // 628.892 Pa
+    // 3308 particles; simulated 0.100000 s; max PPE matrix entries 141648 (42.8 per particle); max PPE iterations 100; unconverged steps 0
+    Golden { variant: "block-1000", steps: 100, first_band: &BLOCK_1000_FIRST_BAND, bands: &BLOCK_1000_BANDS, combined: 0xd52802526b75a884, gauge_max: &[0x448d5d8e] }, // 1130.924 Pa
+    // 3308 particles; simulated 0.098180 s; max PPE matrix entries 141544 (42.8 per particle); max PPE iterations 100; unconverged steps 0
+    Golden { variant: "block-2000", steps: 100, first_band: &BLOCK_2000_FIRST_BAND, bands: &BLOCK_2000_BANDS, combined: 0xe6d5e6e9db088eb9, gauge_max: &[0x44c5b71a] }, // 1581.722 Pa
+    // 11532 particles; simulated 0.000569 s; max PPE matrix entries 512926 (44.5 per particle); max PPE iterations 125; unconverged steps 0
+    Golden { variant: "plate-0deg", steps: 10, first_band: &PLATE_0DEG_FIRST_BAND, bands: &PLATE_0DEG_BANDS, combined: 0x90323b2a46542169, gauge_max: &[0x47a62218, 0x47c6dc4c, 0x47a6220c] }, // 85060.188, 101816.594, 85060.094 Pa
+    // 11532 particles; simulated 0.000636 s; max PPE matrix entries 502974 (43.6 per particle); max PPE iterations 138; unconverged steps 0
+    Golden { variant: "plate-2deg", steps: 10, first_band: &PLATE_2DEG_FIRST_BAND, bands: &PLATE_2DEG_BANDS, combined: 0x4ba215188dd0d43e, gauge_max: &[0x00000000, 0x00000000, 0x46dd8207] }, // 0.000, 0.000, 28353.014 Pa
+    // 11532 particles; simulated 0.001908 s; max PPE matrix entries 502118 (43.5 per particle); max PPE iterations 150; unconverged steps 0
+    Golden { variant: "plate-8deg", steps: 30, first_band: &PLATE_8DEG_FIRST_BAND, bands: &PLATE_8DEG_BANDS, combined: 0x23cd155c33b014da, gauge_max: &[0x00000000, 0x00000000, 0x4683e350] }, // 0.000, 0.000, 16881.656 Pa
+    // 3308 particles; simulated 0.020000 s; max PPE matrix entries 0 (0.0 per particle); max PPE iterations 84; unconverged steps 4
+    Golden { variant: "lean-block-1000", steps: 20, first_band: &LEAN_BLOCK_1000_FIRST_BAND, bands: &LEAN_BLOCK_1000_BANDS, combined: 0x2421d6bc7e130237, gauge_max: &[0x44549025] }, // 850.252 Pa
+    // 11532 particles; simulated 0.000636 s; max PPE matrix entries 0 (0.0 per particle); max PPE iterations 138; unconverged steps 0
+    Golden { variant: "lean-plate-2deg", steps: 10, first_band: &LEAN_PLATE_2DEG_FIRST_BAND, bands: &LEAN_PLATE_2DEG_BANDS, combined: 0x752031787319d077, gauge_max: &[0x00000000, 0x00000000, 0x46dd8206] }, // 0.000, 0.000, 28353.012 Pa
+];
+
+/// `block-500`: the digests after each step of the first band.
+static BLOCK_500_FIRST_BAND: [FieldDigests; 10] = [
+    d(0x8b918f90c740348d, 0x8b8986da9ff534fa, 0xbbfbfe4439fb4f44, 0x3f743b15498b9145, 0x81e0650194db297a, 0x7f95e032f9ae4435, 0xd67162e9d3c787a5), // step 1
+    d(0x8b918f90c740348d, 0x548be3c01dcedbd8, 0x991d956849d6f950, 0x9fae2574d65c0ad8, 0x75f93b978763c86e, 0x1a1ac40c8c36fd42, 0x0618a6672e301d79), // step 2
+    d(0x8b918f90c740348d, 0x46bebc00ea2dea23, 0x5b2c45b5488f5f28, 0x369b9242631d7861, 0xd541127adcabad4b, 0x4a4d732b56c8cb6e, 0xa03cb8f17fb6dfdd), // step 3
+    d(0x8b918f90c740348d, 0xb7511f3f986fbadb, 0x06fdffa0d8bbc038, 0x8dda5948962ee848, 0x3f62630b61a157de, 0x5393f8bbcb9d5781, 0x8141edae79815182), // step 4
+    d(0x8b918f90c740348d, 0x3dac7f72b0c4d005, 0x6a4d31dfbc542498, 0xddc6722e91ce2ad5, 0xc3eb424579562593, 0xfa34ea65f0a87bfe, 0x40db16b0bb569e69), // step 5
+    d(0x8b918f90c740348d, 0x57197a3eda0e2592, 0xbe0e40c08d27c4e3, 0x75091cb8bdd56e81, 0xd415b29e1979ff24, 0x6640b9602e727599, 0x3ba9ec5ba438a2a0), // step 6
+    d(0x8b918f90c740348d, 0x0259f740897d9bfd, 0x8506bbb29e8b7541, 0x6eb23eed3f506cd5, 0xbba45390c027f5bc, 0x3d8e86ecf46e9d5c, 0xea681da5ca62afd7), // step 7
+    d(0x8b918f90c740348d, 0xd836759b354eb830, 0x9bbbf73c196a010a, 0x329900af288e7d0c, 0x37f6cebc03b5bad3, 0x2e594e6747ba7656, 0x5542e67d0547007d), // step 8
+    d(0x8b918f90c740348d, 0xb02a544ef1ff00dd, 0xaeaf633ec11f6fa8, 0x6e21b2440febbc68, 0xd0edfe8df47cb70d, 0x50362419ab0de447, 0x598d5ef55c2a1028), // step 9
+    d(0x8b918f90c740348d, 0x41c8803d9d8dbe14, 0xf2e19aff93c1c49b, 0x28c858b5a1d9dc07, 0x426c1f0414861629, 0xc2500390869c7bb4, 0xf2385761b86ca652), // step 10
+];
+
+/// `block-500`: the digests after the end of each band.
+static BLOCK_500_BANDS: [FieldDigests; 10] = [
+    d(0x8b918f90c740348d, 0x41c8803d9d8dbe14, 0xf2e19aff93c1c49b, 0x28c858b5a1d9dc07, 0x426c1f0414861629, 0xc2500390869c7bb4, 0xf2385761b86ca652), // step 10
+    d(0x74c4e647ac8015c9, 0x791f8e88cabf70a5, 0x0ae75dd2708036ab, 0x1aec2a0e2c7d3a5e, 0x146004033bb73164, 0xe4fc7d445ebf49e9, 0x2d5ca0f59af0621f), // step 20
+    d(0x74c4e647ac8015c9, 0x475f0c5ce02e1833, 0x04b259b75249ead7, 0xf74c38eb4321006a, 0x25c5aeabb8b309e6, 0x43f941cf67bfd83c, 0xf89161438c3ac676), // step 30
+    d(0x74c4e647ac8015c9, 0xe97f75a5dc406caa, 0x5ac0ecfde880573b, 0x6c4d4876dfa13e56, 0xb23ab79aa81f52ba, 0x45736ae8323522d7, 0xebd03f34f3bef92a), // step 40
+    d(0xc75eb81b86a63135, 0x6e628c88e10740dc, 0xb4942c184af6e749, 0x28d11d4c98493e3e, 0x42eb2e77a82269a6, 0x1fae06a6568ea141, 0x1d951002b250b772), // step 50
+    d(0x1a6894faec6d41c1, 0xeb8ae85e2f98f849, 0xdb5a0f7dc9def0cb, 0x606c6fe2faa60acf, 0x06eb1564da46fb62, 0xe6f190c5640a3cca, 0xa5504a5c0d2e4bf7), // step 60
+    d(0x25042e6f3af090d1, 0x5deb3b7db79f9259, 0x40ed778b916f13e2, 0xc8bf2a76b48ca4fb, 0x71b38334d2341e6f, 0x23728a406855f225, 0x2a89b2eb094b3748), // step 70
+    d(0x003d97df7e959689, 0x686294f2363ff00d, 0x4d80d8a2ff252f06, 0x8be7a9f910ee3138, 0x999d2abfe3ac788b, 0x8ecf625c30b6eeb1, 0xccfa40a519325fe4), // step 80
+    d(0x740c51e82d53f43f, 0x5e1710f407489691, 0x7508e5f0ba3edfb9, 0x946b852dc50c2200, 0x03ba4947cae67c4e, 0xdb1f7c65175680a9, 0x6d627d2588054d52), // step 90
+    d(0x3bec4cd04973b049, 0x2d3e24704c8bd9ef, 0x9ca34ac668572f3d, 0x46170a7095d20bbd, 0xef8a54a9350b6514, 0xc56690d1b0055ad2, 0x713205b6ecef7f52), // step 100
+];
+
+/// `block-1000`: the digests after each step of the first band.
+static BLOCK_1000_FIRST_BAND: [FieldDigests; 10] = [
+    d(0x8b918f90c740348d, 0x6421b6ee99030a8c, 0x6b8debbf2b321b8d, 0x5de2caa7953e920e, 0x7b65d1c65ead3856, 0x4d4c1cbc560b4db4, 0x6c10d154794f1f44), // step 1
+    d(0x8b918f90c740348d, 0xad6ddebf63670131, 0x15043fe3d510efda, 0x94e6debe3117bd70, 0x60d58989b87d2535, 0x64737a8befe1bfa2, 0xd7da800cb2632946), // step 2
+    d(0x8b918f90c740348d, 0x0ad33d7f2b176264, 0x8fed0f935a254c6a, 0x1e1bcf753960819f, 0x6646ac305cd714ac, 0xb0a52c5d255449ea, 0xa361bc10178a870f), // step 3
+    d(0x8b918f90c740348d, 0x3649d373767603e4, 0x74e0bbd74e586403, 0x7e35a2613182b26e, 0x9ce4b3e08b2accdc, 0x69fd70a43dadc98c, 0x7b71a82541a574a2), // step 4
+    d(0x8b918f90c740348d, 0xd29d808141b75ed9, 0x1be326c767bdae9a, 0xfc3388051545100b, 0xba37d318f7a87e12, 0xdc1544a64664eabc, 0xa7a55dabd9c59bc5), // step 5
+    d(0x8b918f90c740348d, 0xc2be693e34afb77e, 0xcc8dddb451931bfa, 0xb6525924d6774363, 0x9480394a56afa887, 0x35687a41dc8fe3c2, 0x095f941820168bc1), // step 6
+    d(0x8b918f90c740348d, 0xdd7fed39d89b0008, 0x20bfe4b93a24195e, 0xa4b9f37ba9b06ed5, 0xa5ac7458e32a5ead, 0xc703b12170c2b0e1, 0xcaa19b0e5c808ba6), // step 7
+    d(0x8b918f90c740348d, 0xa2ff3e198180acd0, 0x47c6a2edc26f75b6, 0x571c36969817ddc0, 0x0deb5e4b690477f6, 0xabec891b65ab60c4, 0x87cc0a52257ee129), // step 8
+    d(0x8b918f90c740348d, 0xb8269849e64c07b4, 0xc009069271468e87, 0x577b7b59ff488230, 0x0a6e1834889e3d89, 0x2fde0055d576eab9, 0x92776e55c38dfb2f), // step 9
+    d(0x8b918f90c740348d, 0xd113ec3fd2c83db1, 0x2999e01e4b0bb95b, 0x311d40107d060942, 0x93c5d48c83981a83, 0x0440019e29a3652c, 0xb66ef749baa803e3), // step 10
+];
+
+/// `block-1000`: the digests after the end of each band.
+static BLOCK_1000_BANDS: [FieldDigests; 10] = [
+    d(0x8b918f90c740348d, 0xd113ec3fd2c83db1, 0x2999e01e4b0bb95b, 0x311d40107d060942, 0x93c5d48c83981a83, 0x0440019e29a3652c, 0xb66ef749baa803e3), // step 10
+    d(0x74c4e647ac8015c9, 0x9cfef42df9e80897, 0x52acab14c2531027, 0x363dbc162222543c, 0xf0f683d96cf31748, 0x63dd683fe5d7fea5, 0x784b1536d96daea1), // step 20
+    d(0x74c4e647ac8015c9, 0xeb073e5be9f94398, 0xbf4ac6f268b73a62, 0x0f353a93c195c090, 0x1f6edfbd6e094cf2, 0x45ea33f054bba0dc, 0xf46ae4335fc6c834), // step 30
+    d(0xc75eb81b86a63135, 0xfdf4d31f26254289, 0x73c47fa7d5ea83fe, 0x06f6d8daf6294e94, 0x492a78a085873018, 0xc77f4bea988f38a2, 0x6b75e54cc9e40741), // step 40
+    d(0x8b918f90c740348d, 0x7611412f6b319f84, 0xcde2124edda31788, 0xe74a74b4b4455405, 0xf05e41d862f33c0e, 0xc8c5d0a5413b1260, 0xb5a6bac8b69a5abe), // step 50
+    d(0xa3339883cba0faf7, 0x40a855e73090e340, 0x214db7be85ce4ca7, 0xef538cbbc8e8f040, 0x47f6dd516851ca69, 0xcb86d32f0ad56ae8, 0x4f8ae93faa73dd95), // step 60
+    d(0x075ca10b69a7e4e9, 0x4a395865ba46a496, 0x39cab5563b3efb90, 0x85d55968c71a2e43, 0x6c96f6e3a430999c, 0xe701ff96fb6e4462, 0x2a1b092978025ddb), // step 70
+    d(0xdbc5516b7731c9ed, 0x1ced0ea69f7b472b, 0x02278514d12cca57, 0xb50d3de761aaf8c6, 0xf4b1778bf0c964a2, 0x674b81df7d4b84f5, 0xfc29e1a7b355d6aa), // step 80
+    d(0xc88baba8eac14b3b, 0xa8fe4f7007477f34, 0xa09e97cc774d5584, 0xc1dc487b56ca32ec, 0x71eb43062a1f85ad, 0x33011f5dc9deb89d, 0x0b07d1b39a014c98), // step 90
+    d(0xfaec216d0afdf053, 0x9c3b517e61d12ca6, 0x49e60a7197b2a197, 0x4b46c31b29056d02, 0xffe93f38c6c65539, 0x6d38b6ae37014de9, 0xa12551275a499f52), // step 100
+];
+
+/// `block-2000`: the digests after each step of the first band.
+static BLOCK_2000_FIRST_BAND: [FieldDigests; 10] = [
+    d(0x8b918f90c740348d, 0xf20e9316622cf265, 0x3922782880ade8a1, 0x2b303e351a9771b7, 0x0999655594d4dde4, 0x38a56f34e3676281, 0xc5cf7cd9c2a5efea), // step 1
+    d(0x8b918f90c740348d, 0x90295c163a4babe0, 0xf00c2b96e89d2293, 0xc7eb11787f76cc78, 0xa8724a45d3f73f25, 0x57b346d41681e766, 0x13e9ca0fe99c5514), // step 2
+    d(0x8b918f90c740348d, 0x30720cb3763ea689, 0x13ee856becbe95e8, 0x944f0fd47237541d, 0xf8d70a1693a2aeca, 0xc76d46f0fa137cb3, 0x384b5bfdb78260ee), // step 3
+    d(0x8b918f90c740348d, 0x58f71d510f3d852c, 0x0eeffe484ee72357, 0xfd522bcb3965f076, 0x4647d4a504097574, 0x5fcd7d28642dc94d, 0xa90ab1af374d4a31), // step 4
+    d(0x8b918f90c740348d, 0xf2ac38b003f88f58, 0x7672ff739daf3b56, 0x0a2c49331922ede9, 0x04333544faa632b3, 0x841a1f36f239abbd, 0x70a0e4e7a887a737), // step 5
+    d(0x8b918f90c740348d, 0xcb09e179c244108b, 0x00be4c8fdc79f3a6, 0x7518219aa4a354c3, 0xb759c1923012982b, 0x79d3f4255e4e2ae4, 0x702219d72ca16336), // step 6
+    d(0x8b918f90c740348d, 0xe30503a73f5a567f, 0x3ff45d1cafa6dc97, 0x7c2f40b85178d2d2, 0xb2d4e945d4352625, 0xb58e54d2ec1cd145, 0x8a63503c9811d0b2), // step 7
+    d(0x8b918f90c740348d, 0x233705ca6c486e19, 0xea27482b54a8fcb3, 0xa486633fea39b838, 0xdd5bdd6d65315f2f, 0xfe1c8a917699d6f3, 0x0ac75822fda946fc), // step 8
+    d(0x8b918f90c740348d, 0x70704133a7f38a38, 0xab77b5ad4eb0e815, 0x494abc994c921c19, 0x988fdedb963f39b0, 0xa0a39e6162e38909, 0x02053e8f86005942), // step 9
+    d(0x8b918f90c740348d, 0xf7acbef37f8015ce, 0x9539baad4b67834f, 0x3db5412e4569085e, 0x14a19850ca2834b0, 0x4e32db519ef7f73c, 0xd0ec5f9c8691ca67), // step 10
+];
+
+/// `block-2000`: the digests after the end of each band.
+static BLOCK_2000_BANDS: [FieldDigests; 10] = [
+    d(0x8b918f90c740348d, 0xf7acbef37f8015ce, 0x9539baad4b67834f, 0x3db5412e4569085e, 0x14a19850ca2834b0, 0x4e32db519ef7f73c, 0xd0ec5f9c8691ca67), // step 10
+    d(0x74c4e647ac8015c9, 0x81804cb7880b729d, 0x8e10a4f0d6076d54, 0x13de83a2f6ab9557, 0x28a6cd26d4e2a318, 0xda7d96a8181eea40, 0x1845fb71c118a71b), // step 20
+    d(0x74c4e647ac8015c9, 0x1d40781abd048104, 0x1958b48830e202c6, 0x887065837ddbabe8, 0xba2649d5162b70ea, 0xea150ae82dcc2722, 0x540e7e02d5b1762b), // step 30
+    d(0xc75eb81b86a63135, 0xf06ec4ac4eabc339, 0x946fd58b77ad0d38, 0x839cfc05f008db1d, 0xa755076b84cf1a0e, 0xd3c9325de2c3c2c6, 0x5124e6ee7609b9e3), // step 40
+    d(0x8b918f90c740348d, 0x7021f41f5fe90744, 0xf51f94b858fba9ad, 0xee4d7a5cc3851991, 0xaca763c029d9e281, 0xd2b4e365649f9d9a, 0x120b37b1edc02a33), // step 50
+    d(0xa3339883cba0faf7, 0xc59806e25d36c771, 0xbd5c3c8a1d83df5e, 0x6bcf8a5daca735e8, 0x66245c7bb63681e8, 0x1a3ae401a8f1007a, 0xa3e3be994df9aaf0), // step 60
+    d(0xd014f7633b34fccd, 0xd4b597d9f09b8faf, 0xdfe521d04ec62347, 0xcdfea6a88e98f18c, 0x423b74321cedefd2, 0x1f9b272517d985c2, 0x6603e25779b98f77), // step 70
+    d(0xd60515277565fa7d, 0x2ce1f5161e807b0f, 0xe109a21e2312fa54, 0x67c3b3d5c0808bf9, 0x4a9b4ac96bd725dd, 0x88ba0400184d0cd2, 0x4c032d7274fbd5f2), // step 80
+    d(0x1bbe7af1a4d128ab, 0x637c63405005dece, 0x5d739f463d822a35, 0x0235b0881c46062f, 0xae05bad3146134ba, 0xe6c18cbcf19302fb, 0xbf4165c1d1635435), // step 90
+    d(0x59a307299169629d, 0x98c080e24e586eeb, 0x2b83ddb40b218423, 0xe17cba39b728567b, 0x71c3d4369a4417c5, 0xce0c8767c1dfd81f, 0x7fb7402437a178ff), // step 100
+];
+
+/// `plate-0deg`: the digests after each step of the first band.
+static PLATE_0DEG_FIRST_BAND: [FieldDigests; 10] = [
+    d(0x0304ecfedd21fa5d, 0x6a95c110f3a2b130, 0x38ac4cab81a05ef4, 0xf792462c6707c27c, 0x8b676f4cbbc72141, 0xe272b1aa8947766a, 0xdf3f61fb2753e917), // step 1
+    d(0xceb05c7e1047f525, 0xe6bf8d0ea23a7b52, 0x4c187846cb798e95, 0x31e91f4bf5a02ba2, 0x4e0bc4b32515caa8, 0xf98cd875cbcda4a3, 0x1bdeafb4f3de5987), // step 2
+    d(0xceb05c7e1047f525, 0x5040993ddaea271d, 0x48c4ebb7f458d1a5, 0x7ebe40508aa76aa4, 0x8ba66bbafda392f8, 0xdc1deddaace2ed18, 0xdcf3b2c7a0133342), // step 3
+    d(0xe392792cd1ea6fad, 0x8c064157cffab572, 0xd6866bc6bc718ce9, 0x86a94c785455d054, 0x345a167cfa0ef522, 0x0813676e1487569a, 0x2a045d659524eb93), // step 4
+    d(0xfe079b9fd1a7888d, 0x6c1a362c398a226e, 0x81b052f9e88df8e1, 0x8287650ea5e9480c, 0xf102dd9049b345f8, 0x0eb15c29595bcafc, 0xa75373afc51d92f7), // step 5
+    d(0xe392792cd1ea6fad, 0x49f43eb98be0d2c8, 0xe343bddf610d8835, 0xea45c244a88c4e7e, 0xd0fa780fd1e2a0ed, 0x2286e383e1fb19eb, 0x72adcecc9ecc56f3), // step 6
+    d(0x1c1d75a158a1628d, 0x35080e61d77013ab, 0xa01018e4b19be9a9, 0x50cf2239785dd145, 0x69bd020564ea2c3c, 0xba8fc080b85e9791, 0xb3237b342b9aca1e), // step 7
+    d(0x17e709ad9ec474e5, 0x88e39f1795bcb1bf, 0xa76c2dcd0f0238a0, 0x7118742c6ff4b40c, 0x4f9cfbce4d2a7fe3, 0xd7ac4cde1319c9b6, 0xad0c5a39234ec60b), // step 8
+    d(0x17e709ad9ec474e5, 0xe8a156a03c6b0fa0, 0xe1ffef6d1377275b, 0x120c4dd00bb8bf88, 0xd0a1a31c3af0a508, 0xdf3092860eddbc8b, 0xd6b705ce2147a93a), // step 9
+    d(0x4bb2ce804e8aaa65, 0x9ca415b58ed1832a, 0xe5cb6c5be181453b, 0xb302dd1f32bbe55e, 0xaa6ff6ed53bdf280, 0x0b55d7edecf662a8, 0xb2a51496394e8fa3), // step 10
+];
+
+/// `plate-0deg`: the digests after the end of each band.
+static PLATE_0DEG_BANDS: [FieldDigests; 1] = [
+    d(0x4bb2ce804e8aaa65, 0x9ca415b58ed1832a, 0xe5cb6c5be181453b, 0xb302dd1f32bbe55e, 0xaa6ff6ed53bdf280, 0x0b55d7edecf662a8, 0xb2a51496394e8fa3), // step 10
+];
+
+/// `plate-2deg`: the digests after each step of the first band.
+static PLATE_2DEG_FIRST_BAND: [FieldDigests; 10] = [
+    d(0xf44cacbc27d0f37d, 0x4b3ae57e4cb4a30b, 0xe7110f884c6eecc0, 0x977b6d98aeb211b3, 0x9cb88d003b28891a, 0x24053dd6cc00d254, 0xa7cd408d98fcc7e1), // step 1
+    d(0x76b8b7d7277a15ad, 0xb1390259a6e92aab, 0x4ce986ffe45f22e4, 0xd3e40d8f24cb09d2, 0x665e54bfaa197ab1, 0x8a6bd5bd1ec2be4e, 0x4c882fb9161e5de0), // step 2
+    d(0x3663d913a5a47ef1, 0xa0fca94cc9c8a2ab, 0x5cfbbbb13f845d43, 0x83286963842a8825, 0x500f64287120f92d, 0xfe8772f1af177f73, 0x8ec9975cdf29065a), // step 3
+    d(0x307e4386a59abfe7, 0xf2e67b008fcf5de6, 0x3375bf8aaf41a7e8, 0xd6c1f5797ae70a78, 0x9b7e39a26b512877, 0xda2e262eee1b1985, 0xeeddddca6f6d2099), // step 4
+    d(0x06199f1bffb8ca37, 0x3c6ff9c4b2b2356a, 0xfae5d637d720dc0b, 0x685924f18c94a184, 0xd9e388ad1f658fab, 0x59ca9916188024e7, 0x1cf65c1ef593b3cb), // step 5
+    d(0xc460b63a722697ed, 0x4f8ea18f9a9aaceb, 0xc31ee8f5cd7468d6, 0xcd7f24f8ea32af96, 0xd6ecf3472c942d6e, 0xa32129a121d0bc07, 0xee2f59513e719eeb), // step 6
+    d(0xb05bb1c17ff92d5d, 0xb8bf62513512e92a, 0xe08e244401b88867, 0x741c4f624fcb8cea, 0x28d0dbf25f8c4a6b, 0x6e41b3c98cbacb76, 0x63c48e36afa68330), // step 7
+    d(0x7807406eb3c1201d, 0x74391fcb99b44b50, 0xfddf172314d2faad, 0x2241fe1dbad69475, 0x7685d9de2721f471, 0x50f9d14c3ff1d320, 0x948518920ac8c91c), // step 8
+    d(0x3ebc2b37ba1d2505, 0x86160dca5497538d, 0xe69d193ab26fcbe7, 0xf70590a3efe8e1ea, 0xd8363f24dd4c7fbe, 0x03b2f58c1ddd4ec3, 0xf9b5be43e6c31a21), // step 9
+    d(0xd77a794cf630faf7, 0x4500bfc855847973, 0x0f3975866039638b, 0x1184e1dd0e8820ee, 0x9c764633fa3932bc, 0x7b275690a3040615, 0x1a74121dd7e89648), // step 10
+];
+
+/// `plate-2deg`: the digests after the end of each band.
+static PLATE_2DEG_BANDS: [FieldDigests; 1] = [
+    d(0xd77a794cf630faf7, 0x4500bfc855847973, 0x0f3975866039638b, 0x1184e1dd0e8820ee, 0x9c764633fa3932bc, 0x7b275690a3040615, 0x1a74121dd7e89648), // step 10
+];
+
+/// `plate-8deg`: the digests after each step of the first band.
+static PLATE_8DEG_FIRST_BAND: [FieldDigests; 10] = [
+    d(0x1059900ef6d8be1d, 0x4c1b8b8018e4cc5a, 0x011214e907e07074, 0xcb702d5fcbdecd60, 0x93ae79c4c81bed9e, 0xfb18065503b5136c, 0x2e21c56bcd7d5088), // step 1
+    d(0xc8879ec59a3dd9c3, 0xe4aa2482478c6bca, 0x83c79b2b22aca700, 0xc290424b56f3c7b9, 0xe4ba3df36f43b87b, 0xe92c9927df575f1e, 0xa74daefc2ad383b1), // step 2
+    d(0x23325c944112e5b1, 0xcb2e6ea5aed2aa6b, 0x5504656fb645b50c, 0xe535062965d24032, 0x8ed9bd0b41014c66, 0x000eb9c2db64a381, 0xd11d8d46b1d2f5ef), // step 3
+    d(0x07c2ee538f37f307, 0x9601bb3e564224b6, 0x001a3a03880a2ec7, 0x17302f0746bb418b, 0x1e70737d33d883b4, 0x69a78aca96961454, 0x153a03752489d693), // step 4
+    d(0xd8691cfa3981215f, 0xa1002749691576dd, 0xb8b8cea9f4e39ec2, 0x60a60178e3d63a08, 0x02110ebcc8989039, 0x00888d7fcc962af9, 0x14940b36201d87fa), // step 5
+    d(0xd8691cfa3981215f, 0x9864e2aa283f3f8a, 0x5363e9cca6133c1b, 0x2d212c640fcce9d7, 0x555cb1a09f2924b1, 0x23f543ec64608ebc, 0xd1184bb7d113e26e), // step 6
+    d(0x1a532c665ddb2c17, 0xf0ec8096ad191bae, 0x833492bf50129df1, 0x7d71ab67f63fe2a6, 0x2e668b63d1f7717c, 0xb772485a5a40609f, 0x38501c9a263abac5), // step 7
+    d(0x9d33bc3dbbadfa6d, 0x8d19a0fabe67387f, 0x751923067f097009, 0x661265cb93363b44, 0xeedfb5a94e6b0b1d, 0x4b655542ca5c341d, 0x1ab96786fc48729b), // step 8
+    d(0x0b66fa9be4b24313, 0x6042f2f099f7765f, 0x340b53d87d85505c, 0x8ee0f80f3ff2f219, 0x1f24dc7e0ada5b46, 0xb5c64717b8cf0092, 0x3f6a66fa04be7f3a), // step 9
+    d(0xbc02eefca96c4973, 0x1ce4d84ed0b76553, 0xdd624c62c7d623d9, 0xd3610f94008d3d22, 0x9d251b4e246ecdc7, 0x02b37ae7ac2f019e, 0x464707f3b0a9fa44), // step 10
+];
+
+/// `plate-8deg`: the digests after the end of each band.
+static PLATE_8DEG_BANDS: [FieldDigests; 3] = [
+    d(0xbc02eefca96c4973, 0x1ce4d84ed0b76553, 0xdd624c62c7d623d9, 0xd3610f94008d3d22, 0x9d251b4e246ecdc7, 0x02b37ae7ac2f019e, 0x464707f3b0a9fa44), // step 10
+    d(0xdeb91ef7be1c68e5, 0x074f84ebb605834b, 0xc6acc2893f781405, 0x68671798ed85def4, 0x5bcc06fe0ce9b208, 0xdaa71536ca65a0d8, 0xa52c12726a616413), // step 20
+    d(0x94b600c3d3931a59, 0xb747905432a280aa, 0xff460a24acd4c2c3, 0xf655a5b69e268be5, 0xf8e80fb3f385d687, 0x4b2ebf5fc204eafb, 0x5e4216daac178d68), // step 30
+];
+
+/// `lean-block-1000`: the digests after each step of the first band.
+static LEAN_BLOCK_1000_FIRST_BAND: [FieldDigests; 10] = [
+    d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0x2408de9ee3681816, 0xee61613387889ce5, 0x05d5c43edc4b7793, 0xee61613387889ce5, 0x494bca22a71aadfc), // step 1
+    d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0xe9236bf20f13b20f, 0xee61613387889ce5, 0xfb6807a469767913, 0xee61613387889ce5, 0x971fa47c1fcde4be), // step 2
+    d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0x5f428f11335d0232, 0xee61613387889ce5, 0x479ee59e41900cb5, 0xee61613387889ce5, 0xc4ce727eb853cc70), // step 3
+    d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0xdf2a0ce390ef339c, 0xee61613387889ce5, 0xc4e78ea1f2e0edf0, 0xee61613387889ce5, 0xaa1a1687369abec6), // step 4
+    d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0x14e5f9fba60f543b, 0xee61613387889ce5, 0x08f4aff501b7ab76, 0xee61613387889ce5, 0x688ee13773f69fae), // step 5
+    d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0x5fcbb199618ddfa3, 0xee61613387889ce5, 0xe079033221f5638e, 0xee61613387889ce5, 0x8e7dfd285116842a), // step 6
+    d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0xe3c8d716dd7e8477, 0xee61613387889ce5, 0x4ffbfa383b3ca4c0, 0xee61613387889ce5, 0x3628b3b854558355), // step 7
+    d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0x75523161ab16556b, 0xee61613387889ce5, 0xb5fc7d8317fbd470, 0xee61613387889ce5, 0x51eea4f23d3853cf), // step 8
+    d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0x246055a744052bb4, 0xee61613387889ce5, 0x974f37b13da46a91, 0xee61613387889ce5, 0x133a5259ced141fe), // step 9
+    d(0x6e41de4328238fa2, 0x1163bacc4aafcebd, 0x7b44d8a0537e88fd, 0x579a360100914d82, 0x003ebe9a4aee449f, 0x19d6d1f744578029, 0x778afd40248f1dba), // step 10
+];
+
+/// `lean-block-1000`: the digests after the end of each band.
+static LEAN_BLOCK_1000_BANDS: [FieldDigests; 2] = [
+    d(0x6e41de4328238fa2, 0x1163bacc4aafcebd, 0x7b44d8a0537e88fd, 0x579a360100914d82, 0x003ebe9a4aee449f, 0x19d6d1f744578029, 0x778afd40248f1dba), // step 10
+    d(0x72366a39afceb7e2, 0x469578003929bc46, 0x083617b9a1a4a4c4, 0xa3096db144d3322b, 0x8c269ac0e377411c, 0xef6631bbe43b30b9, 0xf5c516e99026d133), // step 20
+];
+
+/// `lean-plate-2deg`: the digests after each step of the first band.
+static LEAN_PLATE_2DEG_FIRST_BAND: [FieldDigests; 10] = [
+    d(0xf44cacbc27d0f37d, 0x73b9b2c94206bf15, 0xdbb1e2b21cf045c9, 0x5e0b018b1a85b8de, 0xcf3c3e1954aef015, 0x36542995950ffced, 0xa7cd408d98fcc7e1), // step 1
+    d(0x76b8b7d7277a15ad, 0xd13ed860291fcd92, 0xd313d39dd3a41bfe, 0x22bbfac7d8fb485b, 0x9f0bdeeffd86ddb0, 0xbd148b8c3f04838a, 0x4c882fb9161e5de0), // step 2
+    d(0x3663d913a5a47ef1, 0xdf9a64397a79b1b4, 0x711a1b4f2c899ec7, 0xa41a211b23d5290b, 0xf9a6e62272e9bf3c, 0xe41614c408d3a6b8, 0x8ec9975cdf29065a), // step 3
+    d(0x307e4386a59abfe7, 0x5be4b322d8ae5fd0, 0x459ba740663d35d2, 0xfb7cff7a6c2d38ee, 0xc58f866f8d22b56f, 0xfe0e57333582f7f9, 0xeeddddca6f6d2099), // step 4
+    d(0x06199f1bffb8ca37, 0xae3b76dd80c74adc, 0xf14e53ea541445c5, 0x6eca5038e5ebcdfb, 0x7ba3c8aa2e427dd4, 0x19a9a6e1e28be328, 0xad0118ae38bd5cca), // step 5
+    d(0xc460b63a722697ed, 0x69eab9a072bb3271, 0x8b77f562d65909f3, 0x67c15b358ae8e67a, 0x7fa85244b5bdbec2, 0x10193c90d1e1ef17, 0x7fb5a0d4b00a0a6a), // step 6
+    d(0xb05bb1c17ff92d5d, 0xd38c0e708dd9dbd2, 0xc6e5e8354100b2c6, 0x9a1e1798c201f6e6, 0xd3077c019bbe0f56, 0x30148d82ba69db6c, 0xfabe3a090f8fa681), // step 7
+    d(0x7807406eb3c1201d, 0x33401e5145188315, 0x3e5919c7ab96784f, 0x2422c5e5c7433db2, 0x74f1f98eceda9abb, 0xd7d82cf85ad881d1, 0x2d9b2a52719011fd), // step 8
+    d(0x3ebc2b37ba1d2505, 0xeb88dc6991649c5d, 0x7133e230ac55faef, 0x1584e7b896081985, 0xc5c809c9d070c80d, 0x45493a3d5d8678db, 0x2775f09141d38c50), // step 9
+    d(0xd77a794cf630faf7, 0x00bad247b85f0381, 0x870768e3d3e5c22c, 0x35435f4633b2dbdc, 0x732bdbb570d04ce7, 0x3ca2f345f6273fa9, 0xc026247459d24199), // step 10
+];
+
+/// `lean-plate-2deg`: the digests after the end of each band.
+static LEAN_PLATE_2DEG_BANDS: [FieldDigests; 1] = [
+    d(0xd77a794cf630faf7, 0x00bad247b85f0381, 0x870768e3d3e5c22c, 0x35435f4633b2dbdc, 0x732bdbb570d04ce7, 0x3ca2f345f6273fa9, 0xc026247459d24199), // step 10
 ];

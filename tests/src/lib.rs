@@ -129,40 +129,27 @@ impl Variant {
 
 /// The block variants: densities 500, 1000 and 2000 kg/m^3.
 pub const BLOCK_VARIANTS: [Variant; 3] = [
-    Variant {
-        name: "block-500",
-        case: Case::Block {
-            density: 500.0,
-            packing: Packing::Square,
-        },
-        steps: 100,
-        hard_float_steps: 10,
-        soft_float_steps: 1,
-        matrix_free: false,
-    },
-    Variant {
-        name: "block-1000",
-        case: Case::Block {
-            density: 1000.0,
-            packing: Packing::Square,
-        },
-        steps: 100,
-        hard_float_steps: 10,
-        soft_float_steps: 1,
-        matrix_free: false,
-    },
-    Variant {
-        name: "block-2000",
-        case: Case::Block {
-            density: 2000.0,
-            packing: Packing::Square,
-        },
-        steps: 100,
-        hard_float_steps: 10,
-        soft_float_steps: 1,
-        matrix_free: false,
-    },
+    square_block("block-500", 500.0),
+    square_block("block-1000", 1000.0),
+    square_block("block-2000", 2000.0),
 ];
+
+/// A block variant with an assembled matrix at `density` (kg/m^3), on the
+/// square lattice: 100 golden steps, 10 on the Cortex-M4F, 1 on the
+/// Cortex-M3.
+const fn square_block(name: &'static str, density: f32) -> Variant {
+    Variant {
+        name,
+        case: Case::Block {
+            density,
+            packing: Packing::Square,
+        },
+        steps: 100,
+        hard_float_steps: 10,
+        soft_float_steps: 1,
+        matrix_free: false,
+    }
+}
 
 /// The plate variants: incident angles 0, 2 and 8 degrees.
 pub const PLATE_VARIANTS: [Variant; 3] = [

@@ -2,6 +2,8 @@
 //! listing what a run left behind.
 #![allow(dead_code)]
 
+use std::ffi::OsStr;
+use std::fmt::Debug;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::atomic::{AtomicU32, Ordering};
@@ -43,8 +45,14 @@ pub fn cases_dir() -> PathBuf {
         .join("cases")
 }
 
+/// The words of the command line `line`, as arguments for [`harness`] (the
+/// tests' arguments hold no spaces).
+pub fn words(line: &str) -> Vec<&str> {
+    line.split_whitespace().collect()
+}
+
 /// Runs the built `harness` binary with `args` in `cwd`.
-pub fn harness(cwd: &Path, args: &[&str]) -> Output {
+pub fn harness<A: AsRef<OsStr>>(cwd: &Path, args: &[A]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_harness"))
         .args(args)
         .current_dir(cwd)
@@ -54,16 +62,75 @@ pub fn harness(cwd: &Path, args: &[&str]) -> Output {
 }
 
 /// Runs the harness in `cwd`, asserts exit 0 and returns its stdout.
-pub fn harness_ok(cwd: &Path, args: &[&str]) -> String {
+pub fn harness_ok<A: AsRef<OsStr> + Debug>(cwd: &Path, args: &[A]) -> String {
+    harness_ok_with_stderr(cwd, args).0
+}
+
+/// Runs the harness in `cwd`, asserts exit 0 and returns its stdout and
+/// its stderr.
+pub fn harness_ok_with_stderr<A: AsRef<OsStr> + Debug>(cwd: &Path, args: &[A]) -> (String, String) {
     let out = harness(cwd, args);
-    let so = stdout(&out);
+    let (so, se) = (stdout(&out), stderr(&out));
     assert_eq!(
         out.status.code(),
         Some(0),
-        "{args:?}\nstdout: {so}\nstderr: {}",
-        stderr(&out)
+        "{args:?}\nstdout: {so}\nstderr: {se}"
     );
-    so
+    (so, se)
+}
+
+/// Runs the harness in `cwd`, asserts exit `code` and returns its stderr.
+pub fn harness_err<A: AsRef<OsStr>>(cwd: &Path, args: &[A], code: i32) -> String {
+    let out = harness(cwd, args);
+    let se = stderr(&out);
+    assert_eq!(out.status.code(), Some(code), "{se}");
+    se
+}
+
+/// Runs the harness in `cwd` and asserts that it exits with `code` and one
+/// line on stderr holding every piece of `expect`; returns the run's output.
+pub fn one_line_error<A: AsRef<OsStr> + Debug>(
+    cwd: &Path,
+    args: &[A],
+    code: i32,
+    expect: &[&str],
+) -> Output {
+    let out = harness(cwd, args);
+    let (so, se) = (stdout(&out), stderr(&out));
+    assert_eq!(
+        out.status.code(),
+        Some(code),
+        "{args:?}: exit code\nstdout: {so}\nstderr: {se}"
+    );
+    assert_eq!(se.lines().count(), 1, "{args:?}: one line: {se:?}");
+    for e in expect {
+        assert!(se.contains(e), "{args:?}: `{e}` missing from: {se}");
+    }
+    out
+}
+
+/// `text` with every line for which `is_target` holds replaced by `with`,
+/// its lines joined by `\n` (no newline at the end).
+pub fn replace_lines(text: &str, is_target: impl Fn(&str) -> bool, with: &str) -> String {
+    text.lines()
+        .map(|l| if is_target(l) { with } else { l })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// Asserts that each of `files` (relative paths) is a file below `dir`.
+pub fn assert_files(dir: &Path, files: &[&str]) {
+    for f in files {
+        assert!(dir.join(f).is_file(), "{f} missing: {:?}", tree(dir));
+    }
+}
+
+/// `/dev/full` opened for writing: every write to it fails (no space).
+pub fn dev_full() -> std::fs::File {
+    std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .unwrap()
 }
 
 /// Every file and folder below `dir`, relative and sorted.
@@ -103,6 +170,16 @@ pub fn copy_cases(dst: &Path) {
     for f in ["plate_cp.csv", "plate_table2.csv"] {
         std::fs::copy(src.join("reference").join(f), dst.join("reference").join(f)).unwrap();
     }
+}
+
+/// Applies `edit` to the case file `file` of the folder `cases`; the edit
+/// must change it.
+pub fn edit_case(cases: &Path, file: &str, edit: impl Fn(&str) -> String) {
+    let p = cases.join(file);
+    let text = std::fs::read_to_string(&p).unwrap();
+    let new = edit(&text);
+    assert_ne!(new, text, "the edit changed nothing");
+    std::fs::write(&p, new).unwrap();
 }
 
 /// Copies the repository's reference tables into `dst/reference`.
