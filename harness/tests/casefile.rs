@@ -7,17 +7,11 @@ use harness::casefile::{load, CaseSpec};
 use mps_core::cases::{BlockCase, PlateCase};
 
 fn plate() -> harness::casefile::PlateSpec {
-    match load(&common::cases_dir().join("plate.toml")).unwrap() {
-        CaseSpec::Plate(p) => p,
-        other => panic!("plate.toml is not a plate case: {other:?}"),
-    }
+    common::shipped_case!("plate.toml", CaseSpec::Plate)
 }
 
 fn block() -> harness::casefile::BlockSpec {
-    match load(&common::cases_dir().join("block.toml")).unwrap() {
-        CaseSpec::Block(b) => b,
-        other => panic!("block.toml is not a block case: {other:?}"),
-    }
+    common::shipped_case!("block.toml", CaseSpec::Block)
 }
 
 /// Asserts that `a` and `b` agree in each named field, in that order, with

@@ -6,7 +6,8 @@ mod common;
 mod vtk_xml;
 
 use common::{
-    assert_files, harness, harness_ok, harness_ok_with_stderr, stderr, stdout, tree, words, Scratch,
+    assert_files, csv_cells, csv_column, harness, harness_ok, harness_ok_with_stderr, stderr,
+    stdout, tree, words, Scratch,
 };
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -389,22 +390,11 @@ fn sweep_runs_cases_in_parallel_and_prints_the_table() {
     assert!(so.contains("trend check"), "{so}");
     assert!(so.contains("Cp(0) < Cp(1): not run"), "{so}");
     let csv = std::fs::read_to_string(dir.path().join("sw/cp_vs_angle.csv")).unwrap();
-    let angles: Vec<&str> = csv
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').next().unwrap())
-        .collect();
-    assert_eq!(angles, vec!["0", "2"]);
-    let wagner = csv
-        .lines()
-        .next()
-        .unwrap()
-        .split(',')
-        .position(|c| c == "wedge_point_peak_cp")
-        .expect("a wedge_point_peak_cp column");
+    assert_eq!(csv_cells(&csv, 0), vec!["0", "2"]);
+    let wagner = csv_column(&csv, "wedge_point_peak_cp");
     assert_eq!(
-        csv.lines().nth(1).unwrap().split(',').nth(wagner),
-        Some("inf"),
+        csv_cells(&csv, wagner).first(),
+        Some(&"inf"),
         "Wagner's Cp(0) is infinite: {csv}"
     );
     assert!(

@@ -5,7 +5,7 @@
 mod common;
 
 use common::harness_ok as ok;
-use common::{copy_cases, one_line_error, stderr, tree, words, Scratch};
+use common::{copy_cases, csv_cells, csv_column, one_line_error, stderr, tree, words, Scratch};
 use serde_json::Value;
 use std::path::Path;
 
@@ -137,24 +137,11 @@ fn two_shards_collected_give_the_whole_sweeps_table() {
         );
     }
     let csv = std::fs::read_to_string(coll.join("cp_vs_angle.csv")).unwrap();
-    let angles: Vec<&str> = csv
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').next().unwrap())
-        .collect();
-    assert_eq!(angles, ["0", "2", "4"], "rows sorted by angle");
+    assert_eq!(csv_cells(&csv, 0), ["0", "2", "4"], "rows sorted by angle");
     // The plate has reached the water: a real table, not zeros.
-    let col = csv
-        .lines()
-        .next()
-        .unwrap()
-        .split(',')
-        .position(|c| c == "cp_max")
-        .expect("a cp_max column");
-    let cp_max: Vec<f64> = csv
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').nth(col).unwrap().parse().unwrap())
+    let cp_max: Vec<f64> = csv_cells(&csv, csv_column(&csv, "cp_max"))
+        .iter()
+        .map(|c| c.parse().unwrap())
         .collect();
     assert!(cp_max.iter().all(|c| *c > 1.0), "{csv}");
     // summary.json: equal but for the output paths and the wall times,

@@ -5,7 +5,7 @@
 mod common;
 
 use common::{harness, harness_err, harness_ok, replace_lines, stderr, tree, words, Scratch};
-use harness::casefile::{load, CaseSpec};
+use harness::casefile::CaseSpec;
 use harness::cli::{Cli, Command, ConvergeCase};
 use mps_core::cases::{DamBreakCase, HydrostaticCase};
 use std::path::Path;
@@ -53,10 +53,7 @@ fn csv_rows(path: &Path) -> Vec<Vec<f64>> {
 
 #[test]
 fn dambreak_file_equals_the_standard_case() {
-    let spec = match load(&common::cases_dir().join("dambreak.toml")).unwrap() {
-        CaseSpec::DamBreak(s) => s,
-        other => panic!("not a dam-break case: {other:?}"),
-    };
+    let spec = common::shipped_case!("dambreak.toml", CaseSpec::DamBreak);
     assert_eq!(spec.case, DamBreakCase::standard());
     assert_eq!(spec.file.analysis.front_band_l0, 2.0);
     assert_eq!(spec.file.analysis.front_offset_l0, 0.5);
@@ -68,10 +65,7 @@ fn dambreak_file_equals_the_standard_case() {
 
 #[test]
 fn hydrostatic_file_equals_the_standard_case() {
-    let spec = match load(&common::cases_dir().join("hydrostatic.toml")).unwrap() {
-        CaseSpec::Hydrostatic(s) => s,
-        other => panic!("not a still-water case: {other:?}"),
-    };
+    let spec = common::shipped_case!("hydrostatic.toml", CaseSpec::Hydrostatic);
     assert_eq!(spec.case, HydrostaticCase::standard());
     assert_eq!(spec.file.analysis.average_from_s, 2.0);
     assert_eq!(spec.settings.end_time, 3.0);

@@ -254,3 +254,38 @@ impl Rng {
         x.wrapping_mul(0x2545_F491_4F6C_DD1D)
     }
 }
+
+/// The index of the column `name` in the header line of the CSV table
+/// `csv`.
+pub fn csv_column(csv: &str, name: &str) -> usize {
+    csv.lines()
+        .next()
+        .unwrap()
+        .split(',')
+        .position(|c| c == name)
+        .unwrap_or_else(|| panic!("a {name} column"))
+}
+
+/// The cells of the column `col` of the CSV table `csv`, one per line
+/// below its header.
+pub fn csv_cells(csv: &str, col: usize) -> Vec<&str> {
+    csv.lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(col).unwrap())
+        .collect()
+}
+
+/// The shipped case file `$file` (in [`cases_dir`]) loaded as the case kind
+/// `$kind` (a variant of `harness::casefile::CaseSpec`); panics if the file
+/// holds another kind.
+#[allow(unused_macros)]
+macro_rules! shipped_case {
+    ($file:literal, $kind:path) => {
+        match harness::casefile::load(&$crate::common::cases_dir().join($file)).unwrap() {
+            $kind(spec) => spec,
+            other => panic!("{} is not a {} case: {other:?}", $file, stringify!($kind)),
+        }
+    };
+}
+#[allow(unused_imports)]
+pub(crate) use shipped_case;
