@@ -4,7 +4,8 @@
 mod common;
 
 use common::{
-    copy_cases, dev_full, edit_case, one_line_error, stderr, stdout, tree, words, Scratch,
+    copy_cases, dev_full, edit_case, one_line_error, run_in_scratch, stderr, stdout, tree, words,
+    Scratch,
 };
 use std::path::Path;
 
@@ -401,11 +402,7 @@ fn collect_refuses_impossible_rows() {
 /// and the transducer's time constant prints as the case file wrote it.
 #[test]
 fn names_and_numbers_print_short() {
-    let d = Scratch::new("short-names");
-    let so = common::harness_ok(
-        d.path(),
-        &["block", "1e30", "--end-time", "0.0001", "--out", "b"],
-    );
+    let (d, so) = run_in_scratch("short-names", "block 1e30 --end-time 0.0001 --out b");
     assert!(so.contains("block_1e30"), "{so}");
     let so = common::harness_ok(
         d.path(),

@@ -6,7 +6,7 @@ mod common;
 mod vtk_xml;
 
 use common::{
-    assert_files, csv_cells, csv_column, harness, harness_ok, harness_ok_with_stderr, stderr,
+    assert_files, csv_cells, csv_column, harness, harness_ok_with_stderr, run_in_scratch, stderr,
     stdout, tree, words, Scratch,
 };
 use std::collections::BTreeMap;
@@ -335,10 +335,9 @@ fn block_run_prints_the_counts_and_quiet_prints_no_progress() {
 #[test]
 fn block_all_fits_the_peak_against_density() {
     // Long enough for each block to enter the water (at about 0.14 s).
-    let dir = Scratch::new("block-all");
-    let so = harness_ok(
-        dir.path(),
-        &words("block all --end-time 0.17 --output-interval 1 --out all"),
+    let (dir, so) = run_in_scratch(
+        "block-all",
+        "block all --end-time 0.17 --output-interval 1 --out all",
     );
     let summary: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(dir.path().join("all/summary.json")).unwrap(),
@@ -378,10 +377,9 @@ fn block_all_fits_the_peak_against_density() {
 
 #[test]
 fn sweep_runs_cases_in_parallel_and_prints_the_table() {
-    let dir = Scratch::new("sweep");
-    let so = harness_ok(
-        dir.path(),
-        &words("sweep plate --angles 0,2 --end-time 0.001 --jobs 2 --out sw"),
+    let (dir, so) = run_in_scratch(
+        "sweep",
+        "sweep plate --angles 0,2 --end-time 0.001 --jobs 2 --out sw",
     );
     assert!(
         so.contains("plate sweep: Cp = P_max / (0.5 rho U^2) against incident angle"),

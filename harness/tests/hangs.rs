@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{harness, harness_ok, replace_lines, stderr, stdout, words, Scratch};
+use common::{harness, replace_lines, run_in_scratch, stderr, stdout, words, Scratch};
 use std::time::Instant;
 
 fn mkfifo(p: &std::path::Path) {
@@ -41,10 +41,9 @@ fn list_refuses_devices_and_fifos() {
 
 #[test]
 fn view_refuses_a_fifo_snapshot() {
-    let d = Scratch::new("hang-view");
-    harness_ok(
-        d.path(),
-        &words("plate 2 --end-time 0.001 --output-interval 0.0005 --out r"),
+    let (d, _) = run_in_scratch(
+        "hang-view",
+        "plate 2 --end-time 0.001 --output-interval 0.0005 --out r",
     );
     let vtu = d.path().join("r/vtk/particles_00001.vtu");
     std::fs::remove_file(&vtu).unwrap();

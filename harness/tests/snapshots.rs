@@ -7,7 +7,7 @@
 mod common;
 
 use common::harness_ok as run;
-use common::{harness, stderr, words, Scratch};
+use common::{harness, run_in_scratch, stderr, words, Scratch};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
@@ -170,10 +170,9 @@ fn view_refuses_a_folder_without_a_run_and_writes_nothing() {
 
 #[test]
 fn the_block_and_the_dam_break_write_their_panels() {
-    let dir = Scratch::new("snap-block");
-    run(
-        dir.path(),
-        &words("block 1000 --end-time 0.06 --output-interval 0.01 --out b --quiet"),
+    let (dir, _) = run_in_scratch(
+        "snap-block",
+        "block 1000 --end-time 0.06 --output-interval 0.01 --out b --quiet",
     );
     let b = dir.path().join("b");
     // Frames every 0.01 s from 0 to 0.06: six of the seven.

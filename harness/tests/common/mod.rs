@@ -66,6 +66,14 @@ pub fn harness_ok<A: AsRef<OsStr> + Debug>(cwd: &Path, args: &[A]) -> String {
     harness_ok_with_stderr(cwd, args).0
 }
 
+/// A fresh scratch folder `tag` and the stdout of a run of the command
+/// line `line` (see [`words`]) in it that exits 0.
+pub fn run_in_scratch(tag: &str, line: &str) -> (Scratch, String) {
+    let dir = Scratch::new(tag);
+    let so = harness_ok(dir.path(), &words(line));
+    (dir, so)
+}
+
 /// Runs the harness in `cwd`, asserts exit 0 and returns its stdout and
 /// its stderr.
 pub fn harness_ok_with_stderr<A: AsRef<OsStr> + Debug>(cwd: &Path, args: &[A]) -> (String, String) {
