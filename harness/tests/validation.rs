@@ -10,8 +10,11 @@ use harness::cli::{Cli, Command, ConvergeCase};
 use mps_core::cases::{DamBreakCase, HydrostaticCase};
 use std::path::Path;
 
-/// Copies the validation case files and the reference data into `dst`.
-fn copy_validation_cases(dst: &Path) {
+/// A fresh scratch folder `tag` with the validation case files and the
+/// reference data copied into its `cases`.
+fn validation_scratch(tag: &str) -> Scratch {
+    let dir = Scratch::new(tag);
+    let dst = dir.path().join("cases");
     let src = common::cases_dir();
     std::fs::create_dir_all(dst.join("reference")).unwrap();
     for f in [
@@ -29,6 +32,7 @@ fn copy_validation_cases(dst: &Path) {
     ] {
         std::fs::copy(src.join("reference").join(f), dst.join("reference").join(f)).unwrap();
     }
+    dir
 }
 
 fn edit(path: &Path, prefix: &str, line: &str) {
@@ -83,8 +87,7 @@ fn martin_moyce_data_load() {
 
 #[test]
 fn short_dam_break_run_end_to_end() {
-    let dir = Scratch::new("dambreak");
-    copy_validation_cases(&dir.path().join("cases"));
+    let dir = validation_scratch("dambreak");
     // T = 0.07 * 14.007 = 0.98: covers the first data point (T = 0.832).
     let so = harness_ok(
         dir.path(),
@@ -133,9 +136,8 @@ fn short_dam_break_run_end_to_end() {
 
 #[test]
 fn short_hydrostatic_run_end_to_end() {
-    let dir = Scratch::new("hydro");
+    let dir = validation_scratch("hydro");
     let cases = dir.path().join("cases");
-    copy_validation_cases(&cases);
     edit(
         &cases.join("hydrostatic.toml"),
         "average_from_s",
@@ -171,8 +173,7 @@ fn short_hydrostatic_run_end_to_end() {
 
 #[test]
 fn hydrostatic_end_before_the_window_is_bad_input() {
-    let dir = Scratch::new("hydro-bad");
-    copy_validation_cases(&dir.path().join("cases"));
+    let dir = validation_scratch("hydro-bad");
     let err = harness_err(
         dir.path(),
         &words("hydrostatic --end-time 1.0 --out run"),
@@ -185,9 +186,8 @@ fn hydrostatic_end_before_the_window_is_bad_input() {
 
 #[test]
 fn bad_dambreak_file_names_its_key() {
-    let dir = Scratch::new("db-bad");
+    let dir = validation_scratch("db-bad");
     let cases = dir.path().join("cases");
-    copy_validation_cases(&cases);
     edit(&cases.join("dambreak.toml"), "width = ", "width = 1");
     let out = harness(dir.path(), &["dambreak", "--out", "run"]);
     let se = stderr(&out);
@@ -252,8 +252,7 @@ fn converge_bad_input_exits_2_with_one_line_and_no_files() {
         &["converge", "block", "--angle", "2"][..],
         &["converge", "plate", "--angle", "91"][..],
     ] {
-        let dir = Scratch::new("conv-bad");
-        copy_validation_cases(&dir.path().join("cases"));
+        let dir = validation_scratch("conv-bad");
         let mut a: Vec<&str> = args.to_vec();
         a.extend_from_slice(&["--out", "run"]);
         let out = harness(dir.path(), &a);
