@@ -5,9 +5,20 @@
 mod common;
 mod vtk_xml;
 
-use common::{harness, stderr, stdout, tree, Scratch};
+use common::{
+    assert_files, csv_cells, csv_column, harness, harness_ok_with_stderr, run_in_scratch, stderr,
+    stdout, tree, words, Scratch,
+};
 use std::collections::BTreeMap;
 use std::path::Path;
+
+/// The files every plate or block run writes.
+const CASE_OUTPUTS: [&str; 4] = [
+    "gauges.csv",
+    "summary.json",
+    "pressure.svg",
+    "particles.pvd",
+];
 
 /// One snapshot of a `.pvd` collection, as [`check_vtk`] read it.
 #[derive(Debug, Clone, PartialEq)]
@@ -154,21 +165,10 @@ fn check_vtk(pvd: &Path) -> Vec<Snapshot> {
 #[test]
 fn short_plate_run_writes_parseable_outputs() {
     let dir = Scratch::new("plate");
-    let out = harness(
+    let (so, se) = harness_ok_with_stderr(
         dir.path(),
-        &[
-            "plate",
-            "2deg",
-            "--end-time",
-            "0.002",
-            "--output-interval",
-            "0.0005",
-            "--out",
-            "run",
-        ],
+        &words("plate 2deg --end-time 0.002 --output-interval 0.0005 --out run"),
     );
-    let (so, se) = (stdout(&out), stderr(&out));
-    assert_eq!(out.status.code(), Some(0), "stdout: {so}\nstderr: {se}");
     // The counts, printed at the start.
     assert!(
         so.contains("11528 particles = 9898 fluid + 300 plate + 1330 wall/dummy"),
@@ -205,14 +205,7 @@ fn short_plate_run_writes_parseable_outputs() {
     assert!(se.contains("plate_2deg: finished"), "{se}");
 
     let run = dir.path().join("run");
-    for f in [
-        "gauges.csv",
-        "summary.json",
-        "pressure.svg",
-        "particles.pvd",
-    ] {
-        assert!(run.join(f).is_file(), "{f} missing: {:?}", tree(&run));
-    }
+    assert_files(&run, &CASE_OUTPUTS);
     assert!(
         !tree(dir.path()).iter().any(|f| f.ends_with(".tmp")),
         "temporary files left: {:?}",
@@ -317,12 +310,10 @@ fn short_plate_run_writes_parseable_outputs() {
 #[test]
 fn block_run_prints_the_counts_and_quiet_prints_no_progress() {
     let dir = Scratch::new("block");
-    let out = harness(
+    let (so, se) = harness_ok_with_stderr(
         dir.path(),
         &["block", "500", "--end-time", "0.003", "--quiet"],
     );
-    let (so, se) = (stdout(&out), stderr(&out));
-    assert_eq!(out.status.code(), Some(0), "stdout: {so}\nstderr: {se}");
     assert!(
         so.contains("3308 particles = 2511 fluid + 100 rigid + 697 wall/dummy"),
         "{so}"
@@ -334,14 +325,7 @@ fn block_run_prints_the_counts_and_quiet_prints_no_progress() {
     assert_eq!(se, "", "--quiet shows no progress");
     // Default output folder out/<case>.
     let run = dir.path().join("out").join("block_500");
-    for f in [
-        "gauges.csv",
-        "summary.json",
-        "pressure.svg",
-        "particles.pvd",
-    ] {
-        assert!(run.join(f).is_file(), "{f} missing: {:?}", tree(dir.path()));
-    }
+    assert_files(&run, &CASE_OUTPUTS);
     let snaps = check_vtk(&run.join("particles.pvd"));
     // The initial state and the final one (the interval is longer than the run).
     assert_eq!(snaps.len(), 2, "{snaps:?}");
@@ -351,22 +335,10 @@ fn block_run_prints_the_counts_and_quiet_prints_no_progress() {
 #[test]
 fn block_all_fits_the_peak_against_density() {
     // Long enough for each block to enter the water (at about 0.14 s).
-    let dir = Scratch::new("block-all");
-    let out = harness(
-        dir.path(),
-        &[
-            "block",
-            "all",
-            "--end-time",
-            "0.17",
-            "--output-interval",
-            "1",
-            "--out",
-            "all",
-        ],
+    let (dir, so) = run_in_scratch(
+        "block-all",
+        "block all --end-time 0.17 --output-interval 1 --out all",
     );
-    let (so, se) = (stdout(&out), stderr(&out));
-    assert_eq!(out.status.code(), Some(0), "stdout: {so}\nstderr: {se}");
     let summary: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(dir.path().join("all/summary.json")).unwrap(),
     )
@@ -405,24 +377,10 @@ fn block_all_fits_the_peak_against_density() {
 
 #[test]
 fn sweep_runs_cases_in_parallel_and_prints_the_table() {
-    let dir = Scratch::new("sweep");
-    let out = harness(
-        dir.path(),
-        &[
-            "sweep",
-            "plate",
-            "--angles",
-            "0,2",
-            "--end-time",
-            "0.001",
-            "--jobs",
-            "2",
-            "--out",
-            "sw",
-        ],
+    let (dir, so) = run_in_scratch(
+        "sweep",
+        "sweep plate --angles 0,2 --end-time 0.001 --jobs 2 --out sw",
     );
-    let (so, se) = (stdout(&out), stderr(&out));
-    assert_eq!(out.status.code(), Some(0), "stdout: {so}\nstderr: {se}");
     assert!(
         so.contains("plate sweep: Cp = P_max / (0.5 rho U^2) against incident angle"),
         "{so}"
@@ -430,22 +388,11 @@ fn sweep_runs_cases_in_parallel_and_prints_the_table() {
     assert!(so.contains("trend check"), "{so}");
     assert!(so.contains("Cp(0) < Cp(1): not run"), "{so}");
     let csv = std::fs::read_to_string(dir.path().join("sw/cp_vs_angle.csv")).unwrap();
-    let angles: Vec<&str> = csv
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').next().unwrap())
-        .collect();
-    assert_eq!(angles, vec!["0", "2"]);
-    let wagner = csv
-        .lines()
-        .next()
-        .unwrap()
-        .split(',')
-        .position(|c| c == "wedge_point_peak_cp")
-        .expect("a wedge_point_peak_cp column");
+    assert_eq!(csv_cells(&csv, 0), vec!["0", "2"]);
+    let wagner = csv_column(&csv, "wedge_point_peak_cp");
     assert_eq!(
-        csv.lines().nth(1).unwrap().split(',').nth(wagner),
-        Some("inf"),
+        csv_cells(&csv, wagner).first(),
+        Some(&"inf"),
         "Wagner's Cp(0) is infinite: {csv}"
     );
     assert!(
@@ -468,15 +415,7 @@ fn sweep_runs_cases_in_parallel_and_prints_the_table() {
     // snapshot).
     let out = harness(
         dir.path(),
-        &[
-            "plate",
-            "2",
-            "--end-time",
-            "0.001",
-            "--quiet",
-            "--out",
-            "single",
-        ],
+        &words("plate 2 --end-time 0.001 --quiet --out single"),
     );
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     // The same bits but for the run line (each run has its own id).

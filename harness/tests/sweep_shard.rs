@@ -5,7 +5,7 @@
 mod common;
 
 use common::harness_ok as ok;
-use common::{copy_cases, harness, stderr, stdout, tree, Scratch};
+use common::{copy_cases, csv_cells, csv_column, one_line_error, stderr, tree, words, Scratch};
 use serde_json::Value;
 use std::path::Path;
 
@@ -25,19 +25,7 @@ fn near_plate_cases(dir: &Path) {
 /// Runs the harness in `dir`, asserts exit 2 with every one of `wants` in
 /// its one-line error, and returns that line.
 fn input_error(dir: &Path, args: &[&str], wants: &[&str]) -> String {
-    let out = harness(dir, args);
-    let se = stderr(&out);
-    assert_eq!(
-        out.status.code(),
-        Some(2),
-        "{args:?}\nstdout: {}\nstderr: {se}",
-        stdout(&out)
-    );
-    assert_eq!(se.lines().count(), 1, "one line: {se}");
-    for w in wants {
-        assert!(se.contains(w), "{args:?}: `{w}` not in: {se}");
-    }
-    se
+    stderr(&one_line_error(dir, args, 2, wants))
 }
 
 /// The printed sweep table: from its title to before its outputs line.
@@ -149,24 +137,11 @@ fn two_shards_collected_give_the_whole_sweeps_table() {
         );
     }
     let csv = std::fs::read_to_string(coll.join("cp_vs_angle.csv")).unwrap();
-    let angles: Vec<&str> = csv
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').next().unwrap())
-        .collect();
-    assert_eq!(angles, ["0", "2", "4"], "rows sorted by angle");
+    assert_eq!(csv_cells(&csv, 0), ["0", "2", "4"], "rows sorted by angle");
     // The plate has reached the water: a real table, not zeros.
-    let col = csv
-        .lines()
-        .next()
-        .unwrap()
-        .split(',')
-        .position(|c| c == "cp_max")
-        .expect("a cp_max column");
-    let cp_max: Vec<f64> = csv
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').nth(col).unwrap().parse().unwrap())
+    let cp_max: Vec<f64> = csv_cells(&csv, csv_column(&csv, "cp_max"))
+        .iter()
+        .map(|c| c.parse().unwrap())
         .collect();
     assert!(cp_max.iter().all(|c| *c > 1.0), "{csv}");
     // summary.json: equal but for the output paths and the wall times,
@@ -252,17 +227,7 @@ fn collect_refuses_bad_folders_and_writes_nothing() {
     near_plate_cases(d);
     ok(
         d,
-        &[
-            "sweep",
-            "plate",
-            "--angles",
-            "0,2",
-            "--end-time",
-            "0.0005",
-            "--quiet",
-            "--out",
-            "a",
-        ],
+        &words("sweep plate --angles 0,2 --end-time 0.0005 --quiet --out a"),
     );
     // A whole sweep's folder collects to its own table.
     ok(d, &["collect", "a", "--out", "a_table"]);

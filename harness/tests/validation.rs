@@ -4,14 +4,17 @@
 
 mod common;
 
-use common::{harness, stderr, stdout, tree, Scratch};
-use harness::casefile::{load, CaseSpec};
+use common::{harness, harness_err, harness_ok, replace_lines, stderr, tree, words, Scratch};
+use harness::casefile::CaseSpec;
 use harness::cli::{Cli, Command, ConvergeCase};
 use mps_core::cases::{DamBreakCase, HydrostaticCase};
 use std::path::Path;
 
-/// Copies the validation case files and the reference data into `dst`.
-fn copy_validation_cases(dst: &Path) {
+/// A fresh scratch folder `tag` with the validation case files and the
+/// reference data copied into its `cases`.
+fn validation_scratch(tag: &str) -> Scratch {
+    let dir = Scratch::new(tag);
+    let dst = dir.path().join("cases");
     let src = common::cases_dir();
     std::fs::create_dir_all(dst.join("reference")).unwrap();
     for f in [
@@ -29,21 +32,12 @@ fn copy_validation_cases(dst: &Path) {
     ] {
         std::fs::copy(src.join("reference").join(f), dst.join("reference").join(f)).unwrap();
     }
+    dir
 }
 
 fn edit(path: &Path, prefix: &str, line: &str) {
     let t = std::fs::read_to_string(path).unwrap();
-    let n: Vec<String> = t
-        .lines()
-        .map(|l| {
-            if l.starts_with(prefix) {
-                line.to_string()
-            } else {
-                l.to_string()
-            }
-        })
-        .collect();
-    let n = n.join("\n") + "\n";
+    let n = replace_lines(&t, |l| l.starts_with(prefix), line) + "\n";
     assert_ne!(n, t, "edit of `{prefix}` changed nothing");
     std::fs::write(path, n).unwrap();
 }
@@ -63,10 +57,7 @@ fn csv_rows(path: &Path) -> Vec<Vec<f64>> {
 
 #[test]
 fn dambreak_file_equals_the_standard_case() {
-    let spec = match load(&common::cases_dir().join("dambreak.toml")).unwrap() {
-        CaseSpec::DamBreak(s) => s,
-        other => panic!("not a dam-break case: {other:?}"),
-    };
+    let spec = common::shipped_case!("dambreak.toml", CaseSpec::DamBreak);
     assert_eq!(spec.case, DamBreakCase::standard());
     assert_eq!(spec.file.analysis.front_band_l0, 2.0);
     assert_eq!(spec.file.analysis.front_offset_l0, 0.5);
@@ -78,10 +69,7 @@ fn dambreak_file_equals_the_standard_case() {
 
 #[test]
 fn hydrostatic_file_equals_the_standard_case() {
-    let spec = match load(&common::cases_dir().join("hydrostatic.toml")).unwrap() {
-        CaseSpec::Hydrostatic(s) => s,
-        other => panic!("not a still-water case: {other:?}"),
-    };
+    let spec = common::shipped_case!("hydrostatic.toml", CaseSpec::Hydrostatic);
     assert_eq!(spec.case, HydrostaticCase::standard());
     assert_eq!(spec.file.analysis.average_from_s, 2.0);
     assert_eq!(spec.settings.end_time, 3.0);
@@ -99,24 +87,12 @@ fn martin_moyce_data_load() {
 
 #[test]
 fn short_dam_break_run_end_to_end() {
-    let dir = Scratch::new("dambreak");
-    copy_validation_cases(&dir.path().join("cases"));
+    let dir = validation_scratch("dambreak");
     // T = 0.07 * 14.007 = 0.98: covers the first data point (T = 0.832).
-    let out = harness(
+    let so = harness_ok(
         dir.path(),
-        &[
-            "dambreak",
-            "--end-time",
-            "0.07",
-            "--output-interval",
-            "0.05",
-            "--out",
-            "run",
-            "--quiet",
-        ],
+        &words("dambreak --end-time 0.07 --output-interval 0.05 --out run --quiet"),
     );
-    let (so, se) = (stdout(&out), stderr(&out));
-    assert_eq!(out.status.code(), Some(0), "stdout: {so}\nstderr: {se}");
     assert!(so.contains("20 x 40 fluid particles"), "{so}");
     assert!(
         so.contains("RMS deviation over the 1 data point(s) with T <= 3"),
@@ -160,29 +136,17 @@ fn short_dam_break_run_end_to_end() {
 
 #[test]
 fn short_hydrostatic_run_end_to_end() {
-    let dir = Scratch::new("hydro");
+    let dir = validation_scratch("hydro");
     let cases = dir.path().join("cases");
-    copy_validation_cases(&cases);
     edit(
         &cases.join("hydrostatic.toml"),
         "average_from_s",
         "average_from_s = 0.15",
     );
-    let out = harness(
+    let so = harness_ok(
         dir.path(),
-        &[
-            "hydrostatic",
-            "--end-time",
-            "0.25",
-            "--output-interval",
-            "0.1",
-            "--out",
-            "run",
-            "--quiet",
-        ],
+        &words("hydrostatic --end-time 0.25 --output-interval 0.1 --out run --quiet"),
     );
-    let (so, se) = (stdout(&out), stderr(&out));
-    assert_eq!(out.status.code(), Some(0), "stdout: {so}\nstderr: {se}");
     assert!(so.contains("bottom row:"), "{so}");
     let rows = csv_rows(&dir.path().join("run/profile.csv"));
     assert_eq!(rows.len(), 20);
@@ -209,23 +173,21 @@ fn short_hydrostatic_run_end_to_end() {
 
 #[test]
 fn hydrostatic_end_before_the_window_is_bad_input() {
-    let dir = Scratch::new("hydro-bad");
-    copy_validation_cases(&dir.path().join("cases"));
-    let out = harness(
+    let dir = validation_scratch("hydro-bad");
+    let err = harness_err(
         dir.path(),
-        &["hydrostatic", "--end-time", "1.0", "--out", "run"],
+        &words("hydrostatic --end-time 1.0 --out run"),
+        2,
     );
-    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
-    assert_eq!(stderr(&out).lines().count(), 1, "{}", stderr(&out));
-    assert!(stderr(&out).contains("average_from_s"), "{}", stderr(&out));
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("average_from_s"), "{err}");
     assert!(!dir.path().join("run").exists());
 }
 
 #[test]
 fn bad_dambreak_file_names_its_key() {
-    let dir = Scratch::new("db-bad");
+    let dir = validation_scratch("db-bad");
     let cases = dir.path().join("cases");
-    copy_validation_cases(&cases);
     edit(&cases.join("dambreak.toml"), "width = ", "width = 1");
     let out = harness(dir.path(), &["dambreak", "--out", "run"]);
     let se = stderr(&out);
@@ -290,8 +252,7 @@ fn converge_bad_input_exits_2_with_one_line_and_no_files() {
         &["converge", "block", "--angle", "2"][..],
         &["converge", "plate", "--angle", "91"][..],
     ] {
-        let dir = Scratch::new("conv-bad");
-        copy_validation_cases(&dir.path().join("cases"));
+        let dir = validation_scratch("conv-bad");
         let mut a: Vec<&str> = args.to_vec();
         a.extend_from_slice(&["--out", "run"]);
         let out = harness(dir.path(), &a);
