@@ -2,7 +2,7 @@
 //! validation does not know (the angle, the densities, the output times)
 //! and the particle capacity, each error pointing at the file's key.
 
-use super::messages::{core_error, key_error};
+use super::messages::{core_error, key_error, Source};
 use super::schema::*;
 use super::spans::Spans;
 use crate::error::HarnessError;
@@ -35,24 +35,9 @@ pub(super) fn settings(
     text: &str,
     o: &OutputFile,
 ) -> Result<RunSettings, HarnessError> {
-    if !(o.end_time_s.is_finite() && o.end_time_s > 0.0) {
-        return Err(key_error(
-            path,
-            text,
-            "output",
-            "end_time_s",
-            "must be finite and > 0",
-        ));
-    }
-    if !(o.output_interval_s.is_finite() && o.output_interval_s > 0.0) {
-        return Err(key_error(
-            path,
-            text,
-            "output",
-            "output_interval_s",
-            "must be finite and > 0",
-        ));
-    }
+    let output = Source::new(path, text).table("output");
+    output.positive(o.end_time_s, "end_time_s")?;
+    output.positive(o.output_interval_s, "output_interval_s")?;
     Ok(RunSettings {
         end_time: o.end_time_s,
         output_interval: o.output_interval_s,

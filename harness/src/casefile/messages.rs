@@ -22,6 +22,55 @@ pub fn key_error(path: &Path, text: &str, table: &str, key: &str, reason: &str) 
     HarnessError::input(format!("{loc}: {table}.{key}: {reason}"))
 }
 
+/// A case file (its path and text), to check its values key by key.
+#[derive(Clone, Copy)]
+pub(super) struct Source<'a> {
+    path: &'a Path,
+    text: &'a str,
+}
+
+impl<'a> Source<'a> {
+    /// The file at `path`, whose text is `text`.
+    pub(super) fn new(path: &'a Path, text: &'a str) -> Self {
+        Source { path, text }
+    }
+
+    /// Its table `name`, whose keys to check.
+    pub(super) fn table(self, name: &'a str) -> Table<'a> {
+        Table { file: self, name }
+    }
+}
+
+/// A table of a case file: each check of a key that fails is the
+/// [`key_error`] of that key.
+#[derive(Clone, Copy)]
+pub(super) struct Table<'a> {
+    file: Source<'a>,
+    name: &'a str,
+}
+
+impl Table<'_> {
+    /// `Ok` when `ok` holds, else `table.key: reason`.
+    pub(super) fn require(self, ok: bool, key: &str, reason: &str) -> Result<(), HarnessError> {
+        if ok {
+            Ok(())
+        } else {
+            let Source { path, text } = self.file;
+            Err(key_error(path, text, self.name, key, reason))
+        }
+    }
+
+    /// That `v` (the value of `key`) is finite and `>= 0`.
+    pub(super) fn non_negative(self, v: f64, key: &str) -> Result<(), HarnessError> {
+        self.require(v.is_finite() && v >= 0.0, key, "must be finite and >= 0")
+    }
+
+    /// That `v` (the value of `key`) is finite and `> 0`.
+    pub(super) fn positive(self, v: f64, key: &str) -> Result<(), HarnessError> {
+        self.require(v.is_finite() && v > 0.0, key, "must be finite and > 0")
+    }
+}
+
 /// Turns a TOML syntax error into `file:line:column: reason`, and a schema
 /// error (missing, unknown or mistyped key) into `file:line: table.key: reason`.
 pub(super) fn toml_error(

@@ -23,7 +23,7 @@ pub use schema::*;
 
 use crate::error::HarnessError;
 use checks::{check_plate, check_validation_case, settings};
-use messages::toml_error;
+use messages::{toml_error, Source};
 use mps_core::Config;
 use std::path::Path;
 
@@ -56,75 +56,72 @@ fn parse<F: serde::de::DeserializeOwned>(
     Ok(file)
 }
 
+fn load_plate(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
+    let file: PlateFile = parse(path, &text, |f: &mut PlateFile, c| f.config = c)?;
+    let settings = settings(path, &text, &file.output)?;
+    let case = file.case_at(file.plate.angle_deg);
+    let spec = PlateSpec {
+        path: path.to_path_buf(),
+        text,
+        file,
+        case,
+        settings,
+    };
+    check_plate(&spec)?;
+    Ok(CaseSpec::Plate(spec))
+}
+
+fn load_block(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
+    let file: BlockFile = parse(path, &text, |f: &mut BlockFile, c| f.config = c)?;
+    let settings = settings(path, &text, &file.output)?;
+    let source = Source::new(path, &text);
+    let densities = &file.block.densities_kg_m3;
+    let why = "must list at least one density";
+    let block = source.table("block");
+    block.require(!densities.is_empty(), "densities_kg_m3", why)?;
+    let analysis = BlockAnalysis {
+        floor_clearance_l0: file.analysis.floor_clearance_l0,
+        bottom_contact_l0: file.analysis.bottom_contact_l0,
+    };
+    let table = source.table("analysis");
+    table.non_negative(analysis.floor_clearance_l0.into(), "floor_clearance_l0")?;
+    table.non_negative(analysis.bottom_contact_l0.into(), "bottom_contact_l0")?;
+    let case = file.case_at(densities[0]);
+    let spec = BlockSpec {
+        path: path.to_path_buf(),
+        text,
+        file,
+        case,
+        settings,
+        analysis,
+    };
+    for &d in &spec.file.block.densities_kg_m3 {
+        check_block(&spec, &spec.file.case_at(d), false)?;
+    }
+    Ok(CaseSpec::Block(spec))
+}
+
 fn load_dam_break(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
     let file: DamBreakFile = parse(path, &text, |f: &mut DamBreakFile, c| f.config = c)?;
     let settings = settings(path, &text, &file.output)?;
-    let c = &file.column;
-    if c.width < 2 {
-        return Err(key_error(path, &text, "column", "width", "must be >= 2"));
-    }
-    if c.tank_widths < 2 {
-        return Err(key_error(
-            path,
-            &text,
-            "column",
-            "tank_widths",
-            "must be >= 2",
-        ));
-    }
-    if file.tank.wall_layers == 0 {
-        return Err(key_error(
-            path,
-            &text,
-            "tank",
-            "wall_layers",
-            "must be >= 1",
-        ));
-    }
-    let a = &file.analysis;
-    for (v, k) in [
-        (a.front_band_l0, "front_band_l0"),
-        (a.front_offset_l0, "front_offset_l0"),
-    ] {
-        if !(v.is_finite() && v >= 0.0) {
-            return Err(key_error(
-                path,
-                &text,
-                "analysis",
-                k,
-                "must be finite and >= 0",
-            ));
-        }
-    }
-    if !(a.front_band_l0 > 0.0) {
-        return Err(key_error(
-            path,
-            &text,
-            "analysis",
-            "front_band_l0",
-            "must be > 0",
-        ));
-    }
-    if !(a.compare_t_max.is_finite() && a.compare_t_max > 0.0) {
-        return Err(key_error(
-            path,
-            &text,
-            "analysis",
-            "compare_t_max",
-            "must be finite and > 0",
-        ));
-    }
+    let source = Source::new(path, &text);
+    let (c, column) = (&file.column, source.table("column"));
+    column.require(c.width >= 2, "width", "must be >= 2")?;
+    column.require(c.tank_widths >= 2, "tank_widths", "must be >= 2")?;
+    let tank = source.table("tank");
+    tank.require(file.tank.wall_layers >= 1, "wall_layers", "must be >= 1")?;
+    let (a, analysis) = (&file.analysis, source.table("analysis"));
+    analysis.non_negative(a.front_band_l0.into(), "front_band_l0")?;
+    analysis.non_negative(a.front_offset_l0.into(), "front_offset_l0")?;
+    analysis.require(a.front_band_l0 > 0.0, "front_band_l0", "must be > 0")?;
+    analysis.positive(a.compare_t_max, "compare_t_max")?;
     // The front is compared in Martin & Moyce's variables, T = t sqrt(2g/a)
     // and Z = z/a: they need the column to fall down, along -y.
-    if !(file.config.physics.gy < 0.0) {
-        return Err(key_error(
-            path,
-            &text,
-            "physics",
-            "gravity_y_m_s2",
-            "must be < 0 for the dam break (its front is compared in T = t sqrt(2g/a), with gravity along -y)",
-        ));
-    }
+    source.table("physics").require(
+        file.config.physics.gy < 0.0,
+        "gravity_y_m_s2",
+        "must be < 0 for the dam break (its front is compared in T = t sqrt(2g/a), with gravity along -y)",
+    )?;
     let case = file.case();
     check_validation_case(path, &text, &case.config, case.need().total(), "column")?;
     Ok(CaseSpec::DamBreak(DamBreakSpec {
@@ -139,40 +136,16 @@ fn load_dam_break(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
 fn load_hydrostatic(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
     let file: HydrostaticFile = parse(path, &text, |f: &mut HydrostaticFile, c| f.config = c)?;
     let settings = settings(path, &text, &file.output)?;
-    if file.water.width == 0 {
-        return Err(key_error(path, &text, "water", "width", "must be >= 1"));
-    }
-    if file.water.depth < 2 {
-        return Err(key_error(path, &text, "water", "depth", "must be >= 2"));
-    }
-    if file.tank.wall_layers == 0 {
-        return Err(key_error(
-            path,
-            &text,
-            "tank",
-            "wall_layers",
-            "must be >= 1",
-        ));
-    }
-    let a = file.analysis.average_from_s;
-    if !(a.is_finite() && a >= 0.0) {
-        return Err(key_error(
-            path,
-            &text,
-            "analysis",
-            "average_from_s",
-            "must be finite and >= 0",
-        ));
-    }
-    if a >= settings.end_time {
-        return Err(key_error(
-            path,
-            &text,
-            "analysis",
-            "average_from_s",
-            "must be before output.end_time_s",
-        ));
-    }
+    let source = Source::new(path, &text);
+    let (w, water) = (&file.water, source.table("water"));
+    water.require(w.width >= 1, "width", "must be >= 1")?;
+    water.require(w.depth >= 2, "depth", "must be >= 2")?;
+    let tank = source.table("tank");
+    tank.require(file.tank.wall_layers >= 1, "wall_layers", "must be >= 1")?;
+    let (from, analysis) = (file.analysis.average_from_s, source.table("analysis"));
+    analysis.non_negative(from, "average_from_s")?;
+    let why = "must be before output.end_time_s";
+    analysis.require(from < settings.end_time, "average_from_s", why)?;
     let case = file.case();
     check_validation_case(path, &text, &case.config, case.need().total(), "water")?;
     Ok(CaseSpec::Hydrostatic(HydrostaticSpec {
@@ -186,72 +159,23 @@ fn load_hydrostatic(path: &Path, text: String) -> Result<CaseSpec, HarnessError>
 
 fn load_wedge(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
     let file: WedgeFile = parse(path, &text, |f: &mut WedgeFile, c| f.config = c)?;
-    let a = &file.analysis;
-    if a.instants_wetted_fraction.is_empty()
-        || !a
-            .instants_wetted_fraction
-            .iter()
-            .all(|f| f.is_finite() && *f > 0.0 && *f < 1.0)
-    {
-        return Err(key_error(
-            path,
-            &text,
-            "analysis",
-            "instants_wetted_fraction",
-            "must list fractions in (0, 1)",
-        ));
-    }
-    if !(a.end_wetted_fraction.is_finite()
-        && a.end_wetted_fraction > 0.0
-        && a.end_wetted_fraction <= 1.0)
-    {
-        return Err(key_error(
-            path,
-            &text,
-            "analysis",
-            "end_wetted_fraction",
-            "must be in (0, 1]",
-        ));
-    }
-    if a.instants_wetted_fraction
-        .iter()
-        .any(|f| *f > a.end_wetted_fraction)
-    {
-        return Err(key_error(
-            path,
-            &text,
-            "analysis",
-            "instants_wetted_fraction",
-            "every instant must come before the end (end_wetted_fraction)",
-        ));
-    }
-    if !(a.average_fraction.is_finite() && (0.0..0.5).contains(&a.average_fraction)) {
-        return Err(key_error(
-            path,
-            &text,
-            "analysis",
-            "average_fraction",
-            "must be in [0, 0.5)",
-        ));
-    }
-    if !(a.bin_l0.is_finite() && a.bin_l0 > 0.0) {
-        return Err(key_error(
-            path,
-            &text,
-            "analysis",
-            "bin_l0",
-            "must be finite and > 0",
-        ));
-    }
-    if !(file.output.output_interval_s.is_finite() && file.output.output_interval_s > 0.0) {
-        return Err(key_error(
-            path,
-            &text,
-            "output",
-            "output_interval_s",
-            "must be finite and > 0",
-        ));
-    }
+    let source = Source::new(path, &text);
+    let (a, analysis) = (&file.analysis, source.table("analysis"));
+    let (instants, end) = (&a.instants_wetted_fraction, a.end_wetted_fraction);
+    let in_01 = |f: &f64| f.is_finite() && *f > 0.0 && *f < 1.0;
+    let ok = !instants.is_empty() && instants.iter().all(in_01);
+    let why = "must list fractions in (0, 1)";
+    analysis.require(ok, "instants_wetted_fraction", why)?;
+    let ok = end.is_finite() && end > 0.0 && end <= 1.0;
+    analysis.require(ok, "end_wetted_fraction", "must be in (0, 1]")?;
+    let why = "every instant must come before the end (end_wetted_fraction)";
+    let ok = !instants.iter().any(|f| *f > end);
+    analysis.require(ok, "instants_wetted_fraction", why)?;
+    let ok = a.average_fraction.is_finite() && (0.0..0.5).contains(&a.average_fraction);
+    analysis.require(ok, "average_fraction", "must be in [0, 0.5)")?;
+    analysis.positive(a.bin_l0, "bin_l0")?;
+    let output = source.table("output");
+    output.positive(file.output.output_interval_s, "output_interval_s")?;
     let case = file.case_at(file.wedge.deadrise_deg);
     let spec = WedgeSpec {
         path: path.to_path_buf(),
@@ -312,36 +236,8 @@ pub fn load(path: &Path) -> Result<CaseSpec, HarnessError> {
             )),
         };
     match kind.as_str() {
-        "plate" => {
-            let file: PlateFile = parse(path, &text, |f: &mut PlateFile, c| f.config = c)?;
-            let settings = settings(path, &text, &file.output)?;
-            let case = file.case_at(file.plate.angle_deg);
-            let spec = PlateSpec { path: path.to_path_buf(), text, file, case, settings };
-            check_plate(&spec)?;
-            Ok(CaseSpec::Plate(spec))
-        }
-        "block" => {
-            let file: BlockFile = parse(path, &text, |f: &mut BlockFile, c| f.config = c)?;
-            let settings = settings(path, &text, &file.output)?;
-            if file.block.densities_kg_m3.is_empty() {
-                return Err(key_error(path, &text, "block", "densities_kg_m3", "must list at least one density"));
-            }
-            let analysis = BlockAnalysis {
-                floor_clearance_l0: file.analysis.floor_clearance_l0,
-                bottom_contact_l0: file.analysis.bottom_contact_l0,
-            };
-            for (v, k) in [(analysis.floor_clearance_l0, "floor_clearance_l0"), (analysis.bottom_contact_l0, "bottom_contact_l0")] {
-                if !(v.is_finite() && v >= 0.0) {
-                    return Err(key_error(path, &text, "analysis", k, "must be finite and >= 0"));
-                }
-            }
-            let case = file.case_at(file.block.densities_kg_m3[0]);
-            let spec = BlockSpec { path: path.to_path_buf(), text, file, case, settings, analysis };
-            for &d in &spec.file.block.densities_kg_m3 {
-                check_block(&spec, &spec.file.case_at(d), false)?;
-            }
-            Ok(CaseSpec::Block(spec))
-        }
+        "plate" => load_plate(path, text),
+        "block" => load_block(path, text),
         "dambreak" => load_dam_break(path, text),
         "hydrostatic" => load_hydrostatic(path, text),
         "wedge" => load_wedge(path, text),
