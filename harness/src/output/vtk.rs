@@ -7,18 +7,122 @@
 //! negative pressure was clamped to 0); and a `.pvd` collection listing the snapshots with their
 //! times.
 
-use mps_core::Solver;
-use std::fmt::Write as _;
+use mps_core::{Kind, Solver};
+use std::fmt::{Display, Write as _};
 
 /// VTK cell type of a single point.
 pub const VTK_VERTEX: u8 = 1;
 
+/// The active particles of one instant as a `.vtu` holds them (in index
+/// order): what a run writes ([`vtu`]; the figures' frames hold them too,
+/// [`crate::output::snapshot::Frame`]) and what the viewer reads back.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Points {
+    /// Positions (m).
+    pub x: Vec<f32>,
+    /// Positions (m).
+    pub y: Vec<f32>,
+    /// Velocities (m/s).
+    pub u: Vec<f32>,
+    /// Velocities (m/s).
+    pub v: Vec<f32>,
+    /// Pressures (Pa).
+    pub p: Vec<f32>,
+    /// [`Kind`] as its number (0 fluid, 1 wall, 2 dummy, 3 rigid).
+    pub kind: Vec<u8>,
+}
+
+impl Points {
+    /// The solver's active particles now.
+    pub fn of<const N: usize, const M: usize>(s: &Solver<N, M>) -> Points {
+        let pa = s.particles();
+        let idx = active(s);
+        let pick = |a: &[f32]| idx.iter().map(|&i| a[i]).collect::<Vec<f32>>();
+        Points {
+            x: pick(&pa.x[..]),
+            y: pick(&pa.y[..]),
+            u: pick(&pa.u[..]),
+            v: pick(&pa.v[..]),
+            p: pick(&pa.p[..]),
+            kind: idx.iter().map(|&i| pa.kind[i] as u8).collect(),
+        }
+    }
+
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// Whether it holds no particle.
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// Largest fluid pressure (Pa; 0 when none is positive).
+    pub fn p_max(&self) -> f32 {
+        self.fluid().map(|i| self.p[i]).fold(0.0, f32::max)
+    }
+
+    /// Largest fluid speed (m/s).
+    pub fn speed_max(&self) -> f32 {
+        self.fluid()
+            .map(|i| self.u[i].hypot(self.v[i]))
+            .fold(0.0, f32::max)
+    }
+
+    fn fluid(&self) -> impl Iterator<Item = usize> + '_ {
+        (0..self.len()).filter(|&i| self.kind[i] == Kind::Fluid as u8)
+    }
+
+    /// `(xmin, ymin, xmax, ymax)` of the particles (m).
+    pub fn bounds(&self) -> (f32, f32, f32, f32) {
+        let mut b = (
+            f32::INFINITY,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NEG_INFINITY,
+        );
+        for i in 0..self.len() {
+            b = (
+                b.0.min(self.x[i]),
+                b.1.min(self.y[i]),
+                b.2.max(self.x[i]),
+                b.3.max(self.y[i]),
+            );
+        }
+        b
+    }
+}
+
+/// The indices of the solver's active particles.
+fn active<const N: usize, const M: usize>(s: &Solver<N, M>) -> Vec<usize> {
+    (0..s.len()).filter(|&i| s.is_active(i)).collect()
+}
+
 /// The `.vtu` text of the solver's active particles. Returns the text and
 /// the number of points.
 pub fn vtu<const N: usize, const M: usize>(s: &Solver<N, M>) -> (String, usize) {
-    let p = s.particles();
-    let idx: Vec<usize> = (0..s.len()).filter(|&i| s.is_active(i)).collect();
-    let n = idx.len();
+    let idx = active(s);
+    let surface = idx.iter().map(|&i| {
+        if s.is_enclosed_surface(i) {
+            2
+        } else {
+            u8::from(s.is_surface(i))
+        }
+    });
+    let clamped = idx.iter().map(|&i| u8::from(s.is_clamped(i)));
+    let text = vtu_text(&Points::of(s), surface, clamped);
+    (text, idx.len())
+}
+
+/// The `.vtu` text of `q`, with each particle's free-surface and clamped
+/// flags (the module's docs).
+fn vtu_text(
+    q: &Points,
+    surface: impl Iterator<Item = u8>,
+    clamped: impl Iterator<Item = u8>,
+) -> String {
+    let n = q.len();
     let mut o = String::with_capacity(64 + n * 110);
     o.push_str("<?xml version=\"1.0\"?>\n");
     o.push_str("<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n");
@@ -28,70 +132,83 @@ pub fn vtu<const N: usize, const M: usize>(s: &Solver<N, M>) -> (String, usize) 
         "    <Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{n}\">"
     );
     o.push_str("      <PointData Scalars=\"pressure\" Vectors=\"velocity\">\n");
-    o.push_str("        <DataArray type=\"Float32\" Name=\"pressure\" format=\"ascii\">\n");
-    for &i in &idx {
-        let _ = writeln!(o, "{}", p.p[i]);
-    }
-    o.push_str("        </DataArray>\n");
-    o.push_str("        <DataArray type=\"Float32\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">\n");
-    for &i in &idx {
-        let _ = writeln!(o, "{} {} 0", p.u[i], p.v[i]);
-    }
-    o.push_str("        </DataArray>\n");
-    o.push_str("        <DataArray type=\"Int32\" Name=\"kind\" format=\"ascii\">\n");
-    for &i in &idx {
-        let _ = writeln!(o, "{}", p.kind[i] as u8);
-    }
-    o.push_str("        </DataArray>\n");
-    o.push_str("        <DataArray type=\"Int32\" Name=\"surface\" format=\"ascii\">\n");
-    for &i in &idx {
-        let f = if s.is_enclosed_surface(i) {
-            2
-        } else {
-            u8::from(s.is_surface(i))
-        };
-        let _ = writeln!(o, "{f}");
-    }
-    o.push_str("        </DataArray>\n");
-    o.push_str("        <DataArray type=\"Int32\" Name=\"clamped\" format=\"ascii\">\n");
-    for &i in &idx {
-        let _ = writeln!(o, "{}", u8::from(s.is_clamped(i)));
-    }
-    o.push_str("        </DataArray>\n");
+    point_array(&mut o, "Float32", "pressure", &q.p);
+    vector_array(&mut o, "velocity", &q.u, &q.v);
+    point_array(&mut o, "Int32", "kind", &q.kind);
+    point_array(&mut o, "Int32", "surface", surface);
+    point_array(&mut o, "Int32", "clamped", clamped);
     o.push_str("      </PointData>\n");
     o.push_str("      <Points>\n");
-    o.push_str("        <DataArray type=\"Float32\" Name=\"position\" NumberOfComponents=\"3\" format=\"ascii\">\n");
-    for &i in &idx {
-        let _ = writeln!(o, "{} {} 0", p.x[i], p.y[i]);
-    }
-    o.push_str("        </DataArray>\n");
+    vector_array(&mut o, "position", &q.x, &q.y);
     o.push_str("      </Points>\n");
     o.push_str("      <Cells>\n");
-    o.push_str("        <DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n");
-    write_seq(&mut o, (0..n).map(|k| k.to_string()));
-    o.push_str("        </DataArray>\n");
-    o.push_str("        <DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n");
-    write_seq(&mut o, (1..=n).map(|k| k.to_string()));
-    o.push_str("        </DataArray>\n");
-    o.push_str("        <DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n");
-    write_seq(&mut o, (0..n).map(|_| VTK_VERTEX.to_string()));
-    o.push_str("        </DataArray>\n");
+    cell_array(&mut o, "Int32", "connectivity", 0..n);
+    cell_array(&mut o, "Int32", "offsets", 1..=n);
+    cell_array(&mut o, "UInt8", "types", (0..n).map(|_| VTK_VERTEX));
     o.push_str("      </Cells>\n");
     o.push_str("    </Piece>\n");
     o.push_str("  </UnstructuredGrid>\n");
     o.push_str("</VTKFile>\n");
-    (o, n)
+    o
 }
 
-/// Writes values 20 to a line.
-fn write_seq(o: &mut String, it: impl Iterator<Item = String>) {
-    for (k, v) in it.enumerate() {
-        if k > 0 {
-            o.push(if k % 20 == 0 { '\n' } else { ' ' });
+/// A point-data `<DataArray>` of VTK type `ty`: a value a line.
+fn point_array<T: Display>(
+    o: &mut String,
+    ty: &str,
+    name: &str,
+    values: impl IntoIterator<Item = T>,
+) {
+    data_array(o, ty, name, 1, |o| {
+        for v in values {
+            let _ = writeln!(o, "{v}");
         }
-        o.push_str(&v);
+    });
+}
+
+/// A `<DataArray>` of 3-vectors in the plane (`x y 0`), a vector a line.
+fn vector_array(o: &mut String, name: &str, x: &[f32], y: &[f32]) {
+    data_array(o, "Float32", name, 3, |o| {
+        for (x, y) in x.iter().zip(y) {
+            let _ = writeln!(o, "{x} {y} 0");
+        }
+    });
+}
+
+/// A cell `<DataArray>` of VTK type `ty`: 20 values a line.
+fn cell_array<T: Display>(
+    o: &mut String,
+    ty: &str,
+    name: &str,
+    values: impl IntoIterator<Item = T>,
+) {
+    data_array(o, ty, name, 1, |o| {
+        for (k, v) in values.into_iter().enumerate() {
+            if k > 0 {
+                o.push(if k % 20 == 0 { '\n' } else { ' ' });
+            }
+            let _ = write!(o, "{v}");
+        }
+        o.push('\n');
+    });
+}
+
+/// A `<DataArray>` of VTK type `ty` named `name`, of `components` numbers
+/// a value, whose values `body` writes.
+fn data_array(
+    o: &mut String,
+    ty: &str,
+    name: &str,
+    components: u8,
+    body: impl FnOnce(&mut String),
+) {
+    let _ = write!(o, "        <DataArray type=\"{ty}\" Name=\"{name}\"");
+    if components > 1 {
+        let _ = write!(o, " NumberOfComponents=\"{components}\"");
     }
-    o.push('\n');
+    o.push_str(" format=\"ascii\">\n");
+    body(o);
+    o.push_str("        </DataArray>\n");
 }
 
 /// The `.pvd` text of snapshots `(time s, file relative to the .pvd)`.

@@ -92,7 +92,7 @@ pub fn base64(bytes: &[u8]) -> String {
 fn pack(frames: &[VtuFrame]) -> (Vec<u8>, Value) {
     let (mut x0, mut y0, mut x1, mut y1) = (f32::MAX, f32::MAX, f32::MIN, f32::MIN);
     let (mut p0, mut p1, mut vm) = (0.0f32, 0.0f32, 0.0f32);
-    for f in frames {
+    for f in frames.iter().map(|f| &f.points) {
         for i in 0..f.p.len() {
             x0 = x0.min(f.x[i]);
             x1 = x1.max(f.x[i]);
@@ -122,7 +122,7 @@ fn pack(frames: &[VtuFrame]) -> (Vec<u8>, Value) {
     };
     let qs = |v: f32| ((v / vm).clamp(-1.0, 1.0) * 32767.0).round() as i16;
     let mut b = Vec::new();
-    for f in frames {
+    for f in frames.iter().map(|f| &f.points) {
         let n = f.p.len();
         b.extend_from_slice(&(n as u32).to_le_bytes());
         for &x in &f.x {
@@ -333,7 +333,7 @@ pub fn write_view_capped(
         .map(|(t, f)| read_vtu(f, *t))
         .collect::<Result<_, _>>()?;
     // About 15 bytes a particle of a frame in base64 (see the module docs).
-    let estimate: usize = frames.iter().map(|f| 15 * f.p.len() + 8).sum();
+    let estimate: usize = frames.iter().map(|f| 15 * f.points.len() + 8).sum();
     if estimate > cap {
         // The frames that fit, the first and the last always among them.
         let per = estimate / frames.len().max(1);
@@ -366,7 +366,7 @@ pub fn write_view_capped(
         "title": title,
         "l0": spacing(dir, &frames),
         "times": frames.iter().map(|f| f.time).collect::<Vec<_>>(),
-        "counts": frames.iter().map(|f| f.p.len()).collect::<Vec<_>>(),
+        "counts": frames.iter().map(|f| f.points.len()).collect::<Vec<_>>(),
         "scales": scales,
         "history": history(dir)?,
         "numbers": key_numbers(dir)?,
@@ -406,7 +406,9 @@ fn spacing(dir: &Path, frames: &[VtuFrame]) -> f64 {
             return l0;
         }
     }
-    let Some(f) = frames.first() else { return 0.01 };
+    let Some(f) = frames.first().map(|f| &f.points) else {
+        return 0.01;
+    };
     let mut d: Vec<f32> = (1..f.x.len())
         .map(|i| (f.x[i] - f.x[i - 1]).hypot(f.y[i] - f.y[i - 1]))
         .filter(|d| *d > 0.0)
@@ -467,7 +469,7 @@ mod tests {
             </Piece></UnstructuredGrid></VTKFile>";
         let p = dir.join("a.vtu");
         std::fs::write(&p, text).unwrap();
-        let f = read_vtu(&p, 0.5).unwrap();
+        let f = read_vtu(&p, 0.5).unwrap().points;
         assert_eq!(
             (f.x, f.y, f.u, f.v),
             (

@@ -3,6 +3,7 @@
 
 use super::{MAX_POSITION, MAX_PRESSURE, MAX_SPEED};
 use crate::error::HarnessError;
+use crate::output::vtk::Points;
 use crate::run::job::shown;
 use std::path::{Path, PathBuf};
 
@@ -11,18 +12,8 @@ use std::path::{Path, PathBuf};
 pub struct VtuFrame {
     /// Time (s), from the `.pvd`.
     pub time: f64,
-    /// Positions (m).
-    pub x: Vec<f32>,
-    /// Positions (m).
-    pub y: Vec<f32>,
-    /// Velocities (m/s).
-    pub u: Vec<f32>,
-    /// Velocities (m/s).
-    pub v: Vec<f32>,
-    /// Pressures (Pa).
-    pub p: Vec<f32>,
-    /// Kinds (0 fluid, 1 wall, 2 dummy, 3 rigid).
-    pub kind: Vec<u8>,
+    /// The particles, as the run wrote them.
+    pub points: Points,
 }
 
 pub(super) fn bad(path: &Path, why: impl std::fmt::Display) -> HarnessError {
@@ -149,13 +140,13 @@ pub fn read_vtu(path: &Path, time: f64) -> Result<VtuFrame, HarnessError> {
             ),
         ));
     }
-    Ok(VtuFrame {
-        time,
+    let points = Points {
         x: pos.iter().step_by(3).copied().collect(),
         y: pos.iter().skip(1).step_by(3).copied().collect(),
         u: vel.iter().step_by(3).copied().collect(),
         v: vel.iter().skip(1).step_by(3).copied().collect(),
         p,
         kind: kind.iter().map(|&k| k as u8).collect(),
-    })
+    };
+    Ok(VtuFrame { time, points })
 }

@@ -10,7 +10,8 @@
 //! Every active particle is one `<circle>` (and nothing else is), so a
 //! figure can be checked against the particle count.
 
-use mps_core::{Kind, Solver};
+use super::vtk::Points;
+use mps_core::Solver;
 use std::fmt::Write as _;
 
 mod svg;
@@ -26,18 +27,8 @@ pub struct Frame {
     pub step: u32,
     /// Particle spacing (m).
     pub l0: f32,
-    /// Positions (m).
-    pub x: Vec<f32>,
-    /// Positions (m).
-    pub y: Vec<f32>,
-    /// Velocities (m/s).
-    pub u: Vec<f32>,
-    /// Velocities (m/s).
-    pub v: Vec<f32>,
-    /// Pressures (Pa).
-    pub p: Vec<f32>,
-    /// [`Kind`] as its number (0 fluid, 1 wall, 2 dummy, 3 rigid).
-    pub kind: Vec<u8>,
+    /// The particles.
+    pub points: Points,
     /// Each body's outline (corners, counter-clockwise, m).
     pub bodies: Vec<Vec<(f32, f32)>>,
     /// Each gauge's position (m).
@@ -47,10 +38,7 @@ pub struct Frame {
 impl Frame {
     /// The solver's state now.
     pub fn of<const N: usize, const M: usize>(s: &Solver<N, M>) -> Frame {
-        let pa = s.particles();
         let l0 = s.config().kernel.l0;
-        let idx: Vec<usize> = (0..s.len()).filter(|&i| s.is_active(i)).collect();
-        let pick = |a: &[f32]| idx.iter().map(|&i| a[i]).collect::<Vec<f32>>();
         let bodies = s
             .bodies()
             .iter()
@@ -102,60 +90,15 @@ impl Frame {
             time: s.time(),
             step: s.steps(),
             l0,
-            x: pick(&pa.x[..]),
-            y: pick(&pa.y[..]),
-            u: pick(&pa.u[..]),
-            v: pick(&pa.v[..]),
-            p: pick(&pa.p[..]),
-            kind: idx.iter().map(|&i| pa.kind[i] as u8).collect(),
+            points: Points::of(s),
             bodies,
             gauges,
         }
     }
 
-    /// Number of particles.
-    pub fn len(&self) -> usize {
-        self.x.len()
-    }
-
-    /// Whether it holds no particle.
-    pub fn is_empty(&self) -> bool {
-        self.x.is_empty()
-    }
-
     /// Largest fluid pressure (Pa; 0 when none is positive).
     pub fn p_max(&self) -> f32 {
-        self.fluid().map(|i| self.p[i]).fold(0.0, f32::max)
-    }
-
-    /// Largest fluid speed (m/s).
-    pub fn speed_max(&self) -> f32 {
-        self.fluid()
-            .map(|i| self.u[i].hypot(self.v[i]))
-            .fold(0.0, f32::max)
-    }
-
-    fn fluid(&self) -> impl Iterator<Item = usize> + '_ {
-        (0..self.len()).filter(|&i| self.kind[i] == Kind::Fluid as u8)
-    }
-
-    /// `(xmin, ymin, xmax, ymax)` of the particles (m).
-    pub fn bounds(&self) -> (f32, f32, f32, f32) {
-        let mut b = (
-            f32::INFINITY,
-            f32::INFINITY,
-            f32::NEG_INFINITY,
-            f32::NEG_INFINITY,
-        );
-        for i in 0..self.len() {
-            b = (
-                b.0.min(self.x[i]),
-                b.1.min(self.y[i]),
-                b.2.max(self.x[i]),
-                b.3.max(self.y[i]),
-            );
-        }
-        b
+        self.points.p_max()
     }
 }
 
@@ -263,7 +206,8 @@ pub fn step_of(p: f32, p_top: f32) -> usize {
 /// [`panel_svg`], the bodies' outlines and the gauges in black, and the
 /// colour bar along the bottom (no text: the caption goes beside it).
 pub fn frame_png(f: &Frame, p_top: f32, width: u32) -> Result<Vec<u8>, String> {
-    let (x0, y0, x1, y1) = f.bounds();
+    let q = &f.points;
+    let (x0, y0, x1, y1) = q.bounds();
     let pad = 2.0 * f.l0;
     let (x0, y0, x1, y1) = (x0 - pad, y0 - pad, x1 + pad, y1 + pad);
     let k = width as f32 / (x1 - x0);
@@ -280,13 +224,13 @@ pub fn frame_png(f: &Frame, p_top: f32, width: u32) -> Result<Vec<u8>, String> {
         }
     };
     let r = (0.5 * f.l0 * k).max(0.7);
-    for i in 0..f.len() {
-        let c = match f.kind[i] {
-            0 => PALETTE[step_of(f.p[i], p_top)],
+    for i in 0..q.len() {
+        let c = match q.kind[i] {
+            0 => PALETTE[step_of(q.p[i], p_top)],
             3 => BODY,
             _ => WALL,
         };
-        let (cx, cy) = ((f.x[i] - x0) * k, (y1 - f.y[i]) * k);
+        let (cx, cy) = ((q.x[i] - x0) * k, (y1 - q.y[i]) * k);
         let (lo_x, hi_x) = ((cx - r).floor() as i64, (cx + r).ceil() as i64);
         let (lo_y, hi_y) = ((cy - r).floor() as i64, (cy + r).ceil() as i64);
         for py in lo_y..=hi_y {
@@ -346,12 +290,14 @@ mod tests {
             time: 0.5,
             step: 10,
             l0: 0.01,
-            x: vec![0.0, 0.01, 0.02, 0.0],
-            y: vec![0.0, 0.0, 0.0, -0.01],
-            u: vec![0.0, 1.0, 0.0, 0.0],
-            v: vec![0.0, 0.0, 0.5, 0.0],
-            p: vec![0.0, 500.0, 1000.0, 0.0],
-            kind: vec![0, 0, 3, 1],
+            points: Points {
+                x: vec![0.0, 0.01, 0.02, 0.0],
+                y: vec![0.0, 0.0, 0.0, -0.01],
+                u: vec![0.0, 1.0, 0.0, 0.0],
+                v: vec![0.0, 0.0, 0.5, 0.0],
+                p: vec![0.0, 500.0, 1000.0, 0.0],
+                kind: vec![0, 0, 3, 1],
+            },
             bodies: vec![vec![(0.0, 0.0), (0.1, 0.0), (0.1, 0.1), (0.0, 0.1)]],
             gauges: vec![(0.02, 0.0)],
         }
@@ -374,7 +320,7 @@ mod tests {
             ],
             1000.0,
         );
-        assert_eq!(svg.matches("<circle").count(), 2 * f.len());
+        assert_eq!(svg.matches("<circle").count(), 2 * f.points.len());
         // Fluid at 0 Pa: step 0; at 500 of 1000 Pa: step 6; the body and the wall.
         assert!(svg.contains(r#"class="c0"/>"#));
         assert!(svg.contains(r#"class="c6"/>"#));

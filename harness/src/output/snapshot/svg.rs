@@ -35,13 +35,13 @@ pub fn panel_svg(title: &str, shown: &[Shown<'_>], p_top: f32) -> String {
     let mut l0 = 0.01f32;
     let mut v_top = 0.0f32;
     for s in shown {
-        let b = s.frame.bounds();
+        let b = s.frame.points.bounds();
         x0 = x0.min(b.0);
         y0 = y0.min(b.1);
         x1 = x1.max(b.2);
         y1 = y1.max(b.3);
         l0 = s.frame.l0;
-        v_top = v_top.max(s.frame.speed_max());
+        v_top = v_top.max(s.frame.points.speed_max());
     }
     if !(x1 > x0) {
         (x0, y0, x1, y1) = (0.0, 0.0, 1.0, 1.0);
@@ -76,7 +76,7 @@ pub fn panel_svg(title: &str, shown: &[Shown<'_>], p_top: f32) -> String {
     );
     let arrow_len = 4.0 * l0;
     for (n, s) in shown.iter().enumerate() {
-        let f = s.frame;
+        let (f, q) = (s.frame, &s.frame.points);
         let top = head + n as f32 * (ph + cap + MARGIN);
         let px = |x: f32| MARGIN + (x - x0) * k;
         let py = |y: f32| top + cap + (y1 - y) * k;
@@ -92,19 +92,19 @@ pub fn panel_svg(title: &str, shown: &[Shown<'_>], p_top: f32) -> String {
             o,
             r#"<g class="particles" data-time="{}" data-particles="{}">"#,
             f.time,
-            f.len()
+            q.len()
         );
-        for i in 0..f.len() {
-            let class = match f.kind[i] {
-                0 => format!("c{}", step_of(f.p[i], p_top)),
+        for i in 0..q.len() {
+            let class = match q.kind[i] {
+                0 => format!("c{}", step_of(q.p[i], p_top)),
                 3 => "b".to_string(),
                 _ => "w".to_string(),
             };
             let _ = writeln!(
                 o,
                 r#"<circle cx="{:.1}" cy="{:.1}" r="{r:.2}" class="{class}"/>"#,
-                px(f.x[i]),
-                py(f.y[i])
+                px(q.x[i]),
+                py(q.y[i])
             );
         }
         o.push_str("</g>\n<g class=\"bodies\">\n");
@@ -121,24 +121,24 @@ pub fn panel_svg(title: &str, shown: &[Shown<'_>], p_top: f32) -> String {
             // index) in it, if it moves faster than 5 % of the fastest.
             let cell = 5.0 * l0;
             let mut seen = std::collections::BTreeSet::new();
-            for i in 0..f.len() {
-                if f.kind[i] != 0 {
+            for i in 0..q.len() {
+                if q.kind[i] != 0 {
                     continue;
                 }
                 let key = (
-                    ((f.x[i] - x0) / cell).floor() as i64,
-                    ((f.y[i] - y0) / cell).floor() as i64,
+                    ((q.x[i] - x0) / cell).floor() as i64,
+                    ((q.y[i] - y0) / cell).floor() as i64,
                 );
                 if !seen.insert(key) {
                     continue;
                 }
-                let sp = f.u[i].hypot(f.v[i]);
+                let sp = q.u[i].hypot(q.v[i]);
                 if sp < 0.05 * v_top {
                     continue;
                 }
                 let s_ = arrow_len / v_top;
-                let (ax, ay) = (px(f.x[i]), py(f.y[i]));
-                let (bx, by) = (px(f.x[i] + f.u[i] * s_), py(f.y[i] + f.v[i] * s_));
+                let (ax, ay) = (px(q.x[i]), py(q.y[i]));
+                let (bx, by) = (px(q.x[i] + q.u[i] * s_), py(q.y[i] + q.v[i] * s_));
                 // Arrow head: two strokes of 3 px at +-25 degrees.
                 let (dx, dy) = (bx - ax, by - ay);
                 let len = dx.hypot(dy).max(1e-6);
