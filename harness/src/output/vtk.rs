@@ -103,25 +103,24 @@ fn active<const N: usize, const M: usize>(s: &Solver<N, M>) -> Vec<usize> {
 /// the number of points.
 pub fn vtu<const N: usize, const M: usize>(s: &Solver<N, M>) -> (String, usize) {
     let idx = active(s);
-    let surface = idx.iter().map(|&i| {
-        if s.is_enclosed_surface(i) {
-            2
-        } else {
-            u8::from(s.is_surface(i))
-        }
-    });
-    let clamped = idx.iter().map(|&i| u8::from(s.is_clamped(i)));
-    let text = vtu_text(&Points::of(s), surface, clamped);
+    let surface: Vec<u8> = idx
+        .iter()
+        .map(|&i| {
+            if s.is_enclosed_surface(i) {
+                2
+            } else {
+                u8::from(s.is_surface(i))
+            }
+        })
+        .collect();
+    let clamped: Vec<u8> = idx.iter().map(|&i| u8::from(s.is_clamped(i))).collect();
+    let text = vtu_text(&Points::of(s), &surface, &clamped);
     (text, idx.len())
 }
 
 /// The `.vtu` text of `q`, with each particle's free-surface and clamped
 /// flags (the module's docs).
-fn vtu_text(
-    q: &Points,
-    surface: impl Iterator<Item = u8>,
-    clamped: impl Iterator<Item = u8>,
-) -> String {
+fn vtu_text(q: &Points, surface: &[u8], clamped: &[u8]) -> String {
     let n = q.len();
     let mut o = String::with_capacity(64 + n * 110);
     o.push_str("<?xml version=\"1.0\"?>\n");
@@ -144,7 +143,7 @@ fn vtu_text(
     o.push_str("      <Cells>\n");
     cell_array(&mut o, "Int32", "connectivity", 0..n);
     cell_array(&mut o, "Int32", "offsets", 1..=n);
-    cell_array(&mut o, "UInt8", "types", (0..n).map(|_| VTK_VERTEX));
+    cell_array(&mut o, "UInt8", "types", (0..n).map(|_| VTK_VERTEX.into()));
     o.push_str("      </Cells>\n");
     o.push_str("    </Piece>\n");
     o.push_str("  </UnstructuredGrid>\n");
@@ -153,12 +152,7 @@ fn vtu_text(
 }
 
 /// A point-data `<DataArray>` of VTK type `ty`: a value a line.
-fn point_array<T: Display>(
-    o: &mut String,
-    ty: &str,
-    name: &str,
-    values: impl IntoIterator<Item = T>,
-) {
+fn point_array<T: Display>(o: &mut String, ty: &str, name: &str, values: &[T]) {
     data_array(o, ty, name, 1, |o| {
         for v in values {
             let _ = writeln!(o, "{v}");
@@ -176,14 +170,9 @@ fn vector_array(o: &mut String, name: &str, x: &[f32], y: &[f32]) {
 }
 
 /// A cell `<DataArray>` of VTK type `ty`: 20 values a line.
-fn cell_array<T: Display>(
-    o: &mut String,
-    ty: &str,
-    name: &str,
-    values: impl IntoIterator<Item = T>,
-) {
+fn cell_array(o: &mut String, ty: &str, name: &str, values: impl Iterator<Item = usize>) {
     data_array(o, ty, name, 1, |o| {
-        for (k, v) in values.into_iter().enumerate() {
+        for (k, v) in values.enumerate() {
             if k > 0 {
                 o.push(if k % 20 == 0 { '\n' } else { ' ' });
             }
