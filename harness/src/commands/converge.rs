@@ -1,5 +1,6 @@
 //! `harness converge`: the spacing and step study of a case.
 
+use super::say_outputs;
 use crate::analysis::converge::{self, Study};
 use crate::analysis::dam_break::load_martin_moyce;
 use crate::casefile::{self, block_file, dam_break_file, plate_file};
@@ -8,7 +9,6 @@ use crate::error::HarnessError;
 use crate::output::progress::{hms, Mode};
 use crate::output::{prepare_dir, write_file};
 use crate::report::pretty;
-use crate::run::job::shown;
 use crate::run::validation::{self, FrontRule};
 use crate::validate::{BLOCK_SHORT_END, PLATE_SHORT_END};
 use serde_json::json;
@@ -129,11 +129,6 @@ pub fn converge_command(
         hms(total),
         cli.threads()
     );
-    say!(
-        "  outputs: {}, {}, {}",
-        shown(&out.join("converge.csv")),
-        shown(&out.join("converge.md")),
-        shown(&out.join("summary.json"))
-    );
+    say_outputs(&out, &["converge.csv", "converge.md", "summary.json"]);
     Ok(())
 }

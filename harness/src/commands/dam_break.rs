@@ -1,7 +1,7 @@
 //! `harness dambreak`: the dam break against Martin & Moyce's front, with
 //! its snapshot panel.
 
-use super::one;
+use super::{one, say_outputs};
 use crate::analysis::dam_break::{front_deviation, load_martin_moyce};
 use crate::casefile::DamBreakSpec;
 use crate::cli::Cli;
@@ -78,13 +78,8 @@ pub fn dam_break_command(
         Ok(text)
     })?;
     say!("\n{}", text.trim_end());
-    say!(
-        "  outputs: {}, {}, {}, {}",
-        shown(&out.join("front.csv")),
-        shown(&out.join("front.svg")),
-        shown(&out.join("summary.json")),
-        shown(&out.join("particles.pvd"))
-    );
+    let files = ["front.csv", "front.svg", "summary.json", "particles.pvd"];
+    say_outputs(&out, &files);
     say!(
         "  figure: {}; `harness view {}` writes a viewer",
         shown(&out.join("snapshots").join("front.svg")),

@@ -1,6 +1,6 @@
 //! `harness hydrostatic`: the still tank's bottom pressure against `rho g h`.
 
-use super::one;
+use super::{one, say_outputs};
 use crate::casefile::HydrostaticSpec;
 use crate::cli::Cli;
 use crate::error::HarnessError;
@@ -56,12 +56,12 @@ pub fn hydrostatic_command(
         Ok(hydrostatic_text(&run))
     })?;
     say!("\n{}", text.trim_end());
-    say!(
-        "  outputs: {}, {}, {}, {}",
-        shown(&out.join("profile.csv")),
-        shown(&out.join("profile.svg")),
-        shown(&out.join("summary.json")),
-        shown(&out.join("particles.pvd"))
-    );
+    let files = [
+        "profile.csv",
+        "profile.svg",
+        "summary.json",
+        "particles.pvd",
+    ];
+    say_outputs(&out, &files);
     Ok(())
 }

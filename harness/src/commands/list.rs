@@ -27,41 +27,46 @@ pub(super) fn list(cases: &Path) -> Result<(), HarnessError> {
     }
     say!("cases in {}:", shown(cases));
     for f in &files {
-        match casefile::load(f) {
-            Ok(CaseSpec::Plate(s)) => say!(
-                "  {:<8} plate  {} (run: harness plate <angle>, harness sweep plate; end time {} s)",
-                stem(f),
-                s.file.case.description,
-                s.settings.end_time
+        let spec = match casefile::load(f) {
+            Ok(spec) => spec,
+            Err(e) => {
+                say!("  {:<8} (invalid: {e})", stem(f));
+                continue;
+            }
+        };
+        let (description, run) = match &spec {
+            CaseSpec::Plate(s) => (
+                &s.file.case.description,
+                format!(
+                    "harness plate <angle>, harness sweep plate; end time {} s",
+                    s.settings.end_time
+                ),
             ),
-            Ok(CaseSpec::Block(s)) => say!(
-                "  {:<8} block  {} (run: harness block <density|all>; densities {:?} kg/m^3; end time {} s)",
-                stem(f),
-                s.file.case.description,
-                s.file.block.densities_kg_m3,
-                s.settings.end_time
+            CaseSpec::Block(s) => (
+                &s.file.case.description,
+                format!(
+                    "harness block <density|all>; densities {:?} kg/m^3; end time {} s",
+                    s.file.block.densities_kg_m3, s.settings.end_time
+                ),
             ),
-            Ok(CaseSpec::DamBreak(s)) => say!(
-                "  {:<8} dambreak  {} (run: harness dambreak; end time {} s)",
-                stem(f),
-                s.file.case.description,
-                s.settings.end_time
+            CaseSpec::DamBreak(s) => (
+                &s.file.case.description,
+                format!("harness dambreak; end time {} s", s.settings.end_time),
             ),
-            Ok(CaseSpec::Hydrostatic(s)) => say!(
-                "  {:<8} hydrostatic  {} (run: harness hydrostatic; end time {} s)",
-                stem(f),
-                s.file.case.description,
-                s.settings.end_time
+            CaseSpec::Hydrostatic(s) => (
+                &s.file.case.description,
+                format!("harness hydrostatic; end time {} s", s.settings.end_time),
             ),
-            Ok(CaseSpec::Wedge(s)) => say!(
-                "  {:<8} wedge  {} (run: harness wedge <deadrise>; file's {} deg, end time {:.5} s)",
-                stem(f),
-                s.file.case.description,
-                s.file.wedge.deadrise_deg,
-                s.settings.end_time
+            CaseSpec::Wedge(s) => (
+                &s.file.case.description,
+                format!(
+                    "harness wedge <deadrise>; file's {} deg, end time {:.5} s",
+                    s.file.wedge.deadrise_deg, s.settings.end_time
+                ),
             ),
-            Err(e) => say!("  {:<8} (invalid: {e})", stem(f)),
-        }
+        };
+        let kind = spec.kind();
+        say!("  {:<8} {kind}  {description} (run: {run})", stem(f));
     }
     let r = cases.join("reference");
     if r.is_dir() {

@@ -191,6 +191,13 @@ pub fn cases_dir(cli: &Cli) -> PathBuf {
     repo.canonicalize().unwrap_or(repo)
 }
 
+/// Prints the line that lists the files a command wrote in `out`, in
+/// `files`' order (`  outputs: a, b, ...`).
+fn say_outputs(out: &Path, files: &[&str]) {
+    let shown: Vec<String> = files.iter().map(|f| shown(&out.join(f))).collect();
+    say!("  outputs: {}", shown.join(", "));
+}
+
 fn stem(p: &Path) -> String {
     p.file_stem()
         .map(|s| s.to_string_lossy().into_owned())

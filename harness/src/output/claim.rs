@@ -149,13 +149,18 @@ pub fn renameable(dir: &Path) -> Result<(), String> {
 /// exit path) or when their result is complete.
 static HELD: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
+/// The name of the result folder `dir` (`run` when it has none): what the
+/// names beside it (its lock, its staging folder, its old result set
+/// aside) are made of.
+pub fn folder_name(dir: &Path) -> String {
+    dir.file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "run".into())
+}
+
 /// The lock file of the result folder `dir`.
 pub fn lock_path(dir: &Path) -> PathBuf {
-    let name = dir
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "run".into());
-    dir.with_file_name(format!("{name}.lock"))
+    dir.with_file_name(format!("{}.lock", folder_name(dir)))
 }
 
 /// Whether process `pid` is running (Linux: its `/proc` entry).
@@ -249,10 +254,7 @@ pub fn claim(dir: &Path, purpose: Purpose) -> Result<(), HarnessError> {
 
 /// A name beside `dir` that nothing uses, for moving the old result aside.
 pub fn aside(dir: &Path) -> PathBuf {
-    let name = dir
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "run".into());
+    let name = folder_name(dir);
     let pid = std::process::id();
     let mut k = 0u32;
     loop {

@@ -136,11 +136,7 @@ fn make_and_probe(dir: &Path, what: &str, named: &Path) -> Result<(), HarnessErr
 /// interrupted leaves the previous `NAME` untouched (and at most this
 /// clearly named partial folder, which the next run replaces).
 pub fn staging_dir(dir: &Path) -> PathBuf {
-    let name = dir
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "run".into());
-    dir.with_file_name(format!("{name}.partial"))
+    dir.with_file_name(format!("{}.partial", claim::folder_name(dir)))
 }
 
 /// Starts a run's staging folder for `dir`: removes a stale one (only if

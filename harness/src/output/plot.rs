@@ -64,6 +64,40 @@ fn legend<'a, CT: CoordTranslate>(
         .map_err(err)
 }
 
+/// A line of colour `c`, `width` px wide, through `pts`, named `label` in
+/// the legend (a 2 px stroke there).
+fn line<'a, CT: CoordTranslate<From = (f64, f64)>>(
+    chart: &mut ChartContext<'a, SVGBackend<'a>, CT>,
+    pts: impl IntoIterator<Item = (f64, f64)>,
+    c: RGBColor,
+    width: u32,
+    label: impl Into<String>,
+) -> Result<(), HarnessError> {
+    chart
+        .draw_series(LineSeries::new(pts, c.stroke_width(width)))
+        .map_err(err)?
+        .label(label)
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+    Ok(())
+}
+
+/// Filled circles of colour `c` and `radius` px at `pts`, named `label` in
+/// the legend.
+fn circles<'a, CT: CoordTranslate<From = (f64, f64)>>(
+    chart: &mut ChartContext<'a, SVGBackend<'a>, CT>,
+    pts: &[(f64, f64)],
+    c: RGBColor,
+    radius: i32,
+    label: impl Into<String>,
+) -> Result<(), HarnessError> {
+    chart
+        .draw_series(pts.iter().map(|&p| Circle::new(p, radius, c.filled())))
+        .map_err(err)?
+        .label(label)
+        .legend(move |(x, y)| Circle::new((x + 10, y), radius, c.filled()));
+    Ok(())
+}
+
 fn span(lo: f64, hi: f64) -> (f64, f64) {
     if !(lo.is_finite() && hi.is_finite()) {
         return (0.0, 1.0);
@@ -105,17 +139,8 @@ pub fn pressure_history(
             .draw()
             .map_err(err)?;
         for (k, (label, v)) in series.iter().enumerate() {
-            let c = colour(k);
-            chart
-                .draw_series(LineSeries::new(
-                    times.iter().copied().zip(v.iter().copied()),
-                    c.stroke_width(1),
-                ))
-                .map_err(err)?
-                .label(label.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
-                });
+            let pts = times.iter().copied().zip(v.iter().copied());
+            line(&mut chart, pts, colour(k), 1, label)?;
         }
         legend(&mut chart, SeriesLabelPosition::UpperRight)
     })
@@ -181,43 +206,20 @@ pub fn cp_vs_angle(
             }
         }
         let black = RGBColor(60, 60, 60);
-        chart
-            .draw_series(LineSeries::new(curve, black.stroke_width(2)))
-            .map_err(err)?
-            .label("Wagner (1932), point peak of a symmetric wedge (not comparable): 1 + pi^2/(4 tan^2 alpha)")
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], black.stroke_width(2))
-            });
+        let wagner = "Wagner (1932), point peak of a symmetric wedge (not comparable): 1 + pi^2/(4 tan^2 alpha)";
+        line(&mut chart, curve, black, 2, wagner)?;
         for (k, (label, pts)) in references.iter().enumerate() {
-            let c = colour(k + 1);
-            let pts = drawable(pts);
-            chart
-                .draw_series(LineSeries::new(pts, c.stroke_width(2)))
-                .map_err(err)?
-                .label(label.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
-                });
+            line(&mut chart, drawable(pts), colour(k + 1), 2, label)?;
         }
         for (k, (label, pts)) in per_gauge.iter().enumerate() {
-            let c = colour(k + 1);
-            let pts = drawable(pts);
-            chart
-                .draw_series(pts.iter().map(|&p| Circle::new(p, 3, c.filled())))
-                .map_err(err)?
-                .label(label.clone())
-                .legend(move |(x, y)| Circle::new((x + 10, y), 3, c.filled()));
+            circles(&mut chart, &drawable(pts), colour(k + 1), 3, label)?;
         }
         let c = colour(0);
         let pts = drawable(overall);
         chart
             .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))
             .map_err(err)?;
-        chart
-            .draw_series(pts.iter().map(|&p| Circle::new(p, 5, c.filled())))
-            .map_err(err)?
-            .label("MPS, max over the gauges")
-            .legend(move |(x, y)| Circle::new((x + 10, y), 5, c.filled()));
+        circles(&mut chart, &pts, c, 5, "MPS, max over the gauges")?;
         legend(&mut chart, SeriesLabelPosition::UpperRight)
     })
 }
@@ -251,26 +253,11 @@ pub fn peak_vs_density(
             .draw()
             .map_err(err)?;
         if let Some((a, b)) = fit {
-            let c = colour(1);
-            chart
-                .draw_series(LineSeries::new(
-                    vec![(0.0, a), (xmax, a + b * xmax)],
-                    c.stroke_width(2),
-                ))
-                .map_err(err)?
-                .label(format!(
-                    "least squares: {a:.0} Pa + {b:.3} Pa/(kg/m^3) x rho"
-                ))
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
-                });
+            let label = format!("least squares: {a:.0} Pa + {b:.3} Pa/(kg/m^3) x rho");
+            let ends = [(0.0, a), (xmax, a + b * xmax)];
+            line(&mut chart, ends, colour(1), 2, label)?;
         }
-        let c = colour(0);
-        chart
-            .draw_series(points.iter().map(|&p| Circle::new(p, 5, c.filled())))
-            .map_err(err)?
-            .label("MPS")
-            .legend(move |(x, y)| Circle::new((x + 10, y), 5, c.filled()));
+        circles(&mut chart, points, colour(0), 5, "MPS")?;
         legend(&mut chart, SeriesLabelPosition::UpperLeft)
     })
 }
@@ -328,29 +315,9 @@ pub fn xy_plot(
                 .filter(|p| p.0.is_finite() && p.1.is_finite())
                 .collect();
             match style {
-                Style::Line => {
-                    chart
-                        .draw_series(LineSeries::new(v, c.stroke_width(2)))
-                        .map_err(err)?
-                        .label(label.clone())
-                        .legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
-                        });
-                }
-                Style::Points => {
-                    chart
-                        .draw_series(v.iter().map(|&p| Circle::new(p, 5, c.filled())))
-                        .map_err(err)?
-                        .label(label.clone())
-                        .legend(move |(x, y)| Circle::new((x + 10, y), 5, c.filled()));
-                }
-                Style::Dots => {
-                    chart
-                        .draw_series(v.iter().map(|&p| Circle::new(p, 2, c.filled())))
-                        .map_err(err)?
-                        .label(label.clone())
-                        .legend(move |(x, y)| Circle::new((x + 10, y), 2, c.filled()));
-                }
+                Style::Line => line(&mut chart, v, c, 2, label)?,
+                Style::Points => circles(&mut chart, &v, c, 5, label)?,
+                Style::Dots => circles(&mut chart, &v, c, 2, label)?,
             }
         }
         legend(&mut chart, SeriesLabelPosition::UpperLeft)

@@ -181,11 +181,6 @@ pub fn converge_wedge(cli: &Cli, cases: &Path, deadrise: Option<f32>) -> Result<
             .as_bytes(),
     )?;
     say!("\n{}", md.trim_end());
-    say!(
-        "  outputs: {}, {}, {}",
-        shown(&out.join("converge.md")),
-        shown(&out.join("converge.csv")),
-        shown(&out.join("summary.json"))
-    );
+    say_outputs(&out, &["converge.md", "converge.csv", "summary.json"]);
     Ok(())
 }

@@ -2,6 +2,7 @@
 //! wedge benchmark, its report beside the references of
 //! [`crate::analysis::wedge`], its files and figures.
 
+use super::say_outputs;
 use crate::analysis::converge::{scale_wedge, Variant};
 use crate::analysis::wedge::{instants, references, Instant};
 use crate::casefile::{WedgeFile, WedgeSpec};
@@ -136,13 +137,6 @@ pub fn wedge_command(
         ))
     })?;
     say!("\n{}", text.trim_end());
-    say!(
-        "  outputs: {}",
-        files
-            .iter()
-            .map(|f| shown(&out.join(f)))
-            .collect::<Vec<_>>()
-            .join(", ")
-    );
+    say_outputs(&out, &files);
     Ok(())
 }
