@@ -128,41 +128,77 @@ fn run_loop<const N: usize, const M: usize>(
     Ok(())
 }
 
+/// `dump=T`: at the step nearest time `T`, every particle (`x,y,u,v,p,kind,surf`)
+/// to `/tmp/dump.csv`.
+fn dump_at<const N: usize, const M: usize>(
+    s: &mps_core::Solver<N, M>,
+    r: &StepReport,
+    at: Option<f64>,
+) {
+    let Some(td) = at else { return };
+    if (r.time as f64 - td).abs() < 0.5 * r.dt as f64 {
+        let p = s.particles();
+        let mut o = String::from("x,y,u,v,p,kind,surf\n");
+        for i in 0..s.len() {
+            o += &format!(
+                "{},{},{},{},{},{},{}\n",
+                p.x[i],
+                p.y[i],
+                p.u[i],
+                p.v[i],
+                p.p[i],
+                p.kind[i] as u8,
+                s.is_surface(i) as u8
+            );
+        }
+        std::fs::write("/tmp/dump.csv", o).unwrap();
+    }
+}
+
+/// The overrides `kv` applied to a case's configuration `c` and its tank's
+/// `wall` and `dummy` layers (`layers=1`: the dummy layers become wall
+/// layers, and walls are not surface-tested); returns the keys that are the
+/// lab's own (`end`, `dump`, ...).
+fn overrides(
+    kv: &[(String, String)],
+    c: &mut Config,
+    wall: &mut u32,
+    dummy: &mut u32,
+) -> Vec<(String, String)> {
+    let mut extra = vec![];
+    apply(c, kv, &mut extra);
+    if get(&extra, "layers").is_some() {
+        *wall += *dummy;
+        *dummy = 0;
+        c.surface.wall_surface = false;
+    }
+    extra
+}
+
 fn still(kv: &[(String, String)]) {
     let mut c = HydrostaticCase::standard();
     c.config.kernel.re_small = 2.1;
     c.config.kernel.re_lap = 4.0;
     c.config.physics.nu = 0.0;
-    let mut extra = vec![];
-    apply(&mut c.config, kv, &mut extra);
-    if get(&extra, "layers").is_some() {
-        c.wall_layers += c.dummy_layers;
-        c.dummy_layers = 0;
-        c.config.surface.wall_surface = false;
-    }
+    let extra = overrides(kv, &mut c.config, &mut c.wall_layers, &mut c.dummy_layers);
     if let Some(d) = get(&extra, "dummies") {
         // The paper's tank: one wall layer and dummies behind it.
         let n = c.wall_layers + c.dummy_layers;
         c.wall_layers = n - d as u32;
         c.dummy_layers = d as u32;
     }
-    if extra.iter().any(|(k, v)| k == "preset" && v == "printed") {
-        let (l0, dt_max) = (c.config.kernel.l0, c.config.time.dt_max);
-        c.config = {
-            let mut c = Config::printed();
-            c.kernel.l0 = l0;
-            c.time.dt_max = dt_max;
-            c
-        };
-    }
-    if extra.iter().any(|(k, v)| k == "preset" && v == "legacy") {
-        let (l0, dt_max) = (c.config.kernel.l0, c.config.time.dt_max);
-        c.config = {
-            let mut c = Config::legacy();
-            c.kernel.l0 = l0;
-            c.time.dt_max = dt_max;
-            c
-        };
+    // `preset=printed` or `preset=legacy`: that configuration at this
+    // spacing and largest step.
+    for (name, preset) in [("printed", Config::printed()), ("legacy", Config::legacy())] {
+        if extra.iter().any(|(k, v)| k == "preset" && v == name) {
+            let (l0, dt_max) = (c.config.kernel.l0, c.config.time.dt_max);
+            c.config = {
+                let mut c = preset;
+                c.kernel.l0 = l0;
+                c.time.dt_max = dt_max;
+                c
+            };
+        }
     }
     let end = get(&extra, "end").unwrap_or(3.0);
     let mut s: Box<S> = Box::new(S::new());
@@ -184,25 +220,7 @@ fn still(kv: &[(String, String)]) {
     let res = run_loop(&mut s, end, |s, r| {
         steps = r.step;
         let (rms, mx) = fluid_speeds(s);
-        if let Some(td) = get(&extra, "dump") {
-            if (r.time as f64 - td).abs() < 0.5 * r.dt as f64 {
-                let p = s.particles();
-                let mut o = String::from("x,y,u,v,p,kind,surf\n");
-                for i in 0..s.len() {
-                    o += &format!(
-                        "{},{},{},{},{},{},{}\n",
-                        p.x[i],
-                        p.y[i],
-                        p.u[i],
-                        p.v[i],
-                        p.p[i],
-                        p.kind[i] as u8,
-                        s.is_surface(i) as u8
-                    );
-                }
-                std::fs::write("/tmp/dump.csv", o).unwrap();
-            }
-        }
+        dump_at(s, r, get(&extra, "dump"));
         if mx > vmax_all {
             let p = s.particles();
             let k = (0..s.len())
@@ -335,13 +353,12 @@ fn plate_n<const N: usize, const M: usize>(angle: f32, kv: &[(String, String)], 
             },
         );
     }
-    let mut extra = vec![];
-    apply(&mut c.config, kv, &mut extra);
-    if get(&extra, "layers").is_some() {
-        c.tank.wall_layers += c.tank.dummy_layers;
-        c.tank.dummy_layers = 0;
-        c.config.surface.wall_surface = false;
-    }
+    let extra = overrides(
+        kv,
+        &mut c.config,
+        &mut c.tank.wall_layers,
+        &mut c.tank.dummy_layers,
+    );
     if let Some(g) = get(&extra, "gap") {
         c.gap = g as f32;
     }
@@ -360,25 +377,7 @@ fn plate_n<const N: usize, const M: usize>(angle: f32, kv: &[(String, String)], 
     let dump = get(&extra, "dump");
     let res = run_loop(&mut s, end, |s, r| {
         steps = r.step;
-        if let Some(td) = dump {
-            if (r.time as f64 - td).abs() < 0.5 * r.dt as f64 {
-                let p = s.particles();
-                let mut o = String::from("x,y,u,v,p,kind,surf\n");
-                for i in 0..s.len() {
-                    o += &format!(
-                        "{},{},{},{},{},{},{}\n",
-                        p.x[i],
-                        p.y[i],
-                        p.u[i],
-                        p.v[i],
-                        p.p[i],
-                        p.kind[i] as u8,
-                        s.is_surface(i) as u8
-                    );
-                }
-                std::fs::write("/tmp/dump.csv", o).unwrap();
-            }
-        }
+        dump_at(s, r, dump);
         min_dt = min_dt.min(r.dt as f64);
         let g = s.gauges();
         let gv = [g[0].value as f64, g[1].value as f64, g[2].value as f64];
@@ -515,13 +514,7 @@ fn mm() -> Vec<(f64, f64)> {
 
 fn dambreak(kv: &[(String, String)]) {
     let mut c = DamBreakCase::standard();
-    let mut extra = vec![];
-    apply(&mut c.config, kv, &mut extra);
-    if get(&extra, "layers").is_some() {
-        c.wall_layers += c.dummy_layers;
-        c.dummy_layers = 0;
-        c.config.surface.wall_surface = false;
-    }
+    let extra = overrides(kv, &mut c.config, &mut c.wall_layers, &mut c.dummy_layers);
     if let Some(w) = get(&extra, "width") {
         c.width = w as u32;
         c.config.kernel.l0 = 0.1 / w as f32;
@@ -579,13 +572,12 @@ fn dambreak(kv: &[(String, String)]) {
 
 fn block(density: f32, kv: &[(String, String)]) {
     let mut c = BlockCase::paper(density);
-    let mut extra = vec![];
-    apply(&mut c.config, kv, &mut extra);
-    if get(&extra, "layers").is_some() {
-        c.tank.wall_layers += c.tank.dummy_layers;
-        c.tank.dummy_layers = 0;
-        c.config.surface.wall_surface = false;
-    }
+    let extra = overrides(
+        kv,
+        &mut c.config,
+        &mut c.tank.wall_layers,
+        &mut c.tank.dummy_layers,
+    );
     let end = get(&extra, "end").unwrap_or(3.0);
     let mut s: Box<S> = Box::new(S::new());
     build_block(&mut s, &c).unwrap();
