@@ -129,6 +129,31 @@ fn check_pool(
     Ok(())
 }
 
+/// A body case's `config` through the core's `Config::validate`, then the
+/// body's own parameter `(param, cli, ok, reason)`: `ok`, or the core's
+/// error for `param` of `reason`; `cli` is the parameter's name on the
+/// command line when its value came from there (the messages then name it
+/// instead of the file's key). Errors are located in the body's table of
+/// the file at `(path, text, table)`.
+fn check_body_config(
+    (path, text, table): (&Path, &str, &'static str),
+    config: &Config,
+    (param, cli, ok, reason): (Param, Option<&str>, bool, &'static str),
+) -> Result<(), HarnessError> {
+    let note = cli.map(|name| (param, name));
+    config
+        .validate()
+        .map_err(|e| core_error(path, text, table, &e, note))?;
+    if !ok {
+        let e = mps_core::Error::InvalidParameter {
+            name: param,
+            reason,
+        };
+        return Err(core_error(path, text, table, &e, note));
+    }
+    Ok(())
+}
+
 /// Checks a plate case before it is built: the core's `Config::validate`,
 /// the capacity, and the harness's own ranges.
 pub fn check_plate_case(
@@ -137,17 +162,10 @@ pub fn check_plate_case(
     case: &PlateCase,
     angle_from_cli: bool,
 ) -> Result<(), HarnessError> {
-    let note = angle_from_cli.then_some((Param::AngleDeg, "angle (command line)"));
-    case.config
-        .validate()
-        .map_err(|e| core_error(path, text, "plate", &e, note))?;
-    if !(case.angle_deg.is_finite() && (0.0..=MAX_ANGLE_DEG).contains(&case.angle_deg)) {
-        let e = mps_core::Error::InvalidParameter {
-            name: Param::AngleDeg,
-            reason: "must be in [0, 45] degrees",
-        };
-        return Err(core_error(path, text, "plate", &e, note));
-    }
+    let cli = angle_from_cli.then_some("angle (command line)");
+    let ok = case.angle_deg.is_finite() && (0.0..=MAX_ANGLE_DEG).contains(&case.angle_deg);
+    let angle = (Param::AngleDeg, cli, ok, "must be in [0, 45] degrees");
+    check_body_config((path, text, "plate"), &case.config, angle)?;
     // A transducer slower than this reads nothing of an impact, whose
     // peaks last milliseconds: its Cp would be near zero without a word.
     if !(case.sensor_tau <= MAX_SENSOR_TAU) {
@@ -213,17 +231,10 @@ pub fn check_block(
     case: &BlockCase,
     density_from_cli: bool,
 ) -> Result<(), HarnessError> {
-    let note = density_from_cli.then_some((Param::Density, "density (command line)"));
-    case.config
-        .validate()
-        .map_err(|e| core_error(&spec.path, &spec.text, "block", &e, note))?;
-    if !(case.density.is_finite() && case.density > 0.0) {
-        let e = mps_core::Error::InvalidParameter {
-            name: Param::Density,
-            reason: "must be > 0 kg/m^3",
-        };
-        return Err(core_error(&spec.path, &spec.text, "block", &e, note));
-    }
+    let cli = density_from_cli.then_some("density (command line)");
+    let ok = case.density.is_finite() && case.density > 0.0;
+    let density = (Param::Density, cli, ok, "must be > 0 kg/m^3");
+    check_body_config((&spec.path, &spec.text, "block"), &case.config, density)?;
     check_pool(
         &spec.path,
         &spec.text,
@@ -253,17 +264,11 @@ pub fn check_wedge_case(
     deadrise_from_cli: bool,
 ) -> Result<(), HarnessError> {
     let (path, text) = (&spec.path, &spec.text);
-    let note = deadrise_from_cli.then_some((Param::Deadrise, "deadrise (command line)"));
-    case.config
-        .validate()
-        .map_err(|e| core_error(path, text, "wedge", &e, note))?;
-    if !(case.deadrise_deg.is_finite() && case.deadrise_deg > 0.0 && case.deadrise_deg < 90.0) {
-        let e = mps_core::Error::InvalidParameter {
-            name: Param::Deadrise,
-            reason: "must be in (0, 90) degrees",
-        };
-        return Err(core_error(path, text, "wedge", &e, note));
-    }
+    let cli = deadrise_from_cli.then_some("deadrise (command line)");
+    let d = case.deadrise_deg;
+    let ok = d.is_finite() && d > 0.0 && d < 90.0;
+    let deadrise = (Param::Deadrise, cli, ok, "must be in (0, 90) degrees");
+    check_body_config((path, text, "wedge"), &case.config, deadrise)?;
     let w = &spec.file.wedge;
     if !(w.half_width_m.is_finite() && w.half_width_m > 0.0) || case.face_particles == 0 {
         return Err(key_error(
