@@ -31,8 +31,10 @@
 //! | [`output`], [`sizes`], [`error`] | which folders the harness may write (marker, lock), files written atomically, regular files read with a size limit, VTK, SVG plots, snapshot figures (SVG, PNG), progress; compiled capacities; the error type |
 //!
 //! **Where things are.** A new check of `harness validate`: a file in
-//! [`validate`] and its two lines there. A new solver parameter: the core's
-//! `config.rs` (the case files read it with no change here). A new kind of
+//! [`validate`] and its line in the `checks!` list there. A new solver
+//! parameter: its group in the core's `config/mod.rs` (field, default, zero
+//! placeholder and check side by side; the case files read it with no
+//! change here). A new kind of
 //! case: its builder in `mps_core::cases`, its tables in `casefile/schema/`,
 //! a [`casefile::CaseSpec`] variant with its loader, and a command.
 
