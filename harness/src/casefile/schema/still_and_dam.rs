@@ -1,6 +1,7 @@
 //! The validation files of still water (`kind = "hydrostatic"`) and the dam break (`kind = "dambreak"`).
 
 use super::*;
+use std::path::Path;
 
 /// `[column]` of the dam-break file.
 #[derive(Deserialize, Debug, Clone, PartialEq)]
@@ -94,35 +95,59 @@ pub struct HydrostaticFile {
     pub output: OutputFile,
 }
 
-/// A loaded dam-break file.
+/// A loaded validation case file (the dam break, still water): the file it
+/// came from and its text, the parsed file `F`, the core's case `C`, and
+/// the run's end time and output interval.
 #[derive(Debug, Clone, PartialEq)]
-pub struct DamBreakSpec {
+pub struct Loaded<F, C> {
     /// The file it came from.
     pub path: PathBuf,
     /// Its text.
     pub text: String,
     /// The parsed file.
-    pub file: DamBreakFile,
+    pub file: F,
     /// The core's case.
-    pub case: DamBreakCase,
+    pub case: C,
     /// End time and output interval.
     pub settings: RunSettings,
 }
 
-/// A loaded still-water file.
-#[derive(Debug, Clone, PartialEq)]
-pub struct HydrostaticSpec {
-    /// The file it came from.
-    pub path: PathBuf,
-    /// Its text.
-    pub text: String,
-    /// The parsed file.
-    pub file: HydrostaticFile,
-    /// The core's case.
-    pub case: HydrostaticCase,
-    /// End time and output interval.
-    pub settings: RunSettings,
+impl<F, C> Loaded<F, C> {
+    /// Its parts.
+    pub fn new(path: &Path, text: String, file: F, case: C, settings: RunSettings) -> Self {
+        let path = path.to_path_buf();
+        Loaded {
+            path,
+            text,
+            file,
+            case,
+            settings,
+        }
+    }
 }
+
+/// A validation case file in a walled tank: its `[output]` and `[tank]`.
+pub trait InTank {
+    /// `[output]` and `[tank]`.
+    fn parts(&self) -> (&OutputFile, &LayersFile);
+}
+
+impl InTank for DamBreakFile {
+    fn parts(&self) -> (&OutputFile, &LayersFile) {
+        (&self.output, &self.tank)
+    }
+}
+
+impl InTank for HydrostaticFile {
+    fn parts(&self) -> (&OutputFile, &LayersFile) {
+        (&self.output, &self.tank)
+    }
+}
+
+/// A loaded dam-break file.
+pub type DamBreakSpec = Loaded<DamBreakFile, DamBreakCase>;
+/// A loaded still-water file.
+pub type HydrostaticSpec = Loaded<HydrostaticFile, HydrostaticCase>;
 
 impl DamBreakFile {
     /// The core's case.
