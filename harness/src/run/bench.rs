@@ -5,9 +5,9 @@
 
 use crate::error::HarnessError;
 use crate::output::progress::Slot;
-use crate::run::pipeline::{prepare_on, Layout, Probe};
-use mps_core::cases::{BlockCase, Built, DamBreakCase, PlateCase};
-use mps_core::{LinearSolverKind, Phase, Solver, StepReport};
+use crate::run::pipeline::{prepare_on, End, Layout, Probe, Step};
+use mps_core::cases::{BlockCase, DamBreakCase, PlateCase};
+use mps_core::{LinearSolverKind, Phase};
 use std::cell::Cell;
 use std::time::Instant;
 
@@ -104,12 +104,8 @@ struct BenchProbe<'a> {
 
 impl Probe for BenchProbe<'_> {
     type Output = RunStats;
-    fn after_step<const N: usize, const M: usize>(
-        &mut self,
-        _: &Solver<N, M>,
-        _: &Built,
-        r: StepReport,
-    ) {
+    fn after_step<const N: usize, const M: usize>(&mut self, step: Step<N, M>) {
+        let r = step.report;
         self.it_sum += r.iterations as u64;
         self.it_max = self.it_max.max(r.iterations);
         self.worst = self.worst.max(r.residual);
@@ -122,10 +118,9 @@ impl Probe for BenchProbe<'_> {
     }
     fn finish<const N: usize, const M: usize>(
         self,
-        s: &Solver<N, M>,
-        _: &Built,
-        stats: crate::run::time_loop::RunStats,
+        end: End<N, M>,
     ) -> Result<RunStats, HarnessError> {
+        let (s, stats) = (end.solver, end.stats);
         let peak = s.gauges().iter().map(|g| g.max).fold(0.0f32, f32::max);
         Ok(RunStats {
             wall: stats.wall_seconds,

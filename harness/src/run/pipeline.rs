@@ -63,6 +63,26 @@ layout!(DamBreakCase, build_dam_break, no_body);
 layout!(HydrostaticCase, build_hydrostatic, no_body);
 layout!(WedgeCase, build_wedge, |b| b);
 
+/// What a probe is shown after a step.
+pub struct Step<'a, const N: usize, const M: usize> {
+    /// The solver, after the step.
+    pub solver: &'a Solver<N, M>,
+    /// The builder's result.
+    pub built: &'a Built,
+    /// The step's report.
+    pub report: StepReport,
+}
+
+/// What a probe is shown at the end, to make the run's result of.
+pub struct End<'a, const N: usize, const M: usize> {
+    /// The solver, after the last step.
+    pub solver: &'a Solver<N, M>,
+    /// The builder's result.
+    pub built: &'a Built,
+    /// What the time loop measured.
+    pub stats: RunStats,
+}
+
 /// What watches a run: called at the start, after every step, and at the
 /// end, where it makes the run's result.
 pub trait Probe {
@@ -71,18 +91,11 @@ pub trait Probe {
     /// Before the first step.
     fn start<const N: usize, const M: usize>(&mut self, _s: &Solver<N, M>, _built: &Built) {}
     /// After every step.
-    fn after_step<const N: usize, const M: usize>(
-        &mut self,
-        s: &Solver<N, M>,
-        built: &Built,
-        r: StepReport,
-    );
+    fn after_step<const N: usize, const M: usize>(&mut self, step: Step<N, M>);
     /// After the last step.
     fn finish<const N: usize, const M: usize>(
         self,
-        s: &Solver<N, M>,
-        built: &Built,
-        stats: RunStats,
+        end: End<N, M>,
     ) -> Result<Self::Output, HarnessError>;
 }
 
@@ -138,9 +151,19 @@ impl<P: Probe, const N: usize, const M: usize> Ready<P> for Solved<N, M> {
             opts.snaps,
             opts.allow_unhealthy,
             opts.mark,
-            |s, r| probe.after_step(s, &built, r),
+            |solver, report| {
+                probe.after_step(Step {
+                    solver,
+                    built: &built,
+                    report,
+                })
+            },
         )?;
-        probe.finish(&solver, &built, stats)
+        probe.finish(End {
+            solver: &solver,
+            built: &built,
+            stats,
+        })
     }
 }
 

@@ -8,10 +8,10 @@ use crate::casefile::{check_wedge_case, core_error, WedgeFile, WedgeSpec};
 use crate::error::HarnessError;
 use crate::output::progress::Slot;
 use crate::output::snapshot::FrameLog;
-use crate::run::pipeline::{run_case, Probe};
+use crate::run::pipeline::{run_case, End, Probe, Step};
 use crate::run::time_loop::{RunStats, Snapshots};
 use mps_core::cases::{Built, WedgeCase};
-use mps_core::{Solver, StepReport};
+use mps_core::Solver;
 
 /// One step's surface pressures inside an analysis window.
 #[derive(Debug, Clone, PartialEq)]
@@ -114,12 +114,8 @@ impl Probe for WedgeProbe {
     fn start<const N: usize, const M: usize>(&mut self, s: &Solver<N, M>, _: &Built) {
         self.frames.record(s);
     }
-    fn after_step<const N: usize, const M: usize>(
-        &mut self,
-        s: &Solver<N, M>,
-        built: &Built,
-        r: StepReport,
-    ) {
+    fn after_step<const N: usize, const M: usize>(&mut self, step: Step<N, M>) {
+        let (s, built, r) = (step.solver, step.built, step.report);
         let time = r.time as f64;
         let t = time - self.contact;
         let (x, right, left) = self.surface(s, built);
@@ -154,10 +150,9 @@ impl Probe for WedgeProbe {
     }
     fn finish<const N: usize, const M: usize>(
         mut self,
-        s: &Solver<N, M>,
-        _: &Built,
-        stats: RunStats,
+        end: End<N, M>,
     ) -> Result<WedgeRun, HarnessError> {
+        let s = end.solver;
         // The last state too, unless the last instant's frame is it.
         if self
             .frames
@@ -175,7 +170,7 @@ impl Probe for WedgeProbe {
             history: self.history,
             windows: self.windows,
             frames: self.frames,
-            stats,
+            stats: end.stats,
         })
     }
 }

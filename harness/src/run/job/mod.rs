@@ -8,10 +8,10 @@ use crate::output::plot;
 use crate::output::progress::{self, Slot};
 use crate::output::snapshot::{self, Frame, FrameLog, Shown};
 use crate::output::{self, write_file};
-use crate::run::pipeline::{prepare, Probe, Ready};
+use crate::run::pipeline::{prepare, End, Probe, Ready, Step};
 pub use crate::run::pool::SOLVER_STACK;
 use crate::run::pool::{self, Task};
-use crate::run::time_loop::{RunStats, Snapshots};
+use crate::run::time_loop::Snapshots;
 pub use crate::run::tracker::WindowEnd;
 use crate::run::tracker::{body_extent, BlockTracker};
 use mps_core::cases::{BlockCase, Built, Counts, PlateCase};
@@ -264,14 +264,10 @@ impl Probe for JobProbe {
         self.rows.push(row_of(s, r, built.body));
         self.frames.record(s);
     }
-    fn after_step<const N: usize, const M: usize>(
-        &mut self,
-        s: &Solver<N, M>,
-        built: &Built,
-        r: StepReport,
-    ) {
-        self.tracker.after_step(s, built);
-        self.rows.push(row_of(s, r, built.body));
+    fn after_step<const N: usize, const M: usize>(&mut self, step: Step<N, M>) {
+        let s = step.solver;
+        self.tracker.after_step(s, step.built);
+        self.rows.push(row_of(s, step.report, step.built.body));
         self.frames.record(s);
         if matches!(self.tracker, Tracker::Plate(..)) {
             self.watch_peak(s);
@@ -279,10 +275,13 @@ impl Probe for JobProbe {
     }
     fn finish<const N: usize, const M: usize>(
         self,
-        s: &Solver<N, M>,
-        built: &Built,
-        stats: RunStats,
+        end: End<N, M>,
     ) -> Result<Outcome, HarnessError> {
+        let End {
+            solver: s,
+            built,
+            stats,
+        } = end;
         let JobProbe {
             name,
             source,

@@ -25,19 +25,12 @@ pub(crate) struct BlockProbe {
 
 impl Probe for BlockProbe {
     type Output = BlockRun;
-    fn after_step<const N: usize, const M: usize>(
-        &mut self,
-        s: &Solver<N, M>,
-        built: &Built,
-        _: StepReport,
-    ) {
-        self.tracker.after_step(s, built)
+    fn after_step<const N: usize, const M: usize>(&mut self, step: Step<N, M>) {
+        self.tracker.after_step(step.solver, step.built)
     }
     fn finish<const N: usize, const M: usize>(
         self,
-        _: &Solver<N, M>,
-        _: &Built,
-        stats: RunStats,
+        end: End<N, M>,
     ) -> Result<BlockRun, HarnessError> {
         let t = self.tracker;
         let window_end = if t.open { WindowEnd::EndOfRun } else { t.end };
@@ -46,7 +39,7 @@ impl Probe for BlockProbe {
             impact_peak: t.peak,
             impact_time: t.peak_time,
             window_end,
-            stats,
+            stats: end.stats,
         })
     }
 }

@@ -84,20 +84,14 @@ impl Probe for DamBreakProbe {
         self.front.push((0.0, front_of(s, self.rule)));
         self.frames.record(s);
     }
-    fn after_step<const N: usize, const M: usize>(
-        &mut self,
-        s: &Solver<N, M>,
-        _: &Built,
-        _: StepReport,
-    ) {
+    fn after_step<const N: usize, const M: usize>(&mut self, step: Step<N, M>) {
+        let s = step.solver;
         self.front.push((s.time() as f64, front_of(s, self.rule)));
         self.frames.record(s);
     }
     fn finish<const N: usize, const M: usize>(
         self,
-        _: &Solver<N, M>,
-        _: &Built,
-        stats: RunStats,
+        end: End<N, M>,
     ) -> Result<DamBreakRun, HarnessError> {
         let case = self.case;
         Ok(DamBreakRun {
@@ -106,7 +100,7 @@ impl Probe for DamBreakProbe {
             a: case.a() as f64,
             g: (-case.config.physics.gy) as f64,
             front: self.front,
-            stats,
+            stats: end.stats,
             frames: self.frames,
         })
     }

@@ -55,12 +55,8 @@ pub(crate) struct HydrostaticProbe {
 
 impl Probe for HydrostaticProbe {
     type Output = HydrostaticRun;
-    fn after_step<const N: usize, const M: usize>(
-        &mut self,
-        s: &Solver<N, M>,
-        _: &Built,
-        _: StepReport,
-    ) {
+    fn after_step<const N: usize, const M: usize>(&mut self, step: Step<N, M>) {
+        let s = step.solver;
         if (s.time() as f64) < self.average_from {
             return;
         }
@@ -82,9 +78,7 @@ impl Probe for HydrostaticProbe {
     }
     fn finish<const N: usize, const M: usize>(
         self,
-        _: &Solver<N, M>,
-        _: &Built,
-        stats: RunStats,
+        end: End<N, M>,
     ) -> Result<HydrostaticRun, HarnessError> {
         let case = self.case;
         let l0 = case.config.kernel.l0;
@@ -112,7 +106,7 @@ impl Probe for HydrostaticProbe {
             average_from: self.average_from,
             rows,
             speed_max: self.speed,
-            stats,
+            stats: end.stats,
         })
     }
 }

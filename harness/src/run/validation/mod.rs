@@ -9,11 +9,11 @@ use crate::casefile::BlockAnalysis;
 use crate::error::HarnessError;
 use crate::output::progress::Slot;
 use crate::output::snapshot::FrameLog;
-use crate::run::pipeline::{run_case, Probe};
+use crate::run::pipeline::{run_case, End, Probe, Step};
 pub use crate::run::time_loop::{RunStats, Snapshots, FLUID_LOST_WARNING, MAX_STEPS};
 use crate::run::tracker::{BlockTracker, WindowEnd};
 use mps_core::cases::{BlockCase, Built, DamBreakCase, HydrostaticCase, PlateCase};
-use mps_core::{Kind, Solver, StepReport};
+use mps_core::{Kind, Solver};
 
 // ---------------------------------------------------------------- dam break
 
@@ -205,14 +205,10 @@ impl Probe for PlateProbe {
     fn start<const N: usize, const M: usize>(&mut self, s: &Solver<N, M>, built: &Built) {
         self.history.push(Self::sample(s, built, 0.0, 0.0));
     }
-    fn after_step<const N: usize, const M: usize>(
-        &mut self,
-        s: &Solver<N, M>,
-        built: &Built,
-        r: StepReport,
-    ) {
+    fn after_step<const N: usize, const M: usize>(&mut self, step: Step<N, M>) {
+        let (s, r) = (step.solver, step.report);
         self.history
-            .push(Self::sample(s, built, r.time as f64, r.dt as f64));
+            .push(Self::sample(s, step.built, r.time as f64, r.dt as f64));
         let mut which = usize::MAX;
         for (k, g) in s.gauges().iter().enumerate() {
             if g.max > self.best {
@@ -223,7 +219,7 @@ impl Probe for PlateProbe {
         if which == usize::MAX {
             return;
         }
-        let b = s.bodies()[built.body];
+        let b = s.bodies()[step.built.body];
         let p = s.particles();
         self.peak = Some(PlatePeak {
             time: s.time(),
@@ -238,10 +234,9 @@ impl Probe for PlateProbe {
     }
     fn finish<const N: usize, const M: usize>(
         self,
-        s: &Solver<N, M>,
-        _: &Built,
-        stats: RunStats,
+        end: End<N, M>,
     ) -> Result<PlateRun, HarnessError> {
+        let s = end.solver;
         let gauges = s
             .gauges()
             .iter()
@@ -261,7 +256,7 @@ impl Probe for PlateProbe {
             readings,
             peak: self.peak,
             history: self.history,
-            stats,
+            stats: end.stats,
         })
     }
 }
