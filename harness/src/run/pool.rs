@@ -24,6 +24,26 @@ pub struct Task<T> {
     pub run: TaskFn<T>,
 }
 
+impl<T> Task<T> {
+    /// The task named `name` to `end` (s) of cost `cost`; `run` gets the
+    /// progress slot and the name.
+    pub fn named(
+        name: impl Into<String>,
+        end: f64,
+        cost: f64,
+        run: impl FnOnce(&Slot, &str) -> Result<T, HarnessError> + Send + 'static,
+    ) -> Task<T> {
+        let name = name.into();
+        let n = name.clone();
+        Task {
+            name,
+            end_time: end,
+            cost,
+            run: Box::new(move |slot: &Slot| run(slot, &n)),
+        }
+    }
+}
+
 /// Runs one case named `name` to `end` (s) on a large-stack worker, with
 /// progress in `mode`; `run` gets the progress slot and the name.
 pub fn run_single<T: Send + 'static>(
@@ -32,13 +52,7 @@ pub fn run_single<T: Send + 'static>(
     mode: progress::Mode,
     run: impl FnOnce(&progress::Slot, &str) -> Result<T, HarnessError> + Send + 'static,
 ) -> Result<T, HarnessError> {
-    let n = name.to_string();
-    let task = Task {
-        name: n.clone(),
-        end_time: end,
-        cost: 1.0,
-        run: Box::new(move |slot: &progress::Slot| run(slot, &n)),
-    };
+    let task = Task::named(name, end, 1.0, run);
     run_tasks(vec![task], 1, mode)
         .pop()
         .unwrap_or_else(|| Err(HarnessError::runtime("no result")))

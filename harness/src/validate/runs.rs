@@ -9,7 +9,6 @@ use crate::casefile::{
 };
 use crate::cli::Cli;
 use crate::error::HarnessError;
-use crate::output::progress::Slot;
 use crate::run::validation::{
     run_dam_break, run_hydrostatic, run_plate, DamBreakRun, FrontRule, HydrostaticRun, PlateRun,
     Task,
@@ -84,42 +83,26 @@ impl Inputs {
             RunKey::Hydrostatic => {
                 let s = &self.hydrostatic;
                 let (c, from, end) = (s.case, s.file.analysis.average_from_s, s.settings.end_time);
-                Task {
-                    name: "hydrostatic".into(),
-                    end_time: end,
-                    cost: 1.0,
-                    run: Box::new(move |slot: &Slot| {
-                        run_hydrostatic(c, from, end, "hydrostatic", slot, None).map(Piece::Hydro)
-                    }),
-                }
+                Task::named("hydrostatic", end, 1.0, move |slot, name| {
+                    run_hydrostatic(c, from, end, name, slot, None).map(Piece::Hydro)
+                })
             }
             RunKey::DamBreak => {
                 let s = &self.dam_break;
                 let (c, rule, end) = (s.case, FrontRule::of(s), s.settings.end_time);
-                Task {
-                    name: "dambreak".into(),
-                    end_time: end,
-                    cost: 1.0,
-                    run: Box::new(move |slot: &Slot| {
-                        run_dam_break(c, rule, end, "dambreak", slot, None, Default::default())
-                            .map(Piece::Dam)
-                    }),
-                }
+                Task::named("dambreak", end, 1.0, move |slot, name| {
+                    run_dam_break(c, rule, end, name, slot, None, Default::default())
+                        .map(Piece::Dam)
+                })
             }
             RunKey::Plate(a) => {
                 let s = &self.plate;
                 let case = s.file.case_at(a);
                 check_plate_case(&s.path, &s.text, &case, false)?;
-                let (name, end) = (format!("plate_{a}deg"), self.plate_end);
-                let n2 = name.clone();
-                Task {
-                    name,
-                    end_time: end,
-                    cost: 10.0,
-                    run: Box::new(move |slot: &Slot| {
-                        run_plate(case, end, &n2, slot).map(Piece::Plate)
-                    }),
-                }
+                let end = self.plate_end;
+                Task::named(format!("plate_{a}deg"), end, 10.0, move |slot, name| {
+                    run_plate(case, end, name, slot).map(Piece::Plate)
+                })
             }
             RunKey::Wedge(d) => {
                 let (s, name) = (&self.wedge, format!("wedge_{d}deg"));
@@ -128,16 +111,10 @@ impl Inputs {
                 let inst = instants_of(&s.file, &case);
                 let a = s.file.analysis.average_fraction;
                 let contact = WedgeFile::contact_time(&case);
-                let n2 = name.clone();
-                Task {
-                    name,
-                    end_time: end,
-                    cost: 30.0,
-                    run: Box::new(move |slot: &Slot| {
-                        run_wedge(case, contact, &inst, a, end, &n2, slot, None)
-                            .map(|w| Piece::Wedge(Box::new(w)))
-                    }),
-                }
+                Task::named(name, end, 30.0, move |slot, name| {
+                    run_wedge(case, contact, &inst, a, end, name, slot, None)
+                        .map(|w| Piece::Wedge(Box::new(w)))
+                })
             }
         })
     }
