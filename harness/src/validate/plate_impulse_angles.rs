@@ -4,7 +4,7 @@
 //! `plate_impulse_angles.svg`.
 
 use super::plate_impulse::{IMPULSE_TOLERANCE, IMPULSE_WINDOW};
-use super::plate_reference::AngleCheck;
+use super::plate_reference::{AngleCheck, GaugeTally};
 use super::{pass_fail, Put, Section, Verdict};
 use crate::analysis::impulse::{ImpulseProblem, Reference};
 use crate::analysis::wagner_plate::PlateReference;
@@ -54,10 +54,7 @@ fn section(
     table.push('\n');
     let _ = writeln!(table, "{rule}");
     let mut csv = String::from("alpha_deg,gauge,local_x_m,t0_s,t1_s,impulse_mps_pa_s,impulse_reference_pa_s,impulse_at_contact_pa_s,deviation_percent\n");
-    let mut all_ok = true;
-    let mut worst = (0.0f64, String::new());
-    let mut pts: Vec<Vec<(f64, f64)>> = vec![Vec::new(); ng];
-    let mut ref_pts: Vec<Vec<(f64, f64)>> = vec![Vec::new(); ng];
+    let mut tally = GaugeTally::new(ng, IMPULSE_TOLERANCE);
     for (p, like) in plates.iter().zip(likes) {
         let a = p.case.angle_deg as f64;
         let (sa, ca) = (a.to_radians().sin(), a.to_radians().cos());
@@ -95,13 +92,7 @@ fn section(
             let x = p.gauges[k].0 as f64;
             let r = face_avg(&reference, &end_p, x, ca);
             let rc = face_avg(&contact, &contact_p, x, ca);
-            let d = (v - r) / r;
-            all_ok &= d.abs() <= IMPULSE_TOLERANCE;
-            if d.abs() > worst.0.abs() {
-                worst = (d, format!("{a} deg gauge {k}"));
-            }
-            pts[k].push((a, *v));
-            ref_pts[k].push((a, r));
+            let d = tally.add(a, k, *v, r);
             let _ = write!(table, " {v:.2} / {r:.2} / {rc:.2}, {:+.1} % |", 100.0 * d);
             let _ = writeln!(csv, "{a},{k},{x},{t0},{t1},{v},{r},{rc},{}", 100.0 * d);
         }
@@ -114,9 +105,13 @@ fn section(
         series.push((
             format!("reference at the window's end, gauge {k} (x = {x:+.3} m)"),
             Style::Line,
-            ref_pts[k].clone(),
+            tally.reference[k].clone(),
         ));
-        series.push((format!("MPS, gauge {k}"), Style::Points, pts[k].clone()));
+        series.push((
+            format!("MPS, gauge {k}"),
+            Style::Points,
+            tally.mps[k].clone(),
+        ));
     }
     put(
         "plate_impulse_angles.svg",
@@ -131,15 +126,15 @@ fn section(
     let verdict = Verdict {
         what: "plate pressure impulse at every gauge, 0-10 deg, vs the flat plate's in the tank"
             .into(),
-        measured: format!("largest deviation {:+.1} % ({})", 100.0 * worst.0, worst.1),
+        measured: tally.largest(),
         tolerance: format!("within {:.0} %", 100.0 * IMPULSE_TOLERANCE),
-        pass: all_ok,
+        pass: tally.all_ok,
     };
     let mut body = String::new();
     let _ = writeln!(
         body,
         "## Plate: pressure impulse at every angle ({})\n\nIn linear theory the time integral of the pressure at a point of the plate, from the contact to full wetting, is the pressure impulse of the flat plate striking the water there, whatever the angle (`harness::analysis::wagner_plate`, tested on its own). Measured: the integral of each gauge's face average (the transducer's input, before its low-pass) from the contact of the plate's lower edge with the still surface to the full wetting of the reference in this tank, plus the {} ms window of the 0-degree check (in which the plate sinks {:.2} mm; the 0-degree impulse is spread over it). Reference: the flat plate's impulse in this tank with the plate where it is at the window's end (von Karman's added-mass argument, as at 0 degrees: the lower edge `U t` deep, the bottom inclined at alpha, clamped at the still surface; `harness::analysis::impulse`, finite volumes on a staircase bottom, extrapolated to zero cell size), averaged over the same face; the linear identity's value (the flat plate at the contact, no sinking) beside it. The plate sinks by up to {:.1} mm before it is fully wet at 10 deg, so the sinking matters as much as the angle. The quadratic terms of Bernoulli's equation are left out, of relative order `U t / L`. Tolerance {:.0} %.\n\n{table}\n![impulse against angle](plate_impulse_angles.svg)\n",
-        pass_fail(all_ok),
+        pass_fail(tally.all_ok),
         1e3 * IMPULSE_WINDOW,
         1e3 * first.case.velocity as f64 * IMPULSE_WINDOW,
         1e3 * plates

@@ -45,6 +45,56 @@ fn plates_and_references(
     Ok((plates, likes))
 }
 
+/// What an angle check gathers of its gauges: every deviation within the
+/// tolerance or not, the worst, and the MPS and reference values against
+/// the angle, per gauge.
+pub(super) struct GaugeTally {
+    tolerance: f64,
+    /// Every deviation within the tolerance.
+    pub(super) all_ok: bool,
+    /// The largest deviation in size, and where.
+    worst: (f64, String),
+    /// Per gauge, `(angle, MPS value)`.
+    pub(super) mps: Vec<Vec<(f64, f64)>>,
+    /// Per gauge, `(angle, reference value)`.
+    pub(super) reference: Vec<Vec<(f64, f64)>>,
+}
+
+impl GaugeTally {
+    /// Nothing gathered yet, of `gauges` gauges.
+    pub(super) fn new(gauges: usize, tolerance: f64) -> GaugeTally {
+        GaugeTally {
+            tolerance,
+            all_ok: true,
+            worst: (0.0, String::new()),
+            mps: vec![Vec::new(); gauges],
+            reference: vec![Vec::new(); gauges],
+        }
+    }
+
+    /// Gauge `k` at `a` degrees reads `mps` against `reference`: its
+    /// relative deviation, which it gathers.
+    pub(super) fn add(&mut self, a: f64, k: usize, mps: f64, reference: f64) -> f64 {
+        let d = (mps - reference) / reference;
+        self.all_ok &= d.abs() <= self.tolerance;
+        if d.abs() > self.worst.0.abs() {
+            self.worst = (d, format!("{a} deg gauge {k}"));
+        }
+        self.mps[k].push((a, mps));
+        self.reference[k].push((a, reference));
+        d
+    }
+
+    /// The worst deviation, for the summary.
+    pub(super) fn largest(&self) -> String {
+        format!(
+            "largest deviation {:+.1} % ({})",
+            100.0 * self.worst.0,
+            self.worst.1
+        )
+    }
+}
+
 impl Check for AngleCheck {
     fn runs(&self) -> Vec<RunKey> {
         angle_runs()
@@ -74,10 +124,7 @@ fn section(
     table.push_str(" wetting (ms) | wedge point peak (classic) |\n");
     let _ = writeln!(table, "{rule} ---: | ---: |");
     let mut csv = String::from("alpha_deg,gauge,local_x_m,cp_mps,t_peak_s,cp_reference,t_reference_s,deviation_percent,cp_reference_outer_only,cp_reference_half_space,wedge_point_peak_cp\n");
-    let mut all_ok = true;
-    let mut worst = (0.0f64, String::new());
-    let mut mps_pts: Vec<Vec<(f64, f64)>> = vec![Vec::new(); ng];
-    let mut ref_pts: Vec<Vec<(f64, f64)>> = vec![Vec::new(); ng];
+    let mut tally = GaugeTally::new(ng, PLATE_TOLERANCE);
     let mut overall = Vec::new();
     let mut missing = Vec::new();
     for (p, like) in plates.iter().zip(likes) {
@@ -98,13 +145,7 @@ fn section(
         for (k, cp) in cps.iter().enumerate() {
             let r = &l.gauges[k];
             let rc = r.cp.unwrap_or(f64::NAN);
-            let d = (cp - rc) / rc;
-            all_ok &= d.abs() <= PLATE_TOLERANCE;
-            if d.abs() > worst.0.abs() {
-                worst = (d, format!("{a} deg gauge {k}"));
-            }
-            mps_pts[k].push((a, *cp));
-            ref_pts[k].push((a, rc));
+            let d = tally.add(a, k, *cp, rc);
             let flag = if d.abs() > PLATE_TOLERANCE {
                 " **beyond 15 %**"
             } else {
@@ -130,7 +171,7 @@ fn section(
             wagner_cp(a)
         );
     }
-    all_ok &= missing.is_empty();
+    let all_ok = tally.all_ok && missing.is_empty();
     put("plate_cp_reference.csv", csv)?;
     let label = |k: usize, what: &str| {
         let x = plates.first().map(|p| p.gauges[k].0).unwrap_or(0.0);
@@ -141,10 +182,10 @@ fn section(
         plot::cp_vs_angle(
             &overall,
             &(0..ng)
-                .map(|k| (label(k, "MPS"), mps_pts[k].clone()))
+                .map(|k| (label(k, "MPS"), tally.mps[k].clone()))
                 .collect::<Vec<_>>(),
             &(0..ng)
-                .map(|k| (label(k, "reference,"), ref_pts[k].clone()))
+                .map(|k| (label(k, "reference,"), tally.reference[k].clone()))
                 .collect::<Vec<_>>(),
             wagner_cp,
         )?,
@@ -152,9 +193,8 @@ fn section(
     let verdict = Verdict {
         what: "plate transducer Cp vs the one-sided Wagner plate read by the same transducer, 2-10 deg, every gauge".into(),
         measured: format!(
-            "largest deviation {:+.1} % ({}){}",
-            100.0 * worst.0,
-            worst.1,
+            "{}{}",
+            tally.largest(),
             if missing.is_empty() { String::new() } else { format!("; no reference: {}", missing.join("; ")) }
         ),
         tolerance: format!("every gauge within {:.0} %", 100.0 * PLATE_TOLERANCE),
