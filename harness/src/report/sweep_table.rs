@@ -238,33 +238,18 @@ pub fn write_table(
         .iter()
         .map(|r| (r.angle_deg as f64, r.cps().1))
         .collect();
-    let per_gauge: Vec<(String, Vec<(f64, f64)>)> = first
-        .gauges
-        .iter()
-        .enumerate()
-        .map(|(g, gauge)| {
-            let x = gauge.local_x_m;
-            (
-                format!("MPS gauge {g} (x = {x:+.3} m)"),
-                rows.iter()
-                    .map(|r| (r.angle_deg as f64, r.cps().0[g]))
-                    .collect(),
-            )
-        })
-        .collect();
-    let references: Vec<(String, Vec<(f64, f64)>)> = first
-        .gauges
-        .iter()
-        .enumerate()
-        .map(|(g, gauge)| {
-            (
-                format!("reference, gauge {g} (x = {:+.3} m)", gauge.local_x_m),
-                rows.iter()
-                    .filter_map(|r| Some((r.angle_deg as f64, r.gauges.get(g)?.reference_cp?)))
-                    .collect(),
-            )
-        })
-        .collect();
+    let per_gauge = gauge_curves(
+        first,
+        rows,
+        |g, x| format!("MPS gauge {g} (x = {x:+.3} m)"),
+        |r, g| Some(r.cps().0[g]),
+    );
+    let references = gauge_curves(
+        first,
+        rows,
+        |g, x| format!("reference, gauge {g} (x = {x:+.3} m)"),
+        |r, g| r.gauges.get(g)?.reference_cp,
+    );
     let svg = plot::cp_vs_angle(&overall, &per_gauge, &references, report::wagner)?;
     write_file(&dir.join(svg_name), svg.as_bytes())?;
     let (csv_path, svg_path, summary_path) = (
@@ -282,6 +267,28 @@ pub fn write_table(
         display_path(&svg_path),
         display_path(&summary_path)
     ))
+}
+
+/// One curve per gauge of `first`, named `label(gauge, x)`: `(angle,
+/// value(row, gauge))` over the rows that have a value.
+fn gauge_curves(
+    first: &SweepRow,
+    rows: &[SweepRow],
+    label: impl Fn(usize, f32) -> String,
+    value: impl Fn(&SweepRow, usize) -> Option<f64>,
+) -> Vec<(String, Vec<(f64, f64)>)> {
+    first
+        .gauges
+        .iter()
+        .enumerate()
+        .map(|(g, gauge)| {
+            let points = rows
+                .iter()
+                .filter_map(|r| Some((r.angle_deg as f64, value(r, g)?)))
+                .collect();
+            (label(g, gauge.local_x_m), points)
+        })
+        .collect()
 }
 
 /// Removes a whole-sweep table that an earlier run left in `root` (a
