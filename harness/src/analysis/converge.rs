@@ -361,6 +361,53 @@ pub fn change_percent(a: f64, b: f64) -> f64 {
     100.0 * (b - a) / a
 }
 
+/// The text table's columns: width, and whether the cell is left-aligned
+/// (the Markdown table aligns the same ones left).
+const TEXT_COLUMNS: [(usize, bool); 11] = [
+    (11, true),
+    (8, false),
+    (6, false),
+    (9, false),
+    (36, true),
+    (9, false),
+    (11, true),
+    (6, false),
+    (8, false),
+    (14, false),
+    (12, false),
+];
+
+/// A line of the text table: each cell padded to its column.
+fn text_line<S: AsRef<str>>(cells: &[S; 11]) -> String {
+    let mut o = String::from(" ");
+    for (c, &(w, left)) in cells.iter().zip(&TEXT_COLUMNS) {
+        let c = c.as_ref();
+        let _ = if left {
+            write!(o, " {c:<w$}")
+        } else {
+            write!(o, " {c:>w$}")
+        };
+    }
+    o
+}
+
+/// A row's cells, as both the text and the Markdown table show them.
+fn cells(r: &Row) -> [String; 11] {
+    [
+        r.variant.label.to_string(),
+        format!("{:.4}", r.l0 * 1e3),
+        format!("{:.3}", r.courant),
+        format!("{:.2e}", r.dt_max),
+        r.layout.clone(),
+        r.particles.to_string(),
+        r.capacity.to_string(),
+        r.steps.to_string(),
+        hms(r.wall),
+        format!("{:.4}", r.value),
+        format!("{:.4}", r.extra),
+    ]
+}
+
 /// The table as text, Markdown and JSON.
 pub fn table(title: &str, study: &Study, rows: &[Row], end: f64) -> (String, String, Value) {
     let mut t = String::new();
@@ -372,52 +419,28 @@ pub fn table(title: &str, study: &Study, rows: &[Row], end: f64) -> (String, Str
         study.quantity(),
         study.extra_name()
     );
+    let quantity = study.quantity().split(' ').next().unwrap_or("");
     let _ = writeln!(
         t,
-        "  {:<11} {:>8} {:>6} {:>9} {:<36} {:>9} {:<11} {:>6} {:>8} {:>14} {:>12}",
-        "run",
-        "l0 (mm)",
-        "C",
-        "dt_max",
-        "layout",
-        "particles",
-        "solver",
-        "steps",
-        "wall",
-        study.quantity().split(' ').next().unwrap_or(""),
-        "extra"
+        "{}",
+        text_line(&[
+            "run",
+            "l0 (mm)",
+            "C",
+            "dt_max",
+            "layout",
+            "particles",
+            "solver",
+            "steps",
+            "wall",
+            quantity,
+            "extra",
+        ])
     );
     for r in rows {
-        let _ = writeln!(
-            t,
-            "  {:<11} {:>8.4} {:>6.3} {:>9.2e} {:<36} {:>9} {:<11} {:>6} {:>8} {:>14.4} {:>12.4}",
-            r.variant.label,
-            r.l0 * 1e3,
-            r.courant,
-            r.dt_max,
-            r.layout,
-            r.particles,
-            r.capacity,
-            r.steps,
-            hms(r.wall),
-            r.value,
-            r.extra
-        );
-        let _ = writeln!(
-            md,
-            "| {} | {:.4} | {:.3} | {:.2e} | {} | {} | {} | {} | {} | {:.4} | {:.4} |",
-            r.variant.label,
-            r.l0 * 1e3,
-            r.courant,
-            r.dt_max,
-            r.layout,
-            r.particles,
-            r.capacity,
-            r.steps,
-            hms(r.wall),
-            r.value,
-            r.extra
-        );
+        let c = cells(r);
+        let _ = writeln!(t, "{}", text_line(&c));
+        let _ = writeln!(md, "| {} |", c.join(" | "));
     }
     let _ = writeln!(
         t,
@@ -433,16 +456,12 @@ pub fn table(title: &str, study: &Study, rows: &[Row], end: f64) -> (String, Str
         for w in idx.windows(2) {
             let (a, b) = (&rows[w[0]], &rows[w[1]]);
             let c = change_percent(a.value, b.value);
-            let _ = write!(
-                line,
-                "  {} -> {}: {:.4} -> {:.4} ({:+.1} %)",
+            let step = format!(
+                "{} -> {}: {:.4} -> {:.4} ({:+.1} %)",
                 a.variant.label, b.variant.label, a.value, b.value, c
             );
-            let _ = write!(
-                mdl,
-                " {} -> {}: {:.4} -> {:.4} ({:+.1} %);",
-                a.variant.label, b.variant.label, a.value, b.value, c
-            );
+            let _ = write!(line, "  {step}");
+            let _ = write!(mdl, " {step};");
             changes.push(json!({"series": name, "from": a.variant.label, "to": b.variant.label, "from_value": a.value, "to_value": b.value, "change_percent": c}));
         }
         let _ = writeln!(t, "{line}");
