@@ -86,16 +86,26 @@ fn scaled_config(c: &Config, l0: f32, v: &Variant) -> Config {
     c
 }
 
+/// `*c` with what the plate, wedge and block layouts scale alike scaled to
+/// `v` ([`scale_layout`]); a macro, as the three cases are distinct types
+/// with the same fields.
+macro_rules! scaled_layout {
+    ($c:expr, $v:expr) => {{
+        let mut o = *$c;
+        scale_layout(
+            &mut o.config,
+            &mut o.tank,
+            &mut o.fluid_nx,
+            &mut o.fluid_ny,
+            $v,
+        );
+        o
+    }};
+}
+
 /// The plate case at a variant.
 pub fn scale_plate(c: &PlateCase, v: &Variant) -> PlateCase {
-    let mut o = *c;
-    scale_layout(
-        &mut o.config,
-        &mut o.tank,
-        &mut o.fluid_nx,
-        &mut o.fluid_ny,
-        v,
-    );
+    let mut o = scaled_layout!(c, v);
     o.plate_nx = count16(c.plate_nx, v.factor);
     o.plate_ny = count16(c.plate_ny, v.factor);
     o
@@ -105,14 +115,7 @@ pub fn scale_plate(c: &PlateCase, v: &Variant) -> PlateCase {
 /// plate's, the wedge kept `half_width` (m) wide (its faces' particles from
 /// the new spacing).
 pub fn scale_wedge(c: &WedgeCase, v: &Variant, half_width: f32) -> WedgeCase {
-    let mut o = *c;
-    scale_layout(
-        &mut o.config,
-        &mut o.tank,
-        &mut o.fluid_nx,
-        &mut o.fluid_ny,
-        v,
-    );
+    let mut o = scaled_layout!(c, v);
     o.face_particles =
         crate::casefile::WedgeFile::face_particles(half_width, o.config.kernel.l0, o.deadrise_deg);
     o
@@ -120,14 +123,7 @@ pub fn scale_wedge(c: &WedgeCase, v: &Variant, half_width: f32) -> WedgeCase {
 
 /// The block case at a variant.
 pub fn scale_block(c: &BlockCase, v: &Variant) -> BlockCase {
-    let mut o = *c;
-    scale_layout(
-        &mut o.config,
-        &mut o.tank,
-        &mut o.fluid_nx,
-        &mut o.fluid_ny,
-        v,
-    );
+    let mut o = scaled_layout!(c, v);
     o.block_nx = count16(c.block_nx, v.factor);
     o.block_ny = count16(c.block_ny, v.factor);
     o
