@@ -306,47 +306,47 @@ impl Study {
                     layout: layout.clone(),
                     by_tau,
                 };
-                let n2 = name.clone();
-                let run: validation::TaskFn<Row> = match self.clone() {
-                    Study::Plate(c) => Box::new(move |slot: &Slot| {
-                        let r = run_plate(scale_plate(&c, &v), end, &n2, slot)?;
-                        let by_tau = TIME_CONSTANTS.iter().map(|&t| r.cp_with_tau(t)).collect();
-                        Ok(base(&r.stats, r.cp(), r.raw_cp(), by_tau))
-                    }),
-                    Study::Block(c, a) => Box::new(move |slot: &Slot| {
-                        let r = run_block(scale_block(&c, &v), a, end, &n2, slot)?;
-                        Ok(base(
-                            &r.stats,
-                            r.impact_peak as f64,
-                            r.impact_time as f64,
-                            vec![],
-                        ))
-                    }),
-                    Study::DamBreak(c, rule, t_max, data) => Box::new(move |slot: &Slot| {
-                        let r = run_dam_break(
-                            scale_dam_break(&c, &v),
-                            rule,
-                            end,
-                            &n2,
-                            slot,
-                            None,
-                            Default::default(),
-                        )?;
-                        let nd = r.nondimensional();
-                        let z2 =
-                            crate::analysis::dam_break::interpolate(&nd, 2.0).unwrap_or(f64::NAN);
-                        let rms = crate::analysis::dam_break::front_deviation(&nd, &data, t_max)
-                            .map(|d| d.rms_relative_percent)
-                            .unwrap_or(f64::NAN);
-                        Ok(base(&r.stats, z2, rms, vec![]))
-                    }),
-                };
-                Task {
+                let study = self.clone();
+                Task::named(
                     name,
-                    end_time: end,
+                    end,
                     cost,
-                    run,
-                }
+                    move |slot: &Slot, name: &str| match study {
+                        Study::Plate(c) => {
+                            let r = run_plate(scale_plate(&c, &v), end, name, slot)?;
+                            let by_tau = TIME_CONSTANTS.iter().map(|&t| r.cp_with_tau(t)).collect();
+                            Ok(base(&r.stats, r.cp(), r.raw_cp(), by_tau))
+                        }
+                        Study::Block(c, a) => {
+                            let r = run_block(scale_block(&c, &v), a, end, name, slot)?;
+                            Ok(base(
+                                &r.stats,
+                                r.impact_peak as f64,
+                                r.impact_time as f64,
+                                vec![],
+                            ))
+                        }
+                        Study::DamBreak(c, rule, t_max, data) => {
+                            let r = run_dam_break(
+                                scale_dam_break(&c, &v),
+                                rule,
+                                end,
+                                name,
+                                slot,
+                                None,
+                                Default::default(),
+                            )?;
+                            let nd = r.nondimensional();
+                            let z2 = crate::analysis::dam_break::interpolate(&nd, 2.0)
+                                .unwrap_or(f64::NAN);
+                            let rms =
+                                crate::analysis::dam_break::front_deviation(&nd, &data, t_max)
+                                    .map(|d| d.rms_relative_percent)
+                                    .unwrap_or(f64::NAN);
+                            Ok(base(&r.stats, z2, rms, vec![]))
+                        }
+                    },
+                )
             })
             .collect()
     }
