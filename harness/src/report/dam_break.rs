@@ -4,6 +4,7 @@
 use crate::analysis::dam_break::{front_delay, FrontDeviation, DAM_BREAK_MAX_DELAY};
 use crate::error::HarnessError;
 use crate::output::plot::{self, Style};
+use crate::report::ppe_phrase;
 use crate::run::validation::DamBreakRun;
 use std::fmt::Write as _;
 
@@ -57,7 +58,12 @@ pub fn dam_break_text(
         "  front z: largest x of active fluid particles with y < {} l0 above the floor's wall layer, plus {} l0 (x = 0: first fluid column); Z = z/a, T = t sqrt(2g/a)",
         run.rule.band_l0, run.rule.offset_l0
     );
-    let _ = writeln!(o, "  PPE: {} unconverged solve(s), at most {} iterations; {} fluid particle(s) left the domain", run.stats.unconverged, run.stats.max_iterations, run.stats.out_of_domain);
+    let s = &run.stats;
+    let _ = writeln!(
+        o,
+        "  {}",
+        ppe_phrase(s.unconverged, s.max_iterations, s.out_of_domain)
+    );
     let nd = run.nondimensional();
     let mut zs = String::new();
     for t in [1.0, 2.0, 2.5, 3.0] {

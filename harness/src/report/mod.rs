@@ -158,15 +158,29 @@ fn outputs_json(o: &Outcome) -> Value {
     })
 }
 
+/// A run's PPE solves that did not converge, the most iterations of one,
+/// and the fluid particles that left the domain, as every run's summary
+/// line words them.
+pub(crate) fn ppe_phrase(unconverged: u32, max_iterations: u32, out_of_domain: u32) -> String {
+    format!("PPE: {unconverged} unconverged solve(s), at most {max_iterations} iterations; {out_of_domain} fluid particle(s) left the domain")
+}
+
 fn run_line(o: &Outcome) -> String {
     let health = match &o.health.reason {
         Some(why) => format!("\n  UNHEALTHY (kept going: [output] allow_unhealthy): {why}"),
         None => String::new(),
     };
     format!(
-        "  simulated {:.4} s in {} steps ({:.1} s wall); PPE: {} unconverged solve(s), at most {} iterations; {} fluid particle(s) left the domain{}{health}\n{}",
-        o.time, o.steps, o.wall_seconds, o.unconverged, o.max_iterations, o.out_of_domain,
-        if o.fluid_lost { " (warning: more than 5 % of the fluid)" } else { "" },
+        "  simulated {:.4} s in {} steps ({:.1} s wall); {}{}{health}\n{}",
+        o.time,
+        o.steps,
+        o.wall_seconds,
+        ppe_phrase(o.unconverged, o.max_iterations, o.out_of_domain),
+        if o.fluid_lost {
+            " (warning: more than 5 % of the fluid)"
+        } else {
+            ""
+        },
         energy_line(&o.energy)
     )
 }

@@ -4,7 +4,7 @@
 use crate::analysis::wedge::{self, force_series, Instant, References, EXACT_SOURCE, FORCE_FROM};
 use crate::error::HarnessError;
 use crate::output::plot::{self, Style};
-use crate::report::num;
+use crate::report::{num, ppe_phrase};
 use crate::run::wedge::WedgeRun;
 use serde_json::{json, Value};
 use std::fmt::Write as _;
@@ -41,14 +41,12 @@ pub fn wedge_report(
     let s = &run.stats;
     let _ = writeln!(
         t,
-        "  {} particles; simulated {:.5} s in {} steps ({:.1} s wall); PPE: {} unconverged solve(s), at most {} iterations; {} fluid particle(s) left the domain; keel contact at {:.5} s",
+        "  {} particles; simulated {:.5} s in {} steps ({:.1} s wall); {}; keel contact at {:.5} s",
         s.counts.total(),
         s.time,
         s.steps,
         s.wall_seconds,
-        s.unconverged,
-        s.max_iterations,
-        s.out_of_domain,
+        ppe_phrase(s.unconverged, s.max_iterations, s.out_of_domain),
         run.contact_time
     );
     let _ = writeln!(
