@@ -86,16 +86,26 @@ fn scaled_config(c: &Config, l0: f32, v: &Variant) -> Config {
     c
 }
 
+/// `*c` with what the plate, wedge and block layouts scale alike scaled to
+/// `v` ([`scale_layout`]); a macro, as the three cases are distinct types
+/// with the same fields.
+macro_rules! scaled_layout {
+    ($c:expr, $v:expr) => {{
+        let mut o = *$c;
+        scale_layout(
+            &mut o.config,
+            &mut o.tank,
+            &mut o.fluid_nx,
+            &mut o.fluid_ny,
+            $v,
+        );
+        o
+    }};
+}
+
 /// The plate case at a variant.
 pub fn scale_plate(c: &PlateCase, v: &Variant) -> PlateCase {
-    let mut o = *c;
-    scale_layout(
-        &mut o.config,
-        &mut o.tank,
-        &mut o.fluid_nx,
-        &mut o.fluid_ny,
-        v,
-    );
+    let mut o = scaled_layout!(c, v);
     o.plate_nx = count16(c.plate_nx, v.factor);
     o.plate_ny = count16(c.plate_ny, v.factor);
     o
@@ -105,14 +115,7 @@ pub fn scale_plate(c: &PlateCase, v: &Variant) -> PlateCase {
 /// plate's, the wedge kept `half_width` (m) wide (its faces' particles from
 /// the new spacing).
 pub fn scale_wedge(c: &WedgeCase, v: &Variant, half_width: f32) -> WedgeCase {
-    let mut o = *c;
-    scale_layout(
-        &mut o.config,
-        &mut o.tank,
-        &mut o.fluid_nx,
-        &mut o.fluid_ny,
-        v,
-    );
+    let mut o = scaled_layout!(c, v);
     o.face_particles =
         crate::casefile::WedgeFile::face_particles(half_width, o.config.kernel.l0, o.deadrise_deg);
     o
@@ -120,14 +123,7 @@ pub fn scale_wedge(c: &WedgeCase, v: &Variant, half_width: f32) -> WedgeCase {
 
 /// The block case at a variant.
 pub fn scale_block(c: &BlockCase, v: &Variant) -> BlockCase {
-    let mut o = *c;
-    scale_layout(
-        &mut o.config,
-        &mut o.tank,
-        &mut o.fluid_nx,
-        &mut o.fluid_ny,
-        v,
-    );
+    let mut o = scaled_layout!(c, v);
     o.block_nx = count16(c.block_nx, v.factor);
     o.block_ny = count16(c.block_ny, v.factor);
     o
@@ -310,47 +306,47 @@ impl Study {
                     layout: layout.clone(),
                     by_tau,
                 };
-                let n2 = name.clone();
-                let run: validation::TaskFn<Row> = match self.clone() {
-                    Study::Plate(c) => Box::new(move |slot: &Slot| {
-                        let r = run_plate(scale_plate(&c, &v), end, &n2, slot)?;
-                        let by_tau = TIME_CONSTANTS.iter().map(|&t| r.cp_with_tau(t)).collect();
-                        Ok(base(&r.stats, r.cp(), r.raw_cp(), by_tau))
-                    }),
-                    Study::Block(c, a) => Box::new(move |slot: &Slot| {
-                        let r = run_block(scale_block(&c, &v), a, end, &n2, slot)?;
-                        Ok(base(
-                            &r.stats,
-                            r.impact_peak as f64,
-                            r.impact_time as f64,
-                            vec![],
-                        ))
-                    }),
-                    Study::DamBreak(c, rule, t_max, data) => Box::new(move |slot: &Slot| {
-                        let r = run_dam_break(
-                            scale_dam_break(&c, &v),
-                            rule,
-                            end,
-                            &n2,
-                            slot,
-                            None,
-                            Default::default(),
-                        )?;
-                        let nd = r.nondimensional();
-                        let z2 =
-                            crate::analysis::dam_break::interpolate(&nd, 2.0).unwrap_or(f64::NAN);
-                        let rms = crate::analysis::dam_break::front_deviation(&nd, &data, t_max)
-                            .map(|d| d.rms_relative_percent)
-                            .unwrap_or(f64::NAN);
-                        Ok(base(&r.stats, z2, rms, vec![]))
-                    }),
-                };
-                Task {
+                let study = self.clone();
+                Task::named(
                     name,
-                    end_time: end,
+                    end,
                     cost,
-                    run,
-                }
+                    move |slot: &Slot, name: &str| match study {
+                        Study::Plate(c) => {
+                            let r = run_plate(scale_plate(&c, &v), end, name, slot)?;
+                            let by_tau = TIME_CONSTANTS.iter().map(|&t| r.cp_with_tau(t)).collect();
+                            Ok(base(&r.stats, r.cp(), r.raw_cp(), by_tau))
+                        }
+                        Study::Block(c, a) => {
+                            let r = run_block(scale_block(&c, &v), a, end, name, slot)?;
+                            Ok(base(
+                                &r.stats,
+                                r.impact_peak as f64,
+                                r.impact_time as f64,
+                                vec![],
+                            ))
+                        }
+                        Study::DamBreak(c, rule, t_max, data) => {
+                            let r = run_dam_break(
+                                scale_dam_break(&c, &v),
+                                rule,
+                                end,
+                                name,
+                                slot,
+                                None,
+                                Default::default(),
+                            )?;
+                            let nd = r.nondimensional();
+                            let z2 = crate::analysis::dam_break::interpolate(&nd, 2.0)
+                                .unwrap_or(f64::NAN);
+                            let rms =
+                                crate::analysis::dam_break::front_deviation(&nd, &data, t_max)
+                                    .map(|d| d.rms_relative_percent)
+                                    .unwrap_or(f64::NAN);
+                            Ok(base(&r.stats, z2, rms, vec![]))
+                        }
+                    },
+                )
             })
             .collect()
     }
@@ -359,6 +355,53 @@ impl Study {
 /// Relative change from `a` to `b` (%).
 pub fn change_percent(a: f64, b: f64) -> f64 {
     100.0 * (b - a) / a
+}
+
+/// The text table's columns: width, and whether the cell is left-aligned
+/// (the Markdown table aligns the same ones left).
+const TEXT_COLUMNS: [(usize, bool); 11] = [
+    (11, true),
+    (8, false),
+    (6, false),
+    (9, false),
+    (36, true),
+    (9, false),
+    (11, true),
+    (6, false),
+    (8, false),
+    (14, false),
+    (12, false),
+];
+
+/// A line of the text table: each cell padded to its column.
+fn text_line<S: AsRef<str>>(cells: &[S; 11]) -> String {
+    let mut o = String::from(" ");
+    for (c, &(w, left)) in cells.iter().zip(&TEXT_COLUMNS) {
+        let c = c.as_ref();
+        let _ = if left {
+            write!(o, " {c:<w$}")
+        } else {
+            write!(o, " {c:>w$}")
+        };
+    }
+    o
+}
+
+/// A row's cells, as both the text and the Markdown table show them.
+fn cells(r: &Row) -> [String; 11] {
+    [
+        r.variant.label.to_string(),
+        format!("{:.4}", r.l0 * 1e3),
+        format!("{:.3}", r.courant),
+        format!("{:.2e}", r.dt_max),
+        r.layout.clone(),
+        r.particles.to_string(),
+        r.capacity.to_string(),
+        r.steps.to_string(),
+        hms(r.wall),
+        format!("{:.4}", r.value),
+        format!("{:.4}", r.extra),
+    ]
 }
 
 /// The table as text, Markdown and JSON.
@@ -372,52 +415,28 @@ pub fn table(title: &str, study: &Study, rows: &[Row], end: f64) -> (String, Str
         study.quantity(),
         study.extra_name()
     );
+    let quantity = study.quantity().split(' ').next().unwrap_or("");
     let _ = writeln!(
         t,
-        "  {:<11} {:>8} {:>6} {:>9} {:<36} {:>9} {:<11} {:>6} {:>8} {:>14} {:>12}",
-        "run",
-        "l0 (mm)",
-        "C",
-        "dt_max",
-        "layout",
-        "particles",
-        "solver",
-        "steps",
-        "wall",
-        study.quantity().split(' ').next().unwrap_or(""),
-        "extra"
+        "{}",
+        text_line(&[
+            "run",
+            "l0 (mm)",
+            "C",
+            "dt_max",
+            "layout",
+            "particles",
+            "solver",
+            "steps",
+            "wall",
+            quantity,
+            "extra",
+        ])
     );
     for r in rows {
-        let _ = writeln!(
-            t,
-            "  {:<11} {:>8.4} {:>6.3} {:>9.2e} {:<36} {:>9} {:<11} {:>6} {:>8} {:>14.4} {:>12.4}",
-            r.variant.label,
-            r.l0 * 1e3,
-            r.courant,
-            r.dt_max,
-            r.layout,
-            r.particles,
-            r.capacity,
-            r.steps,
-            hms(r.wall),
-            r.value,
-            r.extra
-        );
-        let _ = writeln!(
-            md,
-            "| {} | {:.4} | {:.3} | {:.2e} | {} | {} | {} | {} | {} | {:.4} | {:.4} |",
-            r.variant.label,
-            r.l0 * 1e3,
-            r.courant,
-            r.dt_max,
-            r.layout,
-            r.particles,
-            r.capacity,
-            r.steps,
-            hms(r.wall),
-            r.value,
-            r.extra
-        );
+        let c = cells(r);
+        let _ = writeln!(t, "{}", text_line(&c));
+        let _ = writeln!(md, "| {} |", c.join(" | "));
     }
     let _ = writeln!(
         t,
@@ -433,16 +452,12 @@ pub fn table(title: &str, study: &Study, rows: &[Row], end: f64) -> (String, Str
         for w in idx.windows(2) {
             let (a, b) = (&rows[w[0]], &rows[w[1]]);
             let c = change_percent(a.value, b.value);
-            let _ = write!(
-                line,
-                "  {} -> {}: {:.4} -> {:.4} ({:+.1} %)",
+            let step = format!(
+                "{} -> {}: {:.4} -> {:.4} ({:+.1} %)",
                 a.variant.label, b.variant.label, a.value, b.value, c
             );
-            let _ = write!(
-                mdl,
-                " {} -> {}: {:.4} -> {:.4} ({:+.1} %);",
-                a.variant.label, b.variant.label, a.value, b.value, c
-            );
+            let _ = write!(line, "  {step}");
+            let _ = write!(mdl, " {step};");
             changes.push(json!({"series": name, "from": a.variant.label, "to": b.variant.label, "from_value": a.value, "to_value": b.value, "change_percent": c}));
         }
         let _ = writeln!(t, "{line}");
