@@ -77,10 +77,83 @@ pub struct SolveReport {
     pub converged: bool,
 }
 
+/// A system `A x = b` with `b != 0` and its stopping rule: what the
+/// iterations of every solver read besides `x` and the work vectors.
+pub struct System<'a, A> {
+    a: &'a A,
+    b: &'a [f32],
+    /// `|b|`, not zero: the residuals are relative to it.
+    bnorm: f32,
+    tolerance: f32,
+    max_iterations: u32,
+}
+
+impl<'a, A: Operator> System<'a, A> {
+    /// The system of rows `0..a.rows()`; for `b = 0`, the exact solution
+    /// `x = 0` instead, as a finished report.
+    pub fn new(
+        a: &'a A,
+        b: &'a [f32],
+        x: &mut [f32],
+        tolerance: f32,
+        max_iterations: u32,
+    ) -> Result<Self, SolveReport> {
+        let n = a.rows();
+        let bnorm = sqrtf(dot(&b[..n], &b[..n]));
+        if bnorm == 0.0 {
+            x[..n].iter_mut().for_each(|v| *v = 0.0);
+            return Err(SolveReport {
+                iterations: 0,
+                residual: 0.0,
+                converged: true,
+            });
+        }
+        Ok(System {
+            a,
+            b,
+            bnorm,
+            tolerance,
+            max_iterations,
+        })
+    }
+
+    fn rows(&self) -> usize {
+        self.a.rows()
+    }
+
+    /// The true residual `r = b - A x`, and its norm relative to `|b|`.
+    fn residual(&self, x: &[f32], r: &mut [f32]) -> f32 {
+        let n = self.rows();
+        self.a.apply(x, r);
+        for i in 0..n {
+            r[i] = self.b[i] - r[i];
+        }
+        sqrtf(dot(&r[..n], &r[..n])) / self.bnorm
+    }
+
+    /// Whether to iterate on at relative residual `res` after `it`
+    /// iterations.
+    fn goes_on(&self, res: f32, it: u32) -> bool {
+        res > self.tolerance && it < self.max_iterations
+    }
+
+    /// The report of a solve that ends at relative residual `residual`.
+    fn report(&self, iterations: u32, residual: f32) -> SolveReport {
+        SolveReport {
+            iterations,
+            residual,
+            converged: residual <= self.tolerance,
+        }
+    }
+}
+
 /// A solver of `A x = b` for the PPE matrix. `x` holds the initial guess
 /// (warm start) on entry and the solution on exit.
 pub trait LinearSolver {
-    /// Solves rows `0..a.rows()`.
+    /// Solves rows `0..a.rows()` (the step builds its [`System`] itself,
+    /// after its coarse level: [`System::new`], then [`iterate`] or
+    /// [`pcg_with`]).
+    #[cfg_attr(not(feature = "internals"), allow(dead_code))]
     fn solve<const N: usize, A: Operator>(
         a: &A,
         b: &[f32],
@@ -88,30 +161,19 @@ pub trait LinearSolver {
         w: &mut Work<N>,
         tolerance: f32,
         max_iterations: u32,
+    ) -> SolveReport {
+        match System::new(a, b, x, tolerance, max_iterations) {
+            Ok(s) => Self::iterate(&s, x, w),
+            Err(zero) => zero,
+        }
+    }
+
+    /// Iterates on `s` from the guess `x`.
+    fn iterate<const N: usize, A: Operator>(
+        s: &System<'_, A>,
+        x: &mut [f32],
+        w: &mut Work<N>,
     ) -> SolveReport;
-}
-
-fn true_residual<A: Operator>(a: &A, b: &[f32], x: &[f32], r: &mut [f32]) -> f32 {
-    let n = a.rows();
-    a.apply(x, r);
-    for i in 0..n {
-        r[i] = b[i] - r[i];
-    }
-    crate::math::sqrtf(dot(&r[..n], &r[..n]))
-}
-
-/// `|b|`, or, for `b = 0`, the exact solution `x = 0` as a finished report.
-fn rhs_norm(b: &[f32], x: &mut [f32]) -> Result<f32, SolveReport> {
-    let bnorm = sqrtf(dot(b, b));
-    if bnorm == 0.0 {
-        x.iter_mut().for_each(|v| *v = 0.0);
-        return Err(SolveReport {
-            iterations: 0,
-            residual: 0.0,
-            converged: true,
-        });
-    }
-    Ok(bnorm)
 }
 
 /// The restart loop of both CG variants. In f32 the recurrence's residual
@@ -121,24 +183,19 @@ fn rhs_norm(b: &[f32], x: &mut [f32]) -> Result<f32, SolveReport> {
 /// res, it)` runs one CG cycle from the true residual `r` (relative norm
 /// `res`), counting its iterations in `it`. The report carries the true
 /// residual, not the recurrence's.
-#[allow(clippy::too_many_arguments)]
 fn restarted<A: Operator>(
-    a: &A,
-    b: &[f32],
+    s: &System<'_, A>,
     x: &mut [f32],
     r: &mut [f32],
-    bnorm: f32,
-    tolerance: f32,
-    max_iterations: u32,
     mut cycle: impl FnMut(&mut [f32], &mut [f32], f32, &mut u32),
 ) -> SolveReport {
     const RESTARTS: u32 = 4;
     let mut it = 0;
-    let mut res = true_residual(a, b, x, r) / bnorm;
+    let mut res = s.residual(x, r);
     let mut restarts = 0;
-    while res > tolerance && it < max_iterations {
+    while s.goes_on(res, it) {
         cycle(x, r, res, &mut it);
-        let new_res = true_residual(a, b, x, r) / bnorm;
+        let new_res = s.residual(x, r);
         let gained = new_res < 0.5 * res;
         res = new_res;
         restarts += 1;
@@ -146,40 +203,42 @@ fn restarted<A: Operator>(
             break;
         }
     }
-    SolveReport {
-        iterations: it,
-        residual: res,
-        converged: res <= tolerance,
+    s.report(it, res)
+}
+
+/// One CG step's product `q = A d` and length `alpha = rz / (d . q)`;
+/// `None` at a breakdown (`d . q <= 0`: the exact solution or a loss of
+/// precision).
+fn step_length<A: Operator>(a: &A, d: &[f32], q: &mut [f32], rz: f32) -> Option<f32> {
+    let n = a.rows();
+    a.apply(d, q);
+    let dq = dot(&d[..n], &q[..n]);
+    if !(dq > 0.0) {
+        return None;
     }
+    Some(rz / dq)
 }
 
 /// Jacobi iteration: `x_i <- (b_i - sum_j A_ij x_j) / A_ii`.
 pub struct Jacobi;
 
 impl LinearSolver for Jacobi {
-    fn solve<const N: usize, A: Operator>(
-        a: &A,
-        b: &[f32],
+    fn iterate<const N: usize, A: Operator>(
+        s: &System<'_, A>,
         x: &mut [f32],
-        w: &mut Work<N>,
-        tolerance: f32,
-        max_iterations: u32,
+        Work { r, q, .. }: &mut Work<N>,
     ) -> SolveReport {
-        let n = a.rows();
-        let bnorm = match rhs_norm(&b[..n], &mut x[..n]) {
-            Ok(bnorm) => bnorm,
-            Err(zero) => return zero,
-        };
+        let n = s.rows();
         let mut it = 0;
         // Check the residual every few sweeps only: it costs a sweep itself.
         const CHECK: u32 = 8;
-        let mut res = true_residual(a, b, x, &mut w.r) / bnorm;
-        while res > tolerance && it < max_iterations {
-            a.jacobi_sweep(b, x, &mut w.q);
-            x[..n].copy_from_slice(&w.q[..n]);
+        let mut res = s.residual(x, r);
+        while s.goes_on(res, it) {
+            s.a.jacobi_sweep(s.b, x, q);
+            x[..n].copy_from_slice(&q[..n]);
             it += 1;
-            if it % CHECK == 0 || it == max_iterations {
-                let new_res = true_residual(a, b, x, &mut w.r) / bnorm;
+            if it % CHECK == 0 || it == s.max_iterations {
+                let new_res = s.residual(x, r);
                 // Stagnation at the f32 limit: further sweeps gain nothing.
                 let stalled = !(new_res < res);
                 res = new_res;
@@ -188,11 +247,7 @@ impl LinearSolver for Jacobi {
                 }
             }
         }
-        SolveReport {
-            iterations: it,
-            residual: res,
-            converged: res <= tolerance,
-        }
+        s.report(it, res)
     }
 }
 
@@ -203,61 +258,41 @@ impl LinearSolver for Jacobi {
 pub struct Pcg;
 
 impl LinearSolver for Pcg {
-    fn solve<const N: usize, A: Operator>(
-        a: &A,
-        b: &[f32],
+    fn iterate<const N: usize, A: Operator>(
+        s: &System<'_, A>,
         x: &mut [f32],
-        w: &mut Work<N>,
-        tolerance: f32,
-        max_iterations: u32,
+        Work { r, d, q }: &mut Work<N>,
     ) -> SolveReport {
-        let n = a.rows();
-        let bnorm = match rhs_norm(&b[..n], &mut x[..n]) {
-            Ok(bnorm) => bnorm,
-            Err(zero) => return zero,
-        };
-        let diag = a.diag();
-        let Work { r, d, q } = w;
+        let n = s.rows();
+        let diag = s.a.diag();
         // The preconditioned residual `z = r / diag` is never stored: it is
         // formed where it is used.
-        restarted(
-            a,
-            b,
-            x,
-            r,
-            bnorm,
-            tolerance,
-            max_iterations,
-            |x, r, _, it| {
-                let (mut rz, rr) = dot_precond(&r[..n], diag);
-                let mut rnorm = sqrtf(rr);
+        restarted(s, x, r, |x, r, _, it| {
+            let (mut rz, rr) = dot_precond(&r[..n], diag);
+            let mut rnorm = sqrtf(rr);
+            for i in 0..n {
+                d[i] = r[i] / diag[i];
+            }
+            while s.goes_on(rnorm / s.bnorm, *it) {
+                let Some(alpha) = step_length(s.a, d, q, rz) else {
+                    break;
+                };
+                // The updates with `dot_precond` on the way (its bits).
+                let [rz_new, rr] = ordered_sums(n, |i| {
+                    x[i] += alpha * d[i];
+                    r[i] -= alpha * q[i];
+                    let a = r[i] * r[i];
+                    [a / diag[i], a]
+                });
+                let beta = rz_new / rz;
+                rz = rz_new;
                 for i in 0..n {
-                    d[i] = r[i] / diag[i];
+                    d[i] = r[i] / diag[i] + beta * d[i];
                 }
-                while rnorm / bnorm > tolerance && *it < max_iterations {
-                    a.apply(d, q);
-                    let dq = dot(&d[..n], &q[..n]);
-                    if !(dq > 0.0) {
-                        break; // breakdown (exact solution or loss of precision)
-                    }
-                    let alpha = rz / dq;
-                    // The updates with `dot_precond` on the way (its bits).
-                    let [rz_new, rr] = ordered_sums(n, |i| {
-                        x[i] += alpha * d[i];
-                        r[i] -= alpha * q[i];
-                        let a = r[i] * r[i];
-                        [a / diag[i], a]
-                    });
-                    let beta = rz_new / rz;
-                    rz = rz_new;
-                    for i in 0..n {
-                        d[i] = r[i] / diag[i] + beta * d[i];
-                    }
-                    rnorm = sqrtf(rr);
-                    *it += 1;
-                }
-            },
-        )
+                rnorm = sqrtf(rr);
+                *it += 1;
+            }
+        })
     }
 }
 
@@ -267,16 +302,13 @@ impl LinearSolver for Pcg {
 pub struct PcgSgs;
 
 impl LinearSolver for PcgSgs {
-    fn solve<const N: usize, A: Operator>(
-        a: &A,
-        b: &[f32],
+    fn iterate<const N: usize, A: Operator>(
+        s: &System<'_, A>,
         x: &mut [f32],
         w: &mut Work<N>,
-        tolerance: f32,
-        max_iterations: u32,
     ) -> SolveReport {
-        pcg_with(a, b, x, w, tolerance, max_iterations, |r, z| {
-            a.sgs(r, z);
+        pcg_with(s, x, w, |r, z| {
+            s.a.sgs(r, z);
             dot(r, z)
         })
     }
@@ -291,75 +323,53 @@ impl LinearSolver for PcgSgs {
 /// the coarse level, `r . z` in the second); `d = z + beta d`: five (seven
 /// before `r . r` and `r . z` were taken on the way, the same bits).
 pub fn pcg_with<const N: usize, A: Operator>(
-    a: &A,
-    b: &[f32],
+    s: &System<'_, A>,
     x: &mut [f32],
-    w: &mut Work<N>,
-    tolerance: f32,
-    max_iterations: u32,
+    Work { r, d, q }: &mut Work<N>,
     mut pre: impl FnMut(&[f32], &mut [f32]) -> f32,
 ) -> SolveReport {
-    let n = a.rows();
-    let bnorm = match rhs_norm(&b[..n], &mut x[..n]) {
-        Ok(bnorm) => bnorm,
-        Err(zero) => return zero,
-    };
-    let Work { r, d, q } = w;
-    restarted(
-        a,
-        b,
-        x,
-        r,
-        bnorm,
-        tolerance,
-        max_iterations,
-        |x, r, res, it| {
-            // z lives in q between the preconditioner and the next product.
-            let mut rz = pre(&r[..n], &mut q[..n]);
-            d[..n].copy_from_slice(&q[..n]);
-            let mut rnorm = res * bnorm;
-            while rnorm / bnorm > tolerance && *it < max_iterations {
-                a.apply(d, q);
-                let dq = dot(&d[..n], &q[..n]);
-                if !(dq > 0.0) {
-                    break;
-                }
-                let alpha = rz / dq;
-                rnorm = sqrtf(update_and_norm(
-                    &mut x[..n],
-                    &mut r[..n],
-                    &d[..n],
-                    &q[..n],
-                    alpha,
-                ));
-                let rz_new = pre(&r[..n], &mut q[..n]);
-                let beta = rz_new / rz;
-                rz = rz_new;
-                for i in 0..n {
-                    d[i] = q[i] + beta * d[i];
-                }
-                *it += 1;
+    let n = s.rows();
+    restarted(s, x, r, |x, r, res, it| {
+        // z lives in q between the preconditioner and the next product.
+        let mut rz = pre(&r[..n], &mut q[..n]);
+        d[..n].copy_from_slice(&q[..n]);
+        let mut rnorm = res * s.bnorm;
+        while s.goes_on(rnorm / s.bnorm, *it) {
+            let Some(alpha) = step_length(s.a, d, q, rz) else {
+                break;
+            };
+            rnorm = sqrtf(update_and_norm(
+                &mut x[..n],
+                &mut r[..n],
+                &d[..n],
+                &q[..n],
+                alpha,
+            ));
+            let rz_new = pre(&r[..n], &mut q[..n]);
+            let beta = rz_new / rz;
+            rz = rz_new;
+            for i in 0..n {
+                d[i] = q[i] + beta * d[i];
             }
-        },
-    )
+            *it += 1;
+        }
+    })
 }
 
-/// Runs the solver chosen by `kind`.
-pub fn solve<const N: usize, A: Operator>(
+/// Iterates on `s` with the solver chosen by `kind`.
+pub fn iterate<const N: usize, A: Operator>(
     kind: LinearSolverKind,
-    a: &A,
-    b: &[f32],
+    s: &System<'_, A>,
     x: &mut [f32],
     w: &mut Work<N>,
-    tolerance: f32,
-    max_iterations: u32,
 ) -> SolveReport {
     match kind {
-        LinearSolverKind::Jacobi => Jacobi::solve(a, b, x, w, tolerance, max_iterations),
-        LinearSolverKind::Pcg => Pcg::solve(a, b, x, w, tolerance, max_iterations),
-        LinearSolverKind::PcgSgs => PcgSgs::solve(a, b, x, w, tolerance, max_iterations),
+        LinearSolverKind::Jacobi => Jacobi::iterate(s, x, w),
+        LinearSolverKind::Pcg => Pcg::iterate(s, x, w),
+        LinearSolverKind::PcgSgs => PcgSgs::iterate(s, x, w),
         // The coarse level needs the particles and storage: the solver
-        // builds it (`Solver::solve_pressure`); here, the diagonal alone.
-        LinearSolverKind::PcgCoarse => Pcg::solve(a, b, x, w, tolerance, max_iterations),
+        // builds it (`Solver::solve_pressure`) and calls [`pcg_with`];
+        // here, the diagonal alone.
+        LinearSolverKind::PcgCoarse => Pcg::iterate(s, x, w),
     }
 }

@@ -363,20 +363,29 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             x: &mut [f32],
             w: &mut ppe::Work<N>,
         ) -> Result<(ppe::SolveReport, u32), Error> {
-            let (tol, max) = (c.linear_solver.tolerance, c.linear_solver.max_iterations);
+            let (kind, tol, max) = (
+                c.linear_solver.kind,
+                c.linear_solver.tolerance,
+                c.linear_solver.max_iterations,
+            );
             use ppe::Operator;
             let op = &ppe::Counted::new(op);
-            if c.linear_solver.kind != crate::config::LinearSolverKind::PcgCoarse {
-                let r = ppe::solve(c.linear_solver.kind, op, b, x, w, tol, max);
-                return Ok((r, op.count()));
+            let mut coarse = None;
+            if kind == crate::config::LinearSolverKind::PcgCoarse {
+                // The probing products use `d` and `q`, which the solve
+                // overwrites anyway.
+                let n = op.rows();
+                let (d, q) = (&mut w.d[..n], &mut w.q[..n]);
+                coarse = Some(coarse::Coarse::build(op, grid, flags, spare.0, spare.1, d, q)?);
             }
-            // The probing products use `d` and `q`, which the solve
-            // overwrites anyway.
-            let n = op.rows();
-            let (d, q) = (&mut w.d[..n], &mut w.q[..n]);
-            let mut coarse = coarse::Coarse::build(op, grid, flags, spare.0, spare.1, d, q)?;
             let diag = op.diag();
-            let r = ppe::pcg_with(op, b, x, w, tol, max, |r, z| coarse.apply(diag, r, z));
+            let r = match ppe::System::new(op, b, x, tol, max) {
+                Ok(s) => match &mut coarse {
+                    Some(coarse) => ppe::pcg_with(&s, x, w, |r, z| coarse.apply(diag, r, z)),
+                    None => ppe::iterate(kind, &s, x, w),
+                },
+                Err(zero) => zero,
+            };
             Ok((r, op.count()))
         }
         let spare = (coarse_col, coarse_val);
