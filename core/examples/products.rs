@@ -3,7 +3,7 @@
 //! part (ns per cached pair), best of many repeats.
 //! `cargo run --release -p mps-core --features internals --example products`
 use mps_core::cases::{build_plate, PlateCase};
-use mps_core::ppe::{Densities, Operator, Projection, ProjectionParts};
+use mps_core::ppe::{Densities, Operator, ParticleView, Projection, ProjectionParts};
 use mps_core::PlateSolver;
 use std::time::Instant;
 
@@ -43,15 +43,17 @@ fn main() {
             let p = s.particles();
             let cfg = *s.config();
             let parts = || ProjectionParts {
-                grid: s.grid(),
-                x: &p.x,
-                y: &p.y,
-                flags: &p.flags,
-                kind: &p.kind,
-                body: &p.body,
-                densities: Densities {
-                    rho: cfg.physics.rho,
-                    body: [cfg.physics.rho; mps_core::MAX_BODIES],
+                particles: ParticleView {
+                    grid: s.grid(),
+                    x: &p.x,
+                    y: &p.y,
+                    flags: &p.flags,
+                    kind: &p.kind,
+                    body: &p.body,
+                    densities: Densities {
+                        rho: cfg.physics.rho,
+                        body: [cfg.physics.rho; mps_core::MAX_BODIES],
+                    },
                 },
                 free: [false; mps_core::MAX_BODIES],
                 re: cfg.kernel.re_small * cfg.kernel.l0,

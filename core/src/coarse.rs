@@ -307,7 +307,7 @@ fn cholesky(f: &mut [f32], n: usize, band: usize) -> Result<(), Error> {
 mod tests {
     use super::*;
     use crate::particles::Kind;
-    use crate::ppe::{Csr, Densities, Operator, Projection, ProjectionParts, Work};
+    use crate::ppe::{Csr, Densities, Operator, ParticleView, Projection, ProjectionParts, Work};
 
     /// The operator with its entry list hidden: the coarse level probes it.
     struct Probed<'a, A: Operator>(&'a A);
@@ -393,13 +393,15 @@ mod tests {
             a.end_row(i, sum + comp, dir + comp).unwrap();
         }
         let parts = || ProjectionParts {
-            grid: &grid,
-            x: &x,
-            y: &y,
-            flags: &flags,
-            kind: &kind,
-            body: &[0u8; N],
-            densities,
+            particles: ParticleView {
+                grid: &grid,
+                x: &x,
+                y: &y,
+                flags: &flags,
+                kind: &kind,
+                body: &[0u8; N],
+                densities,
+            },
             free: [false; crate::capacity::MAX_BODIES],
             re: re_s,
             c0: 2.0 / 6.0,

@@ -112,7 +112,7 @@ impl<const N: usize> ProjectionParts<'_, N> {
     /// not fit.
     fn fill_rows(&self, rows: Range<usize>, col: &mut [u16], c: &mut [f32]) -> Option<usize> {
         let cap = col.len().min(c.len());
-        let (x, y) = (self.x, self.y);
+        let (x, y) = (self.particles.x, self.particles.y);
         let mut s = 0usize;
         for j in rows {
             if s + 2 > cap {

@@ -7,20 +7,8 @@ use super::*;
 /// storage, at the price of a neighbour search and a kernel evaluation per
 /// pair and product. Same pair weights as the assembled matrix.
 pub struct MatrixFree<'a, const N: usize> {
-    /// Neighbour grid of this step.
-    pub grid: &'a Grid<N>,
-    /// Positions.
-    pub x: &'a [f32],
-    /// Positions.
-    pub y: &'a [f32],
-    /// Particle flags ([`ACTIVE`], [`UNKNOWN`]).
-    pub flags: &'a [u8],
-    /// Particle kinds.
-    pub kind: &'a [Kind],
-    /// Body index of rigid particles.
-    pub body: &'a [u8],
-    /// The density of each particle in the PPE.
-    pub densities: Densities,
+    /// The particles, their grid and densities.
+    pub particles: ParticleView<'a, N>,
     /// Laplacian radius (m).
     pub re: f32,
     /// `2d/(lambda n0)` (1/m^2).
@@ -34,38 +22,29 @@ pub struct MatrixFree<'a, const N: usize> {
 }
 
 impl<const N: usize> MatrixFree<'_, N> {
-    #[inline(always)]
-    fn rho_of(&self, j: usize) -> f32 {
-        self.densities.of(self.kind[j], self.body[j])
-    }
-
     /// Calls `f(j, a_ij)` for every PPE neighbour `j` of row `i`.
     #[inline(always)]
     fn pairs(&self, i: usize, mut f: impl FnMut(usize, f32)) {
-        let rho_i = self.rho_of(i);
-        let (x, y, flags, kind) = (self.x, self.y, self.flags, self.kind);
-        self.grid
-            .for_each_neighbour(x, y, i, self.re, |j, _, _, r2| {
-                if flags[j] & ACTIVE == 0 || !kind[j].in_pressure_terms() {
-                    return;
-                }
-                f(
-                    j,
-                    pair_coefficient(self.coef, r2, self.re, rho_i, self.rho_of(j)),
-                );
-            });
+        let p = &self.particles;
+        let rho_i = p.rho_of(i);
+        p.pressure_neighbours(i, self.re, |j, r2| {
+            f(
+                j,
+                pair_coefficient(self.coef, r2, self.re, rho_i, p.rho_of(j)),
+            );
+        });
     }
 }
 
 impl<const N: usize> MatrixFree<'_, N> {
     /// `sum_j a_ij x_j` over row `i`'s unknown neighbours.
     fn off_row(&self, i: usize, x: &[f32]) -> f32 {
-        if self.flags[i] & UNKNOWN == 0 {
+        if self.particles.flags[i] & UNKNOWN == 0 {
             return 0.0;
         }
         let mut acc = 0.0f32;
         self.pairs(i, |j, a| {
-            if self.flags[j] & UNKNOWN != 0 {
+            if self.particles.flags[j] & UNKNOWN != 0 {
                 acc += a * x[j];
             }
         });
@@ -73,12 +52,12 @@ impl<const N: usize> MatrixFree<'_, N> {
     }
     /// The same sum restricted to `j < i` (`lower`) or `j > i`.
     fn off_row_part(&self, i: usize, x: &[f32], lower: bool) -> f32 {
-        if self.flags[i] & UNKNOWN == 0 {
+        if self.particles.flags[i] & UNKNOWN == 0 {
             return 0.0;
         }
         let mut acc = 0.0f32;
         self.pairs(i, |j, a| {
-            if self.flags[j] & UNKNOWN != 0 && (j < i) == lower {
+            if self.particles.flags[j] & UNKNOWN != 0 && (j < i) == lower {
                 acc += a * x[j];
             }
         });
@@ -95,14 +74,14 @@ impl<const N: usize> Operator for MatrixFree<'_, N> {
     }
     fn apply(&self, x: &[f32], y: &mut [f32]) {
         for i in 0..self.rows {
-            if self.flags[i] & UNKNOWN == 0 {
+            if self.particles.flags[i] & UNKNOWN == 0 {
                 y[i] = self.diag[i] * x[i];
                 continue;
             }
             let xi = x[i];
             let mut acc = 0.0f32;
             self.pairs(i, |j, a| {
-                let xj = if self.flags[j] & UNKNOWN != 0 {
+                let xj = if self.particles.flags[j] & UNKNOWN != 0 {
                     x[j]
                 } else {
                     0.0

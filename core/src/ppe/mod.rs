@@ -29,7 +29,7 @@ use crate::error::{Error, Param};
 use crate::grid::Grid;
 use crate::kernel::{weight, R_MIN_FRACTION};
 use crate::math::sqrtf;
-use crate::particles::{Kind, ACTIVE, UNKNOWN};
+use crate::particles::{Kind, Particles, ACTIVE, UNKNOWN};
 
 /// The density each particle carries in the PPE (9) and the correction
 /// (10): the water's for fluid, wall and dummy particles, its body's
@@ -66,6 +66,70 @@ impl Densities {
 pub fn pair_coefficient(coef: f32, r2: f32, re: f32, rho_i: f32, rho_j: f32) -> f32 {
     let w = weight(sqrtf(r2), re);
     coef * w * 2.0 / (rho_i + rho_j)
+}
+
+/// The particles as the PPE operators read them: this step's neighbour
+/// grid, the positions, flags, kinds and bodies, and the densities of
+/// eq. (9). The one home of the operators' neighbour rule
+/// ([`ParticleView::pressure_neighbours`]).
+#[derive(Clone, Copy)]
+pub struct ParticleView<'a, const N: usize> {
+    /// Neighbour grid of this step.
+    pub grid: &'a Grid<N>,
+    /// Positions.
+    pub x: &'a [f32],
+    /// Positions.
+    pub y: &'a [f32],
+    /// Particle flags ([`ACTIVE`], [`UNKNOWN`]).
+    pub flags: &'a [u8],
+    /// Particle kinds.
+    pub kind: &'a [Kind],
+    /// Body index of rigid particles.
+    pub body: &'a [u8],
+    /// The density of each particle in the PPE.
+    pub densities: Densities,
+}
+
+impl<'a, const N: usize> ParticleView<'a, N> {
+    /// The view of the particles `p` binned in `grid`, and beside it their
+    /// pressure, which the solve writes while the operators read the view.
+    pub fn split_pressure(
+        grid: &'a Grid<N>,
+        p: &'a mut Particles<N>,
+        densities: Densities,
+    ) -> (Self, &'a mut [f32; N]) {
+        let view = ParticleView {
+            grid,
+            x: &p.x,
+            y: &p.y,
+            flags: &p.flags,
+            kind: &p.kind,
+            body: &p.body,
+            densities,
+        };
+        (view, &mut p.p)
+    }
+
+    /// The density of particle `j` in the PPE.
+    #[inline(always)]
+    pub fn rho_of(&self, j: usize) -> f32 {
+        self.densities.of(self.kind[j], self.body[j])
+    }
+
+    /// Calls `f(j, r2)` for every neighbour `j` of `i` within `re` that
+    /// enters the pressure terms (active, not a dummy), `r2` its squared
+    /// distance, in the grid's order.
+    #[inline(always)]
+    pub fn pressure_neighbours(&self, i: usize, re: f32, mut f: impl FnMut(usize, f32)) {
+        let (flags, kind) = (self.flags, self.kind);
+        self.grid
+            .for_each_neighbour(self.x, self.y, i, re, |j, _, _, r2| {
+                if flags[j] & ACTIVE == 0 || !kind[j].in_pressure_terms() {
+                    return;
+                }
+                f(j, r2);
+            });
+    }
 }
 
 /// A linear operator `A` of the PPE, as the solvers see it. Rows are

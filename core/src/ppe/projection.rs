@@ -8,20 +8,8 @@ use core::cell::RefCell;
 /// rule, the kernel and the densities of the divergence `D` and the
 /// pairwise gradient `G = -D^T` at the small radius.
 pub struct ProjectionParts<'a, const N: usize> {
-    /// Neighbour grid of this step.
-    pub grid: &'a Grid<N>,
-    /// Positions.
-    pub x: &'a [f32],
-    /// Positions.
-    pub y: &'a [f32],
-    /// Particle flags ([`ACTIVE`], [`UNKNOWN`]).
-    pub flags: &'a [u8],
-    /// Particle kinds.
-    pub kind: &'a [Kind],
-    /// Body index of rigid particles.
-    pub body: &'a [u8],
-    /// The density of each particle in the PPE.
-    pub densities: Densities,
+    /// The particles, their grid and densities.
+    pub particles: ParticleView<'a, N>,
     /// Whether each body is free (moved by the pressure).
     pub free: [bool; MAX_BODIES],
     /// Small radius (m).
@@ -39,16 +27,12 @@ impl<const N: usize> ProjectionParts<'_, N> {
     /// Whether particle `j` is moved by the pressure (fluid, free bodies).
     #[inline(always)]
     fn moving(&self, j: usize) -> bool {
-        match self.kind[j] {
+        let p = &self.particles;
+        match p.kind[j] {
             Kind::Fluid => true,
-            Kind::Rigid => self.free[self.body[j] as usize],
+            Kind::Rigid => self.free[p.body[j] as usize],
             _ => false,
         }
-    }
-
-    #[inline(always)]
-    fn rho_of(&self, j: usize) -> f32 {
-        self.densities.of(self.kind[j], self.body[j])
     }
 
     /// Calls `f(k, c)` with the scalar `c = (d/n0) w / r^2` of every
@@ -57,15 +41,10 @@ impl<const N: usize> ProjectionParts<'_, N> {
     pub(super) fn scalars(&self, j: usize, mut f: impl FnMut(usize, f32)) {
         let re = self.re;
         let r2min = (re * R_MIN_FRACTION) * (re * R_MIN_FRACTION);
-        let (flags, kind) = (self.flags, self.kind);
-        self.grid
-            .for_each_neighbour(self.x, self.y, j, re, |k, _, _, r2| {
-                if flags[k] & ACTIVE == 0 || !kind[k].in_pressure_terms() {
-                    return;
-                }
-                let r2c = if r2 < r2min { r2min } else { r2 };
-                f(k, self.c0 * weight(sqrtf(r2), re) / r2c);
-            });
+        self.particles.pressure_neighbours(j, re, |k, r2| {
+            let r2c = if r2 < r2min { r2min } else { r2 };
+            f(k, self.c0 * weight(sqrtf(r2), re) / r2c);
+        });
     }
 
     /// Calls `f(k, cx, cy)` with `c_jk = (d/n0) w (r_k - r_j) / r^2` for
@@ -73,7 +52,7 @@ impl<const N: usize> ProjectionParts<'_, N> {
     /// the coefficients of the divergence and gradient models (4).
     #[inline(always)]
     fn coefficients(&self, j: usize, mut f: impl FnMut(usize, f32, f32)) {
-        let (x, y) = (self.x, self.y);
+        let (x, y) = (self.particles.x, self.particles.y);
         let (xj, yj) = (x[j], y[j]);
         // `r_k - r_j` as the grid computes it, so that the cached rows give
         // the same bits.
@@ -84,7 +63,7 @@ impl<const N: usize> ProjectionParts<'_, N> {
     /// particles that the pressure moves) or by the diagonal (unknowns).
     #[inline(always)]
     pub(super) fn needed(&self, j: usize) -> bool {
-        let f = self.flags[j];
+        let f = self.particles.flags[j];
         (f & ACTIVE != 0 && self.moving(j)) || f & UNKNOWN != 0
     }
 
@@ -132,7 +111,7 @@ impl<const N: usize> ProjectionParts<'_, N> {
         let mut cursor = 0;
         let n = self.rows.min(out.len()).min(lap.len());
         for i in 0..n {
-            out[i] = if self.flags[i] & UNKNOWN != 0 {
+            out[i] = if self.particles.flags[i] & UNKNOWN != 0 {
                 (1.0 - blend) * (self.k_diag_row(i, &mut cursor, true) + comp) + blend * lap[i]
             } else {
                 self.skip(&mut cursor);
@@ -148,7 +127,7 @@ impl<const N: usize> ProjectionParts<'_, N> {
             bx += cx;
             by += cy;
             if self.moving(j) {
-                s += (cx * cx + cy * cy) / self.rho_of(j);
+                s += (cx * cx + cy * cy) / self.particles.rho_of(j);
             }
         };
         if cached {
@@ -157,7 +136,7 @@ impl<const N: usize> ProjectionParts<'_, N> {
             self.coefficients(i, &mut add);
         }
         if self.moving(i) {
-            s += (bx * bx + by * by) / self.rho_of(i);
+            s += (bx * bx + by * by) / self.particles.rho_of(i);
         }
         s
     }
@@ -234,7 +213,7 @@ impl<const N: usize, L: Operator> Projection<'_, N, L> {
     fn apply_cached(&self, cache: CoefficientCache<'_>, x: &[f32], y: &mut [f32]) {
         let pp = &self.parts;
         let k = 1.0 - self.blend;
-        let flags = pp.flags;
+        let flags = pp.particles.flags;
         let n = pp.rows;
         let Ok(mut scratch) = self.scratch.try_borrow_mut() else {
             return;
@@ -269,7 +248,7 @@ impl<const N: usize, L: Operator> Projection<'_, N, L> {
                         gx += cc[0] * xs;
                         gy += cc[1] * xs;
                     }
-                    let sc = k / pp.rho_of(j);
+                    let sc = k / pp.particles.rho_of(j);
                     gx *= sc;
                     gy *= sc;
                 }
@@ -329,7 +308,7 @@ impl<const N: usize, L: Operator> Operator for Projection<'_, N, L> {
         let n = pp.rows;
         let e = self.blend;
         let k = 1.0 - e;
-        let flags = pp.flags;
+        let flags = pp.particles.flags;
         let unknown = |i: usize| flags[i] & UNKNOWN != 0;
         self.lap.apply(x, y);
         for i in 0..n {
@@ -371,7 +350,7 @@ impl<const N: usize, L: Operator> Operator for Projection<'_, N, L> {
                     all_kept = false;
                 }
             });
-            let s = k / pp.rho_of(j);
+            let s = k / pp.particles.rho_of(j);
             let (gx, gy) = (s * gx, s * gy);
             if gx == 0.0 && gy == 0.0 {
                 continue;
@@ -422,7 +401,7 @@ impl<const N: usize, L: Operator> Operator for Projection<'_, N, L> {
         {
             return false;
         }
-        let flags = pp.flags;
+        let flags = pp.particles.flags;
         let coarse = |i: usize| flags[i] & UNKNOWN != 0 && agg[i] != u16::MAX;
         for i in 0..n {
             if coarse(i) {
@@ -478,7 +457,7 @@ impl<const N: usize, L: Operator> Operator for Projection<'_, N, L> {
             if !fits {
                 return false;
             }
-            let sj = k / pp.rho_of(j);
+            let sj = k / pp.particles.rho_of(j);
             for &(a, ax, ay) in &touched[..nt] {
                 for &(b, bx, by) in &touched[..nt] {
                     add(a, b, sj * (ax * bx + ay * by));

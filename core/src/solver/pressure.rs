@@ -301,37 +301,29 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             crate::config::PpeOperator::Laplacian => None,
             crate::config::PpeOperator::Projection { blend } => Some(blend),
         };
-        // The projection operator's particle data, built where the borrows
-        // allow (before the diagonal is set, and again for the solve).
-        macro_rules! projection_parts {
-            ($p:expr) => {
-                ppe::ProjectionParts {
-                    grid: &self.grid,
-                    x: &$p.x,
-                    y: &$p.y,
-                    flags: &$p.flags,
-                    kind: &$p.kind,
-                    body: &$p.body,
-                    densities,
-                    free,
-                    re: cfg.kernel.re_small * l0,
-                    c0: operators::DIM / self.small.n0,
-                    rows: len,
-                    cache: None,
-                }
-            };
-        }
+        let (re_small, c0) = (cfg.kernel.re_small * l0, operators::DIM / self.small.n0);
+        let (view, pressure) =
+            ppe::ParticleView::split_pressure(&self.grid, &mut self.parts, densities);
+        // The projection operator's particle data (before the diagonal is
+        // set, and again for the solve).
+        let projection_parts = || ppe::ProjectionParts {
+            particles: view,
+            free,
+            re: re_small,
+            c0,
+            rows: len,
+            cache: None,
+        };
         // The projection's coefficients are evaluated once per solve into
         // the matrix slots the Laplacian leaves free, when they fit (else
         // at every product; the same bits either way).
         let mut cached = None;
         if let Some(blend) = blend {
-            let p = &self.parts;
             let (lap, col, val) = self.a.split_spare();
-            cached = projection_parts!(p).fill_cache(col, val);
+            cached = projection_parts().fill_cache(col, val);
             // The blended diagonal replaces the Laplacian's (the products
             // of the Laplacian read their own row data, not this diagonal).
-            let mut parts = projection_parts!(p);
+            let mut parts = projection_parts();
             if let Some(fill) = cached {
                 parts = parts.with_cache(col, val, fill);
             }
@@ -339,19 +331,18 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             parts.blended_diag(blend, comp, lap_diag, &mut self.work.r[..len]);
             self.a.set_diag(&self.work.r[..len]);
         }
-        let p = &mut self.parts;
         let (lap, col, val) = self.a.split_spare();
         let (slots, row_slots) = cached.map_or((0, 0), |f| (f.slots, f.row_slots));
         let (cache_col, coarse_col) = col.split_at_mut(slots);
         let (cache_val, coarse_val) = val.split_at_mut(slots);
         let (cache_val, scratch) = cache_val.split_at_mut(row_slots);
-        let mut parts = projection_parts!(p);
+        let mut parts = projection_parts();
         if let Some(fill) = cached {
             parts = parts.with_cache(cache_col, cache_val, fill);
         }
-        let (b, x, work) = (&self.b[..], &mut p.p[..], &mut self.work);
+        let (b, x, work) = (&self.b[..], &mut pressure[..], &mut self.work);
         let grid = &self.grid;
-        let flags = &p.flags[..];
+        let flags = view.flags;
         #[allow(clippy::too_many_arguments)]
         fn run<const N: usize, A: ppe::Operator>(
             c: &Config,
@@ -376,7 +367,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 // overwrites anyway.
                 let n = op.rows();
                 let (d, q) = (&mut w.d[..n], &mut w.q[..n]);
-                coarse = Some(coarse::Coarse::build(op, grid, flags, spare.0, spare.1, d, q)?);
+                let level = coarse::Coarse::build(op, grid, flags, spare.0, spare.1, d, q)?;
+                coarse = Some(level);
             }
             let diag = op.diag();
             let r = match ppe::System::new(op, b, x, tol, max) {
@@ -392,13 +384,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         let report = if M == 0 {
             // Matrix-free mode: the operator is recomputed from positions.
             let op = ppe::MatrixFree {
-                grid: &self.grid,
-                x: &p.x,
-                y: &p.y,
-                flags: &p.flags,
-                kind: &p.kind,
-                body: &p.body,
-                densities,
+                particles: view,
                 re: cfg.kernel.re_lap * l0,
                 coef: 2.0 * operators::DIM / (self.lap.lambda * l0 * l0 * self.lap.n0),
                 comp,
