@@ -247,3 +247,13 @@ impl core::fmt::Display for Error {
         }
     }
 }
+
+/// `Ok` if `ok`, else the [`Error::InvalidParameter`] naming `name` with
+/// `reason`: the checks of the configuration and of the case builders.
+pub(crate) fn require(ok: bool, name: Param, reason: &'static str) -> Result<(), Error> {
+    if ok {
+        Ok(())
+    } else {
+        Err(Error::InvalidParameter { name, reason })
+    }
+}

@@ -134,37 +134,23 @@ pub fn build_block<const N: usize, const M: usize>(
     s: &mut Solver<N, M>,
     c: &BlockCase,
 ) -> Result<Built, Error> {
-    if !(c.density.is_finite() && c.density > 0.0) {
-        return Err(Error::InvalidParameter {
-            name: Param::Density,
-            reason: "must be > 0",
-        });
-    }
-    check_layout(c.gap, c.headroom, c.fluid_nx, &c.tank)?;
+    let density_ok = c.density.is_finite() && c.density > 0.0;
+    require(density_ok, Param::Density, "must be > 0")?;
+    let layout = Layout::new(&c.config, &c.tank, (c.fluid_nx, c.fluid_ny), c.packing);
+    let w = layout.water(c.gap, c.headroom)?;
     let l0 = c.config.kernel.l0;
-    let pool = c.pool();
-    let w = Water::of(l0, &c.tank, (c.fluid_nx, c.fluid_ny), pool)?;
     let hb = (c.block_ny as f32 - 1.0) * 0.5 * l0;
     let cy = w.top_fluid + l0 + c.gap + hb;
-    let cx = w.centre();
-    let top = maxf_(w.wall_top, cy + hb + l0) + c.headroom;
-    let mut cfg = c.config;
-    cfg.domain = w.domain(top);
-    s.reset(cfg)?;
-    add_water(s, &c.tank, (c.fluid_nx, c.fluid_ny), pool)?;
-    let body = s.add_body(BodySpec {
-        cx,
+    let block = BodySpec {
+        cx: w.centre(),
         cy,
         nx: c.block_nx,
         ny: c.block_ny,
         angle: 0.0,
         motion: Motion::Free { density: c.density },
         shape: Shape::Rectangle,
-    })?;
+    };
+    let body = layout.add(s, &w, cy + hb, c.headroom, block)?;
     s.add_gauge(body, 0.0, -hb)?;
-    Ok(Built {
-        counts: Counts::of(s),
-        body,
-        gauges: 1,
-    })
+    Ok(Built::of(s, body, 1))
 }

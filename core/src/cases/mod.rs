@@ -28,7 +28,7 @@
 //! then the tank (bottom rows, then side columns), then the body.
 
 use crate::config::{Config, Domain, LinearSolverKind};
-use crate::error::{Error, Param};
+use crate::error::{require, Error, Param};
 use crate::particles::Kind;
 use crate::rigid::{BodySpec, Motion, Shape};
 use crate::solver::Solver;
@@ -227,6 +227,18 @@ pub struct Built {
     pub gauges: usize,
 }
 
+impl Built {
+    /// The counts of `s` once its case is built, with `body` and its
+    /// `gauges`.
+    fn of<const N: usize, const M: usize>(s: &Solver<N, M>, body: usize, gauges: usize) -> Built {
+        Built {
+            counts: Counts::of(s),
+            body,
+            gauges,
+        }
+    }
+}
+
 /// The configuration of every shipped case: the default scheme at spacing
 /// `l0` (m) and step cap `dt_max` (s), solved with the two-level
 /// preconditioner (`pcg_coarse`, as in every case file).
@@ -334,28 +346,76 @@ fn add_water<const N: usize, const M: usize>(
     }
 }
 
+/// The water and tank of a block or plate case on the lattice of its
+/// packing: what their builders share.
+struct Layout<'a> {
+    config: &'a Config,
+    tank: &'a Tank,
+    fluid: (u32, u32),
+    pool: Option<TriangularPool>,
+}
+
+impl<'a> Layout<'a> {
+    fn new(config: &'a Config, tank: &'a Tank, fluid: (u32, u32), packing: Packing) -> Self {
+        let pool = packing.pool(config.kernel.l0, fluid, tank);
+        Layout {
+            config,
+            tank,
+            fluid,
+            pool,
+        }
+    }
+
+    /// Where the water lies, once the case's `gap` and `headroom` pass
+    /// [`check_layout`].
+    fn water(&self, gap: f32, headroom: f32) -> Result<Water, Error> {
+        check_layout(gap, headroom, self.fluid.0, self.tank)?;
+        Water::of(self.config.kernel.l0, self.tank, self.fluid, self.pool)
+    }
+
+    /// Resets `s` with the case's configuration on the domain of `w` up to
+    /// `headroom` above the body (its highest particle at `body_top`) or
+    /// the walls, whichever is higher; adds the water, the tank and the
+    /// body `spec`, and returns the body's index.
+    fn add<const N: usize, const M: usize>(
+        &self,
+        s: &mut Solver<N, M>,
+        w: &Water,
+        body_top: f32,
+        headroom: f32,
+        spec: BodySpec,
+    ) -> Result<usize, Error> {
+        let top = maxf_(w.wall_top, body_top + self.config.kernel.l0) + headroom;
+        let mut cfg = *self.config;
+        cfg.domain = w.domain(top);
+        s.reset(cfg)?;
+        add_water(s, self.tank, self.fluid, self.pool)?;
+        s.add_body(spec)
+    }
+}
+
+/// The motion of a forced entry: straight down at `velocity` (m/s).
+fn entry(velocity: f32) -> Motion {
+    Motion::Forced {
+        vx: 0.0,
+        vy: -velocity,
+    }
+}
+
 /// The checks the block and the plate layouts share: gap and headroom
 /// finite and >= 0, the fluid no wider than the tank.
 fn check_layout(gap: f32, headroom: f32, fluid_nx: u32, tank: &Tank) -> Result<(), Error> {
-    if !(gap.is_finite() && gap >= 0.0) {
-        return Err(Error::InvalidParameter {
-            name: Param::Gap,
-            reason: "must be >= 0",
-        });
-    }
-    if !(headroom.is_finite() && headroom >= 0.0) {
-        return Err(Error::InvalidParameter {
-            name: Param::Headroom,
-            reason: "must be >= 0",
-        });
-    }
-    if fluid_nx > tank.inner_width {
-        return Err(Error::InvalidParameter {
-            name: Param::FluidNx,
-            reason: "wider than the tank",
-        });
-    }
-    Ok(())
+    require(gap.is_finite() && gap >= 0.0, Param::Gap, "must be >= 0")?;
+    require(
+        headroom.is_finite() && headroom >= 0.0,
+        Param::Headroom,
+        "must be >= 0",
+    )?;
+    require(
+        fluid_nx <= tank.inner_width,
+        Param::FluidNx,
+        "wider than the tank",
+    )
 }
 
 fn maxf_(a: f32, b: f32) -> f32 {

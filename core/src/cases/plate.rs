@@ -108,57 +108,36 @@ pub fn build_plate<const N: usize, const M: usize>(
     s: &mut Solver<N, M>,
     c: &PlateCase,
 ) -> Result<Built, Error> {
-    if !(c.angle_deg.is_finite() && c.angle_deg >= 0.0 && c.angle_deg <= 45.0) {
-        return Err(Error::InvalidParameter {
-            name: Param::AngleDeg,
-            reason: "must be in [0, 45] degrees",
-        });
-    }
-    if !(c.velocity.is_finite() && c.velocity > 0.0) {
-        return Err(Error::InvalidParameter {
-            name: Param::Velocity,
-            reason: "must be > 0",
-        });
-    }
-    check_layout(c.gap, c.headroom, c.fluid_nx, &c.tank)?;
+    let angle_ok = c.angle_deg.is_finite() && c.angle_deg >= 0.0 && c.angle_deg <= 45.0;
+    require(angle_ok, Param::AngleDeg, "must be in [0, 45] degrees")?;
+    let velocity_ok = c.velocity.is_finite() && c.velocity > 0.0;
+    require(velocity_ok, Param::Velocity, "must be > 0")?;
+    let layout = Layout::new(&c.config, &c.tank, (c.fluid_nx, c.fluid_ny), c.packing);
+    let w = layout.water(c.gap, c.headroom)?;
     let l0 = c.config.kernel.l0;
     let a = c.angle_deg * (core::f32::consts::PI / 180.0);
     let (sa, ca) = (crate::math::sinf(a), crate::math::cosf(a));
     let hx = (c.plate_nx as f32 - 1.0) * 0.5 * l0;
     let hy = (c.plate_ny as f32 - 1.0) * 0.5 * l0;
-    let pool = c.pool();
-    let w = Water::of(l0, &c.tank, (c.fluid_nx, c.fluid_ny), pool)?;
     // The plate is turned clockwise by alpha, so its right end is the lower
     // one: the wetting front then runs leftwards and the water under the
     // bottom centre moves to -x, the sign of the paper's Table 2 (u < 0).
     // Lowest particle: the corner (+hx, -hy).
     let low = w.top_fluid + l0 + c.gap;
     let cy = low + hx * sa + hy * ca;
-    let cx = w.centre();
     let high = cy + hx * sa + hy * ca;
-    let top = maxf_(w.wall_top, high + l0) + c.headroom;
-    let mut cfg = c.config;
-    cfg.domain = w.domain(top);
-    s.reset(cfg)?;
-    add_water(s, &c.tank, (c.fluid_nx, c.fluid_ny), pool)?;
-    let body = s.add_body(BodySpec {
-        cx,
+    let plate = BodySpec {
+        cx: w.centre(),
         cy,
         nx: c.plate_nx,
         ny: c.plate_ny,
         angle: -a,
-        motion: Motion::Forced {
-            vx: 0.0,
-            vy: -c.velocity,
-        },
+        motion: entry(c.velocity),
         shape: Shape::Rectangle,
-    })?;
+    };
+    let body = layout.add(s, &w, high, c.headroom, plate)?;
     for g in c.gauges {
         s.add_transducer(body, g, -hy, c.sensor_face, c.sensor_tau)?;
     }
-    Ok(Built {
-        counts: Counts::of(s),
-        body,
-        gauges: c.gauges.len(),
-    })
+    Ok(Built::of(s, body, c.gauges.len()))
 }

@@ -157,28 +157,16 @@ pub fn build_wedge<const N: usize, const M: usize>(
     s: &mut Solver<N, M>,
     c: &WedgeCase,
 ) -> Result<Built, Error> {
-    if !(c.deadrise_deg.is_finite() && c.deadrise_deg > 0.0 && c.deadrise_deg < 90.0) {
-        return Err(Error::InvalidParameter {
-            name: Param::Deadrise,
-            reason: "must be in (0, 90) degrees",
-        });
-    }
-    if !(c.velocity.is_finite() && c.velocity > 0.0) {
-        return Err(Error::InvalidParameter {
-            name: Param::Velocity,
-            reason: "must be > 0",
-        });
-    }
+    let deadrise_ok = c.deadrise_deg.is_finite() && c.deadrise_deg > 0.0 && c.deadrise_deg < 90.0;
+    require(deadrise_ok, Param::Deadrise, "must be in (0, 90) degrees")?;
+    let velocity_ok = c.velocity.is_finite() && c.velocity > 0.0;
+    require(velocity_ok, Param::Velocity, "must be > 0")?;
     check_layout(c.gap, c.headroom, c.fluid_nx, &c.tank)?;
     let l0 = c.config.kernel.l0;
     // The tank's inner wall faces are half a spacing inside its innermost
     // wall particles, `inner_width l0 / 2` from the centre line.
-    if !(c.extent() < c.tank.inner_width as f32 * 0.5 * l0) {
-        return Err(Error::InvalidParameter {
-            name: Param::WedgeWidth,
-            reason: "the wedge is wider than the tank",
-        });
-    }
+    let fits = c.extent() < c.tank.inner_width as f32 * 0.5 * l0;
+    require(fits, Param::WedgeWidth, "the wedge is wider than the tank")?;
     let (cx, cy) = c.keel();
     let top = maxf_(c.tank.side_height as f32 * l0, cy + c.height() + l0) + c.headroom;
     let mut cfg = c.config;
@@ -192,17 +180,10 @@ pub fn build_wedge<const N: usize, const M: usize>(
         nx: c.face_particles,
         ny: c.layers,
         angle: 0.0,
-        motion: Motion::Forced {
-            vx: 0.0,
-            vy: -c.velocity,
-        },
+        motion: entry(c.velocity),
         shape: Shape::Wedge {
             deadrise: c.deadrise(),
         },
     })?;
-    Ok(Built {
-        counts: Counts::of(s),
-        body,
-        gauges: 0,
-    })
+    Ok(Built::of(s, body, 0))
 }

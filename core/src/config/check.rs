@@ -2,26 +2,22 @@
 //! check (beside the group's fields) and those that span groups.
 
 use super::*;
-use crate::error::{ConfigKey, Error, Param};
+use crate::error::{require, ConfigKey, Error, Param};
 
 /// The parameters of one case-file table: `key("time")("courant")`.
 pub(super) fn key(table: &'static str) -> impl Fn(&'static str) -> Param {
     move |key| Param::Config(ConfigKey { table, key })
 }
 
-/// `Ok` if `ok`, else the error naming `name` with `reason`.
-pub(super) fn require(ok: bool, name: Param, reason: &'static str) -> Result<(), Error> {
-    if ok {
-        Ok(())
-    } else {
-        Err(Error::InvalidParameter { name, reason })
-    }
-}
-
 /// A finite value `> 0`.
 pub(super) fn positive(v: f32, name: Param) -> Result<(), Error> {
     require(v.is_finite(), name, "must be finite")?;
     require(v > 0.0, name, "must be > 0")
+}
+
+/// A finite value `>= 0`.
+pub(super) fn non_negative(v: f32, name: Param) -> Result<(), Error> {
+    require(v.is_finite() && v >= 0.0, name, "must be finite and >= 0")
 }
 
 impl Config {

@@ -1,8 +1,8 @@
 //! The choices of a run's scheme (solver, gradient, source, operator,
 //! surface test, collision, shifting) and the grid domain.
 
-use super::check::{key, require};
-use crate::error::{Error, Param};
+use super::check::key;
+use crate::error::{require, Error, Param};
 
 /// The rectangle covered by the neighbour grid, in metres. A fluid particle
 /// that leaves it is dropped from the computation and counted.

@@ -9,8 +9,8 @@
 mod check;
 mod choices;
 
-use crate::error::Error;
-use check::{key, positive, require};
+use crate::error::{require, Error};
+use check::{key, non_negative, positive};
 pub use choices::*;
 
 /// The kernel of the particle interactions: the spacing and the radii.
@@ -185,11 +185,7 @@ impl Physics {
         positive(self.rho, k("water_density_kg_m3"))?;
         require(self.gx.is_finite(), k("gravity_x_m_s2"), "must be finite")?;
         require(self.gy.is_finite(), k("gravity_y_m_s2"), "must be finite")?;
-        require(
-            self.nu.is_finite() && self.nu >= 0.0,
-            k("viscosity_m2_s"),
-            "must be finite and >= 0",
-        )
+        non_negative(self.nu, k("viscosity_m2_s"))
     }
 }
 
@@ -297,11 +293,7 @@ impl Pressure {
             "must be in (0, 1]",
         )?;
         let t = self.source.density_time();
-        require(
-            t.is_finite() && t >= 0.0,
-            k("source.divergence.density_time_s"),
-            "must be finite and >= 0",
-        )?;
+        non_negative(t, k("source.divergence.density_time_s"))?;
         if let PpeOperator::Projection { blend } = self.operator {
             require(
                 (0.0..=1.0).contains(&blend),
@@ -309,11 +301,7 @@ impl Pressure {
                 "must be in [0, 1]",
             )?;
         }
-        require(
-            self.compressibility.is_finite() && self.compressibility >= 0.0,
-            k("compressibility_per_pa"),
-            "must be finite and >= 0",
-        )
+        non_negative(self.compressibility, k("compressibility_per_pa"))
     }
 }
 
