@@ -27,7 +27,7 @@
 //! Storage: the slots the PPE matrix leaves free ([`crate::ppe::Csr::split_spare`]);
 //! a capacity error when they do not fit.
 
-use crate::error::{Error, Param};
+use crate::error::{require, Error, Param};
 use crate::grid::{Grid, NO_CELL};
 use crate::math::sqrtf;
 use crate::particles::{ACTIVE, UNKNOWN};
@@ -81,12 +81,11 @@ impl<'a> Coarse<'a> {
     ) -> Result<Self, Error> {
         let n = a.rows();
         let (nx, ny) = grid.dims();
-        if nx == 0 || ny == 0 || flags.len() < n || v.len() < n || w.len() < n {
-            return Err(Error::InvalidParameter {
-                name: Param::CoarseLevel,
-                reason: "needs a configured grid and vectors of the operator's rows",
-            });
-        }
+        require(
+            nx != 0 && ny != 0 && flags.len() >= n && v.len() >= n && w.len() >= n,
+            Param::CoarseLevel,
+            "needs a configured grid and vectors of the operator's rows",
+        )?;
         let nax = nx.div_ceil(2);
         let nf = (nax * ny.div_ceil(2)) as usize;
         let exceeded = |cap: usize| Error::CapacityExceeded {
@@ -118,12 +117,7 @@ impl<'a> Coarse<'a> {
                 nc += 1;
             }
         }
-        if nc == 0 {
-            return Err(Error::InvalidParameter {
-                name: Param::CoarseLevel,
-                reason: "no unknowns",
-            });
-        }
+        require(nc != 0, Param::CoarseLevel, "no unknowns")?;
         // Half band: the farthest coupled aggregate in the numbering.
         let nay = ny.div_ceil(2);
         let mut band = 0usize;
@@ -288,12 +282,11 @@ fn cholesky(f: &mut [f32], n: usize, band: usize) -> Result<(), Error> {
                 s -= f[j * w + band - (j - m)] as f64 * f[k * w + band - (k - m)] as f64;
             }
             if k == j {
-                if !(s > 0.0) {
-                    return Err(Error::InvalidParameter {
-                        name: Param::CoarseLevel,
-                        reason: "the coarse operator is not positive definite",
-                    });
-                }
+                require(
+                    s > 0.0,
+                    Param::CoarseLevel,
+                    "the coarse operator is not positive definite",
+                )?;
                 f[j * w + band] = sqrtf(s as f32);
             } else {
                 f[j * w + band - (j - k)] = (s / f[k * w + band] as f64) as f32;

@@ -249,11 +249,28 @@ impl core::fmt::Display for Error {
 }
 
 /// `Ok` if `ok`, else the [`Error::InvalidParameter`] naming `name` with
-/// `reason`: the checks of the configuration and of the case builders.
+/// `reason`: the checks of the public functions' arguments.
+#[inline]
 pub(crate) fn require(ok: bool, name: Param, reason: &'static str) -> Result<(), Error> {
     if ok {
         Ok(())
     } else {
         Err(Error::InvalidParameter { name, reason })
+    }
+}
+
+/// A finite value `>= 0`, else the [`Error::InvalidParameter`] naming `name`.
+pub(crate) fn non_negative(v: f32, name: Param) -> Result<(), Error> {
+    require(v.is_finite() && v >= 0.0, name, "must be finite and >= 0")
+}
+
+/// `Ok` if `ok`, else the [`Error::CapacityExceeded`] of the store `what`
+/// (of `capacity` items).
+#[inline]
+pub(crate) fn fits(ok: bool, what: &'static str, capacity: usize) -> Result<(), Error> {
+    if ok {
+        Ok(())
+    } else {
+        Err(Error::CapacityExceeded { what, capacity })
     }
 }

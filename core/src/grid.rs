@@ -10,7 +10,7 @@
 //! fixed, which keeps every sum deterministic. Indices are `u16`, so a grid
 //! holds at most 65 535 particles.
 
-use crate::error::{Error, Param};
+use crate::error::{fits, require, Error, Param};
 
 /// Cell index of a particle that is not binned (inactive or out of domain).
 pub const NO_CELL: u32 = u16::MAX as u32;
@@ -71,31 +71,16 @@ impl<const N: usize> Grid<N> {
         ymax: f32,
         h: f32,
     ) -> Result<(), Error> {
-        if !(h > 0.0 && h.is_finite()) {
-            return Err(Error::InvalidParameter {
-                name: Param::CellSize,
-                reason: "must be > 0",
-            });
-        }
+        require(h > 0.0 && h.is_finite(), Param::CellSize, "must be > 0")?;
         let fx = (xmax - xmin) / h;
         let fy = (ymax - ymin) / h;
         // One slot of `start` per cell, and NO_CELL must stay unused.
         let cap = N.saturating_sub(1).min(MAX_PARTICLES - 1);
-        if !(fx < cap as f32 && fy < cap as f32) {
-            return Err(Error::CapacityExceeded {
-                what: "grid cells",
-                capacity: cap,
-            });
-        }
+        fits(fx < cap as f32 && fy < cap as f32, "grid cells", cap)?;
         let nx = (fx as u32).max(1) + if (fx as u32) as f32 == fx { 0 } else { 1 };
         let ny = (fy as u32).max(1) + if (fy as u32) as f32 == fy { 0 } else { 1 };
         let ncells = nx as usize * ny as usize;
-        if ncells > cap {
-            return Err(Error::CapacityExceeded {
-                what: "grid cells",
-                capacity: cap,
-            });
-        }
+        fits(ncells <= cap, "grid cells", cap)?;
         self.xmin = xmin;
         self.ymin = ymin;
         self.xmax = xmax;

@@ -64,24 +64,11 @@ pub fn build_dam_break<const N: usize, const M: usize>(
     s: &mut Solver<N, M>,
     c: &DamBreakCase,
 ) -> Result<Counts, Error> {
-    if c.width == 0 {
-        return Err(Error::InvalidParameter {
-            name: Param::Width,
-            reason: "must be >= 1",
-        });
-    }
-    if c.tank_widths < 2 {
-        return Err(Error::InvalidParameter {
-            name: Param::TankWidths,
-            reason: "must be >= 2",
-        });
-    }
+    require(c.width != 0, Param::Width, "must be >= 1")?;
+    require(c.tank_widths >= 2, Param::TankWidths, "must be >= 2")?;
     let l0 = c.config.kernel.l0;
     let tank = c.tank();
-    let mut cfg = c.config;
-    cfg.domain = tank_domain(l0, &tank, (tank.side_height as f32 + c.width as f32) * l0);
-    s.reset(cfg)?;
-    s.add_rect(Kind::Fluid, 0.0, 0.0, c.width, 2 * c.width)?;
-    add_tank(s, &tank)?;
+    let top = (tank.side_height as f32 + c.width as f32) * l0;
+    square_water(s, &c.config, &tank, (c.width, 2 * c.width), top)?;
     Ok(Counts::of(s))
 }

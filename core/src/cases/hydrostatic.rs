@@ -62,18 +62,11 @@ pub fn build_hydrostatic<const N: usize, const M: usize>(
     s: &mut Solver<N, M>,
     c: &HydrostaticCase,
 ) -> Result<Counts, Error> {
-    if c.width == 0 || c.depth == 0 {
-        return Err(Error::InvalidParameter {
-            name: Param::Width,
-            reason: "width and depth must be >= 1",
-        });
-    }
+    let sized = c.width != 0 && c.depth != 0;
+    require(sized, Param::Width, "width and depth must be >= 1")?;
     let l0 = c.config.kernel.l0;
     let tank = c.tank();
-    let mut cfg = c.config;
-    cfg.domain = tank_domain(l0, &tank, (tank.side_height as f32 + 4.0) * l0);
-    s.reset(cfg)?;
-    s.add_rect(Kind::Fluid, 0.0, 0.0, c.width, c.depth)?;
-    add_tank(s, &tank)?;
+    let top = (tank.side_height as f32 + 4.0) * l0;
+    square_water(s, &c.config, &tank, (c.width, c.depth), top)?;
     Ok(Counts::of(s))
 }

@@ -28,7 +28,7 @@
 //! then the tank (bottom rows, then side columns), then the body.
 
 use crate::config::{Config, Domain, LinearSolverKind};
-use crate::error::{require, Error, Param};
+use crate::error::{fits, require, Error, Param};
 use crate::particles::Kind;
 use crate::rigid::{BodySpec, Motion, Shape};
 use crate::solver::Solver;
@@ -162,25 +162,9 @@ pub fn add_tank<const N: usize, const M: usize>(
     s: &mut Solver<N, M>,
     t: &Tank,
 ) -> Result<(), Error> {
-    if t.wall_layers == 0 {
-        return Err(Error::InvalidParameter {
-            name: Param::TankWallLayers,
-            reason: "must be >= 1",
-        });
-    }
-    if t.inner_width == 0 {
-        return Err(Error::InvalidParameter {
-            name: Param::TankInnerWidth,
-            reason: "must be >= 1",
-        });
-    }
-    let need = s.len().saturating_add(t.particle_count());
-    if need > N {
-        return Err(Error::CapacityExceeded {
-            what: "particles",
-            capacity: N,
-        });
-    }
+    require(t.wall_layers != 0, Param::TankWallLayers, "must be >= 1")?;
+    require(t.inner_width != 0, Param::TankInnerWidth, "must be >= 1")?;
+    room(s, t.particle_count())?;
     let l0 = s.config().kernel.l0;
     let l = t.wall_layers as i64 + t.dummy_layers as i64;
     let w = t.inner_width as i64;
@@ -301,12 +285,11 @@ impl Water {
                 wall_top: t.side_height as f32 * l0,
             },
             Some(p) => {
-                if t.dummy_layers != 0 || fluid_nx != t.inner_width {
-                    return Err(Error::InvalidParameter {
-                        name: Param::TriangularPool,
-                        reason: "needs no dummy layers and fluid columns filling the tank",
-                    });
-                }
+                require(
+                    t.dummy_layers == 0 && fluid_nx == t.inner_width,
+                    Param::TriangularPool,
+                    "needs no dummy layers and fluid columns filling the tank",
+                )?;
                 let (dx, dy) = TriangularPool::spacing(l0);
                 Water {
                     dx,
@@ -327,6 +310,26 @@ impl Water {
     fn centre(&self) -> f32 {
         (self.columns as f32 - 1.0) * 0.5 * self.dx
     }
+}
+
+/// [`Error::CapacityExceeded`] unless `count` more particles fit in `s`.
+fn room<const N: usize, const M: usize>(s: &Solver<N, M>, count: usize) -> Result<(), Error> {
+    fits(s.len().saturating_add(count) <= N, "particles", N)
+}
+
+/// Resets `s` with `config` on the domain of `tank` up to `top` (m), then
+/// adds the square lattice's water (`fluid` columns and rows) and the tank.
+fn square_water<const N: usize, const M: usize>(
+    s: &mut Solver<N, M>,
+    config: &Config,
+    tank: &Tank,
+    fluid: (u32, u32),
+    top: f32,
+) -> Result<(), Error> {
+    let mut cfg = *config;
+    cfg.domain = tank_domain(config.kernel.l0, tank, top);
+    s.reset(cfg)?;
+    add_water(s, tank, fluid, None)
 }
 
 /// Adds the water and its tank: the square lattice's rectangle and tank, or

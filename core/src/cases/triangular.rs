@@ -135,18 +135,12 @@ pub fn add_triangular_pool<const N: usize, const M: usize>(
     s: &mut Solver<N, M>,
     p: &TriangularPool,
 ) -> Result<(), Error> {
-    if p.columns < 2 || p.rows == 0 || p.wall_layers == 0 || p.side_rows < p.rows {
-        return Err(Error::InvalidParameter {
-            name: Param::TriangularPool,
-            reason: "needs columns >= 2, rows >= 1, wall_layers >= 1 and side_rows >= rows",
-        });
-    }
-    if s.len().saturating_add(p.particle_count()) > N {
-        return Err(Error::CapacityExceeded {
-            what: "particles",
-            capacity: N,
-        });
-    }
+    require(
+        p.columns >= 2 && p.rows != 0 && p.wall_layers != 0 && p.side_rows >= p.rows,
+        Param::TriangularPool,
+        "needs columns >= 2, rows >= 1, wall_layers >= 1 and side_rows >= rows",
+    )?;
+    room(s, p.particle_count())?;
     let l0 = s.config().kernel.l0;
     let mut result = Ok(());
     for pass in [Kind::Fluid, Kind::Wall] {

@@ -169,11 +169,7 @@ pub fn build_wedge<const N: usize, const M: usize>(
     require(fits, Param::WedgeWidth, "the wedge is wider than the tank")?;
     let (cx, cy) = c.keel();
     let top = maxf_(c.tank.side_height as f32 * l0, cy + c.height() + l0) + c.headroom;
-    let mut cfg = c.config;
-    cfg.domain = tank_domain(l0, &c.tank, top);
-    s.reset(cfg)?;
-    s.add_rect(Kind::Fluid, 0.0, 0.0, c.fluid_nx, c.fluid_ny)?;
-    add_tank(s, &c.tank)?;
+    square_water(s, &c.config, &c.tank, (c.fluid_nx, c.fluid_ny), top)?;
     let body = s.add_body(BodySpec {
         cx,
         cy,

@@ -15,11 +15,6 @@ pub(super) fn positive(v: f32, name: Param) -> Result<(), Error> {
     require(v > 0.0, name, "must be > 0")
 }
 
-/// A finite value `>= 0`.
-pub(super) fn non_negative(v: f32, name: Param) -> Result<(), Error> {
-    require(v.is_finite() && v >= 0.0, name, "must be finite and >= 0")
-}
-
 impl Config {
     /// Checks every field, group by group; the error names the first bad one.
     pub fn validate(&self) -> Result<(), Error> {

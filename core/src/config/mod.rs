@@ -9,8 +9,8 @@
 mod check;
 mod choices;
 
-use crate::error::{require, Error};
-use check::{key, non_negative, positive};
+use crate::error::{non_negative, require, Error};
+use check::{key, positive};
 pub use choices::*;
 
 /// The kernel of the particle interactions: the spacing and the radii.

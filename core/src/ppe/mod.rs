@@ -25,7 +25,7 @@
 
 use crate::capacity::MAX_BODIES;
 use crate::config::LinearSolverKind;
-use crate::error::{Error, Param};
+use crate::error::{fits, require, Error, Param};
 use crate::grid::Grid;
 use crate::kernel::{weight, R_MIN_FRACTION};
 use crate::math::sqrtf;

@@ -63,12 +63,8 @@ impl<'a> RowWriter<'a> {
     /// Takes the next slot, or says the capacity is exhausted.
     #[inline(always)]
     fn take(&mut self) -> Result<usize, Error> {
-        if self.at.used >= self.col.len().min(self.val.len()) {
-            return Err(Error::CapacityExceeded {
-                what: "matrix entries",
-                capacity: self.capacity,
-            });
-        }
+        let free = self.at.used < self.col.len().min(self.val.len());
+        fits(free, "matrix entries", self.capacity)?;
         self.at.used += 1;
         Ok(self.at.used - 1)
     }
@@ -98,12 +94,11 @@ impl<'a> RowWriter<'a> {
     /// counted.
     #[inline(always)]
     pub fn end_row(&mut self, i: usize, d: f32, c: f32) -> Result<(), Error> {
-        if i != self.at.rows || i - self.first >= self.diag.len() {
-            return Err(Error::InvalidParameter {
-                name: Param::Row,
-                reason: "rows must be closed in order 0, 1, ... within the capacity",
-            });
-        }
+        require(
+            i == self.at.rows && i - self.first < self.diag.len(),
+            Param::Row,
+            "rows must be closed in order 0, 1, ... within the capacity",
+        )?;
         if self.stored {
             self.open_row()?;
             let head = self.at.head;

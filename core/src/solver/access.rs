@@ -139,12 +139,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
 
     /// Sets particle `i`'s velocity (for initial conditions and tests).
     pub fn set_velocity(&mut self, i: usize, u: f32, v: f32) -> Result<(), Error> {
-        if i >= self.parts.len {
-            return Err(Error::InvalidParameter {
-                name: Param::Particle,
-                reason: "index past the end",
-            });
-        }
+        self.check_index(i)?;
         self.parts.u[i] = u;
         self.parts.v[i] = v;
         Ok(())
@@ -153,15 +148,15 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     /// Sets particle `i`'s position (for tests; rigid particles are rebuilt
     /// from their body at the end of each step).
     pub fn set_position(&mut self, i: usize, x: f32, y: f32) -> Result<(), Error> {
-        if i >= self.parts.len {
-            return Err(Error::InvalidParameter {
-                name: Param::Particle,
-                reason: "index past the end",
-            });
-        }
+        self.check_index(i)?;
         self.parts.x[i] = x;
         self.parts.y[i] = y;
         Ok(())
+    }
+
+    /// The error of the setters for an index `i` past the particles.
+    fn check_index(&self, i: usize) -> Result<(), Error> {
+        require(i < self.parts.len, Param::Particle, "index past the end")
     }
 
     /// Bins all active particles. Fluid particles outside the domain are

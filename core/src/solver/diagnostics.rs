@@ -67,18 +67,10 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     /// radius `re_l0` (in `l0`). Call [`Solver::rebin`] first.
     pub fn number_density_in<S: Scalar>(&self, i: usize, re_l0: f32) -> Result<S, Error> {
         self.check_configured()?;
-        if i >= self.parts.len || self.grid.cell_of(i) == NO_CELL {
-            return Err(Error::InvalidParameter {
-                name: Param::Particle,
-                reason: "past the end or not binned",
-            });
-        }
-        if !(re_l0 > 0.0 && re_l0 * self.cfg.kernel.l0 <= 2.0 * self.grid.cell_size()) {
-            return Err(Error::InvalidParameter {
-                name: Param::Re,
-                reason: "must be in (0, 2 cell sizes]",
-            });
-        }
+        let binned = i < self.parts.len && self.grid.cell_of(i) != NO_CELL;
+        require(binned, Param::Particle, "past the end or not binned")?;
+        let ok = re_l0 > 0.0 && re_l0 * self.cfg.kernel.l0 <= 2.0 * self.grid.cell_size();
+        require(ok, Param::Re, "must be in (0, 2 cell sizes]")?;
         let p = &self.parts;
         Ok(operators::number_density_in::<S, N>(
             &self.grid,

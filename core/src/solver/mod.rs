@@ -36,7 +36,7 @@ use crate::coarse;
 use crate::config::{Config, GradientForm, SurfaceTest};
 use crate::digest::{FieldDigests, Fnv64};
 use crate::energy::{self, Energy};
-use crate::error::{ConfigKey, Error, Field, Param};
+use crate::error::{fits, non_negative, require, ConfigKey, Error, Field, Param};
 use crate::gauge::{Gauge, GAUGE_PARTICLES, GAUGE_RADIUS};
 use crate::grid::{Grid, NO_CELL};
 use crate::kernel::Lattice;
@@ -236,20 +236,17 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     pub fn reset(&mut self, cfg: Config) -> Result<(), Error> {
         self.configured = false;
         cfg.validate()?;
-        let small = Lattice::new(cfg.kernel.re_small).ok_or(Error::InvalidParameter {
-            name: Param::Config(ConfigKey {
-                table: "kernel",
-                key: "re_small_l0",
-            }),
-            reason: "must be in (1, 64] l0",
-        })?;
-        let lap = Lattice::new(cfg.kernel.re_lap).ok_or(Error::InvalidParameter {
-            name: Param::Config(ConfigKey {
-                table: "kernel",
-                key: "re_lap_l0",
-            }),
-            reason: "must be in (1, 64] l0",
-        })?;
+        let lattice = |re: f32, key: &'static str| {
+            Lattice::new(re).ok_or(Error::InvalidParameter {
+                name: Param::Config(ConfigKey {
+                    table: "kernel",
+                    key,
+                }),
+                reason: "must be in (1, 64] l0",
+            })
+        };
+        let small = lattice(cfg.kernel.re_small, "re_small_l0")?;
+        let lap = lattice(cfg.kernel.re_lap, "re_lap_l0")?;
         // Cells cover the small radius in one cell and the Laplacian radius in
         // two; a hair above, so that rounding in the cell coordinates can
         // never separate two neighbours by one cell more.

@@ -7,18 +7,12 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     pub fn add_particle(&mut self, kind: Kind, x: f32, y: f32) -> Result<usize, Error> {
         self.check_configured()?;
         let i = self.parts.len;
-        if i >= N {
-            return Err(Error::CapacityExceeded {
-                what: "particles",
-                capacity: N,
-            });
-        }
-        if kind == Kind::Rigid {
-            return Err(Error::InvalidParameter {
-                name: Param::Kind,
-                reason: "rigid particles are added with add_body",
-            });
-        }
+        fits(i < N, "particles", N)?;
+        require(
+            kind != Kind::Rigid,
+            Param::Kind,
+            "rigid particles are added with add_body",
+        )?;
         if self.grid.coords(x, y).is_none() {
             return Err(Error::OutOfDomain { particle: i });
         }
@@ -58,12 +52,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         if total == 0 {
             return Ok(start);
         }
-        if start as u64 + total > N as u64 {
-            return Err(Error::CapacityExceeded {
-                what: "particles",
-                capacity: N,
-            });
-        }
+        fits(start as u64 + total <= N as u64, "particles", N)?;
         let l0 = self.cfg.kernel.l0;
         for j in 0..ny {
             for i in 0..nx {
@@ -77,59 +66,30 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     /// its index.
     pub fn add_body(&mut self, spec: BodySpec) -> Result<usize, Error> {
         self.check_configured()?;
-        if self.bodies.len() >= MAX_BODIES {
-            return Err(Error::CapacityExceeded {
-                what: "bodies",
-                capacity: MAX_BODIES,
-            });
-        }
-        if spec.nx == 0 || spec.ny == 0 {
-            return Err(Error::InvalidParameter {
-                name: Param::BodySize,
-                reason: "nx and ny must be >= 1",
-            });
-        }
-        if !(spec.cx.is_finite() && spec.cy.is_finite() && spec.angle.is_finite()) {
-            return Err(Error::InvalidParameter {
-                name: Param::BodyPosition,
-                reason: "must be finite",
-            });
-        }
+        fits(self.bodies.len() < MAX_BODIES, "bodies", MAX_BODIES)?;
+        let sized = spec.nx != 0 && spec.ny != 0;
+        require(sized, Param::BodySize, "nx and ny must be >= 1")?;
+        let placed = spec.cx.is_finite() && spec.cy.is_finite() && spec.angle.is_finite();
+        require(placed, Param::BodyPosition, "must be finite")?;
         if let Shape::Wedge { deadrise } = spec.shape {
-            if !(deadrise.is_finite() && deadrise > 0.0 && deadrise < core::f32::consts::FRAC_PI_2)
-            {
-                return Err(Error::InvalidParameter {
-                    name: Param::Deadrise,
-                    reason: "must be in (0, pi/2) rad",
-                });
-            }
+            let ok =
+                deadrise.is_finite() && deadrise > 0.0 && deadrise < core::f32::consts::FRAC_PI_2;
+            require(ok, Param::Deadrise, "must be in (0, pi/2) rad")?;
         }
         match spec.motion {
             Motion::Free { density } => {
-                if !(density.is_finite() && density > 0.0) {
-                    return Err(Error::InvalidParameter {
-                        name: Param::BodyDensity,
-                        reason: "must be > 0",
-                    });
-                }
+                let ok = density.is_finite() && density > 0.0;
+                require(ok, Param::BodyDensity, "must be > 0")?;
             }
             Motion::Forced { vx, vy } => {
-                if !(vx.is_finite() && vy.is_finite()) {
-                    return Err(Error::InvalidParameter {
-                        name: Param::BodyVelocity,
-                        reason: "must be finite",
-                    });
-                }
+                let ok = vx.is_finite() && vy.is_finite();
+                require(ok, Param::BodyVelocity, "must be finite")?;
             }
         }
         let start = self.parts.len;
         // In u64: a wedge's `2 nx ny` overflows a 32-bit usize.
-        if start as u64 + spec.particle_count() > N as u64 {
-            return Err(Error::CapacityExceeded {
-                what: "particles",
-                capacity: N,
-            });
-        }
+        let room = start as u64 + spec.particle_count() <= N as u64;
+        fits(room, "particles", N)?;
         let count = spec.particle_count() as usize;
         let (vx, vy) = match spec.motion {
             Motion::Free { .. } => (0.0, 0.0),
@@ -190,30 +150,11 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     ) -> Result<usize, Error> {
         self.check_configured()?;
         let b = *self.bodies.get(body).ok_or(Error::UnknownBody { body })?;
-        if self.gauges.len() >= MAX_GAUGES {
-            return Err(Error::CapacityExceeded {
-                what: "gauges",
-                capacity: MAX_GAUGES,
-            });
-        }
-        if !(local_x.is_finite() && local_y.is_finite()) {
-            return Err(Error::InvalidParameter {
-                name: Param::GaugePosition,
-                reason: "must be finite",
-            });
-        }
-        if !(face.is_finite() && face >= 0.0) {
-            return Err(Error::InvalidParameter {
-                name: Param::GaugeFace,
-                reason: "must be finite and >= 0",
-            });
-        }
-        if !(tau.is_finite() && tau >= 0.0) {
-            return Err(Error::InvalidParameter {
-                name: Param::GaugeTimeConstant,
-                reason: "must be finite and >= 0",
-            });
-        }
+        fits(self.gauges.len() < MAX_GAUGES, "gauges", MAX_GAUGES)?;
+        let placed = local_x.is_finite() && local_y.is_finite();
+        require(placed, Param::GaugePosition, "must be finite")?;
+        non_negative(face, Param::GaugeFace)?;
+        non_negative(tau, Param::GaugeTimeConstant)?;
         let l0 = self.cfg.kernel.l0;
         let r2max = (GAUGE_RADIUS * l0) * (GAUGE_RADIUS * l0);
         let mut particles = [0u32; GAUGE_PARTICLES];
@@ -227,12 +168,11 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 count += 1;
             }
         }
-        if count == 0 {
-            return Err(Error::InvalidParameter {
-                name: Param::GaugePosition,
-                reason: "no body particle within 0.75 l0 of it",
-            });
-        }
+        require(
+            count != 0,
+            Param::GaugePosition,
+            "no body particle within 0.75 l0 of it",
+        )?;
         // The face: particles of the point's row (within l0/2 of local_y)
         // whose strip [qx - l0/2, qx + l0/2] overlaps [x - face/2, x + face/2].
         let (mut face_particles, mut face_weights) =
@@ -248,24 +188,19 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 }
                 let overlap = crate::math::minf(qx + 0.5 * l0, hi) - maxf(qx - 0.5 * l0, lo);
                 if overlap > 0.0 {
-                    if face_count as usize >= GAUGE_PARTICLES {
-                        return Err(Error::CapacityExceeded {
-                            what: "gauge face particles",
-                            capacity: GAUGE_PARTICLES,
-                        });
-                    }
+                    let room = (face_count as usize) < GAUGE_PARTICLES;
+                    fits(room, "gauge face particles", GAUGE_PARTICLES)?;
                     face_particles[face_count as usize] = (b.start + k) as u32;
                     face_weights[face_count as usize] = overlap;
                     total += overlap;
                     face_count += 1;
                 }
             }
-            if face_count == 0 {
-                return Err(Error::InvalidParameter {
-                    name: Param::GaugeFace,
-                    reason: "covers no body particle of the gauge's row",
-                });
-            }
+            require(
+                face_count != 0,
+                Param::GaugeFace,
+                "covers no body particle of the gauge's row",
+            )?;
             for w in face_weights[..face_count as usize].iter_mut() {
                 *w /= total;
             }
