@@ -173,7 +173,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             let (x, y) = (&self.parts.x, &self.parts.y);
             let g = &mut self.grid;
             let fl: &[u8] = &flags[..];
-            // Collect out-of-domain particles into the scratch vector `z`.
+            // Collect the indices of out-of-domain particles into the work's `d`.
             let outs = &mut self.work.d;
             let mut nout = 0usize;
             g.bin(

@@ -52,6 +52,7 @@ mod diagnostics;
 mod forces;
 use forces::{Explicit, Viscosity};
 mod pressure;
+mod scratch;
 mod setup;
 mod time_step;
 

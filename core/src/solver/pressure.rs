@@ -19,9 +19,10 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             crate::config::Source::Divergence { .. }
         );
         // Each particle's number density, divergence and surface test, into
-        // `n`, `work.q` (div u*, for the assembly) and `work.r` (1 on the
-        // surface): independent per particle, so the halves of the particles
-        // may run on two threads (see `par`); the flags follow in order.
+        // `n` and the work's `div_u` (for the assembly) and `test` (nonzero
+        // on the surface): independent per particle, so the halves of the
+        // particles may run on two threads (see `par`); the flags follow in
+        // order.
         let parts = &mut self.parts;
         let (grid, small) = (&self.grid, &self.small);
         let Particles {
@@ -35,10 +36,11 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             ..
         } = parts;
         let (x, y, u, v, kind, flags) = (&x[..], &y[..], &u[..], &v[..], &kind[..], &flags[..]);
+        let scratch = self.work.sources();
         let outputs = (
             &mut nd[..len],
-            &mut self.work.q[..len],
-            &mut self.work.r[..len],
+            &mut scratch.div_u[..len],
+            &mut scratch.test[..len],
         );
         crate::par::halves(outputs, |rows, (n_out, q_out, s_out)| {
             let active = |j: usize| flags[j] & ACTIVE != 0;
@@ -114,7 +116,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             }
             let mut f = p.flags[i] & !(SURFACE | UNKNOWN | ENCLOSED | CLAMPED);
             if p.kind[i] != Kind::Dummy {
-                let test = self.work.r[i];
+                let test = scratch.test[i];
                 if test != 0.0 {
                     f |= SURFACE;
                     surface += 1;
@@ -195,11 +197,12 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         };
         // Densities into scratch, to keep the pair loop cheap.
         let d = self.densities();
+        let scratch = self.work.sources();
         for i in 0..len {
-            self.work.d[i] = d.of(self.parts.kind[i], self.parts.body[i]);
+            scratch.rho[i] = d.of(self.parts.kind[i], self.parts.body[i]);
         }
         let (p, grid, bodies) = (&self.parts, &self.grid, &self.bodies);
-        let (rho, div_u) = (&self.work.d, &self.work.q);
+        let (rho, div_u) = (&*scratch.rho, &*scratch.div_u);
         // Rows are independent: `Csr::build` may build its halves on two
         // threads (the same slots, see there).
         self.a.build(len, &mut self.b[..len], |rows, a, b_out| {
@@ -421,9 +424,11 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         let len = self.parts.len;
         let (p, grid, bodies) = (&self.parts, &self.grid, &self.bodies);
         let in_terms = |j: usize| p.flags[j] & ACTIVE != 0 && p.kind[j].in_pressure_terms();
+        let d = self.densities();
+        let (grad, pmin) = self.work.field_and_scalar();
         if form == GradientForm::Stabilised {
-            // P^ of every particle, into scratch (`d` is free here).
-            crate::par::halves(&mut self.work.d[..len], |rows, out| {
+            // P^ of every particle, into scratch.
+            crate::par::halves(&mut pmin[..len], |rows, out| {
                 for (o, i) in rows.enumerate() {
                     out[o] = if p.active(i) {
                         operators::neighbour_min(grid, &p.x, &p.y, &p.p, i, re, in_terms)
@@ -434,10 +439,10 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             });
         }
         // The pressure gradient of each active rigid or free particle, into
-        // `work.r` and `work.q` (0 elsewhere): independent per particle, so
-        // the halves may run on two threads (see `par`).
-        let pmin = &self.work.d;
-        let grads = (&mut self.work.r[..len], &mut self.work.q[..len]);
+        // the work's field (0 elsewhere): independent per particle, so the
+        // halves may run on two threads (see `par`).
+        let pmin = &*pmin;
+        let grads = (&mut grad.x[..len], &mut grad.y[..len]);
         crate::par::halves(grads, |rows, (gx_out, gy_out)| {
             for (o, i) in rows.enumerate() {
                 let moved = p.kind[i] == Kind::Rigid || moves_freely(p, bodies, i);
@@ -451,17 +456,19 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             }
         });
         // Pressure force on each body: -V sum grad P over its particles, in
-        // particle order; the velocity change -dt grad P / rho of the free.
+        // particle order; the velocity change -dt grad P / rho of the free,
+        // in place of the gradient.
         let mut force = [(0.0f64, 0.0f64); MAX_BODIES];
         let vol = l0 * l0;
-        let d = self.densities();
+        let dvel = grad;
         for i in 0..len {
-            let (gx, gy) = (self.work.r[i], self.work.q[i]);
-            self.work.r[i] = 0.0;
-            self.work.q[i] = 0.0;
+            // The gradient, replaced by the velocity change.
+            let (gx, gy) = (dvel.x[i], dvel.y[i]);
+            dvel.x[i] = 0.0;
+            dvel.y[i] = 0.0;
             let p = &self.parts;
             let rigid = p.kind[i] == Kind::Rigid;
-            let free = self.moves_freely(i);
+            let free = moves_freely(p, &self.bodies, i);
             if !p.active(i) || !(free || rigid) {
                 continue;
             }
@@ -472,8 +479,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             }
             if free {
                 let k = -dt / d.of(p.kind[i], p.body[i]);
-                self.work.r[i] = k * gx;
-                self.work.q[i] = k * gy;
+                dvel.x[i] = k * gx;
+                dvel.y[i] = k * gy;
             }
         }
         for (k, b) in self.bodies.iter_mut().enumerate() {
@@ -486,10 +493,11 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             }
         }
         let m = self.particle_mass(cfg.physics.rho);
+        let dvel = self.work.field();
         let p = &mut self.parts;
         let mut de = 0.0f64;
         for i in 0..len {
-            let (du, dv) = (self.work.r[i], self.work.q[i]);
+            let (du, dv) = (dvel.x[i], dvel.y[i]);
             if p.kind[i] == Kind::Fluid && p.active(i) {
                 de -= ke2(p.u[i], p.v[i]);
             }

@@ -28,17 +28,18 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         let len = self.parts.len;
         let mut any = false;
         let d = self.densities();
+        // The new velocities, in the work's field.
+        let new = self.work.field();
+        let (p, bodies) = (&self.parts, &self.bodies);
         for i in 0..len {
-            let p = &self.parts;
-            self.work.r[i] = p.u[i];
-            self.work.q[i] = p.v[i];
-            if !p.active(i) || !self.moves_freely(i) {
+            new.x[i] = p.u[i];
+            new.y[i] = p.v[i];
+            if !p.active(i) || !moves_freely(p, bodies, i) {
                 continue;
             }
             let mi = d.of(p.kind[i], p.body[i]);
             let (ui, vi) = (p.u[i], p.v[i]);
             let (mut nu, mut nv) = (ui, vi);
-            let this = &*self;
             self.grid
                 .for_each_neighbour(&p.x, &p.y, i, dist, |j, dx, dy, r2| {
                     if p.flags[j] & ACTIVE == 0 || r2 <= 0.0 {
@@ -55,7 +56,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                     let (ex, ey) = (dx / r, dy / r);
                     let vn = (ui - p.u[j]) * ex + (vi - p.v[j]) * ey;
                     if vn > 0.0 {
-                        let share = if this.moves_freely(j) {
+                        let share = if moves_freely(p, bodies, j) {
                             let mj = d.of(p.kind[j], p.body[j]);
                             mj / (mi + mj)
                         } else {
@@ -69,15 +70,16 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             if nu != ui || nv != vi {
                 any = true;
             }
-            self.work.r[i] = nu;
-            self.work.q[i] = nv;
+            new.x[i] = nu;
+            new.y[i] = nv;
         }
         if any {
             let m = self.particle_mass(self.cfg.physics.rho);
+            let new = self.work.field();
             let p = &mut self.parts;
             let mut de = 0.0f64;
             for i in 0..len {
-                let (nu, nv) = (self.work.r[i], self.work.q[i]);
+                let (nu, nv) = (new.x[i], new.y[i]);
                 if nu != p.u[i] || nv != p.v[i] {
                     if p.kind[i] == Kind::Fluid {
                         de += ke2(nu, nv) - ke2(p.u[i], p.v[i]);

@@ -26,22 +26,23 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         let k = coefficient * l0 * l0 / n0;
         let r2min = (re * crate::kernel::R_MIN_FRACTION) * (re * crate::kernel::R_MIN_FRACTION);
         // Particles whose neighbourhood holds a surface particle shift along
-        // the surface only (`d` marks them: 1 near the surface).
+        // the surface only (`near` marks them: 1 near the surface); each
+        // particle's shift into the work's field.
+        let (shift, near) = self.work.field_and_scalar();
         for i in 0..len {
-            self.work.d[i] = 0.0;
+            near[i] = 0.0;
         }
         for i in 0..len {
             let p = &self.parts;
             if p.flags[i] & SURFACE != 0 {
-                self.work.d[i] = 1.0;
-                let d = &mut self.work.d;
+                near[i] = 1.0;
                 self.grid
-                    .for_each_neighbour(&p.x, &p.y, i, re, |j, _, _, _| d[j] = 1.0);
+                    .for_each_neighbour(&p.x, &p.y, i, re, |j, _, _, _| near[j] = 1.0);
             }
         }
         for i in 0..len {
-            self.work.r[i] = 0.0;
-            self.work.q[i] = 0.0;
+            shift.x[i] = 0.0;
+            shift.y[i] = 0.0;
             let p = &self.parts;
             if !(p.active(i) && p.kind[i] == Kind::Fluid) {
                 continue;
@@ -58,7 +59,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                     gy += f * dy;
                 });
             let (mut sx, mut sy) = (-k * gx, -k * gy);
-            if self.work.d[i] != 0.0 {
+            if near[i] != 0.0 {
                 let g2 = gx * gx + gy * gy;
                 if g2 > 0.0 {
                     let a = (sx * gx + sy * gy) / g2;
@@ -74,14 +75,15 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 sx *= f;
                 sy *= f;
             }
-            self.work.r[i] = sx;
-            self.work.q[i] = sy;
+            shift.x[i] = sx;
+            shift.y[i] = sy;
         }
         let m = self.particle_mass(cfg.physics.rho);
         let mut de = 0.0f64;
+        let shift = self.work.field();
         let p = &mut self.parts;
         for i in 0..len {
-            let (sx, sy) = (self.work.r[i], self.work.q[i]);
+            let (sx, sy) = (shift.x[i], shift.y[i]);
             if sx != 0.0 || sy != 0.0 {
                 de -= (cfg.physics.gx * sx + cfg.physics.gy * sy) as f64;
                 p.x[i] += sx;

@@ -22,8 +22,8 @@ impl Explicit for Viscosity {
 
 impl<const N: usize, const M: usize> Solver<N, M> {
     /// Viscous term `nu <lap u>` (6) with the small radius, added to fluid
-    /// velocities (walls at rest give no slip); `work.r`, `work.q` hold
-    /// `<lap u>`, `<lap v>` until they are added.
+    /// velocities (walls at rest give no slip); the work's field holds
+    /// `(<lap u>, <lap v>)` until it is added.
     fn viscosity(&mut self, dt: f32, nu: f32) {
         let cfg = self.cfg;
         let re = cfg.kernel.re_small * cfg.kernel.l0;
@@ -32,21 +32,22 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         let len = self.parts.len;
         let include =
             |j: usize| self.parts.flags[j] & ACTIVE != 0 && self.parts.kind[j].in_pressure_terms();
+        let lap = self.work.field();
         for i in 0..len {
             let p = &self.parts;
             if !(p.active(i) && p.kind[i] == Kind::Fluid) {
-                self.work.r[i] = 0.0;
-                self.work.q[i] = 0.0;
+                lap.x[i] = 0.0;
+                lap.y[i] = 0.0;
                 continue;
             }
-            self.work.r[i] =
+            lap.x[i] =
                 operators::laplacian(&self.grid, &p.x, &p.y, &p.u, i, re, n0, lambda, include);
-            self.work.q[i] =
+            lap.y[i] =
                 operators::laplacian(&self.grid, &p.x, &p.y, &p.v, i, re, n0, lambda, include);
         }
         for i in 0..len {
-            self.parts.u[i] += dt * nu * self.work.r[i];
-            self.parts.v[i] += dt * nu * self.work.q[i];
+            self.parts.u[i] += dt * nu * lap.x[i];
+            self.parts.v[i] += dt * nu * lap.y[i];
         }
     }
 }
