@@ -28,7 +28,7 @@
 //! then the tank (bottom rows, then side columns), then the body.
 
 use crate::config::{Config, Domain, LinearSolverKind};
-use crate::error::{Error, Param};
+use crate::error::{fits, require, Error, Param};
 use crate::particles::Kind;
 use crate::rigid::{BodySpec, Motion, Shape};
 use crate::solver::Solver;
@@ -162,25 +162,9 @@ pub fn add_tank<const N: usize, const M: usize>(
     s: &mut Solver<N, M>,
     t: &Tank,
 ) -> Result<(), Error> {
-    if t.wall_layers == 0 {
-        return Err(Error::InvalidParameter {
-            name: Param::TankWallLayers,
-            reason: "must be >= 1",
-        });
-    }
-    if t.inner_width == 0 {
-        return Err(Error::InvalidParameter {
-            name: Param::TankInnerWidth,
-            reason: "must be >= 1",
-        });
-    }
-    let need = s.len().saturating_add(t.particle_count());
-    if need > N {
-        return Err(Error::CapacityExceeded {
-            what: "particles",
-            capacity: N,
-        });
-    }
+    require(t.wall_layers != 0, Param::TankWallLayers, "must be >= 1")?;
+    require(t.inner_width != 0, Param::TankInnerWidth, "must be >= 1")?;
+    room(s, t.particle_count())?;
     let l0 = s.config().kernel.l0;
     let l = t.wall_layers as i64 + t.dummy_layers as i64;
     let w = t.inner_width as i64;
@@ -225,6 +209,18 @@ pub struct Built {
     pub body: usize,
     /// Gauges added (indices `0..gauges`).
     pub gauges: usize,
+}
+
+impl Built {
+    /// The counts of `s` once its case is built, with `body` and its
+    /// `gauges`.
+    fn of<const N: usize, const M: usize>(s: &Solver<N, M>, body: usize, gauges: usize) -> Built {
+        Built {
+            counts: Counts::of(s),
+            body,
+            gauges,
+        }
+    }
 }
 
 /// The configuration of every shipped case: the default scheme at spacing
@@ -289,12 +285,11 @@ impl Water {
                 wall_top: t.side_height as f32 * l0,
             },
             Some(p) => {
-                if t.dummy_layers != 0 || fluid_nx != t.inner_width {
-                    return Err(Error::InvalidParameter {
-                        name: Param::TriangularPool,
-                        reason: "needs no dummy layers and fluid columns filling the tank",
-                    });
-                }
+                require(
+                    t.dummy_layers == 0 && fluid_nx == t.inner_width,
+                    Param::TriangularPool,
+                    "needs no dummy layers and fluid columns filling the tank",
+                )?;
                 let (dx, dy) = TriangularPool::spacing(l0);
                 Water {
                     dx,
@@ -317,6 +312,26 @@ impl Water {
     }
 }
 
+/// [`Error::CapacityExceeded`] unless `count` more particles fit in `s`.
+fn room<const N: usize, const M: usize>(s: &Solver<N, M>, count: usize) -> Result<(), Error> {
+    fits(s.len().saturating_add(count) <= N, "particles", N)
+}
+
+/// Resets `s` with `config` on the domain of `tank` up to `top` (m), then
+/// adds the square lattice's water (`fluid` columns and rows) and the tank.
+fn square_water<const N: usize, const M: usize>(
+    s: &mut Solver<N, M>,
+    config: &Config,
+    tank: &Tank,
+    fluid: (u32, u32),
+    top: f32,
+) -> Result<(), Error> {
+    let mut cfg = *config;
+    cfg.domain = tank_domain(config.kernel.l0, tank, top);
+    s.reset(cfg)?;
+    add_water(s, tank, fluid, None)
+}
+
 /// Adds the water and its tank: the square lattice's rectangle and tank, or
 /// the pool.
 fn add_water<const N: usize, const M: usize>(
@@ -334,28 +349,76 @@ fn add_water<const N: usize, const M: usize>(
     }
 }
 
+/// The water and tank of a block or plate case on the lattice of its
+/// packing: what their builders share.
+struct Layout<'a> {
+    config: &'a Config,
+    tank: &'a Tank,
+    fluid: (u32, u32),
+    pool: Option<TriangularPool>,
+}
+
+impl<'a> Layout<'a> {
+    fn new(config: &'a Config, tank: &'a Tank, fluid: (u32, u32), packing: Packing) -> Self {
+        let pool = packing.pool(config.kernel.l0, fluid, tank);
+        Layout {
+            config,
+            tank,
+            fluid,
+            pool,
+        }
+    }
+
+    /// Where the water lies, once the case's `gap` and `headroom` pass
+    /// [`check_layout`].
+    fn water(&self, gap: f32, headroom: f32) -> Result<Water, Error> {
+        check_layout(gap, headroom, self.fluid.0, self.tank)?;
+        Water::of(self.config.kernel.l0, self.tank, self.fluid, self.pool)
+    }
+
+    /// Resets `s` with the case's configuration on the domain of `w` up to
+    /// `headroom` above the body (its highest particle at `body_top`) or
+    /// the walls, whichever is higher; adds the water, the tank and the
+    /// body `spec`, and returns the body's index.
+    fn add<const N: usize, const M: usize>(
+        &self,
+        s: &mut Solver<N, M>,
+        w: &Water,
+        body_top: f32,
+        headroom: f32,
+        spec: BodySpec,
+    ) -> Result<usize, Error> {
+        let top = maxf_(w.wall_top, body_top + self.config.kernel.l0) + headroom;
+        let mut cfg = *self.config;
+        cfg.domain = w.domain(top);
+        s.reset(cfg)?;
+        add_water(s, self.tank, self.fluid, self.pool)?;
+        s.add_body(spec)
+    }
+}
+
+/// The motion of a forced entry: straight down at `velocity` (m/s).
+fn entry(velocity: f32) -> Motion {
+    Motion::Forced {
+        vx: 0.0,
+        vy: -velocity,
+    }
+}
+
 /// The checks the block and the plate layouts share: gap and headroom
 /// finite and >= 0, the fluid no wider than the tank.
 fn check_layout(gap: f32, headroom: f32, fluid_nx: u32, tank: &Tank) -> Result<(), Error> {
-    if !(gap.is_finite() && gap >= 0.0) {
-        return Err(Error::InvalidParameter {
-            name: Param::Gap,
-            reason: "must be >= 0",
-        });
-    }
-    if !(headroom.is_finite() && headroom >= 0.0) {
-        return Err(Error::InvalidParameter {
-            name: Param::Headroom,
-            reason: "must be >= 0",
-        });
-    }
-    if fluid_nx > tank.inner_width {
-        return Err(Error::InvalidParameter {
-            name: Param::FluidNx,
-            reason: "wider than the tank",
-        });
-    }
-    Ok(())
+    require(gap.is_finite() && gap >= 0.0, Param::Gap, "must be >= 0")?;
+    require(
+        headroom.is_finite() && headroom >= 0.0,
+        Param::Headroom,
+        "must be >= 0",
+    )?;
+    require(
+        fluid_nx <= tank.inner_width,
+        Param::FluidNx,
+        "wider than the tank",
+    )
 }
 
 fn maxf_(a: f32, b: f32) -> f32 {

@@ -2,20 +2,11 @@
 //! check (beside the group's fields) and those that span groups.
 
 use super::*;
-use crate::error::{ConfigKey, Error, Param};
+use crate::error::{require, ConfigKey, Error, Param};
 
 /// The parameters of one case-file table: `key("time")("courant")`.
 pub(super) fn key(table: &'static str) -> impl Fn(&'static str) -> Param {
     move |key| Param::Config(ConfigKey { table, key })
-}
-
-/// `Ok` if `ok`, else the error naming `name` with `reason`.
-pub(super) fn require(ok: bool, name: Param, reason: &'static str) -> Result<(), Error> {
-    if ok {
-        Ok(())
-    } else {
-        Err(Error::InvalidParameter { name, reason })
-    }
 }
 
 /// A finite value `> 0`.

@@ -19,9 +19,10 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             crate::config::Source::Divergence { .. }
         );
         // Each particle's number density, divergence and surface test, into
-        // `n`, `work.q` (div u*, for the assembly) and `work.r` (1 on the
-        // surface): independent per particle, so the halves of the particles
-        // may run on two threads (see `par`); the flags follow in order.
+        // `n` and the work's `div_u` (for the assembly) and `test` (nonzero
+        // on the surface): independent per particle, so the halves of the
+        // particles may run on two threads (see `par`); the flags follow in
+        // order.
         let parts = &mut self.parts;
         let (grid, small) = (&self.grid, &self.small);
         let Particles {
@@ -35,10 +36,11 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             ..
         } = parts;
         let (x, y, u, v, kind, flags) = (&x[..], &y[..], &u[..], &v[..], &kind[..], &flags[..]);
+        let scratch = self.work.sources();
         let outputs = (
             &mut nd[..len],
-            &mut self.work.q[..len],
-            &mut self.work.r[..len],
+            &mut scratch.div_u[..len],
+            &mut scratch.test[..len],
         );
         crate::par::halves(outputs, |rows, (n_out, q_out, s_out)| {
             let active = |j: usize| flags[j] & ACTIVE != 0;
@@ -114,7 +116,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             }
             let mut f = p.flags[i] & !(SURFACE | UNKNOWN | ENCLOSED | CLAMPED);
             if p.kind[i] != Kind::Dummy {
-                let test = self.work.r[i];
+                let test = scratch.test[i];
                 if test != 0.0 {
                     f |= SURFACE;
                     surface += 1;
@@ -195,11 +197,12 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         };
         // Densities into scratch, to keep the pair loop cheap.
         let d = self.densities();
+        let scratch = self.work.sources();
         for i in 0..len {
-            self.work.d[i] = d.of(self.parts.kind[i], self.parts.body[i]);
+            scratch.rho[i] = d.of(self.parts.kind[i], self.parts.body[i]);
         }
         let (p, grid, bodies) = (&self.parts, &self.grid, &self.bodies);
-        let (rho, div_u) = (&self.work.d, &self.work.q);
+        let (rho, div_u) = (&*scratch.rho, &*scratch.div_u);
         // Rows are independent: `Csr::build` may build its halves on two
         // threads (the same slots, see there).
         self.a.build(len, &mut self.b[..len], |rows, a, b_out| {
@@ -301,37 +304,29 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             crate::config::PpeOperator::Laplacian => None,
             crate::config::PpeOperator::Projection { blend } => Some(blend),
         };
-        // The projection operator's particle data, built where the borrows
-        // allow (before the diagonal is set, and again for the solve).
-        macro_rules! projection_parts {
-            ($p:expr) => {
-                ppe::ProjectionParts {
-                    grid: &self.grid,
-                    x: &$p.x,
-                    y: &$p.y,
-                    flags: &$p.flags,
-                    kind: &$p.kind,
-                    body: &$p.body,
-                    densities,
-                    free,
-                    re: cfg.kernel.re_small * l0,
-                    c0: operators::DIM / self.small.n0,
-                    rows: len,
-                    cache: None,
-                }
-            };
-        }
+        let (re_small, c0) = (cfg.kernel.re_small * l0, operators::DIM / self.small.n0);
+        let (view, pressure) =
+            ppe::ParticleView::split_pressure(&self.grid, &mut self.parts, densities);
+        // The projection operator's particle data (before the diagonal is
+        // set, and again for the solve).
+        let projection_parts = || ppe::ProjectionParts {
+            particles: view,
+            free,
+            re: re_small,
+            c0,
+            rows: len,
+            cache: None,
+        };
         // The projection's coefficients are evaluated once per solve into
         // the matrix slots the Laplacian leaves free, when they fit (else
         // at every product; the same bits either way).
         let mut cached = None;
         if let Some(blend) = blend {
-            let p = &self.parts;
             let (lap, col, val) = self.a.split_spare();
-            cached = projection_parts!(p).fill_cache(col, val);
+            cached = projection_parts().fill_cache(col, val);
             // The blended diagonal replaces the Laplacian's (the products
             // of the Laplacian read their own row data, not this diagonal).
-            let mut parts = projection_parts!(p);
+            let mut parts = projection_parts();
             if let Some(fill) = cached {
                 parts = parts.with_cache(col, val, fill);
             }
@@ -339,19 +334,18 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             parts.blended_diag(blend, comp, lap_diag, &mut self.work.r[..len]);
             self.a.set_diag(&self.work.r[..len]);
         }
-        let p = &mut self.parts;
         let (lap, col, val) = self.a.split_spare();
         let (slots, row_slots) = cached.map_or((0, 0), |f| (f.slots, f.row_slots));
         let (cache_col, coarse_col) = col.split_at_mut(slots);
         let (cache_val, coarse_val) = val.split_at_mut(slots);
         let (cache_val, scratch) = cache_val.split_at_mut(row_slots);
-        let mut parts = projection_parts!(p);
+        let mut parts = projection_parts();
         if let Some(fill) = cached {
             parts = parts.with_cache(cache_col, cache_val, fill);
         }
-        let (b, x, work) = (&self.b[..], &mut p.p[..], &mut self.work);
+        let (b, x, work) = (&self.b[..], &mut pressure[..], &mut self.work);
         let grid = &self.grid;
-        let flags = &p.flags[..];
+        let flags = view.flags;
         #[allow(clippy::too_many_arguments)]
         fn run<const N: usize, A: ppe::Operator>(
             c: &Config,
@@ -363,33 +357,37 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             x: &mut [f32],
             w: &mut ppe::Work<N>,
         ) -> Result<(ppe::SolveReport, u32), Error> {
-            let (tol, max) = (c.linear_solver.tolerance, c.linear_solver.max_iterations);
+            let (kind, tol, max) = (
+                c.linear_solver.kind,
+                c.linear_solver.tolerance,
+                c.linear_solver.max_iterations,
+            );
             use ppe::Operator;
             let op = &ppe::Counted::new(op);
-            if c.linear_solver.kind != crate::config::LinearSolverKind::PcgCoarse {
-                let r = ppe::solve(c.linear_solver.kind, op, b, x, w, tol, max);
-                return Ok((r, op.count()));
+            let mut coarse = None;
+            if kind == crate::config::LinearSolverKind::PcgCoarse {
+                // The probing products use `d` and `q`, which the solve
+                // overwrites anyway.
+                let n = op.rows();
+                let (d, q) = (&mut w.d[..n], &mut w.q[..n]);
+                let level = coarse::Coarse::build(op, grid, flags, spare.0, spare.1, d, q)?;
+                coarse = Some(level);
             }
-            // The probing products use `d` and `q`, which the solve
-            // overwrites anyway.
-            let n = op.rows();
-            let (d, q) = (&mut w.d[..n], &mut w.q[..n]);
-            let mut coarse = coarse::Coarse::build(op, grid, flags, spare.0, spare.1, d, q)?;
             let diag = op.diag();
-            let r = ppe::pcg_with(op, b, x, w, tol, max, |r, z| coarse.apply(diag, r, z));
+            let r = match ppe::System::new(op, b, x, tol, max) {
+                Ok(s) => match &mut coarse {
+                    Some(coarse) => ppe::pcg_with(&s, x, w, |r, z| coarse.apply(diag, r, z)),
+                    None => ppe::iterate(kind, &s, x, w),
+                },
+                Err(zero) => zero,
+            };
             Ok((r, op.count()))
         }
         let spare = (coarse_col, coarse_val);
         let report = if M == 0 {
             // Matrix-free mode: the operator is recomputed from positions.
             let op = ppe::MatrixFree {
-                grid: &self.grid,
-                x: &p.x,
-                y: &p.y,
-                flags: &p.flags,
-                kind: &p.kind,
-                body: &p.body,
-                densities,
+                particles: view,
                 re: cfg.kernel.re_lap * l0,
                 coef: 2.0 * operators::DIM / (self.lap.lambda * l0 * l0 * self.lap.n0),
                 comp,
@@ -426,9 +424,11 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         let len = self.parts.len;
         let (p, grid, bodies) = (&self.parts, &self.grid, &self.bodies);
         let in_terms = |j: usize| p.flags[j] & ACTIVE != 0 && p.kind[j].in_pressure_terms();
+        let d = self.densities();
+        let (grad, pmin) = self.work.field_and_scalar();
         if form == GradientForm::Stabilised {
-            // P^ of every particle, into scratch (`d` is free here).
-            crate::par::halves(&mut self.work.d[..len], |rows, out| {
+            // P^ of every particle, into scratch.
+            crate::par::halves(&mut pmin[..len], |rows, out| {
                 for (o, i) in rows.enumerate() {
                     out[o] = if p.active(i) {
                         operators::neighbour_min(grid, &p.x, &p.y, &p.p, i, re, in_terms)
@@ -439,10 +439,10 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             });
         }
         // The pressure gradient of each active rigid or free particle, into
-        // `work.r` and `work.q` (0 elsewhere): independent per particle, so
-        // the halves may run on two threads (see `par`).
-        let pmin = &self.work.d;
-        let grads = (&mut self.work.r[..len], &mut self.work.q[..len]);
+        // the work's field (0 elsewhere): independent per particle, so the
+        // halves may run on two threads (see `par`).
+        let pmin = &*pmin;
+        let grads = (&mut grad.x[..len], &mut grad.y[..len]);
         crate::par::halves(grads, |rows, (gx_out, gy_out)| {
             for (o, i) in rows.enumerate() {
                 let moved = p.kind[i] == Kind::Rigid || moves_freely(p, bodies, i);
@@ -456,17 +456,19 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             }
         });
         // Pressure force on each body: -V sum grad P over its particles, in
-        // particle order; the velocity change -dt grad P / rho of the free.
+        // particle order; the velocity change -dt grad P / rho of the free,
+        // in place of the gradient.
         let mut force = [(0.0f64, 0.0f64); MAX_BODIES];
         let vol = l0 * l0;
-        let d = self.densities();
+        let dvel = grad;
         for i in 0..len {
-            let (gx, gy) = (self.work.r[i], self.work.q[i]);
-            self.work.r[i] = 0.0;
-            self.work.q[i] = 0.0;
+            // The gradient, replaced by the velocity change.
+            let (gx, gy) = (dvel.x[i], dvel.y[i]);
+            dvel.x[i] = 0.0;
+            dvel.y[i] = 0.0;
             let p = &self.parts;
             let rigid = p.kind[i] == Kind::Rigid;
-            let free = self.moves_freely(i);
+            let free = moves_freely(p, &self.bodies, i);
             if !p.active(i) || !(free || rigid) {
                 continue;
             }
@@ -477,8 +479,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             }
             if free {
                 let k = -dt / d.of(p.kind[i], p.body[i]);
-                self.work.r[i] = k * gx;
-                self.work.q[i] = k * gy;
+                dvel.x[i] = k * gx;
+                dvel.y[i] = k * gy;
             }
         }
         for (k, b) in self.bodies.iter_mut().enumerate() {
@@ -491,10 +493,11 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             }
         }
         let m = self.particle_mass(cfg.physics.rho);
+        let dvel = self.work.field();
         let p = &mut self.parts;
         let mut de = 0.0f64;
         for i in 0..len {
-            let (du, dv) = (self.work.r[i], self.work.q[i]);
+            let (du, dv) = (dvel.x[i], dvel.y[i]);
             if p.kind[i] == Kind::Fluid && p.active(i) {
                 de -= ke2(p.u[i], p.v[i]);
             }
