@@ -19,10 +19,13 @@ fn name_of(e: Error) -> String {
     }
 }
 
+/// One bad edit of a valid configuration.
+type Edit = Box<dyn Fn(&mut Config) + Send>;
+
 #[test]
 fn each_bad_parameter_is_named() {
     let nan = f32::NAN;
-    let cases: Vec<(&str, Box<dyn Fn(&mut Config) + Send>)> = vec![
+    let cases: Vec<(&str, Edit)> = vec![
         ("kernel.l0_m", Box::new(|c| c.kernel.l0 = 0.0)),
         ("kernel.l0_m", Box::new(move |c| c.kernel.l0 = nan)),
         ("kernel.re_small_l0", Box::new(|c| c.kernel.re_small = 0.0)),

@@ -1,5 +1,7 @@
 //! Unit checks of the MPS operators, the neighbour search, the linear
 //! solvers, the fixed-point kernel and the rigid-body restoration.
+// The dense reference solver reads best with its textbook indices.
+#![allow(clippy::needless_range_loop)]
 mod common;
 use common::{big_stack, body_at_rest, config_in, Rng};
 use mps_core::config::GradientForm;
