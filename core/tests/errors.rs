@@ -31,18 +31,36 @@ fn each_bad_parameter_is_named() {
         ("kernel.re_small_l0", Box::new(|c| c.kernel.re_small = 0.0)),
         ("kernel.re_small_l0", Box::new(|c| c.kernel.re_small = -2.1)),
         ("kernel.re_lap_l0", Box::new(|c| c.kernel.re_lap = 1.0)),
-        ("kernel.re_lap_l0", Box::new(|c| c.kernel.re_lap = f32::INFINITY)),
+        (
+            "kernel.re_lap_l0",
+            Box::new(|c| c.kernel.re_lap = f32::INFINITY),
+        ),
         ("surface.beta", Box::new(|c| c.surface.beta = 0.0)),
         ("surface.beta", Box::new(|c| c.surface.beta = 1.0)),
         ("time.courant", Box::new(|c| c.time.courant = 0.0)),
         ("time.courant", Box::new(|c| c.time.courant = 1.5)),
         ("time.dt_max_s", Box::new(|c| c.time.dt_max = -1e-3)),
-        ("physics.water_density_kg_m3", Box::new(|c| c.physics.rho = 0.0)),
-        ("physics.gravity_x_m_s2", Box::new(move |c| c.physics.gx = nan)),
-        ("physics.gravity_y_m_s2", Box::new(|c| c.physics.gy = f32::INFINITY)),
+        (
+            "physics.water_density_kg_m3",
+            Box::new(|c| c.physics.rho = 0.0),
+        ),
+        (
+            "physics.gravity_x_m_s2",
+            Box::new(move |c| c.physics.gx = nan),
+        ),
+        (
+            "physics.gravity_y_m_s2",
+            Box::new(|c| c.physics.gy = f32::INFINITY),
+        ),
         ("physics.viscosity_m2_s", Box::new(|c| c.physics.nu = -1.0)),
-        ("linear_solver.tolerance", Box::new(|c| c.linear_solver.tolerance = 0.0)),
-        ("linear_solver.tolerance", Box::new(|c| c.linear_solver.tolerance = 1.0)),
+        (
+            "linear_solver.tolerance",
+            Box::new(|c| c.linear_solver.tolerance = 0.0),
+        ),
+        (
+            "linear_solver.tolerance",
+            Box::new(|c| c.linear_solver.tolerance = 1.0),
+        ),
         (
             "linear_solver.max_iterations",
             Box::new(|c| c.linear_solver.max_iterations = 0),
@@ -77,7 +95,10 @@ fn each_bad_parameter_is_named() {
                 })
             }),
         ),
-        ("time.body_courant", Box::new(|c| c.time.body_courant = -0.1)),
+        (
+            "time.body_courant",
+            Box::new(|c| c.time.body_courant = -0.1),
+        ),
         ("time.body_courant", Box::new(|c| c.time.body_courant = 2.0)),
         (
             "pressure.source.divergence.density_time_s",
