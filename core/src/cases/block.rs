@@ -58,26 +58,9 @@ pub struct BlockCase {
     pub packing: Packing,
 }
 
+water_and_body!(BlockCase, "build_block", block_nx, block_ny);
+
 impl BlockCase {
-    /// The particles [`build_block`] adds.
-    pub fn need(&self) -> Need {
-        let fluid = (self.fluid_nx, self.fluid_ny);
-        Need::of_water(
-            &self.tank,
-            fluid,
-            self.pool(),
-            (self.block_nx, self.block_ny),
-        )
-    }
-
-    /// The triangular pool of [`Packing::Triangular`] (`None` for the square
-    /// lattice): the water's `fluid_nx l0` by `fluid_ny l0` and the walls'
-    /// `side_height l0` in lattice columns and rows, rounded.
-    pub fn pool(&self) -> Option<TriangularPool> {
-        let fluid = (self.fluid_nx, self.fluid_ny);
-        self.packing.pool(self.config.kernel.l0, fluid, &self.tank)
-    }
-
     /// The still-water level (m): half a row above the top fluid row.
     pub fn still_water(&self) -> f32 {
         match self.pool() {

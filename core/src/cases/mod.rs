@@ -34,6 +34,32 @@ use crate::rigid::{BodySpec, Motion, Shape};
 use crate::solver::Solver;
 use core::ops::Range;
 
+/// The particle count and the pool of a case of water in a walled tank with
+/// one body in it (`BlockCase`, `PlateCase`), as inherent methods: the case
+/// has `config`, `tank`, `fluid_nx`, `fluid_ny` and `packing`, and the
+/// body's columns and rows in the fields `$nx`, `$ny`; `$build` is the
+/// builder's name, for the docs.
+macro_rules! water_and_body {
+    ($case:ty, $build:literal, $nx:ident, $ny:ident) => {
+        impl $case {
+            #[doc = concat!("The particles [`", $build, "`] adds.")]
+            pub fn need(&self) -> Need {
+                let (fluid, body) = ((self.fluid_nx, self.fluid_ny), (self.$nx, self.$ny));
+                Need::of_water(&self.tank, fluid, self.pool(), body)
+            }
+
+            /// The triangular pool of [`Packing::Triangular`] (`None` for the
+            /// square lattice): the water's `fluid_nx l0` by `fluid_ny l0` and
+            /// the walls' `side_height l0` in lattice columns and rows,
+            /// rounded (see [`TriangularPool::covering`]).
+            pub fn pool(&self) -> Option<TriangularPool> {
+                let fluid = (self.fluid_nx, self.fluid_ny);
+                self.packing.pool(self.config.kernel.l0, fluid, &self.tank)
+            }
+        }
+    };
+}
+
 mod block;
 mod dam_break;
 mod hydrostatic;

@@ -41,25 +41,9 @@ pub struct PlateCase {
     pub packing: Packing,
 }
 
+water_and_body!(PlateCase, "build_plate", plate_nx, plate_ny);
+
 impl PlateCase {
-    /// The particles [`build_plate`] adds.
-    pub fn need(&self) -> Need {
-        let fluid = (self.fluid_nx, self.fluid_ny);
-        Need::of_water(
-            &self.tank,
-            fluid,
-            self.pool(),
-            (self.plate_nx, self.plate_ny),
-        )
-    }
-
-    /// The triangular pool of [`Packing::Triangular`] (`None` for the square
-    /// lattice), see [`TriangularPool::covering`].
-    pub fn pool(&self) -> Option<TriangularPool> {
-        let fluid = (self.fluid_nx, self.fluid_ny);
-        self.packing.pool(self.config.kernel.l0, fluid, &self.tank)
-    }
-
     /// The paper's layout on the square lattice (walls as high as the
     /// water): 10 000 fluid + 1232 wall + 300 plate = 11 532 particles.
     pub fn paper_square(angle_deg: f32) -> PlateCase {

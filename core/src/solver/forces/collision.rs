@@ -3,13 +3,9 @@
 use super::*;
 use crate::config::Collision;
 
-impl Explicit for Collision {
+impl<const N: usize, const M: usize> Explicit<N, M> for Collision {
     /// Collides the pairs closer than `distance l0` and rebins if any moved.
-    fn apply<const N: usize, const M: usize>(
-        &self,
-        s: &mut Solver<N, M>,
-        dt: f32,
-    ) -> Result<(), Error> {
+    fn apply(&self, s: &mut Solver<N, M>, dt: f32) -> Result<(), Error> {
         if s.collide(dt, self.distance * s.cfg.kernel.l0, self.restitution) {
             s.rebin()?;
         }

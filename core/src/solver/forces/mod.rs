@@ -14,11 +14,7 @@ pub(super) use viscosity::Viscosity;
 /// `dt` from the particles' state alone. Statically dispatched (each model a
 /// plain value, no trait object), so the core stays `no_std` without a
 /// heap; the step calls each where the paper's sequence puts it.
-pub(super) trait Explicit {
+pub(super) trait Explicit<const N: usize, const M: usize> {
     /// Applies the model over a step of `dt` (s).
-    fn apply<const N: usize, const M: usize>(
-        &self,
-        s: &mut Solver<N, M>,
-        dt: f32,
-    ) -> Result<(), Error>;
+    fn apply(&self, s: &mut Solver<N, M>, dt: f32) -> Result<(), Error>;
 }

@@ -3,12 +3,8 @@
 use super::*;
 use crate::config::Shifting;
 
-impl Explicit for Shifting {
-    fn apply<const N: usize, const M: usize>(
-        &self,
-        s: &mut Solver<N, M>,
-        _dt: f32,
-    ) -> Result<(), Error> {
+impl<const N: usize, const M: usize> Explicit<N, M> for Shifting {
+    fn apply(&self, s: &mut Solver<N, M>, _dt: f32) -> Result<(), Error> {
         s.shift(self.coefficient)
     }
 }

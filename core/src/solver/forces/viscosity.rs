@@ -8,12 +8,8 @@ pub(in crate::solver) struct Viscosity {
     pub nu: f32,
 }
 
-impl Explicit for Viscosity {
-    fn apply<const N: usize, const M: usize>(
-        &self,
-        s: &mut Solver<N, M>,
-        dt: f32,
-    ) -> Result<(), Error> {
+impl<const N: usize, const M: usize> Explicit<N, M> for Viscosity {
+    fn apply(&self, s: &mut Solver<N, M>, dt: f32) -> Result<(), Error> {
         s.rebin()?;
         s.viscosity(dt, self.nu);
         Ok(())
