@@ -2,8 +2,8 @@
 //! preparation, as the binary does it), and the analysis helpers: the
 //! least-squares fit and the sweep's trend check.
 
+use harness::analysis::trend::{linear_fit, trend};
 use harness::casefile::RunSettings;
-use harness::report::{linear_fit, trend};
 use harness::run::job::{prepare_block, prepare_plate};
 use mps_core::cases::{BlockCase, Counts, PlateCase};
 

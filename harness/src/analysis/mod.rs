@@ -8,5 +8,6 @@ pub mod dam_break;
 pub mod impulse;
 pub mod reference;
 pub mod sweep;
+pub mod trend;
 pub mod wagner_plate;
 pub mod wedge;

@@ -488,7 +488,7 @@ fn run_blocks_named(
             // The report's fit, computed from the same points (not read back
             // from its JSON).
             let (xs, ys): (Vec<f64>, Vec<f64>) = pts.iter().copied().unzip();
-            let fit = report::linear_fit(&xs, &ys).map(|(a, b, _)| (a, b));
+            let fit = crate::analysis::trend::linear_fit(&xs, &ys).map(|(a, b, _)| (a, b));
             let svg_path = root.join("peak_vs_density.svg");
             write_file(&svg_path, plot::peak_vs_density(&pts, fit)?.as_bytes())?;
             let summary_path = root.join("summary.json");

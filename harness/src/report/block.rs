@@ -2,6 +2,7 @@
 //! all` with the paper's final states.
 
 use super::*;
+use crate::analysis::trend::linear_fit;
 
 /// The printed report and the JSON summary of a block run.
 pub fn block_report(o: &Outcome, b: &BlockOutcome) -> (String, Value) {
@@ -70,40 +71,6 @@ pub fn block_report(o: &Outcome, b: &BlockOutcome) -> (String, Value) {
         "outputs": outputs_json(o),
     });
     (t, summary)
-}
-
-/// Least-squares line `y = a + b x` and its `R^2`. `None` with fewer than
-/// two distinct x.
-pub fn linear_fit(xs: &[f64], ys: &[f64]) -> Option<(f64, f64, f64)> {
-    let n = xs.len().min(ys.len());
-    if n < 2 {
-        return None;
-    }
-    let mx = xs[..n].iter().sum::<f64>() / n as f64;
-    let my = ys[..n].iter().sum::<f64>() / n as f64;
-    let sxx: f64 = xs[..n].iter().map(|x| (x - mx).powi(2)).sum();
-    if !(sxx > 0.0) {
-        return None;
-    }
-    let sxy: f64 = xs[..n]
-        .iter()
-        .zip(&ys[..n])
-        .map(|(x, y)| (x - mx) * (y - my))
-        .sum();
-    let b = sxy / sxx;
-    let a = my - b * mx;
-    let ss_tot: f64 = ys[..n].iter().map(|y| (y - my).powi(2)).sum();
-    let ss_res: f64 = xs[..n]
-        .iter()
-        .zip(&ys[..n])
-        .map(|(x, y)| (y - a - b * x).powi(2))
-        .sum();
-    let r2 = if ss_tot > 0.0 {
-        1.0 - ss_res / ss_tot
-    } else {
-        1.0
-    };
-    Some((a, b, r2))
 }
 
 /// What the paper reports for the block densities it ran.

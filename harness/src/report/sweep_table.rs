@@ -5,11 +5,12 @@
 
 use crate::analysis::cp::deviation_percent;
 use crate::analysis::sweep::{SweepRow, TABLE_FILES};
+use crate::analysis::trend::trend;
 use crate::analysis::wagner_plate::REFERENCE_NAME;
 use crate::error::HarnessError;
 use crate::output::plot;
 use crate::output::{display_path, write_file};
-use crate::report::{self, num, pretty, ref_cp_text, trend};
+use crate::report::{self, num, pretty, ref_cp_text};
 use serde_json::{json, Value};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
