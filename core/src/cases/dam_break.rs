@@ -69,6 +69,12 @@ pub fn build_dam_break<const N: usize, const M: usize>(
     let l0 = c.config.kernel.l0;
     let tank = c.tank();
     let top = (tank.side_height as f32 + c.width as f32) * l0;
-    square_water(s, &c.config, &tank, (c.width, c.width.saturating_mul(2)), top)?;
+    square_water(
+        s,
+        &c.config,
+        &tank,
+        (c.width, c.width.saturating_mul(2)),
+        top,
+    )?;
     Ok(Counts::of(s))
 }
