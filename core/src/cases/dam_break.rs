@@ -24,11 +24,12 @@ pub struct DamBreakCase {
 impl DamBreakCase {
     /// The particles [`build_dam_break`] adds (a `width` x `2 width` column).
     pub fn need(&self) -> Need {
-        Need::of(
-            &self.tank(),
-            (self.width, self.width.saturating_mul(2)),
-            (0, 0),
-        )
+        Need::of(&self.tank(), self.column(), (0, 0))
+    }
+
+    /// The water column in particles: `width` columns, `2 width` rows.
+    pub fn column(&self) -> (u32, u32) {
+        (self.width, self.width.saturating_mul(2))
     }
 
     /// `a` = 0.1 m at `l0` = 5 mm (20 x 40 particles), tank 0.4 m long.
@@ -69,12 +70,6 @@ pub fn build_dam_break<const N: usize, const M: usize>(
     let l0 = c.config.kernel.l0;
     let tank = c.tank();
     let top = (tank.side_height as f32 + c.width as f32) * l0;
-    square_water(
-        s,
-        &c.config,
-        &tank,
-        (c.width, c.width.saturating_mul(2)),
-        top,
-    )?;
+    square_water(s, &c.config, &tank, c.column(), top)?;
     Ok(Counts::of(s))
 }
