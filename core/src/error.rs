@@ -50,8 +50,8 @@ macro_rules! params {
         }
 
         impl Param {
-            /// Every builder's parameter, in declaration order (those of
-            /// [`crate::Config`] are named by their [`ConfigKey`]).
+            /// Every parameter not named by a [`ConfigKey`] (builders',
+            /// the domain's, API arguments), in declaration order.
             pub const ALL: &[Param] = &[$(Param::$variant,)*];
 
             /// The parameter's name: the key of a [`crate::Config`] field

@@ -214,13 +214,14 @@ fn still(kv: &[(String, String)]) {
     let mut exc_max = f64::NEG_INFINITY;
     let mut steps = 0;
     let trace = get(&extra, "trace");
+    let dump = get(&extra, "dump");
     let mut worst = String::new();
     let mut pstep: Vec<f64> = vec![];
     let mut prow = vec![(0.0f64, 0usize); 25];
     let res = run_loop(&mut s, end, |s, r| {
         steps = r.step;
         let (rms, mx) = fluid_speeds(s);
-        dump_at(s, r, get(&extra, "dump"));
+        dump_at(s, r, dump);
         if mx > vmax_all {
             let p = s.particles();
             let k = (0..s.len())

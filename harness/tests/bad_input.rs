@@ -4,8 +4,8 @@
 mod common;
 
 use common::{
-    copy_cases, dev_full, edit_case, one_line_error, run_in_scratch, stderr, stdout, tree, words,
-    Scratch,
+    copy_cases, dev_full, edit_case, one_line_error, replace_lines, run_in_scratch, stderr, stdout,
+    tree, words, Scratch,
 };
 use std::path::Path;
 
@@ -38,18 +38,7 @@ fn edited(file: &'static str, edit: impl Fn(&str) -> String) -> impl FnOnce(&Pat
 }
 
 fn replace_line(prefix: &'static str, with: &'static str) -> impl Fn(&str) -> String {
-    move |t: &str| {
-        t.lines()
-            .map(|l| {
-                if l.starts_with(prefix) {
-                    with.to_string()
-                } else {
-                    l.to_string()
-                }
-            })
-            .collect::<Vec<_>>()
-            .join("\n")
-    }
+    move |t: &str| replace_lines(t, |l| l.starts_with(prefix), with)
 }
 
 fn nothing(_: &Path) {}

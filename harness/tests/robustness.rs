@@ -55,9 +55,7 @@ fn completed_run(tag: &str, file: &str, args: &str) -> (Scratch, Vec<(String, Ve
 
 /// Sets `key = value` in the case file `file` of `<dir>/cases`.
 fn set_in(dir: &Path, file: &str, key: &'static str, value: &'static str) {
-    let p = dir.join("cases").join(file);
-    let text = std::fs::read_to_string(&p).unwrap();
-    std::fs::write(&p, set(key, value)(&text)).unwrap();
+    edit_case(&dir.join("cases"), file, set(key, value));
 }
 
 /// The short 2 deg plate run of the rerun checks: 1 ms, snapshots every

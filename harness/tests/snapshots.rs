@@ -331,7 +331,9 @@ fn the_viewer_renders_in_headless_chromium() {
 
     // Known regions: where the last snapshot has a deep fluid particle the
     // page shows the fluid's colour, where it has a wall particle the wall's.
-    let f = harness::commands::view::read_vtu(&pvd[last].1, pvd[last].0).unwrap();
+    let f = harness::commands::view::read_vtu(&pvd[last].1, pvd[last].0)
+        .unwrap()
+        .points;
     let near = |c: (u8, u8, u8), want: (u8, u8, u8)| {
         (c.0 as i32 - want.0 as i32).abs() <= 6
             && (c.1 as i32 - want.1 as i32).abs() <= 6

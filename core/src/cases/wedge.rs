@@ -165,8 +165,12 @@ pub fn build_wedge<const N: usize, const M: usize>(
     let l0 = c.config.kernel.l0;
     // The tank's inner wall faces are half a spacing inside its innermost
     // wall particles, `inner_width l0 / 2` from the centre line.
-    let fits = c.extent() < c.tank.inner_width as f32 * 0.5 * l0;
-    require(fits, Param::WedgeWidth, "the wedge is wider than the tank")?;
+    let inside = c.extent() < c.tank.inner_width as f32 * 0.5 * l0;
+    require(
+        inside,
+        Param::WedgeWidth,
+        "the wedge is wider than the tank",
+    )?;
     let (cx, cy) = c.keel();
     let top = maxf_(c.tank.side_height as f32 * l0, cy + c.height() + l0) + c.headroom;
     square_water(s, &c.config, &c.tank, (c.fluid_nx, c.fluid_ny), top)?;

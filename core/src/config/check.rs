@@ -5,7 +5,7 @@ use super::*;
 use crate::error::{require, ConfigKey, Error, Param};
 
 /// The parameters of one case-file table: `key("time")("courant")`.
-pub(super) fn key(table: &'static str) -> impl Fn(&'static str) -> Param {
+pub(crate) fn key(table: &'static str) -> impl Fn(&'static str) -> Param {
     move |key| Param::Config(ConfigKey { table, key })
 }
 

@@ -6,7 +6,7 @@
 //! ([`crate::ConfigKey`]): a new knob is a field and its lines in these
 //! three, in this file, and nothing else in the core.
 
-mod check;
+pub(crate) mod check;
 mod choices;
 
 use crate::error::{non_negative, require, Error};

@@ -21,8 +21,9 @@
 //! wetting), `forces/` (viscosity, collision, shifting: a file each behind
 //! one `Explicit` interface), `pressure.rs`
 //! (4-6: density, surface, the PPE and the correction), `setup.rs` (the
-//! builders), `access.rs` (reading the state, the setters, rebinning) and `diagnostics.rs` (energy
-//! budget, digests).
+//! builders), `access.rs` (reading the state, the setters, rebinning),
+//! `scratch.rs` (the PPE work vectors by name outside the solve) and
+//! `diagnostics.rs` (energy budget, digests).
 //!
 //! # Other densities than water's
 //! Eq. (9) is used divided by the density, `<div (1/rho) grad P> =
@@ -36,7 +37,7 @@ use crate::coarse;
 use crate::config::{Config, GradientForm, SurfaceTest};
 use crate::digest::{FieldDigests, Fnv64};
 use crate::energy::{self, Energy};
-use crate::error::{fits, non_negative, require, ConfigKey, Error, Field, Param};
+use crate::error::{fits, non_negative, require, Error, Field, Param};
 use crate::gauge::{Gauge, GAUGE_PARTICLES, GAUGE_RADIUS};
 use crate::grid::{Grid, NO_CELL};
 use crate::kernel::Lattice;
@@ -237,12 +238,10 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     pub fn reset(&mut self, cfg: Config) -> Result<(), Error> {
         self.configured = false;
         cfg.validate()?;
+        let kernel = crate::config::check::key("kernel");
         let lattice = |re: f32, key: &'static str| {
             Lattice::new(re).ok_or(Error::InvalidParameter {
-                name: Param::Config(ConfigKey {
-                    table: "kernel",
-                    key,
-                }),
+                name: kernel(key),
                 reason: "must be in (1, 64] l0",
             })
         };

@@ -101,31 +101,15 @@ fn load_block(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
     Ok(CaseSpec::Block(spec))
 }
 
-/// The opening of a validation case's loader (the dam break, still water):
-/// the file parsed (`put` puts the solver's tables in it), its `[output]`
-/// checked into the run's settings and its tank's `wall_layers`, and the
-/// source that its own checks name.
-fn open<'t, F: serde::de::DeserializeOwned + InTank>(
-    path: &'t Path,
-    text: &'t str,
-    put: impl FnOnce(&mut F, Config),
-) -> Result<(F, RunSettings, Source<'t>), HarnessError> {
-    let file: F = parse(path, text, put)?;
-    let (output, tank) = file.parts();
-    let settings = settings(path, text, output)?;
-    let source = Source::new(path, text);
-    let layers = tank.wall_layers >= 1;
-    source
-        .table("tank")
-        .require(layers, "wall_layers", "must be >= 1")?;
-    Ok((file, settings, source))
-}
-
 fn load_dam_break(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
-    let (file, settings, source) = open(path, &text, |f: &mut DamBreakFile, c| f.config = c)?;
+    let file: DamBreakFile = parse(path, &text, |f: &mut DamBreakFile, c| f.config = c)?;
+    let settings = settings(path, &text, &file.output)?;
+    let source = Source::new(path, &text);
     let (c, column) = (&file.column, source.table("column"));
     column.require(c.width >= 2, "width", "must be >= 2")?;
     column.require(c.tank_widths >= 2, "tank_widths", "must be >= 2")?;
+    let tank = source.table("tank");
+    tank.require(file.tank.wall_layers >= 1, "wall_layers", "must be >= 1")?;
     let (a, analysis) = (&file.analysis, source.table("analysis"));
     analysis.non_negative(a.front_band_l0.into(), "front_band_l0")?;
     analysis.non_negative(a.front_offset_l0.into(), "front_offset_l0")?;
@@ -146,10 +130,14 @@ fn load_dam_break(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
 }
 
 fn load_hydrostatic(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
-    let (file, settings, source) = open(path, &text, |f: &mut HydrostaticFile, c| f.config = c)?;
+    let file: HydrostaticFile = parse(path, &text, |f: &mut HydrostaticFile, c| f.config = c)?;
+    let settings = settings(path, &text, &file.output)?;
+    let source = Source::new(path, &text);
     let (w, water) = (&file.water, source.table("water"));
     water.require(w.width >= 1, "width", "must be >= 1")?;
     water.require(w.depth >= 2, "depth", "must be >= 2")?;
+    let tank = source.table("tank");
+    tank.require(file.tank.wall_layers >= 1, "wall_layers", "must be >= 1")?;
     let (from, analysis) = (file.analysis.average_from_s, source.table("analysis"));
     analysis.non_negative(from, "average_from_s")?;
     let why = "must be before output.end_time_s";

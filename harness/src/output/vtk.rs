@@ -35,8 +35,12 @@ pub struct Points {
 impl Points {
     /// The solver's active particles now.
     pub fn of<const N: usize, const M: usize>(s: &Solver<N, M>) -> Points {
+        Points::at(s, &active(s))
+    }
+
+    /// The solver's particles `idx` now.
+    fn at<const N: usize, const M: usize>(s: &Solver<N, M>, idx: &[usize]) -> Points {
         let pa = s.particles();
-        let idx = active(s);
         let pick = |a: &[f32]| idx.iter().map(|&i| a[i]).collect::<Vec<f32>>();
         Points {
             x: pick(&pa.x[..]),
@@ -114,7 +118,7 @@ pub fn vtu<const N: usize, const M: usize>(s: &Solver<N, M>) -> (String, usize) 
         })
         .collect();
     let clamped: Vec<u8> = idx.iter().map(|&i| u8::from(s.is_clamped(i))).collect();
-    let text = vtu_text(&Points::of(s), &surface, &clamped);
+    let text = vtu_text(&Points::at(s, &idx), &surface, &clamped);
     (text, idx.len())
 }
 

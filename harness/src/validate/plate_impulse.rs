@@ -102,14 +102,12 @@ impl Check for PlateImpulse {
         // Energy.
         let (ex, ext) = p0.energy_excess();
         let e0 = p0.history.first().map(|h| h.energy).unwrap_or_default();
-        let el = p0.history.last().map(|h| h.energy).unwrap_or_default();
-        let w = el.work.forced - e0.work.forced;
-        let tol = 0.02 * w.abs() + 2.0e-3;
-        let e_ok = ex <= tol;
+        let w = p0.forced_work();
+        let e_ok = ex <= super::plate_energy::allowed(w);
         verdicts.push(Verdict {
             what: "plate 0 deg energy created (E - E0 - W_plate)".into(),
             measured: format!("largest {ex:+.4} J/m at {ext:.4} s (W_plate {w:.3} J/m)"),
-            tolerance: "<= 2 % of W_plate + 0.002 J/m".into(),
+            tolerance: super::plate_energy::TOLERANCE.into(),
             pass: e_ok,
         });
         let xs: Vec<f64> = (0..=120)

@@ -126,24 +126,6 @@ impl<F, C> Loaded<F, C> {
     }
 }
 
-/// A validation case file in a walled tank: its `[output]` and `[tank]`.
-pub trait InTank {
-    /// `[output]` and `[tank]`.
-    fn parts(&self) -> (&OutputFile, &LayersFile);
-}
-
-impl InTank for DamBreakFile {
-    fn parts(&self) -> (&OutputFile, &LayersFile) {
-        (&self.output, &self.tank)
-    }
-}
-
-impl InTank for HydrostaticFile {
-    fn parts(&self) -> (&OutputFile, &LayersFile) {
-        (&self.output, &self.tank)
-    }
-}
-
 /// A loaded dam-break file.
 pub type DamBreakSpec = Loaded<DamBreakFile, DamBreakCase>;
 /// A loaded still-water file.

@@ -16,15 +16,6 @@ pub struct VtuFrame {
     pub points: Points,
 }
 
-/// A frame's particles read as the frame's own (`frame.x`, `frame.p`, ...).
-impl std::ops::Deref for VtuFrame {
-    type Target = Points;
-
-    fn deref(&self) -> &Points {
-        &self.points
-    }
-}
-
 pub(super) fn bad(path: &Path, why: impl std::fmt::Display) -> HarnessError {
     HarnessError::input(format!("{}: {why}", shown(path)))
 }

@@ -63,18 +63,12 @@ pub fn converge_wedge(cli: &Cli, cases: &Path, deadrise: Option<f32>) -> Result<
         let inst = instants_of(file, &case);
         let a = file.analysis.average_fraction;
         let contact = WedgeFile::contact_time(&case);
-        let n2 = name.clone();
         let cost = case.need().total() as f64 * v.courant_div * v.factor;
         let l0 = case.config.kernel.l0 as f64;
         let np = case.need().total() as usize;
-        tasks.push(Task {
-            name,
-            end_time: end,
-            cost,
-            run: Box::new(move |slot| {
-                run_wedge(case, contact, &inst, a, end, &n2, slot, None).map(|r| (v, l0, np, r))
-            }),
-        });
+        tasks.push(Task::named(name, end, cost, move |slot, name| {
+            run_wedge(case, contact, &inst, a, end, name, slot, None).map(|r| (v, l0, np, r))
+        }));
     }
     let out = cli
         .out

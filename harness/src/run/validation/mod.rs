@@ -164,6 +164,13 @@ impl PlateRun {
                 |a, b| if b.0 > a.0 { b } else { a },
             )
     }
+    /// Work done on the water by the forced plate over the run (J/m).
+    pub fn forced_work(&self) -> f64 {
+        match (self.history.first(), self.history.last()) {
+            (Some(s), Some(e)) => e.energy.work.forced - s.energy.work.forced,
+            _ => 0.0,
+        }
+    }
     /// Time of the overall peak (s).
     pub fn t_peak(&self) -> f64 {
         self.peak
