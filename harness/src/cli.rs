@@ -4,6 +4,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 use std::num::NonZeroUsize;
 use std::path::PathBuf;
 
+pub use crate::analysis::sweep::Shard;
 use crate::casefile::RunSettings;
 
 /// Runs the paper's two MPS cases (Lee et al. 2008) and compares them with
@@ -214,29 +215,6 @@ pub enum DensityArg {
 pub enum SweepCase {
     /// The plate over incident angles.
     Plate,
-}
-
-/// `--shard K/N`: slice `index` (1-based) of `count`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub struct Shard {
-    /// K, from 1 to `count`.
-    pub index: usize,
-    /// N, at least 1.
-    pub count: usize,
-}
-
-impl Shard {
-    /// Whether the angle at position `i` (0-based) of the list belongs to
-    /// this shard: position `i` goes to shard `(i mod N) + 1`.
-    pub fn takes(&self, i: usize) -> bool {
-        i % self.count + 1 == self.index
-    }
-}
-
-impl std::fmt::Display for Shard {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}/{}", self.index, self.count)
-    }
 }
 
 /// Parses `K/N` with 1 <= K <= N.

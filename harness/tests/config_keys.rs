@@ -10,18 +10,6 @@
 use mps_core::{Config, Error, Param};
 use toml::{Table, Value};
 
-/// The tables read into `Config` (its serde groups).
-const SOLVER_TABLES: [&str; 8] = [
-    "kernel",
-    "time",
-    "physics",
-    "surface",
-    "pressure",
-    "linear_solver",
-    "collision",
-    "shifting",
-];
-
 /// The shipped plate case, with the optional tables and variants that it
 /// leaves off switched on, so that their checks are reached too.
 fn documents() -> Vec<Table> {
@@ -82,8 +70,9 @@ fn each_check_names_the_key_it_rejects() {
         let base: Config = Value::Table(doc.clone()).try_into().unwrap();
         base.validate().expect("the shipped values are valid");
         let mut paths = Vec::new();
-        for t in SOLVER_TABLES {
-            numbers(&doc[t], t, &mut paths);
+        // The tables read into `Config` (its serde groups).
+        for t in harness::casefile::solver_tables() {
+            numbers(&doc[*t], t, &mut paths);
         }
         for path in &paths {
             let mut rejected = false;

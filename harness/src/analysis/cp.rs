@@ -4,9 +4,10 @@
 
 use crate::run::job::{Outcome, PlateOutcome};
 
-/// The dynamic pressure `0.5 rho U^2` of a plate case (Pa).
+/// The dynamic pressure `0.5 rho U^2` of a plate run (Pa), see
+/// [`crate::run::plate::dynamic_pressure`].
 pub fn dynamic_pressure(p: &PlateOutcome) -> f64 {
-    0.5 * p.case.config.physics.rho as f64 * (p.case.velocity as f64).powi(2)
+    p.run.q
 }
 
 /// `Cp = P_max / (0.5 rho U^2)`.

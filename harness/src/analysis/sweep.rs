@@ -13,10 +13,32 @@
 
 use crate::analysis::reference::Reference;
 use crate::analysis::wagner_plate::PlateReference;
-use crate::cli::Shard;
 use crate::run::job::{shown, Outcome, PlateOutcome};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
+
+/// A slice of a sweep (`--shard K/N`): slice `index` (1-based) of `count`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// K, from 1 to `count`.
+    pub index: usize,
+    /// N, at least 1.
+    pub count: usize,
+}
+
+impl Shard {
+    /// Whether the angle at position `i` (0-based) of the list belongs to
+    /// this shard: position `i` goes to shard `(i mod N) + 1`.
+    pub fn takes(&self, i: usize) -> bool {
+        i % self.count + 1 == self.index
+    }
+}
+
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
 
 /// The row file of a case folder.
 pub const ROW_FILE: &str = "sweep_row.json";
@@ -146,11 +168,11 @@ impl SweepRow {
         sweep: &SweepOf,
         shard: Option<Shard>,
     ) -> SweepRow {
-        let a = p.case.angle_deg as f64;
+        let a = p.run.case.angle_deg as f64;
         SweepRow {
             format: ROW_FORMAT.into(),
             case: o.name.clone(),
-            angle_deg: p.case.angle_deg,
+            angle_deg: p.run.case.angle_deg,
             sweep: sweep.clone(),
             shard,
             dynamic_pressure_pa: crate::analysis::cp::dynamic_pressure(p),

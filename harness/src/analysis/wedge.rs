@@ -62,6 +62,27 @@ pub struct Wagner {
 }
 
 impl Wagner {
+    /// The solution in water of density `rho` (kg/m^3) at speed `v` (m/s)
+    /// and deadrise `deadrise_deg`.
+    pub fn at(rho: f64, v: f64, deadrise_deg: f64) -> Wagner {
+        Wagner {
+            rho,
+            v,
+            tan_beta: deadrise_deg.to_radians().tan(),
+        }
+    }
+
+    /// The solution of a wedge case.
+    pub fn of(case: &WedgeCase) -> Wagner {
+        let rho = case.config.physics.rho as f64;
+        Wagner::at(rho, case.velocity as f64, case.deadrise_deg as f64)
+    }
+
+    /// `0.5 rho V^2` (Pa): the reference pressure of the wedge's Cp.
+    pub fn dynamic_pressure(&self) -> f64 {
+        0.5 * self.rho * self.v * self.v
+    }
+
     /// `cdot = pi V / (2 tan beta)` (m/s).
     pub fn contact_speed(&self) -> f64 {
         PI * self.v / (2.0 * self.tan_beta)
@@ -102,10 +123,7 @@ impl Wagner {
     pub fn peak(&self) -> (f64, f64) {
         let c = 1.0;
         let x = c - 8.0 * self.delta(c) / PI;
-        (
-            self.composite(x, c) / (0.5 * self.rho * self.v * self.v),
-            x / c,
-        )
+        (self.composite(x, c) / self.dynamic_pressure(), x / c)
     }
     /// `F / (rho V^3 t) = pi^3 / (4 tan^2 beta)`.
     pub fn force_coefficient(&self) -> f64 {
@@ -186,9 +204,9 @@ pub const WETTED_FRACTION: f64 = 0.05;
 /// instant.
 pub fn instants(run: &crate::run::wedge::WedgeRun, bin_l0: f64) -> Vec<Instant> {
     let c = &run.case;
-    let (rho, v) = (c.config.physics.rho as f64, c.velocity as f64);
-    let q = 0.5 * rho * v * v;
-    let tb = (c.deadrise_deg as f64).to_radians().tan();
+    let wagner = Wagner::of(c);
+    let (rho, v, tb) = (wagner.rho, wagner.v, wagner.tan_beta);
+    let q = wagner.dynamic_pressure();
     let l0 = c.config.kernel.l0 as f64;
     run.windows
         .iter()
@@ -293,11 +311,7 @@ pub fn force_series(run: &crate::run::wedge::WedgeRun) -> Vec<(f64, f64)> {
 /// particles' noise averaged out), and its standard deviation.
 pub fn mean_force_coefficient(run: &crate::run::wedge::WedgeRun, from: f64, to: f64) -> (f64, f64) {
     let c = &run.case;
-    let w = Wagner {
-        rho: c.config.physics.rho as f64,
-        v: c.velocity as f64,
-        tan_beta: (c.deadrise_deg as f64).to_radians().tan(),
-    };
+    let w = Wagner::of(c);
     let b = c.half_width() as f64;
     let vals: Vec<f64> = force_series(run)
         .into_iter()
@@ -355,17 +369,12 @@ pub struct References {
 
 /// The references at the case's deadrise.
 pub fn references(case: &WedgeCase) -> References {
-    let tb = (case.deadrise_deg as f64).to_radians().tan();
-    let wagner = Wagner {
-        rho: case.config.physics.rho as f64,
-        v: case.velocity as f64,
-        tan_beta: tb,
-    };
+    let wagner = Wagner::of(case);
     References {
         wagner,
         wagner_peak: wagner.peak(),
         wagner_force: wagner.force_coefficient(),
-        mlm_force: mlm_force_coefficient(tb),
+        mlm_force: mlm_force_coefficient(wagner.tan_beta),
         exact_peak: exact_peak_cp(case.deadrise_deg as f64),
     }
 }
@@ -375,11 +384,7 @@ mod tests {
     use super::*;
 
     fn w(beta: f64) -> Wagner {
-        Wagner {
-            rho: 1000.0,
-            v: 1.0,
-            tan_beta: beta.to_radians().tan(),
-        }
+        Wagner::at(1000.0, 1.0, beta)
     }
 
     /// Wagner's composite peak is the inner solution's `(cdot/V)^2 =

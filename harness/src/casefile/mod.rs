@@ -37,7 +37,7 @@ fn parse<F: serde::de::DeserializeOwned>(
     put: impl FnOnce(&mut F, Config),
 ) -> Result<F, HarnessError> {
     let table: toml::Table = toml::from_str(text).map_err(|e| toml_error(path, text, &e, true))?;
-    let (own, solver) = (fields::fields_of::<F>(), fields::fields_of::<Config>());
+    let (own, solver) = (fields::fields_of::<F>(), solver_tables());
     if let Some(k) = table
         .keys()
         .find(|k| !own.contains(&k.as_str()) && !solver.contains(&k.as_str()))
@@ -178,6 +178,12 @@ fn load_wedge(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
     };
     check_wedge_case(&spec, &spec.case, false)?;
     Ok(CaseSpec::Wedge(spec))
+}
+
+/// The tables of a case file read into the core's [`Config`] (its groups,
+/// read from its `Deserialize` derive), in the order of its fields.
+pub fn solver_tables() -> &'static [&'static str] {
+    fields::fields_of::<Config>()
 }
 
 /// Reads and parses a case file of either kind.

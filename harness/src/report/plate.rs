@@ -8,7 +8,7 @@ use super::*;
 /// of a symmetric wedge) is printed beside it as the classic, not compared.
 pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference, like: Like) -> (String, Value) {
     let q = dynamic_pressure(p);
-    let angle = p.case.angle_deg as f64;
+    let angle = p.run.case.angle_deg as f64;
     let rc = r.cp_at(angle);
     let (cps, cp_all, best) = plate_cps(o, p);
     let raw = plate_raw_cps(o, p);
@@ -16,7 +16,7 @@ pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference, like: Like) ->
     let _ = writeln!(
         t,
         "{}: alpha = {} deg, U = {} m/s, 0.5 rho U^2 = {:.3} Pa",
-        o.name, p.case.angle_deg, p.case.velocity, q
+        o.name, p.run.case.angle_deg, p.run.case.velocity, q
     );
     let _ = writeln!(t, "{}", run_line(o));
     if let Some(g) = o.gauges.first() {
@@ -41,8 +41,8 @@ pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference, like: Like) ->
             let _ = writeln!(
                 t,
                 "  the reference's plate is thin; this one is {:.1} mm thick (plate.ny = {}), whose blunt lower edge the reference leaves out (a thinner plate reads lower: docs/impact-physics.md, \"The plate's thickness\")",
-                f64::from(p.case.plate_ny) * f64::from(p.case.config.kernel.l0) * 1e3,
-                p.case.plate_ny
+                f64::from(p.run.case.plate_ny) * f64::from(p.run.case.config.kernel.l0) * 1e3,
+                p.run.case.plate_ny
             );
             if !(angle > 0.0) {
                 let _ = writeln!(t, "  at 0 deg the linear load is an impulse (no finite peak to read): `harness validate` compares the pressure impulse at every gauge");
@@ -201,12 +201,12 @@ pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference, like: Like) ->
     let _ = writeln!(t, "{}", outputs_line(o));
     let summary = json!({
         "case": o.name, "kind": "plate", "case_file": shown(&o.source),
-        "angle_deg": p.case.angle_deg, "velocity_m_s": p.case.velocity, "gap_m": p.case.gap,
-        "gauges_local_x_m": p.case.gauges, "plate_particles": [p.case.plate_nx, p.case.plate_ny],
-        "fluid_particles": [p.case.fluid_nx, p.case.fluid_ny],
-        "tank": {"inner_width_l0": p.case.tank.inner_width, "side_height_l0": p.case.tank.side_height,
-                 "wall_layers": p.case.tank.wall_layers, "dummy_layers": p.case.tank.dummy_layers},
-        "config": config_json(&p.case.config),
+        "angle_deg": p.run.case.angle_deg, "velocity_m_s": p.run.case.velocity, "gap_m": p.run.case.gap,
+        "gauges_local_x_m": p.run.case.gauges, "plate_particles": [p.run.case.plate_nx, p.run.case.plate_ny],
+        "fluid_particles": [p.run.case.fluid_nx, p.run.case.fluid_ny],
+        "tank": {"inner_width_l0": p.run.case.tank.inner_width, "side_height_l0": p.run.case.tank.side_height,
+                 "wall_layers": p.run.case.tank.wall_layers, "dummy_layers": p.run.case.tank.dummy_layers},
+        "config": config_json(&p.run.case.config),
         "counts": counts_json(o), "run": run_json(o),
         "dynamic_pressure_pa": q,
         "reference": match like {

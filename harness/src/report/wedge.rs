@@ -1,7 +1,9 @@
 //! The wedge run's report: the page of figures against the references, its
 //! SVG plots and CSV tables.
 
-use crate::analysis::wedge::{self, force_series, Instant, References, EXACT_SOURCE, FORCE_FROM};
+use crate::analysis::wedge::{
+    self, force_series, Instant, References, Wagner, EXACT_SOURCE, FORCE_FROM,
+};
 use crate::error::HarnessError;
 use crate::output::plot::{self, Style};
 use crate::report::{num, ppe_phrase};
@@ -187,7 +189,7 @@ pub fn distribution_svg(
 ) -> Result<String, HarnessError> {
     let tb = r.wagner.tan_beta;
     let mut series: Vec<(String, Style, Vec<(f64, f64)>)> = Vec::new();
-    let q = 0.5 * r.wagner.rho * r.wagner.v * r.wagner.v;
+    let q = r.wagner.dynamic_pressure();
     let wag: Vec<(f64, f64)> = (0..=600)
         .map(|k| {
             let x = 1.15 * k as f64 / 600.0;
@@ -258,9 +260,8 @@ pub fn force_svg(name: &str, run: &WedgeRun, r: &References) -> Result<String, H
 }
 
 pub fn history_csv(run: &WedgeRun) -> String {
-    let c = &run.case;
-    let (rho, v) = (c.config.physics.rho as f64, c.velocity as f64);
-    let q = 0.5 * rho * v * v;
+    let w = Wagner::of(&run.case);
+    let (rho, v, q) = (w.rho, w.v, w.dynamic_pressure());
     let mut o = crate::output::csv_run_line()
         + "time_s,t_since_contact_s,dt_s,force_y_n_m,force_x_n_m,force_coefficient,p_max_pa,cp_max,x_max_m\n";
     for h in &run.history {

@@ -173,21 +173,24 @@ impl FrameLog {
 }
 
 /// Colours of the pressure scale, low to high (a perceptual blue-green-
-/// yellow-red map, 12 steps).
-pub const PALETTE: [(u8, u8, u8); 12] = [
-    (48, 18, 59),
-    (65, 69, 171),
-    (70, 117, 237),
-    (57, 162, 252),
-    (27, 207, 212),
-    (36, 236, 166),
-    (97, 252, 108),
-    (164, 252, 59),
-    (209, 232, 52),
-    (243, 198, 58),
-    (254, 155, 45),
-    (217, 56, 6),
-];
+/// yellow-red map, 12 steps), as `0xRRGGBB`.
+pub const PALETTE: [(u8, u8, u8); 12] = rgb([
+    0x30123b, 0x4145ab, 0x4675ed, 0x39a2fc, 0x1bcfd4, 0x24eca6, 0x61fc6c, 0xa4fc3b, 0xd1e834,
+    0xf3c63a, 0xfe9b2d, 0xd93806,
+]);
+
+/// `0xRRGGBB` colours as `(r, g, b)`.
+const fn rgb<const K: usize>(hex: [u32; K]) -> [(u8, u8, u8); K] {
+    let mut out = [(0, 0, 0); K];
+    let mut k = 0;
+    while k < K {
+        let c = hex[k];
+        out[k] = ((c >> 16) as u8, (c >> 8) as u8, c as u8);
+        k += 1;
+    }
+    out
+}
+
 /// Wall and dummy particles.
 pub const WALL: (u8, u8, u8) = (176, 176, 176);
 /// Body particles.

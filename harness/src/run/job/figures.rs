@@ -9,7 +9,6 @@ pub(crate) fn write_figures(
     tracker: &Tracker,
     frames: &FrameLog,
     peak: Option<&(f32, Frame)>,
-    rho: f32,
     out: &Path,
     final_dir: &Path,
 ) -> Result<Vec<PathBuf>, HarnessError> {
@@ -20,13 +19,13 @@ pub(crate) fn write_figures(
     let mut files: Vec<(&str, Vec<u8>)> = Vec::new();
     match tracker {
         Tracker::Plate(_, c) => {
-            let q = 0.5 * rho * c.velocity * c.velocity;
+            let q = crate::run::plate::dynamic_pressure(c);
             let (caption, peak_frame) = match peak {
                 Some((p, f)) => (
                     format!(
                         "overall peak transducer reading {:.1} kPa, Cp = {:.2}",
                         p / 1000.0,
-                        p / q
+                        *p as f64 / q
                     ),
                     Some(f),
                 ),

@@ -9,6 +9,7 @@ use crate::output::progress::{self, Slot};
 use crate::output::snapshot::{self, Frame, FrameLog, Shown};
 use crate::output::{self, write_file};
 use crate::run::pipeline::{prepare, End, Probe, Ready, Step};
+use crate::run::plate::PlateRecord;
 pub use crate::run::pool::SOLVER_STACK;
 use crate::run::pool::{self, Task};
 use crate::run::time_loop::Snapshots;
@@ -159,28 +160,16 @@ pub const ENERGY_COLUMNS: [&str; 10] = [
 /// particle's velocity changes from step to step (0 deg: v = -0.75 m/s at
 /// the raw peak, +0.19 m/s one step later at the transducer peak).
 struct PlateTracker {
-    best: f32,
+    record: PlateRecord,
     peak: Option<PeakCapture>,
 }
 
 impl PlateTracker {
-    fn after_step<const N: usize, const M: usize>(
-        &mut self,
-        s: &Solver<N, M>,
-        built: &Built,
-        plate_ny: u16,
-    ) {
-        let (mut best, mut which) = (self.best, usize::MAX);
-        for (k, g) in s.gauges().iter().enumerate() {
-            if g.max > best {
-                best = g.max;
-                which = k;
-            }
-        }
-        if which == usize::MAX {
+    fn after_step<const N: usize, const M: usize>(&mut self, step: &Step<N, M>, plate_ny: u16) {
+        let (s, built) = (step.solver, step.built);
+        let Some((which, best)) = self.record.after_step(s, built, &step.report) else {
             return;
-        }
-        self.best = best;
+        };
         let b = s.bodies()[built.body];
         let l0 = s.config().kernel.l0;
         let hy = (plate_ny as f32 - 1.0) * 0.5 * l0;
@@ -212,10 +201,15 @@ enum Tracker {
 }
 
 impl Tracker {
-    fn after_step<const N: usize, const M: usize>(&mut self, s: &Solver<N, M>, built: &Built) {
+    fn start<const N: usize, const M: usize>(&mut self, s: &Solver<N, M>, built: &Built) {
+        if let Tracker::Plate(t, _) = self {
+            t.record.start(s, built);
+        }
+    }
+    fn after_step<const N: usize, const M: usize>(&mut self, step: &Step<N, M>) {
         match self {
-            Tracker::Plate(t, c) => t.after_step(s, built, c.plate_ny),
-            Tracker::Block(t, _) => t.after_step(s, built),
+            Tracker::Plate(t, c) => t.after_step(step, c.plate_ny),
+            Tracker::Block(t, _) => t.after_step(step.solver, step.built),
         }
     }
 }
@@ -261,12 +255,13 @@ impl Probe for JobProbe {
             converged: true,
             ..StepReport::default()
         };
+        self.tracker.start(s, built);
         self.rows.push(row_of(s, r, built.body));
         self.frames.record(s);
     }
     fn after_step<const N: usize, const M: usize>(&mut self, step: Step<N, M>) {
         let s = step.solver;
-        self.tracker.after_step(s, step.built);
+        self.tracker.after_step(&step);
         self.rows.push(row_of(s, step.report, step.built.body));
         self.frames.record(s);
         if matches!(self.tracker, Tracker::Plate(..)) {
@@ -343,22 +338,14 @@ impl Probe for JobProbe {
             plot::pressure_history(&title, &times, &series)?.as_bytes(),
         )?;
 
-        let figures = write_figures(
-            job_name,
-            &tracker,
-            &frames,
-            peak.as_ref(),
-            s.config().physics.rho,
-            out,
-            final_dir,
-        )?;
+        let figures = write_figures(job_name, &tracker, &frames, peak.as_ref(), out, final_dir)?;
 
         let last = s.last_report();
         let specific = match tracker {
-            Tracker::Plate(t, case) => {
+            Tracker::Plate(t, _) => {
                 let (lo, _) = body_extent(s, built.body);
                 Specific::Plate(PlateOutcome {
-                    case,
+                    run: t.record.finish(s, stats.clone()),
                     peak: t.peak,
                     final_low_y: lo,
                 })
@@ -441,7 +428,7 @@ pub fn run_job(job: Job, slot: &Slot) -> Result<Outcome, HarnessError> {
     let tracker = match case {
         JobCase::Plate(c) => Tracker::Plate(
             PlateTracker {
-                best: 0.0,
+                record: PlateRecord::new(c),
                 peak: None,
             },
             c,

@@ -69,8 +69,9 @@ pub struct PeakCapture {
 /// Plate results.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlateOutcome {
-    /// The case run.
-    pub case: PlateCase,
+    /// The plate's record (the case, Cp's reference pressure, the gauges'
+    /// peaks and history): what `validate` and `converge` analyse too.
+    pub run: crate::run::plate::PlateRun,
     /// The particle at the peak (None if no pressure ever rose above 0).
     pub peak: Option<PeakCapture>,
     /// Lowest point of the plate at the end, y (m).
