@@ -196,7 +196,7 @@ impl PlateTracker {
 }
 
 enum Tracker {
-    Plate(PlateTracker, PlateCase),
+    Plate(Box<PlateTracker>, PlateCase),
     Block(BlockTracker, BlockCase),
 }
 
@@ -345,7 +345,7 @@ impl Probe for JobProbe {
             Tracker::Plate(t, _) => {
                 let (lo, _) = body_extent(s, built.body);
                 Specific::Plate(PlateOutcome {
-                    run: t.record.finish(s, stats.clone()),
+                    run: Box::new(t.record.finish(s, stats.clone())),
                     peak: t.peak,
                     final_low_y: lo,
                 })
@@ -427,10 +427,10 @@ pub fn run_job(job: Job, slot: &Slot) -> Result<Outcome, HarnessError> {
     let stage = crate::output::begin_staging(&out_dir, crate::output::claim::Purpose::Case)?;
     let tracker = match case {
         JobCase::Plate(c) => Tracker::Plate(
-            PlateTracker {
+            Box::new(PlateTracker {
                 record: PlateRecord::new(c),
                 peak: None,
-            },
+            }),
             c,
         ),
         JobCase::Block(c, analysis) => Tracker::Block(BlockTracker::new(analysis, c.floor()), c),

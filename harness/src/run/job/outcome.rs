@@ -71,7 +71,7 @@ pub struct PeakCapture {
 pub struct PlateOutcome {
     /// The plate's record (the case, Cp's reference pressure, the gauges'
     /// peaks and history): what `validate` and `converge` analyse too.
-    pub run: crate::run::plate::PlateRun,
+    pub run: Box<crate::run::plate::PlateRun>,
     /// The particle at the peak (None if no pressure ever rose above 0).
     pub peak: Option<PeakCapture>,
     /// Lowest point of the plate at the end, y (m).
