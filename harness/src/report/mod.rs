@@ -14,7 +14,7 @@ pub use block::{block_all_report, block_report, paper_state};
 pub use plate::plate_report;
 
 use crate::analysis::cp::{deviation_percent, dynamic_pressure, plate_cps, plate_raw_cps};
-use crate::analysis::reference::{wagner_cp, Reference};
+use crate::analysis::reference::Reference;
 use crate::analysis::wagner_plate::{GaugeReference, PlateReference, REFERENCE_NAME};
 use crate::run::job::{shown, BlockOutcome, FinalState, Outcome, PlateOutcome, Specific};
 use mps_core::config::{GradientForm, PpeOperator, Source, SurfaceTest};
@@ -204,11 +204,6 @@ fn outputs_line(o: &Outcome) -> String {
 /// The like-for-like reference of a plate run (`None` with the reason
 /// when it cannot be computed for the case).
 pub type Like<'a> = Result<&'a PlateReference, &'a str>;
-
-/// Wagner's Cp, for the sweep plot.
-pub fn wagner(a: f64) -> f64 {
-    wagner_cp(a)
-}
 
 /// The specific part of an outcome as a plate, if it is one.
 pub fn as_plate(o: &Outcome) -> Option<&PlateOutcome> {

@@ -10,7 +10,7 @@ use crate::analysis::wagner_plate::REFERENCE_NAME;
 use crate::error::HarnessError;
 use crate::output::plot;
 use crate::output::{display_path, write_file};
-use crate::report::{self, num, pretty, ref_cp_text};
+use crate::report::{num, pretty, ref_cp_text};
 use serde_json::{json, Value};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -251,7 +251,12 @@ pub fn write_table(
         |g, x| format!("reference, gauge {g} (x = {x:+.3} m)"),
         |r, g| r.gauges.get(g)?.reference_cp,
     );
-    let svg = plot::cp_vs_angle(&overall, &per_gauge, &references, report::wagner)?;
+    let svg = plot::cp_vs_angle(
+        &overall,
+        &per_gauge,
+        &references,
+        crate::analysis::reference::wagner_cp,
+    )?;
     write_file(&dir.join(svg_name), svg.as_bytes())?;
     let (csv_path, svg_path, summary_path) = (
         shown_dir.join(csv_name),

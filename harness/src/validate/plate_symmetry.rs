@@ -3,7 +3,7 @@
 use super::{pass_fail, Check, Inputs, Put, RunKey, Runs, Section, Verdict};
 use crate::error::HarnessError;
 use crate::output::plot::{self, Style};
-use crate::run::validation::symmetry;
+use crate::analysis::symmetry::symmetry;
 use std::fmt::Write as _;
 
 /// Symmetry at 0 degrees: `|gauge(-L) - gauge(+L)|` at the peak, fraction of the peak.
