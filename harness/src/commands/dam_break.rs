@@ -1,7 +1,7 @@
 //! `harness dambreak`: the dam break against Martin & Moyce's front, with
 //! its snapshot panel.
 
-use super::{one, say_outputs};
+use super::{one, say_outputs, Outputs};
 use crate::analysis::dam_break::{front_deviation, load_martin_moyce};
 use crate::casefile::DamBreakSpec;
 use crate::cli::Cli;
@@ -36,7 +36,7 @@ pub fn dam_break_command(
         shown(&out)
     );
     // Written in a staging folder, moved to `out` once complete.
-    let text = staged(&out, crate::output::claim::Purpose::Case, |dir| {
+    let (text, files) = staged(&out, crate::output::claim::Purpose::Case, |dir| {
         let snaps = Snapshots {
             dir: dir.to_path_buf(),
             interval: st.output_interval,
@@ -59,11 +59,9 @@ pub fn dam_break_command(
         let t_max = spec.file.analysis.compare_t_max;
         let dev = front_deviation(&run.nondimensional(), &data, t_max);
         let text = dam_break_text(&run, &dev, &delay_phrase(&run, &data, t_max), t_max);
-        write_file(&dir.join("front.csv"), dam_break_csv(&run).as_bytes())?;
-        write_file(
-            &dir.join("front.svg"),
-            dam_break_svg(&run, &data)?.as_bytes(),
-        )?;
+        let mut put = Outputs::new(dir);
+        put.write("front.csv", dam_break_csv(&run).as_bytes())?;
+        put.write("front.svg", dam_break_svg(&run, &data)?.as_bytes())?;
         let summary = json!({
             "case": name, "case_file": shown(&spec.path), "a_m": run.a, "l0_m": case.config.kernel.l0,
             "particles": run.stats.counts.total(), "steps": run.stats.steps, "time_s": run.stats.time, "wall_s": run.stats.wall_seconds,
@@ -74,11 +72,11 @@ pub fn dam_break_command(
             "mean_relative_percent": dev.as_ref().map(|d| d.mean_relative_percent),
             "points": dev.as_ref().map(|d| d.points.iter().map(|p| json!({"T": p.0, "Z_data": p.1, "Z_mps": p.2})).collect::<Vec<_>>()),
         });
-        write_file(&dir.join("summary.json"), pretty(&summary).as_bytes())?;
-        Ok(text)
+        put.write("summary.json", pretty(&summary).as_bytes())?;
+        put.by_the_run("particles.pvd");
+        Ok((text, put.names))
     })?;
     say!("\n{}", text.trim_end());
-    let files = ["front.csv", "front.svg", "summary.json", "particles.pvd"];
     say_outputs(&out, &files);
     say!(
         "  figure: {}; `harness view {}` writes a viewer",

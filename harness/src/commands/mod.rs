@@ -193,6 +193,32 @@ pub fn cases_dir(cli: &Cli) -> PathBuf {
 
 /// Prints the line that lists the files a command wrote in `out`, in
 /// `files`' order (`  outputs: a, b, ...`).
+/// The files a command writes into its (staging) folder, recorded as they
+/// are written, so that its `outputs:` line names exactly those.
+struct Outputs<'a> {
+    dir: &'a Path,
+    names: Vec<&'static str>,
+}
+
+impl<'a> Outputs<'a> {
+    fn new(dir: &'a Path) -> Self {
+        Outputs {
+            dir,
+            names: Vec::new(),
+        }
+    }
+    /// Writes `name` (a path below the folder).
+    fn write(&mut self, name: &'static str, bytes: &[u8]) -> Result<(), HarnessError> {
+        crate::output::write_file(&self.dir.join(name), bytes)?;
+        self.names.push(name);
+        Ok(())
+    }
+    /// Names `name`, written by the run itself (the VTK collection).
+    fn by_the_run(&mut self, name: &'static str) {
+        self.names.push(name);
+    }
+}
+
 fn say_outputs(out: &Path, files: &[&str]) {
     let shown: Vec<String> = files.iter().map(|f| shown(&out.join(f))).collect();
     say!("  outputs: {}", shown.join(", "));

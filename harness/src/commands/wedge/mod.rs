@@ -2,7 +2,7 @@
 //! wedge benchmark, its report beside the references of
 //! [`crate::analysis::wedge`], its files and figures.
 
-use super::say_outputs;
+use super::{say_outputs, Outputs};
 use crate::analysis::converge::{scale_wedge, Variant};
 use crate::analysis::wedge::{instants, references, Instant};
 use crate::casefile::{WedgeFile, WedgeSpec};
@@ -81,20 +81,16 @@ pub fn wedge_command(
         let inst = instants(&run, bin);
         let (text, summary) = wedge_report(&name, &run, &inst, &r, bin);
         let tb = r.wagner.tan_beta;
-        write_file(&dir.join("wedge.csv"), history_csv(&run).as_bytes())?;
-        write_file(
-            &dir.join("distribution.csv"),
-            distribution_csv(&inst, tb).as_bytes(),
-        )?;
-        write_file(
-            &dir.join("distribution.svg"),
+        let mut put = Outputs::new(dir);
+        put.write("wedge.csv", history_csv(&run).as_bytes())?;
+        put.write("distribution.csv", distribution_csv(&inst, tb).as_bytes())?;
+        put.write(
+            "distribution.svg",
             distribution_svg(&name, &inst, &r)?.as_bytes(),
         )?;
-        write_file(
-            &dir.join("force.svg"),
-            force_svg(&name, &run, &r)?.as_bytes(),
-        )?;
-        write_file(&dir.join("summary.json"), pretty(&summary).as_bytes())?;
+        put.write("force.svg", force_svg(&name, &run, &r)?.as_bytes())?;
+        put.write("summary.json", pretty(&summary).as_bytes())?;
+        put.by_the_run("particles.pvd");
         std::fs::create_dir_all(dir.join("snapshots"))
             .map_err(|e| HarnessError::runtime(format!("{}: cannot create: {e}", dir.display())))?;
         let shown_frames: Vec<Shown> = run
@@ -114,27 +110,10 @@ pub fn wedge_command(
             * r.wagner.rho
             * r.wagner.v
             * r.wagner.v;
-        write_file(
-            &dir.join("snapshots").join("entry.svg"),
-            panel_svg(
-                &format!("{name}: the wedge at the analysis instants"),
-                &shown_frames,
-                top as f32,
-            )
-            .as_bytes(),
-        )?;
-        Ok((
-            text,
-            [
-                "wedge.csv",
-                "distribution.csv",
-                "distribution.svg",
-                "force.svg",
-                "summary.json",
-                "particles.pvd",
-                "snapshots/entry.svg",
-            ],
-        ))
+        let title = format!("{name}: the wedge at the analysis instants");
+        let panel = panel_svg(&title, &shown_frames, top as f32);
+        put.write("snapshots/entry.svg", panel.as_bytes())?;
+        Ok((text, put.names))
     })?;
     say!("\n{}", text.trim_end());
     say_outputs(&out, &files);
