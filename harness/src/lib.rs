@@ -24,8 +24,8 @@
 //! | [`commands`] | one function per subcommand, thin: check every input, build every case, then create outputs |
 //! | [`validate`] | `harness validate`: one file per check behind one interface (its runs, its verdicts, its section of the report) |
 //! | [`report`] | end-of-run tables and JSON summaries, the sweep table |
-//! | [`analysis`] | Cp, references (the one-sided Wagner plate, the wedge's), the dam-break front, impulse, convergence studies, the sweep rows, the sweep's trend and the block's density fit |
-//! | [`run`] | the one time loop with its health verdict (a blow-up stops the run), trackers, runs with and without outputs, the worker pool, bench runs |
+//! | [`analysis`] | Cp, the plate's mirror symmetry, references (the one-sided Wagner plate, the wedge's), the dam-break front, impulse, convergence studies, the sweep rows, the sweep's trend and the block's density fit |
+//! | [`run`] | the one time loop with its health verdict (a blow-up stops the run), trackers, the plate's record ([`run::plate`]: one [`run::plate::PlateRun`] for `plate`, `sweep`, `validate` and `converge` alike), runs with and without outputs, the worker pool, bench runs |
 //! | [`cli`] | the command line (clap) |
 //! | [`casefile`] | case files: schema, checks, messages with lines from spans |
 //! | [`output`], [`sizes`], [`error`] | which folders the harness may write (marker, lock), files written atomically, regular files read with a size limit, VTK, SVG plots, snapshot figures (SVG, PNG), progress; compiled capacities; the error type |
