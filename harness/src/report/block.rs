@@ -27,15 +27,18 @@ pub fn block_report(o: &Outcome, b: &BlockOutcome) -> (String, Value) {
             g.max, g.t_max
         );
     }
+    let BlockOutcome {
+        final_bottom: bottom,
+        final_top: top,
+        still_water,
+        floor,
+        min_bottom,
+        ..
+    } = b;
+    let state = b.state.as_str();
     let _ = writeln!(
         t,
-        "  final state: {} (bottom row y = {:.4} m, top row y = {:.4} m; still-water level {:.4} m, floor layer y = {:.4} m; lowest bottom during the run {:.4} m)",
-        b.state.as_str(),
-        b.final_bottom,
-        b.final_top,
-        b.still_water,
-        b.floor,
-        b.min_bottom
+        "  final state: {state} (bottom row y = {bottom:.4} m, top row y = {top:.4} m; still-water level {still_water:.4} m, floor layer y = {floor:.4} m; lowest bottom during the run {min_bottom:.4} m)"
     );
     let _ = writeln!(
         t,

@@ -41,15 +41,12 @@ pub fn wedge_report(
         c.config.physics.gy
     );
     let s = &run.stats;
+    let (n, time, steps, wall) = (s.counts.total(), s.time, s.steps, s.wall_seconds);
+    let ppe = ppe_phrase(s.unconverged, s.max_iterations, s.out_of_domain);
+    let contact = run.contact_time;
     let _ = writeln!(
         t,
-        "  {} particles; simulated {:.5} s in {} steps ({:.1} s wall); {}; keel contact at {:.5} s",
-        s.counts.total(),
-        s.time,
-        s.steps,
-        s.wall_seconds,
-        ppe_phrase(s.unconverged, s.max_iterations, s.out_of_domain),
-        run.contact_time
+        "  {n} particles; simulated {time:.5} s in {steps} steps ({wall:.1} s wall); {ppe}; keel contact at {contact:.5} s"
     );
     let _ = writeln!(
         t,
