@@ -2,7 +2,7 @@
 //! Markdown report with its figures and a PASS/FAIL per check against a
 //! stated tolerance.
 //!
-//! A check is one file of this folder behind [`Check`]: the runs it reads
+//! A check is one file of this folder and its [`Check`]: the runs it reads
 //! ([`RunKey`]: still water, the dam break, the plate at an angle, the
 //! wedge at a deadrise), its verdicts ([`Verdict`]: what is compared, the
 //! measured value, the tolerance, pass or fail) and its section of the
@@ -10,10 +10,12 @@
 //! checks name are made once each (two checks of the 0 degree plate read
 //! the same run), on the harness's worker pool.
 //!
-//! Adding a check is its file and its line in the `checks!` list of this
-//! file (which declares the module and puts it in [`CHECKS`]); a check that reads runs another check names costs
-//! no extra run. A check of a case that no [`RunKey`] names also needs the
-//! key and the run's construction ([`runs`]).
+//! Adding a check is its file (its `CHECK`: [`Check::new`] of its runs and
+//! its judge) and its line in the `checks!` list of this file (which
+//! declares the module and puts it in [`CHECKS`]); a check that reads runs
+//! another check names costs no extra run. A check of a case that no
+//! [`RunKey`] names also needs the key and the run's construction
+//! ([`runs`]).
 
 use crate::cli::Cli;
 use crate::error::HarnessError;
@@ -36,27 +38,27 @@ pub const BLOCK_SHORT_END: f64 = 0.3;
 /// against the like-for-like reference and the impulse at every gauge.
 pub const PLATE_ANGLES: [f32; 5] = [2.0, 4.0, 6.0, 8.0, 10.0];
 
-/// Declares each check's module (`module::Check`: its file in this folder
-/// and the value that implements [`Check`]) and lists them, in the report's
-/// order, in [`CHECKS`]; a new check is its file and one line here.
+/// Declares each check's module (its file in this folder, whose `CHECK` is
+/// the [`Check`]) and lists the checks, in the report's order, in
+/// [`CHECKS`]; a new check is its file and one line here.
 macro_rules! checks {
-    ($($module:ident :: $check:ident),* $(,)?) => {
+    ($($module:ident),* $(,)?) => {
         $(mod $module;)*
         /// The checks, in the report's order.
-        pub const CHECKS: &[&dyn Check] = &[$(&$module::$check),*];
+        pub const CHECKS: &[Check] = &[$($module::CHECK),*];
     };
 }
 
 checks! {
-    hydrostatic::Hydrostatic,
-    dam_break::DamBreak,
-    plate_symmetry::PlateSymmetry,
-    plate_impulse::PlateImpulse,
-    plate_reference::PLATE_REFERENCE_CP,
-    plate_impulse_angles::PLATE_IMPULSE_ANGLES,
-    plate_energy::PlateEnergy,
-    plate_raw_peak::PlateRawPeak,
-    wedge::Wedge,
+    hydrostatic,
+    dam_break,
+    plate_symmetry,
+    plate_impulse,
+    plate_reference,
+    plate_impulse_angles,
+    plate_energy,
+    plate_raw_peak,
+    wedge,
 }
 
 /// One comparison: a row of the report's summary table.
@@ -97,13 +99,31 @@ pub struct Section {
 /// Writes one file of the report's folder: its name and its text.
 pub type Put<'a> = dyn Fn(&str, String) -> Result<(), HarnessError> + 'a;
 
-/// A check of `harness validate`.
-pub trait Check: Sync {
+/// What a check makes of the runs it reads: its verdicts and its section of
+/// the report; its figures and tables are written with `put`.
+pub type Judge = fn(&Inputs, &Runs, &Put) -> Result<Section, HarnessError>;
+
+/// A check of `harness validate`: the runs it reads and what it makes of them.
+pub struct Check {
+    runs: fn() -> Vec<RunKey>,
+    judge: Judge,
+}
+
+impl Check {
+    /// The check that reads the runs `runs` gives and makes its section with `judge`.
+    pub const fn new(runs: fn() -> Vec<RunKey>, judge: Judge) -> Check {
+        Check { runs, judge }
+    }
+
     /// The runs it reads, in the order they appear in its section.
-    fn runs(&self) -> Vec<RunKey>;
-    /// Its verdicts and its section of the report; its figures and tables
-    /// are written with `put`.
-    fn judge(&self, inputs: &Inputs, runs: &Runs, put: &Put) -> Result<Section, HarnessError>;
+    pub fn runs(&self) -> Vec<RunKey> {
+        (self.runs)()
+    }
+
+    /// Its verdicts and its section of the report ([`Judge`]).
+    pub fn judge(&self, inputs: &Inputs, runs: &Runs, put: &Put) -> Result<Section, HarnessError> {
+        (self.judge)(inputs, runs, put)
+    }
 }
 
 /// `"PASS"` or `"FAIL"`.

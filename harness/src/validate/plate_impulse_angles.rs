@@ -4,8 +4,8 @@
 //! `plate_impulse_angles.svg`.
 
 use super::plate_impulse::{IMPULSE_TOLERANCE, IMPULSE_WINDOW};
-use super::plate_reference::{AngleCheck, GaugeTally};
-use super::{pass_fail, Put, Section, Verdict};
+use super::plate_reference::{angle_runs, judge_angles, GaugeTally};
+use super::{pass_fail, Check, Put, Section, Verdict};
 use crate::analysis::impulse::{ImpulseProblem, Reference};
 use crate::analysis::wagner_plate::PlateReference;
 use crate::error::HarnessError;
@@ -13,8 +13,8 @@ use crate::output::plot::{self, Style};
 use crate::run::validation::PlateRun;
 use std::fmt::Write as _;
 
-/// The check.
-pub const PLATE_IMPULSE_ANGLES: AngleCheck = AngleCheck(section);
+/// The check: the plates of [`angle_runs`].
+pub const CHECK: Check = Check::new(angle_runs, |_, runs, put| judge_angles(runs, put, section));
 
 /// The pressure impulse of each gauge's face average from the contact to
 /// full wetting (plus the 0-degree window) at every angle, against the flat

@@ -14,50 +14,45 @@ pub const RAW_PEAK_ANGLES: [f32; 2] = [8.0, 10.0];
 /// The largest raw peak allowed, in multiples of the point peak.
 pub const RAW_PEAK_FACTOR: f64 = 1.5;
 
-/// The check.
-pub struct PlateRawPeak;
+/// The check: the plates at [`RAW_PEAK_ANGLES`].
+pub const CHECK: Check = Check::new(|| RAW_PEAK_ANGLES.map(RunKey::Plate).to_vec(), judge);
 
-impl Check for PlateRawPeak {
-    fn runs(&self) -> Vec<RunKey> {
-        RAW_PEAK_ANGLES.iter().map(|a| RunKey::Plate(*a)).collect()
+/// The raw peak of each plate run against [`RAW_PEAK_FACTOR`] times its point peak.
+fn judge(_: &Inputs, runs: &Runs, _: &Put) -> Result<Section, HarnessError> {
+    let mut pass = true;
+    let mut measured = Vec::new();
+    let mut rows = String::new();
+    for a in RAW_PEAK_ANGLES {
+        let p = runs.plate(a)?;
+        let point = runs
+            .plate_reference(a)?
+            .as_ref()
+            .map(|r| r.point_peak_cp)
+            .unwrap_or(f64::NAN);
+        let ratio = p.raw_cp() / point;
+        pass &= ratio <= RAW_PEAK_FACTOR;
+        measured.push(format!(
+            "{a} deg raw Cp {:.1} = {ratio:.2} x {point:.1}",
+            p.raw_cp()
+        ));
+        rows.push_str(&format!(
+            "| {a} | {:.1} | {:.1} | {point:.1} | {ratio:.2} |\n",
+            p.raw_cp(),
+            p.cp()
+        ));
     }
-
-    fn judge(&self, _: &Inputs, runs: &Runs, _: &Put) -> Result<Section, HarnessError> {
-        let mut pass = true;
-        let mut measured = Vec::new();
-        let mut rows = String::new();
-        for a in RAW_PEAK_ANGLES {
-            let p = runs.plate(a)?;
-            let point = runs
-                .plate_reference(a)?
-                .as_ref()
-                .map(|r| r.point_peak_cp)
-                .unwrap_or(f64::NAN);
-            let ratio = p.raw_cp() / point;
-            pass &= ratio <= RAW_PEAK_FACTOR;
-            measured.push(format!(
-                "{a} deg raw Cp {:.1} = {ratio:.2} x {point:.1}",
-                p.raw_cp()
-            ));
-            rows.push_str(&format!(
-                "| {a} | {:.1} | {:.1} | {point:.1} | {ratio:.2} |\n",
-                p.raw_cp(),
-                p.cp()
-            ));
-        }
-        let body = format!(
-            "## Plate: the raw one-particle peak at 8 and 10 degrees ({})\n\nThe largest point reading of a gauge particle over `0.5 rho U^2` against the composite point peak of the like-for-like reference, `(bdot/U)^2 = 16/(9 tan^2 alpha)` on the half-space (`harness::analysis::wagner_plate`). Above it by more than {RAW_PEAK_FACTOR} times, the particle pressure carries spikes that no transducer of the tank test would read; the transducer Cp is beside it.\n\n| alpha (deg) | raw Cp | transducer Cp | point peak | raw / point |\n| ---: | ---: | ---: | ---: | ---: |\n{rows}\n",
-            super::pass_fail(pass)
-        );
-        Ok(Section {
-            verdicts: vec![Verdict {
-                what: "plate raw one-particle peak vs the like-for-like point peak, 8 and 10 deg"
-                    .into(),
-                measured: measured.join(", "),
-                tolerance: format!("<= {RAW_PEAK_FACTOR} x the point peak"),
-                pass,
-            }],
-            body,
-        })
-    }
+    let body = format!(
+        "## Plate: the raw one-particle peak at 8 and 10 degrees ({})\n\nThe largest point reading of a gauge particle over `0.5 rho U^2` against the composite point peak of the like-for-like reference, `(bdot/U)^2 = 16/(9 tan^2 alpha)` on the half-space (`harness::analysis::wagner_plate`). Above it by more than {RAW_PEAK_FACTOR} times, the particle pressure carries spikes that no transducer of the tank test would read; the transducer Cp is beside it.\n\n| alpha (deg) | raw Cp | transducer Cp | point peak | raw / point |\n| ---: | ---: | ---: | ---: | ---: |\n{rows}\n",
+        super::pass_fail(pass)
+    );
+    Ok(Section {
+        verdicts: vec![Verdict {
+            what: "plate raw one-particle peak vs the like-for-like point peak, 8 and 10 deg"
+                .into(),
+            measured: measured.join(", "),
+            tolerance: format!("<= {RAW_PEAK_FACTOR} x the point peak"),
+            pass,
+        }],
+        body,
+    })
 }

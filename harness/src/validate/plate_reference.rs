@@ -2,7 +2,7 @@
 //! like-for-like reference ([`crate::analysis::wagner_plate`]); writes
 //! `plate_cp_reference.csv` and `plate_cp_reference.svg`.
 
-use super::{pass_fail, Check, Inputs, Put, RunKey, Runs, Section, Verdict, PLATE_ANGLES};
+use super::{pass_fail, Check, Put, RunKey, Runs, Section, Verdict, PLATE_ANGLES};
 use crate::analysis::reference::wagner_cp;
 use crate::analysis::wagner_plate::{PlateReference, REFERENCE_NAME};
 use crate::error::HarnessError;
@@ -14,35 +14,36 @@ use std::fmt::Write as _;
 /// reference, each gauge, 2-10 degrees.
 pub const PLATE_TOLERANCE: f64 = 0.15;
 
-/// A check of the plates at 0 degrees and [`PLATE_ANGLES`] with their
-/// like-for-like references: its verdicts and section from them.
-pub struct AngleCheck(
-    pub fn(&[&PlateRun], &[&Result<PlateReference, String>], &Put) -> Result<Section, HarnessError>,
-);
+/// An angle check's section, from the plates at 0 degrees and
+/// [`PLATE_ANGLES`] and their like-for-like references.
+pub(super) type AngleSection =
+    fn(&[&PlateRun], &[&Result<PlateReference, String>], &Put) -> Result<Section, HarnessError>;
 
-/// The check.
-pub const PLATE_REFERENCE_CP: AngleCheck = AngleCheck(section);
+/// The check: the plates of [`angle_runs`].
+pub const CHECK: Check = Check::new(angle_runs, |_, runs, put| judge_angles(runs, put, section));
 
 /// The plate runs of the angle checks: 0 degrees, then [`PLATE_ANGLES`].
-fn angle_runs() -> Vec<RunKey> {
+pub(super) fn angle_runs() -> Vec<RunKey> {
     let mut keys = vec![RunKey::Plate(0.0)];
-    keys.extend(PLATE_ANGLES.iter().map(|a| RunKey::Plate(*a)));
+    keys.extend(PLATE_ANGLES.map(RunKey::Plate));
     keys
 }
 
-/// The plates of [`angle_runs`] and the like-for-like reference of each
-/// (or why there is none).
-fn plates_and_references(
+/// An angle check's judge: `section` of the plates of [`angle_runs`] and
+/// the like-for-like reference of each (or why there is none).
+pub(super) fn judge_angles(
     runs: &Runs,
-) -> Result<(Vec<&PlateRun>, Vec<&Result<PlateReference, String>>), HarnessError> {
+    put: &Put,
+    section: AngleSection,
+) -> Result<Section, HarnessError> {
     let mut angles = vec![0.0f32];
     angles.extend_from_slice(&PLATE_ANGLES);
     let plates = runs.plates(&angles)?;
-    let likes = angles
+    let likes: Vec<_> = angles
         .iter()
         .map(|a| runs.plate_reference(*a))
         .collect::<Result<_, _>>()?;
-    Ok((plates, likes))
+    section(&plates, &likes, put)
 }
 
 /// What an angle check gathers of its gauges: every deviation within the
@@ -92,17 +93,6 @@ impl GaugeTally {
             100.0 * self.worst.0,
             self.worst.1
         )
-    }
-}
-
-impl Check for AngleCheck {
-    fn runs(&self) -> Vec<RunKey> {
-        angle_runs()
-    }
-
-    fn judge(&self, _: &Inputs, runs: &Runs, put: &Put) -> Result<Section, HarnessError> {
-        let (plates, likes) = plates_and_references(runs)?;
-        (self.0)(&plates, &likes, put)
     }
 }
 

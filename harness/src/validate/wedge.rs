@@ -17,27 +17,19 @@ pub const VALIDATE_DEADRISE: [f32; 2] = [30.0, 20.0];
 /// references (the exact similarity peak; the modified Logvinovich force).
 pub const WEDGE_TOLERANCE: f64 = 0.10;
 
-/// The check.
-pub struct Wedge;
+/// The check: the wedges at [`VALIDATE_DEADRISE`].
+pub const CHECK: Check = Check::new(|| VALIDATE_DEADRISE.map(RunKey::Wedge).to_vec(), judge);
 
-impl Check for Wedge {
-    fn runs(&self) -> Vec<RunKey> {
-        VALIDATE_DEADRISE
-            .iter()
-            .map(|d| RunKey::Wedge(*d))
-            .collect()
-    }
-
-    fn judge(&self, inputs: &Inputs, runs: &Runs, put: &Put) -> Result<Section, HarnessError> {
-        // The steeper wedge first.
-        let mut deadrise = VALIDATE_DEADRISE;
-        deadrise.sort_by(|a, b| b.total_cmp(a));
-        let ws = deadrise
-            .iter()
-            .map(|d| runs.wedge(*d))
-            .collect::<Result<Vec<_>, _>>()?;
-        section(&ws, inputs.wedge.file.analysis.bin_l0, put)
-    }
+/// The wedges' section, from the runs of [`VALIDATE_DEADRISE`].
+fn judge(inputs: &Inputs, runs: &Runs, put: &Put) -> Result<Section, HarnessError> {
+    // The steeper wedge first.
+    let mut deadrise = VALIDATE_DEADRISE;
+    deadrise.sort_by(|a, b| b.total_cmp(a));
+    let ws = deadrise
+        .iter()
+        .map(|d| runs.wedge(*d))
+        .collect::<Result<Vec<_>, _>>()?;
+    section(&ws, inputs.wedge.file.analysis.bin_l0, put)
 }
 
 /// The wedge's section of `harness validate`: for each run, its peak Cp
