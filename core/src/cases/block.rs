@@ -80,10 +80,7 @@ impl BlockCase {
     /// The paper's layout on the square lattice, side walls 90 `l0` high:
     /// 2500 fluid + 708 wall + 100 rigid = 3308 particles.
     pub fn paper_square(density: f32) -> BlockCase {
-        let mut c = BlockCase::paper(density);
-        c.packing = Packing::Square;
-        c.tank.side_height = 90;
-        c
+        BlockCase::paper(density).on_square(90)
     }
 
     /// The paper's layout (see the module docs) on the triangular lattice,
@@ -117,9 +114,8 @@ pub fn build_block<const N: usize, const M: usize>(
     s: &mut Solver<N, M>,
     c: &BlockCase,
 ) -> Result<Built, Error> {
-    let density_ok = c.density.is_finite() && c.density > 0.0;
-    require(density_ok, Param::Density, "must be > 0")?;
-    let layout = Layout::new(&c.config, &c.tank, (c.fluid_nx, c.fluid_ny), c.packing);
+    require_positive(c.density, Param::Density)?;
+    let layout = c.layout();
     let w = layout.water(c.gap, c.headroom)?;
     let l0 = c.config.kernel.l0;
     let hb = (c.block_ny as f32 - 1.0) * 0.5 * l0;

@@ -56,6 +56,25 @@ macro_rules! water_and_body {
                 let fluid = (self.fluid_nx, self.fluid_ny);
                 self.packing.pool(self.config.kernel.l0, fluid, &self.tank)
             }
+
+            /// The water and the tank on the lattice of the case's packing,
+            /// for the builder.
+            fn layout(&self) -> Layout<'_> {
+                Layout {
+                    config: &self.config,
+                    tank: &self.tank,
+                    fluid: (self.fluid_nx, self.fluid_ny),
+                    pool: self.pool(),
+                }
+            }
+
+            /// The same layout on the square lattice, side walls
+            /// `side_height` `l0` high (what `paper_square` makes of `paper`).
+            fn on_square(mut self, side_height: u32) -> Self {
+                self.packing = Packing::Square;
+                self.tank.side_height = side_height;
+                self
+            }
         }
     };
 }
@@ -384,17 +403,7 @@ struct Layout<'a> {
     pool: Option<TriangularPool>,
 }
 
-impl<'a> Layout<'a> {
-    fn new(config: &'a Config, tank: &'a Tank, fluid: (u32, u32), packing: Packing) -> Self {
-        let pool = packing.pool(config.kernel.l0, fluid, tank);
-        Layout {
-            config,
-            tank,
-            fluid,
-            pool,
-        }
-    }
-
+impl Layout<'_> {
     /// Where the water lies, once the case's `gap` and `headroom` pass
     /// [`check_layout`].
     fn water(&self, gap: f32, headroom: f32) -> Result<Water, Error> {
@@ -445,6 +454,12 @@ fn check_layout(gap: f32, headroom: f32, fluid_nx: u32, tank: &Tank) -> Result<(
         Param::FluidNx,
         "wider than the tank",
     )
+}
+
+/// A finite value `> 0`, else the [`Error::InvalidParameter`] naming `name`
+/// ("must be > 0"): a body's density, an entry's velocity.
+fn require_positive(v: f32, name: Param) -> Result<(), Error> {
+    require(v.is_finite() && v > 0.0, name, "must be > 0")
 }
 
 fn maxf_(a: f32, b: f32) -> f32 {

@@ -47,10 +47,7 @@ impl PlateCase {
     /// The paper's layout on the square lattice (walls as high as the
     /// water): 10 000 fluid + 1232 wall + 300 plate = 11 532 particles.
     pub fn paper_square(angle_deg: f32) -> PlateCase {
-        let mut c = PlateCase::paper(angle_deg);
-        c.packing = Packing::Square;
-        c.tank.side_height = 100;
-        c
+        PlateCase::paper(angle_deg).on_square(100)
     }
 
     /// The paper's layout (see the module docs) at `angle_deg` on the
@@ -94,9 +91,8 @@ pub fn build_plate<const N: usize, const M: usize>(
 ) -> Result<Built, Error> {
     let angle_ok = c.angle_deg.is_finite() && c.angle_deg >= 0.0 && c.angle_deg <= 45.0;
     require(angle_ok, Param::AngleDeg, "must be in [0, 45] degrees")?;
-    let velocity_ok = c.velocity.is_finite() && c.velocity > 0.0;
-    require(velocity_ok, Param::Velocity, "must be > 0")?;
-    let layout = Layout::new(&c.config, &c.tank, (c.fluid_nx, c.fluid_ny), c.packing);
+    require_positive(c.velocity, Param::Velocity)?;
+    let layout = c.layout();
     let w = layout.water(c.gap, c.headroom)?;
     let l0 = c.config.kernel.l0;
     let a = c.angle_deg * (core::f32::consts::PI / 180.0);

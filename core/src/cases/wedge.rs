@@ -159,8 +159,7 @@ pub fn build_wedge<const N: usize, const M: usize>(
 ) -> Result<Built, Error> {
     let deadrise_ok = c.deadrise_deg.is_finite() && c.deadrise_deg > 0.0 && c.deadrise_deg < 90.0;
     require(deadrise_ok, Param::Deadrise, "must be in (0, 90) degrees")?;
-    let velocity_ok = c.velocity.is_finite() && c.velocity > 0.0;
-    require(velocity_ok, Param::Velocity, "must be > 0")?;
+    require_positive(c.velocity, Param::Velocity)?;
     check_layout(c.gap, c.headroom, c.fluid_nx, &c.tank)?;
     let l0 = c.config.kernel.l0;
     // The tank's inner wall faces are half a spacing inside its innermost
