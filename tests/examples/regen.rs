@@ -87,10 +87,50 @@ fn record_variant(v: &'static Variant) -> Record {
         .expect("variant run panicked")
 }
 
-/// The variant's name as the start of a static's name: `lean-block-1000`
-/// gives `LEAN_BLOCK_1000`.
-fn ident(name: &str) -> String {
-    name.to_uppercase().replace('-', "_")
+/// The rows of the one static of all digests, `DIGESTS`, as Rust source.
+#[derive(Default)]
+struct Table {
+    src: String,
+    len: usize,
+}
+
+impl Table {
+    /// Appends `variant`'s digests `list`, taken after steps `first`,
+    /// `first + stride`, ... (`what`, for the comment above the run);
+    /// returns where the run starts in `DIGESTS`.
+    fn run(
+        &mut self,
+        variant: &str,
+        what: &str,
+        list: &[FieldDigests],
+        first: u32,
+        stride: u32,
+    ) -> usize {
+        let at = self.len;
+        if at > 0 {
+            self.src.push('\n');
+        }
+        let end = at + list.len();
+        writeln!(self.src, "    // {at}..{end}: `{variant}`, after {what}").unwrap();
+        for (k, b) in list.iter().enumerate() {
+            let a = b.as_array();
+            writeln!(
+                self.src,
+                "    d({:#018x}, {:#018x}, {:#018x}, {:#018x}, {:#018x}, {:#018x}, {:#018x}), // step {}",
+                a[0],
+                a[1],
+                a[2],
+                a[3],
+                a[4],
+                a[5],
+                a[6],
+                first + k as u32 * stride
+            )
+            .unwrap();
+        }
+        self.len = end;
+        at
+    }
 }
 
 fn main() {
@@ -126,14 +166,16 @@ fn main() {
          use mps_core::digest::FieldDigests;\n\n\
          const fn d(flags: u64, x: u64, y: u64, u: u64, v: u64, p: u64, bodies: u64) -> FieldDigests {\n    \
          FieldDigests { flags, x, y, u, v, p, bodies }\n}\n\n\
-         /// The golden records, one per variant; their digests follow, one\n\
-         /// static per list.\n\
+         /// The golden records, one per variant; their digests are runs of the\n\
+         /// one static of all digests, `DIGESTS`.\n\
          pub static GOLDEN: &[Golden] = &[\n",
     );
+    let mut table = Table::default();
     for r in &records {
         let v = r.variant;
         let st = &r.stats;
-        let id = ident(v.name);
+        let first_at = table.run(v.name, "each step of the first band", &r.first_band, 1, 1);
+        let bands_at = table.run(v.name, "the end of each band", &r.bands, BAND, BAND);
         writeln!(
             src,
             "    // {} particles; simulated {:.6} s; max PPE matrix entries {} ({:.1} per particle); max PPE iterations {}; unconverged steps {}",
@@ -153,9 +195,11 @@ fn main() {
         let gv: Vec<String> = r.gauge_max.iter().map(|g| format!("{g:.3}")).collect();
         writeln!(
             src,
-            "    Golden {{ variant: {:?}, steps: {}, first_band: &{id}_FIRST_BAND, bands: &{id}_BANDS, combined: {:#018x}, gauge_max: &[{}] }}, // {} Pa",
+            "    Golden {{ variant: {:?}, steps: {}, first_band: digests({first_at}, {}), bands: digests({bands_at}, {}), combined: {:#018x}, gauge_max: &[{}] }}, // {} Pa",
             v.name,
             st.steps,
+            r.first_band.len(),
+            r.bands.len(),
             r.combined,
             gm.join(", "),
             gv.join(", ")
@@ -173,45 +217,17 @@ fn main() {
             r.gauge_max
         );
     }
+    src.push_str(
+        "];\n\n\
+         /// `n` digests of [`DIGESTS`] from `at`: one run of a record.\n\
+         const fn digests(at: usize, n: usize) -> &'static [FieldDigests] {\n    \
+         DIGESTS.split_at(at).1.split_at(n).0\n}\n\n\
+         /// Every record's digests, in the order of [`GOLDEN`]: after each step\n\
+         /// of its first band, then after the end of each band.\n",
+    );
+    writeln!(src, "static DIGESTS: [FieldDigests; {}] = [", table.len).unwrap();
+    src.push_str(&table.src);
     src.push_str("];\n");
-    for r in &records {
-        let id = ident(r.variant.name);
-        for (list_id, what, list, first, stride) in [
-            (
-                "FIRST_BAND",
-                "each step of the first band",
-                &r.first_band,
-                1,
-                1,
-            ),
-            ("BANDS", "the end of each band", &r.bands, BAND, BAND),
-        ] {
-            writeln!(src, "\n/// `{}`: the digests after {what}.", r.variant.name).unwrap();
-            writeln!(
-                src,
-                "static {id}_{list_id}: [FieldDigests; {}] = [",
-                list.len()
-            )
-            .unwrap();
-            for (k, b) in list.iter().enumerate() {
-                let a = b.as_array();
-                writeln!(
-                    src,
-                    "    d({:#018x}, {:#018x}, {:#018x}, {:#018x}, {:#018x}, {:#018x}, {:#018x}), // step {}",
-                    a[0],
-                    a[1],
-                    a[2],
-                    a[3],
-                    a[4],
-                    a[5],
-                    a[6],
-                    first + k as u32 * stride
-                )
-                .unwrap();
-            }
-            src.push_str("];\n");
-        }
-    }
 
     match out {
         None => print!("{src}"),

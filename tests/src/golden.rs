@@ -9,29 +9,36 @@ const fn d(flags: u64, x: u64, y: u64, u: u64, v: u64, p: u64, bodies: u64) -> F
     FieldDigests { flags, x, y, u, v, p, bodies }
 }
 
-/// The golden records, one per variant; their digests follow, one
-/// static per list.
+/// The golden records, one per variant; their digests are runs of the
+/// one static of all digests, `DIGESTS`.
 pub static GOLDEN: &[Golden] = &[
     // 3308 particles; simulated 0.100000 s; max PPE matrix entries 141170 (42.7 per particle); max PPE iterations 101; unconverged steps 0
-    Golden { variant: "block-500", steps: 100, first_band: &BLOCK_500_FIRST_BAND, bands: &BLOCK_500_BANDS, combined: 0xf58f208b3d2b7a71, gauge_max: &[0x441d3912] }, // 628.892 Pa
+    Golden { variant: "block-500", steps: 100, first_band: digests(0, 10), bands: digests(10, 10), combined: 0xf58f208b3d2b7a71, gauge_max: &[0x441d3912] }, // 628.892 Pa
     // 3308 particles; simulated 0.100000 s; max PPE matrix entries 141648 (42.8 per particle); max PPE iterations 100; unconverged steps 0
-    Golden { variant: "block-1000", steps: 100, first_band: &BLOCK_1000_FIRST_BAND, bands: &BLOCK_1000_BANDS, combined: 0xd52802526b75a884, gauge_max: &[0x448d5d8e] }, // 1130.924 Pa
+    Golden { variant: "block-1000", steps: 100, first_band: digests(20, 10), bands: digests(30, 10), combined: 0xd52802526b75a884, gauge_max: &[0x448d5d8e] }, // 1130.924 Pa
     // 3308 particles; simulated 0.098180 s; max PPE matrix entries 141544 (42.8 per particle); max PPE iterations 100; unconverged steps 0
-    Golden { variant: "block-2000", steps: 100, first_band: &BLOCK_2000_FIRST_BAND, bands: &BLOCK_2000_BANDS, combined: 0xe6d5e6e9db088eb9, gauge_max: &[0x44c5b71a] }, // 1581.722 Pa
+    Golden { variant: "block-2000", steps: 100, first_band: digests(40, 10), bands: digests(50, 10), combined: 0xe6d5e6e9db088eb9, gauge_max: &[0x44c5b71a] }, // 1581.722 Pa
     // 11532 particles; simulated 0.000569 s; max PPE matrix entries 512926 (44.5 per particle); max PPE iterations 125; unconverged steps 0
-    Golden { variant: "plate-0deg", steps: 10, first_band: &PLATE_0DEG_FIRST_BAND, bands: &PLATE_0DEG_BANDS, combined: 0x90323b2a46542169, gauge_max: &[0x47a62218, 0x47c6dc4c, 0x47a6220c] }, // 85060.188, 101816.594, 85060.094 Pa
+    Golden { variant: "plate-0deg", steps: 10, first_band: digests(60, 10), bands: digests(70, 1), combined: 0x90323b2a46542169, gauge_max: &[0x47a62218, 0x47c6dc4c, 0x47a6220c] }, // 85060.188, 101816.594, 85060.094 Pa
     // 11532 particles; simulated 0.000636 s; max PPE matrix entries 502974 (43.6 per particle); max PPE iterations 138; unconverged steps 0
-    Golden { variant: "plate-2deg", steps: 10, first_band: &PLATE_2DEG_FIRST_BAND, bands: &PLATE_2DEG_BANDS, combined: 0x4ba215188dd0d43e, gauge_max: &[0x00000000, 0x00000000, 0x46dd8207] }, // 0.000, 0.000, 28353.014 Pa
+    Golden { variant: "plate-2deg", steps: 10, first_band: digests(71, 10), bands: digests(81, 1), combined: 0x4ba215188dd0d43e, gauge_max: &[0x00000000, 0x00000000, 0x46dd8207] }, // 0.000, 0.000, 28353.014 Pa
     // 11532 particles; simulated 0.001908 s; max PPE matrix entries 502118 (43.5 per particle); max PPE iterations 150; unconverged steps 0
-    Golden { variant: "plate-8deg", steps: 30, first_band: &PLATE_8DEG_FIRST_BAND, bands: &PLATE_8DEG_BANDS, combined: 0x23cd155c33b014da, gauge_max: &[0x00000000, 0x00000000, 0x4683e350] }, // 0.000, 0.000, 16881.656 Pa
+    Golden { variant: "plate-8deg", steps: 30, first_band: digests(82, 10), bands: digests(92, 3), combined: 0x23cd155c33b014da, gauge_max: &[0x00000000, 0x00000000, 0x4683e350] }, // 0.000, 0.000, 16881.656 Pa
     // 3308 particles; simulated 0.020000 s; max PPE matrix entries 0 (0.0 per particle); max PPE iterations 84; unconverged steps 4
-    Golden { variant: "lean-block-1000", steps: 20, first_band: &LEAN_BLOCK_1000_FIRST_BAND, bands: &LEAN_BLOCK_1000_BANDS, combined: 0x2421d6bc7e130237, gauge_max: &[0x44549025] }, // 850.252 Pa
+    Golden { variant: "lean-block-1000", steps: 20, first_band: digests(95, 10), bands: digests(105, 2), combined: 0x2421d6bc7e130237, gauge_max: &[0x44549025] }, // 850.252 Pa
     // 11532 particles; simulated 0.000636 s; max PPE matrix entries 0 (0.0 per particle); max PPE iterations 138; unconverged steps 0
-    Golden { variant: "lean-plate-2deg", steps: 10, first_band: &LEAN_PLATE_2DEG_FIRST_BAND, bands: &LEAN_PLATE_2DEG_BANDS, combined: 0x752031787319d077, gauge_max: &[0x00000000, 0x00000000, 0x46dd8206] }, // 0.000, 0.000, 28353.012 Pa
+    Golden { variant: "lean-plate-2deg", steps: 10, first_band: digests(107, 10), bands: digests(117, 1), combined: 0x752031787319d077, gauge_max: &[0x00000000, 0x00000000, 0x46dd8206] }, // 0.000, 0.000, 28353.012 Pa
 ];
 
-/// `block-500`: the digests after each step of the first band.
-static BLOCK_500_FIRST_BAND: [FieldDigests; 10] = [
+/// `n` digests of [`DIGESTS`] from `at`: one run of a record.
+const fn digests(at: usize, n: usize) -> &'static [FieldDigests] {
+    DIGESTS.split_at(at).1.split_at(n).0
+}
+
+/// Every record's digests, in the order of [`GOLDEN`]: after each step
+/// of its first band, then after the end of each band.
+static DIGESTS: [FieldDigests; 118] = [
+    // 0..10: `block-500`, after each step of the first band
     d(0x8b918f90c740348d, 0x8b8986da9ff534fa, 0xbbfbfe4439fb4f44, 0x3f743b15498b9145, 0x81e0650194db297a, 0x7f95e032f9ae4435, 0xd67162e9d3c787a5), // step 1
     d(0x8b918f90c740348d, 0x548be3c01dcedbd8, 0x991d956849d6f950, 0x9fae2574d65c0ad8, 0x75f93b978763c86e, 0x1a1ac40c8c36fd42, 0x0618a6672e301d79), // step 2
     d(0x8b918f90c740348d, 0x46bebc00ea2dea23, 0x5b2c45b5488f5f28, 0x369b9242631d7861, 0xd541127adcabad4b, 0x4a4d732b56c8cb6e, 0xa03cb8f17fb6dfdd), // step 3
@@ -42,10 +49,8 @@ static BLOCK_500_FIRST_BAND: [FieldDigests; 10] = [
     d(0x8b918f90c740348d, 0xd836759b354eb830, 0x9bbbf73c196a010a, 0x329900af288e7d0c, 0x37f6cebc03b5bad3, 0x2e594e6747ba7656, 0x5542e67d0547007d), // step 8
     d(0x8b918f90c740348d, 0xb02a544ef1ff00dd, 0xaeaf633ec11f6fa8, 0x6e21b2440febbc68, 0xd0edfe8df47cb70d, 0x50362419ab0de447, 0x598d5ef55c2a1028), // step 9
     d(0x8b918f90c740348d, 0x41c8803d9d8dbe14, 0xf2e19aff93c1c49b, 0x28c858b5a1d9dc07, 0x426c1f0414861629, 0xc2500390869c7bb4, 0xf2385761b86ca652), // step 10
-];
 
-/// `block-500`: the digests after the end of each band.
-static BLOCK_500_BANDS: [FieldDigests; 10] = [
+    // 10..20: `block-500`, after the end of each band
     d(0x8b918f90c740348d, 0x41c8803d9d8dbe14, 0xf2e19aff93c1c49b, 0x28c858b5a1d9dc07, 0x426c1f0414861629, 0xc2500390869c7bb4, 0xf2385761b86ca652), // step 10
     d(0x74c4e647ac8015c9, 0x791f8e88cabf70a5, 0x0ae75dd2708036ab, 0x1aec2a0e2c7d3a5e, 0x146004033bb73164, 0xe4fc7d445ebf49e9, 0x2d5ca0f59af0621f), // step 20
     d(0x74c4e647ac8015c9, 0x475f0c5ce02e1833, 0x04b259b75249ead7, 0xf74c38eb4321006a, 0x25c5aeabb8b309e6, 0x43f941cf67bfd83c, 0xf89161438c3ac676), // step 30
@@ -56,10 +61,8 @@ static BLOCK_500_BANDS: [FieldDigests; 10] = [
     d(0x003d97df7e959689, 0x686294f2363ff00d, 0x4d80d8a2ff252f06, 0x8be7a9f910ee3138, 0x999d2abfe3ac788b, 0x8ecf625c30b6eeb1, 0xccfa40a519325fe4), // step 80
     d(0x740c51e82d53f43f, 0x5e1710f407489691, 0x7508e5f0ba3edfb9, 0x946b852dc50c2200, 0x03ba4947cae67c4e, 0xdb1f7c65175680a9, 0x6d627d2588054d52), // step 90
     d(0x3bec4cd04973b049, 0x2d3e24704c8bd9ef, 0x9ca34ac668572f3d, 0x46170a7095d20bbd, 0xef8a54a9350b6514, 0xc56690d1b0055ad2, 0x713205b6ecef7f52), // step 100
-];
 
-/// `block-1000`: the digests after each step of the first band.
-static BLOCK_1000_FIRST_BAND: [FieldDigests; 10] = [
+    // 20..30: `block-1000`, after each step of the first band
     d(0x8b918f90c740348d, 0x6421b6ee99030a8c, 0x6b8debbf2b321b8d, 0x5de2caa7953e920e, 0x7b65d1c65ead3856, 0x4d4c1cbc560b4db4, 0x6c10d154794f1f44), // step 1
     d(0x8b918f90c740348d, 0xad6ddebf63670131, 0x15043fe3d510efda, 0x94e6debe3117bd70, 0x60d58989b87d2535, 0x64737a8befe1bfa2, 0xd7da800cb2632946), // step 2
     d(0x8b918f90c740348d, 0x0ad33d7f2b176264, 0x8fed0f935a254c6a, 0x1e1bcf753960819f, 0x6646ac305cd714ac, 0xb0a52c5d255449ea, 0xa361bc10178a870f), // step 3
@@ -70,10 +73,8 @@ static BLOCK_1000_FIRST_BAND: [FieldDigests; 10] = [
     d(0x8b918f90c740348d, 0xa2ff3e198180acd0, 0x47c6a2edc26f75b6, 0x571c36969817ddc0, 0x0deb5e4b690477f6, 0xabec891b65ab60c4, 0x87cc0a52257ee129), // step 8
     d(0x8b918f90c740348d, 0xb8269849e64c07b4, 0xc009069271468e87, 0x577b7b59ff488230, 0x0a6e1834889e3d89, 0x2fde0055d576eab9, 0x92776e55c38dfb2f), // step 9
     d(0x8b918f90c740348d, 0xd113ec3fd2c83db1, 0x2999e01e4b0bb95b, 0x311d40107d060942, 0x93c5d48c83981a83, 0x0440019e29a3652c, 0xb66ef749baa803e3), // step 10
-];
 
-/// `block-1000`: the digests after the end of each band.
-static BLOCK_1000_BANDS: [FieldDigests; 10] = [
+    // 30..40: `block-1000`, after the end of each band
     d(0x8b918f90c740348d, 0xd113ec3fd2c83db1, 0x2999e01e4b0bb95b, 0x311d40107d060942, 0x93c5d48c83981a83, 0x0440019e29a3652c, 0xb66ef749baa803e3), // step 10
     d(0x74c4e647ac8015c9, 0x9cfef42df9e80897, 0x52acab14c2531027, 0x363dbc162222543c, 0xf0f683d96cf31748, 0x63dd683fe5d7fea5, 0x784b1536d96daea1), // step 20
     d(0x74c4e647ac8015c9, 0xeb073e5be9f94398, 0xbf4ac6f268b73a62, 0x0f353a93c195c090, 0x1f6edfbd6e094cf2, 0x45ea33f054bba0dc, 0xf46ae4335fc6c834), // step 30
@@ -84,10 +85,8 @@ static BLOCK_1000_BANDS: [FieldDigests; 10] = [
     d(0xdbc5516b7731c9ed, 0x1ced0ea69f7b472b, 0x02278514d12cca57, 0xb50d3de761aaf8c6, 0xf4b1778bf0c964a2, 0x674b81df7d4b84f5, 0xfc29e1a7b355d6aa), // step 80
     d(0xc88baba8eac14b3b, 0xa8fe4f7007477f34, 0xa09e97cc774d5584, 0xc1dc487b56ca32ec, 0x71eb43062a1f85ad, 0x33011f5dc9deb89d, 0x0b07d1b39a014c98), // step 90
     d(0xfaec216d0afdf053, 0x9c3b517e61d12ca6, 0x49e60a7197b2a197, 0x4b46c31b29056d02, 0xffe93f38c6c65539, 0x6d38b6ae37014de9, 0xa12551275a499f52), // step 100
-];
 
-/// `block-2000`: the digests after each step of the first band.
-static BLOCK_2000_FIRST_BAND: [FieldDigests; 10] = [
+    // 40..50: `block-2000`, after each step of the first band
     d(0x8b918f90c740348d, 0xf20e9316622cf265, 0x3922782880ade8a1, 0x2b303e351a9771b7, 0x0999655594d4dde4, 0x38a56f34e3676281, 0xc5cf7cd9c2a5efea), // step 1
     d(0x8b918f90c740348d, 0x90295c163a4babe0, 0xf00c2b96e89d2293, 0xc7eb11787f76cc78, 0xa8724a45d3f73f25, 0x57b346d41681e766, 0x13e9ca0fe99c5514), // step 2
     d(0x8b918f90c740348d, 0x30720cb3763ea689, 0x13ee856becbe95e8, 0x944f0fd47237541d, 0xf8d70a1693a2aeca, 0xc76d46f0fa137cb3, 0x384b5bfdb78260ee), // step 3
@@ -98,10 +97,8 @@ static BLOCK_2000_FIRST_BAND: [FieldDigests; 10] = [
     d(0x8b918f90c740348d, 0x233705ca6c486e19, 0xea27482b54a8fcb3, 0xa486633fea39b838, 0xdd5bdd6d65315f2f, 0xfe1c8a917699d6f3, 0x0ac75822fda946fc), // step 8
     d(0x8b918f90c740348d, 0x70704133a7f38a38, 0xab77b5ad4eb0e815, 0x494abc994c921c19, 0x988fdedb963f39b0, 0xa0a39e6162e38909, 0x02053e8f86005942), // step 9
     d(0x8b918f90c740348d, 0xf7acbef37f8015ce, 0x9539baad4b67834f, 0x3db5412e4569085e, 0x14a19850ca2834b0, 0x4e32db519ef7f73c, 0xd0ec5f9c8691ca67), // step 10
-];
 
-/// `block-2000`: the digests after the end of each band.
-static BLOCK_2000_BANDS: [FieldDigests; 10] = [
+    // 50..60: `block-2000`, after the end of each band
     d(0x8b918f90c740348d, 0xf7acbef37f8015ce, 0x9539baad4b67834f, 0x3db5412e4569085e, 0x14a19850ca2834b0, 0x4e32db519ef7f73c, 0xd0ec5f9c8691ca67), // step 10
     d(0x74c4e647ac8015c9, 0x81804cb7880b729d, 0x8e10a4f0d6076d54, 0x13de83a2f6ab9557, 0x28a6cd26d4e2a318, 0xda7d96a8181eea40, 0x1845fb71c118a71b), // step 20
     d(0x74c4e647ac8015c9, 0x1d40781abd048104, 0x1958b48830e202c6, 0x887065837ddbabe8, 0xba2649d5162b70ea, 0xea150ae82dcc2722, 0x540e7e02d5b1762b), // step 30
@@ -112,10 +109,8 @@ static BLOCK_2000_BANDS: [FieldDigests; 10] = [
     d(0xd60515277565fa7d, 0x2ce1f5161e807b0f, 0xe109a21e2312fa54, 0x67c3b3d5c0808bf9, 0x4a9b4ac96bd725dd, 0x88ba0400184d0cd2, 0x4c032d7274fbd5f2), // step 80
     d(0x1bbe7af1a4d128ab, 0x637c63405005dece, 0x5d739f463d822a35, 0x0235b0881c46062f, 0xae05bad3146134ba, 0xe6c18cbcf19302fb, 0xbf4165c1d1635435), // step 90
     d(0x59a307299169629d, 0x98c080e24e586eeb, 0x2b83ddb40b218423, 0xe17cba39b728567b, 0x71c3d4369a4417c5, 0xce0c8767c1dfd81f, 0x7fb7402437a178ff), // step 100
-];
 
-/// `plate-0deg`: the digests after each step of the first band.
-static PLATE_0DEG_FIRST_BAND: [FieldDigests; 10] = [
+    // 60..70: `plate-0deg`, after each step of the first band
     d(0x0304ecfedd21fa5d, 0x6a95c110f3a2b130, 0x38ac4cab81a05ef4, 0xf792462c6707c27c, 0x8b676f4cbbc72141, 0xe272b1aa8947766a, 0xdf3f61fb2753e917), // step 1
     d(0xceb05c7e1047f525, 0xe6bf8d0ea23a7b52, 0x4c187846cb798e95, 0x31e91f4bf5a02ba2, 0x4e0bc4b32515caa8, 0xf98cd875cbcda4a3, 0x1bdeafb4f3de5987), // step 2
     d(0xceb05c7e1047f525, 0x5040993ddaea271d, 0x48c4ebb7f458d1a5, 0x7ebe40508aa76aa4, 0x8ba66bbafda392f8, 0xdc1deddaace2ed18, 0xdcf3b2c7a0133342), // step 3
@@ -126,15 +121,11 @@ static PLATE_0DEG_FIRST_BAND: [FieldDigests; 10] = [
     d(0x17e709ad9ec474e5, 0x88e39f1795bcb1bf, 0xa76c2dcd0f0238a0, 0x7118742c6ff4b40c, 0x4f9cfbce4d2a7fe3, 0xd7ac4cde1319c9b6, 0xad0c5a39234ec60b), // step 8
     d(0x17e709ad9ec474e5, 0xe8a156a03c6b0fa0, 0xe1ffef6d1377275b, 0x120c4dd00bb8bf88, 0xd0a1a31c3af0a508, 0xdf3092860eddbc8b, 0xd6b705ce2147a93a), // step 9
     d(0x4bb2ce804e8aaa65, 0x9ca415b58ed1832a, 0xe5cb6c5be181453b, 0xb302dd1f32bbe55e, 0xaa6ff6ed53bdf280, 0x0b55d7edecf662a8, 0xb2a51496394e8fa3), // step 10
-];
 
-/// `plate-0deg`: the digests after the end of each band.
-static PLATE_0DEG_BANDS: [FieldDigests; 1] = [
+    // 70..71: `plate-0deg`, after the end of each band
     d(0x4bb2ce804e8aaa65, 0x9ca415b58ed1832a, 0xe5cb6c5be181453b, 0xb302dd1f32bbe55e, 0xaa6ff6ed53bdf280, 0x0b55d7edecf662a8, 0xb2a51496394e8fa3), // step 10
-];
 
-/// `plate-2deg`: the digests after each step of the first band.
-static PLATE_2DEG_FIRST_BAND: [FieldDigests; 10] = [
+    // 71..81: `plate-2deg`, after each step of the first band
     d(0xf44cacbc27d0f37d, 0x4b3ae57e4cb4a30b, 0xe7110f884c6eecc0, 0x977b6d98aeb211b3, 0x9cb88d003b28891a, 0x24053dd6cc00d254, 0xa7cd408d98fcc7e1), // step 1
     d(0x76b8b7d7277a15ad, 0xb1390259a6e92aab, 0x4ce986ffe45f22e4, 0xd3e40d8f24cb09d2, 0x665e54bfaa197ab1, 0x8a6bd5bd1ec2be4e, 0x4c882fb9161e5de0), // step 2
     d(0x3663d913a5a47ef1, 0xa0fca94cc9c8a2ab, 0x5cfbbbb13f845d43, 0x83286963842a8825, 0x500f64287120f92d, 0xfe8772f1af177f73, 0x8ec9975cdf29065a), // step 3
@@ -145,15 +136,11 @@ static PLATE_2DEG_FIRST_BAND: [FieldDigests; 10] = [
     d(0x7807406eb3c1201d, 0x74391fcb99b44b50, 0xfddf172314d2faad, 0x2241fe1dbad69475, 0x7685d9de2721f471, 0x50f9d14c3ff1d320, 0x948518920ac8c91c), // step 8
     d(0x3ebc2b37ba1d2505, 0x86160dca5497538d, 0xe69d193ab26fcbe7, 0xf70590a3efe8e1ea, 0xd8363f24dd4c7fbe, 0x03b2f58c1ddd4ec3, 0xf9b5be43e6c31a21), // step 9
     d(0xd77a794cf630faf7, 0x4500bfc855847973, 0x0f3975866039638b, 0x1184e1dd0e8820ee, 0x9c764633fa3932bc, 0x7b275690a3040615, 0x1a74121dd7e89648), // step 10
-];
 
-/// `plate-2deg`: the digests after the end of each band.
-static PLATE_2DEG_BANDS: [FieldDigests; 1] = [
+    // 81..82: `plate-2deg`, after the end of each band
     d(0xd77a794cf630faf7, 0x4500bfc855847973, 0x0f3975866039638b, 0x1184e1dd0e8820ee, 0x9c764633fa3932bc, 0x7b275690a3040615, 0x1a74121dd7e89648), // step 10
-];
 
-/// `plate-8deg`: the digests after each step of the first band.
-static PLATE_8DEG_FIRST_BAND: [FieldDigests; 10] = [
+    // 82..92: `plate-8deg`, after each step of the first band
     d(0x1059900ef6d8be1d, 0x4c1b8b8018e4cc5a, 0x011214e907e07074, 0xcb702d5fcbdecd60, 0x93ae79c4c81bed9e, 0xfb18065503b5136c, 0x2e21c56bcd7d5088), // step 1
     d(0xc8879ec59a3dd9c3, 0xe4aa2482478c6bca, 0x83c79b2b22aca700, 0xc290424b56f3c7b9, 0xe4ba3df36f43b87b, 0xe92c9927df575f1e, 0xa74daefc2ad383b1), // step 2
     d(0x23325c944112e5b1, 0xcb2e6ea5aed2aa6b, 0x5504656fb645b50c, 0xe535062965d24032, 0x8ed9bd0b41014c66, 0x000eb9c2db64a381, 0xd11d8d46b1d2f5ef), // step 3
@@ -164,17 +151,13 @@ static PLATE_8DEG_FIRST_BAND: [FieldDigests; 10] = [
     d(0x9d33bc3dbbadfa6d, 0x8d19a0fabe67387f, 0x751923067f097009, 0x661265cb93363b44, 0xeedfb5a94e6b0b1d, 0x4b655542ca5c341d, 0x1ab96786fc48729b), // step 8
     d(0x0b66fa9be4b24313, 0x6042f2f099f7765f, 0x340b53d87d85505c, 0x8ee0f80f3ff2f219, 0x1f24dc7e0ada5b46, 0xb5c64717b8cf0092, 0x3f6a66fa04be7f3a), // step 9
     d(0xbc02eefca96c4973, 0x1ce4d84ed0b76553, 0xdd624c62c7d623d9, 0xd3610f94008d3d22, 0x9d251b4e246ecdc7, 0x02b37ae7ac2f019e, 0x464707f3b0a9fa44), // step 10
-];
 
-/// `plate-8deg`: the digests after the end of each band.
-static PLATE_8DEG_BANDS: [FieldDigests; 3] = [
+    // 92..95: `plate-8deg`, after the end of each band
     d(0xbc02eefca96c4973, 0x1ce4d84ed0b76553, 0xdd624c62c7d623d9, 0xd3610f94008d3d22, 0x9d251b4e246ecdc7, 0x02b37ae7ac2f019e, 0x464707f3b0a9fa44), // step 10
     d(0xdeb91ef7be1c68e5, 0x074f84ebb605834b, 0xc6acc2893f781405, 0x68671798ed85def4, 0x5bcc06fe0ce9b208, 0xdaa71536ca65a0d8, 0xa52c12726a616413), // step 20
     d(0x94b600c3d3931a59, 0xb747905432a280aa, 0xff460a24acd4c2c3, 0xf655a5b69e268be5, 0xf8e80fb3f385d687, 0x4b2ebf5fc204eafb, 0x5e4216daac178d68), // step 30
-];
 
-/// `lean-block-1000`: the digests after each step of the first band.
-static LEAN_BLOCK_1000_FIRST_BAND: [FieldDigests; 10] = [
+    // 95..105: `lean-block-1000`, after each step of the first band
     d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0x2408de9ee3681816, 0xee61613387889ce5, 0x05d5c43edc4b7793, 0xee61613387889ce5, 0x494bca22a71aadfc), // step 1
     d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0xe9236bf20f13b20f, 0xee61613387889ce5, 0xfb6807a469767913, 0xee61613387889ce5, 0x971fa47c1fcde4be), // step 2
     d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0x5f428f11335d0232, 0xee61613387889ce5, 0x479ee59e41900cb5, 0xee61613387889ce5, 0xc4ce727eb853cc70), // step 3
@@ -185,16 +168,12 @@ static LEAN_BLOCK_1000_FIRST_BAND: [FieldDigests; 10] = [
     d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0x75523161ab16556b, 0xee61613387889ce5, 0xb5fc7d8317fbd470, 0xee61613387889ce5, 0x51eea4f23d3853cf), // step 8
     d(0x6e41de4328238fa2, 0x600cf6570a4fdff8, 0x246055a744052bb4, 0xee61613387889ce5, 0x974f37b13da46a91, 0xee61613387889ce5, 0x133a5259ced141fe), // step 9
     d(0x6e41de4328238fa2, 0x1163bacc4aafcebd, 0x7b44d8a0537e88fd, 0x579a360100914d82, 0x003ebe9a4aee449f, 0x19d6d1f744578029, 0x778afd40248f1dba), // step 10
-];
 
-/// `lean-block-1000`: the digests after the end of each band.
-static LEAN_BLOCK_1000_BANDS: [FieldDigests; 2] = [
+    // 105..107: `lean-block-1000`, after the end of each band
     d(0x6e41de4328238fa2, 0x1163bacc4aafcebd, 0x7b44d8a0537e88fd, 0x579a360100914d82, 0x003ebe9a4aee449f, 0x19d6d1f744578029, 0x778afd40248f1dba), // step 10
     d(0x72366a39afceb7e2, 0x469578003929bc46, 0x083617b9a1a4a4c4, 0xa3096db144d3322b, 0x8c269ac0e377411c, 0xef6631bbe43b30b9, 0xf5c516e99026d133), // step 20
-];
 
-/// `lean-plate-2deg`: the digests after each step of the first band.
-static LEAN_PLATE_2DEG_FIRST_BAND: [FieldDigests; 10] = [
+    // 107..117: `lean-plate-2deg`, after each step of the first band
     d(0xf44cacbc27d0f37d, 0x73b9b2c94206bf15, 0xdbb1e2b21cf045c9, 0x5e0b018b1a85b8de, 0xcf3c3e1954aef015, 0x36542995950ffced, 0xa7cd408d98fcc7e1), // step 1
     d(0x76b8b7d7277a15ad, 0xd13ed860291fcd92, 0xd313d39dd3a41bfe, 0x22bbfac7d8fb485b, 0x9f0bdeeffd86ddb0, 0xbd148b8c3f04838a, 0x4c882fb9161e5de0), // step 2
     d(0x3663d913a5a47ef1, 0xdf9a64397a79b1b4, 0x711a1b4f2c899ec7, 0xa41a211b23d5290b, 0xf9a6e62272e9bf3c, 0xe41614c408d3a6b8, 0x8ec9975cdf29065a), // step 3
@@ -205,9 +184,7 @@ static LEAN_PLATE_2DEG_FIRST_BAND: [FieldDigests; 10] = [
     d(0x7807406eb3c1201d, 0x33401e5145188315, 0x3e5919c7ab96784f, 0x2422c5e5c7433db2, 0x74f1f98eceda9abb, 0xd7d82cf85ad881d1, 0x2d9b2a52719011fd), // step 8
     d(0x3ebc2b37ba1d2505, 0xeb88dc6991649c5d, 0x7133e230ac55faef, 0x1584e7b896081985, 0xc5c809c9d070c80d, 0x45493a3d5d8678db, 0x2775f09141d38c50), // step 9
     d(0xd77a794cf630faf7, 0x00bad247b85f0381, 0x870768e3d3e5c22c, 0x35435f4633b2dbdc, 0x732bdbb570d04ce7, 0x3ca2f345f6273fa9, 0xc026247459d24199), // step 10
-];
 
-/// `lean-plate-2deg`: the digests after the end of each band.
-static LEAN_PLATE_2DEG_BANDS: [FieldDigests; 1] = [
+    // 117..118: `lean-plate-2deg`, after the end of each band
     d(0xd77a794cf630faf7, 0x00bad247b85f0381, 0x870768e3d3e5c22c, 0x35435f4633b2dbdc, 0x732bdbb570d04ce7, 0x3ca2f345f6273fa9, 0xc026247459d24199), // step 10
 ];
