@@ -22,9 +22,10 @@
 #![no_std]
 #![no_main]
 
-use cortex_m_semihosting::{debug, hio};
+use cortex_m_semihosting::hio;
 use mps_core::cases::{build_block, BlockCase};
 use mps_core::{BlockSolverLean, Error, LinearSolverKind};
+use mps_firmware::{exit, paint_stack, stack_used};
 
 /// Steps the application takes (5 ms of simulated time at dt = 1 ms; the
 /// host check, `tests/examples/check_logs.rs`, expects as many).
@@ -32,15 +33,6 @@ pub const STEPS: u32 = 5;
 
 /// The solver: all zero bits, so it is in .bss and takes no flash.
 static mut SOLVER: BlockSolverLean = BlockSolverLean::new();
-
-/// Pattern written over the free stack at start, to measure its deepest use.
-const PAINT: u32 = 0x5aa5_c33c;
-
-extern "C" {
-    // cortex-m-rt's link.x: the end of .bss and the top of the stack.
-    static mut __ebss: u32;
-    static mut _stack_start: u32;
-}
 
 #[cortex_m_rt::entry]
 fn main() -> ! {
@@ -72,7 +64,7 @@ fn main() -> ! {
         }
     };
     out.word(b" stack=");
-    out.dec(stack_used());
+    out.dec(stack_used() as u32);
     out.word(b"\n");
     if let Ok(mut h) = hio::hstdout() {
         let _ = h.write_all(out.bytes());
@@ -111,43 +103,9 @@ fn kind(e: &Error) -> &'static [u8] {
     }
 }
 
-fn exit(ok: bool) -> ! {
-    loop {
-        debug::exit(if ok {
-            debug::EXIT_SUCCESS
-        } else {
-            debug::EXIT_FAILURE
-        });
-    }
-}
-
 #[panic_handler]
 fn panic(_: &core::panic::PanicInfo) -> ! {
     exit(false)
-}
-
-fn paint_stack() {
-    let sp = cortex_m::register::msp::read() as usize;
-    let mut a = (&raw mut __ebss) as usize;
-    // 256 B below the stack pointer stay unpainted (this frame's callees).
-    while a + 4 <= sp - 256 {
-        // SAFETY: RAM between the end of .bss and below the live stack:
-        // nothing uses it (there is no heap).
-        unsafe { core::ptr::write_volatile(a as *mut u32, PAINT) };
-        a += 4;
-    }
-}
-
-/// Bytes of stack used since `paint_stack`: from the top down to the lowest
-/// word no longer holding the pattern.
-fn stack_used() -> u32 {
-    let top = (&raw mut _stack_start) as usize;
-    let mut a = (&raw mut __ebss) as usize;
-    // SAFETY: reads of the painted RAM, below the deepest stack use.
-    while a < top && unsafe { core::ptr::read_volatile(a as *const u32) } == PAINT {
-        a += 4;
-    }
-    (top - a) as u32
 }
 
 /// The report line, in a fixed buffer.

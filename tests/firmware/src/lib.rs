@@ -2,7 +2,9 @@
 //! `src/bin/plate.rs`, `src/bin/block_lean.rs`, each one
 //! [`firmware_main!`]): runs variants through `mps_regression::check_with`,
 //! prints each band's digests and a PASS/FAIL line per variant over
-//! semihosting, and measures the stack the run used.
+//! semihosting, and measures the stack the run used. The application
+//! (`examples/block_app.rs`) takes only the stack measure and the exit
+//! ([`paint_stack`], [`stack_used`], [`exit`]), which format nothing.
 //!
 //! Output lines (parsed by `scripts/cross-check.sh`):
 //! - `RUN <variant> target=<target> steps=<n>`
@@ -132,17 +134,31 @@ pub fn paint_stack() {
     }
 }
 
-/// Prints the deepest stack use since [`paint_stack`] and the RAM that was
-/// never reached between it and the end of .bss.
-pub fn stack_report() {
+/// The lowest word of the painted stack that no longer holds the pattern:
+/// how deep the stack went since [`paint_stack`].
+fn deepest() -> usize {
     let top = (&raw mut _stack_start) as usize;
-    let start = bottom();
-    let mut a = start;
+    let mut a = bottom();
     // SAFETY: reads of the RAM painted by paint_stack, all below the stack
     // pointer, which is above the deepest use.
     while a < top && unsafe { core::ptr::read_volatile(a as *const u32) } == PAINT {
         a += 4;
     }
+    a
+}
+
+/// Bytes of stack used since [`paint_stack`]: from the top of RAM down to
+/// the deepest use.
+pub fn stack_used() -> usize {
+    (&raw mut _stack_start) as usize - deepest()
+}
+
+/// Prints the deepest stack use since [`paint_stack`] and the RAM that was
+/// never reached between it and the end of .bss.
+pub fn stack_report() {
+    let top = (&raw mut _stack_start) as usize;
+    let start = bottom();
+    let a = deepest();
     hprintln!(
         "STACK used={} bytes, never reached={} bytes (stack region {} bytes)",
         top - a,
@@ -151,9 +167,9 @@ pub fn stack_report() {
     );
 }
 
-/// Prints the result line and exits QEMU with the pass/fail status.
-pub fn finish(pass: bool) -> ! {
-    hprintln!("RESULT {}", if pass { "PASS" } else { "FAIL" });
+/// Exits QEMU with the pass/fail status (semihosting; no formatting, so
+/// the application links it without `core::fmt`).
+pub fn exit(pass: bool) -> ! {
     loop {
         debug::exit(if pass {
             debug::EXIT_SUCCESS
@@ -161,6 +177,12 @@ pub fn finish(pass: bool) -> ! {
             debug::EXIT_FAILURE
         });
     }
+}
+
+/// Prints the result line and exits QEMU with the pass/fail status.
+pub fn finish(pass: bool) -> ! {
+    hprintln!("RESULT {}", if pass { "PASS" } else { "FAIL" });
+    exit(pass)
 }
 
 /// The whole `main` of a regression firmware: a `static` solver of type
