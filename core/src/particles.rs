@@ -67,6 +67,11 @@ pub struct Particles<const N: usize> {
 }
 
 impl<const N: usize> Particles<N> {
+    /// Its positions and velocities, as one view.
+    pub fn kinematics(&mut self) -> Kinematics<'_> {
+        Kinematics::new(&mut self.x, &mut self.y, &mut self.u, &mut self.v)
+    }
+
     /// Empty storage; all zero bits, so a `static` of it lives in `.bss`.
     pub const fn new() -> Self {
         Particles {
@@ -94,5 +99,46 @@ impl<const N: usize> Particles<N> {
 impl<const N: usize> Default for Particles<N> {
     fn default() -> Self {
         Self::new()
+    }
+}
+
+/// Mutable positions and velocities of particles: the arrays of
+/// [`Particles`] ([`Particles::kinematics`]) or a caller's own. What a
+/// rigid body reads and writes, (13)-(18) ([`crate::rigid`]); it touches
+/// only its run `start..start + count` of them.
+///
+/// ```
+/// use mps_core::particles::Kinematics;
+/// let (mut x, mut y, mut u, mut v) = ([0.0f32; 4], [0.0f32; 4], [0.0f32; 4], [0.0f32; 4]);
+/// let k = Kinematics::new(&mut x, &mut y, &mut u, &mut v);
+/// assert_eq!(k.len(), 4);
+/// ```
+pub struct Kinematics<'a> {
+    /// Positions, x (m).
+    pub x: &'a mut [f32],
+    /// Positions, y (m).
+    pub y: &'a mut [f32],
+    /// Velocities, x (m/s).
+    pub u: &'a mut [f32],
+    /// Velocities, y (m/s).
+    pub v: &'a mut [f32],
+}
+
+impl<'a> Kinematics<'a> {
+    /// The view of four arrays.
+    pub fn new(x: &'a mut [f32], y: &'a mut [f32], u: &'a mut [f32], v: &'a mut [f32]) -> Self {
+        Kinematics { x, y, u, v }
+    }
+    /// Particles that all four arrays hold.
+    pub fn len(&self) -> usize {
+        self.x
+            .len()
+            .min(self.y.len())
+            .min(self.u.len())
+            .min(self.v.len())
+    }
+    /// Whether they hold none.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
     }
 }

@@ -16,6 +16,8 @@
 //! are the z-rotation `omega = -R = (1/I) sum q_i x u_i` and
 //! `u_i = T + omega e_z x q_i`.
 
+pub use crate::particles::Kinematics;
+
 /// How a body moves.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
@@ -272,18 +274,18 @@ impl Body {
         }
     }
 
-    /// Whether `x, y, u, v` hold the body's particles.
-    fn fits(&self, x: &[f32], y: &[f32], u: &[f32], v: &[f32]) -> bool {
-        let end = self.start.saturating_add(self.count);
-        x.len().min(y.len()).min(u.len()).min(v.len()) >= end
+    /// Whether `k` holds the body's particles.
+    fn fits(&self, k: &Kinematics<'_>) -> bool {
+        k.len() >= self.start.saturating_add(self.count)
     }
 
     /// Writes the particles' positions and velocities from the body state
-    /// (nothing when the slices do not hold the body's particles).
-    pub fn place(&self, l0: f32, x: &mut [f32], y: &mut [f32], u: &mut [f32], v: &mut [f32]) {
-        if !self.fits(x, y, u, v) {
+    /// (nothing when `k` does not hold the body's particles).
+    pub fn place(&self, l0: f32, k: &mut Kinematics<'_>) {
+        if !self.fits(k) {
             return;
         }
+        let Kinematics { x, y, u, v } = k;
         let c = crate::math::cosf(self.angle);
         let s = crate::math::sinf(self.angle);
         let layout = self.layout();
@@ -301,24 +303,17 @@ impl Body {
 
     /// Makes a free body rigid again after a fluid step, eqs. (13)-(17), then
     /// rebuilds its particles (18). `dt` advances the angle by `omega dt`.
-    /// Nothing happens when the slices do not hold the body's particles.
-    pub fn project(
-        &mut self,
-        l0: f32,
-        dt: f32,
-        x: &mut [f32],
-        y: &mut [f32],
-        u: &mut [f32],
-        v: &mut [f32],
-    ) {
+    /// Nothing happens when `k` does not hold the body's particles.
+    pub fn project(&mut self, l0: f32, dt: f32, k: &mut Kinematics<'_>) {
         // Summed in f64, positions relative to the last centre and
         // velocities relative to the mean: the body sits far from the
         // origin and moves as a whole, so f32 sums of absolute values
         // would round the lattice's symmetry away and turn that rounding
         // into spin (a free, neutral body has nothing to stop it).
-        if !self.fits(x, y, u, v) {
+        if !self.fits(k) {
             return;
         }
+        let (x, y, u, v) = (&*k.x, &*k.y, &*k.u, &*k.v);
         let n = self.count as f64;
         let r = self.start..self.start + self.count;
         let (ox, oy) = (self.cx as f64, self.cy as f64);
@@ -370,20 +365,12 @@ impl Body {
             self.vx = (tx + w * ry) as f32;
             self.vy = (ty - w * rx) as f32;
         }
-        self.place(l0, x, y, u, v);
+        self.place(l0, k);
     }
 
     /// Advances a forced body by `dt` along its prescribed velocity (its
-    /// particles are not written when the slices do not hold them).
-    pub fn advance_forced(
-        &mut self,
-        l0: f32,
-        dt: f32,
-        x: &mut [f32],
-        y: &mut [f32],
-        u: &mut [f32],
-        v: &mut [f32],
-    ) {
+    /// particles are not written when `k` does not hold them).
+    pub fn advance_forced(&mut self, l0: f32, dt: f32, k: &mut Kinematics<'_>) {
         if let Motion::Forced { vx, vy } = self.spec.motion {
             self.vx = vx;
             self.vy = vy;
@@ -391,6 +378,6 @@ impl Body {
             self.cx += vx * dt;
             self.cy += vy * dt;
         }
-        self.place(l0, x, y, u, v);
+        self.place(l0, k);
     }
 }

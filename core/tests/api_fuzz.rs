@@ -11,6 +11,7 @@ use mps_core::cases::{
 };
 use mps_core::config::{Collision, PpeOperator, Shifting};
 use mps_core::kernel::{number_density, weight, Lattice};
+use mps_core::rigid::Kinematics;
 use mps_core::scalar::{Fix, Scalar};
 use mps_core::{BodySpec, Config, Kind, LinearSolverKind, Motion, Shape, Solver, SurfaceTest};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -311,9 +312,17 @@ fn session(seed: u64, s: &mut S) {
             let (mut x, mut y, mut u, mut v) =
                 (vec![0.0f32; 3], vec![0.0; 3], vec![0.0; 3], vec![0.0; 3]);
             let mut b = *b;
-            b.place(l0, &mut x, &mut y, &mut u, &mut v);
-            b.project(l0, 1e-4, &mut x, &mut y, &mut u, &mut v);
-            b.advance_forced(l0, 1e-4, &mut x, &mut y, &mut u, &mut v);
+            b.place(l0, &mut Kinematics::new(&mut x, &mut y, &mut u, &mut v));
+            b.project(
+                l0,
+                1e-4,
+                &mut Kinematics::new(&mut x, &mut y, &mut u, &mut v),
+            );
+            b.advance_forced(
+                l0,
+                1e-4,
+                &mut Kinematics::new(&mut x, &mut y, &mut u, &mut v),
+            );
         }
     });
     // The builders, on the same solver, with wild layouts.

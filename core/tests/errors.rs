@@ -2,6 +2,7 @@
 mod common;
 use common::{big_stack, body_at_rest, config_in, rectangle};
 use mps_core::config::{Collision, PpeOperator, Shifting, SurfaceTest};
+use mps_core::rigid::Kinematics;
 use mps_core::{Config, Error, Field, Kind, Motion, Param, Solver};
 
 type S = Solver<256, 4096>;
@@ -435,7 +436,11 @@ fn former_panics_are_values_or_errors() {
         assert!(b.local(2, 0.01).1.is_finite());
         let mut b2 = b;
         let (mut x, mut y, mut u, mut v) = ([0.0f32; 1], [0.0f32; 1], [0.0f32; 1], [0.0f32; 1]);
-        b2.project(0.01, 1e-3, &mut x, &mut y, &mut u, &mut v);
+        b2.project(
+            0.01,
+            1e-3,
+            &mut Kinematics::new(&mut x, &mut y, &mut u, &mut v),
+        );
         // NaN in fixed point.
         assert_eq!(<Fix as Scalar>::from_f32(f32::NAN), Fix::ZERO);
         let _ = weight::<Fix>(Fix::from_f32(f32::NAN), Fix::from_f32(2.1));

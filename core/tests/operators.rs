@@ -8,7 +8,7 @@ use mps_core::config::GradientForm;
 use mps_core::kernel::{weight, Lattice};
 use mps_core::operators;
 use mps_core::ppe::{Csr, Jacobi, LinearSolver, Pcg, PcgSgs, Work};
-use mps_core::rigid::{BodySpec, Motion, Shape};
+use mps_core::rigid::{BodySpec, Kinematics, Motion, Shape};
 use mps_core::scalar::{Fix, Scalar};
 use mps_core::{Kind, Solver};
 
@@ -376,7 +376,7 @@ fn rigid_restoration_keeps_pair_distances() {
     };
     let mut b = body_at_rest(spec, 60);
     let (mut x, mut y, mut u, mut v) = ([0f32; 60], [0f32; 60], [0f32; 60], [0f32; 60]);
-    b.place(l0, &mut x, &mut y, &mut u, &mut v);
+    b.place(l0, &mut Kinematics::new(&mut x, &mut y, &mut u, &mut v));
     let d0: Vec<f32> = (0..60)
         .flat_map(|i| (0..60).map(move |j| (i, j)))
         .map(|(i, j)| ((x[i] - x[j]).powi(2) + (y[i] - y[j]).powi(2)).sqrt())
@@ -391,7 +391,7 @@ fn rigid_restoration_keeps_pair_distances() {
             x[i] += dt * u[i] + (rng.unit() - 0.5) * 1e-4;
             y[i] += dt * v[i] + (rng.unit() - 0.5) * 1e-4;
         }
-        b.project(l0, dt, &mut x, &mut y, &mut u, &mut v);
+        b.project(l0, dt, &mut Kinematics::new(&mut x, &mut y, &mut u, &mut v));
     }
     let mut worst = 0.0f32;
     for i in 0..60 {

@@ -4,7 +4,7 @@
 mod common;
 use common::{big_stack, body_at_rest, config_in, walled_tank};
 use mps_core::cases::{build_wedge, WedgeCase};
-use mps_core::rigid::Body;
+use mps_core::rigid::{Body, Kinematics};
 use mps_core::{BodySpec, Config, Error, Motion, Param, Shape, Solver};
 
 const L0: f32 = 0.001;
@@ -28,7 +28,7 @@ fn wedge(deadrise_deg: f32, nx: u16, ny: u16, motion: Motion) -> Body {
 fn placed(b: &Body) -> [Vec<f32>; 4] {
     let n = b.count;
     let (mut x, mut y, mut u, mut v) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    b.place(L0, &mut x, &mut y, &mut u, &mut v);
+    b.place(L0, &mut Kinematics::new(&mut x, &mut y, &mut u, &mut v));
     [x, y, u, v]
 }
 
@@ -110,7 +110,11 @@ fn a_forced_wedge_is_rebuilt_identically() {
     let n = b.count;
     let (mut x, mut y, mut u, mut v) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     for _ in 0..100 {
-        b.advance_forced(L0, 1e-4, &mut x, &mut y, &mut u, &mut v);
+        b.advance_forced(
+            L0,
+            1e-4,
+            &mut Kinematics::new(&mut x, &mut y, &mut u, &mut v),
+        );
     }
     // The same positions as a fresh body placed at the new reference
     // point, bit for bit, and the same shape.
@@ -146,7 +150,11 @@ fn a_free_wedge_turns_about_its_centroid() {
         x[k] += (dt * u[k] as f64) as f32;
         y[k] += (dt * v[k] as f64) as f32;
     }
-    b.project(L0, dt as f32, &mut x, &mut y, &mut u, &mut v);
+    b.project(
+        L0,
+        dt as f32,
+        &mut Kinematics::new(&mut x, &mut y, &mut u, &mut v),
+    );
     assert!((b.omega as f64 - w).abs() < 1e-3 * w, "omega {}", b.omega);
     assert!((b.angle as f64 - w * dt).abs() < 1e-6);
     let mean = |a: &[f32]| a.iter().map(|&t| t as f64).sum::<f64>() / n as f64;

@@ -452,9 +452,9 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             let p = &mut self.parts;
             let body = &mut self.bodies[b];
             if body.is_free() {
-                body.project(l0, dt, &mut p.x, &mut p.y, &mut p.u, &mut p.v);
+                body.project(l0, dt, &mut p.kinematics());
             } else {
-                body.advance_forced(l0, dt, &mut p.x, &mut p.y, &mut p.u, &mut p.v);
+                body.advance_forced(l0, dt, &mut p.kinematics());
             }
         }
     }

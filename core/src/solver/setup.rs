@@ -113,7 +113,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             self.push_raw(Kind::Rigid, index as u8, 0.0, 0.0);
         }
         let p = &mut self.parts;
-        body.place(self.cfg.kernel.l0, &mut p.x, &mut p.y, &mut p.u, &mut p.v);
+        body.place(self.cfg.kernel.l0, &mut p.kinematics());
         for i in start..start + count {
             if self.grid.coords(p.x[i], p.y[i]).is_none() {
                 p.len = start;
