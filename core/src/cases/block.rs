@@ -58,9 +58,51 @@ pub struct BlockCase {
     pub packing: Packing,
 }
 
-water_and_body!(BlockCase, "build_block", block_nx, block_ny);
+water_and_body!(
+    BlockCase,
+    block_nx,
+    block_ny,
+    /// Builds the block drop into `s` (which is reset). The block's bottom-centre
+    /// gauge is gauge 0.
+    fn build_block
+);
 
 impl BlockCase {
+    /// The block's own parameter, before the layout's: its density.
+    fn check(&self) -> Result<(), Error> {
+        require_positive(self.density, Param::Density)
+    }
+
+    /// The block, `gap` above the water, and its top (m).
+    fn body(&self, w: &Water) -> (BodySpec, f32) {
+        let l0 = self.config.kernel.l0;
+        let hb = (self.block_ny as f32 - 1.0) * 0.5 * l0;
+        let cy = w.top_fluid + l0 + self.gap + hb;
+        let block = BodySpec {
+            cx: w.centre(),
+            cy,
+            nx: self.block_nx,
+            ny: self.block_ny,
+            angle: 0.0,
+            motion: Motion::Free {
+                density: self.density,
+            },
+            shape: Shape::Rectangle,
+        };
+        (block, cy + hb)
+    }
+
+    /// Gauge 0 at the block's bottom centre.
+    fn gauges<const N: usize, const M: usize>(
+        &self,
+        s: &mut Solver<N, M>,
+        body: usize,
+    ) -> Result<usize, Error> {
+        let hb = (self.block_ny as f32 - 1.0) * 0.5 * self.config.kernel.l0;
+        s.add_gauge(body, 0.0, -hb)?;
+        Ok(1)
+    }
+
     /// The still-water level (m): half a row above the top fluid row.
     pub fn still_water(&self) -> f32 {
         match self.pool() {
@@ -106,30 +148,4 @@ impl BlockCase {
             packing: Packing::Triangular,
         }
     }
-}
-
-/// Builds the block drop into `s` (which is reset). The block's bottom-centre
-/// gauge is gauge 0.
-pub fn build_block<const N: usize, const M: usize>(
-    s: &mut Solver<N, M>,
-    c: &BlockCase,
-) -> Result<Built, Error> {
-    require_positive(c.density, Param::Density)?;
-    let layout = c.layout();
-    let w = layout.water(c.gap, c.headroom)?;
-    let l0 = c.config.kernel.l0;
-    let hb = (c.block_ny as f32 - 1.0) * 0.5 * l0;
-    let cy = w.top_fluid + l0 + c.gap + hb;
-    let block = BodySpec {
-        cx: w.centre(),
-        cy,
-        nx: c.block_nx,
-        ny: c.block_ny,
-        angle: 0.0,
-        motion: Motion::Free { density: c.density },
-        shape: Shape::Rectangle,
-    };
-    let body = layout.add(s, &w, cy + hb, c.headroom, block)?;
-    s.add_gauge(body, 0.0, -hb)?;
-    Ok(Built::of(s, body, 1))
 }

@@ -34,15 +34,32 @@ use crate::rigid::{BodySpec, Motion, Shape};
 use crate::solver::Solver;
 use core::ops::Range;
 
-/// The particle count and the pool of a case of water in a walled tank with
-/// one body in it (`BlockCase`, `PlateCase`), as inherent methods: the case
-/// has `config`, `tank`, `fluid_nx`, `fluid_ny` and `packing`, and the
-/// body's columns and rows in the fields `$nx`, `$ny`; `$build` is the
-/// builder's name, for the docs.
+/// A case of water in a walled tank with one body in it (`BlockCase`,
+/// `PlateCase`): its particle count, its pool and layout as inherent
+/// methods, and its public builder `$build` (documented by the attributes
+/// given). The case has `config`, `tank`, `fluid_nx`, `fluid_ny`, `gap`,
+/// `headroom` and `packing`, the body's columns and rows in the fields
+/// `$nx`, `$ny`, and three methods of its own: `check` (its parameters,
+/// before the layout's), `body` (the body's spec and highest point over the
+/// water) and `gauges` (added once the body is, returning their count).
 macro_rules! water_and_body {
-    ($case:ty, $build:literal, $nx:ident, $ny:ident) => {
+    ($case:ty, $nx:ident, $ny:ident, $(#[$doc:meta])* fn $build:ident) => {
+        $(#[$doc])*
+        pub fn $build<const N: usize, const M: usize>(
+            s: &mut Solver<N, M>,
+            c: &$case,
+        ) -> Result<Built, Error> {
+            c.check()?;
+            let layout = c.layout();
+            let w = layout.water(c.gap, c.headroom)?;
+            let (spec, top) = c.body(&w);
+            let body = layout.add(s, &w, top, c.headroom, spec)?;
+            let gauges = c.gauges(s, body)?;
+            Ok(Built::of(s, body, gauges))
+        }
+
         impl $case {
-            #[doc = concat!("The particles [`", $build, "`] adds.")]
+            #[doc = concat!("The particles [`", stringify!($build), "`] adds.")]
             pub fn need(&self) -> Need {
                 let (fluid, body) = ((self.fluid_nx, self.fluid_ny), (self.$nx, self.$ny));
                 Need::of_water(&self.tank, fluid, self.pool(), body)

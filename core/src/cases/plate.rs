@@ -41,9 +41,64 @@ pub struct PlateCase {
     pub packing: Packing,
 }
 
-water_and_body!(PlateCase, "build_plate", plate_nx, plate_ny);
+water_and_body!(
+    PlateCase,
+    plate_nx,
+    plate_ny,
+    /// Builds the plate entry into `s` (which is reset). Gauges 0, 1, 2 are at
+    /// `gauges[0..3]` along the plate's bottom.
+    fn build_plate
+);
 
 impl PlateCase {
+    /// The plate's own parameters, before the layout's: its angle and speed.
+    fn check(&self) -> Result<(), Error> {
+        let a = self.angle_deg;
+        let angle_ok = a.is_finite() && (0.0..=45.0).contains(&a);
+        require(angle_ok, Param::AngleDeg, "must be in [0, 45] degrees")?;
+        require_positive(self.velocity, Param::Velocity)
+    }
+
+    /// The plate, its lowest particle `gap` above the water, turned by the
+    /// angle, and its highest point (m).
+    fn body(&self, w: &Water) -> (BodySpec, f32) {
+        let l0 = self.config.kernel.l0;
+        let a = self.angle_deg * (core::f32::consts::PI / 180.0);
+        let (sa, ca) = (crate::math::sinf(a), crate::math::cosf(a));
+        let hx = (self.plate_nx as f32 - 1.0) * 0.5 * l0;
+        let hy = (self.plate_ny as f32 - 1.0) * 0.5 * l0;
+        // The plate is turned clockwise by alpha, so its right end is the lower
+        // one: the wetting front then runs leftwards and the water under the
+        // bottom centre moves to -x, the sign of the paper's Table 2 (u < 0).
+        // Lowest particle: the corner (+hx, -hy).
+        let low = w.top_fluid + l0 + self.gap;
+        let cy = low + hx * sa + hy * ca;
+        let high = cy + hx * sa + hy * ca;
+        let plate = BodySpec {
+            cx: w.centre(),
+            cy,
+            nx: self.plate_nx,
+            ny: self.plate_ny,
+            angle: -a,
+            motion: entry(self.velocity),
+            shape: Shape::Rectangle,
+        };
+        (plate, high)
+    }
+
+    /// The transducers at `gauges` along the plate's bottom.
+    fn gauges<const N: usize, const M: usize>(
+        &self,
+        s: &mut Solver<N, M>,
+        body: usize,
+    ) -> Result<usize, Error> {
+        let hy = (self.plate_ny as f32 - 1.0) * 0.5 * self.config.kernel.l0;
+        for g in self.gauges {
+            s.add_transducer(body, g, -hy, self.sensor_face, self.sensor_tau)?;
+        }
+        Ok(self.gauges.len())
+    }
+
     /// The paper's layout on the square lattice (walls as high as the
     /// water): 10 000 fluid + 1232 wall + 300 plate = 11 532 particles.
     pub fn paper_square(angle_deg: f32) -> PlateCase {
@@ -81,43 +136,4 @@ impl PlateCase {
             packing: Packing::Triangular,
         }
     }
-}
-
-/// Builds the plate entry into `s` (which is reset). Gauges 0, 1, 2 are at
-/// `gauges[0..3]` along the plate's bottom.
-pub fn build_plate<const N: usize, const M: usize>(
-    s: &mut Solver<N, M>,
-    c: &PlateCase,
-) -> Result<Built, Error> {
-    let angle_ok = c.angle_deg.is_finite() && c.angle_deg >= 0.0 && c.angle_deg <= 45.0;
-    require(angle_ok, Param::AngleDeg, "must be in [0, 45] degrees")?;
-    require_positive(c.velocity, Param::Velocity)?;
-    let layout = c.layout();
-    let w = layout.water(c.gap, c.headroom)?;
-    let l0 = c.config.kernel.l0;
-    let a = c.angle_deg * (core::f32::consts::PI / 180.0);
-    let (sa, ca) = (crate::math::sinf(a), crate::math::cosf(a));
-    let hx = (c.plate_nx as f32 - 1.0) * 0.5 * l0;
-    let hy = (c.plate_ny as f32 - 1.0) * 0.5 * l0;
-    // The plate is turned clockwise by alpha, so its right end is the lower
-    // one: the wetting front then runs leftwards and the water under the
-    // bottom centre moves to -x, the sign of the paper's Table 2 (u < 0).
-    // Lowest particle: the corner (+hx, -hy).
-    let low = w.top_fluid + l0 + c.gap;
-    let cy = low + hx * sa + hy * ca;
-    let high = cy + hx * sa + hy * ca;
-    let plate = BodySpec {
-        cx: w.centre(),
-        cy,
-        nx: c.plate_nx,
-        ny: c.plate_ny,
-        angle: -a,
-        motion: entry(c.velocity),
-        shape: Shape::Rectangle,
-    };
-    let body = layout.add(s, &w, high, c.headroom, plate)?;
-    for g in c.gauges {
-        s.add_transducer(body, g, -hy, c.sensor_face, c.sensor_tau)?;
-    }
-    Ok(Built::of(s, body, c.gauges.len()))
 }
