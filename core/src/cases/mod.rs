@@ -125,7 +125,6 @@ pub struct Tank {
 }
 
 impl Tank {
-    /// Particles the tank needs.
     /// Particles the tank needs (`usize::MAX` when that overflows, which no
     /// capacity holds).
     pub fn particle_count(&self) -> usize {
