@@ -98,6 +98,21 @@ pub struct BodySpec {
 }
 
 impl BodySpec {
+    /// A rectangle of `nx x ny` particles centred at `(cx, cy)` (m), its x
+    /// axis turned by `angle` (rad, counter-clockwise), moving as `motion`.
+    pub fn rectangle(cx: f32, cy: f32, (nx, ny): (u16, u16), angle: f32, motion: Motion) -> Self {
+        let shape = Shape::Rectangle;
+        BodySpec {
+            cx,
+            cy,
+            nx,
+            ny,
+            angle,
+            motion,
+            shape,
+        }
+    }
+
     /// Particles the body has (`nx ny` for a rectangle, `2 nx ny` for a
     /// wedge), in u64 so that it cannot overflow on a 32-bit target.
     pub fn particle_count(&self) -> u64 {

@@ -64,7 +64,10 @@ water_and_body!(
     block_ny,
     /// Builds the block drop into `s` (which is reset). The block's bottom-centre
     /// gauge is gauge 0.
-    fn build_block
+    fn build_block,
+    /// The paper's layout on the square lattice, side walls 90 `l0` high:
+    /// 2500 fluid + 708 wall + 100 rigid = 3308 particles.
+    fn paper_square(density: f32), side walls 90
 );
 
 impl BlockCase {
@@ -78,29 +81,20 @@ impl BlockCase {
         let l0 = self.config.kernel.l0;
         let hb = (self.block_ny as f32 - 1.0) * 0.5 * l0;
         let cy = w.top_fluid + l0 + self.gap + hb;
-        let block = BodySpec {
-            cx: w.centre(),
-            cy,
-            nx: self.block_nx,
-            ny: self.block_ny,
-            angle: 0.0,
-            motion: Motion::Free {
-                density: self.density,
-            },
-            shape: Shape::Rectangle,
+        let size = (self.block_nx, self.block_ny);
+        let free = Motion::Free {
+            density: self.density,
         };
-        (block, cy + hb)
+        (
+            BodySpec::rectangle(w.centre(), cy, size, 0.0, free),
+            cy + hb,
+        )
     }
 
     /// Gauge 0 at the block's bottom centre.
-    fn gauges<const N: usize, const M: usize>(
-        &self,
-        s: &mut Solver<N, M>,
-        body: usize,
-    ) -> Result<usize, Error> {
+    fn gauges(&self) -> Gauges {
         let hb = (self.block_ny as f32 - 1.0) * 0.5 * self.config.kernel.l0;
-        s.add_gauge(body, 0.0, -hb)?;
-        Ok(1)
+        Gauges::Point(0.0, -hb)
     }
 
     /// The still-water level (m): half a row above the top fluid row.
@@ -117,12 +111,6 @@ impl BlockCase {
             None => -self.config.kernel.l0,
             Some(_) => -TriangularPool::spacing(self.config.kernel.l0).1,
         }
-    }
-
-    /// The paper's layout on the square lattice, side walls 90 `l0` high:
-    /// 2500 fluid + 708 wall + 100 rigid = 3308 particles.
-    pub fn paper_square(density: f32) -> BlockCase {
-        BlockCase::paper(density).on_square(90)
     }
 
     /// The paper's layout (see the module docs) on the triangular lattice,

@@ -41,9 +41,14 @@ use core::ops::Range;
 /// `headroom` and `packing`, the body's columns and rows in the fields
 /// `$nx`, `$ny`, and three methods of its own: `check` (its parameters,
 /// before the layout's), `body` (the body's spec and highest point over the
-/// water) and `gauges` (added once the body is, returning their count).
+/// water) and `gauges` (its [`Gauges`]). `paper_square` is its `paper`
+/// layout on the square lattice with side walls `$side` `l0` high.
 macro_rules! water_and_body {
-    ($case:ty, $nx:ident, $ny:ident, $(#[$doc:meta])* fn $build:ident) => {
+    (
+        $case:ty, $nx:ident, $ny:ident,
+        $(#[$doc:meta])* fn $build:ident,
+        $(#[$square_doc:meta])* fn paper_square($arg:ident: $t:ty), side walls $side:literal
+    ) => {
         $(#[$doc])*
         pub fn $build<const N: usize, const M: usize>(
             s: &mut Solver<N, M>,
@@ -54,11 +59,16 @@ macro_rules! water_and_body {
             let w = layout.water(c.gap, c.headroom)?;
             let (spec, top) = c.body(&w);
             let body = layout.add(s, &w, top, c.headroom, spec)?;
-            let gauges = c.gauges(s, body)?;
+            let gauges = c.gauges().add(s, body)?;
             Ok(Built::of(s, body, gauges))
         }
 
         impl $case {
+            $(#[$square_doc])*
+            pub fn paper_square($arg: $t) -> Self {
+                Self::paper($arg).on_square($side)
+            }
+
             #[doc = concat!("The particles [`", stringify!($build), "`] adds.")]
             pub fn need(&self) -> Need {
                 let (fluid, body) = ((self.fluid_nx, self.fluid_ny), (self.$nx, self.$ny));
@@ -445,6 +455,43 @@ impl Layout<'_> {
         s.reset(cfg)?;
         add_water(s, self.tank, self.fluid, self.pool)?;
         s.add_body(spec)
+    }
+}
+
+/// A case's gauges on its body, in the body frame (m): what its builder
+/// adds once the body is in place.
+enum Gauges {
+    /// One gauge reading the pressure of the fluid particle nearest `(x, y)`.
+    Point(f32, f32),
+    /// Transducers at `xs` along the line `y`, with a sensing face `face`
+    /// (m) and a time constant `tau` (s) (see [`crate::gauge`]).
+    Transducers {
+        xs: [f32; 3],
+        y: f32,
+        face: f32,
+        tau: f32,
+    },
+}
+
+impl Gauges {
+    /// Adds them on `body`; returns how many.
+    fn add<const N: usize, const M: usize>(
+        &self,
+        s: &mut Solver<N, M>,
+        body: usize,
+    ) -> Result<usize, Error> {
+        match *self {
+            Gauges::Point(x, y) => {
+                s.add_gauge(body, x, y)?;
+                Ok(1)
+            }
+            Gauges::Transducers { xs, y, face, tau } => {
+                for x in xs {
+                    s.add_transducer(body, x, y, face, tau)?;
+                }
+                Ok(xs.len())
+            }
+        }
     }
 }
 

@@ -47,7 +47,10 @@ water_and_body!(
     plate_ny,
     /// Builds the plate entry into `s` (which is reset). Gauges 0, 1, 2 are at
     /// `gauges[0..3]` along the plate's bottom.
-    fn build_plate
+    fn build_plate,
+    /// The paper's layout on the square lattice (walls as high as the
+    /// water): 10 000 fluid + 1232 wall + 300 plate = 11 532 particles.
+    fn paper_square(angle_deg: f32), side walls 100
 );
 
 impl PlateCase {
@@ -74,35 +77,20 @@ impl PlateCase {
         let low = w.top_fluid + l0 + self.gap;
         let cy = low + hx * sa + hy * ca;
         let high = cy + hx * sa + hy * ca;
-        let plate = BodySpec {
-            cx: w.centre(),
-            cy,
-            nx: self.plate_nx,
-            ny: self.plate_ny,
-            angle: -a,
-            motion: entry(self.velocity),
-            shape: Shape::Rectangle,
-        };
+        let size = (self.plate_nx, self.plate_ny);
+        let plate = BodySpec::rectangle(w.centre(), cy, size, -a, entry(self.velocity));
         (plate, high)
     }
 
     /// The transducers at `gauges` along the plate's bottom.
-    fn gauges<const N: usize, const M: usize>(
-        &self,
-        s: &mut Solver<N, M>,
-        body: usize,
-    ) -> Result<usize, Error> {
+    fn gauges(&self) -> Gauges {
         let hy = (self.plate_ny as f32 - 1.0) * 0.5 * self.config.kernel.l0;
-        for g in self.gauges {
-            s.add_transducer(body, g, -hy, self.sensor_face, self.sensor_tau)?;
+        Gauges::Transducers {
+            xs: self.gauges,
+            y: -hy,
+            face: self.sensor_face,
+            tau: self.sensor_tau,
         }
-        Ok(self.gauges.len())
-    }
-
-    /// The paper's layout on the square lattice (walls as high as the
-    /// water): 10 000 fluid + 1232 wall + 300 plate = 11 532 particles.
-    pub fn paper_square(angle_deg: f32) -> PlateCase {
-        PlateCase::paper(angle_deg).on_square(100)
     }
 
     /// The paper's layout (see the module docs) at `angle_deg` on the
