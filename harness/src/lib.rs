@@ -24,7 +24,7 @@
 //! | [`commands`] | one function per subcommand, thin: check every input, build every case, then create outputs |
 //! | [`validate`] | `harness validate`: one file per check behind one interface (its runs, its verdicts, its section of the report) |
 //! | [`report`] | end-of-run tables and JSON summaries, the sweep table |
-//! | [`analysis`] | Cp, the plate's mirror symmetry, references (the one-sided Wagner plate, the wedge's), the dam-break front, impulse, convergence studies, the sweep rows, the sweep's trend and the block's density fit |
+//! | [`analysis`] | Cp and what else is read of a plate run (its impulses, the energy created: [`analysis::plate_run`]), the plate's mirror symmetry, references (the one-sided Wagner plate, the wedge's), the dam-break front, impulse, convergence studies, the sweep rows, the sweep's trend and the block's density fit |
 //! | [`run`] | the one time loop with its health verdict (a blow-up stops the run), trackers, the plate's record ([`run::plate`]: one [`run::plate::PlateRun`] for `plate`, `sweep`, `validate` and `converge` alike), runs with and without outputs, the worker pool, bench runs |
 //! | [`cli`] | the command line (clap) |
 //! | [`casefile`] | case files: schema, checks, messages with lines from spans |

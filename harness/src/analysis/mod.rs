@@ -7,6 +7,7 @@ pub mod converge;
 pub mod cp;
 pub mod dam_break;
 pub mod impulse;
+pub mod plate_run;
 pub mod reference;
 pub mod sweep;
 pub mod symmetry;

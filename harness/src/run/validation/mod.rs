@@ -71,37 +71,3 @@ mod hydrostatic;
 pub use block::*;
 pub use dam_break::*;
 pub use hydrostatic::*;
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    /// The re-filtered transducer reading at the case's own time constant
-    /// is the reading the core reported, and no bandwidth reads more than
-    /// the unfiltered face average: a plate of the paper's size touching a
-    /// shallow pool, 3 ms.
-    #[test]
-    fn refiltered_transducer_matches_the_core() {
-        let mut c = PlateCase::paper(4.0);
-        c.fluid_nx = 80;
-        c.fluid_ny = 12;
-        c.tank.inner_width = 80;
-        c.tank.side_height = 20;
-        c.gap = 0.0005;
-        let r = std::thread::Builder::new()
-            .stack_size(crate::run::job::SOLVER_STACK)
-            .spawn(move || {
-                let slot = crate::output::progress::Slot::new("refilter", 0.003);
-                run_plate(c, 0.003, "refilter", &slot).unwrap()
-            })
-            .unwrap()
-            .join()
-            .unwrap();
-        let (cp, again) = (r.cp(), r.cp_with_tau(c.sensor_tau as f64));
-        assert!(cp > 1.0, "the plate never loaded its gauges: Cp {cp}");
-        assert_eq!(again, cp, "the refiltered peak against the core's gauge");
-        let raw = r.cp_with_tau(0.0);
-        for tau in [5.0e-5, 2.0e-4, 5.0e-4] {
-            assert!(r.cp_with_tau(tau) <= raw * (1.0 + 1e-6), "tau {tau}");
-        }
-    }
-}
