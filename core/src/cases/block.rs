@@ -79,7 +79,7 @@ impl BlockCase {
     /// The block, `gap` above the water, and its top (m).
     fn body(&self, w: &Water) -> (BodySpec, f32) {
         let l0 = self.config.kernel.l0;
-        let hb = (self.block_ny as f32 - 1.0) * 0.5 * l0;
+        let hb = self.half_size().1;
         let cy = w.top_fluid + l0 + self.gap + hb;
         let size = (self.block_nx, self.block_ny);
         let free = Motion::Free {
@@ -93,8 +93,7 @@ impl BlockCase {
 
     /// Gauge 0 at the block's bottom centre.
     fn gauges(&self) -> Gauges {
-        let hb = (self.block_ny as f32 - 1.0) * 0.5 * self.config.kernel.l0;
-        Gauges::Point(0.0, -hb)
+        Gauges::Point(0.0, -self.half_size().1)
     }
 
     /// The still-water level (m): half a row above the top fluid row.

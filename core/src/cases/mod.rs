@@ -69,6 +69,14 @@ macro_rules! water_and_body {
                 Self::paper($arg).on_square($side)
             }
 
+            /// Half the body's length and half its height (m): its
+            /// reference point to its edge rows, `(n - 1) l0 / 2`.
+            pub fn half_size(&self) -> (f32, f32) {
+                let l0 = self.config.kernel.l0;
+                let half = |n: u16| (n as f32 - 1.0) * 0.5 * l0;
+                (half(self.$nx), half(self.$ny))
+            }
+
             #[doc = concat!("The particles [`", stringify!($build), "`] adds.")]
             pub fn need(&self) -> Need {
                 let (fluid, body) = ((self.fluid_nx, self.fluid_ny), (self.$nx, self.$ny));
@@ -461,7 +469,8 @@ impl Layout<'_> {
 /// A case's gauges on its body, in the body frame (m): what its builder
 /// adds once the body is in place.
 enum Gauges {
-    /// One gauge reading the pressure of the fluid particle nearest `(x, y)`.
+    /// One point gauge at `(x, y)`: the mean pressure of the body particles
+    /// nearest it (see [`crate::gauge`]), its transducer reading the same.
     Point(f32, f32),
     /// Transducers at `xs` along the line `y`, with a sensing face `face`
     /// (m) and a time constant `tau` (s) (see [`crate::gauge`]).

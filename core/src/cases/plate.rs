@@ -68,8 +68,7 @@ impl PlateCase {
         let l0 = self.config.kernel.l0;
         let a = self.angle_deg * (core::f32::consts::PI / 180.0);
         let (sa, ca) = (crate::math::sinf(a), crate::math::cosf(a));
-        let hx = (self.plate_nx as f32 - 1.0) * 0.5 * l0;
-        let hy = (self.plate_ny as f32 - 1.0) * 0.5 * l0;
+        let (hx, hy) = self.half_size();
         // The plate is turned clockwise by alpha, so its right end is the lower
         // one: the wetting front then runs leftwards and the water under the
         // bottom centre moves to -x, the sign of the paper's Table 2 (u < 0).
@@ -84,10 +83,9 @@ impl PlateCase {
 
     /// The transducers at `gauges` along the plate's bottom.
     fn gauges(&self) -> Gauges {
-        let hy = (self.plate_ny as f32 - 1.0) * 0.5 * self.config.kernel.l0;
         Gauges::Transducers {
             xs: self.gauges,
-            y: -hy,
+            y: -self.half_size().1,
             face: self.sensor_face,
             tau: self.sensor_tau,
         }

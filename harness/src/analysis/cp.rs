@@ -2,13 +2,7 @@
 //! per gauge (the transducer reading's peak, and the raw one-particle peak),
 //! and the relative deviation from a reference.
 
-use crate::run::job::{Outcome, PlateOutcome};
-
-/// The dynamic pressure `0.5 rho U^2` of a plate run (Pa), see
-/// [`crate::run::plate::dynamic_pressure`].
-pub fn dynamic_pressure(p: &PlateOutcome) -> f64 {
-    p.run.q
-}
+use crate::run::plate::PlateRun;
 
 /// `Cp = P_max / (0.5 rho U^2)`.
 pub fn cp(p_max: f32, q: f64) -> f64 {
@@ -26,9 +20,9 @@ pub fn deviation_percent(value: f64, reference: f64) -> Option<f64> {
 /// Cp is the transducer reading's peak (the face and time constant of the
 /// case file, see [`mps_core::gauge`]); [`plate_raw_cps`] gives the raw
 /// one-particle peaks.
-pub fn plate_cps(o: &Outcome, p: &PlateOutcome) -> (Vec<f64>, f64, usize) {
-    let readings: Vec<f32> = o.gauges.iter().map(|g| g.reading_max).collect();
-    gauge_cps(&readings, dynamic_pressure(p))
+pub fn plate_cps(run: &PlateRun) -> (Vec<f64>, f64, usize) {
+    let readings: Vec<f32> = run.readings.iter().map(|r| r.0).collect();
+    gauge_cps(&readings, run.q)
 }
 
 /// Cp of each gauge's largest reading (Pa) at dynamic pressure `q`, the
@@ -46,7 +40,6 @@ pub fn gauge_cps(reading_max: &[f32], q: f64) -> (Vec<f64>, f64, usize) {
 
 /// Cp of each gauge's raw point peak (the largest one-step pressure of the
 /// particles at the gauge), printed beside the transducer Cp.
-pub fn plate_raw_cps(o: &Outcome, p: &PlateOutcome) -> Vec<f64> {
-    let q = dynamic_pressure(p);
-    o.gauges.iter().map(|g| cp(g.max, q)).collect()
+pub fn plate_raw_cps(run: &PlateRun) -> Vec<f64> {
+    run.gauges.iter().map(|g| cp(g.1, run.q)).collect()
 }

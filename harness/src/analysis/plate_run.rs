@@ -72,9 +72,10 @@ impl PlateRun {
         }
         g
     }
-    /// Largest transducer reading of each gauge over `0.5 rho U^2`.
+    /// Largest transducer reading of each gauge over `0.5 rho U^2`
+    /// ([`crate::analysis::cp::plate_cps`]'s per-gauge list).
     pub fn gauge_cps(&self) -> Vec<f64> {
-        self.readings.iter().map(|r| r.0 as f64 / self.q).collect()
+        crate::analysis::cp::plate_cps(self).0
     }
     /// Largest energy created over the run (J/m), see
     /// [`mps_core::Energy::excess_over`], and its time (s).

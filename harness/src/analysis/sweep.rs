@@ -175,7 +175,7 @@ impl SweepRow {
             angle_deg: p.run.case.angle_deg,
             sweep: sweep.clone(),
             shard,
-            dynamic_pressure_pa: crate::analysis::cp::dynamic_pressure(p),
+            dynamic_pressure_pa: p.run.q,
             gauges: o
                 .gauges
                 .iter()

@@ -184,8 +184,6 @@ pub fn cases_dir(cli: &Cli) -> PathBuf {
     repo.canonicalize().unwrap_or(repo)
 }
 
-/// Prints the line that lists the files a command wrote in `out`, in
-/// `files`' order (`  outputs: a, b, ...`).
 /// The files a command writes into its (staging) folder, recorded as they
 /// are written, so that its `outputs:` line names exactly those.
 struct Outputs<'a> {
@@ -212,6 +210,8 @@ impl<'a> Outputs<'a> {
     }
 }
 
+/// Prints the line that lists the files a command wrote in `out`, in
+/// `files`' order (`  outputs: a, b, ...`).
 fn say_outputs(out: &Path, files: &[&str]) {
     let shown: Vec<String> = files.iter().map(|f| shown(&out.join(f))).collect();
     say!("  outputs: {}", shown.join(", "));

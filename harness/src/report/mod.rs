@@ -13,7 +13,7 @@ pub mod wedge;
 pub use block::{block_all_report, block_report, paper_state};
 pub use plate::plate_report;
 
-use crate::analysis::cp::{deviation_percent, dynamic_pressure, plate_cps, plate_raw_cps};
+use crate::analysis::cp::{deviation_percent, plate_cps, plate_raw_cps};
 use crate::analysis::reference::Reference;
 use crate::analysis::wagner_plate::{GaugeReference, PlateReference, REFERENCE_NAME};
 use crate::run::job::{shown, BlockOutcome, FinalState, Outcome, PlateOutcome, Specific};

@@ -7,16 +7,16 @@ use super::*;
 /// reference of each gauge; the reference table's row (Wagner's point peak
 /// of a symmetric wedge) is printed beside it as the classic, not compared.
 pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference, like: Like) -> (String, Value) {
-    let q = dynamic_pressure(p);
-    let angle = p.run.case.angle_deg as f64;
+    let (c, q) = (&p.run.case, p.run.q);
+    let angle = c.angle_deg as f64;
     let rc = r.cp_at(angle);
-    let (cps, cp_all, best) = plate_cps(o, p);
-    let raw = plate_raw_cps(o, p);
+    let (cps, cp_all, best) = plate_cps(&p.run);
+    let raw = plate_raw_cps(&p.run);
     let mut t = String::new();
     let _ = writeln!(
         t,
         "{}: alpha = {} deg, U = {} m/s, 0.5 rho U^2 = {:.3} Pa",
-        o.name, p.run.case.angle_deg, p.run.case.velocity, q
+        o.name, c.angle_deg, c.velocity, q
     );
     let _ = writeln!(t, "{}", run_line(o));
     if let Some(g) = o.gauges.first() {
@@ -41,8 +41,8 @@ pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference, like: Like) ->
             let _ = writeln!(
                 t,
                 "  the reference's plate is thin; this one is {:.1} mm thick (plate.ny = {}), whose blunt lower edge the reference leaves out (a thinner plate reads lower: docs/impact-physics.md, \"The plate's thickness\")",
-                f64::from(p.run.case.plate_ny) * f64::from(p.run.case.config.kernel.l0) * 1e3,
-                p.run.case.plate_ny
+                f64::from(c.plate_ny) * f64::from(c.config.kernel.l0) * 1e3,
+                c.plate_ny
             );
             if !(angle > 0.0) {
                 let _ = writeln!(t, "  at 0 deg the linear load is an impulse (no finite peak to read): `harness validate` compares the pressure impulse at every gauge");
@@ -201,12 +201,12 @@ pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference, like: Like) ->
     let _ = writeln!(t, "{}", outputs_line(o));
     let summary = json!({
         "case": o.name, "kind": "plate", "case_file": shown(&o.source),
-        "angle_deg": p.run.case.angle_deg, "velocity_m_s": p.run.case.velocity, "gap_m": p.run.case.gap,
-        "gauges_local_x_m": p.run.case.gauges, "plate_particles": [p.run.case.plate_nx, p.run.case.plate_ny],
-        "fluid_particles": [p.run.case.fluid_nx, p.run.case.fluid_ny],
-        "tank": {"inner_width_l0": p.run.case.tank.inner_width, "side_height_l0": p.run.case.tank.side_height,
-                 "wall_layers": p.run.case.tank.wall_layers, "dummy_layers": p.run.case.tank.dummy_layers},
-        "config": config_json(&p.run.case.config),
+        "angle_deg": c.angle_deg, "velocity_m_s": c.velocity, "gap_m": c.gap,
+        "gauges_local_x_m": c.gauges, "plate_particles": [c.plate_nx, c.plate_ny],
+        "fluid_particles": [c.fluid_nx, c.fluid_ny],
+        "tank": {"inner_width_l0": c.tank.inner_width, "side_height_l0": c.tank.side_height,
+                 "wall_layers": c.tank.wall_layers, "dummy_layers": c.tank.dummy_layers},
+        "config": config_json(&c.config),
         "counts": counts_json(o), "run": run_json(o),
         "dynamic_pressure_pa": q,
         "reference": match like {

@@ -7,7 +7,7 @@
 
 use crate::run::time_loop::RunStats;
 use mps_core::cases::{Built, PlateCase};
-use mps_core::{Solver, StepReport};
+use mps_core::{Energy, Solver, StepReport};
 
 /// `0.5 rho U^2` of a plate case (Pa): the reference pressure of its Cp.
 pub fn dynamic_pressure(case: &PlateCase) -> f64 {
@@ -93,11 +93,19 @@ impl PlateRecord {
         }
     }
 
+    /// The case recorded.
+    pub(crate) fn case(&self) -> &PlateCase {
+        &self.case
+    }
+
+    /// The state of `s` at `time`, after a step `dt` (s), with its energy
+    /// `energy` (`s.energy()`, which a caller that also writes it computes
+    /// once per step).
     fn sample<const N: usize, const M: usize>(
         s: &Solver<N, M>,
         built: &Built,
-        time: f64,
-        dt: f64,
+        (time, dt): (f64, f64),
+        energy: Energy,
     ) -> PlateSample {
         PlateSample {
             time,
@@ -105,30 +113,33 @@ impl PlateRecord {
             gauges: s.gauges().iter().map(|g| g.value as f64).collect(),
             faces: s.gauges().iter().map(|g| g.face_value as f64).collect(),
             force: s.bodies()[built.body].fy as f64,
-            energy: s.energy(),
+            energy,
         }
     }
 
-    /// The initial state.
+    /// The initial state, whose energy is `energy`.
     pub(crate) fn start<const N: usize, const M: usize>(
         &mut self,
         s: &Solver<N, M>,
         built: &Built,
+        energy: Energy,
     ) {
-        self.history.push(Self::sample(s, built, 0.0, 0.0));
+        self.history
+            .push(Self::sample(s, built, (0.0, 0.0), energy));
     }
 
-    /// Records the step `r` that left `s`; when a gauge's running maximum
-    /// raised the overall one, keeps the plate's state and returns that
-    /// gauge and the new maximum (Pa).
+    /// Records the step `r` that left `s` (its energy `energy`); when a
+    /// gauge's running maximum raised the overall one, keeps the plate's
+    /// state and returns that gauge and the new maximum (Pa).
     pub(crate) fn after_step<const N: usize, const M: usize>(
         &mut self,
         s: &Solver<N, M>,
         built: &Built,
         r: &StepReport,
+        energy: Energy,
     ) -> Option<(usize, f32)> {
-        self.history
-            .push(Self::sample(s, built, r.time as f64, r.dt as f64));
+        let at = (r.time as f64, r.dt as f64);
+        self.history.push(Self::sample(s, built, at, energy));
         let mut which = None;
         for (k, g) in s.gauges().iter().enumerate() {
             if g.max > self.best {

@@ -18,7 +18,8 @@ pub(crate) fn write_figures(
     let top = |fs: &[&Frame]| fs.iter().map(|f| f.p_max()).fold(0.0f32, f32::max);
     let mut files: Vec<(&str, Vec<u8>)> = Vec::new();
     match tracker {
-        Tracker::Plate(_, c) => {
+        Tracker::Plate(t) => {
+            let c = t.record.case();
             let q = crate::run::plate::dynamic_pressure(c);
             let (caption, peak_frame) = match peak {
                 Some((p, f)) => (

@@ -16,7 +16,7 @@ use crate::run::time_loop::Snapshots;
 pub use crate::run::tracker::WindowEnd;
 use crate::run::tracker::{body_extent, BlockTracker};
 use mps_core::cases::{BlockCase, Built, Counts, PlateCase};
-use mps_core::{Solver, StepReport};
+use mps_core::{Energy, Solver, StepReport};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -165,14 +165,13 @@ struct PlateTracker {
 }
 
 impl PlateTracker {
-    fn after_step<const N: usize, const M: usize>(&mut self, step: &Step<N, M>, plate_ny: u16) {
+    fn after_step<const N: usize, const M: usize>(&mut self, step: &Step<N, M>, energy: Energy) {
         let (s, built) = (step.solver, step.built);
-        let Some((which, best)) = self.record.after_step(s, built, &step.report) else {
+        let Some((which, best)) = self.record.after_step(s, built, &step.report, energy) else {
             return;
         };
         let b = s.bodies()[built.body];
-        let l0 = s.config().kernel.l0;
-        let hy = (plate_ny as f32 - 1.0) * 0.5 * l0;
+        let hy = self.record.case().half_size().1;
         // Body-frame (0, -hy) in the global frame.
         let (sa, ca) = (b.angle.sin(), b.angle.cos());
         let centre = (b.cx + sa * hy, b.cy - ca * hy);
@@ -195,20 +194,28 @@ impl PlateTracker {
     }
 }
 
+/// The case's tracker (the plate's holds its case in its record).
 enum Tracker {
-    Plate(Box<PlateTracker>, PlateCase),
+    Plate(PlateTracker),
     Block(BlockTracker, BlockCase),
 }
 
 impl Tracker {
-    fn start<const N: usize, const M: usize>(&mut self, s: &Solver<N, M>, built: &Built) {
-        if let Tracker::Plate(t, _) = self {
-            t.record.start(s, built);
+    /// The initial state, whose energy is `energy` (its CSV row's).
+    fn start<const N: usize, const M: usize>(
+        &mut self,
+        s: &Solver<N, M>,
+        built: &Built,
+        energy: Energy,
+    ) {
+        if let Tracker::Plate(t) = self {
+            t.record.start(s, built, energy);
         }
     }
-    fn after_step<const N: usize, const M: usize>(&mut self, step: &Step<N, M>) {
+    /// After a step whose energy is `energy` (its CSV row's).
+    fn after_step<const N: usize, const M: usize>(&mut self, step: &Step<N, M>, energy: Energy) {
         match self {
-            Tracker::Plate(t, c) => t.after_step(step, c.plate_ny),
+            Tracker::Plate(t) => t.after_step(step, energy),
             Tracker::Block(t, _) => t.after_step(step.solver, step.built),
         }
     }
@@ -255,14 +262,16 @@ impl Probe for JobProbe {
             converged: true,
             ..StepReport::default()
         };
-        self.tracker.start(s, built);
-        self.rows.push(row_of(s, r, built.body));
+        let row = row_of(s, r, built.body);
+        self.tracker.start(s, built, row.energy);
+        self.rows.push(row);
         self.frames.record(s);
     }
     fn after_step<const N: usize, const M: usize>(&mut self, step: Step<N, M>) {
         let s = step.solver;
-        self.tracker.after_step(&step);
-        self.rows.push(row_of(s, step.report, step.built.body));
+        let row = row_of(s, step.report, step.built.body);
+        self.tracker.after_step(&step, row.energy);
+        self.rows.push(row);
         self.frames.record(s);
         if matches!(self.tracker, Tracker::Plate(..)) {
             self.watch_peak(s);
@@ -323,10 +332,13 @@ impl Probe for JobProbe {
             })
             .collect();
         let title = match &tracker {
-            Tracker::Plate(_, c) => format!(
-                "{job_name}: plate bottom pressure, alpha = {} deg, U = {} m/s",
-                c.angle_deg, c.velocity
-            ),
+            Tracker::Plate(t) => {
+                let c = t.record.case();
+                format!(
+                    "{job_name}: plate bottom pressure, alpha = {} deg, U = {} m/s",
+                    c.angle_deg, c.velocity
+                )
+            }
             Tracker::Block(_, c) => format!(
                 "{job_name}: block bottom-centre pressure, {} kg/m^3",
                 c.density
@@ -342,7 +354,7 @@ impl Probe for JobProbe {
 
         let last = s.last_report();
         let specific = match tracker {
-            Tracker::Plate(t, _) => {
+            Tracker::Plate(t) => {
                 let (lo, _) = body_extent(s, built.body);
                 Specific::Plate(PlateOutcome {
                     run: Box::new(t.record.finish(s, stats.clone())),
@@ -426,13 +438,10 @@ pub fn run_job(job: Job, slot: &Slot) -> Result<Outcome, HarnessError> {
     } = job;
     let stage = crate::output::begin_staging(&out_dir, crate::output::claim::Purpose::Case)?;
     let tracker = match case {
-        JobCase::Plate(c) => Tracker::Plate(
-            Box::new(PlateTracker {
-                record: PlateRecord::new(c),
-                peak: None,
-            }),
-            c,
-        ),
+        JobCase::Plate(c) => Tracker::Plate(PlateTracker {
+            record: PlateRecord::new(c),
+            peak: None,
+        }),
         JobCase::Block(c, analysis) => Tracker::Block(BlockTracker::new(analysis, c.floor()), c),
     };
     let snaps = Snapshots {

@@ -17,22 +17,17 @@ use crate::run::tracker::{BlockTracker, WindowEnd};
 use mps_core::cases::{BlockCase, Built, DamBreakCase, HydrostaticCase, PlateCase};
 use mps_core::{Kind, Solver};
 
-// ---------------------------------------------------------------- dam break
-
-// -------------------------------------------------------------- still water
-
-// -------------------------------------------------------------------- plate
-
 /// The plate's probe of `validate` and `converge`: its [`PlateRecord`] alone.
 struct PlateProbe(PlateRecord);
 
 impl Probe for PlateProbe {
     type Output = PlateRun;
     fn start<const N: usize, const M: usize>(&mut self, s: &Solver<N, M>, built: &Built) {
-        self.0.start(s, built);
+        self.0.start(s, built, s.energy());
     }
     fn after_step<const N: usize, const M: usize>(&mut self, step: Step<N, M>) {
-        self.0.after_step(step.solver, step.built, &step.report);
+        let s = step.solver;
+        self.0.after_step(s, step.built, &step.report, s.energy());
     }
     fn finish<const N: usize, const M: usize>(
         self,
@@ -58,8 +53,6 @@ pub fn run_plate(
         None,
     )
 }
-
-// -------------------------------------------------------------------- block
 
 // Parallel runs live in `crate::run::pool`; re-exported for the callers of this module.
 pub use crate::run::pool::{run_tasks, Task, TaskFn};
