@@ -58,18 +58,6 @@ pub struct BlockCase {
     pub packing: Packing,
 }
 
-water_and_body!(
-    BlockCase,
-    block_nx,
-    block_ny,
-    /// Builds the block drop into `s` (which is reset). The block's bottom-centre
-    /// gauge is gauge 0.
-    fn build_block,
-    /// The paper's layout on the square lattice, side walls 90 `l0` high:
-    /// 2500 fluid + 708 wall + 100 rigid = 3308 particles.
-    fn paper_square(density: f32), side walls 90
-);
-
 impl BlockCase {
     /// The block's own parameter, before the layout's: its density.
     fn check(&self) -> Result<(), Error> {
@@ -136,3 +124,13 @@ impl BlockCase {
         }
     }
 }
+
+water_and_body!(
+    BlockCase(block_nx, block_ny),
+    /// Builds the block drop into `s` (which is reset). The block's bottom-centre
+    /// gauge is gauge 0.
+    fn build_block,
+    /// The paper's layout on the square lattice, side walls 90 `l0` high:
+    /// 2500 fluid + 708 wall + 100 rigid = 3308 particles.
+    fn paper_square(density: f32), side walls 90
+);

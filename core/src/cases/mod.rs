@@ -45,7 +45,7 @@ use core::ops::Range;
 /// layout on the square lattice with side walls `$side` `l0` high.
 macro_rules! water_and_body {
     (
-        $case:ty, $nx:ident, $ny:ident,
+        $case:ident($nx:ident, $ny:ident),
         $(#[$doc:meta])* fn $build:ident,
         $(#[$square_doc:meta])* fn paper_square($arg:ident: $t:ty), side walls $side:literal
     ) => {

@@ -42,9 +42,7 @@ pub struct PlateCase {
 }
 
 water_and_body!(
-    PlateCase,
-    plate_nx,
-    plate_ny,
+    PlateCase(plate_nx, plate_ny),
     /// Builds the plate entry into `s` (which is reset). Gauges 0, 1, 2 are at
     /// `gauges[0..3]` along the plate's bottom.
     fn build_plate,

@@ -30,6 +30,12 @@ pub(super) fn check_validation_case(
     Ok(())
 }
 
+/// `[tank]` of a validation file: at least one wall layer.
+pub(super) fn check_layers(source: &Source, t: &LayersFile) -> Result<(), HarnessError> {
+    let tank = source.table("tank");
+    tank.require(t.wall_layers >= 1, "wall_layers", "must be >= 1")
+}
+
 pub(super) fn settings(
     path: &Path,
     text: &str,

@@ -22,7 +22,7 @@ pub use messages::{core_error, key_error};
 pub use schema::*;
 
 use crate::error::HarnessError;
-use checks::{check_plate, check_validation_case, settings};
+use checks::{check_layers, check_plate, check_validation_case, settings};
 use messages::{toml_error, Source};
 use mps_core::Config;
 use std::path::Path;
@@ -101,54 +101,6 @@ fn load_block(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
     Ok(CaseSpec::Block(spec))
 }
 
-fn load_dam_break(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
-    let file: DamBreakFile = parse(path, &text, |f: &mut DamBreakFile, c| f.config = c)?;
-    let settings = settings(path, &text, &file.output)?;
-    let source = Source::new(path, &text);
-    let (c, column) = (&file.column, source.table("column"));
-    column.require(c.width >= 2, "width", "must be >= 2")?;
-    column.require(c.tank_widths >= 2, "tank_widths", "must be >= 2")?;
-    let tank = source.table("tank");
-    tank.require(file.tank.wall_layers >= 1, "wall_layers", "must be >= 1")?;
-    let (a, analysis) = (&file.analysis, source.table("analysis"));
-    analysis.non_negative(a.front_band_l0.into(), "front_band_l0")?;
-    analysis.non_negative(a.front_offset_l0.into(), "front_offset_l0")?;
-    analysis.require(a.front_band_l0 > 0.0, "front_band_l0", "must be > 0")?;
-    analysis.positive(a.compare_t_max, "compare_t_max")?;
-    // The front is compared in Martin & Moyce's variables, T = t sqrt(2g/a)
-    // and Z = z/a: they need the column to fall down, along -y.
-    source.table("physics").require(
-        file.config.physics.gy < 0.0,
-        "gravity_y_m_s2",
-        "must be < 0 for the dam break (its front is compared in T = t sqrt(2g/a), with gravity along -y)",
-    )?;
-    let case = file.case();
-    check_validation_case(path, &text, &case.config, case.need().total(), "column")?;
-    Ok(CaseSpec::DamBreak(Loaded::new(
-        path, text, file, case, settings,
-    )))
-}
-
-fn load_hydrostatic(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
-    let file: HydrostaticFile = parse(path, &text, |f: &mut HydrostaticFile, c| f.config = c)?;
-    let settings = settings(path, &text, &file.output)?;
-    let source = Source::new(path, &text);
-    let (w, water) = (&file.water, source.table("water"));
-    water.require(w.width >= 1, "width", "must be >= 1")?;
-    water.require(w.depth >= 2, "depth", "must be >= 2")?;
-    let tank = source.table("tank");
-    tank.require(file.tank.wall_layers >= 1, "wall_layers", "must be >= 1")?;
-    let (from, analysis) = (file.analysis.average_from_s, source.table("analysis"));
-    analysis.non_negative(from, "average_from_s")?;
-    let why = "must be before output.end_time_s";
-    analysis.require(from < settings.end_time, "average_from_s", why)?;
-    let case = file.case();
-    check_validation_case(path, &text, &case.config, case.need().total(), "water")?;
-    Ok(CaseSpec::Hydrostatic(Loaded::new(
-        path, text, file, case, settings,
-    )))
-}
-
 fn load_wedge(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
     let file: WedgeFile = parse(path, &text, |f: &mut WedgeFile, c| f.config = c)?;
     let source = Source::new(path, &text);
@@ -178,6 +130,52 @@ fn load_wedge(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
     };
     check_wedge_case(&spec, &spec.case, false)?;
     Ok(CaseSpec::Wedge(spec))
+}
+
+fn load_dam_break(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
+    let file: DamBreakFile = parse(path, &text, |f: &mut DamBreakFile, c| f.config = c)?;
+    let settings = settings(path, &text, &file.output)?;
+    let source = Source::new(path, &text);
+    let (c, column) = (&file.column, source.table("column"));
+    column.require(c.width >= 2, "width", "must be >= 2")?;
+    column.require(c.tank_widths >= 2, "tank_widths", "must be >= 2")?;
+    check_layers(&source, &file.tank)?;
+    let (a, analysis) = (&file.analysis, source.table("analysis"));
+    analysis.non_negative(a.front_band_l0.into(), "front_band_l0")?;
+    analysis.non_negative(a.front_offset_l0.into(), "front_offset_l0")?;
+    analysis.require(a.front_band_l0 > 0.0, "front_band_l0", "must be > 0")?;
+    analysis.positive(a.compare_t_max, "compare_t_max")?;
+    // The front is compared in Martin & Moyce's variables, T = t sqrt(2g/a)
+    // and Z = z/a: they need the column to fall down, along -y.
+    source.table("physics").require(
+        file.config.physics.gy < 0.0,
+        "gravity_y_m_s2",
+        "must be < 0 for the dam break (its front is compared in T = t sqrt(2g/a), with gravity along -y)",
+    )?;
+    let case = file.case();
+    check_validation_case(path, &text, &case.config, case.need().total(), "column")?;
+    Ok(CaseSpec::DamBreak(Loaded::new(
+        path, text, file, case, settings,
+    )))
+}
+
+fn load_hydrostatic(path: &Path, text: String) -> Result<CaseSpec, HarnessError> {
+    let file: HydrostaticFile = parse(path, &text, |f: &mut HydrostaticFile, c| f.config = c)?;
+    let settings = settings(path, &text, &file.output)?;
+    let source = Source::new(path, &text);
+    let water = source.table("water");
+    water.require(file.water.width >= 1, "width", "must be >= 1")?;
+    water.require(file.water.depth >= 2, "depth", "must be >= 2")?;
+    check_layers(&source, &file.tank)?;
+    let (from, analysis) = (file.analysis.average_from_s, source.table("analysis"));
+    analysis.non_negative(from, "average_from_s")?;
+    let why = "must be before output.end_time_s";
+    analysis.require(from < settings.end_time, "average_from_s", why)?;
+    let case = file.case();
+    check_validation_case(path, &text, &case.config, case.need().total(), "water")?;
+    Ok(CaseSpec::Hydrostatic(Loaded::new(
+        path, text, file, case, settings,
+    )))
 }
 
 /// The tables of a case file read into the core's [`Config`] (its groups,
