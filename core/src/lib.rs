@@ -125,8 +125,8 @@
 // Index loops are deliberate: they fix the summation order.
 #![allow(clippy::needless_range_loop)]
 
-// The `parallel` feature's second thread (see `par`).
-#[cfg(feature = "parallel")]
+// The `parallel` feature's second thread (see `par`), and the unit tests.
+#[cfg(any(test, feature = "parallel"))]
 extern crate std;
 
 pub mod capacity;

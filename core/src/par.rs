@@ -1,15 +1,18 @@
 //! The optional second thread of the step's row loops (feature `parallel`,
 //! which needs `std`; off by default and on every embedded target).
 //!
-//! A loop over particles or matrix rows is cut at a fixed row, `n / 2`, and
-//! the two halves run on two threads; each row is computed by the same
-//! code, in the same order, whichever thread runs it, so the result is bit
-//! for bit the serial one (the regression's golden digests are checked with
-//! the feature on). So run: the PPE products (the Laplacian, the
-//! projection's two gathers), the number density and surface test, the
-//! assembly and the projection's coefficient cache (whose variable-length
-//! rows are built in two runs of slots and joined, see `Csr::build`), and
-//! the pressure gradient of the correction. Sums across rows (dot products,
+//! A loop over particles or matrix rows is cut at one row, `n / 2` (the
+//! assembly and the density pass: where the last matrix's slots were
+//! halved), and the two halves run on two threads; the products are cut
+//! into [`CHUNKS`] pieces of equal slots that the threads take in turn
+//! ([`chunked`]). Each row is
+//! computed by the same code, in the same order, whichever thread runs it,
+//! so the result is bit for bit the serial one (the regression's golden
+//! digests are checked with the feature on). So run: the PPE products (the
+//! Laplacian, the projection's two gathers), the number density and surface
+//! test, the assembly and the projection's coefficient cache (whose
+//! variable-length rows are built in two runs of slots and joined, see
+//! `Csr::build`), and the pressure gradient of the correction. Sums across rows (dot products,
 //! the body forces, the coarse level) stay on one thread, in their order.
 //! Without the feature, or below [`MIN_ROWS`] rows, each loop runs whole on
 //! the caller's thread.
@@ -110,6 +113,122 @@ where
     }
     // One call over all rows: the loop the compiler sees is the serial one.
     f(0..n, out);
+}
+
+/// Most pieces [`Cuts`] cut a loop into.
+pub const CHUNKS: usize = 16;
+
+/// Where a loop over rows stored one after the other in slots is cut into
+/// pieces of about equal slots (a product's work is its entries): piece
+/// `k` is rows `at[k].0 .. at[k + 1].0`, its first row's header at slot
+/// `at[k].1`. [`chunked`] hands the pieces to the two threads as they
+/// finish the last, so that a core slowed by the host, or costlier rows,
+/// do not hold the other back. Moves no bit: each row is computed the same
+/// way whichever thread runs it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cuts {
+    at: [(usize, usize); CHUNKS + 1],
+    pieces: usize,
+}
+
+impl Cuts {
+    /// One piece of `rows` rows (serial loops).
+    pub const fn whole(rows: usize) -> Self {
+        let mut at = [(0, 0); CHUNKS + 1];
+        at[1] = (rows, 0);
+        Cuts { at, pieces: 1 }
+    }
+
+    /// `rows` rows in [`CHUNKS`] pieces of as many rows (loops whose rows
+    /// cost about the same).
+    pub fn even(rows: usize) -> Self {
+        Self::by_slots(rows, rows, |s| s + 1)
+    }
+
+    /// `rows` rows in [`CHUNKS`] pieces of about `total / CHUNKS` slots
+    /// each; `next(s)` is the slot after the row whose header is at `s`.
+    /// Loops that are not cut ([`splits`]) get one piece.
+    pub fn by_slots(rows: usize, total: usize, next: impl Fn(usize) -> usize) -> Self {
+        if !splits(rows) {
+            return Self::whole(rows);
+        }
+        let mut cuts = Self::whole(rows);
+        let (mut r, mut s) = (0usize, 0usize);
+        for k in 1..CHUNKS {
+            while r < rows && s * CHUNKS < k * total {
+                s = next(s);
+                r += 1;
+            }
+            cuts.at[k] = (r, s);
+        }
+        cuts.at[CHUNKS] = (rows, total);
+        cuts.pieces = CHUNKS;
+        cuts
+    }
+}
+
+impl Cuts {
+    /// The row with about half the slots before it (the first row of
+    /// piece `CHUNKS / 2`; `rows / 2` rows for one piece).
+    pub fn middle(&self) -> usize {
+        if self.pieces == CHUNKS {
+            self.at[CHUNKS / 2].0
+        } else {
+            cut(self.at[self.pieces].0)
+        }
+    }
+}
+
+/// Runs `f(rows, slot, out)` on the pieces of `out` that `cuts` gives
+/// (`slot`: where the piece's first row is stored), taken in turn by the
+/// two threads with the feature and `n` at least [`MIN_ROWS`] rows (`n`:
+/// the shortest output's length; pieces are kept within it); else
+/// `f(0..n, 0, out)` once.
+#[inline]
+pub fn chunked<O, F>(out: O, cuts: &Cuts, f: F)
+where
+    O: Outputs,
+    F: Fn(Range<usize>, usize, O) + Sync,
+{
+    let n = out.rows();
+    let out = out.first(n);
+    #[cfg(feature = "parallel")]
+    if splits(n) && cuts.pieces > 1 {
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        use std::sync::Mutex;
+        // The last piece runs to `n`, whatever rows the cuts were made for.
+        let row = |k: usize| {
+            if k >= cuts.pieces {
+                n
+            } else {
+                cuts.at[k].0.min(n)
+            }
+        };
+        let mut pieces: [Mutex<Option<O>>; CHUNKS] = core::array::from_fn(|_| Mutex::new(None));
+        let mut rest = Some(out);
+        for (k, piece) in pieces.iter_mut().enumerate().take(cuts.pieces) {
+            if let Some(r) = rest.take() {
+                let (a, b) = r.cut_at(row(k + 1) - row(k));
+                *piece.get_mut().unwrap_or_else(|e| e.into_inner()) = Some(a);
+                rest = Some(b);
+            }
+        }
+        let next = AtomicUsize::new(0);
+        let run = || loop {
+            let k = next.fetch_add(1, Ordering::Relaxed);
+            if k >= cuts.pieces {
+                break;
+            }
+            let taken = pieces[k].lock().unwrap_or_else(|e| e.into_inner()).take();
+            if let Some(o) = taken {
+                f(row(k)..row(k + 1), cuts.at[k].1, o);
+            }
+        };
+        pool::join(run, run);
+        return;
+    }
+    let _ = cuts;
+    f(0..n, 0, out);
 }
 
 /// Runs `a` on the calling thread and `b` on the worker with the feature
@@ -277,6 +396,46 @@ pub mod pool {
         }
         if p.panicked.load(Ordering::Relaxed) {
             panic!("a split loop's second half panicked on the parallel feature's worker");
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::vec;
+    use std::vec::Vec;
+
+    /// [`chunked`] runs every row once, from the slot where it is stored,
+    /// for rows of 1 to 7 slots cut by their slots, and its last piece runs
+    /// to the output's end when the cuts were made for fewer rows.
+    #[test]
+    fn chunked_runs_each_row_once_from_its_slot() {
+        const R: usize = 5000;
+        let mut starts: Vec<usize> = vec![0usize; R + 1];
+        for i in 0..R {
+            starts[i + 1] = starts[i] + 1 + (i * 5) % 7;
+        }
+        let next = |s: usize| starts[starts.partition_point(|&x| x <= s)];
+        for (rows, made_for) in [(R, R), (R, R - 700)] {
+            let cuts = Cuts::by_slots(made_for, starts[made_for], next);
+            let pieces = if splits(made_for) { CHUNKS } else { 1 };
+            assert_eq!(cuts.pieces, pieces);
+            assert!(cuts.at[..=pieces].windows(2).all(|w| w[0].0 <= w[1].0));
+            let mut out = vec![usize::MAX; rows];
+            chunked(&mut out[..], &cuts, |rows, slot, o| {
+                let mut s = slot;
+                for (k, i) in rows.enumerate() {
+                    // A piece's first slot is its row's only for the rows
+                    // the cuts were made for.
+                    if i < made_for {
+                        assert_eq!(s, starts[i], "row {i}");
+                    }
+                    o[k] = i;
+                    s = starts[i + 1];
+                }
+            });
+            assert!(out.iter().enumerate().all(|(i, &v)| v == i));
         }
     }
 }

@@ -25,8 +25,8 @@ use core::ops::Range;
 pub struct CoefficientCache<'a> {
     pub(super) col: &'a [u16],
     pub(super) c: &'a [f32],
-    /// Slot of row `par::cut(rows)` (where a product's second half starts).
-    pub(super) cut_slot: usize,
+    /// The products' pieces (see [`CacheFill::cuts`]).
+    pub(super) cuts: crate::par::Cuts,
 }
 
 /// Where [`ProjectionParts::fill_cache`] put the rows: the first
@@ -37,8 +37,9 @@ pub struct CacheFill {
     pub row_slots: usize,
     /// Slots of the rows and the scratch.
     pub slots: usize,
-    /// Slot of row `par::cut(rows)`.
-    pub cut_slot: usize,
+    /// The products' pieces, cut by the rows' slots
+    /// ([`crate::par::Cuts::by_slots`]).
+    pub cuts: crate::par::Cuts,
 }
 
 /// The slots of the cached row whose header is at slot `s`: `(head,
@@ -100,10 +101,12 @@ impl<const N: usize> ProjectionParts<'_, N> {
         if total > cap {
             return None;
         }
+        let col = &*col;
+        let cuts = crate::par::Cuts::by_slots(self.rows, s, |h| h + 2 + 2 * col[h] as usize);
         Some(CacheFill {
             row_slots: s,
             slots: total,
-            cut_slot: a,
+            cuts,
         })
     }
 
@@ -195,7 +198,7 @@ impl<const N: usize> ProjectionParts<'_, N> {
             cache: Some(CoefficientCache {
                 col: &col[..row_slots],
                 c: &c[..row_slots],
-                cut_slot: fill.cut_slot.min(row_slots),
+                cuts: fill.cuts,
             }),
             ..self
         }

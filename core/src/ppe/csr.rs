@@ -22,10 +22,9 @@ pub struct Csr<const N: usize, const M: usize> {
     /// Slot of the header of the row being built; the row has taken it once
     /// `used > head`.
     head: usize,
-    /// Rows announced by [`Csr::clear`], and the slot where row
-    /// `par::cut(expect)` starts (where a product's second half begins).
-    expect: usize,
-    cut_slot: usize,
+    /// The products' pieces, cut by the rows' slots ([`crate::par::Cuts`]);
+    /// found once a build is done.
+    cuts: Option<crate::par::Cuts>,
     /// Diagonal `A_ii`.
     diag: [f32; N],
     /// Column of each entry (entry count in headers and trailers).
@@ -72,8 +71,8 @@ impl<'a> Iterator for Rows<'a> {
 pub struct CsrRef<'a> {
     rows: usize,
     stored: bool,
-    /// Slot of the header of row `par::cut(rows)`.
-    cut_slot: usize,
+    /// The product's pieces (see [`crate::par::chunked`]).
+    cuts: crate::par::Cuts,
     diag: &'a [f32],
     col: &'a [u16],
     val: &'a [f32],
@@ -86,39 +85,41 @@ impl<const N: usize, const M: usize> Csr<N, M> {
             rows: 0,
             used: 0,
             head: 0,
-            expect: 0,
-            cut_slot: 0,
+            cuts: None,
             diag: [0.0; N],
             col: [0; M],
             val: [0.0; M],
         }
     }
 
-    /// Starts an empty matrix of `rows` rows; they are then built in order
-    /// `0, 1, ...`.
-    pub fn clear(&mut self, rows: usize) {
+    /// Starts an empty matrix; its rows (`_rows` of them, at most `N`) are
+    /// then built in order `0, 1, ...` and counted as they are closed.
+    pub fn clear(&mut self, _rows: usize) {
         self.rows = 0;
         self.used = 0;
         self.head = 0;
-        self.expect = rows;
-        self.cut_slot = 0;
+        self.cuts = None;
     }
 
-    /// The slot of row `par::cut(rows)`: recorded during the assembly when
-    /// the rows are those announced, else found by walking the headers.
-    fn cut_slot(&self) -> usize {
-        let cut = crate::par::cut(self.rows);
-        if M == 0 || cut == 0 {
-            return 0;
+    /// The products' pieces (found once per build, see
+    /// [`crate::par::Cuts::by_slots`]).
+    fn cuts(&self) -> crate::par::Cuts {
+        if M == 0 || !crate::par::splits(self.rows) {
+            return crate::par::Cuts::whole(self.rows);
         }
-        if self.rows == self.expect {
-            return self.cut_slot;
+        if let Some(c) = self.cuts {
+            return c;
         }
-        let mut s = 0usize;
-        for _ in 0..cut {
-            s += self.col[s] as usize + 2;
-        }
-        s
+        let col = &self.col;
+        crate::par::Cuts::by_slots(self.rows, self.used, |s| s + col[s] as usize + 2)
+    }
+
+    /// The last build's pieces (even pieces of `rows` rows before the
+    /// first): cuts for the other loops over the same particles, whose
+    /// work follows their neighbours as the rows' does (they move no bit,
+    /// see [`crate::par::chunked`]).
+    pub fn work_cuts(&self, rows: usize) -> crate::par::Cuts {
+        self.cuts.unwrap_or(crate::par::Cuts::even(rows))
     }
 
     /// Slots used so far: entries plus two per closed row.
@@ -145,8 +146,6 @@ impl<const N: usize, const M: usize> Csr<N, M> {
                 rows: self.rows,
                 used: self.used,
                 head: self.head,
-                cut_row: crate::par::cut(self.expect),
-                cut_slot: self.cut_slot,
             },
             first: 0,
             stored: M > 0,
@@ -163,7 +162,7 @@ impl<const N: usize, const M: usize> Csr<N, M> {
         self.rows = at.rows;
         self.used = at.used;
         self.head = at.head;
-        self.cut_slot = at.cut_slot;
+        self.cuts = None;
     }
 
     /// Appends an off-diagonal entry `A_ij = -a` to the row being built.
@@ -196,8 +195,9 @@ impl<const N: usize, const M: usize> Csr<N, M> {
     /// and [`RowWriter::end_row`] and writes their right-hand side into
     /// `out` (row `range.start` first).
     ///
-    /// With the `parallel` feature the two halves of the rows are built on
-    /// two threads, the second half in the upper half of the slots, then
+    /// With the `parallel` feature the two halves of the rows (cut where
+    /// the last build's slots were halved, `rows / 2` at the first) are
+    /// built on two threads, the second half in the upper half of the slots, then
     /// moved down behind the first: the same slots, bit for bit, as one
     /// pass (rows are relocatable: a header holds a count, no slot). When
     /// a half does not fit its half of the slots, or fails, the rows are
@@ -207,9 +207,12 @@ impl<const N: usize, const M: usize> Csr<N, M> {
         F: Fn(Range<usize>, &mut RowWriter<'_>, &mut [f32]) -> Result<(), Error> + Sync,
     {
         let rows = rows.min(N).min(out.len());
+        // Cut where the last build's slots were halved: a row's work here
+        // is about its entries, which change little from step to step.
+        let last = self.cuts.map(|c| c.middle());
         self.clear(rows);
         if crate::par::splits(rows) {
-            let m = crate::par::cut(rows);
+            let m = last.unwrap_or(crate::par::cut(rows)).min(rows);
             let mid = M / 2;
             let (ca, cb) = self.col.split_at_mut(mid);
             let (va, vb) = self.val.split_at_mut(mid);
@@ -219,8 +222,6 @@ impl<const N: usize, const M: usize> Csr<N, M> {
                 rows: first,
                 used: 0,
                 head: 0,
-                cut_row: usize::MAX,
-                cut_slot: 0,
             };
             let mut wa = RowWriter::part(start(0), ca, va, da, M);
             let mut wb = RowWriter::part(start(m), cb, vb, db, M);
@@ -235,7 +236,7 @@ impl<const N: usize, const M: usize> Csr<N, M> {
                 self.rows = rows;
                 self.used = a.used + b.used;
                 self.head = self.used;
-                self.cut_slot = a.used;
+                self.cuts = Some(self.cuts());
                 return Ok(());
             }
             self.clear(rows);
@@ -244,6 +245,7 @@ impl<const N: usize, const M: usize> Csr<N, M> {
         let r = f(0..rows, &mut w, &mut out[..rows]);
         let at = w.at;
         self.keep(at);
+        self.cuts = Some(self.cuts());
         r
     }
 
@@ -261,7 +263,7 @@ impl<const N: usize, const M: usize> Csr<N, M> {
         CsrRef {
             rows: self.rows,
             stored: M > 0,
-            cut_slot: self.cut_slot(),
+            cuts: self.cuts(),
             diag: &self.diag[..self.rows],
             col: &self.col[..used],
             val: &self.val[..used],
@@ -273,14 +275,14 @@ impl<const N: usize, const M: usize> Csr<N, M> {
     /// [`ProjectionParts::fill_cache`], and the coarse level, [`crate::coarse`]).
     pub fn split_spare(&mut self) -> (CsrRef<'_>, &mut [u16], &mut [f32]) {
         let used = if M == 0 { 0 } else { self.used.min(M) };
-        let cut_slot = self.cut_slot();
+        let cuts = self.cuts();
         let (col, col_spare) = self.col.split_at_mut(used);
         let (val, val_spare) = self.val.split_at_mut(used);
         (
             CsrRef {
                 rows: self.rows,
                 stored: M > 0,
-                cut_slot,
+                cuts,
                 diag: &self.diag[..self.rows],
                 col,
                 val,
@@ -314,13 +316,12 @@ impl<'a> CsrRef<'a> {
         }
     }
 
-    /// `y = A x`, its two halves of rows on two threads with the
-    /// `parallel` feature (the same bits, see [`crate::par`]).
+    /// `y = A x`, its rows in pieces taken in turn by two threads with the
+    /// `parallel` feature (the same bits, see [`crate::par::chunked`]).
     pub fn mul(&self, x: &[f32], y: &mut [f32]) {
         let n = self.rows.min(y.len());
-        crate::par::halves(&mut y[..n], |rows, out| {
-            let s = if rows.start == 0 { 0 } else { self.cut_slot };
-            self.mul_rows(x, out, rows.start, s);
+        crate::par::chunked(&mut y[..n], &self.cuts, |rows, slot, out| {
+            self.mul_rows(x, out, rows.start, slot);
         });
     }
 

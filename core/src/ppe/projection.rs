@@ -228,10 +228,11 @@ impl<const N: usize, L: Operator> Projection<'_, N, L> {
         }
         let xm = &*xm;
         let (col, c) = (cache.col, cache.c);
-        // Row `rows.start`'s slot: 0 or the recorded cut.
-        let first = |start: usize| if start == 0 { 0 } else { cache.cut_slot };
-        crate::par::halves((&mut gxs[..n], &mut gys[..n]), |rows, (gx_out, gy_out)| {
-            let mut s = first(rows.start);
+        // Each piece of rows from its first row's slot.
+        let cuts = &cache.cuts;
+        let grads = (&mut gxs[..n], &mut gys[..n]);
+        crate::par::chunked(grads, cuts, |rows, slot, (gx_out, gy_out)| {
+            let mut s = slot;
             for (o, j) in rows.enumerate() {
                 let Some((_, start, end)) = row_span(col, s) else {
                     return;
@@ -257,8 +258,8 @@ impl<const N: usize, L: Operator> Projection<'_, N, L> {
             }
         });
         let (gxs, gys) = (&*gxs, &*gys);
-        crate::par::halves(&mut y[..n], |rows, out| {
-            let mut s = first(rows.start);
+        crate::par::chunked(&mut y[..n], cuts, |rows, slot, out| {
+            let mut s = slot;
             for (o, i) in rows.enumerate() {
                 let Some((head, start, end)) = row_span(col, s) else {
                     return;

@@ -13,9 +13,6 @@ pub(super) struct RowState {
     pub(super) used: usize,
     /// Slot of the header of the row being built.
     pub(super) head: usize,
-    /// The row whose header slot is recorded in `cut_slot`.
-    pub(super) cut_row: usize,
-    pub(super) cut_slot: usize,
 }
 
 impl RowState {
@@ -112,9 +109,6 @@ impl<'a> RowWriter<'a> {
         }
         self.diag[i - self.first] = d;
         self.at.rows += 1;
-        if self.at.rows == self.at.cut_row {
-            self.at.cut_slot = self.at.used;
-        }
         Ok(())
     }
 }

@@ -42,7 +42,10 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             &mut scratch.div_u[..len],
             &mut scratch.test[..len],
         );
-        crate::par::halves(outputs, |rows, (n_out, q_out, s_out)| {
+        // In the last matrix's pieces: its rows' work, like this loop's,
+        // follows the neighbours.
+        let cuts = self.a.work_cuts(len);
+        crate::par::chunked(outputs, &cuts, |rows, _, (n_out, q_out, s_out)| {
             let active = |j: usize| flags[j] & ACTIVE != 0;
             for (o, i) in rows.enumerate() {
                 if !active(i) {
