@@ -116,27 +116,39 @@ where
 }
 
 /// Most pieces [`Cuts`] cut a loop into.
+#[cfg_attr(not(feature = "parallel"), allow(dead_code))]
 pub const CHUNKS: usize = 16;
 
 /// Where a loop over rows stored one after the other in slots is cut into
 /// pieces of about equal slots (a product's work is its entries): piece
 /// `k` is rows `at[k].0 .. at[k + 1].0`, its first row's header at slot
 /// `at[k].1`. [`chunked`] hands the pieces to the two threads as they
-/// finish the last, so that a core slowed by the host, or costlier rows,
-/// do not hold the other back. Moves no bit: each row is computed the same
-/// way whichever thread runs it.
+/// finish the last, so that costlier rows do not hold the other thread
+/// back. Moves no bit: each row is computed the same way whichever thread
+/// runs it. Without the feature it is empty (nothing is cut on the
+/// embedded targets, and it costs them no stack).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Cuts {
+    #[cfg(feature = "parallel")]
     at: [(usize, usize); CHUNKS + 1],
+    #[cfg(feature = "parallel")]
     pieces: usize,
 }
 
 impl Cuts {
     /// One piece of `rows` rows (serial loops).
     pub const fn whole(rows: usize) -> Self {
-        let mut at = [(0, 0); CHUNKS + 1];
-        at[1] = (rows, 0);
-        Cuts { at, pieces: 1 }
+        #[cfg(feature = "parallel")]
+        {
+            let mut at = [(0, 0); CHUNKS + 1];
+            at[1] = (rows, 0);
+            Cuts { at, pieces: 1 }
+        }
+        #[cfg(not(feature = "parallel"))]
+        {
+            let _ = rows;
+            Cuts {}
+        }
     }
 
     /// `rows` rows in [`CHUNKS`] pieces of as many rows (loops whose rows
@@ -152,30 +164,49 @@ impl Cuts {
         if !splits(rows) {
             return Self::whole(rows);
         }
-        let mut cuts = Self::whole(rows);
-        let (mut r, mut s) = (0usize, 0usize);
-        for k in 1..CHUNKS {
-            while r < rows && s * CHUNKS < k * total {
-                s = next(s);
-                r += 1;
+        #[cfg(feature = "parallel")]
+        {
+            let mut cuts = Self::whole(rows);
+            let (mut r, mut s) = (0usize, 0usize);
+            for k in 1..CHUNKS {
+                while r < rows && s * CHUNKS < k * total {
+                    s = next(s);
+                    r += 1;
+                }
+                cuts.at[k] = (r, s);
             }
-            cuts.at[k] = (r, s);
+            cuts.at[CHUNKS] = (rows, total);
+            cuts.pieces = CHUNKS;
+            cuts
         }
-        cuts.at[CHUNKS] = (rows, total);
-        cuts.pieces = CHUNKS;
-        cuts
+        #[cfg(not(feature = "parallel"))]
+        {
+            let _ = (total, next);
+            Self::whole(rows)
+        }
     }
-}
 
-impl Cuts {
-    /// The row with about half the slots before it (the first row of
-    /// piece `CHUNKS / 2`; `rows / 2` rows for one piece).
-    pub fn middle(&self) -> usize {
-        if self.pieces == CHUNKS {
-            self.at[CHUNKS / 2].0
-        } else {
-            cut(self.at[self.pieces].0)
+    /// How many pieces.
+    #[cfg(test)]
+    pub fn pieces(&self) -> usize {
+        #[cfg(feature = "parallel")]
+        {
+            self.pieces
         }
+        #[cfg(not(feature = "parallel"))]
+        {
+            1
+        }
+    }
+
+    /// The row with about half the slots before it (the first row of
+    /// piece `CHUNKS / 2`), when cut in pieces.
+    pub fn middle(&self) -> Option<usize> {
+        #[cfg(feature = "parallel")]
+        if self.pieces == CHUNKS {
+            return Some(self.at[CHUNKS / 2].0);
+        }
+        None
     }
 }
 
@@ -420,7 +451,8 @@ mod tests {
         for (rows, made_for) in [(R, R), (R, R - 700)] {
             let cuts = Cuts::by_slots(made_for, starts[made_for], next);
             let pieces = if splits(made_for) { CHUNKS } else { 1 };
-            assert_eq!(cuts.pieces, pieces);
+            assert_eq!(cuts.pieces(), pieces);
+            #[cfg(feature = "parallel")]
             assert!(cuts.at[..=pieces].windows(2).all(|w| w[0].0 <= w[1].0));
             let mut out = vec![usize::MAX; rows];
             chunked(&mut out[..], &cuts, |rows, slot, o| {

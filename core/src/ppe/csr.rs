@@ -209,7 +209,7 @@ impl<const N: usize, const M: usize> Csr<N, M> {
         let rows = rows.min(N).min(out.len());
         // Cut where the last build's slots were halved: a row's work here
         // is about its entries, which change little from step to step.
-        let last = self.cuts.map(|c| c.middle());
+        let last = self.cuts.and_then(|c| c.middle());
         self.clear(rows);
         if crate::par::splits(rows) {
             let m = last.unwrap_or(crate::par::cut(rows)).min(rows);
