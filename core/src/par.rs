@@ -1,19 +1,19 @@
 //! The optional second thread of the step's row loops (feature `parallel`,
 //! which needs `std`; off by default and on every embedded target).
 //!
-//! A loop over particles or matrix rows is cut at one row, `n / 2` (the
-//! assembly and the density pass: where the last matrix's slots were
-//! halved), and the two halves run on two threads; the products are cut
-//! into [`CHUNKS`] pieces of equal slots that the threads take in turn
-//! ([`chunked`]). Each row is
-//! computed by the same code, in the same order, whichever thread runs it,
-//! so the result is bit for bit the serial one (the regression's golden
-//! digests are checked with the feature on). So run: the PPE products (the
-//! Laplacian, the projection's two gathers), the number density and surface
-//! test, the assembly and the projection's coefficient cache (whose
-//! variable-length rows are built in two runs of slots and joined, see
-//! `Csr::build`), and the pressure gradient of the correction. Sums across rows (dot products,
-//! the body forces, the coarse level) stay on one thread, in their order.
+//! The PPE products (the Laplacian, the projection's two gathers) and the
+//! number density and surface test cut their rows into [`CHUNKS`] pieces
+//! that the two threads take in turn ([`chunked`]; the products' pieces
+//! hold equal slots, the density pass takes the last matrix's). The
+//! assembly and the projection's coefficient cache (whose variable-length
+//! rows are built in two runs of slots and joined, see `Csr::build`) and
+//! the pressure gradient of the correction are cut in two halves (the
+//! assembly where the last matrix's slots were halved, the others at
+//! `n / 2`). Each row is computed by the same code, in the same order,
+//! whichever thread runs it, so the result is bit for bit the serial one
+//! (the regression's golden digests are checked with the feature on). Sums
+//! across rows (dot products, the body forces, the coarse level) stay on
+//! one thread, in their order.
 //! Without the feature, or below [`MIN_ROWS`] rows, each loop runs whole on
 //! the caller's thread.
 //!

@@ -114,12 +114,16 @@ impl<const N: usize, const M: usize> Csr<N, M> {
         crate::par::Cuts::by_slots(self.rows, self.used, |s| s + col[s] as usize + 2)
     }
 
-    /// The last build's pieces (even pieces of `rows` rows before the
-    /// first): cuts for the other loops over the same particles, whose
-    /// work follows their neighbours as the rows' does (they move no bit,
-    /// see [`crate::par::chunked`]).
+    /// The last build's pieces: cuts for the other loops over the same
+    /// particles, whose work follows their neighbours as the rows' does
+    /// (they move no bit, see [`crate::par::chunked`]); even pieces of
+    /// `rows` rows before the first build and when the rows are not stored
+    /// (`M = 0`: the matrix-free mode still splits its pair loops).
     pub fn work_cuts(&self, rows: usize) -> crate::par::Cuts {
-        self.cuts.unwrap_or(crate::par::Cuts::even(rows))
+        match self.cuts {
+            Some(c) if c.middle().is_some() => c,
+            _ => crate::par::Cuts::even(rows),
+        }
     }
 
     /// Slots used so far: entries plus two per closed row.
