@@ -12,7 +12,7 @@
 //! term removes most of them.
 //!
 //! `A_c` is summed from the operator's own entries when it can list them
-//! ([`crate::ppe::Operator::coarse_entries`]: the assembled Laplacian, and
+//! ([`crate::ppe::Operator::coarse_lister`]: the assembled Laplacian, and
 //! the projection operator with its cached coefficients), in one pass and
 //! no products. Otherwise (the matrix-free operator, an uncached
 //! projection) it is built by probing: an aggregate couples only to the
@@ -156,17 +156,38 @@ impl<'a> Coarse<'a> {
         let rc = &mut rest[..nc];
         factor.iter_mut().for_each(|f| *f = 0.0);
         // The operator's own entries when it lists them (one pass, no
-        // products); else probing.
-        let mut in_band = true;
-        let listed = a.coarse_entries(agg, &mut |i, j, v| {
-            if j <= i {
-                if i - j <= band && i < nc {
-                    factor[i * (band + 1) + band - (i - j)] += v;
-                } else {
-                    in_band = false;
+        // products); else probing. With the `parallel` feature the two
+        // halves of the coarse rows are listed on two threads, each into
+        // its own rows of the band: each entry gets its terms in the same
+        // order either way ([`crate::ppe::CoarseEntries`]).
+        let agg = &*agg;
+        let lister = a.coarse_lister();
+        let list = |rows: core::ops::Range<usize>, part: &mut [f32]| -> (bool, bool) {
+            let Some(lister) = lister else {
+                return (false, true);
+            };
+            let mut in_band = true;
+            let first = rows.start;
+            let listed = lister.entries(agg, rows, &mut |i, j, v| {
+                if j <= i {
+                    if i - j <= band && i < nc {
+                        part[(i - first) * (band + 1) + band - (i - j)] += v;
+                    } else {
+                        in_band = false;
+                    }
                 }
-            }
-        });
+            });
+            (listed, in_band)
+        };
+        let (listed, in_band) = if crate::par::splits(n) && lister.is_some() {
+            let half = nc / 2;
+            let (fa, fb) = factor.split_at_mut(half * (band + 1));
+            let ((la, ba), (lb, bb)) =
+                crate::par::both(|| list(0..half, fa), || list(half..nc, fb));
+            (la && lb, ba && bb)
+        } else {
+            list(0..nc, factor)
+        };
         let probe = !(listed && in_band);
         if probe {
             factor.iter_mut().for_each(|f| *f = 0.0);
@@ -445,6 +466,44 @@ mod tests {
         assert!(
             diff <= 1e-4 * scale,
             "listed and probed coarse levels differ by {diff} of {scale}"
+        );
+        coarse_rows_listed_in_two_parts_give_one_listing(&op, n);
+    }
+
+    /// The two threads of [`Coarse::build`] list the two halves of the
+    /// coarse rows: summed in two parts, every entry must have the bits of
+    /// one listing (each entry gets its terms in the same order).
+    fn coarse_rows_listed_in_two_parts_give_one_listing(op: &dyn Operator, n: usize) {
+        const NC: usize = 16;
+        let agg: [u16; N] =
+            core::array::from_fn(|i| if i < n { (i * NC / n) as u16 } else { u16::MAX });
+        let lister = op
+            .coarse_lister()
+            .expect("the cached projection lists its entries");
+        let mut one = [[0.0f32; NC]; NC];
+        assert!(lister.entries(&agg, 0..NC, &mut |i, j, v| one[i][j] += v));
+        for half in [1, NC / 2, NC - 3] {
+            let mut two = [[0.0f32; NC]; NC];
+            for rows in [0..half, half..NC] {
+                let r = rows.clone();
+                assert!(lister.entries(&agg, rows, &mut |i, j, v| {
+                    assert!(r.contains(&i), "row {i} listed outside {r:?}");
+                    two[i][j] += v
+                }));
+            }
+            for i in 0..NC {
+                for j in 0..NC {
+                    assert_eq!(
+                        one[i][j].to_bits(),
+                        two[i][j].to_bits(),
+                        "entry ({i}, {j}), cut at {half}"
+                    );
+                }
+            }
+        }
+        assert!(
+            one.iter().flatten().filter(|v| **v != 0.0).count() > NC,
+            "entries off the diagonal"
         );
     }
 }

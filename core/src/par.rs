@@ -11,9 +11,12 @@
 //! assembly where the last matrix's slots were halved, the others at
 //! `n / 2`). Each row is computed by the same code, in the same order,
 //! whichever thread runs it, so the result is bit for bit the serial one
-//! (the regression's golden digests are checked with the feature on). Sums
-//! across rows (dot products, the body forces, the coarse level) stay on
-//! one thread, in their order.
+//! (the regression's golden digests are checked with the feature on). The
+//! coarse level's Galerkin entries are listed in two halves of the coarse
+//! rows (each entry's terms come in the same order, see
+//! [`crate::ppe::CoarseEntries`]). Other sums across rows (dot products, the
+//! body forces, the coarse level's factor and solves) stay on one thread,
+//! in their order.
 //! Without the feature, or below [`MIN_ROWS`] rows, each loop runs whole on
 //! the caller's thread.
 //!

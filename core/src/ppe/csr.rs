@@ -384,17 +384,34 @@ impl<const N: usize, const M: usize> Operator for Csr<N, M> {
     fn sgs(&self, r: &[f32], z: &mut [f32]) {
         self.view().sgs(r, z)
     }
-    fn coarse_entries(&self, agg: &[u16], add: &mut dyn FnMut(usize, usize, f32)) -> bool {
-        self.view().galerkin(agg, add)
+    fn coarse_lister(&self) -> Option<&dyn CoarseEntries> {
+        Some(self)
+    }
+}
+
+impl<const N: usize, const M: usize> CoarseEntries for Csr<N, M> {
+    fn entries(
+        &self,
+        agg: &[u16],
+        rows: Range<usize>,
+        add: &mut dyn FnMut(usize, usize, f32),
+    ) -> bool {
+        self.view().galerkin(agg, rows, add)
     }
 }
 
 impl CsrRef<'_> {
-    /// [`Operator::coarse_entries`] of the stored rows: row `i` is
+    /// [`CoarseEntries::entries`] of the stored rows, for the coarse rows
+    /// `coarse_rows`: row `i` is
     /// `c_i x_i + sum_j a_ij (x_i - x_j)`, so a pair inside one aggregate
     /// adds exactly nothing (summing `+a` and `-a` instead would lose the
     /// small coarse entries to the cancellation of large ones in f32).
-    fn galerkin(&self, agg: &[u16], add: &mut dyn FnMut(usize, usize, f32)) -> bool {
+    fn galerkin(
+        &self,
+        agg: &[u16],
+        coarse_rows: Range<usize>,
+        add: &mut dyn FnMut(usize, usize, f32),
+    ) -> bool {
         if !self.stored {
             return false;
         }
@@ -402,7 +419,8 @@ impl CsrRef<'_> {
             let Some(&ai) = agg.get(i) else {
                 break;
             };
-            if ai == u16::MAX {
+            // A row adds only to its own aggregate's coarse row.
+            if ai == u16::MAX || !coarse_rows.contains(&(ai as usize)) {
                 continue;
             }
             let ai = ai as usize;
@@ -491,8 +509,19 @@ impl Operator for CsrRef<'_> {
             z[i] += acc / self.diag[i];
         }
     }
-    fn coarse_entries(&self, agg: &[u16], add: &mut dyn FnMut(usize, usize, f32)) -> bool {
-        self.galerkin(agg, add)
+    fn coarse_lister(&self) -> Option<&dyn CoarseEntries> {
+        Some(self)
+    }
+}
+
+impl CoarseEntries for CsrRef<'_> {
+    fn entries(
+        &self,
+        agg: &[u16],
+        rows: Range<usize>,
+        add: &mut dyn FnMut(usize, usize, f32),
+    ) -> bool {
+        self.galerkin(agg, rows, add)
     }
 }
 

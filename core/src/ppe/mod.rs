@@ -30,6 +30,7 @@ use crate::grid::Grid;
 use crate::kernel::{weight, R_MIN_FRACTION};
 use crate::math::sqrtf;
 use crate::particles::{Kind, Particles, ACTIVE, UNKNOWN};
+use core::ops::Range;
 
 /// The density each particle carries in the PPE (9) and the correction
 /// (10): the water's for fluid, wall and dummy particles, its body's
@@ -149,16 +150,31 @@ pub trait Operator {
     /// `z_i = (r_i + sum_(j<i) a_ij z_j) / A_ii`, then a backward one
     /// `z_i += (sum_(j>i) a_ij z_j) / A_ii`.
     fn sgs(&self, r: &[f32], z: &mut [f32]);
-    /// The Galerkin coarse operator `P^T A P` of the piecewise-constant
-    /// prolongation from aggregates to rows (`agg[i]` the aggregate of row
-    /// `i`, [`u16::MAX`] for a row outside the coarse level), entry by
-    /// entry: `add(I, J, v)` adds `v` to `(P^T A P)_IJ`, both triangles.
-    /// Returns `false` when the operator cannot list its entries (then the
-    /// coarse level probes it with products instead, [`crate::coarse`]).
-    fn coarse_entries(&self, agg: &[u16], add: &mut dyn FnMut(usize, usize, f32)) -> bool {
-        let _ = (agg, add);
-        false
+    /// What lists this operator's Galerkin coarse entries ([`CoarseEntries`]),
+    /// or `None` when it cannot (then the coarse level probes it with
+    /// products instead, [`crate::coarse`]).
+    fn coarse_lister(&self) -> Option<&dyn CoarseEntries> {
+        None
     }
+}
+
+/// The Galerkin coarse operator `P^T A P` of the piecewise-constant
+/// prolongation from aggregates to rows, listed entry by entry. `Sync`, so
+/// that two threads may list the two halves of the coarse rows (with the
+/// `parallel` feature; see [`crate::coarse`]).
+pub trait CoarseEntries: Sync {
+    /// Calls `add(I, J, v)`, which adds `v` to `(P^T A P)_IJ` (both
+    /// triangles), for the coarse rows `I` in `rows` (`agg[i]` the
+    /// aggregate of row `i`, [`u16::MAX`] for a row outside the coarse
+    /// level). Each entry receives its terms in the same order whatever
+    /// `rows` is, so listing the rows in two parts gives the bits of one
+    /// listing. Returns `false` when the entries cannot be listed.
+    fn entries(
+        &self,
+        agg: &[u16],
+        rows: Range<usize>,
+        add: &mut dyn FnMut(usize, usize, f32),
+    ) -> bool;
 }
 
 /// An operator that counts its products ([`Operator::apply`] and
@@ -205,8 +221,8 @@ impl<A: Operator> Operator for Counted<'_, A> {
     fn sgs(&self, r: &[f32], z: &mut [f32]) {
         self.op.sgs(r, z)
     }
-    fn coarse_entries(&self, agg: &[u16], add: &mut dyn FnMut(usize, usize, f32)) -> bool {
-        self.op.coarse_entries(agg, add)
+    fn coarse_lister(&self) -> Option<&dyn CoarseEntries> {
+        self.op.coarse_lister()
     }
 }
 

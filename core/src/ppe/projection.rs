@@ -3,6 +3,7 @@
 
 use super::*;
 use core::cell::RefCell;
+use core::ops::Range;
 
 /// What the projection operator needs of the particles: the neighbour
 /// rule, the kernel and the densities of the divergence `D` and the
@@ -170,13 +171,19 @@ const SCATTER_BUFFER: usize = 40;
 /// and `(K x)_i += c_ji . g_j` for each neighbour `i` (`(K x)_i =
 /// sum_j c_ij . (g_i - g_j)`). No storage beyond the output vector.
 pub struct Projection<'a, const N: usize, L: Operator> {
+    terms: ProjectionTerms<'a, N, L>,
+    /// The cached product's scratch ([`SCRATCH_PER_ROW`] per row): the
+    /// unknowns' part of the argument and the two components of `g`.
+    scratch: RefCell<&'a mut [f32]>,
+}
+
+/// The terms of a [`Projection`] without its product's scratch: shared
+/// references only, so two threads may list its coarse entries at once.
+struct ProjectionTerms<'a, const N: usize, L> {
     parts: ProjectionParts<'a, N>,
     lap: &'a L,
     blend: f32,
     comp: f32,
-    /// The cached product's scratch ([`SCRATCH_PER_ROW`] per row): the
-    /// unknowns' part of the argument and the two components of `g`.
-    scratch: RefCell<&'a mut [f32]>,
 }
 
 impl<'a, const N: usize, L: Operator> Projection<'a, N, L> {
@@ -192,10 +199,12 @@ impl<'a, const N: usize, L: Operator> Projection<'a, N, L> {
         scratch: &'a mut [f32],
     ) -> Self {
         Projection {
-            parts,
-            lap,
-            blend,
-            comp,
+            terms: ProjectionTerms {
+                parts,
+                lap,
+                blend,
+                comp,
+            },
             scratch: RefCell::new(scratch),
         }
     }
@@ -211,8 +220,8 @@ impl<const N: usize, L: Operator> Projection<'_, N, L> {
     /// symmetric and `r_i - r_j = -(r_j - r_i)` exactly, so `c_ji = -c_ij`
     /// bit for bit). A `g_j` of zero adds nothing, as in the scatter.
     fn apply_cached(&self, cache: CoefficientCache<'_>, x: &[f32], y: &mut [f32]) {
-        let pp = &self.parts;
-        let k = 1.0 - self.blend;
+        let pp = &self.terms.parts;
+        let k = 1.0 - self.terms.blend;
         let flags = pp.particles.flags;
         let n = pp.rows;
         let Ok(mut scratch) = self.scratch.try_borrow_mut() else {
@@ -297,24 +306,24 @@ impl<const N: usize, L: Operator> Projection<'_, N, L> {
     }
 }
 
-impl<const N: usize, L: Operator> Operator for Projection<'_, N, L> {
+impl<const N: usize, L: Operator + Sync> Operator for Projection<'_, N, L> {
     fn rows(&self) -> usize {
-        self.parts.rows
+        self.terms.parts.rows
     }
     fn diag(&self) -> &[f32] {
-        self.lap.diag()
+        self.terms.lap.diag()
     }
     fn apply(&self, x: &[f32], y: &mut [f32]) {
-        let pp = &self.parts;
+        let pp = &self.terms.parts;
         let n = pp.rows;
-        let e = self.blend;
+        let e = self.terms.blend;
         let k = 1.0 - e;
         let flags = pp.particles.flags;
         let unknown = |i: usize| flags[i] & UNKNOWN != 0;
-        self.lap.apply(x, y);
+        self.terms.lap.apply(x, y);
         for i in 0..n {
             y[i] = if unknown(i) {
-                e * y[i] + k * self.comp * x[i]
+                e * y[i] + k * self.terms.comp * x[i]
             } else {
                 x[i]
             };
@@ -380,32 +389,51 @@ impl<const N: usize, L: Operator> Operator for Projection<'_, N, L> {
     fn jacobi_sweep(&self, b: &[f32], x: &[f32], out: &mut [f32]) {
         self.apply(x, out);
         let d = self.diag();
-        for i in 0..self.parts.rows {
+        for i in 0..self.terms.parts.rows {
             out[i] = x[i] + (b[i] - out[i]) / d[i];
         }
     }
+    fn coarse_lister(&self) -> Option<&dyn CoarseEntries> {
+        Some(&self.terms)
+    }
+    /// No sweep of this operator is available: the diagonal instead (the
+    /// configuration rejects the SGS-preconditioned CG with it).
+    fn sgs(&self, r: &[f32], z: &mut [f32]) {
+        let d = self.diag();
+        for i in 0..self.terms.parts.rows {
+            z[i] = r[i] / d[i];
+        }
+    }
+}
+
+impl<const N: usize, L: Operator + Sync> CoarseEntries for ProjectionTerms<'_, N, L> {
     /// `e P^T A_L P`, the compressibility `(1 - e) alpha/dt^2` of each
     /// unknown, and `P^T K P = sum_j s_j (P^T d_j)(P^T d_j)^T` over the
     /// moving `j`, `d_j` the column of `D` at `j` (`-B_j` at `j`, `c_kj =
     /// -c_jk` at its neighbours, both on the unknowns) and `s_j = (1 - e) /
     /// rho_j`; it needs the cached coefficients.
-    fn coarse_entries(&self, agg: &[u16], add: &mut dyn FnMut(usize, usize, f32)) -> bool {
+    fn entries(
+        &self,
+        agg: &[u16],
+        rows: Range<usize>,
+        add: &mut dyn FnMut(usize, usize, f32),
+    ) -> bool {
         let pp = &self.parts;
         let Some(cache) = pp.cache else {
             return false;
         };
         let (e, k) = (self.blend, 1.0 - self.blend);
         let n = pp.rows.min(agg.len());
-        if !self
-            .lap
-            .coarse_entries(agg, &mut |i, j, v| add(i, j, e * v))
-        {
+        let Some(lap) = self.lap.coarse_lister() else {
+            return false;
+        };
+        if !lap.entries(agg, rows.clone(), &mut |i, j, v| add(i, j, e * v)) {
             return false;
         }
         let flags = pp.particles.flags;
         let coarse = |i: usize| flags[i] & UNKNOWN != 0 && agg[i] != u16::MAX;
         for i in 0..n {
-            if coarse(i) {
+            if coarse(i) && rows.contains(&(agg[i] as usize)) {
                 let a = agg[i] as usize;
                 add(a, a, k * self.comp);
             }
@@ -459,20 +487,12 @@ impl<const N: usize, L: Operator> Operator for Projection<'_, N, L> {
                 return false;
             }
             let sj = k / pp.particles.rho_of(j);
-            for &(a, ax, ay) in &touched[..nt] {
+            for &(a, ax, ay) in touched[..nt].iter().filter(|t| rows.contains(&t.0)) {
                 for &(b, bx, by) in &touched[..nt] {
                     add(a, b, sj * (ax * bx + ay * by));
                 }
             }
         }
         true
-    }
-    /// No sweep of this operator is available: the diagonal instead (the
-    /// configuration rejects the SGS-preconditioned CG with it).
-    fn sgs(&self, r: &[f32], z: &mut [f32]) {
-        let d = self.diag();
-        for i in 0..self.parts.rows {
-            z[i] = r[i] / d[i];
-        }
     }
 }
