@@ -3,9 +3,11 @@
 //! (Pa), `velocity` (m/s, z = 0), `kind` (0 fluid, 1 wall, 2 dummy,
 //! 3 rigid body), `surface` (the last step's free-surface flag (19): 1, or
 //! 2 where the particle's neighbours surround it, a surface test's false
-//! positive; 0 off the surface) and `clamped` (1 where the last solve's
-//! negative pressure was clamped to 0); and a `.pvd` collection listing the snapshots with their
-//! times.
+//! positive; 0 off the surface), `clamped` (1 where the last solve's
+//! negative pressure was clamped to 0) and `number_density` (the last
+//! step's `n* / n0` at the small radius, which the surface test (19)
+//! compares with `beta`); and a `.pvd` collection listing the snapshots
+//! with their times.
 
 use mps_core::{Kind, Solver};
 use std::fmt::{Display, Write as _};
@@ -118,13 +120,15 @@ pub fn vtu<const N: usize, const M: usize>(s: &Solver<N, M>) -> (String, usize) 
         })
         .collect();
     let clamped: Vec<u8> = idx.iter().map(|&i| u8::from(s.is_clamped(i))).collect();
-    let text = vtu_text(&Points::at(s, &idx), &surface, &clamped);
+    let n0 = s.lattice_small().n0;
+    let density: Vec<f32> = idx.iter().map(|&i| s.particles().n[i] / n0).collect();
+    let text = vtu_text(&Points::at(s, &idx), &surface, &clamped, &density);
     (text, idx.len())
 }
 
 /// The `.vtu` text of `q`, with each particle's free-surface and clamped
-/// flags (the module's docs).
-fn vtu_text(q: &Points, surface: &[u8], clamped: &[u8]) -> String {
+/// flags and its `n* / n0` (the module's docs).
+fn vtu_text(q: &Points, surface: &[u8], clamped: &[u8], density: &[f32]) -> String {
     let n = q.len();
     let mut o = String::with_capacity(64 + n * 110);
     o.push_str("<?xml version=\"1.0\"?>\n");
@@ -140,6 +144,7 @@ fn vtu_text(q: &Points, surface: &[u8], clamped: &[u8]) -> String {
     point_array(&mut o, "Int32", "kind", &q.kind);
     point_array(&mut o, "Int32", "surface", surface);
     point_array(&mut o, "Int32", "clamped", clamped);
+    point_array(&mut o, "Float32", "number_density", density);
     o.push_str("      </PointData>\n");
     o.push_str("      <Points>\n");
     vector_array(&mut o, "position", &q.x, &q.y);
@@ -227,4 +232,55 @@ fn xml_escape(s: &str) -> String {
         .replace('"', "&quot;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use mps_core::cases::{build_hydrostatic, HydrostaticCase};
+    use mps_core::BlockSolver;
+
+    /// The values of the point array `name` of a `.vtu` text.
+    fn array(text: &str, name: &str) -> Vec<f32> {
+        let head = format!("Name=\"{name}\"");
+        let at = text.find(&head).expect("the array is written");
+        let body = &text[at..];
+        let body = &body[body.find('>').unwrap() + 1..body.find("</DataArray>").unwrap()];
+        body.split_whitespace()
+            .map(|v| v.parse().unwrap())
+            .collect()
+    }
+
+    /// `number_density` holds each point's `n* / n0`: 1 in the still bulk,
+    /// below the surface test's `beta` on the flagged surface.
+    #[test]
+    fn snapshot_carries_each_particles_number_density() {
+        let mut s: Box<BlockSolver> = Box::new(BlockSolver::new());
+        let case = HydrostaticCase::standard();
+        build_hydrostatic(&mut *s, &case).unwrap();
+        s.step().unwrap();
+        let (text, n) = vtu(&*s);
+        let (nd, surface, kind) = (
+            array(&text, "number_density"),
+            array(&text, "surface"),
+            array(&text, "kind"),
+        );
+        assert_eq!(nd.len(), n);
+        let beta = s.config().surface.beta;
+        let fluid = |i: usize| kind[i] == Kind::Fluid as u8 as f32;
+        let (mut water, mut bulk, mut flagged) = (0, 0, 0);
+        for i in (0..n).filter(|&i| fluid(i)) {
+            water += 1;
+            if surface[i] > 0.0 {
+                assert!(nd[i] < beta, "flagged particle {i} at n*/n0 = {}", nd[i]);
+                flagged += 1;
+            } else if (nd[i] - 1.0).abs() < 0.01 {
+                bulk += 1;
+            }
+        }
+        assert!(
+            flagged > 0 && bulk > water / 2,
+            "{flagged} flagged, {bulk} at n0 of {water} fluid particles"
+        );
+    }
 }
