@@ -219,16 +219,17 @@ impl<const N: usize, L: Operator> Projection<'_, N, L> {
     /// is the order in which the scatter reaches it (the pair scalars are
     /// symmetric and `r_i - r_j = -(r_j - r_i)` exactly, so `c_ji = -c_ij`
     /// bit for bit). A `g_j` of zero adds nothing, as in the scatter.
-    fn apply_cached(&self, cache: CoefficientCache<'_>, x: &[f32], y: &mut [f32]) {
+    fn apply_cached(&self, cache: CoefficientCache<'_>, x: &[f32], y: &mut [f32]) -> bool {
         let pp = &self.terms.parts;
-        let k = 1.0 - self.terms.blend;
+        let (e, comp) = (self.terms.blend, self.terms.comp);
+        let k = 1.0 - e;
         let flags = pp.particles.flags;
         let n = pp.rows;
         let Ok(mut scratch) = self.scratch.try_borrow_mut() else {
-            return;
+            return false;
         };
         if scratch.len() < SCRATCH_PER_ROW * n || x.len() < n || y.len() < n {
-            return;
+            return false;
         }
         let (xm, g) = scratch.split_at_mut(n);
         let (gxs, gys) = g.split_at_mut(n);
@@ -269,16 +270,25 @@ impl<const N: usize, L: Operator> Projection<'_, N, L> {
         let (gxs, gys) = (&*gxs, &*gys);
         crate::par::chunked(&mut y[..n], cuts, |rows, slot, out| {
             let mut s = slot;
-            for (o, i) in rows.enumerate() {
+            for (o, i) in rows.clone().enumerate() {
                 let Some((head, start, end)) = row_span(col, s) else {
+                    // Past the cache (not filled for these rows): the
+                    // blend alone, as the uncached path starts.
+                    for (o, i) in (o..).zip(i..rows.end) {
+                        out[o] = blended(flags[i], e, k, comp, out[o], x[i]);
+                    }
                     return;
                 };
                 s = end;
+                // The row's blend `e A_L x + (1 - e) alpha/dt^2 x` first,
+                // then its `K` terms, as in the uncached path.
+                let mixed = blended(flags[i], e, k, comp, out[o], x[i]);
                 if flags[i] & UNKNOWN == 0 {
+                    out[o] = mixed;
                     continue;
                 }
                 let (gxi, gyi) = (gxs[i], gys[i]);
-                let mut acc = out[o];
+                let mut acc = mixed;
                 let pairs = (&col[start..end], &c[start..end]);
                 let m = (end - start) / 2;
                 // The pairs below i (by index), i's own term, the pairs above.
@@ -303,6 +313,20 @@ impl<const N: usize, L: Operator> Projection<'_, N, L> {
                 out[o] = acc;
             }
         });
+        true
+    }
+}
+
+/// Row `i`'s value of `e A_L x + (1 - e) (alpha/dt^2) x` from `lap = (A_L
+/// x)_i` on an unknown (`k = 1 - e`, `comp = alpha/dt^2`), `x_i` on the
+/// others: one expression for both paths of [`Projection`]'s product, so
+/// that they round alike.
+#[inline(always)]
+fn blended(flags: u8, e: f32, k: f32, comp: f32, lap: f32, x: f32) -> f32 {
+    if flags & UNKNOWN != 0 {
+        e * lap + k * comp * x
+    } else {
+        x
     }
 }
 
@@ -320,19 +344,24 @@ impl<const N: usize, L: Operator + Sync> Operator for Projection<'_, N, L> {
         let k = 1.0 - e;
         let flags = pp.particles.flags;
         let unknown = |i: usize| flags[i] & UNKNOWN != 0;
+        let comp = self.terms.comp;
         self.terms.lap.apply(x, y);
+        if k != 0.0 {
+            if let Some(cache) = pp.cache {
+                // The cached product takes each row's blend in its second
+                // gather (one pass less over `y`).
+                if !self.apply_cached(cache, x, y) {
+                    for i in 0..n {
+                        y[i] = blended(flags[i], e, k, comp, y[i], x[i]);
+                    }
+                }
+                return;
+            }
+        }
         for i in 0..n {
-            y[i] = if unknown(i) {
-                e * y[i] + k * self.terms.comp * x[i]
-            } else {
-                x[i]
-            };
+            y[i] = blended(flags[i], e, k, comp, y[i], x[i]);
         }
         if k == 0.0 {
-            return;
-        }
-        if let Some(cache) = pp.cache {
-            self.apply_cached(cache, x, y);
             return;
         }
         for j in 0..n {
