@@ -168,7 +168,7 @@ impl<'a> Coarse<'a> {
             };
             let mut in_band = true;
             let first = rows.start;
-            let listed = lister.entries(agg, rows, &mut |i, j, v| {
+            let listed = lister.list(agg, rows, &mut |i, j, v| {
                 if j <= i {
                     if i - j <= band && i < nc {
                         part[(i - first) * (band + 1) + band - (i - j)] += v;
@@ -481,12 +481,12 @@ mod tests {
             .coarse_lister()
             .expect("the cached projection lists its entries");
         let mut one = [[0.0f32; NC]; NC];
-        assert!(lister.entries(&agg, 0..NC, &mut |i, j, v| one[i][j] += v));
+        assert!(lister.list(&agg, 0..NC, &mut |i, j, v| one[i][j] += v));
         for half in [1, NC / 2, NC - 3] {
             let mut two = [[0.0f32; NC]; NC];
             for rows in [0..half, half..NC] {
                 let r = rows.clone();
-                assert!(lister.entries(&agg, rows, &mut |i, j, v| {
+                assert!(lister.list(&agg, rows, &mut |i, j, v| {
                     assert!(r.contains(&i), "row {i} listed outside {r:?}");
                     two[i][j] += v
                 }));

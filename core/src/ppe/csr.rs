@@ -390,18 +390,13 @@ impl<const N: usize, const M: usize> Operator for Csr<N, M> {
 }
 
 impl<const N: usize, const M: usize> CoarseEntries for Csr<N, M> {
-    fn entries(
-        &self,
-        agg: &[u16],
-        rows: Range<usize>,
-        add: &mut dyn FnMut(usize, usize, f32),
-    ) -> bool {
+    fn list(&self, agg: &[u16], rows: Range<usize>, add: CoarseAdd<'_>) -> bool {
         self.view().galerkin(agg, rows, add)
     }
 }
 
 impl CsrRef<'_> {
-    /// [`CoarseEntries::entries`] of the stored rows, for the coarse rows
+    /// [`CoarseEntries::list`] of the stored rows, for the coarse rows
     /// `coarse_rows`: row `i` is
     /// `c_i x_i + sum_j a_ij (x_i - x_j)`, so a pair inside one aggregate
     /// adds exactly nothing (summing `+a` and `-a` instead would lose the
@@ -515,12 +510,7 @@ impl Operator for CsrRef<'_> {
 }
 
 impl CoarseEntries for CsrRef<'_> {
-    fn entries(
-        &self,
-        agg: &[u16],
-        rows: Range<usize>,
-        add: &mut dyn FnMut(usize, usize, f32),
-    ) -> bool {
+    fn list(&self, agg: &[u16], rows: Range<usize>, add: CoarseAdd<'_>) -> bool {
         self.galerkin(agg, rows, add)
     }
 }

@@ -158,6 +158,9 @@ pub trait Operator {
     }
 }
 
+/// What [`CoarseEntries::list`] calls for each term: `add(I, J, v)`.
+pub type CoarseAdd<'a> = &'a mut dyn FnMut(usize, usize, f32);
+
 /// The Galerkin coarse operator `P^T A P` of the piecewise-constant
 /// prolongation from aggregates to rows, listed entry by entry. `Sync`, so
 /// that two threads may list the two halves of the coarse rows (with the
@@ -169,12 +172,7 @@ pub trait CoarseEntries: Sync {
     /// level). Each entry receives its terms in the same order whatever
     /// `rows` is, so listing the rows in two parts gives the bits of one
     /// listing. Returns `false` when the entries cannot be listed.
-    fn entries(
-        &self,
-        agg: &[u16],
-        rows: Range<usize>,
-        add: &mut dyn FnMut(usize, usize, f32),
-    ) -> bool;
+    fn list(&self, agg: &[u16], rows: Range<usize>, add: CoarseAdd<'_>) -> bool;
 }
 
 /// An operator that counts its products ([`Operator::apply`] and

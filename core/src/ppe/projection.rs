@@ -441,12 +441,7 @@ impl<const N: usize, L: Operator + Sync> CoarseEntries for ProjectionTerms<'_, N
     /// moving `j`, `d_j` the column of `D` at `j` (`-B_j` at `j`, `c_kj =
     /// -c_jk` at its neighbours, both on the unknowns) and `s_j = (1 - e) /
     /// rho_j`; it needs the cached coefficients.
-    fn entries(
-        &self,
-        agg: &[u16],
-        rows: Range<usize>,
-        add: &mut dyn FnMut(usize, usize, f32),
-    ) -> bool {
+    fn list(&self, agg: &[u16], rows: Range<usize>, add: CoarseAdd<'_>) -> bool {
         let pp = &self.parts;
         let Some(cache) = pp.cache else {
             return false;
@@ -456,7 +451,7 @@ impl<const N: usize, L: Operator + Sync> CoarseEntries for ProjectionTerms<'_, N
         let Some(lap) = self.lap.coarse_lister() else {
             return false;
         };
-        if !lap.entries(agg, rows.clone(), &mut |i, j, v| add(i, j, e * v)) {
+        if !lap.list(agg, rows.clone(), &mut |i, j, v| add(i, j, e * v)) {
             return false;
         }
         let flags = pp.particles.flags;
