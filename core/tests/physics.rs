@@ -343,6 +343,34 @@ fn neutral_block_stays_upright_and_creates_no_energy() {
     assert!(excess < 0.1, "the block drop created {excess:.4} J/m");
 }
 
+/// `Solver::next_dt` gives, bit for bit, the step the next `step` takes:
+/// through the approach ramp, the contact and the wetting of a small
+/// plate (the harness shares the time left to a run's end by it).
+#[test]
+fn next_dt_is_the_step_the_solver_takes() {
+    use mps_core::cases::build_plate;
+    let checked = big_stack(|| {
+        let c = common::small_plate(2.0, 0.02);
+        let mut s: Box<Solver<2600, { 2600 * mps_core::ENTRIES_PER_PARTICLE }>> =
+            Box::new(Solver::new());
+        build_plate(&mut s, &c).unwrap();
+        let mut checked = 0;
+        while s.time() < 0.032 {
+            let next = s.next_dt().unwrap();
+            let dt = s.step().unwrap().dt;
+            assert_eq!(
+                next.to_bits(),
+                dt.to_bits(),
+                "step {}: next_dt {next} against {dt}",
+                s.steps()
+            );
+            checked += 1;
+        }
+        checked
+    });
+    assert!(checked > 50, "{checked} steps");
+}
+
 /// The time step's approach (issue 26): as a forced body nears the water
 /// the step comes down to the body Courant step `C_b l0 / U` by at most a
 /// fifth a step, not at once (a four-fold cut in one step pulled the plate

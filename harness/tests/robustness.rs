@@ -126,6 +126,38 @@ fn the_last_step_ends_at_the_end_time() {
     assert!(!csv.contains("NaN"), "{csv}");
 }
 
+/// An end time just past a step (9.05 ms, the dam break stepping at its
+/// 1 ms `dt_max_s` at the start): the last two steps share the 1.05 ms
+/// left instead of ending on a 0.05 ms sliver, whose pressure would be
+/// about twenty times the step before's (the source is divided by the
+/// step).
+#[test]
+fn the_last_steps_share_the_time_left() {
+    let dir = Scratch::new("rob-end");
+    harness_ok(dir.path(), &words("dambreak --end-time 0.00905 --out run"));
+    let csv = std::fs::read_to_string(dir.path().join("run").join("front.csv")).unwrap();
+    let t: Vec<f64> = csv
+        .lines()
+        .filter(|l| l.starts_with(|c: char| c.is_ascii_digit()))
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    let n = t.len();
+    assert!(
+        (t[n - 1] - 0.00905).abs() < 1e-8,
+        "last row at t = {}",
+        t[n - 1]
+    );
+    let (last, before, full) = (
+        t[n - 1] - t[n - 2],
+        t[n - 2] - t[n - 3],
+        t[n - 3] - t[n - 4],
+    );
+    assert!(
+        last >= 0.5 * full * (1.0 - 1e-4) && before >= 0.5 * full * (1.0 - 1e-4),
+        "last steps {before:e} and {last:e} s after a step of {full:e} s"
+    );
+}
+
 #[test]
 fn a_tiny_dt_max_is_an_error_at_once() {
     let dir = Scratch::new("rob-dtmax");

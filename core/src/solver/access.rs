@@ -110,6 +110,16 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         self.steps
     }
 
+    /// The step (s) that the next [`Solver::step`] takes from the state
+    /// now: eq. (20) with the bodies' limits, before any caller's bound.
+    /// Lets a caller share the time left to an end between the last steps
+    /// instead of ending on a sliver. Errors as a step would (an
+    /// unconfigured solver, a bad step).
+    pub fn next_dt(&self) -> Result<f32, Error> {
+        self.check_configured()?;
+        self.time_step(f32::INFINITY).map(|(dt, _)| dt)
+    }
+
     /// Report of the last step.
     pub fn last_report(&self) -> StepReport {
         self.last

@@ -1,5 +1,5 @@
 //! The harness's one time loop: steps a solver to an end time (the last
-//! step clipped to it), with the run-time checks every run shares (fluid
+//! two steps share what is left, [`end_cap`]), with the run-time checks every run shares (fluid
 //! lost from the domain, a step too small to finish) and the VTK snapshots.
 //! Every run steps through `step_loop`, by way of [`crate::run::pipeline`].
 
@@ -11,6 +11,24 @@ use mps_core::cases::Counts;
 use mps_core::{Kind, Phase, Solver, StepReport};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+
+/// The bound on the next step when the run's end is `left` seconds away
+/// and the solver's own next step is `next`: `left` when one step ends
+/// the run or when two or more steps remain, half of `left` when it is
+/// more than one step and less than two. The last two steps then share
+/// what is left, each at least half a step, instead of the last being a
+/// sliver: a step cut to a sliver of the one before raises its pressure
+/// about as `1 / dt` (the divergence source is divided by the step;
+/// measured on the 8 deg plate, a last step of 7.6 us after 53 us read the
+/// centre gauge's raw Cp at 206 against 47 a step earlier,
+/// docs/impact-physics.md).
+pub fn end_cap(left: f32, next: f32) -> f32 {
+    if next > 0.0 && left > next && left < 2.0 * next {
+        0.5 * left
+    } else {
+        left
+    }
+}
 
 /// The fraction of the fluid whose loss from the domain is warned about
 /// (all of it is an error).
@@ -124,19 +142,23 @@ pub(crate) fn step_loop<const N: usize, const M: usize>(
     let (mut unconverged, mut max_it, mut last_snap) = (0u32, 0u32, 0u32);
     let fluid0 = s.count(Kind::Fluid);
     let mut warned = false;
-    // The run ends within a few f32 ulps of `end`: the last step is clipped
+    // The run ends within a few f32 ulps of `end`: the last steps are cut
     // to the time left, and a remainder the clock cannot register is none.
     let close = 4.0 * ulp(end as f32) as f64;
     slot.start();
     let t0 = Instant::now();
+    let failed = |s: &Solver<N, M>, e: mps_core::Error| {
+        HarnessError::runtime(format!(
+            "{name}: the solver failed at t = {} s: {e}",
+            s.time()
+        ))
+    };
     while end - (s.time() as f64) > close {
         let left = (end - s.time() as f64) as f32;
-        let r = s.step_within_observed(left, &mut mark).map_err(|e| {
-            HarnessError::runtime(format!(
-                "{name}: the solver failed at t = {} s: {e}",
-                s.time()
-            ))
-        })?;
+        let cap = end_cap(left, s.next_dt().map_err(|e| failed(s, e))?);
+        let r = s
+            .step_within_observed(cap, &mut mark)
+            .map_err(|e| failed(s, e))?;
         if !r.converged {
             unconverged += 1;
         }
@@ -152,7 +174,7 @@ pub(crate) fn step_loop<const N: usize, const M: usize>(
             )));
         }
         // A blow-up ends the run (unless the case file keeps it going).
-        let clipped = (r.dt as f64) >= left as f64 * (1.0 - 1e-6);
+        let clipped = (r.dt as f64) >= cap as f64 * (1.0 - 1e-6);
         if let Some(why) = health.check(s, &r, clipped) {
             if !allow_unhealthy {
                 return Err(HarnessError::runtime(format!(
