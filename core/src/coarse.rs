@@ -161,32 +161,34 @@ impl<'a> Coarse<'a> {
         // its own rows of the band: each entry gets its terms in the same
         // order either way ([`crate::ppe::CoarseEntries`]).
         let agg = &*agg;
-        let lister = a.coarse_lister();
-        let list = |rows: core::ops::Range<usize>, part: &mut [f32]| -> (bool, bool) {
-            let Some(lister) = lister else {
-                return (false, true);
-            };
-            let mut in_band = true;
-            let first = rows.start;
-            let listed = lister.list(agg, rows, &mut |i, j, v| {
-                if j <= i {
-                    if i - j <= band && i < nc {
-                        part[(i - first) * (band + 1) + band - (i - j)] += v;
-                    } else {
-                        in_band = false;
-                    }
+        let (listed, in_band) = match a.coarse_lister() {
+            None => (false, true),
+            Some(lister) => {
+                // Rows `rows` of the band into `part` (which starts at row
+                // `rows.start`): whether listed, and whether in the band.
+                let list = |rows: core::ops::Range<usize>, part: &mut [f32]| {
+                    let (first, mut in_band) = (rows.start, true);
+                    let listed = lister.list(agg, rows, &mut |i, j, v| {
+                        if j <= i {
+                            if i - j <= band && i < nc {
+                                part[(i - first) * (band + 1) + band - (i - j)] += v;
+                            } else {
+                                in_band = false;
+                            }
+                        }
+                    });
+                    (listed, in_band)
+                };
+                if crate::par::splits(n) {
+                    let half = nc / 2;
+                    let (fa, fb) = factor.split_at_mut(half * (band + 1));
+                    let ((la, ba), (lb, bb)) =
+                        crate::par::both(|| list(0..half, fa), || list(half..nc, fb));
+                    (la && lb, ba && bb)
+                } else {
+                    list(0..nc, factor)
                 }
-            });
-            (listed, in_band)
-        };
-        let (listed, in_band) = if crate::par::splits(n) && lister.is_some() {
-            let half = nc / 2;
-            let (fa, fb) = factor.split_at_mut(half * (band + 1));
-            let ((la, ba), (lb, bb)) =
-                crate::par::both(|| list(0..half, fa), || list(half..nc, fb));
-            (la && lb, ba && bb)
-        } else {
-            list(0..nc, factor)
+            }
         };
         let probe = !(listed && in_band);
         if probe {

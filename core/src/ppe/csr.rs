@@ -401,12 +401,7 @@ impl CsrRef<'_> {
     /// `c_i x_i + sum_j a_ij (x_i - x_j)`, so a pair inside one aggregate
     /// adds exactly nothing (summing `+a` and `-a` instead would lose the
     /// small coarse entries to the cancellation of large ones in f32).
-    fn galerkin(
-        &self,
-        agg: &[u16],
-        coarse_rows: Range<usize>,
-        add: &mut dyn FnMut(usize, usize, f32),
-    ) -> bool {
+    fn galerkin(&self, agg: &[u16], coarse_rows: Range<usize>, add: CoarseAdd<'_>) -> bool {
         if !self.stored {
             return false;
         }

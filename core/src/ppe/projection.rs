@@ -346,22 +346,15 @@ impl<const N: usize, L: Operator + Sync> Operator for Projection<'_, N, L> {
         let unknown = |i: usize| flags[i] & UNKNOWN != 0;
         let comp = self.terms.comp;
         self.terms.lap.apply(x, y);
-        if k != 0.0 {
-            if let Some(cache) = pp.cache {
-                // The cached product takes each row's blend in its second
-                // gather (one pass less over `y`).
-                if !self.apply_cached(cache, x, y) {
-                    for i in 0..n {
-                        y[i] = blended(flags[i], e, k, comp, y[i], x[i]);
-                    }
-                }
-                return;
-            }
+        // The cached product takes each row's blend in its second gather
+        // (one pass less over `y`); it touches nothing when it cannot run.
+        if k != 0.0 && pp.cache.is_some_and(|c| self.apply_cached(c, x, y)) {
+            return;
         }
         for i in 0..n {
             y[i] = blended(flags[i], e, k, comp, y[i], x[i]);
         }
-        if k == 0.0 {
+        if k == 0.0 || pp.cache.is_some() {
             return;
         }
         for j in 0..n {

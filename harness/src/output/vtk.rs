@@ -120,8 +120,8 @@ pub fn vtu<const N: usize, const M: usize>(s: &Solver<N, M>) -> (String, usize) 
         })
         .collect();
     let clamped: Vec<u8> = idx.iter().map(|&i| u8::from(s.is_clamped(i))).collect();
-    let n0 = s.lattice_small().n0;
-    let density: Vec<f32> = idx.iter().map(|&i| s.particles().n[i] / n0).collect();
+    let (nd, n0) = (&s.particles().n, s.lattice_small().n0);
+    let density: Vec<f32> = idx.iter().map(|&i| nd[i] / n0).collect();
     let text = vtu_text(&Points::at(s, &idx), &surface, &clamped, &density);
     (text, idx.len())
 }

@@ -155,7 +155,15 @@ pub(crate) fn step_loop<const N: usize, const M: usize>(
     };
     while end - (s.time() as f64) > close {
         let left = (end - s.time() as f64) as f32;
-        let cap = end_cap(left, s.next_dt().map_err(|e| failed(s, e))?);
+        // The solver's next step is never above `dt_max`: farther from the
+        // end than two of those, the bound is `left` whatever that step is,
+        // and the step loop pays for no look-ahead.
+        let next = if left < 2.0 * s.config().time.dt_max {
+            s.next_dt().map_err(|e| failed(s, e))?
+        } else {
+            f32::INFINITY
+        };
+        let cap = end_cap(left, next);
         let r = s
             .step_within_observed(cap, &mut mark)
             .map_err(|e| failed(s, e))?;
