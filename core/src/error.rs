@@ -207,6 +207,11 @@ pub enum Error {
         /// The index given.
         body: usize,
     },
+    /// A gauge index that does not exist.
+    UnknownGauge {
+        /// The index given.
+        gauge: usize,
+    },
     /// [`crate::Solver::step`] or a builder was called before
     /// [`crate::Solver::reset`] gave a configuration.
     NotConfigured,
@@ -239,6 +244,7 @@ impl core::fmt::Display for Error {
             ),
             Error::OutOfDomain { particle } => write!(f, "particle {particle} is outside the grid domain"),
             Error::UnknownBody { body } => write!(f, "unknown body {body}"),
+            Error::UnknownGauge { gauge } => write!(f, "unknown gauge {gauge}"),
             Error::NotConfigured => write!(f, "solver used before reset() gave it a configuration"),
             Error::Stalled { step, time, dt } => write!(
                 f,

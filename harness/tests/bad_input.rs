@@ -124,6 +124,8 @@ fn wrong_type_or_unknown_key() {
         // A misspelt variant of the source, and a table of the old layout.
         ("plate.toml", "source = ", "source = { divergance = { relaxation = 0.05 } }", "--cases cases plate 2", &["plate.toml:", "pressure.source", "unknown variant `divergance`"]),
         ("plate.toml", "[kernel]", "[numerics]\nbeta = 0.97\n[kernel]", "--cases cases plate 2", &["plate.toml:", "numerics: unknown table", "[kernel]"]),
+        // A sensor the gauges do not have.
+        ("plate.toml", "sensor = ", "sensor = \"force\"", "--cases cases plate 2", &["plate.toml:", "plate.sensor", "unknown variant `force`"]),
     ]);
 }
 

@@ -479,6 +479,7 @@ enum Gauges {
         y: f32,
         face: f32,
         tau: f32,
+        sensor: crate::gauge::Sensor,
     },
 }
 
@@ -494,9 +495,16 @@ impl Gauges {
                 s.add_gauge(body, x, y)?;
                 Ok(1)
             }
-            Gauges::Transducers { xs, y, face, tau } => {
+            Gauges::Transducers {
+                xs,
+                y,
+                face,
+                tau,
+                sensor,
+            } => {
                 for x in xs {
-                    s.add_transducer(body, x, y, face, tau)?;
+                    let g = s.add_transducer(body, x, y, face, tau)?;
+                    s.set_sensor(g, sensor)?;
                 }
                 Ok(xs.len())
             }

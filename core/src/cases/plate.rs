@@ -35,6 +35,10 @@ pub struct PlateCase {
     /// Time constant of the transducer reading (s): 0.1 ms, a 1.6 kHz
     /// bandwidth, well inside what a 10-50 kHz tank-test acquisition records.
     pub sensor_tau: f32,
+    /// What each transducer reads ([`crate::gauge::Sensor`]): the face
+    /// traction, whose reading does not rise as the step falls (the
+    /// particles' pressures do; docs/impact-physics.md).
+    pub sensor: crate::gauge::Sensor,
     /// Domain above the plate's top (m).
     pub headroom: f32,
     /// Start lattice of the water and the tank.
@@ -86,6 +90,7 @@ impl PlateCase {
             y: -self.half_size().1,
             face: self.sensor_face,
             tau: self.sensor_tau,
+            sensor: self.sensor,
         }
     }
 
@@ -116,6 +121,7 @@ impl PlateCase {
             gauges: [-0.02, 0.0, 0.02],
             sensor_face: 0.005,
             sensor_tau: 1.0e-4,
+            sensor: crate::gauge::Sensor::Traction,
             headroom: 0.01,
             packing: Packing::Triangular,
         }

@@ -38,7 +38,7 @@ use crate::config::{Config, GradientForm, SurfaceTest};
 use crate::digest::{FieldDigests, Fnv64};
 use crate::energy::{self, Energy};
 use crate::error::{fits, non_negative, require, Error, Field, Param};
-use crate::gauge::{Gauge, GAUGE_PARTICLES, GAUGE_RADIUS};
+use crate::gauge::{Gauge, Sensor, GAUGE_PARTICLES, GAUGE_RADIUS, NO_PARTICLE, TRACTION_BEHIND};
 use crate::grid::{Grid, NO_CELL};
 use crate::kernel::Lattice;
 use crate::math::{maxf, sqrtf};

@@ -458,6 +458,13 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 gy_out[o] = gy;
             }
         });
+        // Each gauge's face traction, at the positions and pressures of the
+        // gradient above.
+        for g in self.gauges.iter_mut() {
+            let b = &bodies[g.body];
+            g.traction_value =
+                g.face_traction(grid, p, pmin, (b.angle, b.start), (re, n0, l0), form);
+        }
         // Pressure force on each body: -V sum grad P over its particles, in
         // particle order; the velocity change -dt grad P / rho of the free,
         // in place of the gradient.

@@ -212,6 +212,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             }
             face_count = count;
         }
+        let (behind, inward) =
+            self.traction_face(&b, local_y, &face_particles[..face_count as usize])?;
         let g = Gauge {
             body,
             local_x,
@@ -231,9 +233,69 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             reading_max: 0.0,
             reading_t_max: 0.0,
             face_value: 0.0,
+            behind,
+            inward,
+            traction_value: 0.0,
+            sensor: Sensor::Pressure,
         };
         let index = self.gauges.len();
         let _ = self.gauges.push(g);
         Ok(index)
+    }
+
+    /// Sets what gauge `gauge`'s transducer reads (see [`crate::gauge`]);
+    /// its readings start again from 0.
+    pub fn set_sensor(&mut self, gauge: usize, sensor: Sensor) -> Result<(), Error> {
+        let g = self
+            .gauges
+            .get_mut(gauge)
+            .ok_or(Error::UnknownGauge { gauge })?;
+        g.sensor = sensor;
+        g.reading = 0.0;
+        g.reading_max = 0.0;
+        g.reading_t_max = 0.0;
+        Ok(())
+    }
+
+    /// The traction reading's layers behind the face's `row` (see
+    /// [`crate::gauge`]): for each row particle, the body particles of its
+    /// column (body-frame `x` within `l0/2`) one and two layers inwards, as
+    /// far as the small radius reaches water beyond the row (`re_small -
+    /// l0`). The inward normal's sign: +1 on the bottom (`local_y < 0`), -1
+    /// on the top.
+    fn traction_face(
+        &self,
+        b: &crate::rigid::Body,
+        local_y: f32,
+        row: &[u32],
+    ) -> Result<([u16; TRACTION_BEHIND * GAUGE_PARTICLES], f32), Error> {
+        let l0 = self.cfg.kernel.l0;
+        let reach = (self.cfg.kernel.re_small - 1.0) * l0;
+        let inward = if local_y < 0.0 { 1.0 } else { -1.0 };
+        let mut behind = [NO_PARTICLE; TRACTION_BEHIND * GAUGE_PARTICLES];
+        for (c, &i) in row.iter().enumerate() {
+            let (cx, cy) = b.local(i as usize - b.start, l0);
+            for k in 0..b.count {
+                let (qx, qy) = b.local(k, l0);
+                let depth = inward * (qy - cy);
+                if (qx - cx).abs() > 0.5 * l0 || depth < 0.5 * l0 || depth >= reach + 0.5 * l0 {
+                    continue;
+                }
+                // Layer `l + 1` inwards of the row.
+                let l = (depth / l0 + 0.5) as usize - 1;
+                fits(
+                    l < TRACTION_BEHIND,
+                    "gauge traction layers",
+                    TRACTION_BEHIND,
+                )?;
+                fits(
+                    k < NO_PARTICLE as usize,
+                    "gauge traction body particles",
+                    NO_PARTICLE as usize,
+                )?;
+                behind[l * GAUGE_PARTICLES + c] = k as u16;
+            }
+        }
+        Ok((behind, inward))
     }
 }

@@ -56,8 +56,8 @@ impl PlateRun {
         }
         (g, f)
     }
-    /// `integral p dt` of each gauge's face average (the transducer's input,
-    /// before its low-pass) over `[t0, t1]` (s), steps cut at the ends (Pa s).
+    /// `integral p dt` of each gauge's transducer input (the face traction or
+    /// the face's particle pressures, before the low-pass) over `[t0, t1]` (s), steps cut at the ends (Pa s).
     pub fn face_impulse(&self, t0: f64, t1: f64) -> Vec<f64> {
         let ng = self.gauges.len();
         let mut g = vec![0.0f64; ng];
@@ -113,7 +113,7 @@ mod tests {
     use mps_core::cases::PlateCase;
     /// The re-filtered transducer reading at the case's own time constant
     /// is the reading the core reported, and no bandwidth reads more than
-    /// the unfiltered face average: a plate of the paper's size touching a
+    /// the unfiltered transducer input: a plate of the paper's size touching a
     /// shallow pool, 3 ms.
     #[test]
     fn refiltered_transducer_matches_the_core() {

@@ -1,6 +1,7 @@
 //! The plate run's report: the page and `summary.json` of `harness plate`.
 
 use super::*;
+use mps_core::gauge::Sensor;
 
 /// The printed report and the JSON summary of a plate run. `like` is the
 /// like-for-like reference ([`crate::analysis::wagner_plate`]), the printed
@@ -22,9 +23,10 @@ pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference, like: Like) ->
     if let Some(g) = o.gauges.first() {
         let _ = writeln!(
             t,
-            "  Cp = P_max / (0.5 rho U^2): P_max the largest transducer reading, face {:.3} mm, time constant {:.3} ms (case file: sensor_face_m, sensor_time_constant_s); raw = one-particle peak",
+            "  Cp = P_max / (0.5 rho U^2): P_max the largest transducer reading, face {:.3} mm, time constant {:.3} ms, reading the {} (case file: sensor_face_m, sensor_time_constant_s, sensor); raw = one-particle peak of the particle pressure",
             g.face as f64 * 1000.0,
-            g.tau as f64 * 1000.0
+            g.tau as f64 * 1000.0,
+            sensor_name(c.sensor)
         );
     }
     match like {
@@ -109,7 +111,7 @@ pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference, like: Like) ->
         );
         gj.push(json!({
             "index": k, "local_x_m": g.local_x, "local_y_m": g.local_y,
-            "sensor_face_m": g.face, "sensor_time_constant_s": g.tau,
+            "sensor_face_m": g.face, "sensor_time_constant_s": g.tau, "sensor": sensor_key(c.sensor),
             "sensor_p_max_pa": g.reading_max, "sensor_t_max_s": g.reading_t_max,
             "raw_p_max_pa": g.max, "raw_cp": raw[k], "p_max_pa": g.reading_max,
             "t_max_s": g.t_max, "step_max": g.step_max, "cp": cps[k],
@@ -229,4 +231,20 @@ pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference, like: Like) ->
         "outputs": outputs_json(o),
     });
     (t, summary)
+}
+
+/// What a sensor reads, for the report's line.
+fn sensor_name(s: Sensor) -> &'static str {
+    match s {
+        Sensor::Traction => "face traction (the water's force on the face over its length)",
+        Sensor::Pressure => "face's particle pressures",
+    }
+}
+
+/// The case file's value of a sensor.
+fn sensor_key(s: Sensor) -> &'static str {
+    match s {
+        Sensor::Traction => "traction",
+        Sensor::Pressure => "pressure",
+    }
 }

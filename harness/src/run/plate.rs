@@ -45,7 +45,8 @@ pub struct PlateSample {
     pub dt: f64,
     /// Point reading of each gauge (Pa).
     pub gauges: Vec<f64>,
-    /// Face average of each gauge's transducer, before its low-pass (Pa).
+    /// Each gauge's transducer input, before its low-pass (Pa): the face
+    /// traction or the face's particle pressures (the case's `sensor`).
     pub faces: Vec<f64>,
     /// Vertical pressure force of the water on the plate (N/m).
     pub force: f64,

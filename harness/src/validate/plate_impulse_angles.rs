@@ -16,7 +16,8 @@ use std::fmt::Write as _;
 /// The check: the plates of [`angle_runs`].
 pub const CHECK: Check = Check::new(angle_runs, |_, runs, put| judge_angles(runs, put, section));
 
-/// The pressure impulse of each gauge's face average from the contact to
+/// The pressure impulse of each gauge's transducer input (its face
+/// traction, or its face's particle pressures) from the contact to
 /// full wetting (plus the 0-degree window) at every angle, against the flat
 /// plate's impulse in the tank: summary row, report section,
 /// `plate_impulse_angles.csv` and `plate_impulse_angles.svg`.
@@ -133,7 +134,7 @@ fn section(
     let mut body = String::new();
     let _ = writeln!(
         body,
-        "## Plate: pressure impulse at every angle ({})\n\nIn linear theory the time integral of the pressure at a point of the plate, from the contact to full wetting, is the pressure impulse of the flat plate striking the water there, whatever the angle (`harness::analysis::wagner_plate`, tested on its own). Measured: the integral of each gauge's face average (the transducer's input, before its low-pass) from the contact of the plate's lower edge with the still surface to the full wetting of the reference in this tank, plus the {} ms window of the 0-degree check (in which the plate sinks {:.2} mm; the 0-degree impulse is spread over it). Reference: the flat plate's impulse in this tank with the plate where it is at the window's end (von Karman's added-mass argument, as at 0 degrees: the lower edge `U t` deep, the bottom inclined at alpha, clamped at the still surface; `harness::analysis::impulse`, finite volumes on a staircase bottom, extrapolated to zero cell size), averaged over the same face; the linear identity's value (the flat plate at the contact, no sinking) beside it. The plate sinks by up to {:.1} mm before it is fully wet at 10 deg, so the sinking matters as much as the angle. The quadratic terms of Bernoulli's equation are left out, of relative order `U t / L`. Tolerance {:.0} %.\n\n{table}\n![impulse against angle](plate_impulse_angles.svg)\n",
+        "## Plate: pressure impulse at every angle ({})\n\nIn linear theory the time integral of the pressure at a point of the plate, from the contact to full wetting, is the pressure impulse of the flat plate striking the water there, whatever the angle (`harness::analysis::wagner_plate`, tested on its own). Measured: the integral of each gauge's transducer input before its low-pass (the case file's `sensor`: the face traction, or the face's particle pressures) from the contact of the plate's lower edge with the still surface to the full wetting of the reference in this tank, plus the {} ms window of the 0-degree check (in which the plate sinks {:.2} mm; the 0-degree impulse is spread over it). Reference: the flat plate's impulse in this tank with the plate where it is at the window's end (von Karman's added-mass argument, as at 0 degrees: the lower edge `U t` deep, the bottom inclined at alpha, clamped at the still surface; `harness::analysis::impulse`, finite volumes on a staircase bottom, extrapolated to zero cell size), averaged over the same face; the linear identity's value (the flat plate at the contact, no sinking) beside it. The plate sinks by up to {:.1} mm before it is fully wet at 10 deg, so the sinking matters as much as the angle. The quadratic terms of Bernoulli's equation are left out, of relative order `U t / L`. Tolerance {:.0} %.\n\n{table}\n![impulse against angle](plate_impulse_angles.svg)\n",
         pass_fail(tally.all_ok),
         1e3 * IMPULSE_WINDOW,
         1e3 * first.case.velocity as f64 * IMPULSE_WINDOW,

@@ -24,6 +24,11 @@ pub struct PlateBody {
     pub sensor_face_m: f32,
     /// Time constant of the transducer reading (s).
     pub sensor_time_constant_s: f32,
+    /// What the transducer reads: "traction" (the water's force on the
+    /// face) or "pressure" (the face's particle pressures); left out:
+    /// "traction", as `PlateCase::paper`.
+    #[serde(default)]
+    pub sensor: Option<mps_core::gauge::Sensor>,
 }
 
 /// `[sweep]`.
@@ -88,6 +93,10 @@ impl PlateFile {
             gauges: self.plate.gauges_m,
             sensor_face: self.plate.sensor_face_m,
             sensor_tau: self.plate.sensor_time_constant_s,
+            sensor: self
+                .plate
+                .sensor
+                .unwrap_or(mps_core::gauge::Sensor::Traction),
             headroom: self.plate.headroom_m,
             packing: self.fluid.packing(),
         }
