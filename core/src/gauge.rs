@@ -117,6 +117,11 @@ pub struct Gauge {
     pub inward: f32,
     /// Face traction after the last step (Pa), whatever the sensor.
     pub traction_value: f32,
+    /// Traction of the point's columns after the last step (Pa): the load
+    /// on the one or two particle columns nearest the point, unfiltered.
+    pub point_traction: f32,
+    /// Largest `point_traction` so far (Pa): the raw one-particle load.
+    pub point_traction_max: f32,
     /// What the transducer reads: [`Sensor::Pressure`] or [`Sensor::Traction`].
     pub sensor: Sensor,
     /// Largest transducer reading so far (Pa).
@@ -165,6 +170,9 @@ impl Gauge {
         for k in 0..self.face_count as usize {
             f += self.face_weights[k] * p[self.face_particles[k] as usize];
         }
+        if self.point_traction > self.point_traction_max {
+            self.point_traction_max = self.point_traction;
+        }
         let x = match self.sensor {
             Sensor::Pressure => f,
             Sensor::Traction => self.traction_value,
@@ -177,7 +185,8 @@ impl Gauge {
         }
     }
 
-    /// The face traction (Pa) of the pressures `parts.p` at the particles'
+    /// The face traction and the point's (Pa, see [`Gauge::point_traction`])
+    /// of the pressures `parts.p` at the particles'
     /// present positions, for a body at `angle` (rad): `sum_k w_k (-l0 n.
     /// <grad P>_k)` over the face's columns (its row and [`Gauge::behind`]),
     /// `w_k` the column's weight, `n` the face's inward
@@ -192,10 +201,10 @@ impl Gauge {
         (angle, start): (f32, usize),
         (re, n0, l0): (f32, f32, f32),
         form: GradientForm,
-    ) -> f32 {
+    ) -> (f32, f32) {
         let columns = self.face_count as usize;
         if columns == 0 {
-            return 0.0;
+            return (0.0, 0.0);
         }
         // Inward normal: the body's y axis, signed by the face's side.
         let (nx, ny) = (-sinf(angle) * self.inward, cosf(angle) * self.inward);
@@ -213,10 +222,11 @@ impl Gauge {
             );
             -l0 * (gx * nx + gy * ny)
         };
-        let mut t = 0.0f32;
+        let (mut t, mut point, mut at_point) = (0.0f32, 0.0f32, 0u32);
         for c in 0..columns {
             // A column's load, summed from the row inwards.
-            let mut column = load(self.face_particles[c] as usize);
+            let i = self.face_particles[c];
+            let mut column = load(i as usize);
             for l in 0..TRACTION_BEHIND {
                 let k = self.behind[l * GAUGE_PARTICLES + c];
                 if k != NO_PARTICLE {
@@ -224,7 +234,16 @@ impl Gauge {
                 }
             }
             t += self.face_weights[c] * column;
+            if self.particles[..self.count as usize].contains(&i) {
+                point += column;
+                at_point += 1;
+            }
         }
-        t
+        let point = if at_point > 0 {
+            point / at_point as f32
+        } else {
+            0.0
+        };
+        (t, point)
     }
 }

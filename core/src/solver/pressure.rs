@@ -462,7 +462,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
         // gradient above.
         for g in self.gauges.iter_mut() {
             let b = &bodies[g.body];
-            g.traction_value =
+            (g.traction_value, g.point_traction) =
                 g.face_traction(grid, p, pmin, (b.angle, b.start), (re, n0, l0), form);
         }
         // Pressure force on each body: -V sum grad P over its particles, in

@@ -236,6 +236,8 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             behind,
             inward,
             traction_value: 0.0,
+            point_traction: 0.0,
+            point_traction_max: 0.0,
             sensor: Sensor::Pressure,
         };
         let index = self.gauges.len();

@@ -30,6 +30,16 @@ impl PlateRun {
     pub fn raw_cp(&self) -> f64 {
         self.gauges.iter().map(|g| g.1 as f64).fold(0.0, f64::max) / self.q
     }
+    /// The largest raw one-particle load over the gauges over `0.5 rho U^2`:
+    /// the point's particle columns' traction, unfiltered (see
+    /// `mps_core::gauge`).
+    pub fn raw_load_cp(&self) -> f64 {
+        self.point_loads
+            .iter()
+            .map(|&g| g as f64)
+            .fold(0.0, f64::max)
+            / self.q
+    }
     /// Start of the impact (s): the start of the first step whose plate
     /// force exceeds 5 % of its largest value.
     pub fn contact_time(&self) -> f64 {

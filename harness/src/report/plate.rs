@@ -23,7 +23,7 @@ pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference, like: Like) ->
     if let Some(g) = o.gauges.first() {
         let _ = writeln!(
             t,
-            "  Cp = P_max / (0.5 rho U^2): P_max the largest transducer reading, face {:.3} mm, time constant {:.3} ms, reading the {} (case file: sensor_face_m, sensor_time_constant_s, sensor); raw = one-particle peak of the particle pressure",
+            "  Cp = P_max / (0.5 rho U^2): P_max the largest transducer reading, face {:.3} mm, time constant {:.3} ms, reading the {} (case file: sensor_face_m, sensor_time_constant_s, sensor); raw = one-particle peak of the particle pressure, raw load = of the load on the point's particle columns",
             g.face as f64 * 1000.0,
             g.tau as f64 * 1000.0,
             sensor_name(c.sensor)
@@ -63,7 +63,7 @@ pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference, like: Like) ->
     );
     let _ = writeln!(
         t,
-        "  {:<6} {:>12} {:>12} {:>11} {:>9} {:>9} {:>10} {:>11} {:>9} {:>11}",
+        "  {:<6} {:>12} {:>12} {:>11} {:>9} {:>9} {:>10} {:>11} {:>9} {:>11} {:>9}",
         "gauge",
         "x_plate (m)",
         "P_max (Pa)",
@@ -73,8 +73,13 @@ pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference, like: Like) ->
         "deviation",
         "ref. t (s)",
         "raw Cp",
-        "t_raw (s)"
+        "t_raw (s)",
+        "raw load"
     );
+    // The raw one-particle load of each gauge (its point's columns).
+    let raw_load: Vec<f64> = (0..o.gauges.len())
+        .map(|k| p.run.point_loads.get(k).map_or(0.0, |&v| v as f64 / q))
+        .collect();
     // A reference whose peak comes after the run's end is not compared.
     let like_of = |k: usize| like.ok().and_then(|l| l.gauges.get(k));
     let reached = |l: &GaugeReference| l.t_peak.is_some_and(|t| t <= o.time as f64);
@@ -87,7 +92,7 @@ pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference, like: Like) ->
         let d = lc.and_then(|c| deviation_percent(cps[k], c));
         let _ = writeln!(
             t,
-            "  {:<6} {:>12.4} {:>12.1} {:>11.5} {:>9.3} {:>9} {:>10} {:>11} {:>9.1} {:>11.5}",
+            "  {:<6} {:>12.4} {:>12.1} {:>11.5} {:>9.3} {:>9} {:>10} {:>11} {:>9.1} {:>11.5} {:>9.1}",
             k,
             g.local_x,
             g.reading_max,
@@ -107,13 +112,14 @@ pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference, like: Like) ->
                 .map(|t| format!("{t:.5}"))
                 .unwrap_or_else(|| "-".into()),
             raw[k],
-            g.t_max
+            g.t_max,
+            raw_load[k]
         );
         gj.push(json!({
             "index": k, "local_x_m": g.local_x, "local_y_m": g.local_y,
             "sensor_face_m": g.face, "sensor_time_constant_s": g.tau, "sensor": sensor_key(c.sensor),
             "sensor_p_max_pa": g.reading_max, "sensor_t_max_s": g.reading_t_max,
-            "raw_p_max_pa": g.max, "raw_cp": raw[k], "p_max_pa": g.reading_max,
+            "raw_p_max_pa": g.max, "raw_cp": raw[k], "raw_load_cp": raw_load[k], "p_max_pa": g.reading_max,
             "t_max_s": g.t_max, "step_max": g.step_max, "cp": cps[k],
             "reference_cp": lr.and_then(|l| l.cp), "deviation_percent": d,
             "reference": lr.map(|l| json!({

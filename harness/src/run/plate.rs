@@ -66,6 +66,9 @@ pub struct PlateRun {
     pub gauges: Vec<(f32, f32, f32)>,
     /// Per gauge: largest transducer reading (Pa) and its time (s).
     pub readings: Vec<(f32, f32)>,
+    /// Per gauge: the largest load on the point's particle columns (Pa,
+    /// `Gauge::point_traction_max`): the raw one-particle load.
+    pub point_loads: Vec<f32>,
     /// State at the overall peak.
     pub peak: Option<PlatePeak>,
     /// Every step (the initial state first).
@@ -180,11 +183,13 @@ impl PlateRecord {
             .iter()
             .map(|g| (g.reading_max, g.reading_t_max))
             .collect();
+        let point_loads = s.gauges().iter().map(|g| g.point_traction_max).collect();
         PlateRun {
             case: self.case,
             q: dynamic_pressure(&self.case),
             gauges,
             readings,
+            point_loads,
             peak: self.peak,
             history: self.history,
             stats,

@@ -1,10 +1,11 @@
-//! The plate at 8 and 10 degrees: the raw one-particle peak (the largest
-//! point reading of a gauge particle, before the transducer's face and
-//! low-pass) against the like-for-like reference's composite point peak
-//! `(bdot/U)^2 = 16/(9 tan^2 alpha)`. A physical point pressure cannot
-//! exceed it by much (the tank raises `bdot` near full wetting); a particle
-//! pressure that does is a spike of the discrete scheme (issue 26, point 4:
-//! at most 1.5 times the point peak).
+//! The plate at 8 and 10 degrees: the raw one-particle load (the largest
+//! traction of the particle columns at a gauge's point, before the
+//! transducer's face and low-pass) against the like-for-like reference's
+//! composite point peak `(bdot/U)^2 = 16/(9 tan^2 alpha)`. A physical point
+//! pressure cannot exceed it by much (the tank raises `bdot` near full
+//! wetting); a load that does is a spike of the discrete scheme (issue 26,
+//! point 4: at most 1.5 times the point peak). The particle's own pressure
+//! (the former raw peak) is reported beside it.
 
 use super::{Check, Inputs, Put, RunKey, Runs, Section, Verdict};
 use crate::error::HarnessError;
@@ -29,25 +30,29 @@ fn judge(_: &Inputs, runs: &Runs, _: &Put) -> Result<Section, HarnessError> {
             .as_ref()
             .map(|r| r.point_peak_cp)
             .unwrap_or(f64::NAN);
-        let ratio = p.raw_cp() / point;
+        // Judged on the load: what a particle-scale sensor would read (the
+        // particle's own pressure, a PPE unknown, beside it).
+        let ratio = p.raw_load_cp() / point;
         pass &= ratio <= RAW_PEAK_FACTOR;
         measured.push(format!(
-            "{a} deg raw Cp {:.1} = {ratio:.2} x {point:.1}",
+            "{a} deg raw load Cp {:.1} = {ratio:.2} x {point:.1} (raw particle pressure {:.1})",
+            p.raw_load_cp(),
             p.raw_cp()
         ));
         rows.push_str(&format!(
-            "| {a} | {:.1} | {:.1} | {point:.1} | {ratio:.2} |\n",
+            "| {a} | {:.1} | {:.1} | {:.1} | {point:.1} | {ratio:.2} |\n",
+            p.raw_load_cp(),
             p.raw_cp(),
             p.cp()
         ));
     }
     let body = format!(
-        "## Plate: the raw one-particle peak at 8 and 10 degrees ({})\n\nThe largest point reading of a gauge particle over `0.5 rho U^2` against the composite point peak of the like-for-like reference, `(bdot/U)^2 = 16/(9 tan^2 alpha)` on the half-space (`harness::analysis::wagner_plate`). Above it by more than {RAW_PEAK_FACTOR} times, the particle pressure carries spikes that no transducer of the tank test would read; the transducer Cp is beside it.\n\n| alpha (deg) | raw Cp | transducer Cp | point peak | raw / point |\n| ---: | ---: | ---: | ---: | ---: |\n{rows}\n",
+        "## Plate: the raw one-particle peak at 8 and 10 degrees ({})\n\nThe largest raw one-particle load over `0.5 rho U^2`, unfiltered: the traction of the particle columns at a gauge's point (`mps_core::gauge::Gauge::point_traction_max`, the water's force on those columns over their width), against the composite point peak of the like-for-like reference, `(bdot/U)^2 = 16/(9 tan^2 alpha)` on the half-space (`harness::analysis::wagner_plate`). Above it by more than {RAW_PEAK_FACTOR} times, the load carries spikes that no transducer of the tank test would read. Beside it: the largest pressure of a gauge particle (a PPE unknown of the wall, not its load: docs/impact-physics.md) and the transducer Cp.\n\n| alpha (deg) | raw load Cp | raw particle pressure Cp | transducer Cp | point peak | raw load / point |\n| ---: | ---: | ---: | ---: | ---: | ---: |\n{rows}\n",
         super::pass_fail(pass)
     );
     Ok(Section {
         verdicts: vec![Verdict {
-            what: "plate raw one-particle peak vs the like-for-like point peak, 8 and 10 deg"
+            what: "plate raw one-particle load vs the like-for-like point peak, 8 and 10 deg"
                 .into(),
             measured: measured.join(", "),
             tolerance: format!("<= {RAW_PEAK_FACTOR} x the point peak"),
