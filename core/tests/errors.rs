@@ -175,6 +175,11 @@ fn capacity_errors() {
             s.add_gauge(0, 0.0, 0.0),
             Err(Error::CapacityExceeded { what: "gauges", .. })
         ));
+        // A sensor for a gauge that does not exist.
+        assert!(matches!(
+            s.set_sensor(mps_core::MAX_GAUGES, mps_core::gauge::Sensor::Traction),
+            Err(Error::UnknownGauge { gauge }) if gauge == mps_core::MAX_GAUGES
+        ));
         // Grid cells: a domain too large for 255 cells.
         let mut c = base();
         c.domain.xmax = 10.0;

@@ -139,7 +139,12 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     /// The face is the rectangle's: particles whose body-frame `y` is within
     /// `l0/2` of the point's, along the body's x axis. On a wedge the same
     /// rule applies (it does not follow the inclined faces), so there a
-    /// point gauge (`face = 0`) is the meaningful reading.
+    /// point gauge (`face = 0`) is the meaningful reading. It reads the
+    /// particles' pressures until [`Solver::set_sensor`] says otherwise; its
+    /// face traction is computed either way, over up to
+    /// [`crate::gauge::TRACTION_BEHIND`] layers behind the row (as far as
+    /// `re_small` reaches water beyond the row: a radius of 3.5 `l0` or more
+    /// is a capacity error here).
     pub fn add_transducer(
         &mut self,
         body: usize,
