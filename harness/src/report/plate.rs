@@ -42,7 +42,7 @@ pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference, like: Like) ->
             // edge whose load the linear theory does not hold.
             let _ = writeln!(
                 t,
-                "  the reference's plate is thin; this one is {:.1} mm thick (plate.ny = {}), whose blunt lower edge the reference leaves out (a thinner plate reads lower: docs/impact-physics.md, \"The plate's thickness\")",
+                "  the reference's plate is thin; this one is {:.1} mm thick (plate.ny = {}), whose blunt lower edge the reference leaves out (by the load a 2 mm plate reads -12 to +17 points of deviation from it at -L and the centre and 6-19 points higher at +L, 6-10 deg at l0/2: docs/impact-physics.md, \"The transducer reads the face's traction\")",
                 f64::from(c.plate_ny) * f64::from(c.config.kernel.l0) * 1e3,
                 c.plate_ny
             );
