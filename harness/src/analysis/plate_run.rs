@@ -67,7 +67,8 @@ impl PlateRun {
         (g, f)
     }
     /// `integral p dt` of each gauge's transducer input (the face traction or
-    /// the face's particle pressures, before the low-pass) over `[t0, t1]` (s), steps cut at the ends (Pa s).
+    /// the face's particle pressures, before the low-pass) over `[t0, t1]`
+    /// (s), steps cut at the ends (Pa s).
     pub fn face_impulse(&self, t0: f64, t1: f64) -> Vec<f64> {
         let ng = self.gauges.len();
         let mut g = vec![0.0f64; ng];

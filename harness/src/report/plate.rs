@@ -23,7 +23,7 @@ pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference, like: Like) ->
     if let Some(g) = o.gauges.first() {
         let _ = writeln!(
             t,
-            "  Cp = P_max / (0.5 rho U^2): P_max the largest transducer reading, face {:.3} mm, time constant {:.3} ms, reading the {} (case file: sensor_face_m, sensor_time_constant_s, sensor); raw = one-particle peak of the particle pressure, raw load = of the load on the point's particle columns",
+            "  Cp = P_max / (0.5 rho U^2): P_max the largest transducer reading, face {:.3} mm, time constant {:.3} ms, reading the {} (case file: sensor_face_m, sensor_time_constant_s, sensor); raw = one-particle peak of the particle pressure, raw load = one-particle peak of the load on the point's particle columns",
             g.face as f64 * 1000.0,
             g.tau as f64 * 1000.0,
             sensor_name(c.sensor)
