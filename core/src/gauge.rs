@@ -57,6 +57,16 @@ pub enum Sensor {
     Traction,
 }
 
+/// The inward normal's sign of a gauge at body-frame `local_y` (m): +1 on
+/// the bottom, -1 on the top (see [`Gauge::inward`]).
+pub(crate) fn inward_of(local_y: f32) -> f32 {
+    if local_y < 0.0 {
+        1.0
+    } else {
+        -1.0
+    }
+}
+
 /// Radius, in `l0`, of the particles a point reading averages.
 pub const GAUGE_RADIUS: f32 = 0.75;
 /// Most particles one gauge averages (point reading and face together).
@@ -112,9 +122,6 @@ pub struct Gauge {
     /// inwards of the row's particle `c` (of `face_particles`), as an offset
     /// from the body's first particle; [`NO_PARTICLE`] where there is none.
     pub behind: [u16; TRACTION_BEHIND * GAUGE_PARTICLES],
-    /// +1 when the face is the body's bottom (the water presses along
-    /// +y of the body frame), -1 when its top.
-    pub inward: f32,
     /// Face traction after the last step (Pa), whatever the sensor.
     pub traction_value: f32,
     /// Traction of the point's columns after the last step (Pa): the load
@@ -185,6 +192,12 @@ impl Gauge {
         }
     }
 
+    /// +1 when the gauge is on the body's bottom (`local_y < 0`: the water
+    /// presses along +y of the body frame), -1 on its top.
+    pub fn inward(&self) -> f32 {
+        inward_of(self.local_y)
+    }
+
     /// The face traction and the point's (Pa, see [`Gauge::point_traction`])
     /// of the pressures `parts.p` at the particles'
     /// present positions, for a body at `angle` (rad): `sum_k w_k (-l0 n.
@@ -192,7 +205,6 @@ impl Gauge {
     /// `w_k` the column's weight, `n` the face's inward
     /// normal, the gradient (4) in `form` over the neighbours that are not of
     /// this body and lie beyond the face's row (the water on its side).
-    #[allow(clippy::too_many_arguments)]
     pub(crate) fn face_traction<const N: usize>(
         &self,
         grid: &Grid<N>,
@@ -207,7 +219,8 @@ impl Gauge {
             return (0.0, 0.0);
         }
         // Inward normal: the body's y axis, signed by the face's side.
-        let (nx, ny) = (-sinf(angle) * self.inward, cosf(angle) * self.inward);
+        let inward = self.inward();
+        let (nx, ny) = (-sinf(angle) * inward, cosf(angle) * inward);
         let row = self.face_particles[0] as usize;
         let (rx, ry) = (parts.x[row], parts.y[row]);
         let body = self.body as u8;

@@ -217,8 +217,7 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             }
             face_count = count;
         }
-        let (behind, inward) =
-            self.traction_face(&b, local_y, &face_particles[..face_count as usize])?;
+        let behind = self.traction_face(&b, local_y, &face_particles[..face_count as usize])?;
         let g = Gauge {
             body,
             local_x,
@@ -239,7 +238,6 @@ impl<const N: usize, const M: usize> Solver<N, M> {
             reading_t_max: 0.0,
             face_value: 0.0,
             behind,
-            inward,
             traction_value: 0.0,
             point_traction: 0.0,
             point_traction_max: 0.0,
@@ -268,17 +266,16 @@ impl<const N: usize, const M: usize> Solver<N, M> {
     /// [`crate::gauge`]): for each row particle, the body particles of its
     /// column (body-frame `x` within `l0/2`) one and two layers inwards, as
     /// far as the small radius reaches water beyond the row (`re_small -
-    /// l0`). The inward normal's sign: +1 on the bottom (`local_y < 0`), -1
-    /// on the top.
+    /// l0`), inwards as [`Gauge::inward`] says.
     fn traction_face(
         &self,
         b: &crate::rigid::Body,
         local_y: f32,
         row: &[u32],
-    ) -> Result<([u16; TRACTION_BEHIND * GAUGE_PARTICLES], f32), Error> {
+    ) -> Result<[u16; TRACTION_BEHIND * GAUGE_PARTICLES], Error> {
         let l0 = self.cfg.kernel.l0;
         let reach = (self.cfg.kernel.re_small - 1.0) * l0;
-        let inward = if local_y < 0.0 { 1.0 } else { -1.0 };
+        let inward = crate::gauge::inward_of(local_y);
         let mut behind = [NO_PARTICLE; TRACTION_BEHIND * GAUGE_PARTICLES];
         for (c, &i) in row.iter().enumerate() {
             let (cx, cy) = b.local(i as usize - b.start, l0);
@@ -303,6 +300,6 @@ impl<const N: usize, const M: usize> Solver<N, M> {
                 behind[l * GAUGE_PARTICLES + c] = k as u16;
             }
         }
-        Ok((behind, inward))
+        Ok(behind)
     }
 }

@@ -117,7 +117,7 @@ pub fn plate_report(o: &Outcome, p: &PlateOutcome, r: &Reference, like: Like) ->
         );
         gj.push(json!({
             "index": k, "local_x_m": g.local_x, "local_y_m": g.local_y,
-            "sensor_face_m": g.face, "sensor_time_constant_s": g.tau, "sensor": sensor_key(c.sensor),
+            "sensor_face_m": g.face, "sensor_time_constant_s": g.tau, "sensor": c.sensor,
             "sensor_p_max_pa": g.reading_max, "sensor_t_max_s": g.reading_t_max,
             "raw_p_max_pa": g.max, "raw_cp": raw[k], "raw_load_cp": raw_load[k], "p_max_pa": g.reading_max,
             "t_max_s": g.t_max, "step_max": g.step_max, "cp": cps[k],
@@ -244,13 +244,5 @@ fn sensor_name(s: Sensor) -> &'static str {
     match s {
         Sensor::Traction => "face traction (the water's force on the face over its length)",
         Sensor::Pressure => "face's particle pressures",
-    }
-}
-
-/// The case file's value of a sensor.
-fn sensor_key(s: Sensor) -> &'static str {
-    match s {
-        Sensor::Traction => "traction",
-        Sensor::Pressure => "pressure",
     }
 }

@@ -96,7 +96,7 @@ impl PlateFile {
             sensor: self
                 .plate
                 .sensor
-                .unwrap_or(mps_core::gauge::Sensor::Traction),
+                .unwrap_or(PlateCase::paper(self.plate.angle_deg).sensor),
             headroom: self.plate.headroom_m,
             packing: self.fluid.packing(),
         }
